@@ -1,0 +1,119 @@
+"""Regenerate examples/lgsimu.toml from examples/lgsimu.toml.in.
+
+The paper's parameter tables are lost.  This script chooses the isolator
+stiffnesses and the stiffness asymmetry of the platform isolators of the
+illustrative model so that the three modes that dominate the platform's y
+response below 200 Hz sit at 25, 46 and 85 Hz (the paper's values), with
+each of the three contributing visibly (residue at least 8% of the largest).
+Run ``python scripts/tune_lgsimu.py`` after editing the template.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import scipy.optimize
+
+import mstmm
+from mstmm.model import DOFS, parse_model
+
+ROOT = Path(__file__).resolve().parents[1]
+TEMPLATE = ROOT / "examples" / "lgsimu.toml.in"
+OUTPUT = ROOT / "examples" / "lgsimu.toml"
+TARGETS_HZ = np.array([25.0, 46.0, 85.0])
+KEYS = ("PA1", "PA2", "PS1", "PS2", "FA1", "FA2", "FS1", "FS2", "PDA", "PDS", "FDA", "FDS")
+# Viscous isolator damping before the random-response tuning: c = 2 ζ sqrt(k m / 4).
+DAMPING_RATIO = {"platform": 0.05, "foundation": 0.05}
+
+
+def render(params: dict[str, float], digits: int = 10) -> str:
+    text = TEMPLATE.read_text()
+    for key, value in params.items():
+        text = text.replace(f"@{key}@", f"{value:.{digits}g}")
+    return text
+
+
+def parameters(x: np.ndarray, damping=(0.0, 0.0, 0.0, 0.0)) -> dict:
+    pa, rp, fa, rf, pasym, fasym = np.exp(x)
+    values = (pa, pasym * pa, rp * pa, rp * pasym * pa,
+              fa, fasym * fa, rf * fa, rf * fasym * fa) + tuple(damping)
+    return dict(zip(KEYS, values))
+
+
+class FastModel:
+    """The template parsed once (pint is slow); variants only swap mount coefficients."""
+
+    def __init__(self) -> None:
+        sentinels = {key: 1000.0 + i for i, key in enumerate(KEYS)}
+        self.spec = parse_model(tomllib.loads(render(sentinels)))
+        self.sentinels = {v: k for k, v in sentinels.items()}
+
+    def model(self, params: dict[str, float]) -> mstmm.Model:
+        def swap(array):
+            return np.array([params[self.sentinels[v]] if v in self.sentinels else v
+                             for v in array])
+        joints = tuple(dataclasses.replace(j, mounts=tuple(
+            dataclasses.replace(m, stiffness=swap(m.stiffness), damping=swap(m.damping))
+            for m in j.mounts)) for j in self.spec.joints)
+        return mstmm.Model(dataclasses.replace(self.spec, joints=joints))
+
+
+def contributions(model: mstmm.Model, response: str = "platform.y", limit_hz: float = 200.0):
+    """Frequencies below ``limit_hz`` and each mode's residue |φ(response) Γ| in the
+    undamped base-y transmissibility (Γ = φᵀ M x_rigid)."""
+    modes = model.mode_shapes(limit_hz, method="newton-euler")
+    ne = model.newton_euler
+    shapes = modes.shapes.reshape(len(modes.frequencies_hz), -1)
+    gamma = shapes @ ne.mass @ ne.rigid_motion[:, 1]
+    body, dof = response.split(".")
+    index = list(model.spec.bodies).index(body) * 6 + DOFS.index(dof)
+    return modes.frequencies_hz, np.abs(shapes[:, index] * gamma)
+
+
+def dominant_frequencies(model: mstmm.Model, count: int = 3) -> tuple[np.ndarray, np.ndarray]:
+    freqs, residue = contributions(model)
+    top = np.sort(np.argsort(residue)[-count:])
+    return freqs[top], residue[top] / residue.max()
+
+
+def tune_stiffness(fast: FastModel) -> np.ndarray:
+    def objective(x):
+        f, share = dominant_frequencies(fast.model(parameters(x)))
+        weak = np.sum(np.clip(np.log(0.08 / share), 0, None) ** 2)
+        return float(100 * np.sum(np.log(f / TARGETS_HZ) ** 2) + weak)
+    bounds = [(np.log(2e4), np.log(2e6)), (np.log(0.2), np.log(1.0)),
+              (np.log(3e4), np.log(3e6)), (np.log(0.2), np.log(1.0)),
+              (np.log(0.3), np.log(1.0)), (np.log(0.3), np.log(1.0))]
+    result = scipy.optimize.differential_evolution(objective, bounds, seed=854583, tol=1e-12,
+                                                   maxiter=300, polish=False, popsize=20)
+    return scipy.optimize.minimize(objective, result.x, method="Nelder-Mead",
+                                   options={"xatol": 1e-12, "fatol": 1e-18,
+                                            "maxiter": 4000}).x
+
+
+def main() -> int:
+    fast = FastModel()
+    x = tune_stiffness(fast)
+    p = parameters(x)
+    masses = {"platform": 2.35 + 3 * 0.62, "foundation": 2.9 + 2.35 + 3 * 0.62}
+    cp = 2 * DAMPING_RATIO["platform"] * np.sqrt(p["PA1"] * masses["platform"] / 4)
+    cf = 2 * DAMPING_RATIO["foundation"] * np.sqrt(p["FA1"] * masses["foundation"] / 4)
+    rp, rf = p["PS1"] / p["PA1"], p["FS1"] / p["FA1"]
+    text = render(parameters(x, (cp, cp * np.sqrt(rp), cf, cf * np.sqrt(rf))))
+    model = mstmm.Model.from_dict(tomllib.loads(text))
+    f, share = dominant_frequencies(model)
+    print("dominant platform-y modes [Hz]:", np.round(f, 3), "relative residues:",
+          np.round(share, 3))
+    print("all modes below 200 Hz:", np.round(model.natural_frequencies(200), 2))
+    print("parameters:", {k: f"{v:.6g}" for k, v in p.items() if k[1] in "SA"})
+    OUTPUT.write_text(text)
+    print(f"wrote {OUTPUT}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Analyses built on the solvers: frequency responses and modes."""

@@ -1,0 +1,192 @@
+"""Natural frequencies and mode shapes, base fixed, undamped.
+
+* ``mstmm``: the Riccati sweep's pivots count the modes below any trial
+  frequency (Sturm sequence / Wittrick–Williams), and a bisection on that
+  count, vectorised over all brackets at once, isolates every root with its
+  multiplicity.  None can be missed: the count is exact.
+* ``mstmm-plain``: the paper's route, the minima of the smallest singular
+  value of the overall transfer matrix U_sub on a scan, then refined.  It
+  cannot see multiplicity and can miss roots closer than the scan step;
+  it is kept for comparison only.
+* ``newton-euler``: ``scipy.linalg.eigh(K, M)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+import scipy.optimize
+
+from ..solvers import PlainSolver, RiccatiSolver
+
+__all__ = ["ModeShapes", "bisect_natural_frequencies", "mode_shapes_by_inverse_iteration",
+           "scan_natural_frequencies"]
+
+
+@dataclass(frozen=True)
+class ModeShapes:
+    """Undamped modes of a model, base fixed.
+
+    Attributes
+    ----------
+    frequencies_hz : ndarray, shape (nmodes,)
+    shapes : ndarray, shape (nmodes, nbodies, 6)
+        Centroid motion (x, y, z, rx, ry, rz) of each body in each mode,
+        mass-normalised (φᵀ M φ = 1), sign chosen so the largest entry is positive.
+    bodies : tuple of str
+    """
+
+    frequencies_hz: np.ndarray
+    shapes: np.ndarray
+    bodies: tuple[str, ...]
+
+    def to_dict(self) -> dict:
+        return {"frequencies_hz": self.frequencies_hz.tolist(),
+                "bodies": list(self.bodies),
+                "shapes": [{b: s[i].tolist() for i, b in enumerate(self.bodies)}
+                           for s in self.shapes]}
+
+
+def bisect_natural_frequencies(count: Callable[[np.ndarray], np.ndarray], omega_max: float,
+                               rtol: float = 1e-13) -> np.ndarray:
+    """Every root below ``omega_max`` of a monotone mode count, with multiplicity.
+
+    Parameters
+    ----------
+    count : callable
+        ``count(omega)`` -> number of natural frequencies below each omega
+        (vectorised); ``count(0) == 0``.
+    omega_max : float
+        Upper limit, rad/s.
+    rtol : float
+        Brackets are halved until narrower than ``rtol`` times their upper end.
+
+    Returns
+    -------
+    ndarray
+        Sorted roots, rad/s; a root of multiplicity k appears k times.
+
+    Examples
+    --------
+    >>> roots = np.array([1.0, 2.0, 2.0, 5.0])
+    >>> counter = lambda w: np.sum(roots[None, :] < np.asarray(w)[:, None], axis=1)
+    >>> bisect_natural_frequencies(counter, 4.0).round(12).tolist()
+    [1.0, 2.0, 2.0]
+    """
+    total = int(count(np.array([omega_max]))[0])
+    lo, hi = np.array([0.0]), np.array([float(omega_max)])
+    n_lo, n_hi = np.array([0]), np.array([total])
+    roots: list[np.ndarray] = []
+    while lo.size:
+        narrow = (hi - lo) <= rtol * hi
+        roots.append(np.repeat(0.5 * (lo[narrow] + hi[narrow]), (n_hi - n_lo)[narrow]))
+        lo, hi, n_lo, n_hi = lo[~narrow], hi[~narrow], n_lo[~narrow], n_hi[~narrow]
+        if not lo.size:
+            break
+        mid = 0.5 * (lo + hi)
+        n_mid = np.clip(count(mid), n_lo, n_hi)
+        lo, hi = np.r_[lo, mid], np.r_[mid, hi]
+        n_lo, n_hi = np.r_[n_lo, n_mid], np.r_[n_mid, n_hi]
+        keep = n_hi > n_lo
+        lo, hi, n_lo, n_hi = lo[keep], hi[keep], n_lo[keep], n_hi[keep]
+    return np.sort(np.concatenate(roots)) if roots else np.zeros(0)
+
+
+def mode_shapes_by_inverse_iteration(solver: RiccatiSolver, omega: np.ndarray,
+                                     mass: np.ndarray, cluster_rtol: float = 1e-5,
+                                     iterations: int = 3) -> np.ndarray:
+    """Mode shapes from MSTMM solves at shifts next to each natural frequency.
+
+    Roots closer than ``cluster_rtol`` form a cluster whose invariant
+    subspace is found by block inverse iteration with the Riccati load
+    solver, then resolved by Rayleigh–Ritz (M-symmetric operator
+    D(σ)⁻¹ M), which separates near-double modes and gives an M-orthonormal
+    basis for exactly repeated ones.
+
+    Parameters
+    ----------
+    solver : RiccatiSolver
+    omega : ndarray
+        Natural frequencies with multiplicity, rad/s, sorted.
+    mass : ndarray, shape (nbodies, 6, 6)
+        Body mass matrices at the centroids.
+
+    Returns
+    -------
+    ndarray, shape (nmodes, nbodies, 6)
+    """
+    nbodies = mass.shape[0]
+    shapes = np.zeros((len(omega), nbodies, 6))
+    rng = np.random.default_rng(20130854583)  # fixed: the result must not vary run to run
+    start = 0
+    while start < len(omega):
+        stop = start + 1
+        while stop < len(omega) and omega[stop] - omega[stop - 1] <= cluster_rtol * omega[stop]:
+            stop += 1
+        k = stop - start
+        sigma = omega[start:stop].mean() * (1 + 1e-8)
+        basis = rng.standard_normal((nbodies, 6, k))
+        for _ in range(iterations):
+            basis = _m_orthonormal(basis, mass)
+            basis = _apply_inverse(solver, sigma, mass, basis)
+        basis = _m_orthonormal(basis, mass)
+        image = _apply_inverse(solver, sigma, mass, basis)
+        projected = np.einsum("bik,bij,bjl->kl", basis, mass, image)
+        _, ritz = np.linalg.eigh(0.5 * (projected + projected.T))
+        # eigh sorts 1/(ω² − σ²) ascending: the lowest ω (most negative) comes first.
+        vectors = np.einsum("bik,kl->lbi", basis, ritz)
+        for j, vector in enumerate(vectors):
+            flat = vector.ravel()
+            shapes[start + j] = vector * np.sign(flat[np.argmax(np.abs(flat))])
+        start = stop
+    return shapes
+
+
+def _apply_inverse(solver, sigma, mass, basis):
+    loads = np.einsum("bij,bjk->bik", mass, basis)[None]
+    return solver.load_response(np.array([sigma]), loads, damped=False)[0].real
+
+
+def _m_orthonormal(basis, mass):
+    flat = basis.reshape(-1, basis.shape[-1])
+    m_flat = _block_diag(mass)
+    gram = flat.T @ m_flat @ flat
+    factor = np.linalg.cholesky(0.5 * (gram + gram.T))
+    return np.linalg.solve(factor, flat.T).T.reshape(basis.shape)
+
+
+def _block_diag(mass):
+    n = mass.shape[0]
+    out = np.zeros((6 * n, 6 * n))
+    for b in range(n):
+        out[6 * b:6 * b + 6, 6 * b:6 * b + 6] = mass[b]
+    return out
+
+
+def scan_natural_frequencies(solver: PlainSolver, omega_max: float, npoints: int = 4000,
+                             omega_min: float | None = None) -> np.ndarray:
+    """Roots of the overall transfer equation by a scan of its smallest singular value.
+
+    The paper's route.  Each local minimum of σ_min(U_sub)/σ_max(U_sub) on
+    a log-spaced scan is refined by a bounded scalar minimisation and kept
+    if it is a near-zero.  Repeated roots appear once and roots closer than
+    the scan step can be missed: use the ``mstmm`` method when it matters.
+    """
+    lowest = omega_min if omega_min is not None else omega_max * 1e-4
+    grid = np.geomspace(lowest, omega_max, npoints)
+    roots = []
+    for index in range(len(solver.forest)):
+        def conditioning(w, index=index):
+            s = np.linalg.svd(solver.overall_matrix(np.atleast_1d(w))[index], compute_uv=False)
+            return s[..., -1] / s[..., 0]
+        values = conditioning(grid)
+        minima = np.flatnonzero((values[1:-1] < values[:-2]) & (values[1:-1] < values[2:])) + 1
+        for i in minima:
+            result = scipy.optimize.minimize_scalar(
+                lambda w: conditioning(w)[0], bounds=(grid[i - 1], grid[i + 1]),
+                method="bounded", options={"xatol": 1e-13 * grid[i]})
+            if result.fun < 1e-8:
+                roots.append(result.x)
+    return np.sort(np.array(roots))

@@ -1,0 +1,257 @@
+"""The user-facing :class:`Model`: a validated model plus its analyses."""
+
+from __future__ import annotations
+
+from functools import cached_property
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from .analyses.frf import response_units, select_responses
+from .analyses.modes import (ModeShapes, bisect_natural_frequencies,
+                             mode_shapes_by_inverse_iteration, scan_natural_frequencies)
+from .analyses.selection import parse_response
+from .errors import SelectionError
+from .frequency import Frequency
+from .model import BASE, ModelSpec, parse_model, read_model_file
+from .results import FrequencyResponse
+from .solvers import NewtonEulerModel, PlainSolver, RiccatiSolver
+from .topology import Tree
+
+__all__ = ["METHODS", "Model", "load"]
+
+#: Solution methods: stable MSTMM (Riccati form), the paper's plain products, Newton–Euler.
+METHODS = ("mstmm", "mstmm-plain", "newton-euler")
+
+
+def load(path: str | Path, root: str | None = None) -> "Model":
+    """Read a TOML model file.
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> model = mstmm.load(mstmm.example_path())
+    >>> sorted(model.spec.bodies)[:2]
+    ['foundation', 'gyro_x']
+    """
+    return Model(read_model_file(path), root=root)
+
+
+class Model:
+    """A tree of rigid bodies and elastic joints on a moving base.
+
+    Parameters
+    ----------
+    spec : ModelSpec
+        Validated model (see :func:`load` and :meth:`from_dict`).
+    root : str, optional
+        Root body of the transfer; by default the centre of each tree.
+        Results do not depend on it.
+
+    Raises
+    ------
+    ModelError
+        For loops, bodies with no path to the base and singular joints.
+    """
+
+    def __init__(self, spec: ModelSpec, root: str | None = None) -> None:
+        self.spec = spec
+        self.root = root
+        self.riccati  # validates the topology now, not at the first analysis
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], source: str = "",
+                  root: str | None = None) -> "Model":
+        """Build a model from a dictionary with the TOML file's structure."""
+        return cls(parse_model(data, source=source), root=root)
+
+    def __repr__(self) -> str:
+        title = f" {self.spec.title!r}" if self.spec.title else ""
+        return (f"<Model{title}: {len(self.spec.bodies)} bodies, {len(self.spec.joints)} joints>")
+
+    # -- solvers (built once, reused by every analysis) -------------------------
+
+    @cached_property
+    def riccati(self) -> RiccatiSolver:
+        return RiccatiSolver(self.spec, self.root)
+
+    @cached_property
+    def plain(self) -> PlainSolver:
+        return PlainSolver(self.spec, self.root)
+
+    @cached_property
+    def newton_euler(self) -> NewtonEulerModel:
+        return NewtonEulerModel(self.spec)
+
+    @property
+    def forest(self) -> tuple[Tree, ...]:
+        """The oriented trees (one per component meeting the base)."""
+        return tuple(p.tree for p in self.riccati.forest)
+
+    # -- frequency responses ------------------------------------------------------
+
+    def base_response(self, freq_hz: Any, method: str = "mstmm",
+                      damped: bool = True) -> np.ndarray:
+        """Centroid motion of every body per unit base motion.
+
+        Returns
+        -------
+        ndarray, shape (nf, nbodies, 6, 6)
+            ``[f, b, i, j]``: DOF i of body b per unit motion of base DOF j
+            (at the global origin), bodies in file order.
+        """
+        omega = _frequency(freq_hz).omega
+        solver = {"mstmm": self.riccati, "mstmm-plain": self.plain,
+                  "newton-euler": self.newton_euler}[_check_method(method)]
+        return solver.base_response(omega, damped=damped)
+
+    def frf(self, freq_hz: Any, excite: str = "base.y", response: str | Sequence[str] = "",
+            method: str = "mstmm", quantity: str = "displacement") -> np.ndarray:
+        """Frequency response functions per unit base motion.
+
+        Parameters
+        ----------
+        freq_hz : array_like or Frequency
+            Frequencies, Hz.
+        excite : str
+            Base DOF: ``base.x`` ... ``base.rz`` (motion given at the global origin).
+        response : str or sequence of str
+            ``BODY.DOF`` (at the centroid) or ``BODY.POINT.DOF``; DOF one of
+            x, y, z, rx, ry, rz.
+        method : {"mstmm", "mstmm-plain", "newton-euler"}
+        quantity : {"displacement", "velocity", "acceleration"}
+            Response quantity per unit base displacement (or rotation).
+
+        Returns
+        -------
+        ndarray
+            Complex, shape (nf,) for one response, (nf, nresp) for a list.
+
+        Examples
+        --------
+        >>> import mstmm
+        >>> model = mstmm.load(mstmm.example_path())
+        >>> h = model.frf([10.0, 100.0], "base.y", "platform.y")
+        >>> h.shape
+        (2,)
+        >>> bool(abs(abs(model.frf([1e-3], "base.y", "platform.y")[0]) - 1) < 1e-6)
+        True
+        """
+        result = self.frequency_response(freq_hz, excite, response, method, quantity)
+        return result.values[:, 0] if isinstance(response, str) else result.values
+
+    def frequency_response(self, freq_hz: Any, excite: str = "base.y",
+                           response: str | Sequence[str] = "", method: str = "mstmm",
+                           quantity: str = "displacement") -> FrequencyResponse:
+        """Same as :meth:`frf`, as a result object with its axis, units and ``plot()``."""
+        frequency = _frequency(freq_hz)
+        names = [response] if isinstance(response, str) else list(response)
+        if not names or not all(names):
+            raise SelectionError("give at least one response, e.g. response='platform.y'")
+        points = [parse_response(name, self.spec) for name in names]
+        motion = self.base_response(frequency, method)
+        values = select_responses(motion, frequency.omega, self.spec, excite, names, quantity)
+        return FrequencyResponse(frequency, values, tuple(names), excite, quantity,
+                                 tuple(response_units(p, excite, quantity) for p in points),
+                                 method)
+
+    # -- modes -----------------------------------------------------------------------
+
+    def natural_frequencies(self, max_hz: float, method: str = "mstmm") -> np.ndarray:
+        """Undamped natural frequencies below ``max_hz``, base fixed, sorted, Hz.
+
+        With ``method="mstmm"`` every root is found with its multiplicity:
+        a Sturm / Wittrick–Williams count of the modes below a trial
+        frequency drives a bisection to 1e-13 relative.
+
+        Examples
+        --------
+        >>> import mstmm
+        >>> model = mstmm.load(mstmm.example_path())
+        >>> f = model.natural_frequencies(200)
+        >>> bool(abs(f - model.natural_frequencies(200, method="newton-euler")).max() < 1e-9 * 200)
+        True
+        """
+        method = _check_method(method)
+        omega_max = 2 * np.pi * float(max_hz)
+        if method == "newton-euler":
+            hz, _ = self.newton_euler.natural_frequencies()
+            return hz[hz < max_hz]
+        if method == "mstmm-plain":
+            return scan_natural_frequencies(self.plain, omega_max) / (2 * np.pi)
+        return bisect_natural_frequencies(self.riccati.mode_count, omega_max) / (2 * np.pi)
+
+    def mode_count(self, freq_hz: Any) -> np.ndarray:
+        """Number of natural frequencies below each frequency (Wittrick–Williams)."""
+        return self.riccati.mode_count(_frequency(freq_hz).omega)
+
+    def mode_shapes(self, max_hz: float, method: str = "mstmm") -> ModeShapes:
+        """Natural frequencies below ``max_hz`` and mass-normalised body motions.
+
+        ``mstmm`` finds the shapes by inverse iteration with MSTMM solves;
+        ``newton-euler`` by ``eigh(K, M)``.
+        """
+        method = _check_method(method)
+        bodies = tuple(self.spec.bodies)
+        if method == "newton-euler":
+            hz, shapes = self.newton_euler.natural_frequencies()
+            keep = hz < max_hz
+            return ModeShapes(hz[keep], _normalise_sign(shapes[keep]), bodies)
+        if method == "mstmm-plain":
+            raise SelectionError("mode shapes need method 'mstmm' or 'newton-euler'")
+        omega = 2 * np.pi * self.natural_frequencies(max_hz, method="mstmm")
+        mass = np.array([b.mass_matrix for b in self.spec.bodies.values()])
+        shapes = mode_shapes_by_inverse_iteration(self.riccati, omega, mass)
+        return ModeShapes(omega / (2 * np.pi), shapes, bodies)
+
+    # -- description -------------------------------------------------------------------
+
+    def summary(self) -> dict:
+        """Bodies, joints and the deduced trees, as a JSON-ready dictionary."""
+        trees = []
+        for tree, order in zip(self.forest, self.plain.order()):
+            tips = [b for b in tree.order if not tree.children[b]]
+            trees.append({
+                "root": tree.root,
+                "bodies": list(reversed(tree.order)),
+                "branches": {b: list(tree.children[b]) for b in tree.order if tree.children[b]},
+                "free_ends": sorted(b for b in tips if not tree.base_hinges[b]),
+                "base_ends": [j.name for b in tree.order for h in tree.base_hinges[b]
+                              for j in self.spec.joints if _same_joint(j, h, b)],
+                "depth": tree.depth,
+                "transfer_equation_order": order,
+                "newton_euler_dof": 6 * len(tree.order),
+            })
+        return {
+            "title": self.spec.title,
+            "source": self.spec.source,
+            "bodies": {name: {"mass_kg": b.mass, "centroid_m": b.centroid.tolist(),
+                              "points": list(b.points)} for name, b in self.spec.bodies.items()},
+            "joints": {j.name: {"connects": list(j.connects), "mounts": len(j.mounts)}
+                       for j in self.spec.joints},
+            "trees": trees,
+            "newton_euler_dof": 6 * len(self.spec.bodies),
+        }
+
+
+def _same_joint(joint, hinge, body) -> bool:
+    return (joint.to_base and joint.other(BASE) == body
+            and len(joint.mounts) == len(hinge.mounts)
+            and all(a is b for a, b in zip(joint.mounts, hinge.mounts)))
+
+
+def _normalise_sign(shapes: np.ndarray) -> np.ndarray:
+    flat = shapes.reshape(len(shapes), -1)
+    signs = np.sign(flat[np.arange(len(flat)), np.argmax(np.abs(flat), axis=1)])
+    return shapes * signs[:, None, None]
+
+
+def _frequency(freq_hz: Any) -> Frequency:
+    return freq_hz if isinstance(freq_hz, Frequency) else Frequency(freq_hz)
+
+
+def _check_method(method: str) -> str:
+    if method not in METHODS:
+        raise SelectionError(f"unknown method {method!r}; use one of {', '.join(METHODS)}")
+    return method

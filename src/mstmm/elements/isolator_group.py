@@ -1,0 +1,101 @@
+"""Elastic joints: a group of point isolators and its special case, one spring-damper."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from ..model.spec import Mount
+from .base import Element
+from .kinematics import point_map
+
+__all__ = ["IsolatorGroup", "SpringDamper", "static_stiffness_is_singular"]
+
+
+class IsolatorGroup(Element):
+    """Massless zero-length point isolators between two bodies (the paper's equivalent hinge).
+
+    Parameters
+    ----------
+    mounts : sequence of Mount
+        Each with a position, diagonal stiffness and damping (6 values).
+    reference : array_like, shape (3,)
+        Point P at which the equivalent stiffness is expressed; input and
+        output ends of the element coincide there.
+
+    Notes
+    -----
+    Mount i at offset ρ_i = at_i − P sees the relative motion
+    δ_i = L(ρ_i) (u_out − u_in) with ``L = point_map``.  Its wrench reduced to
+    P is L(ρ_i)ᵀ K̂_i δ_i, so the equivalent dynamic stiffness is
+
+        K_eq(Ω) = Σ_i L(ρ_i)ᵀ (K_i + iΩ C_i) L(ρ_i)
+
+    in the DOF order (x, y, z, rx, ry, rz) → (force, moment).  With
+    F = K_eq⁻¹ the transfer matrix is identity except for the blocks
+    [r; Θ] rows × [m, q] columns = −[[F_rΘ, F_rr], [F_ΘΘ, F_Θr]].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from mstmm.model import Mount
+    >>> k = np.array([1e5, 1e5, 2e5, 0, 0, 0])
+    >>> mounts = [Mount(at=p, stiffness=k, damping=0 * k)
+    ...           for p in ([.1, 0, 0], [-.1, 0, 0], [0, .1, 0], [0, -.1, 0])]
+    >>> group = IsolatorGroup(mounts, reference=[0, 0, 0])
+    >>> float(group.stiffness[2, 2])   # four vertical springs in parallel
+    800000.0
+    """
+
+    def __init__(self, mounts: Sequence[Mount], reference: np.ndarray) -> None:
+        self.mounts = tuple(mounts)
+        self.reference = np.asarray(reference, dtype=float)
+        self.stiffness = self._reduce("stiffness")
+        self.damping = self._reduce("damping")
+
+    def _reduce(self, attribute: str) -> np.ndarray:
+        total = np.zeros((6, 6))
+        for mount in self.mounts:
+            lever = point_map(mount.at - self.reference)
+            total += lever.T @ np.diag(getattr(mount, attribute)) @ lever
+        return total
+
+    def impedance(self, omega: np.ndarray) -> np.ndarray:
+        """Equivalent dynamic stiffness K + iΩC at the reference point, shape (nf, 6, 6)."""
+        omega = np.asarray(omega, dtype=float)
+        return self.stiffness + 1j * omega[:, None, None] * self.damping
+
+    def transfer_matrix(self, omega: np.ndarray) -> np.ndarray:
+        flexibility = np.linalg.inv(self.impedance(omega))
+        f_rr, f_rt = flexibility[:, :3, :3], flexibility[:, :3, 3:]
+        f_tr, f_tt = flexibility[:, 3:, :3], flexibility[:, 3:, 3:]
+        u = np.broadcast_to(np.eye(12, dtype=complex), (len(omega), 12, 12)).copy()
+        u[:, 0:3, 6:9], u[:, 0:3, 9:12] = -f_rt, -f_rr
+        u[:, 3:6, 6:9], u[:, 3:6, 9:12] = -f_tt, -f_tr
+        return u
+
+
+class SpringDamper(IsolatorGroup):
+    """A single zero-length spatial spring-damper (one mount with 6 coefficients).
+
+    Its transfer matrix is identity except for the displacement-row ×
+    force-column block −K̂t⁻¹ and the rotation-row × moment-column block −K̂r⁻¹.
+    """
+
+    def __init__(self, mount: Mount) -> None:
+        super().__init__([mount], reference=mount.at)
+
+
+def static_stiffness_is_singular(stiffness: np.ndarray, tol: float = 1e-10) -> bool:
+    """True when a joint's static 6x6 stiffness leaves a direction unrestrained.
+
+    The matrix is equilibrated by its diagonal first, so the test does not
+    depend on units or on the size of the mount pattern.
+    """
+    diag = np.diag(stiffness)
+    if np.any(diag <= 0):
+        return True
+    scale = 1 / np.sqrt(diag)
+    equilibrated = stiffness * scale[:, None] * scale[None, :]
+    return bool(np.linalg.eigvalsh(equilibrated)[0] < tol)

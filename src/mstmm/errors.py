@@ -1,0 +1,53 @@
+"""Exceptions raised by mstmm.
+
+Every error a user can cause is a :class:`MstmmError`.  Each subclasses the
+matching built-in so that generic ``except ValueError`` code keeps working,
+and each message names where the problem is, what is wrong and how to fix it.
+"""
+
+from __future__ import annotations
+
+__all__ = ["MstmmError", "ModelError", "SelectionError", "SolverError"]
+
+
+class MstmmError(Exception):
+    """Base class of every error mstmm raises on purpose."""
+
+
+class ModelError(MstmmError, ValueError):
+    """A model file or dictionary is invalid.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong and how to fix it.
+    path : str, optional
+        Key path inside the model, e.g. ``joints.upper.mounts[2].stiffness``.
+    source : str, optional
+        File the model was read from.
+    """
+
+    def __init__(self, message: str, path: str = "", source: str = "") -> None:
+        self.message = message
+        self.path = path
+        self.source = source
+        super().__init__(self._format())
+
+    def _format(self) -> str:
+        where = ": ".join(part for part in (self.source, self.path) if part)
+        return f"{where}: {self.message}" if where else self.message
+
+    def with_source(self, source: str) -> "ModelError":
+        """Return a copy of this error that names the file it came from."""
+        return ModelError(self.message, self.path, source)
+
+
+class SelectionError(MstmmError, KeyError):
+    """An excitation, response or body name does not exist in the model."""
+
+    def __str__(self) -> str:  # KeyError would quote the message
+        return str(self.args[0])
+
+
+class SolverError(MstmmError, ArithmeticError):
+    """A system is singular or ill-posed at the requested frequencies."""

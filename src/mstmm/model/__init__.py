@@ -1,0 +1,7 @@
+"""Model layer: schema, units and validation of model files (no numerics)."""
+
+from .schema import parse_model, read_model_file
+from .spec import BASE, DOFS, Body, Joint, ModelSpec, Mount
+
+__all__ = ["BASE", "DOFS", "Body", "Joint", "ModelSpec", "Mount", "parse_model",
+           "read_model_file"]

@@ -1,0 +1,303 @@
+"""Reading model files and dictionaries into a validated :class:`ModelSpec`.
+
+The file format (a contract; extend, never rename)::
+
+    title = "optional"
+
+    [bodies.platform]
+    mass = 1.2                        # or "1.2 kg"
+    centroid = [0.0, 0.01, 0.0]       # global frame, m
+    inertia = [2e-3, 3e-3, 2.5e-3]    # principal moments, or a 3x3 tensor
+    [bodies.platform.points]
+    accelerometer = [0.02, 0.0, 0.01]
+
+    [joints.upper]                    # one zero-length spring-damper
+    connects = ["gyro_x", "platform"]
+    at = [0.0, 0.0, 0.0]
+    stiffness = ["2e5 N/m", 2e5, 2e5, 50, 50, 50]
+    damping = [20, 20, 20, 0.01, 0.01, 0.01]   # optional
+
+    [joints.isolators]                # a group of point isolators
+    connects = ["platform", "base"]
+    mounts = [{at = [...], stiffness = [...], damping = [...]}, ...]
+
+Every number may be a string with units, converted with pint.  Errors name
+the key path (``joints.isolators.mounts[2].stiffness``), what is wrong and
+how to fix it.
+"""
+
+from __future__ import annotations
+
+import difflib
+import tomllib
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from ..errors import ModelError
+from ..units import to_si
+from .spec import BASE, Body, Joint, ModelSpec, Mount
+
+__all__ = ["parse_model", "read_model_file"]
+
+_TOP_KEYS = {"title", "bodies", "joints"}
+_BODY_KEYS = {"mass", "centroid", "inertia", "points"}
+_REQUIRED_BODY_KEYS = ("mass", "centroid", "inertia")
+_SPRING_KEYS = {"connects", "at", "stiffness", "damping"}
+_GROUP_KEYS = {"connects", "mounts"}
+_MOUNT_KEYS = {"at", "stiffness", "damping"}
+
+
+def read_model_file(path: str | Path) -> ModelSpec:
+    """Read and validate a TOML model file.
+
+    Raises
+    ------
+    ModelError
+        Naming the file for a missing file, a TOML syntax error or any invalid content.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ModelError("no such file; check the path", source=str(path)) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ModelError(f"cannot read the file ({exc})", source=str(path)) from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ModelError(f"TOML syntax error: {exc}; see https://toml.io for the syntax",
+                         source=str(path)) from None
+    return parse_model(data, source=str(path))
+
+
+def parse_model(data: Mapping[str, Any], source: str = "") -> ModelSpec:
+    """Validate a model given as a dictionary (the parsed TOML structure).
+
+    Parameters
+    ----------
+    data : mapping
+        Same structure as the TOML file: ``title``, ``bodies``, ``joints``.
+    source : str
+        Name used in error messages (the file path, if any).
+
+    Returns
+    -------
+    ModelSpec
+
+    Raises
+    ------
+    ModelError
+
+    Examples
+    --------
+    >>> spec = parse_model({
+    ...     "bodies": {"mass": {"mass": 1.0, "centroid": [0, 0, 0], "inertia": [1, 1, 1]}},
+    ...     "joints": {"spring": {"connects": ["base", "mass"], "at": [0, 0, 0],
+    ...                           "stiffness": [1e4] * 6}}})
+    >>> list(spec.bodies)
+    ['mass']
+    """
+    try:
+        return _parse(data, source)
+    except ModelError as exc:
+        raise exc.with_source(source) if source and not exc.source else exc from None
+
+
+def _parse(data: Mapping[str, Any], source: str) -> ModelSpec:
+    _expect_table(data, "", "the model")
+    _check_keys(data, "", _TOP_KEYS, required=("bodies", "joints"))
+    title = data.get("title", "")
+    if not isinstance(title, str):
+        raise ModelError(f"expected a string, got {type(title).__name__}", "title")
+    bodies_data = data["bodies"]
+    _expect_table(bodies_data, "bodies", "a table of bodies, [bodies.NAME]")
+    if not bodies_data:
+        raise ModelError("no bodies are defined; add at least one [bodies.NAME] table", "bodies")
+    bodies = {name: _parse_body(name, body) for name, body in bodies_data.items()}
+    joints_data = data["joints"]
+    _expect_table(joints_data, "joints", "a table of joints, [joints.NAME]")
+    joints = tuple(_parse_joint(name, joint, bodies) for name, joint in joints_data.items())
+    return ModelSpec(bodies=bodies, joints=joints, title=title, source=source)
+
+
+# -- bodies -------------------------------------------------------------------
+
+def _parse_body(name: str, data: Any) -> Body:
+    path = f"bodies.{name}"
+    if name == BASE:
+        raise ModelError(f"'{BASE}' is reserved for the vehicle, whose motion is the input; "
+                         "rename this body", path)
+    _check_name(name, path)
+    _expect_table(data, path, "a table with mass, centroid and inertia")
+    _check_keys(data, path, _BODY_KEYS, required=_REQUIRED_BODY_KEYS)
+    mass = to_si(data["mass"], "mass", f"{path}.mass")
+    if not mass > 0:
+        raise ModelError(f"mass must be positive, got {mass:g} kg", f"{path}.mass")
+    centroid = _vector(data["centroid"], f"{path}.centroid", "length")
+    inertia = _inertia(data["inertia"], f"{path}.inertia")
+    points: dict[str, np.ndarray] = {}
+    if "points" in data:
+        _expect_table(data["points"], f"{path}.points", "a table of NAME = [x, y, z]")
+        for pname, value in data["points"].items():
+            _check_name(pname, f"{path}.points.{pname}")
+            points[pname] = _vector(value, f"{path}.points.{pname}", "length")
+    return Body(name=name, mass=mass, centroid=centroid, inertia=inertia, points=points)
+
+
+def _inertia(value: Any, path: str) -> np.ndarray:
+    if not isinstance(value, list) or len(value) != 3:
+        raise ModelError("expected 3 principal moments [Ixx, Iyy, Izz] or a 3x3 tensor, "
+                         f"got {_describe(value)}", path)
+    if all(isinstance(row, list) for row in value):
+        for i, row in enumerate(value):
+            if len(row) != 3:
+                raise ModelError(f"each row of the 3x3 inertia tensor needs 3 values, "
+                                 f"got {len(row)}", f"{path}[{i}]")
+        tensor = np.array([[to_si(v, "inertia", f"{path}[{i}][{j}]") for j, v in enumerate(row)]
+                           for i, row in enumerate(value)])
+        scale = np.max(np.abs(tensor))
+        if not np.allclose(tensor, tensor.T, rtol=0, atol=1e-9 * scale):
+            raise ModelError("the inertia tensor is not symmetric; off-diagonal entries "
+                             "[i][j] and [j][i] must be equal (tensor entries, -∫xy dm)", path)
+        tensor = 0.5 * (tensor + tensor.T)
+    elif any(isinstance(row, list) for row in value):
+        raise ModelError("mixes numbers and rows; give 3 numbers or a 3x3 tensor", path)
+    else:
+        tensor = np.diag([to_si(v, "inertia", f"{path}[{i}]") for i, v in enumerate(value)])
+    moments = np.linalg.eigvalsh(tensor)
+    if not moments[0] > 0:
+        raise ModelError("the inertia is not positive definite (principal moments "
+                         f"{_fmt(moments)} kg m^2); every principal moment must be positive", path)
+    # A real mass distribution has each principal moment at most the sum of the other two.
+    if moments[2] > (moments[0] + moments[1]) * (1 + 1e-9):
+        raise ModelError(f"principal moments {_fmt(moments)} kg m^2 violate the triangle "
+                         "inequality I3 <= I1 + I2, so no real body has them; check the values", path)
+    return tensor
+
+
+# -- joints -------------------------------------------------------------------
+
+def _parse_joint(name: str, data: Any, bodies: Mapping[str, Body]) -> Joint:
+    path = f"joints.{name}"
+    _check_name(name, path)
+    _expect_table(data, path, "a table with connects and either at/stiffness or mounts")
+    if "connects" not in data:
+        raise ModelError('missing key "connects"; add connects = ["BODY_A", "BODY_B"]', path)
+    connects = _connects(data["connects"], f"{path}.connects", bodies)
+    if "mounts" in data:
+        if {"at", "stiffness", "damping"} & set(data):
+            raise ModelError("give either mounts = [...] (an isolator group) or at/stiffness/"
+                             "damping (a single spring-damper), not both", path)
+        _check_keys(data, path, _GROUP_KEYS, required=("mounts",))
+        mounts_data = data["mounts"]
+        if not isinstance(mounts_data, list) or not mounts_data:
+            raise ModelError("expected a non-empty list of {at = [...], stiffness = [...]} "
+                             f"tables, got {_describe(mounts_data)}", f"{path}.mounts")
+        mounts = []
+        for i, mount in enumerate(mounts_data):
+            mpath = f"{path}.mounts[{i}]"
+            _expect_table(mount, mpath, "a table {at = [...], stiffness = [...], damping = [...]}")
+            _check_keys(mount, mpath, _MOUNT_KEYS, required=("at", "stiffness"))
+            mounts.append(_mount(mount, mpath))
+        reference = np.mean([m.at for m in mounts], axis=0)
+    else:
+        _check_keys(data, path, _SPRING_KEYS, required=("connects", "at", "stiffness"))
+        mount = _mount(data, path)
+        mounts = [mount]
+        reference = mount.at
+    return Joint(name=name, connects=connects, mounts=tuple(mounts), reference=reference)
+
+
+def _connects(value: Any, path: str, bodies: Mapping[str, Body]) -> tuple[str, str]:
+    if (not isinstance(value, list) or len(value) != 2
+            or not all(isinstance(v, str) for v in value)):
+        raise ModelError(f'expected two body names such as ["platform", "base"], '
+                         f"got {_describe(value)}", path)
+    for i, name in enumerate(value):
+        if name != BASE and name not in bodies:
+            raise ModelError(f"unknown body {name!r}{_suggest(name, [*bodies, BASE])}; "
+                             f"known bodies: {', '.join(sorted(bodies))} and '{BASE}'",
+                             f"{path}[{i}]")
+    if value[0] == value[1]:
+        raise ModelError(f"the joint connects {value[0]!r} to itself; it must join two "
+                         "different bodies", path)
+    return value[0], value[1]
+
+
+def _mount(data: Mapping[str, Any], path: str) -> Mount:
+    at = _vector(data["at"], f"{path}.at", "length")
+    stiffness = _coefficients(data["stiffness"], f"{path}.stiffness",
+                              ("stiffness", "rotational_stiffness"))
+    n = len(data["stiffness"])
+    if "damping" in data:
+        damping = _coefficients(data["damping"], f"{path}.damping",
+                                ("damping", "rotational_damping"))
+        if len(data["damping"]) != n:
+            raise ModelError(f"damping has {len(data['damping'])} values but stiffness has {n}; "
+                             "give the same number (3 or 6)", f"{path}.damping")
+    else:
+        damping = np.zeros(6)
+    return Mount(at=at, stiffness=stiffness, damping=damping)
+
+
+def _coefficients(value: Any, path: str, dimensions: tuple[str, str]) -> np.ndarray:
+    """3 translational or 6 (translational then rotational) non-negative coefficients."""
+    if not isinstance(value, list) or len(value) not in (3, 6):
+        raise ModelError("expected 3 values [x, y, z] or 6 values [x, y, z, rx, ry, rz], "
+                         f"got {_describe(value)}", path)
+    out = np.zeros(6)
+    for i, v in enumerate(value):
+        out[i] = to_si(v, dimensions[i // 3], f"{path}[{i}]")
+        if not (np.isfinite(out[i]) and out[i] >= 0):
+            raise ModelError(f"must be finite and non-negative, got {out[i]:g}", f"{path}[{i}]")
+    return out
+
+
+# -- helpers ------------------------------------------------------------------
+
+def _vector(value: Any, path: str, dimension: str) -> np.ndarray:
+    if not isinstance(value, list) or len(value) != 3:
+        raise ModelError(f"expected a point [x, y, z], got {_describe(value)}", path)
+    out = np.array([to_si(v, dimension, f"{path}[{i}]") for i, v in enumerate(value)])
+    if not np.all(np.isfinite(out)):
+        raise ModelError(f"coordinates must be finite, got {_fmt(out)}", path)
+    return out
+
+
+def _expect_table(value: Any, path: str, what: str) -> None:
+    if not isinstance(value, Mapping):
+        raise ModelError(f"expected {what}, got {_describe(value)}", path or "(top level)")
+
+
+def _check_keys(data: Mapping[str, Any], path: str, allowed: set[str],
+                required: tuple[str, ...] = ()) -> None:
+    for key in data:
+        if key not in allowed:
+            raise ModelError(f"unknown key {key!r}{_suggest(key, allowed)}; allowed keys: "
+                             f"{', '.join(sorted(allowed))}", f"{path}.{key}" if path else key)
+    for key in required:
+        if key not in data:
+            raise ModelError(f"missing key {key!r}; it is required here", path or "(top level)")
+
+
+def _check_name(name: str, path: str) -> None:
+    if not name or "." in name or name.strip() != name:
+        raise ModelError(f"invalid name {name!r}: names must be non-empty, without dots or "
+                         "surrounding spaces (they are used in response names BODY.POINT.DOF)", path)
+
+
+def _suggest(word: str, options) -> str:
+    close = difflib.get_close_matches(word, list(options), n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def _describe(value: Any) -> str:
+    if isinstance(value, list):
+        return f"a list of {len(value)} value{'s' if len(value) != 1 else ''}"
+    return f"{type(value).__name__} {value!r}"
+
+
+def _fmt(values) -> str:
+    return "[" + ", ".join(f"{v:.6g}" for v in values) + "]"

@@ -1,0 +1,80 @@
+"""Result objects: small frozen dataclasses that carry their frequency axis."""
+
+from __future__ import annotations
+
+import csv
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .frequency import Frequency
+from .io import atomic_write_text
+
+__all__ = ["FrequencyResponse"]
+
+
+@dataclass(frozen=True)
+class FrequencyResponse:
+    """Complex FRFs of several responses to one base excitation.
+
+    Attributes
+    ----------
+    frequency : Frequency
+    values : ndarray, shape (nf, nresp), complex
+    responses : tuple of str
+    excite : str
+    quantity : str
+    units : tuple of str
+    method : str
+    """
+
+    frequency: Frequency
+    values: np.ndarray
+    responses: tuple[str, ...]
+    excite: str
+    quantity: str
+    units: tuple[str, ...]
+    method: str
+
+    def to_dict(self) -> dict:
+        """JSON-ready dictionary; the first response also fills ``re``/``im`` at top level."""
+        out = {"frequency_hz": self.frequency.hz.tolist(), "excite": self.excite,
+               "quantity": self.quantity, "method": self.method,
+               "responses": {name: {"units": unit, "re": self.values[:, i].real.tolist(),
+                                    "im": self.values[:, i].imag.tolist()}
+                             for i, (name, unit) in enumerate(zip(self.responses, self.units))}}
+        first = out["responses"][self.responses[0]]
+        out.update(response=self.responses[0], units=first["units"], re=first["re"],
+                   im=first["im"])
+        return out
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict())
+
+    def to_csv(self, path: str | Path) -> None:
+        """Write frequency, then re, im, magnitude and phase (deg) of each response."""
+        header = ["frequency_hz"]
+        for name in self.responses:
+            header += [f"{name}.re", f"{name}.im", f"{name}.abs", f"{name}.phase_deg"]
+        rows = [header]
+        for f, row in zip(self.frequency.hz, self.values):
+            line = [repr(float(f))]
+            for v in row:
+                line += [repr(v.real), repr(v.imag), repr(abs(v)),
+                         repr(float(np.degrees(np.angle(v))))]
+            rows.append(line)
+        atomic_write_text(path, _csv_text(rows))
+
+    def plot(self, ax=None, label: str | None = None):
+        """Magnitude (log) and phase on two stacked axes; returns the figure."""
+        from .plots import plot_frequency_response
+        return plot_frequency_response([self], ax=ax, labels=[label] if label else None)
+
+
+def _csv_text(rows) -> str:
+    import io
+    buffer = io.StringIO()
+    csv.writer(buffer, lineterminator="\n").writerows(rows)
+    return buffer.getvalue()

@@ -1,0 +1,7 @@
+"""Solvers: MSTMM (Riccati and plain forms) and the Newton–Euler reference."""
+
+from .newton_euler import NewtonEulerModel
+from .plain import PlainSolver
+from .riccati import RiccatiSolver
+
+__all__ = ["NewtonEulerModel", "PlainSolver", "RiccatiSolver"]

@@ -1,0 +1,207 @@
+"""From the joint graph to oriented trees.
+
+Bodies joined by body-body joints form the graph; joints to ``base`` are
+boundary ends and never close a loop.  Each connected component must be a
+tree (after merging parallel joints) with at least one joint to the base.
+Components that meet only at the base are independent systems and are
+solved separately.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Mapping
+
+from .elements import IsolatorGroup, static_stiffness_is_singular
+from .errors import ModelError
+from .model.spec import BASE, Joint, ModelSpec
+
+__all__ = ["Tree", "build_forest", "hinge_element"]
+
+
+@dataclass(frozen=True)
+class Tree:
+    """One connected component, oriented from its tips to its root.
+
+    Attributes
+    ----------
+    root : str
+        Body at the root of the transfer (its output end is a free end).
+    order : tuple of str
+        Every body, children before parents, root last.
+    parent : mapping
+        Parent of every non-root body.
+    children : mapping
+        Children of every body, sorted by name.
+    hinge : mapping
+        Element joining each non-root body to its parent (parallel joints merged).
+    base_hinges : mapping
+        For each body, the elements joining it to the base: each one its own boundary end.
+    """
+
+    root: str
+    order: tuple[str, ...]
+    parent: Mapping[str, str]
+    children: Mapping[str, tuple[str, ...]]
+    hinge: Mapping[str, IsolatorGroup]
+    base_hinges: Mapping[str, tuple[IsolatorGroup, ...]]
+
+    @property
+    def depth(self) -> int:
+        """Number of hinges on the longest path from a body to the root."""
+        def level(body: str) -> int:
+            return 0 if body == self.root else 1 + level(self.parent[body])
+        return max(level(b) for b in self.order)
+
+
+def hinge_element(joints: tuple[Joint, ...]) -> IsolatorGroup:
+    """Merge parallel joints between the same two bodies into one isolator group."""
+    mounts = [mount for joint in joints for mount in joint.mounts]
+    return IsolatorGroup(mounts, reference=joints[0].reference)
+
+
+def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
+    """Orient every connected component of the model as a tree.
+
+    Parameters
+    ----------
+    spec : ModelSpec
+    root : str, optional
+        Body to use as the root of its component.  By default each component
+        is rooted at its centre (the body with the shortest longest path),
+        which keeps the transfer paths short.
+
+    Raises
+    ------
+    ModelError
+        For a singular joint, a closed loop among bodies, or a body with no
+        path to the base.
+    """
+    for joint in spec.joints:
+        if static_stiffness_is_singular(hinge_element((joint,)).stiffness):
+            raise ModelError(
+                "the joint's 6x6 stiffness is singular, so it leaves a motion unrestrained "
+                "(e.g. mounts on one line, or a single 3-value spring, with no rotational "
+                "stiffness); add non-collinear mounts or rotational stiffness",
+                f"joints.{joint.name}")
+    pair_joints: dict[frozenset[str], list[Joint]] = defaultdict(list)
+    base_joints: dict[str, list[Joint]] = defaultdict(list)
+    for joint in spec.joints:
+        if joint.to_base:
+            base_joints[joint.other(BASE)].append(joint)
+        else:
+            pair_joints[frozenset(joint.connects)].append(joint)
+    neighbours: dict[str, set[str]] = {name: set() for name in spec.bodies}
+    for pair in pair_joints:
+        a, b = sorted(pair)
+        neighbours[a].add(b)
+        neighbours[b].add(a)
+
+    trees = []
+    for component in _components(neighbours):
+        _check_is_tree(component, neighbours, pair_joints)
+        if not any(base_joints.get(body) for body in component):
+            raise ModelError(
+                f"bodies {', '.join(sorted(component))} have no path to 'base', so they are "
+                "free to drift; connect one of them to the base with a joint", "joints")
+        if root is not None and root in component:
+            chosen = root
+        else:
+            chosen = _centre(component, neighbours)
+        trees.append(_orient(chosen, neighbours, pair_joints, base_joints))
+    if root is not None and root not in spec.bodies:
+        raise ModelError(f"unknown root body {root!r}; choose one of {', '.join(spec.bodies)}")
+    return tuple(trees)
+
+
+def _components(neighbours: Mapping[str, set[str]]) -> list[list[str]]:
+    seen: set[str] = set()
+    components = []
+    for start in sorted(neighbours):
+        if start in seen:
+            continue
+        stack, component = [start], []
+        seen.add(start)
+        while stack:
+            body = stack.pop()
+            component.append(body)
+            for other in sorted(neighbours[body] - seen):
+                seen.add(other)
+                stack.append(other)
+        components.append(sorted(component))
+    return components
+
+
+def _check_is_tree(component, neighbours, pair_joints) -> None:
+    edges = sum(len(neighbours[b]) for b in component) // 2
+    if edges == len(component) - 1:
+        return
+    cycle = _find_cycle(component, neighbours)
+    names = sorted(j.name for a, b in zip(cycle, cycle[1:])
+                   for j in pair_joints[frozenset((a, b))])
+    raise ModelError(
+        f"the joints {', '.join(names)} close a loop {' - '.join(cycle)}; mstmm solves tree "
+        "systems only (joints to 'base' never close a loop); remove one joint of the loop",
+        "joints")
+
+
+def _find_cycle(component, neighbours) -> list[str]:
+    parent: dict[str, str | None] = {component[0]: None}
+    stack = [component[0]]
+    while stack:
+        body = stack.pop()
+        for other in sorted(neighbours[body]):
+            if other == parent[body]:
+                continue
+            if other in parent:  # found a back edge: climb both paths to their meeting point
+                path_a, path_b = [body], [other]
+                while path_a[-1] is not None:
+                    path_a.append(parent[path_a[-1]])
+                while path_b[-1] is not None:
+                    path_b.append(parent[path_b[-1]])
+                common = next(p for p in path_a if p in path_b)
+                loop = path_a[:path_a.index(common) + 1] + path_b[:path_b.index(common)][::-1]
+                return loop + [loop[0]]
+            parent[other] = body
+            stack.append(other)
+    raise AssertionError("no cycle found in a graph with too many edges")
+
+
+def _centre(component, neighbours) -> str:
+    def eccentricity(start: str) -> int:
+        distance, frontier = {start: 0}, [start]
+        while frontier:
+            nxt = []
+            for body in frontier:
+                for other in neighbours[body]:
+                    if other not in distance:
+                        distance[other] = distance[body] + 1
+                        nxt.append(other)
+            frontier = nxt
+        return max(distance.values())
+    return min(component, key=lambda b: (eccentricity(b), -len(neighbours[b]), b))
+
+
+def _orient(root, neighbours, pair_joints, base_joints) -> Tree:
+    parent: dict[str, str] = {}
+    children: dict[str, tuple[str, ...]] = {}
+    preorder, stack = [], [root]
+    while stack:
+        body = stack.pop()
+        preorder.append(body)
+        kids = tuple(sorted(n for n in neighbours[body] if n != parent.get(body)))
+        children[body] = kids
+        for kid in kids:
+            parent[kid] = body
+        stack.extend(reversed(kids))
+    hinge = {child: hinge_element(tuple(sorted(pair_joints[frozenset((child, up))],
+                                               key=lambda j: j.name)))
+             for child, up in parent.items()}
+    base = {body: tuple(hinge_element((j,)) for j in sorted(base_joints.get(body, []),
+                                                            key=lambda j: j.name))
+            for body in preorder}
+    return Tree(root=root, order=tuple(reversed(preorder)), parent=MappingProxyType(parent),
+                children=MappingProxyType(children), hinge=MappingProxyType(hinge),
+                base_hinges=MappingProxyType(base))

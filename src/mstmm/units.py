@@ -1,0 +1,99 @@
+"""Unit parsing: the only module that talks to pint.
+
+Model files hold SI numbers or strings with units (``"250 N/mm"``).
+:func:`to_si` turns either into a float in SI units after checking the
+dimension, so that nothing past the model layer ever sees pint.
+"""
+
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+
+import pint
+
+from .errors import ModelError
+
+__all__ = ["DIMENSIONS", "to_si", "unit_registry"]
+
+# Dimension name -> (pint dimensionality expression, example for messages).
+# Radians are dimensionless in pint, so rotational quantities are checked
+# as their SI equivalents (N*m/rad == N*m).
+DIMENSIONS: dict[str, tuple[str, str]] = {
+    "mass": ("[mass]", "12 kg"),
+    "length": ("[length]", "25 mm"),
+    "inertia": ("[mass] * [length] ** 2", "12 kg*cm^2"),
+    "stiffness": ("[mass] / [time] ** 2", "250 N/mm"),
+    "rotational_stiffness": ("[mass] * [length] ** 2 / [time] ** 2", "40 N*m/rad"),
+    "damping": ("[mass] / [time]", "30 N*s/m"),
+    "rotational_damping": ("[mass] * [length] ** 2 / [time]", "0.1 N*m*s/rad"),
+    "frequency": ("1 / [time]", "200 Hz"),
+    "time": ("[time]", "20 ms"),
+    "acceleration": ("[length] / [time] ** 2", "5 g"),
+    "dimensionless": ("[]", "0.1"),
+}
+
+
+@lru_cache(maxsize=1)
+def unit_registry() -> pint.UnitRegistry:
+    """Return the shared pint registry (``g`` means standard gravity)."""
+    return pint.UnitRegistry()
+
+
+# In vibration work a lone "g" is standard gravity, never gram ("gram" still works).
+_LONE_G = re.compile(r"(?<![A-Za-z_])g(?![A-Za-z_0-9])")
+
+
+def to_si(value: object, dimension: str, path: str = "") -> float:
+    """Convert a number or a string with units to a float in SI units.
+
+    Parameters
+    ----------
+    value : float or str
+        A plain number (taken as SI) or a string such as ``"250 N/mm"``.
+    dimension : str
+        A key of :data:`DIMENSIONS`.
+    path : str
+        Key path used in error messages.
+
+    Returns
+    -------
+    float
+        The value in SI units (kg, m, s, N, rad).
+
+    Raises
+    ------
+    ModelError
+        If the value is not a number, cannot be parsed, or has the wrong dimension.
+
+    Examples
+    --------
+    >>> to_si("250 N/mm", "stiffness")
+    250000.0
+    >>> to_si(3, "mass")
+    3.0
+    """
+    expected, example = DIMENSIONS[dimension]
+    if isinstance(value, bool):
+        raise ModelError(f"expected a number ({example!r}), got the boolean {value!r}", path)
+    if isinstance(value, (int, float)):
+        return float(value)
+    if not isinstance(value, str):
+        raise ModelError(
+            f"expected a number or a string with units such as {example!r}, "
+            f"got {type(value).__name__} {value!r}", path)
+    ureg = unit_registry()
+    try:
+        quantity = ureg.Quantity(_LONE_G.sub("g_0", value))
+    except Exception as exc:  # pint raises many unrelated types on bad text
+        raise ModelError(f"cannot read {value!r} as a quantity ({exc}); write it like {example!r}",
+                         path) from None
+    target = ureg.get_dimensionality(expected)
+    if quantity.dimensionality != target:
+        got = quantity.dimensionality
+        raise ModelError(
+            f"{value!r} has dimension {got if got else 'dimensionless'}, but a value of "
+            f"{dimension.replace('_', ' ')} needs {target if target else 'no dimension'}; "
+            f"write it like {example!r}", path)
+    magnitude = quantity.to_base_units().magnitude
+    return float(magnitude)
