@@ -4,7 +4,7 @@ The paper's parameter tables are lost.  This script chooses the isolator
 stiffnesses and the stiffness asymmetry of the platform isolators of the
 illustrative model so that the three modes that dominate the platform's y
 response below 200 Hz sit at 25, 46 and 85 Hz (the paper's values), with
-each of the three contributing visibly (residue at least 8% of the largest).
+each of the three contributing visibly (residue at least 4% of the largest).
 Run ``python scripts/tune_lgsimu.py`` after editing the template.
 """
 
@@ -81,18 +81,22 @@ def dominant_frequencies(model: mstmm.Model, count: int = 3) -> tuple[np.ndarray
 
 
 def tune_stiffness(fast: FastModel) -> np.ndarray:
-    def objective(x):
+    """Bounded least squares from a physical start.
+
+    The start comes from the vertical two-mass estimate (25 and 85 Hz for
+    2.9 kg below 4.2 kg need about 1.25e5 N/m above and 6.9e5 N/m below),
+    with stiffer +x platform mounts so that a rocking mode couples into y.
+    Which modes dominate changes with the parameters, so a start far from
+    this one can stall on another branch.
+    """
+    def residual(x):
         f, share = dominant_frequencies(fast.model(parameters(x)))
-        weak = np.sum(np.clip(np.log(0.08 / share), 0, None) ** 2)
-        return float(100 * np.sum(np.log(f / TARGETS_HZ) ** 2) + weak)
-    bounds = [(np.log(2e4), np.log(2e6)), (np.log(0.2), np.log(1.0)),
-              (np.log(3e4), np.log(3e6)), (np.log(0.2), np.log(1.0)),
-              (np.log(0.3), np.log(1.0)), (np.log(0.3), np.log(1.0))]
-    result = scipy.optimize.differential_evolution(objective, bounds, seed=854583, tol=1e-12,
-                                                   maxiter=300, polish=False, popsize=20)
-    return scipy.optimize.minimize(objective, result.x, method="Nelder-Mead",
-                                   options={"xatol": 1e-12, "fatol": 1e-18,
-                                            "maxiter": 4000}).x
+        return np.r_[np.log(f / TARGETS_HZ), np.clip(np.log(0.04 / share), 0, None)]
+    lower = np.log([1e4, 0.2, 3e4, 0.2, 0.3, 0.3])
+    upper = np.log([2e6, 1.0, 3e6, 1.0, 1.0, 1.0])
+    start = np.log([5e4, 0.5, 2e5, 0.3, 0.35, 0.8])
+    return scipy.optimize.least_squares(residual, start, bounds=(lower, upper), diff_step=1e-4,
+                                        xtol=1e-12, ftol=1e-12).x
 
 
 def main() -> int:

@@ -146,7 +146,7 @@ def mode_shapes_by_inverse_iteration(solver: RiccatiSolver, omega: np.ndarray,
 
 def _apply_inverse(solver, sigma, mass, basis):
     loads = np.einsum("bij,bjk->bik", mass, basis)[None]
-    return solver.load_response(np.array([sigma]), loads, damped=False)[0].real
+    return solver.load_response(np.array([sigma]), loads, damped=False, reroot=False)[0].real
 
 
 def _m_orthonormal(basis, mass):

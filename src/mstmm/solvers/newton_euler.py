@@ -84,7 +84,8 @@ class NewtonEulerModel:
                     target += incidence.T @ np.diag(values) @ incidence
                     base_target += incidence.T @ np.diag(values) @ base_incidence
 
-    def base_response(self, omega: np.ndarray, damped: bool = True) -> np.ndarray:
+    def base_response(self, omega: np.ndarray, damped: bool = True,
+                      refine: int = 2) -> np.ndarray:
         """Centroid motion per unit base motion, shape (nf, nbodies, 6, 6).
 
         One batched dense solve.  The motion is split as x = x_rigid + y,
@@ -92,12 +93,25 @@ class NewtonEulerModel:
         (K + iΩC) x_rigid = (K_b + iΩC_b) w exactly and
         (K − Ω²M + iΩC) y = Ω² M x_rigid.  Solving for y instead of x keeps
         full relative precision at low frequency, where x − x_rigid is tiny.
+
+        ``refine`` steps of iterative refinement with residuals in extended
+        precision make small components accurate to their own size, not only
+        to the norm of the whole solution, so the model can serve as a
+        reference for element-wise tolerances.
         """
         omega = np.asarray(omega, dtype=float)
         w2 = omega[:, None, None] ** 2
         w = omega[:, None, None] if damped else 0.0
         dynamic = self.stiffness - w2 * self.mass + 1j * w * self.damping
-        y = np.linalg.solve(dynamic, w2 * (self.mass @ self.rigid_motion))
+        rhs = w2 * (self.mass @ self.rigid_motion)
+        y = np.linalg.solve(dynamic, rhs)
+        if refine:
+            wide = dynamic.astype(np.clongdouble)
+            rhs_wide = rhs.astype(np.clongdouble)
+            for _ in range(refine):
+                residual = rhs_wide - wide @ y.astype(np.clongdouble)
+                y = (y.astype(np.clongdouble)
+                     + np.linalg.solve(dynamic, residual.astype(complex))).astype(complex)
         return (self.rigid_motion + y).reshape(len(omega), -1, 6, 6)
 
     @property

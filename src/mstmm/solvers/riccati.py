@@ -215,27 +215,30 @@ class RiccatiSolver:
         """
         return self._solve(np.asarray(omega, dtype=float), None, damped)
 
-    def load_response(self, omega: np.ndarray, loads: np.ndarray,
-                      damped: bool = True) -> np.ndarray:
+    def load_response(self, omega: np.ndarray, loads: np.ndarray, damped: bool = True,
+                      reroot: bool = True) -> np.ndarray:
         """Centroid motion of every body under wrenches applied at the centroids, base fixed.
 
-        ``loads`` has shape (nf, nbodies, 6, nrhs); the result has the same shape.
+        ``loads`` has shape (nf, nbodies, 6, nrhs); the result has the same
+        shape.  ``reroot=False`` skips the clamped-resonance check, for
+        inverse iteration, which solves next to a singularity on purpose.
         """
-        return self._solve(np.asarray(omega, dtype=float), np.asarray(loads, complex), damped)
+        return self._solve(np.asarray(omega, dtype=float), np.asarray(loads, complex), damped,
+                           3 if reroot else 0)
 
-    def _solve(self, omega, loads, damped):
+    def _solve(self, omega, loads, damped, attempts=3):
         nrhs = 6 if loads is None else loads.shape[-1]
         out = np.zeros((len(omega), len(self.spec.bodies), 6, nrhs), complex)
         for prepared in self.forest:
-            self._solve_tree(prepared, omega, loads, damped, out)
+            self._solve_tree(prepared, omega, loads, damped, out, attempts, warn=attempts > 0)
         return out
 
-    def _solve_tree(self, prepared, omega, loads, damped, out, attempts=3):
+    def _solve_tree(self, prepared, omega, loads, damped, out, attempts, warn=True):
         motion, worst, worst_step, _ = prepared.sweep(omega, loads, damped)
         index = [s.index for s in prepared.steps]
         out[:, index] = motion
         bad = np.flatnonzero(worst > _TRANSMISSIBILITY_LIMIT)
-        if bad.size == 0:
+        if bad.size == 0 or not warn:
             return
         if attempts == 0:
             warnings.warn(
