@@ -12,7 +12,7 @@ from .analyses.frf import response_units, select_responses
 from .analyses.modes import (ModeShapes, bisect_natural_frequencies,
                              mode_shapes_by_inverse_iteration, scan_natural_frequencies)
 from .analyses.selection import parse_response
-from .errors import SelectionError
+from .errors import ModelError, SelectionError
 from .frequency import Frequency
 from .model import BASE, ModelSpec, parse_model, read_model_file
 from .results import FrequencyResponse
@@ -58,7 +58,11 @@ class Model:
     def __init__(self, spec: ModelSpec, root: str | None = None) -> None:
         self.spec = spec
         self.root = root
-        self.riccati  # validates the topology now, not at the first analysis
+        try:
+            self.riccati  # validates the topology now, not at the first analysis
+        except ModelError as exc:
+            raise (exc.with_source(spec.source) if spec.source and not exc.source
+                   else exc) from None
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "",

@@ -12,6 +12,7 @@ import numpy as np
 import typer
 from rich.console import Console
 from rich.table import Table
+from rich.text import Text
 
 from . import METHODS, Model, load
 from .errors import MstmmError
@@ -33,12 +34,14 @@ def _user_errors() -> Iterator[None]:
     try:
         yield
     except MstmmError as exc:
-        errors.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
-        raise typer.Exit(1) from None
+        _print_error(str(exc))
     except OSError as exc:
-        errors.print(f"[bold red]error:[/] {exc.filename or ''}: {exc.strerror or exc}",
-                     highlight=False, soft_wrap=True)
-        raise typer.Exit(1) from None
+        _print_error(f"{exc.filename or ''}: {exc.strerror or exc}")
+
+
+def _print_error(message: str) -> None:
+    errors.print(Text("error: ", style="bold red") + Text(message), soft_wrap=True)
+    raise typer.Exit(1)
 
 
 def _emit_json(data: dict) -> None:

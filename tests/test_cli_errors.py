@@ -1,0 +1,155 @@
+"""Every bad model gets one clear message and a non-zero exit, never a traceback.
+
+Each case writes a model file to disk and runs it through the CLI.
+"""
+
+import subprocess
+import sys
+
+import pytest
+from typer.testing import CliRunner
+
+from mstmm.cli import app
+
+VALID = """
+title = "two bodies"
+[bodies.platform]
+mass = "2 kg"
+centroid = [0.0, 0.1, 0.0]
+inertia = [5e-3, 6e-3, 7e-3]
+[bodies.platform.points]
+sensor = [0.01, 0.1, 0.0]
+[bodies.gyro]
+mass = 0.5
+centroid = [0.02, 0.13, 0.0]
+inertia = [[4e-4, 1e-5, 0], [1e-5, 5e-4, 0], [0, 0, 4.5e-4]]
+[joints.hinge]
+connects = ["gyro", "platform"]
+at = [0.02, 0.12, 0.0]
+stiffness = ["1e6 N/m", 2e6, 1e6, 500, 800, 500]
+damping = [10, 10, 10, 0.01, 0.01, 0.01]
+[joints.isolators]
+connects = ["platform", "base"]
+mounts = [
+  {at = [0.05, 0.06, 0.04], stiffness = ["30 N/mm", 1e5, 3e4]},
+  {at = [-0.05, 0.06, 0.04], stiffness = [3e4, 1e5, 3e4]},
+  {at = [0.0, 0.06, -0.05], stiffness = [3e4, 1e5, 3e4], damping = [5, 20, 5]},
+]
+"""
+
+CASES = {
+    "toml-syntax": (("[bodies.platform]", "[bodies.platform"), ["TOML syntax error", "line"]),
+    "unknown-body": (('connects = ["gyro", "platform"]', 'connects = ["gyro", "platfrom"]'),
+                     ["joints.hinge.connects[1]", "unknown body 'platfrom'",
+                      "did you mean 'platform'"]),
+    "self-joint": (('connects = ["gyro", "platform"]', 'connects = ["gyro", "gyro"]'),
+                   ["joints.hinge.connects", "to itself"]),
+    "missing-key": (('mass = 0.5\n', ''), ["bodies.gyro", "missing key 'mass'"]),
+    "extra-key": (('damping = [10, 10, 10, 0.01, 0.01, 0.01]',
+                   'dampnig = [10, 10, 10, 0.01, 0.01, 0.01]'),
+                  ["joints.hinge.dampnig", "unknown key", "did you mean 'damping'"]),
+    "wrong-type": (('mass = 0.5', 'mass = [0.5]'), ["bodies.gyro.mass", "expected a number"]),
+    "wrong-length": (('stiffness = ["1e6 N/m", 2e6, 1e6, 500, 800, 500]',
+                      'stiffness = [1e6, 2e6, 1e6, 500]'),
+                     ["joints.hinge.stiffness", "3 values", "6 values", "got a list of 4"]),
+    "point-length": (('centroid = [0.02, 0.13, 0.0]', 'centroid = [0.02, 0.13]'),
+                     ["bodies.gyro.centroid", "[x, y, z]"]),
+    "damping-length": (('damping = [10, 10, 10, 0.01, 0.01, 0.01]', 'damping = [10, 10, 10]'),
+                       ["joints.hinge.damping", "same number"]),
+    "non-positive-mass": (('mass = 0.5', 'mass = -0.5'), ["bodies.gyro.mass", "positive"]),
+    "not-spd": (('inertia = [5e-3, 6e-3, 7e-3]', 'inertia = [5e-3, -6e-3, 7e-3]'),
+                ["bodies.platform.inertia", "not positive definite"]),
+    "not-symmetric": (('[1e-5, 5e-4, 0]', '[2e-5, 5e-4, 0]'),
+                      ["bodies.gyro.inertia", "not symmetric"]),
+    "triangle": (('inertia = [5e-3, 6e-3, 7e-3]', 'inertia = [1e-3, 2e-3, 7e-3]'),
+                 ["bodies.platform.inertia", "triangle inequality"]),
+    "wrong-dimension": (('stiffness = ["1e6 N/m"', 'stiffness = ["250 N"'),
+                        ["joints.hinge.stiffness[0]", "'250 N'", "N/mm"]),
+    "bad-unit": (('mass = "2 kg"', 'mass = "2 kilogramz"'), ["bodies.platform.mass",
+                                                             "cannot read"]),
+    "reserved-base": (("[bodies.gyro]", "[bodies.base]"), ["bodies.base", "reserved"]),
+    "not-connected": (('connects = ["platform", "base"]', 'connects = ["platform", "gyro"]'),
+                      ["no path to 'base'"]),
+    "singular-joint": (("{at = [0.0, 0.06, -0.05]", "{at = [0.0, 0.06, 0.04]"),
+                       ["joints.isolators", "singular", "collinear"]),
+}
+
+LOOP = VALID + """
+[bodies.gyro2]
+mass = 0.5
+centroid = [-0.02, 0.13, 0.0]
+inertia = [4e-4, 5e-4, 4.5e-4]
+[joints.hinge2]
+connects = ["gyro2", "platform"]
+at = [-0.02, 0.12, 0.0]
+stiffness = [1e6, 2e6, 1e6, 500, 800, 500]
+[joints.bridge]
+connects = ["gyro", "gyro2"]
+at = [0.0, 0.13, 0.0]
+stiffness = [1e5, 1e5, 1e5, 50, 50, 50]
+"""
+
+runner = CliRunner()
+
+
+def run(args):
+    return runner.invoke(app, args, catch_exceptions=False)
+
+
+def write(tmp_path, text, name="model.toml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_valid_model_passes(tmp_path):
+    result = run(["check", str(write(tmp_path, VALID))])
+    assert result.exit_code == 0, result.output
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_bad_model_gets_one_clear_error(tmp_path, case):
+    (old, new), expected = CASES[case]
+    assert old in VALID
+    path = write(tmp_path, VALID.replace(old, new, 1))
+    result = run(["check", str(path)])
+    assert result.exit_code == 1
+    message = result.output
+    assert "Traceback" not in message
+    assert str(path) in message
+    for fragment in expected:
+        assert fragment in message, (fragment, message)
+
+
+def test_loop_is_refused(tmp_path):
+    result = run(["check", str(write(tmp_path, LOOP))])
+    assert result.exit_code == 1
+    assert "close a loop" in result.output and "bridge" in result.output
+
+
+def test_missing_file(tmp_path):
+    result = run(["modes", str(tmp_path / "nope.toml"), "--max-hz", "100"])
+    assert result.exit_code == 1 and "no such file" in result.output
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--response", "platform.yy"], "unknown DOF 'yy'"),
+    (["--response", "plat.y"], "unknown body 'plat'"),
+    (["--response", "platform.nowhere.y"], "its points: sensor"),
+    (["--response", "platform.y", "--excite", "base.q"], "unknown excitation 'base.q'"),
+    (["--response", "platform.y", "--excite", "gyro.y"], "the input is a base DOF"),
+    (["--response", "platform.y", "--method", "fem"], "unknown method 'fem'"),
+    (["--response", "platform.y", "--freq", "1:x:3"], "START:STOP:N"),
+])
+def test_unknown_response_or_excitation(tmp_path, args, fragment):
+    result = run(["frf", str(write(tmp_path, VALID)), *args])
+    assert result.exit_code == 1
+    assert fragment in result.output and "Traceback" not in result.output
+
+
+def test_installed_command_prints_no_traceback(tmp_path):
+    path = write(tmp_path, VALID.replace("mass = 0.5", "mass = 0"))
+    proc = subprocess.run([sys.executable, "-m", "mstmm.cli", "check", str(path)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 1
+    assert "Traceback" not in proc.stderr and "bodies.gyro.mass" in proc.stderr
