@@ -5,3 +5,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 sys.path.insert(0, str(Path(__file__).parent))
+
+import os  # noqa: E402
+
+from hypothesis import settings  # noqa: E402
+
+# CI runs the default profile; HYPOTHESIS_PROFILE=thorough tries many more random trees.
+settings.register_profile("default", max_examples=20, deadline=None)
+settings.register_profile("thorough", max_examples=400, deadline=None)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))

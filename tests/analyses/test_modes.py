@@ -5,7 +5,7 @@ import copy
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
@@ -18,7 +18,6 @@ def eigh_frequencies(model, max_hz):
     return model.natural_frequencies(max_hz, method="newton-euler")
 
 
-@settings(max_examples=20, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
 def test_every_natural_frequency_below_5_khz_is_found(seed):
     model = mstmm.Model.from_dict(random_tree(seed))

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
@@ -34,7 +34,6 @@ def test_paper_one_dof_example_matches_closed_form():
         assert_allclose(h, closed_form, rtol=1e-12, atol=0, err_msg=method)
 
 
-@settings(max_examples=25, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
 def test_riccati_matches_newton_euler_on_random_trees(seed):
     model = mstmm.Model.from_dict(random_tree(seed))

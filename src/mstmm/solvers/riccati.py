@@ -126,17 +126,17 @@ class _PreparedTree:
                 g = g + loads[:, step.index]
             if step.parent is None:
                 pivots[i] = a
-                offsets[i] = np.linalg.solve(a, g)
+                offsets[i], _ = _solve(a, g)
                 continue
             z = step.hinge.impedance(w)
             coupling = step.to_point.T @ z
             pivot = a + coupling @ step.to_point
             pivots[i] = pivot
-            y = np.linalg.solve(pivot, np.concatenate([coupling, g], axis=-1))
+            y, singular = _solve(pivot, np.concatenate([coupling, g], axis=-1))
             y_k, y_g = y[..., :6], y[..., 6:]
             gains[i], offsets[i] = y_k, y_g
             transmit = np.abs(step.to_point @ y_k) * self._scale
-            measure = transmit.max(axis=(1, 2))
+            measure = np.where(singular, np.inf, transmit.max(axis=(1, 2)))
             larger = measure > worst
             worst[larger] = measure[larger]
             worst_step[larger] = i
@@ -153,6 +153,26 @@ class _PreparedTree:
                 motion[:, i] = offsets[i] + gains[i] @ (step.parent_to_point
                                                         @ motion[:, step.parent])
         return motion, worst, worst_step, (pivots if want_pivots else None)
+
+
+def _solve(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Batched solve that survives exactly singular members.
+
+    Returns the solutions and a mask of the members that were singular
+    (their solutions are NaN), so that callers re-solve those frequencies.
+    """
+    try:
+        return np.linalg.solve(a, b), np.zeros(len(a), dtype=bool)
+    except np.linalg.LinAlgError:
+        pass
+    x = np.full(b.shape, np.nan, dtype=np.result_type(a, b))
+    singular = np.zeros(len(a), dtype=bool)
+    for k in range(len(a)):  # rare path: only when a member is exactly singular
+        try:
+            x[k] = np.linalg.solve(a[k], b[k])
+        except np.linalg.LinAlgError:
+            singular[k] = True
+    return x, singular
 
 
 class RiccatiSolver:
@@ -289,11 +309,13 @@ class RiccatiSolver:
         count = np.zeros(len(omega), dtype=int)
         doubtful = np.zeros(len(omega), dtype=bool)
         for step, pivot in zip(prepared.steps, pivots):
-            eig = np.linalg.eigvalsh(pivot.real)
+            finite = np.isfinite(pivot).all(axis=(1, 2))
+            doubtful |= ~finite  # downstream of an exactly singular pivot
+            eig = np.linalg.eigvalsh(np.where(finite[:, None, None], pivot.real, 0.0))
             count += np.sum(eig < 0, axis=1)
             if step.parent is not None:
                 size = np.abs(eig).max(axis=1)
-                doubtful |= np.abs(eig).min(axis=1) < _COUNT_PIVOT_TOL * size
+                doubtful |= np.abs(eig).min(axis=1) <= _COUNT_PIVOT_TOL * size
         return count, doubtful
 
 
