@@ -5,6 +5,9 @@ stiffnesses and the stiffness asymmetry of the platform isolators of the
 illustrative model so that the three modes that dominate the platform's y
 response below 200 Hz sit at 25, 46 and 85 Hz (the paper's values), with
 each of the three contributing visibly (residue at least 4% of the largest).
+The platform isolators' damping is then scaled so that the platform's
+y-acceleration Grms under examples/lgsimu-psd.csv (6.03 Grms) is 1.55 g
+(the paper's value); damping does not move the undamped modes.
 Run ``python scripts/tune_lgsimu.py`` after editing the template.
 """
 
@@ -99,6 +102,14 @@ def tune_stiffness(fast: FastModel) -> np.ndarray:
                                         xtol=1e-12, ftol=1e-12).x
 
 
+TARGET_GRMS = 1.55
+
+
+def platform_grms(model: mstmm.Model) -> float:
+    psd = mstmm.RandomSpectrum.read(ROOT / "examples" / "lgsimu-psd.csv")
+    return float(mstmm.random_response(model, {"base.y": psd}, "platform.y").rms[0])
+
+
 def main() -> int:
     fast = FastModel()
     x = tune_stiffness(fast)
@@ -107,8 +118,15 @@ def main() -> int:
     cp = 2 * DAMPING_RATIO["platform"] * np.sqrt(p["PA1"] * masses["platform"] / 4)
     cf = 2 * DAMPING_RATIO["foundation"] * np.sqrt(p["FA1"] * masses["foundation"] / 4)
     rp, rf = p["PS1"] / p["PA1"], p["FS1"] / p["FA1"]
-    text = render(parameters(x, (cp, cp * np.sqrt(rp), cf, cf * np.sqrt(rf))))
+
+    def damping(scale):
+        return (scale * cp, scale * cp * np.sqrt(rp), cf, cf * np.sqrt(rf))
+    scale = scipy.optimize.brentq(
+        lambda k: platform_grms(fast.model(parameters(x, damping(k)))) - TARGET_GRMS, 0.2, 3.0,
+        xtol=1e-10)
+    text = render(parameters(x, damping(scale)))
     model = mstmm.Model.from_dict(tomllib.loads(text))
+    print(f"platform isolator damping x{scale:.4f}: platform y Grms {platform_grms(model):.4f} g")
     f, share = dominant_frequencies(model)
     print("dominant platform-y modes [Hz]:", np.round(f, 3), "relative residues:",
           np.round(share, 3))

@@ -9,13 +9,19 @@ True
 from importlib import resources
 from pathlib import Path
 
+from .analyses.attitude import attitude_error_random, attitude_error_sine
+from .analyses.random import random_response
+from .analyses.sine import sine_response
 from .api import METHODS, Model, load
+from .environments import PRESETS, RandomSpectrum, SineInput
 from .errors import MstmmError, ModelError, SelectionError, SolverError
 from .frequency import Frequency
 from .results import FrequencyResponse
 
-__all__ = ["METHODS", "Frequency", "FrequencyResponse", "Model", "ModelError", "MstmmError",
-           "SelectionError", "SolverError", "example_path", "load"]
+__all__ = ["METHODS", "PRESETS", "Frequency", "FrequencyResponse", "Model", "ModelError",
+           "MstmmError", "RandomSpectrum", "SelectionError", "SineInput", "SolverError",
+           "attitude_error_random", "attitude_error_sine", "example_path", "load",
+           "random_response", "sine_response"]
 
 __version__ = "0.1.0"
 

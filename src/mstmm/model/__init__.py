@@ -2,6 +2,7 @@
 
 from .schema import parse_model, read_model_file
 from .spec import BASE, DOFS, Body, Joint, ModelSpec, Mount
+from .variants import scale_joint
 
 __all__ = ["BASE", "DOFS", "Body", "Joint", "ModelSpec", "Mount", "parse_model",
-           "read_model_file"]
+           "read_model_file", "scale_joint"]

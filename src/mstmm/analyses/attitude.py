@@ -1,0 +1,275 @@
+"""Attitude (coning) and velocity (sculling) errors under vibration, after Savage.
+
+P. G. Savage, "Strapdown inertial navigation integration algorithm design",
+JGCD 21(1-2), 1998, and *Strapdown Analytics*.
+
+Conventions
+-----------
+* The body's small rotation is θ(t) = Re(Θ̂ e^{iΩt}) (complex amplitudes Θ̂
+  of rx, ry, rz, from the FRF); body and global axes coincide to first order.
+* Gyros measure ω = θ̇; the attitude algorithm integrates their increments
+  over update intervals h (two sub-intervals τ = h/2 for two-sample).
+* **Error rate = attitude drift computed by the algorithm minus the true
+  drift**, in rad/s (reported in deg/h); likewise for velocity in m/s².
+
+Notes
+-----
+With S = [Im(Θ̂y* Θ̂z), Im(Θ̂z* Θ̂x), Im(Θ̂x* Θ̂y)] and x = Ωh:
+
+* true coning rate (mean of ½ θ × θ̇): ω_cone = −½ Ω S;
+* uncompensated algorithm (φ = Σ Δθ): ε̇ = ½ Ω S (1 − sin x / x);
+* two-sample (φ = Δθ1 + Δθ2 + ⅔ Δθ1 × Δθ2):
+  ε̇ = ½ Ω S (1 − sin x / x) − (4/3) S (1 − cos Ωτ) sin Ωτ / h → Ω S x⁴/960.
+
+For the specific force a(t) = Re(Â e^{iΩt}) at an accelerometer, with
+R = Re(Θ̂ × Â*):
+
+* true sculling rate (mean of ½(α × a + υ × ω)): ½ R;
+* uncompensated (rotation compensation ½ Δθ × Δυ only): −½ R (1 − sin x / x);
+* two-sample (+ ⅔(Δθ1 × Δυ2 + Δυ1 × Δθ2)):
+  −½ R (1 − sin x / x) + (4/3) R (1 − cos Ωτ) sin Ωτ / x → −R x⁴/960.
+
+Under random vibration each frequency band of width df acts as a sinusoid
+of mean square G df, so the mean rates are the same factors integrated
+against the quadrature part of the cross-PSD of the responses, e.g.
+E[ε̇_z] = ∫ 2 e(Ω) Im G_{θy θx}(f) df, which for one input is
+∫ Ω Im(H_x* H_y) G_u (1 − sin x / x) df (uncompensated).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from ..environments import RandomSpectrum, SineInput
+from ..errors import SelectionError
+from ..io import atomic_write_text
+from .random import SupportsFrf, analysis_grid, input_scale, integrate_psd
+
+__all__ = ["ALGORITHMS", "AttitudeRandomResult", "AttitudeSineResult", "DEG_PER_H",
+           "coning_error_factor", "coning_vector", "sculling_error_factor",
+           "sculling_vector", "attitude_error_sine", "attitude_error_random"]
+
+ALGORITHMS = ("uncompensated", "two-sample")
+#: rad/s -> deg/h
+DEG_PER_H = np.degrees(1.0) * 3600.0
+
+
+def _sinc(x: np.ndarray) -> np.ndarray:
+    return np.sinc(x / np.pi)
+
+
+def _check_algorithm(algorithm: str) -> None:
+    if algorithm not in ALGORITHMS:
+        raise SelectionError(f"unknown algorithm {algorithm!r}; use one of "
+                             f"{', '.join(ALGORITHMS)}")
+
+
+def coning_vector(theta: np.ndarray) -> np.ndarray:
+    """S = [Im(θy* θz), Im(θz* θx), Im(θx* θy)] of complex rotation amplitudes (..., 3)."""
+    t = np.asarray(theta)
+    return np.stack([np.imag(t[..., 1].conj() * t[..., 2]), np.imag(t[..., 2].conj() * t[..., 0]),
+                     np.imag(t[..., 0].conj() * t[..., 1])], axis=-1)
+
+
+def sculling_vector(theta: np.ndarray, accel: np.ndarray) -> np.ndarray:
+    """R = Re(θ × a*) of complex rotation and specific-force amplitudes (..., 3)."""
+    return np.real(np.cross(theta, np.conj(accel)))
+
+
+def coning_error_factor(omega: np.ndarray, interval: float, algorithm: str) -> np.ndarray:
+    """e(Ω) with attitude error rate = e · S (rad/s per rad²)."""
+    _check_algorithm(algorithm)
+    x = np.asarray(omega) * interval
+    e = 0.5 * np.asarray(omega) * (1 - _sinc(x))
+    if algorithm == "two-sample":
+        y = 0.5 * x
+        e = e - (4 / 3) * (1 - np.cos(y)) * np.sin(y) / interval
+    return e
+
+
+def sculling_error_factor(omega: np.ndarray, interval: float, algorithm: str) -> np.ndarray:
+    """e(Ω) with velocity error rate = e · R (per unit of R = rad · m/s²)."""
+    _check_algorithm(algorithm)
+    x = np.asarray(omega) * interval
+    e = -0.5 * (1 - _sinc(x))
+    if algorithm == "two-sample":
+        y = 0.5 * x
+        e = e + (4 / 3) * (1 - np.cos(y)) * np.sin(y) / x
+    return e
+
+
+@dataclass(frozen=True)
+class AttitudeSineResult:
+    """Coning and attitude error rates at each sine frequency (rad/s, (nf, 3)).
+
+    ``sculling_rate`` / ``velocity_error_rate`` (m/s², (nf, 3)) are present
+    when an accelerometer point was given.
+    """
+
+    frequency_hz: np.ndarray
+    coning_rate: np.ndarray
+    error_rate: np.ndarray
+    body: str
+    algorithm: str
+    interval: float
+    accelerometer: str | None = None
+    sculling_rate: np.ndarray | None = None
+    velocity_error_rate: np.ndarray | None = None
+
+    def to_dict(self) -> dict:
+        out = {"frequency_hz": self.frequency_hz.tolist(), "body": self.body,
+               "algorithm": self.algorithm, "interval_s": self.interval,
+               "convention": "error = computed minus true drift, body = global axes",
+               "coning_rate_deg_per_h": (self.coning_rate * DEG_PER_H).tolist(),
+               "error_rate_deg_per_h": (self.error_rate * DEG_PER_H).tolist(),
+               "error_rate_magnitude_deg_per_h":
+                   (np.linalg.norm(self.error_rate, axis=1) * DEG_PER_H).tolist()}
+        if self.sculling_rate is not None:
+            out.update(accelerometer=self.accelerometer,
+                       sculling_rate_m_per_s2=self.sculling_rate.tolist(),
+                       velocity_error_rate_m_per_s2=self.velocity_error_rate.tolist())
+        return out
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict())
+
+    def to_csv(self, path) -> None:
+        cols = [self.frequency_hz, self.coning_rate * DEG_PER_H, self.error_rate * DEG_PER_H]
+        header = ["frequency_hz"] + [f"coning_{a}_deg_per_h" for a in "xyz"] + [
+            f"error_{a}_deg_per_h" for a in "xyz"]
+        if self.sculling_rate is not None:
+            cols += [self.sculling_rate, self.velocity_error_rate]
+            header += [f"sculling_{a}_m_per_s2" for a in "xyz"]
+            header += [f"velocity_error_{a}_m_per_s2" for a in "xyz"]
+        rows = np.column_stack(cols)
+        atomic_write_text(path, ",".join(header) + "\n" + "\n".join(
+            ",".join(repr(float(v)) for v in row) for row in rows) + "\n")
+
+    def plot(self, ax=None, natural_frequencies_hz=None):
+        from ..plots import plot_attitude_sine
+        return plot_attitude_sine(self, ax=ax, natural_frequencies_hz=natural_frequencies_hz)
+
+
+@dataclass(frozen=True)
+class AttitudeRandomResult:
+    """Mean coning and error rates under random vibration (rad/s, (3,)), with their
+    spectral densities per Hz on ``frequency_hz`` for plotting."""
+
+    frequency_hz: np.ndarray
+    mean_coning_rate: np.ndarray
+    mean_error_rate: np.ndarray
+    error_rate_density: np.ndarray
+    body: str
+    algorithm: str
+    interval: float
+    accelerometer: str | None = None
+    mean_sculling_rate: np.ndarray | None = None
+    mean_velocity_error_rate: np.ndarray | None = None
+
+    def to_dict(self) -> dict:
+        out = {"body": self.body, "algorithm": self.algorithm, "interval_s": self.interval,
+               "convention": "error = computed minus true drift, body = global axes",
+               "mean_coning_rate_deg_per_h": (self.mean_coning_rate * DEG_PER_H).tolist(),
+               "mean_error_rate_deg_per_h": (self.mean_error_rate * DEG_PER_H).tolist(),
+               "mean_error_rate_magnitude_deg_per_h":
+                   float(np.linalg.norm(self.mean_error_rate) * DEG_PER_H)}
+        if self.mean_sculling_rate is not None:
+            out.update(accelerometer=self.accelerometer,
+                       mean_sculling_rate_m_per_s2=self.mean_sculling_rate.tolist(),
+                       mean_velocity_error_rate_m_per_s2=self.mean_velocity_error_rate.tolist())
+        return out
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict())
+
+    def to_csv(self, path) -> None:
+        header = ["frequency_hz"] + [f"error_density_{a}_deg_per_h_per_hz" for a in "xyz"]
+        rows = np.column_stack([self.frequency_hz, self.error_rate_density * DEG_PER_H])
+        atomic_write_text(path, ",".join(header) + "\n" + "\n".join(
+            ",".join(repr(float(v)) for v in row) for row in rows) + "\n")
+
+
+def _rotations(model, freq, excite, body, method):
+    return model.frf(freq, excite, [f"{body}.rx", f"{body}.ry", f"{body}.rz"], method=method)
+
+
+def _accelerations(model, freq, excite, point, method):
+    return model.frf(freq, excite, [f"{point}.x", f"{point}.y", f"{point}.z"], method=method,
+                     quantity="acceleration")
+
+
+def attitude_error_sine(model: SupportsFrf, sine: SineInput, body: str, interval: float,
+                        algorithm: str = "uncompensated", accelerometer: str | None = None,
+                        method: str = "mstmm") -> AttitudeSineResult:
+    """Coning and attitude-algorithm error rates of ``body`` under a sine input.
+
+    Parameters
+    ----------
+    model : Model
+    sine : SineInput
+    body : str
+        The body carrying the gyros.
+    interval : float
+        Attitude update interval h, s.
+    algorithm : {"uncompensated", "two-sample"}
+    accelerometer : str, optional
+        ``BODY.POINT`` (or ``BODY``) whose specific force gives the sculling error.
+    """
+    if not interval > 0:
+        raise SelectionError(f"the update interval must be positive, got {interval!r} s")
+    omega = sine.frequency.omega
+    theta = _rotations(model, sine.frequency, sine.excite, body, method) * sine.displacement[
+        :, None]
+    s = coning_vector(theta)
+    result = dict(coning_rate=-0.5 * omega[:, None] * s,
+                  error_rate=coning_error_factor(omega, interval, algorithm)[:, None] * s)
+    if accelerometer:
+        accel = _accelerations(model, sine.frequency, sine.excite, accelerometer, method)
+        r = sculling_vector(theta, accel * sine.displacement[:, None])
+        result.update(accelerometer=accelerometer, sculling_rate=0.5 * r,
+                      velocity_error_rate=sculling_error_factor(omega, interval,
+                                                                algorithm)[:, None] * r)
+    return AttitudeSineResult(sine.frequency.hz, body=body, algorithm=algorithm,
+                              interval=interval, **result)
+
+
+def attitude_error_random(model: SupportsFrf, inputs: Mapping[str, RandomSpectrum], body: str,
+                          interval: float, algorithm: str = "uncompensated",
+                          accelerometer: str | None = None, method: str = "mstmm",
+                          points: int = 4000) -> AttitudeRandomResult:
+    """Mean coning and attitude error rates under uncorrelated random base accelerations.
+
+    Each input's PSD (g²/Hz for translations) is turned into a base
+    displacement PSD, G_u/Ω⁴ in SI; the rates integrate 2 e(Ω) times the
+    quadrature part of the rotations' cross-PSD.
+    """
+    if not interval > 0:
+        raise SelectionError(f"the update interval must be positive, got {interval!r} s")
+    frequency = analysis_grid(list(inputs.values()), points)
+    f, omega = frequency.hz, frequency.omega
+    s_density = np.zeros((len(f), 3))
+    r_density = np.zeros((len(f), 3))
+    for excite, spectrum in inputs.items():
+        displacement_psd = spectrum(f) * input_scale(excite) ** 2 / omega**4
+        theta = _rotations(model, frequency, excite, body, method)
+        # Im(H_a* H_b) G is the quadrature part of the cross-PSD of the two rotations.
+        s_density += coning_vector(theta) * displacement_psd[:, None]
+        if accelerometer:
+            accel = _accelerations(model, frequency, excite, accelerometer, method)
+            r_density += sculling_vector(theta, accel) * displacement_psd[:, None]
+    coning_density = 2 * (-0.5 * omega)[:, None] * s_density
+    error_density = 2 * coning_error_factor(omega, interval, algorithm)[:, None] * s_density
+    extra = {}
+    if accelerometer:
+        extra = dict(accelerometer=accelerometer,
+                     mean_sculling_rate=integrate_psd(f, 2 * 0.5 * r_density),
+                     mean_velocity_error_rate=integrate_psd(
+                         f, 2 * sculling_error_factor(omega, interval, algorithm)[:, None]
+                         * r_density))
+    return AttitudeRandomResult(f, integrate_psd(f, coning_density),
+                                integrate_psd(f, error_density), error_density, body, algorithm,
+                                interval, **extra)

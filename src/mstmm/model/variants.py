@@ -1,0 +1,36 @@
+"""Model variants: copies of a validated model with some joint coefficients changed."""
+
+from __future__ import annotations
+
+import dataclasses
+
+from ..errors import ModelError
+from .spec import ModelSpec
+
+__all__ = ["scale_joint"]
+
+
+def scale_joint(spec: ModelSpec, joint: str, stiffness: float = 1.0,
+                damping: float = 1.0) -> ModelSpec:
+    """Copy of ``spec`` with every mount of ``joint`` scaled in stiffness and damping.
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> spec = mstmm.load(mstmm.example_path()).spec
+    >>> damped = scale_joint(spec, "platform_isolators", damping=2.0)
+    >>> float(damped.joints[3].mounts[0].damping[1] / spec.joints[3].mounts[0].damping[1])
+    2.0
+    """
+    names = [j.name for j in spec.joints]
+    if joint not in names:
+        raise ModelError(f"unknown joint {joint!r}; joints: {', '.join(names)}", "joints")
+    if not (stiffness > 0 and damping >= 0):
+        raise ModelError(f"scale factors must be stiffness > 0 and damping >= 0, got "
+                         f"{stiffness!r}, {damping!r}", f"joints.{joint}")
+    joints = tuple(
+        dataclasses.replace(j, mounts=tuple(
+            dataclasses.replace(m, stiffness=m.stiffness * stiffness, damping=m.damping * damping)
+            for m in j.mounts)) if j.name == joint else j
+        for j in spec.joints)
+    return dataclasses.replace(spec, joints=joints)
