@@ -150,23 +150,212 @@ def _max_relative_difference(values: np.ndarray, reference: np.ndarray) -> float
 
 
 def _save_frf_plot(result, reference, path: Path, difference: float) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from .io import atomic_write_bytes
     from .plots import plot_frequency_response
     fig = plot_frequency_response([result, reference], labels=[result.method, "newton-euler"])
     fig.suptitle(f"max relative difference {difference:.2e}", fontsize="small")
+    _save_figure(fig, path)
+
+
+# -- vibration environments --------------------------------------------------------
+
+def _interval(text: str) -> float:
+    from .units import to_si
+    return to_si(text, "time", "--interval")
+
+
+def _write_outputs(result, csv: Optional[Path], plot: Optional[Path], **plot_options) -> None:
+    if csv:
+        result.to_csv(csv)
+    if plot:
+        _save_figure(result.plot(**plot_options), plot)
+
+
+def _save_figure(fig, path: Path) -> None:
     import io
+
+    import matplotlib.pyplot as plt
+
+    from .io import atomic_write_bytes
     buffer = io.BytesIO()
-    fig.savefig(buffer, format=path.suffix.lstrip(".") or "png", dpi=120)
+    fig.savefig(buffer, format=path.suffix.lstrip(".") or "png", dpi=120, bbox_inches="tight")
     plt.close(fig)
     atomic_write_bytes(path, buffer.getvalue())
 
 
+CsvOpt = typer.Option(None, "--csv", help="Write the curves as CSV.")
+PlotOpt = typer.Option(None, "--plot", help="Write a figure (PNG, SVG or PDF).")
+
+
+@app.command()
+def sine(model: Path = ModelArg,
+         excite: str = typer.Option("base.y", "--excite", help="Base DOF."),
+         response: list[str] = typer.Option(..., "--response", help="BODY[.POINT].DOF; repeatable."),
+         freq: str = typer.Option(..., "--freq", help="F or START:STOP:N in Hz."),
+         log: bool = typer.Option(False, "--log", help="Log-spaced sweep."),
+         amplitude: str = typer.Option("0.2 mm", "--amplitude",
+                                       help="Input amplitude: displacement ('0.2 mm') or "
+                                            "acceleration ('5 g')."),
+         quantity: str = typer.Option("acceleration", "--quantity",
+                                      help="Response: displacement, velocity or acceleration."),
+         method: str = MethodOpt, csv: Optional[Path] = CsvOpt, plot: Optional[Path] = PlotOpt,
+         as_json: bool = JsonOpt) -> None:
+    """Steady-state amplitude and phase under sinusoidal base motion."""
+    from .analyses.sine import sine_response
+    from .environments import SineInput
+    with _user_errors():
+        m = load(model)
+        result = sine_response(m, SineInput.parse(freq, amplitude, excite, log), response,
+                               quantity, method)
+        _write_outputs(result, csv, plot)
+    if as_json:
+        _emit_json(result.to_dict())
+        return
+    for i, name in enumerate(result.responses):
+        k = int(np.argmax(result.amplitude[:, i]))
+        console.print(f"{name}: peak {quantity} amplitude {result.amplitude[k, i]:.6g} "
+                      f"{result.units[i]} at {result.frequency.hz[k]:.6g} Hz")
+
+
+@app.command("random")
+def random_(model: Path = ModelArg,
+            psd: list[str] = typer.Option(..., "--psd", help="Preset name or PSD file (CSV "
+                                          "frequency_hz,g2_per_hz, or TOML); one per --excite."),
+            excite: list[str] = typer.Option(["base.y"], "--excite",
+                                             help="Base DOF driven by each --psd."),
+            response: list[str] = typer.Option(..., "--response", help="BODY[.POINT].DOF."),
+            quantity: str = typer.Option("acceleration", "--quantity"),
+            limit: float = typer.Option(2.0, "--limit", help="RMS limit of the index (g)."),
+            band_start: float = typer.Option(200.0, "--band-start",
+                                             help="Start of the falling-PSD band, Hz."),
+            min_drop: float = typer.Option(6.0, "--min-drop",
+                                           help="Required PSD fall above --band-start, dB/oct."),
+            points: int = typer.Option(4000, "--points", help="Integration grid size."),
+            method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
+            plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
+    """Output PSD, RMS and 3-sigma under random base vibration, and the index verdict."""
+    from .analyses.random import random_response
+    from .environments import spectrum_from
+    with _user_errors():
+        if len(psd) != len(excite):
+            raise MstmmError(f"give one --excite per --psd (got {len(excite)} and {len(psd)})")
+        m = load(model)
+        inputs = {e: spectrum_from(p) for e, p in zip(excite, psd)}
+        result = random_response(m, inputs, response, quantity, method, points)
+        verdict = result.check(limit, band_start, min_drop)
+        _write_outputs(result, csv, plot)
+    if as_json:
+        out = result.to_dict()
+        first = out["responses"][result.responses[0]]
+        out.update(input_rms_g=float(result.input_rms[0]), output_rms_g=first["rms"],
+                   output_three_sigma_g=first["three_sigma"], output_units=first["units"],
+                   output_psd_g2_per_hz=first["output_psd"], index=verdict.to_dict())
+        _emit_json(out)
+        return
+    for name, r in zip(result.inputs, result.input_rms):
+        console.print(f"input {name}: {r:.4g} Grms")
+    for i, name in enumerate(result.responses):
+        console.print(f"{name}: {result.rms[i]:.4g} {result.units[i]} rms, "
+                      f"3σ {result.three_sigma[i]:.4g} {result.units[i]}")
+    console.print(Text(str(verdict), style="green" if verdict.passed else "red"))
+
+
+@app.command()
+def attitude(model: Path = ModelArg,
+             excite: str = typer.Option("base.y", "--excite", help="Base DOF."),
+             body: str = typer.Option("platform", "--body", help="Body carrying the gyros."),
+             sine_freq: Optional[str] = typer.Option(None, "--sine", help="START:STOP:N Hz."),
+             psd: Optional[str] = typer.Option(None, "--psd", help="Preset or PSD file."),
+             amplitude: str = typer.Option("0.2 mm", "--amplitude",
+                                           help="Sine amplitude ('0.2 mm' or '5 g')."),
+             log: bool = typer.Option(False, "--log", help="Log-spaced sine sweep."),
+             interval: str = typer.Option("20 ms", "--interval", help="Update interval h."),
+             algorithm: str = typer.Option("uncompensated", "--algorithm",
+                                           help="uncompensated or two-sample."),
+             accelerometer: Optional[str] = typer.Option(
+                 None, "--accelerometer", help="BODY.POINT for the sculling (velocity) error."),
+             method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
+             plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
+    """Savage coning and attitude-algorithm error rates (deg/h) under sine or random vibration."""
+    from .analyses.attitude import DEG_PER_H, attitude_error_random, attitude_error_sine
+    from .environments import SineInput, spectrum_from
+    with _user_errors():
+        if (sine_freq is None) == (psd is None):
+            raise MstmmError("give exactly one of --sine START:STOP:N or --psd PRESET|FILE")
+        m = load(model)
+        h = _interval(interval)
+        if sine_freq is not None:
+            result = attitude_error_sine(m, SineInput.parse(sine_freq, amplitude, excite, log),
+                                         body, h, algorithm, accelerometer, method)
+            natural = m.natural_frequencies(float(result.frequency_hz.max()))
+            _write_outputs(result, csv, plot, natural_frequencies_hz=natural)
+        else:
+            result = attitude_error_random(m, {excite: spectrum_from(psd)}, body, h, algorithm,
+                                           accelerometer, method)
+            if plot:
+                raise MstmmError("--plot draws sine sweeps; use --csv for the random densities")
+            _write_outputs(result, csv, None)
+    if as_json:
+        _emit_json(result.to_dict())
+        return
+    if sine_freq is not None:
+        magnitude = np.linalg.norm(result.error_rate, axis=1) * DEG_PER_H
+        k = int(np.argmax(magnitude))
+        console.print(f"largest |error rate| {magnitude[k]:.4g} deg/h at "
+                      f"{result.frequency_hz[k]:.4g} Hz ({algorithm}, h = {h * 1e3:g} ms)")
+    else:
+        console.print(f"mean coning rate {np.round(result.mean_coning_rate * DEG_PER_H, 4)} deg/h")
+        console.print(f"mean error rate {np.round(result.mean_error_rate * DEG_PER_H, 4)} deg/h "
+                      f"({algorithm}, h = {h * 1e3:g} ms)")
+
+
+@app.command()
+def report(model: Path = typer.Argument(None, help="Model file (default: bundled LGSIMU)."),
+           output: Path = typer.Option(Path("report.html"), "-o", "--output",
+                                       help="HTML file to write; CSVs go next to it."),
+           psd: Optional[str] = typer.Option(None, "--psd", help="Input PSD (default: the "
+                                             "bundled examples/lgsimu-psd.csv)."),
+           body: str = typer.Option("platform", "--body", help="Body carrying the gyros."),
+           response: Optional[str] = typer.Option(None, "--response",
+                                                  help="Response (default BODY.y)."),
+           excite: str = typer.Option("base.y", "--excite"),
+           isolators: Optional[str] = typer.Option(None, "--isolators",
+                                                   help="Joint whose damping Fig. 12 varies.")
+           ) -> None:
+    """Write a standalone HTML report reproducing the paper's Figs. 7-12, with CSVs."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from . import example_path
+    from .environments import spectrum_from
+    from .report import ReportSettings, model_notes, write_report
+    with _user_errors():
+        model = model or example_path()
+        bundled_psd = psd is None
+        spectrum = spectrum_from(str(example_path("lgsimu-psd.csv")) if bundled_psd else psd)
+        m = load(model)
+        notes = model_notes(model)
+        if bundled_psd:
+            notes.append("Input PSD (ASSUMED): the paper's Fig. 10 is lost; the NAVMAT P-9492 "
+                         "screening shape scaled to the paper's 6.03 Grms is used instead.")
+        settings = ReportSettings(excite=excite, body=body, response=response or "",
+                                  isolator_joint=isolators or "", notes=tuple(notes))
+        steps = 6
+        with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(),
+                      console=errors, transient=False) as bar:
+            task = bar.add_task("report", total=steps)
+
+            def advance(step: str) -> None:
+                bar.update(task, description=step)
+                if bar.tasks[0].completed < steps:
+                    bar.advance(task)
+            written = write_report(m, spectrum, output, settings, progress=advance)
+            bar.update(task, completed=steps, description="done")
+    console.print(f"wrote {written[0]} and {len(written) - 1} CSV files next to it")
+
+
 def main() -> None:
     """Entry point of the ``mstmm`` command."""
+    import matplotlib
+    matplotlib.use("Agg")  # the CLI only writes files; never open a window
     app()
 
 
