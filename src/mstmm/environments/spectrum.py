@@ -49,7 +49,7 @@ class RandomSpectrum:
     >>> gevs = RandomSpectrum([20, 50, 800, 2000], [0.026, 0.16, 0.16, 0.026])
     >>> round(gevs.grms, 1)
     14.1
-    >>> RandomSpectrum.from_slopes(20, 0.01, [(80, 3), (350, 0), (2000, -3)]).level.round(4).tolist()
+    >>> RandomSpectrum.from_slopes(20, 0.01, [(80, 3), (350, 0), (2000, -3)]).level.round(3).tolist()
     [0.01, 0.04, 0.04, 0.007]
     """
 

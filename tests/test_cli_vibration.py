@@ -1,0 +1,106 @@
+"""CLI contract of the vibration commands and the report."""
+
+import json
+import re
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from typer.testing import CliRunner
+
+import mstmm
+from mstmm.cli import app
+
+EXAMPLE = str(mstmm.example_path())
+PSD = str(mstmm.example_path("lgsimu-psd.csv"))
+runner = CliRunner()
+
+
+def run_json(args):
+    result = runner.invoke(app, [*args, "--json"], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    return json.loads(result.stdout)
+
+
+def test_random_json_contract(tmp_path):
+    out = run_json(["random", EXAMPLE, "--psd", PSD, "--excite", "base.y", "--response",
+                    "platform.y", "--csv", str(tmp_path / "r.csv"), "--plot",
+                    str(tmp_path / "r.png")])
+    assert out["input_rms_g"] == pytest.approx(6.03, rel=1e-12)
+    assert out["output_rms_g"] == pytest.approx(1.55, rel=0.02)
+    assert len(out["frequency_hz"]) == len(out["output_psd_g2_per_hz"])
+    assert out["index"]["passed"] is True
+    assert (tmp_path / "r.csv").exists() and (tmp_path / "r.png").exists()
+
+
+def test_random_with_a_preset_and_two_inputs():
+    out = run_json(["random", EXAMPLE, "--psd", "gevs-qualification", "--excite", "base.x",
+                    "--psd", "navmat-p9492", "--excite", "base.y", "--response", "gyro_x.y"])
+    assert out["inputs"] == ["base.x", "base.y"]
+    assert out["input_rms_g"] == pytest.approx(14.14, abs=0.01)
+
+
+def test_attitude_sine_json_contract(tmp_path):
+    out = run_json(["attitude", EXAMPLE, "--excite", "base.y", "--body", "platform", "--sine",
+                    "10:2000:50", "--amplitude", "0.2mm", "--interval", "20ms", "--algorithm",
+                    "uncompensated", "--plot", str(tmp_path / "a.png")])
+    assert len(out["frequency_hz"]) == 50
+    cone = np.array(out["coning_rate_deg_per_h"])
+    error = np.array(out["error_rate_deg_per_h"])
+    assert cone.shape == error.shape == (50, 3)
+    model = mstmm.load(EXAMPLE)
+    api = mstmm.attitude_error_sine(model, mstmm.SineInput.parse("10:2000:50", "0.2 mm"),
+                                    "platform", 0.02)
+    assert_allclose(error, np.degrees(api.error_rate) * 3600, rtol=1e-12)
+
+
+def test_attitude_random_json_contract():
+    out = run_json(["attitude", EXAMPLE, "--excite", "base.y", "--body", "platform", "--psd",
+                    PSD, "--interval", "20ms", "--algorithm", "two-sample",
+                    "--accelerometer", "platform.accelerometer_y"])
+    assert len(out["mean_coning_rate_deg_per_h"]) == 3
+    assert len(out["mean_error_rate_deg_per_h"]) == 3
+    assert len(out["mean_velocity_error_rate_m_per_s2"]) == 3
+
+
+def test_sine_json():
+    out = run_json(["sine", EXAMPLE, "--response", "platform.y", "--freq", "46", "--amplitude",
+                    "1 g"])
+    entry = out["responses"]["platform.y"]
+    assert entry["units"] == "m/s^2" and len(entry["amplitude_g"]) == 1
+    h = mstmm.load(EXAMPLE).frf([46.0], "base.y", "platform.y")[0]
+    assert entry["amplitude_g"][0] == pytest.approx(abs(h), rel=1e-12)  # transmissibility
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["attitude", EXAMPLE, "--interval", "20ms"], "exactly one of --sine"),
+    (["attitude", EXAMPLE, "--sine", "10:100:5", "--interval", "20 kg"], "--interval"),
+    (["attitude", EXAMPLE, "--sine", "10:100:5", "--algorithm", "magic"], "unknown algorithm"),
+    (["attitude", EXAMPLE, "--sine", "10:100:5", "--body", "plat"], "unknown body"),
+    (["random", EXAMPLE, "--psd", "nope.csv", "--response", "platform.y"], "neither a PSD"),
+    (["sine", EXAMPLE, "--response", "platform.y", "--freq", "10", "--amplitude", "3 kg"],
+     "cannot read amplitude"),
+])
+def test_vibration_errors(args, fragment):
+    result = runner.invoke(app, args)
+    assert result.exit_code == 1
+    assert fragment in result.output and "Traceback" not in result.output
+
+
+def test_report_writes_a_standalone_page_and_csvs(tmp_path):
+    output = tmp_path / "out" / "report.html"
+    result = runner.invoke(app, ["report", "-o", str(output)], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    page = output.read_text()
+    assert page.count("data:image/png;base64,") == 5  # Figs 7-8, 9, 10, 11, 12
+    for figure in ("Fig. 7–8", "Fig. 9", "Fig. 10", "Fig. 11", "Fig. 12", "Natural frequencies"):
+        assert figure in page
+    assert "ILLUSTRATIVE" in page and "ASSUMED" in page
+    assert "PASS" in page
+    assert not re.search(r"""(src|href)=["'](?!data:)""", page)  # nothing to fetch
+    csvs = sorted(p.name for p in output.parent.glob("*.csv"))
+    assert csvs == ["report-fig07-08-frf.csv", "report-fig09-attitude-sine.csv",
+                    "report-fig10-input-psd.csv", "report-fig11-output-psd.csv",
+                    "report-fig12-error-vs-damping.csv", "report-modes.csv"]
+    difference = float(re.search(r"Newton–Euler: <b>([0-9.e+-]+)</b>", page).group(1))
+    assert difference < 1e-9
