@@ -11,7 +11,7 @@ import numpy as np
 from .analyses.frf import response_units, select_responses
 from .analyses.modes import (ModeShapes, bisect_natural_frequencies,
                              mode_shapes_by_inverse_iteration, scan_natural_frequencies)
-from .analyses.selection import parse_response
+from .analyses.selection import parse_excitation, parse_response
 from .errors import ModelError, SelectionError
 from .frequency import Frequency
 from .model import BASE, ModelSpec, parse_model, read_model_file
@@ -154,8 +154,15 @@ class Model:
         if not names or not all(names):
             raise SelectionError("give at least one response, e.g. response='platform.y'")
         points = [parse_response(name, self.spec) for name in names]
-        motion = self.base_response(frequency, method)
-        values = select_responses(motion, frequency.omega, self.spec, excite, names, quantity)
+        column = parse_excitation(excite)
+        bodies = list(dict.fromkeys(p.body for p in points))
+        if _check_method(method) == "mstmm":  # solve only for the bodies asked for
+            motion = self.riccati.base_response(frequency.omega, bodies=bodies,
+                                                columns=[column])[..., 0]
+        else:
+            index = [list(self.spec.bodies).index(b) for b in bodies]
+            motion = self.base_response(frequency, method)[..., column][:, index]
+        values = select_responses(motion, frequency.omega, bodies, points, quantity)
         return FrequencyResponse(frequency, values, tuple(names), excite, quantity,
                                  tuple(response_units(p, excite, quantity) for p in points),
                                  method)

@@ -25,8 +25,8 @@ def test_frf_exactly_at_a_clamped_subtree_frequency(first):
     model = mstmm.Model(mstmm.Model.from_dict(data).spec, root="b0")
     clamped = mstmm.Model.from_dict(clamped_subtree(data, first))
     f_c = float(clamped.natural_frequencies(5000, method="newton-euler")[0])
-    sweep = model.riccati.forest[0].sweep(np.array([2 * np.pi * f_c]), None, damped=True)
-    assert sweep[1][0] > 1e6  # the default root really meets the singular pivot here
+    # The default root really meets the singular pivot here.
+    assert model.riccati.worst_transmissibility(np.array([2 * np.pi * f_c]))[0] > 1e6
     exact = exact_base_response(model, f_c, column=1)
     ours = model.base_response([f_c])[0, :, :, 1]
     assert np.max(np.abs(ours - exact) / np.abs(exact)) < 1e-9

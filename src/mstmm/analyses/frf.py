@@ -7,8 +7,7 @@ from typing import Sequence
 import numpy as np
 
 from ..errors import SelectionError
-from ..model.spec import ModelSpec
-from .selection import ResponsePoint, parse_excitation, parse_response
+from .selection import ResponsePoint, parse_excitation
 
 __all__ = ["QUANTITIES", "response_units", "select_responses"]
 
@@ -16,34 +15,29 @@ __all__ = ["QUANTITIES", "response_units", "select_responses"]
 QUANTITIES = {"displacement": 0, "velocity": 1, "acceleration": 2}
 
 
-def select_responses(motion: np.ndarray, omega: np.ndarray, spec: ModelSpec, excite: str,
-                     responses: Sequence[str], quantity: str = "displacement") -> np.ndarray:
-    """Pick response DOFs out of the motion of every body.
+def select_responses(motion: np.ndarray, omega: np.ndarray, bodies: Sequence[str],
+                     points: Sequence[ResponsePoint], quantity: str = "displacement") -> np.ndarray:
+    """Response DOFs from the centroid motions of the bodies that carry them.
 
     Parameters
     ----------
-    motion : ndarray, shape (nf, nbodies, 6, 6)
-        Centroid motions per unit base motion, as returned by the solvers.
+    motion : ndarray, shape (nf, nbodies, 6)
+        Centroid motion of each of ``bodies`` per unit base motion.
     omega : ndarray, shape (nf,)
-    spec : ModelSpec
-    excite : str
-        ``base.DOF``.
-    responses : sequence of str
-        ``BODY.DOF`` or ``BODY.POINT.DOF``.
+    bodies : sequence of str
+    points : sequence of ResponsePoint
     quantity : {"displacement", "velocity", "acceleration"}
         The response is multiplied by (iΩ)^n; the input stays a base
         displacement (or rotation).
 
     Returns
     -------
-    ndarray, shape (nf, nresp), complex
+    ndarray, shape (nf, npoints), complex
     """
     if quantity not in QUANTITIES:
         raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(QUANTITIES)}")
-    column = parse_excitation(excite)
-    index = {name: i for i, name in enumerate(spec.bodies)}
-    points = [parse_response(name, spec) for name in responses]
-    out = np.stack([motion[:, index[p.body], :, column] @ p.selector for p in points], axis=1)
+    index = {name: i for i, name in enumerate(bodies)}
+    out = np.stack([motion[:, index[p.body]] @ p.selector for p in points], axis=1)
     return out * ((1j * omega) ** QUANTITIES[quantity])[:, None]
 
 

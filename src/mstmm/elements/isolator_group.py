@@ -51,20 +51,30 @@ class IsolatorGroup(Element):
     def __init__(self, mounts: Sequence[Mount], reference: np.ndarray) -> None:
         self.mounts = tuple(mounts)
         self.reference = np.asarray(reference, dtype=float)
-        self.stiffness = self._reduce("stiffness")
-        self.damping = self._reduce("damping")
+        self._levers = np.array([point_map(m.at - self.reference) for m in self.mounts])
+        #: Static (reference) stiffness, real, for checks and Newton–Euler modes.
+        self.stiffness = self._reduce(np.array([m.stiffness for m in self.mounts]))
+        #: Viscous damping matrix.
+        self.damping = self._reduce(np.array([m.damping for m in self.mounts]))
+        #: Frequency-independent complex stiffness K (1 + iη), used when no mount is tabulated.
+        self.complex_stiffness = self._reduce(
+            np.array([m.stiffness * (1 + 1j * m.loss_factor) for m in self.mounts]))
+        self.frequency_dependent = any(m.frequency_dependent for m in self.mounts)
 
-    def _reduce(self, attribute: str) -> np.ndarray:
-        total = np.zeros((6, 6))
-        for mount in self.mounts:
-            lever = point_map(mount.at - self.reference)
-            total += lever.T @ np.diag(getattr(mount, attribute)) @ lever
-        return total
+    def _reduce(self, coefficients: np.ndarray) -> np.ndarray:
+        """Σ_m L_mᵀ diag(c_m) L_m for coefficients (..., nmounts, 6)."""
+        return np.einsum("mai,...ma,maj->...ij", self._levers, coefficients, self._levers)
 
     def impedance(self, omega: np.ndarray) -> np.ndarray:
-        """Equivalent dynamic stiffness K + iΩC at the reference point, shape (nf, 6, 6)."""
+        """Equivalent dynamic stiffness at the reference point, shape (nf, 6, 6).
+
+        K(1 + iη) + iΩC, with tabulated mounts evaluated at each frequency.
+        """
         omega = np.asarray(omega, dtype=float)
-        return self.stiffness + 1j * omega[:, None, None] * self.damping
+        if self.frequency_dependent:
+            return self._reduce(np.stack([m.dynamic_stiffness(omega) for m in self.mounts],
+                                         axis=1))
+        return self.complex_stiffness + 1j * omega[:, None, None] * self.damping
 
     def transfer_matrix(self, omega: np.ndarray) -> np.ndarray:
         flexibility = np.linalg.inv(self.impedance(omega))

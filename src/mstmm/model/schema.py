@@ -37,16 +37,18 @@ import numpy as np
 
 from ..errors import ModelError
 from ..units import to_si
-from .spec import BASE, Body, Joint, ModelSpec, Mount
+from .spec import BASE, Body, Joint, ModelSpec, Mount, Table
 
 __all__ = ["parse_model", "read_model_file"]
 
 _TOP_KEYS = {"title", "bodies", "joints"}
 _BODY_KEYS = {"mass", "centroid", "inertia", "points"}
 _REQUIRED_BODY_KEYS = ("mass", "centroid", "inertia")
-_SPRING_KEYS = {"connects", "at", "stiffness", "damping"}
+_COEFFICIENT_KEYS = {"stiffness", "damping", "loss_factor"}
+_SPRING_KEYS = {"connects", "at"} | _COEFFICIENT_KEYS
 _GROUP_KEYS = {"connects", "mounts"}
-_MOUNT_KEYS = {"at", "stiffness", "damping"}
+_MOUNT_KEYS = {"at"} | _COEFFICIENT_KEYS
+_TABLE_KEYS = {"frequency_hz", "values"}
 
 
 def read_model_file(path: str | Path) -> ModelSpec:
@@ -187,7 +189,7 @@ def _parse_joint(name: str, data: Any, bodies: Mapping[str, Body]) -> Joint:
         raise ModelError('missing key "connects"; add connects = ["BODY_A", "BODY_B"]', path)
     connects = _connects(data["connects"], f"{path}.connects", bodies)
     if "mounts" in data:
-        if {"at", "stiffness", "damping"} & set(data):
+        if ({"at"} | _COEFFICIENT_KEYS) & set(data):
             raise ModelError("give either mounts = [...] (an isolator group) or at/stiffness/"
                              "damping (a single spring-damper), not both", path)
         _check_keys(data, path, _GROUP_KEYS, required=("mounts",))
@@ -227,19 +229,55 @@ def _connects(value: Any, path: str, bodies: Mapping[str, Body]) -> tuple[str, s
 
 
 def _mount(data: Mapping[str, Any], path: str) -> Mount:
+    """A mount: ``stiffness`` and ``loss_factor`` are lists or frequency tables
+    ``{frequency_hz = [...], values = [[...], ...]}``; ``damping`` is a list."""
     at = _vector(data["at"], f"{path}.at", "length")
-    stiffness = _coefficients(data["stiffness"], f"{path}.stiffness",
-                              ("stiffness", "rotational_stiffness"))
-    n = len(data["stiffness"])
-    if "damping" in data:
-        damping = _coefficients(data["damping"], f"{path}.damping",
-                                ("damping", "rotational_damping"))
-        if len(data["damping"]) != n:
-            raise ModelError(f"damping has {len(data['damping'])} values but stiffness has {n}; "
-                             "give the same number (3 or 6)", f"{path}.damping")
-    else:
-        damping = np.zeros(6)
-    return Mount(at=at, stiffness=stiffness, damping=damping)
+    stiffness, stiffness_table, n = _maybe_table(data["stiffness"], f"{path}.stiffness",
+                                                 ("stiffness", "rotational_stiffness"))
+    coefficients = {"damping": np.zeros(6), "loss_factor": np.zeros(6)}
+    tables = {}
+    for key, dims in (("damping", ("damping", "rotational_damping")),
+                      ("loss_factor", ("dimensionless", "dimensionless"))):
+        if key not in data:
+            continue
+        if key == "damping":
+            values, table, count = _coefficients(data[key], f"{path}.{key}", dims), None, (
+                len(data[key]))
+        else:
+            values, table, count = _maybe_table(data[key], f"{path}.{key}", dims)
+        if count != n:
+            raise ModelError(f"{key} has {count} values but stiffness has {n}; give the same "
+                             "number (3 or 6)", f"{path}.{key}")
+        coefficients[key], tables[key] = values, table
+    return Mount(at=at, stiffness=stiffness, damping=coefficients["damping"],
+                 loss_factor=coefficients["loss_factor"], stiffness_table=stiffness_table,
+                 loss_factor_table=tables.get("loss_factor"))
+
+
+def _maybe_table(value: Any, path: str, dimensions: tuple[str, str]):
+    """A coefficient list, or a table against frequency.  Returns (first row, Table or
+    None, number of values per row)."""
+    if not isinstance(value, Mapping):
+        return _coefficients(value, path, dimensions), None, len(value) if isinstance(
+            value, list) else 0
+    _check_keys(value, path, _TABLE_KEYS, required=tuple(sorted(_TABLE_KEYS)))
+    freq, rows = value["frequency_hz"], value["values"]
+    if not isinstance(freq, list) or not isinstance(rows, list) or len(freq) != len(rows) \
+            or len(freq) < 1:
+        raise ModelError("a table needs frequency_hz = [f1, ...] and values = [[...], ...] "
+                         "with one row per frequency", path)
+    hz = np.array([to_si(f, "frequency", f"{path}.frequency_hz[{i}]") for i, f in
+                   enumerate(freq)])
+    if np.any(hz <= 0) or np.any(np.diff(hz) <= 0):
+        raise ModelError(f"table frequencies must be positive and increasing, got {hz.tolist()}",
+                         f"{path}.frequency_hz")
+    table = np.array([_coefficients(row, f"{path}.values[{i}]", dimensions)
+                      for i, row in enumerate(rows)])
+    counts = {len(row) for row in rows}
+    if len(counts) != 1:
+        raise ModelError("every row of the table needs the same number of values (3 or 6)",
+                         f"{path}.values")
+    return table[0], Table(hz, table), counts.pop()
 
 
 def _coefficients(value: Any, path: str, dimensions: tuple[str, str]) -> np.ndarray:

@@ -13,7 +13,7 @@ from typing import Mapping
 
 import numpy as np
 
-__all__ = ["BASE", "DOFS", "Body", "Mount", "Joint", "ModelSpec"]
+__all__ = ["BASE", "DOFS", "Body", "Joint", "ModelSpec", "Mount", "Table"]
 
 #: Reserved name of the vehicle: a rigid body whose motion is prescribed at the origin.
 BASE = "base"
@@ -66,6 +66,33 @@ class Body:
 
 
 @dataclass(frozen=True)
+class Table:
+    """Coefficients tabulated against frequency (rubber isolators).
+
+    ``values[i]`` holds the 6 coefficients at ``frequency_hz[i]``.  Between
+    points stiffness is interpolated log-log and loss factor linearly in
+    log f; outside the table the end values hold.
+    """
+
+    frequency_hz: np.ndarray
+    values: np.ndarray  # (npoints, 6)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "frequency_hz", _frozen(self.frequency_hz))
+        object.__setattr__(self, "values", _frozen(self.values))
+
+    def __call__(self, freq_hz: np.ndarray, log_values: bool) -> np.ndarray:
+        """(nf, 6) interpolated coefficients."""
+        x = np.log(np.clip(freq_hz, self.frequency_hz[0], self.frequency_hz[-1]))
+        xp = np.log(self.frequency_hz)
+        if log_values:
+            logs = np.log(np.where(self.values > 0, self.values, 1.0))
+            out = np.exp(np.stack([np.interp(x, xp, logs[:, d]) for d in range(6)], axis=-1))
+            return np.where(np.all(self.values > 0, axis=0), out, 0.0)
+        return np.stack([np.interp(x, xp, self.values[:, d]) for d in range(6)], axis=-1)
+
+
+@dataclass(frozen=True)
 class Mount:
     """One zero-length point spring-damper.
 
@@ -76,16 +103,37 @@ class Mount:
     stiffness, damping : ndarray, shape (6,)
         Diagonal translational (N/m, N s/m) then rotational (N m/rad,
         N m s/rad) coefficients in global axes.  A mount given with three
-        values has zero rotational coefficients.
+        values has zero rotational coefficients.  With a stiffness table,
+        ``stiffness`` holds its first row (used for static checks).
+    loss_factor : ndarray, shape (6,)
+        Hysteretic loss factor η: the dynamic stiffness is k (1 + iη) + iΩc.
+    stiffness_table, loss_factor_table : Table, optional
+        Frequency-dependent values replacing ``stiffness`` / ``loss_factor``.
     """
 
     at: np.ndarray
     stiffness: np.ndarray
     damping: np.ndarray
+    loss_factor: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    stiffness_table: Table | None = None
+    loss_factor_table: Table | None = None
 
     def __post_init__(self) -> None:
-        for name in ("at", "stiffness", "damping"):
+        for name in ("at", "stiffness", "damping", "loss_factor"):
             object.__setattr__(self, name, _frozen(getattr(self, name)))
+
+    @property
+    def frequency_dependent(self) -> bool:
+        return self.stiffness_table is not None or self.loss_factor_table is not None
+
+    def dynamic_stiffness(self, omega: np.ndarray) -> np.ndarray:
+        """Complex coefficients k(Ω)(1 + iη(Ω)) + iΩc, shape (nf, 6)."""
+        omega = np.asarray(omega, dtype=float)
+        hz = omega / (2 * np.pi)
+        k = self.stiffness_table(hz, True) if self.stiffness_table else self.stiffness[None, :]
+        eta = (self.loss_factor_table(hz, False) if self.loss_factor_table
+               else self.loss_factor[None, :])
+        return k * (1 + 1j * eta) + 1j * omega[:, None] * self.damping[None, :]
 
 
 @dataclass(frozen=True)

@@ -13,37 +13,48 @@ base joints and loads apply::
 
     A_c x_c = g_c + (wrench of the hinge to the parent p)
 
-The hinge at P has impedance Ẑ = K + iΩC; with L_c = point_map(P − C_c),
-L_p = point_map(P − C_p) and u_p = L_p x_p its wrench on c is
-L_cᵀ Ẑ (u_p − L_c x_c).  So, with the pivot Π_c = A_c + L_cᵀ Ẑ L_c and
-[Y_K, Y_g] = Π_c⁻¹ [L_cᵀ Ẑ, g_c]::
+The hinge at P has impedance Ẑ = K(1 + iη) + iΩC.  With L_c = point_map(P − C_c),
+L_p = point_map(P − C_p) its wrench on c is L_cᵀ Ẑ (L_p x_p − L_c x_c).  So,
+with the pivot Π_c = A_c + L_cᵀ Ẑ L_c, Q_c = L_cᵀ Ẑ L_p and
+[Y_Q, Y_g] = Π_c⁻¹ [Q_c, g_c]::
 
-    x_c = Y_g + Y_K u_p                        (back-substitution)
-    wrench on p at P = −Z_S u_p + Y_Kᵀ g_c
-    Z_S = L_c⁻ᵀ A_c Y_K  ( = Z_B (Z_B + Ẑ)⁻¹ Ẑ, Z_B = L_c⁻ᵀ A_c L_c⁻¹ )
+    x_c = Y_g + Y_Q x_p                         (back-substitution)
+    impedance added to p:  T_cᵀ A_c Y_Q,  T_c = L_c⁻¹ L_p
+    forcing added to p:    Y_Qᵀ g_c
 
-The form Ẑ − Ẑ L_c Y_K is never used: it cancels catastrophically at low
-frequency.  Children add into the parent's A and g; base joints add their
-impedance and the base-motion forcing.  The pivots are exactly the 6x6
-pivot blocks of a tree-ordered block elimination of the Newton–Euler
-dynamic stiffness, so for an undamped system their negative eigenvalues
-count the natural frequencies below Ω (Sylvester, Wittrick–Williams).
+T_cᵀ A_c Y_Q is L_pᵀ Z_B (Z_B + Ẑ)⁻¹ Ẑ L_p with Z_B = L_c⁻ᵀ A_c L_c⁻¹, the
+stable series form; Ẑ − Ẑ (Z_B + Ẑ)⁻¹ Ẑ is never used, it cancels
+catastrophically at low frequency.  The pivots are the 6x6 pivot blocks of
+a tree-ordered block elimination of the Newton–Euler dynamic stiffness, so
+for an undamped system their negative eigenvalues count the natural
+frequencies below Ω (Sylvester, Wittrick–Williams).
 
-A clamped subtree resonance makes Π_c nearly singular while the system is
-regular; the error then grows like 1e-16 × the subtree's transmissibility.
-Such frequencies are detected and re-solved with the tree rooted at the
-offending body, where that subtree no longer exists.
+Implementation
+--------------
+* Everything frequency-independent (mass, congruences of each hinge's
+  stiffness and damping, base forcing) is built once per root.
+* Bodies are processed in levels of equal height, all bodies of a level in
+  one batched operation: a wide tree costs one Python step per level, a
+  chain one per body.
+* Frequencies are processed in chunks, so memory stays bounded for 10⁶
+  frequencies; only the bodies on the paths from the root to the requested
+  ones keep their gains for back-substitution, and the root is put on a
+  requested body.
+* A clamped subtree resonance makes Π_c nearly singular while the system is
+  regular; the error then grows like 1e-16 × the subtree's transmissibility
+  |Y_Q|.  Such frequencies are re-solved with the tree rooted at the
+  offending body, where that subtree no longer exists.
 """
 
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 
-from ..elements import IsolatorGroup, inverse_point_map, point_map
-from ..model.spec import BASE, ModelSpec
+from ..elements import inverse_point_map, point_map
+from ..model.spec import ModelSpec
 from ..topology import Tree, build_forest
 
 __all__ = ["RiccatiSolver"]
@@ -51,128 +62,231 @@ __all__ = ["RiccatiSolver"]
 #: Subtree transmissibility above which a frequency is re-solved with another root.
 _TRANSMISSIBILITY_LIMIT = 1e6
 #: Relative size of a non-root pivot eigenvalue below which a mode count is re-taken
-#: at a slightly shifted frequency (the count is unreliable exactly at a clamped
-#: subtree frequency).
+#: at a slightly shifted frequency (the count is unreliable at a clamped subtree frequency).
 _COUNT_PIVOT_TOL = 1e-11
-
-
-@dataclass(frozen=True)
-class _Step:
-    """Frequency-independent data of one body in one oriented tree."""
-
-    index: int                  # position of the body in ModelSpec.bodies
-    mass: np.ndarray            # 6x6 at the centroid
-    base: tuple                 # (hinge, L_body, L_base) per base joint
-    parent: int | None          # position of the parent step, None for the root
-    hinge: IsolatorGroup | None
-    to_point: np.ndarray | None     # L_c: centroid motion -> motion at the hinge point
-    from_point_t: np.ndarray | None  # L_c^-T
-    parent_to_point: np.ndarray | None  # L_p
-
-
-class _PreparedTree:
-    def __init__(self, tree: Tree, spec: ModelSpec, body_index: dict[str, int],
-                 length_scale: float) -> None:
-        self.tree = tree
-        self.nbodies = len(spec.bodies)
-        position = {name: i for i, name in enumerate(tree.order)}
-        steps = []
-        for name in tree.order:
-            body = spec.bodies[name]
-            base = tuple((h, point_map(h.reference - body.centroid), point_map(h.reference))
-                         for h in tree.base_hinges[name])
-            if name == tree.root:
-                steps.append(_Step(body_index[name], body.mass_matrix, base, None, None,
-                                   None, None, None))
-                continue
-            hinge = tree.hinge[name]
-            up = spec.bodies[tree.parent[name]]
-            steps.append(_Step(
-                body_index[name], body.mass_matrix, base, position[tree.parent[name]], hinge,
-                point_map(hinge.reference - body.centroid),
-                inverse_point_map(hinge.reference - body.centroid).T,
-                point_map(hinge.reference - up.centroid)))
-        self.steps = steps
-        # Makes the hinge transmissibility dimensionless: rotations times a model length.
-        scale = np.r_[np.ones(3), np.full(3, length_scale)]
-        self._scale = scale[:, None] / scale[None, :]
-
-    def sweep(self, omega, loads, damped, want_pivots=False):
-        """One tip-to-root sweep and root-to-tip back-substitution.
-
-        Returns centroid motions (nf, nsteps, 6, nrhs), the worst hinge
-        transmissibility (nf,), the step where it occurs (nf,), and the pivots
-        if asked.
-        """
-        nf = len(omega)
-        w = omega if damped else np.zeros_like(omega)
-        w2 = (omega**2)[:, None, None]
-        nrhs = 6 if loads is None else loads.shape[-1]
-        n = len(self.steps)
-        impedance = [np.zeros((nf, 6, 6), complex) for _ in range(n)]
-        forcing = [np.zeros((nf, 6, nrhs), complex) for _ in range(n)]
-        gains, offsets, pivots = [None] * n, [None] * n, [None] * n
-        worst = np.zeros(nf)
-        worst_step = np.full(nf, -1)
-        for i, step in enumerate(self.steps):
-            a = impedance[i] - w2 * step.mass
-            g = forcing[i]
-            for hinge, lever, lever_base in step.base:
-                z = hinge.impedance(w)
-                a = a + lever.T @ z @ lever
-                if loads is None:
-                    g = g + lever.T @ z @ lever_base
-            if loads is not None:
-                g = g + loads[:, step.index]
-            if step.parent is None:
-                pivots[i] = a
-                offsets[i], _ = _solve(a, g)
-                continue
-            z = step.hinge.impedance(w)
-            coupling = step.to_point.T @ z
-            pivot = a + coupling @ step.to_point
-            pivots[i] = pivot
-            y, singular = _solve(pivot, np.concatenate([coupling, g], axis=-1))
-            y_k, y_g = y[..., :6], y[..., 6:]
-            gains[i], offsets[i] = y_k, y_g
-            transmit = np.abs(step.to_point @ y_k) * self._scale
-            measure = np.where(singular, np.inf, transmit.max(axis=(1, 2)))
-            larger = measure > worst
-            worst[larger] = measure[larger]
-            worst_step[larger] = i
-            seen = step.from_point_t @ a @ y_k
-            lp = step.parent_to_point
-            impedance[step.parent] = impedance[step.parent] + lp.T @ seen @ lp
-            forcing[step.parent] = forcing[step.parent] + lp.T @ (np.swapaxes(y_k, 1, 2) @ g)
-        motion = np.zeros((nf, n, 6, nrhs), complex)
-        for i in range(n - 1, -1, -1):
-            step = self.steps[i]
-            if step.parent is None:
-                motion[:, i] = offsets[i]
-            else:
-                motion[:, i] = offsets[i] + gains[i] @ (step.parent_to_point
-                                                        @ motion[:, step.parent])
-        return motion, worst, worst_step, (pivots if want_pivots else None)
+#: Working-memory budget of one frequency chunk, bytes.
+_CHUNK_BYTES = 96 * 2**20
 
 
 def _solve(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Batched solve that survives exactly singular members.
 
-    Returns the solutions and a mask of the members that were singular
-    (their solutions are NaN), so that callers re-solve those frequencies.
+    Returns the solutions and a mask (over all but the last two axes) of the
+    members that were singular; their solutions are NaN.
     """
     try:
-        return np.linalg.solve(a, b), np.zeros(len(a), dtype=bool)
+        return np.linalg.solve(a, b), np.zeros(a.shape[:-2], dtype=bool)
     except np.linalg.LinAlgError:
         pass
-    x = np.full(b.shape, np.nan, dtype=np.result_type(a, b))
-    singular = np.zeros(len(a), dtype=bool)
-    for k in range(len(a)):  # rare path: only when a member is exactly singular
+    flat_a = a.reshape(-1, *a.shape[-2:])
+    flat_b = b.reshape(-1, *b.shape[-2:])
+    x = np.full(flat_b.shape, np.nan, dtype=np.result_type(a, b))
+    singular = np.zeros(len(flat_a), dtype=bool)
+    for k in range(len(flat_a)):  # rare path: only when a member is exactly singular
         try:
-            x[k] = np.linalg.solve(a[k], b[k])
+            x[k] = np.linalg.solve(flat_a[k], flat_b[k])
         except np.linalg.LinAlgError:
             singular[k] = True
-    return x, singular
+    return x.reshape(b.shape), singular.reshape(a.shape[:-2])
+
+
+class _Level:
+    """Bodies of equal height in one oriented tree, with their stacked constants."""
+
+    def __init__(self, positions, plan) -> None:
+        self.positions = np.asarray(positions)
+        steps = [plan.steps[p] for p in positions]
+        self.index = np.array([s["index"] for s in steps])
+        self.mass = np.array([s["mass"] for s in steps])
+        self.base_a = np.array([s["base_a"] for s in steps])
+        self.base_c = np.array([s["base_c"] for s in steps])
+        self.force_a = np.array([s["force_a"] for s in steps])
+        self.force_c = np.array([s["force_c"] for s in steps])
+        self.tabulated_base = [(k, h, lb, l0) for k, s in enumerate(steps)
+                               for h, lb, l0 in s["tabulated_base"]]
+        self.is_root = steps[0]["parent"] is None
+        if self.is_root:
+            return
+        self.pivot_a = np.array([s["pivot_a"] for s in steps])
+        self.pivot_c = np.array([s["pivot_c"] for s in steps])
+        self.coupling_a = np.array([s["coupling_a"] for s in steps])
+        self.coupling_c = np.array([s["coupling_c"] for s in steps])
+        self.transfer_t = np.array([s["transfer"].T for s in steps])
+        self.tabulated = [(k, s["hinge"], s["to_point"], s["parent_to_point"])
+                          for k, s in enumerate(steps) if s["hinge"].frequency_dependent]
+        # Children grouped by parent, for one reduceat per level.
+        parents = np.array([s["parent"] for s in steps])
+        self.order = np.argsort(parents, kind="stable")
+        sorted_parents = parents[self.order]
+        self.starts = np.flatnonzero(np.r_[True, sorted_parents[1:] != sorted_parents[:-1]])
+        self.parents = sorted_parents[self.starts]
+
+
+class _Plan:
+    """Frequency-independent data of one tree oriented from a given root."""
+
+    def __init__(self, tree: Tree, spec: ModelSpec, body_index: dict[str, int],
+                 length_scale: float) -> None:
+        self.tree = tree
+        self.nbodies = len(spec.bodies)
+        order = list(tree.order)
+        position = {name: i for i, name in enumerate(order)}
+        self.names = order
+        self.parent = np.array([position.get(tree.parent.get(n), -1) for n in order])
+        height = np.zeros(len(order), dtype=int)
+        for i, name in enumerate(order):  # children come first
+            if self.parent[i] >= 0:
+                height[self.parent[i]] = max(height[self.parent[i]], height[i] + 1)
+        self.steps = [self._step(name, tree, spec, body_index, position) for name in order]
+        self.levels = [_Level(np.flatnonzero(height == h), self) for h in range(height.max() + 1)]
+        self.slot = np.zeros(len(order), dtype=int)
+        self.level_of = np.zeros(len(order), dtype=int)
+        for k, level in enumerate(self.levels):
+            self.level_of[level.positions] = k
+            self.slot[level.positions] = np.arange(len(level.positions))
+        scale = np.r_[np.ones(3), np.full(3, length_scale)]
+        self.scale = scale[:, None] / scale[None, :]
+        self.max_width = max(len(level.positions) for level in self.levels)
+
+    @staticmethod
+    def _step(name, tree, spec, body_index, position) -> dict:
+        body = spec.bodies[name]
+        step = {"index": body_index[name], "mass": body.mass_matrix,
+                "base_a": np.zeros((6, 6), complex), "base_c": np.zeros((6, 6)),
+                "force_a": np.zeros((6, 6), complex), "force_c": np.zeros((6, 6)),
+                "tabulated_base": []}
+        for hinge in tree.base_hinges[name]:
+            lever, lever_base = point_map(hinge.reference - body.centroid), point_map(
+                hinge.reference)
+            if hinge.frequency_dependent:
+                step["tabulated_base"].append((hinge, lever, lever_base))
+                continue
+            step["base_a"] += lever.T @ hinge.complex_stiffness @ lever
+            step["base_c"] += lever.T @ hinge.damping @ lever
+            step["force_a"] += lever.T @ hinge.complex_stiffness @ lever_base
+            step["force_c"] += lever.T @ hinge.damping @ lever_base
+        parent = tree.parent.get(name)
+        step["parent"] = position[parent] if parent is not None else None
+        if parent is None:
+            return step
+        hinge = tree.hinge[name]
+        up = spec.bodies[parent]
+        to_point = point_map(hinge.reference - body.centroid)
+        parent_to_point = point_map(hinge.reference - up.centroid)
+        step.update(
+            hinge=hinge, to_point=to_point, parent_to_point=parent_to_point,
+            pivot_a=to_point.T @ hinge.complex_stiffness @ to_point,
+            pivot_c=to_point.T @ hinge.damping @ to_point,
+            coupling_a=to_point.T @ hinge.complex_stiffness @ parent_to_point,
+            coupling_c=to_point.T @ hinge.damping @ parent_to_point,
+            transfer=inverse_point_map(hinge.reference - body.centroid) @ parent_to_point)
+        return step
+
+    def kept_positions(self, wanted: np.ndarray) -> np.ndarray:
+        """Positions on the paths from the root to ``wanted`` (root excluded)."""
+        keep = set()
+        for p in wanted:
+            while self.parent[p] >= 0 and p not in keep:
+                keep.add(int(p))
+                p = self.parent[p]
+        return np.array(sorted(keep), dtype=int)
+
+    def sweep(self, omega, columns, loads, damped, wanted, count=False):
+        """One chunk: tip-to-root sweep, then back-substitution to ``wanted`` positions.
+
+        Returns (motion (nf, nwanted, 6, nrhs), worst transmissibility (nf,),
+        position where it occurs (nf,), mode count (nf,) or None, doubtful (nf,) or None).
+        """
+        nf = len(omega)
+        w = (omega if damped else np.zeros_like(omega))[:, None, None, None]
+        w2 = (omega**2)[:, None, None, None]
+        nrhs = 0 if count else (len(columns) if loads is None else loads.shape[-1])
+        keep = set(self.kept_positions(wanted).tolist()) if not count else set()
+        pending_a: dict[int, np.ndarray] = {}
+        pending_g: dict[int, np.ndarray] = {}
+        gains: dict[int, np.ndarray] = {}
+        worst = np.zeros(nf)
+        worst_position = np.full(nf, -1)
+        counts = np.zeros(nf, dtype=int) if count else None
+        doubtful = np.zeros(nf, dtype=bool) if count else None
+        root_motion = None
+        for k, level in enumerate(self.levels):
+            nl = len(level.positions)
+            real = (lambda m: m) if damped else np.real  # undamped: drop loss factors too
+            a = -w2 * level.mass + real(level.base_a) + 1j * w * level.base_c
+            if k in pending_a:
+                a = a + pending_a.pop(k)
+            g = np.zeros((nf, nl, 6, nrhs), complex)
+            if k in pending_g:
+                g = g + pending_g.pop(k)
+            if nrhs and loads is None:
+                g = g + (real(level.force_a[..., columns])
+                         + 1j * w * level.force_c[..., columns])
+            elif nrhs:
+                g = g + loads[:, level.index]
+            for slot, hinge, lever, lever_base in level.tabulated_base:
+                z = real(hinge.impedance(omega))
+                a[:, slot] += lever.T @ z @ lever
+                if nrhs and loads is None:
+                    g[:, slot] += (lever.T @ z @ lever_base)[..., columns]
+            if level.is_root:
+                if count:
+                    self._count(a, counts, doubtful, root=True)
+                else:
+                    root_motion, _ = _solve(a[:, 0], g[:, 0])
+                break
+            pivot = a + real(level.pivot_a) + 1j * w * level.pivot_c
+            coupling = real(level.coupling_a) + 1j * w * level.coupling_c
+            if level.tabulated:
+                coupling = np.broadcast_to(coupling, (nf,) + coupling.shape[1:]).copy()
+            for slot, hinge, to_point, parent_to_point in level.tabulated:
+                z = real(hinge.impedance(omega))
+                pivot[:, slot] = a[:, slot] + to_point.T @ z @ to_point
+                coupling[:, slot] = to_point.T @ z @ parent_to_point
+            if count:
+                self._count(pivot, counts, doubtful, root=False)
+            y, singular = _solve(pivot, np.concatenate(
+                [np.broadcast_to(coupling, (nf,) + coupling.shape[1:]), g], axis=-1))
+            y_q, y_g = y[..., :6], y[..., 6:]
+            measure = np.where(singular, np.inf, (np.abs(y_q) * self.scale).max(axis=(2, 3)))
+            best = np.argmax(measure, axis=1)
+            measure = measure[np.arange(nf), best]
+            larger = measure > worst
+            worst[larger] = measure[larger]
+            worst_position[larger] = level.positions[best[larger]]
+            added_a = level.transfer_t @ (a @ y_q)
+            added_g = np.swapaxes(y_q, -1, -2) @ g
+            sums_a = np.add.reduceat(added_a[:, level.order], level.starts, axis=1)
+            sums_g = np.add.reduceat(added_g[:, level.order], level.starts, axis=1)
+            for j, parent in enumerate(level.parents):
+                dest, slot = self.level_of[parent], self.slot[parent]
+                if dest not in pending_a:
+                    width = len(self.levels[dest].positions)
+                    pending_a[dest] = np.zeros((nf, width, 6, 6), complex)
+                    pending_g[dest] = np.zeros((nf, width, 6, nrhs), complex)
+                pending_a[dest][:, slot] += sums_a[:, j]
+                pending_g[dest][:, slot] += sums_g[:, j]
+            for slot, position in enumerate(level.positions):
+                if position in keep:
+                    gains[position] = y[:, slot]
+        if count:
+            return None, worst, worst_position, counts, doubtful
+        motion = {len(self.names) - 1: root_motion}
+        for position in sorted(keep, reverse=True):  # parents come after children in order
+            y = gains[position]
+            motion[position] = y[..., 6:] + y[..., :6] @ motion[self.parent[position]]
+        out = np.stack([motion[p] for p in wanted], axis=1)
+        return out, worst, worst_position, None, None
+
+    @staticmethod
+    def _count(pivot, counts, doubtful, root):
+        finite = np.isfinite(pivot).all(axis=(2, 3))
+        doubtful |= ~finite.all(axis=1)  # downstream of an exactly singular pivot
+        eig = np.linalg.eigvalsh(np.where(finite[..., None, None], pivot.real, 0.0))
+        counts += np.sum(eig < 0, axis=(1, 2))
+        if not root:
+            size = np.abs(eig).max(axis=2)
+            doubtful |= (np.abs(eig).min(axis=2) <= _COUNT_PIVOT_TOL * size).any(axis=1)
 
 
 class RiccatiSolver:
@@ -182,7 +296,7 @@ class RiccatiSolver:
     ----------
     spec : ModelSpec
     root : str, optional
-        Root body (default: the centre of each tree).
+        Root body for full-model solves (default: the centre of each tree).
 
     Examples
     --------
@@ -203,37 +317,51 @@ class RiccatiSolver:
         points += [j.reference for j in spec.joints]
         spread = float(np.max(np.linalg.norm(np.array(points) - np.mean(points, axis=0), axis=1)))
         self.length_scale = spread if spread > 0 else 1.0
-        self.forest = tuple(self._prepare(t) for t in build_forest(spec, root))
-        self._rerooted: dict[str, _PreparedTree] = {}
+        trees = build_forest(spec, root)
+        self.forest = tuple(self._plan(t) for t in trees)
+        self._plans: dict[str, _Plan] = {}
+        for plan in self.forest:
+            self._plans[plan.tree.root] = plan
+        self.frequency_dependent = any(h.frequency_dependent for t in trees
+                                       for h in [*t.hinge.values(),
+                                                 *sum(t.base_hinges.values(), ())])
 
-    def _prepare(self, tree: Tree) -> _PreparedTree:
-        return _PreparedTree(tree, self.spec, self.body_index, self.length_scale)
+    def _plan(self, tree: Tree) -> _Plan:
+        return _Plan(tree, self.spec, self.body_index, self.length_scale)
 
-    def _rooted_at(self, body: str) -> _PreparedTree:
-        if body not in self._rerooted:
+    def _rooted_at(self, body: str) -> _Plan:
+        if body not in self._plans:
             tree = next(t for t in build_forest(self.spec, root=body) if body in t.order)
-            self._rerooted[body] = self._prepare(tree)
-        return self._rerooted[body]
+            self._plans[body] = self._plan(tree)
+        return self._plans[body]
 
     # -- responses -----------------------------------------------------------
 
-    def base_response(self, omega: np.ndarray, damped: bool = True) -> np.ndarray:
-        """Centroid motion of every body per unit base motion.
+    def base_response(self, omega: np.ndarray, damped: bool = True,
+                      bodies: Sequence[str] | None = None,
+                      columns: Sequence[int] = tuple(range(6))) -> np.ndarray:
+        """Centroid motion of bodies per unit base motion.
 
         Parameters
         ----------
         omega : ndarray, shape (nf,)
             Angular frequencies, rad/s.
         damped : bool
-            Include the joints' damping.
+            Include the joints' damping (viscous and hysteretic).
+        bodies : sequence of str, optional
+            Bodies wanted (default: all, in file order).  Asking for few
+            bodies is faster: the root moves to the first and only the paths
+            to the others are back-substituted.
+        columns : sequence of int
+            Base DOFs (0..5 for x..rz at the global origin) to excite.
 
         Returns
         -------
-        ndarray, shape (nf, nbodies, 6, 6)
-            ``[f, b, i, j]``: DOF i of body b (at its centroid) per unit
-            motion of base DOF j (at the global origin).
+        ndarray, shape (nf, nbodies, 6, ncolumns)
+            ``[f, b, i, j]``: DOF i of body b per unit motion of base DOF ``columns[j]``.
         """
-        return self._solve(np.asarray(omega, dtype=float), None, damped)
+        return self._solve(np.asarray(omega, dtype=float), bodies, list(columns), None, damped,
+                           reroot=True)
 
     def load_response(self, omega: np.ndarray, loads: np.ndarray, damped: bool = True,
                       reroot: bool = True) -> np.ndarray:
@@ -243,39 +371,63 @@ class RiccatiSolver:
         shape.  ``reroot=False`` skips the clamped-resonance check, for
         inverse iteration, which solves next to a singularity on purpose.
         """
-        return self._solve(np.asarray(omega, dtype=float), np.asarray(loads, complex), damped,
-                           3 if reroot else 0)
+        return self._solve(np.asarray(omega, dtype=float), None, [],
+                           np.asarray(loads, complex), damped, reroot)
 
-    def _solve(self, omega, loads, damped, attempts=3):
-        nrhs = 6 if loads is None else loads.shape[-1]
-        out = np.zeros((len(omega), len(self.spec.bodies), 6, nrhs), complex)
-        for prepared in self.forest:
-            self._solve_tree(prepared, omega, loads, damped, out, attempts, warn=attempts > 0)
+    def _solve(self, omega, bodies, columns, loads, damped, reroot):
+        names = list(self.spec.bodies) if bodies is None else list(bodies)
+        nrhs = len(columns) if loads is None else loads.shape[-1]
+        out = np.zeros((len(omega), len(names), 6, nrhs), complex)
+        for plan in self.forest:
+            members = [i for i, n in enumerate(names) if n in plan.tree.parent
+                       or n == plan.tree.root]
+            if not members:
+                continue  # an independent tree with nothing asked of it
+            if bodies is not None:
+                plan = self._rooted_at(names[members[0]])
+            wanted = [names[i] for i in members]
+            out[:, members] = self._solve_tree(plan, omega, wanted, columns, loads, damped,
+                                               3 if reroot else None)
         return out
 
-    def _solve_tree(self, prepared, omega, loads, damped, out, attempts, warn=True):
-        motion, worst, worst_step, _ = prepared.sweep(omega, loads, damped)
-        index = [s.index for s in prepared.steps]
-        out[:, index] = motion
+    def _solve_tree(self, plan, omega, wanted, columns, loads, damped, attempts):
+        """Solve one tree; ``attempts`` re-rootings are left (None: do not check)."""
+        position = {n: i for i, n in enumerate(plan.names)}
+        wanted_positions = np.array([position[n] for n in wanted])
+        nrhs = len(columns) if loads is None else loads.shape[-1]
+        chunk = self._chunk_size(plan, len(wanted_positions), nrhs)
+        out = np.zeros((len(omega), len(wanted), 6, nrhs), complex)
+        worst = np.zeros(len(omega))
+        worst_position = np.zeros(len(omega), dtype=int)
+        for start in range(0, len(omega), chunk):
+            s = slice(start, start + chunk)
+            motion, worst[s], worst_position[s], _, _ = plan.sweep(
+                omega[s], columns, None if loads is None else loads[s], damped, wanted_positions)
+            out[s] = motion
         bad = np.flatnonzero(worst > _TRANSMISSIBILITY_LIMIT)
-        if bad.size == 0 or not warn:
-            return
+        if bad.size == 0 or attempts is None:
+            return out
         if attempts == 0:
             warnings.warn(
                 "MSTMM: a subtree is within a relative "
                 f"{1 / worst[bad].min():.1e} of a clamped resonance at "
                 f"{_hz_list(omega[bad])} Hz and no other root avoids it; results there may "
                 "lose digits. Add a little damping or shift the frequencies.",
-                RuntimeWarning, stacklevel=4)
-            return
-        for step in np.unique(worst_step[bad]):
-            sel = bad[worst_step[bad] == step]
-            body = prepared.tree.order[step]
-            other = self._rooted_at(body)
-            sub_loads = None if loads is None else loads[sel]
-            sub = np.zeros((len(sel),) + out.shape[1:], complex)
-            self._solve_tree(other, omega[sel], sub_loads, damped, sub, attempts - 1)
-            out[np.ix_(sel, index)] = sub[:, index]
+                RuntimeWarning, stacklevel=5)
+            return out
+        for offending in np.unique(worst_position[bad]):
+            sel = bad[worst_position[bad] == offending]
+            other = self._rooted_at(plan.names[offending])
+            out[sel] = self._solve_tree(other, omega[sel], wanted, columns,
+                                        None if loads is None else loads[sel], damped,
+                                        attempts - 1)
+        return out
+
+    @staticmethod
+    def _chunk_size(plan, nwanted, nrhs) -> int:
+        per_frequency = 16 * 6 * (6 + max(nrhs, 1)) * (10 * plan.max_width + len(plan.names)
+                                                       + nwanted)
+        return int(max(16, _CHUNK_BYTES // per_frequency))
 
     # -- mode counting -------------------------------------------------------
 
@@ -285,15 +437,23 @@ class RiccatiSolver:
         Counts the negative eigenvalues of the 6x6 pivots of the undamped
         sweep (Sylvester's law of inertia).  Frequencies where a non-root
         pivot is nearly singular are counted at a frequency shifted by a few
-        1e-14 relative, where the count is reliable.
+        1e-14 relative, where the count is reliable.  Tabulated joints enter
+        with their real stiffness at each trial frequency.
         """
         omega = np.asarray(omega, dtype=float)
         count = np.zeros(len(omega), dtype=int)
         shifts = (0.0, 3e-14, -5e-14, 8e-14)
-        for prepared in self.forest:
+        for plan in self.forest:
+            chunk = self._chunk_size(plan, 1, 1)
             pending = np.arange(len(omega))
             for attempt, shift in enumerate(shifts):
-                tree_count, doubtful = self._count(prepared, omega[pending] * (1 + shift))
+                trial = omega[pending] * (1 + shift)
+                tree_count = np.zeros(len(trial), dtype=int)
+                doubtful = np.zeros(len(trial), dtype=bool)
+                for start in range(0, len(trial), chunk):
+                    s = slice(start, start + chunk)
+                    *_, tree_count[s], doubtful[s] = plan.sweep(trial[s], [], None, False,
+                                                                np.array([], int), count=True)
                 if attempt == len(shifts) - 1:
                     doubtful[:] = False  # accept the last try rather than loop forever
                 count[pending[~doubtful]] += tree_count[~doubtful]
@@ -302,21 +462,17 @@ class RiccatiSolver:
                     break
         return count
 
-    @staticmethod
-    def _count(prepared, omega):
-        loads = np.zeros((len(omega), prepared.nbodies, 6, 1))
-        *_, pivots = prepared.sweep(omega, loads, damped=False, want_pivots=True)
-        count = np.zeros(len(omega), dtype=int)
-        doubtful = np.zeros(len(omega), dtype=bool)
-        for step, pivot in zip(prepared.steps, pivots):
-            finite = np.isfinite(pivot).all(axis=(1, 2))
-            doubtful |= ~finite  # downstream of an exactly singular pivot
-            eig = np.linalg.eigvalsh(np.where(finite[:, None, None], pivot.real, 0.0))
-            count += np.sum(eig < 0, axis=1)
-            if step.parent is not None:
-                size = np.abs(eig).max(axis=1)
-                doubtful |= np.abs(eig).min(axis=1) <= _COUNT_PIVOT_TOL * size
-        return count, doubtful
+    def worst_transmissibility(self, omega: np.ndarray) -> np.ndarray:
+        """Largest scaled subtree transmissibility |Y_Q| of the default-root sweep (nf,).
+
+        Large values flag frequencies next to a clamped subtree resonance.
+        """
+        omega = np.asarray(omega, dtype=float)
+        worst = np.zeros(len(omega))
+        for plan in self.forest:
+            _, w, *_ = plan.sweep(omega, [1], None, True, np.array([len(plan.names) - 1]))
+            worst = np.maximum(worst, w)
+        return worst
 
 
 def _hz_list(omega: np.ndarray, limit: int = 5) -> str:
