@@ -191,7 +191,8 @@ class Model:
             return hz[hz < max_hz]
         if method == "mstmm-plain":
             return scan_natural_frequencies(self.plain, omega_max) / (2 * np.pi)
-        return bisect_natural_frequencies(self.riccati.mode_count, omega_max) / (2 * np.pi)
+        return bisect_natural_frequencies(self.riccati.mode_count, omega_max,
+                                          determinant=self.riccati.determinant) / (2 * np.pi)
 
     def mode_count(self, freq_hz: Any) -> np.ndarray:
         """Number of natural frequencies below each frequency (Wittrick–Williams)."""

@@ -50,7 +50,8 @@ class ModeShapes:
 
 
 def bisect_natural_frequencies(count: Callable[[np.ndarray], np.ndarray], omega_max: float,
-                               rtol: float = 1e-13) -> np.ndarray:
+                               rtol: float = 1e-13,
+                               determinant: Callable | None = None) -> np.ndarray:
     """Every root below ``omega_max`` of a monotone mode count, with multiplicity.
 
     Parameters
@@ -62,6 +63,11 @@ def bisect_natural_frequencies(count: Callable[[np.ndarray], np.ndarray], omega_
         Upper limit, rad/s.
     rtol : float
         Brackets are halved until narrower than ``rtol`` times their upper end.
+    determinant : callable, optional
+        ``determinant(omega) -> (sign, log|det|)`` of the dynamic stiffness.
+        Once a bracket holds a single root, it is refined by the Illinois
+        method on det D(Ω²), which converges superlinearly, instead of by
+        bisection.
 
     Returns
     -------
@@ -85,6 +91,14 @@ def bisect_natural_frequencies(count: Callable[[np.ndarray], np.ndarray], omega_
         lo, hi, n_lo, n_hi = lo[~narrow], hi[~narrow], n_lo[~narrow], n_hi[~narrow]
         if not lo.size:
             break
+        # The other factors of det D vary little across a narrow bracket, which
+        # is what false position needs; wide brackets keep bisecting.
+        single = ((n_hi - n_lo) == 1) & ((hi - lo) <= 1e-3 * hi)
+        if determinant is not None and single.any():
+            roots.append(_illinois(determinant, lo[single], hi[single], rtol))
+            lo, hi, n_lo, n_hi = lo[~single], hi[~single], n_lo[~single], n_hi[~single]
+            if not lo.size:
+                break
         mid = 0.5 * (lo + hi)
         n_mid = np.clip(count(mid), n_lo, n_hi)
         lo, hi = np.r_[lo, mid], np.r_[mid, hi]
@@ -92,6 +106,46 @@ def bisect_natural_frequencies(count: Callable[[np.ndarray], np.ndarray], omega_
         keep = n_hi > n_lo
         lo, hi, n_lo, n_hi = lo[keep], hi[keep], n_lo[keep], n_hi[keep]
     return np.sort(np.concatenate(roots)) if roots else np.zeros(0)
+
+
+def _illinois(determinant, lo, hi, rtol, max_iterations=100):
+    """Vectorised Illinois (modified regula falsi) on det D in λ = Ω², one root per bracket.
+
+    With f = s·e^l the false-position weight f_a/(f_a − f_b) is
+    1/(1 + e^{l_b − l_a}) for a sign change, so huge determinants never overflow.
+    Brackets where a trial point hits a clamped-subtree pole (log|det| not
+    finite) take a bisection step instead.
+    """
+    a, b = lo**2, hi**2
+    sa, la = determinant(lo)
+    sb, lb = determinant(hi)
+    side = np.zeros(len(a), dtype=int)
+    root = 0.5 * (lo + hi)
+    active = np.ones(len(a), dtype=bool)
+    for _ in range(max_iterations):
+        if not active.any():
+            break
+        i = np.flatnonzero(active)
+        weight = 1 / (1 + np.exp(np.clip(lb[i] - la[i], -700, 700)))
+        usable = np.isfinite(weight) & np.isfinite(la[i]) & np.isfinite(lb[i]) & (
+            sa[i] * sb[i] < 0)
+        c = np.where(usable, a[i] + weight * (b[i] - a[i]), 0.5 * (a[i] + b[i]))
+        sc, lc = determinant(np.sqrt(c))
+        root[i] = np.sqrt(c)
+        left = sc * sa[i] > 0  # the root lies in (c, b)
+        # Illinois: halve the retained end's weight when the same end is kept twice.
+        keep_b = left & (side[i] == 1)
+        keep_a = ~left & (side[i] == -1)
+        lb[i[keep_b]] -= np.log(2)
+        la[i[keep_a]] -= np.log(2)
+        a[i[left]], sa[i[left]], la[i[left]] = c[left], sc[left], lc[left]
+        b[i[~left]], sb[i[~left]], lb[i[~left]] = c[~left], sc[~left], lc[~left]
+        side[i] = np.where(left, 1, -1)
+        # Illinois shrinks the bracket from both ends; stop when it is narrow.
+        done = ((b[i] - a[i]) <= 2 * rtol * b[i]) | (sc == 0)
+        root[i[~(sc == 0)]] = np.sqrt(0.5 * (a[i] + b[i]))[~(sc == 0)]
+        active[i[done]] = False
+    return root
 
 
 def mode_shapes_by_inverse_iteration(solver: RiccatiSolver, omega: np.ndarray,

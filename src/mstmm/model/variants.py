@@ -28,9 +28,12 @@ def scale_joint(spec: ModelSpec, joint: str, stiffness: float = 1.0,
     if not (stiffness > 0 and damping >= 0):
         raise ModelError(f"scale factors must be stiffness > 0 and damping >= 0, got "
                          f"{stiffness!r}, {damping!r}", f"joints.{joint}")
-    joints = tuple(
-        dataclasses.replace(j, mounts=tuple(
-            dataclasses.replace(m, stiffness=m.stiffness * stiffness, damping=m.damping * damping)
-            for m in j.mounts)) if j.name == joint else j
-        for j in spec.joints)
+    def scaled(mount):
+        table = mount.stiffness_table
+        if table is not None:
+            table = dataclasses.replace(table, values=table.values * stiffness)
+        return dataclasses.replace(mount, stiffness=mount.stiffness * stiffness,
+                                   damping=mount.damping * damping, stiffness_table=table)
+    joints = tuple(dataclasses.replace(j, mounts=tuple(scaled(m) for m in j.mounts))
+                   if j.name == joint else j for j in spec.joints)
     return dataclasses.replace(spec, joints=joints)

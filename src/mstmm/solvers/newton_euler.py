@@ -17,10 +17,15 @@ its columns go to the right-hand side::
 
 from __future__ import annotations
 
+from functools import cached_property
+
 import numpy as np
 import scipy.linalg
+import scipy.sparse
+import scipy.sparse.linalg
 
 from ..elements.kinematics import skew
+from ..errors import SolverError
 from ..model.spec import BASE, ModelSpec
 
 __all__ = ["NewtonEulerModel"]
@@ -36,11 +41,16 @@ def _lever(point: np.ndarray, centre: np.ndarray) -> np.ndarray:
 class NewtonEulerModel:
     """Global matrices of a model, base fixed, plus the base-motion coupling.
 
+    Assembled sparse (so 5000-body chains fit); the dense attributes are made
+    on first use for models small enough to solve densely.
+
     Attributes
     ----------
     mass, stiffness, damping : ndarray, shape (6n, 6n)
+        Dense M, K (static, real) and C.
     base_stiffness, base_damping : ndarray, shape (6n, 6)
         Forcing per unit base motion (DOF order x, y, z, rx, ry, rz at the origin).
+    sparse_mass, sparse_stiffness, sparse_damping : scipy.sparse.csc_matrix
 
     Examples
     --------
@@ -56,33 +66,57 @@ class NewtonEulerModel:
 
     def __init__(self, spec: ModelSpec) -> None:
         self.spec = spec
-        names = list(spec.bodies)
-        index = {name: i for i, name in enumerate(names)}
-        n = 6 * len(names)
-        self.mass = np.zeros((n, n))
-        for name, body in spec.bodies.items():
-            s = slice(6 * index[name], 6 * index[name] + 6)
-            self.mass[s, s] = body.mass_matrix
-        self.stiffness = np.zeros((n, n))
-        self.damping = np.zeros((n, n))
-        self.base_stiffness = np.zeros((n, 6))
-        self.base_damping = np.zeros((n, 6))
+        index = {name: i for i, name in enumerate(spec.bodies)}
+        n = 6 * len(index)
+        self.mounts = [m for joint in spec.joints for m in joint.mounts]
+        # Incidence: the relative motion of mount j is δ_j = B_j x − B_base,j w.
+        rows, cols, values = [], [], []
+        base = np.zeros((6 * len(self.mounts), 6))
+        row = 0
         for joint in spec.joints:
             for mount in joint.mounts:
-                # Incidence row block: δ = B x_bodies − B_base w
-                incidence = np.zeros((6, n))
-                base_incidence = np.zeros((6, 6))
                 for sign, name in zip((-1.0, 1.0), joint.connects):
                     if name == BASE:
-                        base_incidence = -sign * _lever(mount.at, np.zeros(3))
-                    else:
-                        s = slice(6 * index[name], 6 * index[name] + 6)
-                        incidence[:, s] = sign * _lever(mount.at, spec.bodies[name].centroid)
-                for target, base_target, values in (
-                        (self.stiffness, self.base_stiffness, mount.stiffness),
-                        (self.damping, self.base_damping, mount.damping)):
-                    target += incidence.T @ np.diag(values) @ incidence
-                    base_target += incidence.T @ np.diag(values) @ base_incidence
+                        base[row:row + 6] = -sign * _lever(mount.at, np.zeros(3))
+                        continue
+                    block = sign * _lever(mount.at, spec.bodies[name].centroid)
+                    r, c = np.nonzero(block)
+                    rows.append(row + r)
+                    cols.append(6 * index[name] + c)
+                    values.append(block[r, c])
+                row += 6
+        self.incidence = scipy.sparse.csr_matrix(
+            (np.concatenate(values), (np.concatenate(rows), np.concatenate(cols))),
+            shape=(row, n))
+        self.base_incidence = base
+        k = np.concatenate([m.stiffness for m in self.mounts])
+        c = np.concatenate([m.damping for m in self.mounts])
+        bt = self.incidence.T
+        self.sparse_stiffness = (bt @ scipy.sparse.diags(k) @ self.incidence).tocsc()
+        self.sparse_damping = (bt @ scipy.sparse.diags(c) @ self.incidence).tocsc()
+        self.sparse_mass = scipy.sparse.block_diag(
+            [b.mass_matrix for b in spec.bodies.values()], format="csc")
+        self.base_stiffness = np.asarray(bt @ (k[:, None] * base))
+        self.base_damping = np.asarray(bt @ (c[:, None] * base))
+        self.frequency_dependent = any(m.frequency_dependent or np.any(m.loss_factor)
+                                       for m in self.mounts)
+
+    @cached_property
+    def mass(self) -> np.ndarray:
+        return self.sparse_mass.toarray()
+
+    @cached_property
+    def stiffness(self) -> np.ndarray:
+        return self.sparse_stiffness.toarray()
+
+    @cached_property
+    def damping(self) -> np.ndarray:
+        return self.sparse_damping.toarray()
+
+    def _coefficients(self, omega: np.ndarray, damped: bool) -> np.ndarray:
+        """(nf, 6 * nmounts) complex mount coefficients k(Ω)(1 + iη(Ω)) + iΩc."""
+        out = np.concatenate([m.dynamic_stiffness(omega) for m in self.mounts], axis=1)
+        return out if damped else out.real
 
     def base_response(self, omega: np.ndarray, damped: bool = True,
                       refine: int = 2) -> np.ndarray:
@@ -102,7 +136,10 @@ class NewtonEulerModel:
         omega = np.asarray(omega, dtype=float)
         w2 = omega[:, None, None] ** 2
         w = omega[:, None, None] if damped else 0.0
-        dynamic = self.stiffness - w2 * self.mass + 1j * w * self.damping
+        if self.frequency_dependent:
+            dynamic = self.dynamic_stiffness(omega, damped) - w2 * self.mass
+        else:
+            dynamic = self.stiffness - w2 * self.mass + 1j * w * self.damping
         rhs = w2 * (self.mass @ self.rigid_motion)
         y = np.linalg.solve(dynamic, rhs)
         if refine:
@@ -114,10 +151,37 @@ class NewtonEulerModel:
                      + np.linalg.solve(dynamic, residual.astype(complex))).astype(complex)
         return (self.rigid_motion + y).reshape(len(omega), -1, 6, 6)
 
-    @property
+    def dynamic_stiffness(self, omega: np.ndarray, damped: bool = True) -> np.ndarray:
+        """K(Ω)(1 + iη(Ω)) + iΩC assembled mount by mount, shape (nf, 6n, 6n)."""
+        b = self.incidence.toarray()
+        return np.einsum("ai,fa,aj->fij", b, self._coefficients(omega, damped), b)
+
+    def sparse_base_response(self, omega: np.ndarray, column: int,
+                             dofs: np.ndarray | None = None) -> np.ndarray:
+        """Centroid DOFs per unit motion of base DOF ``column``: one sparse LU per frequency.
+
+        Returns (nf, ndofs) for the global DOF indices ``dofs`` (default: all).
+        Same relative-motion split as :meth:`base_response`.
+        """
+        omega = np.asarray(omega, dtype=float)
+        rigid = self.rigid_motion[:, column]
+        dofs = np.arange(len(rigid)) if dofs is None else np.asarray(dofs)
+        out = np.empty((len(omega), len(dofs)), complex)
+        for i, w in enumerate(omega):
+            if self.frequency_dependent:
+                coefficients = self._coefficients(np.array([w]), True)[0]
+                dynamic = self.incidence.T @ scipy.sparse.diags(coefficients) @ self.incidence
+            else:
+                dynamic = self.sparse_stiffness + 1j * w * self.sparse_damping
+            dynamic = (dynamic - w**2 * self.sparse_mass).tocsc()
+            y = scipy.sparse.linalg.splu(dynamic).solve(w**2 * (self.sparse_mass @ rigid) + 0j)
+            out[i] = rigid[dofs] + y[dofs]
+        return out
+
+    @cached_property
     def rigid_motion(self) -> np.ndarray:
         """(6n, 6) centroid motion of every body when all follow the base rigidly."""
-        return np.vstack([_lever(body.centroid, np.zeros(3)) for body in self.spec.bodies.values()])
+        return np.vstack([_lever(b.centroid, np.zeros(3)) for b in self.spec.bodies.values()])
 
     def natural_frequencies(self) -> tuple[np.ndarray, np.ndarray]:
         """Undamped natural frequencies (Hz, ascending) and M-normalised mode shapes.
@@ -128,6 +192,9 @@ class NewtonEulerModel:
         shapes : ndarray, shape (6n, nbodies, 6)
             ``shapes[k, b]`` is body b's centroid motion in mode k.
         """
+        if any(m.frequency_dependent for m in self.mounts):
+            raise SolverError("eigh(K, M) needs a constant stiffness; this model has tabulated "
+                              "joints: use method='mstmm', which counts modes with K(Ω)")
         eigenvalues, vectors = scipy.linalg.eigh(self.stiffness, self.mass)
         frequencies = np.sqrt(np.clip(eigenvalues, 0, None)) / (2 * np.pi)
         return frequencies, vectors.T.reshape(len(eigenvalues), -1, 6)

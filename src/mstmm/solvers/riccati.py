@@ -144,6 +144,11 @@ class _Plan:
         for k, level in enumerate(self.levels):
             self.level_of[level.positions] = k
             self.slot[level.positions] = np.arange(len(level.positions))
+        for level in self.levels[:-1]:
+            # Where each parent's summed contributions go: (level, rows of the sums, slots).
+            dest = self.level_of[level.parents]
+            level.destinations = [(int(d), np.flatnonzero(dest == d),
+                                   self.slot[level.parents[dest == d]]) for d in np.unique(dest)]
         scale = np.r_[np.ones(3), np.full(3, length_scale)]
         self.scale = scale[:, None] / scale[None, :]
         self.max_width = max(len(level.positions) for level in self.levels)
@@ -209,11 +214,18 @@ class _Plan:
         worst_position = np.full(nf, -1)
         counts = np.zeros(nf, dtype=int) if count else None
         doubtful = np.zeros(nf, dtype=bool) if count else None
+        logdet = np.zeros(nf) if count else None
+        sign = np.ones(nf) if count else None
         root_motion = None
         for k, level in enumerate(self.levels):
             nl = len(level.positions)
             real = (lambda m: m) if damped else np.real  # undamped: drop loss factors too
-            a = -w2 * level.mass + real(level.base_a) + 1j * w * level.base_c
+            # Assemble real and imaginary parts separately: fewer complex temporaries.
+            a = np.empty((nf, nl, 6, 6), complex)
+            a.real = level.base_a.real - w2 * level.mass
+            a.imag = level.base_a.imag if damped else 0.0
+            if damped:
+                a.imag += w * level.base_c
             if k in pending_a:
                 a = a + pending_a.pop(k)
             g = np.zeros((nf, nl, 6, nrhs), complex)
@@ -231,22 +243,24 @@ class _Plan:
                     g[:, slot] += (lever.T @ z @ lever_base)[..., columns]
             if level.is_root:
                 if count:
-                    self._count(a, counts, doubtful, root=True)
+                    self._count(a, counts, doubtful, sign, logdet, root=True)
                 else:
                     root_motion, _ = _solve(a[:, 0], g[:, 0])
                 break
-            pivot = a + real(level.pivot_a) + 1j * w * level.pivot_c
-            coupling = real(level.coupling_a) + 1j * w * level.coupling_c
-            if level.tabulated:
-                coupling = np.broadcast_to(coupling, (nf,) + coupling.shape[1:]).copy()
+            pivot = a + real(level.pivot_a)
+            coupling = np.empty((nf,) + level.coupling_a.shape, complex)
+            coupling.real = level.coupling_a.real
+            coupling.imag = level.coupling_a.imag if damped else 0.0
+            if damped:
+                pivot.imag += w * level.pivot_c
+                coupling.imag += w * level.coupling_c
             for slot, hinge, to_point, parent_to_point in level.tabulated:
                 z = real(hinge.impedance(omega))
                 pivot[:, slot] = a[:, slot] + to_point.T @ z @ to_point
                 coupling[:, slot] = to_point.T @ z @ parent_to_point
             if count:
-                self._count(pivot, counts, doubtful, root=False)
-            y, singular = _solve(pivot, np.concatenate(
-                [np.broadcast_to(coupling, (nf,) + coupling.shape[1:]), g], axis=-1))
+                self._count(pivot, counts, doubtful, sign, logdet, root=False)
+            y, singular = _solve(pivot, np.concatenate([coupling, g], axis=-1))
             y_q, y_g = y[..., :6], y[..., 6:]
             measure = np.where(singular, np.inf, (np.abs(y_q) * self.scale).max(axis=(2, 3)))
             best = np.argmax(measure, axis=1)
@@ -258,19 +272,17 @@ class _Plan:
             added_g = np.swapaxes(y_q, -1, -2) @ g
             sums_a = np.add.reduceat(added_a[:, level.order], level.starts, axis=1)
             sums_g = np.add.reduceat(added_g[:, level.order], level.starts, axis=1)
-            for j, parent in enumerate(level.parents):
-                dest, slot = self.level_of[parent], self.slot[parent]
+            for dest, rows, slots in level.destinations:
                 if dest not in pending_a:
                     width = len(self.levels[dest].positions)
                     pending_a[dest] = np.zeros((nf, width, 6, 6), complex)
                     pending_g[dest] = np.zeros((nf, width, 6, nrhs), complex)
-                pending_a[dest][:, slot] += sums_a[:, j]
-                pending_g[dest][:, slot] += sums_g[:, j]
-            for slot, position in enumerate(level.positions):
-                if position in keep:
-                    gains[position] = y[:, slot]
+                pending_a[dest][:, slots] += sums_a[:, rows]
+                pending_g[dest][:, slots] += sums_g[:, rows]
+            for slot in np.flatnonzero(np.isin(level.positions, list(keep))) if keep else ():
+                gains[int(level.positions[slot])] = y[:, slot]
         if count:
-            return None, worst, worst_position, counts, doubtful
+            return (sign, logdet), worst, worst_position, counts, doubtful
         motion = {len(self.names) - 1: root_motion}
         for position in sorted(keep, reverse=True):  # parents come after children in order
             y = gains[position]
@@ -279,11 +291,15 @@ class _Plan:
         return out, worst, worst_position, None, None
 
     @staticmethod
-    def _count(pivot, counts, doubtful, root):
+    def _count(pivot, counts, doubtful, sign, logdet, root):
         finite = np.isfinite(pivot).all(axis=(2, 3))
         doubtful |= ~finite.all(axis=1)  # downstream of an exactly singular pivot
         eig = np.linalg.eigvalsh(np.where(finite[..., None, None], pivot.real, 0.0))
         counts += np.sum(eig < 0, axis=(1, 2))
+        # det D(Ω) is the product of the pivot determinants (a polynomial in Ω²).
+        with np.errstate(divide="ignore"):
+            sign *= np.prod(np.sign(eig), axis=(1, 2))
+            logdet += np.sum(np.log(np.abs(eig)), axis=(1, 2))
         if not root:
             size = np.abs(eig).max(axis=2)
             doubtful |= (np.abs(eig).min(axis=2) <= _COUNT_PIVOT_TOL * size).any(axis=1)
@@ -395,7 +411,7 @@ class RiccatiSolver:
         position = {n: i for i, n in enumerate(plan.names)}
         wanted_positions = np.array([position[n] for n in wanted])
         nrhs = len(columns) if loads is None else loads.shape[-1]
-        chunk = self._chunk_size(plan, len(wanted_positions), nrhs)
+        chunk = self._chunk_size(plan, len(plan.kept_positions(wanted_positions)) + 1, nrhs)
         out = np.zeros((len(omega), len(wanted), 6, nrhs), complex)
         worst = np.zeros(len(omega))
         worst_position = np.zeros(len(omega), dtype=int)
@@ -424,12 +440,30 @@ class RiccatiSolver:
         return out
 
     @staticmethod
-    def _chunk_size(plan, nwanted, nrhs) -> int:
-        per_frequency = 16 * 6 * (6 + max(nrhs, 1)) * (10 * plan.max_width + len(plan.names)
-                                                       + nwanted)
+    def _chunk_size(plan, nkept, nrhs) -> int:
+        """Frequencies per chunk: about ten level-wide temporaries plus the kept gains."""
+        per_frequency = 16 * 6 * (6 + max(nrhs, 1)) * (10 * plan.max_width + 2 * nkept)
         return int(max(16, _CHUNK_BYTES // per_frequency))
 
     # -- mode counting -------------------------------------------------------
+
+    def determinant(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Sign and log|det| of the undamped dynamic stiffness D(Ω), base fixed.
+
+        det D is the product of the Riccati pivots' determinants; it changes
+        sign only at natural frequencies of odd multiplicity.
+        """
+        omega = np.asarray(omega, dtype=float)
+        sign, logdet = np.ones(len(omega)), np.zeros(len(omega))
+        for plan in self.forest:
+            chunk = self._chunk_size(plan, 0, 1)
+            for start in range(0, len(omega), chunk):
+                s = slice(start, start + chunk)
+                (tree_sign, tree_log), *_ = plan.sweep(omega[s], [], None, False,
+                                                      np.array([], int), count=True)
+                sign[s] *= tree_sign
+                logdet[s] += tree_log
+        return sign, logdet
 
     def mode_count(self, omega: np.ndarray) -> np.ndarray:
         """Number of undamped natural frequencies below each ``omega`` (base fixed).
@@ -444,7 +478,7 @@ class RiccatiSolver:
         count = np.zeros(len(omega), dtype=int)
         shifts = (0.0, 3e-14, -5e-14, 8e-14)
         for plan in self.forest:
-            chunk = self._chunk_size(plan, 1, 1)
+            chunk = self._chunk_size(plan, 0, 1)
             pending = np.arange(len(omega))
             for attempt, shift in enumerate(shifts):
                 trial = omega[pending] * (1 + shift)
