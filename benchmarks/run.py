@@ -1,5 +1,7 @@
 """Benchmark: MSTMM against Newton–Euler solvers, all measured in one run.
 
+"time / mstmm time" > 1 means MSTMM is faster.
+
     python benchmarks/run.py            # full table (several minutes)
     python benchmarks/run.py --quick    # smaller cases, for a smoke run
 
@@ -134,7 +136,10 @@ def case_b(sizes, nf=1000):
             t_m, mem_m, h = measure(lambda: model.frf(f, "base.y", response), repeats)
             sparse = mstmm.solvers.NewtonEulerModel(model.spec)
             t_s, mem_s, h_s = measure(lambda: sparse_newton_euler(sparse, omega, dof), 1)
-            scale = np.abs(h_s)
+            # Double-precision Newton–Euler cannot resolve the tip responses of long chains
+            # at high frequency (they fall to 1e-100; a 40-digit solve shows MSTMM right
+            # there): errors are relative to |H| floored at 1e-4 of the peak.
+            scale = np.maximum(np.abs(h_s), 1e-4 * np.abs(h_s).max())
             err = lambda x: float(np.max(np.abs(x - h_s) / scale))  # noqa: E731
             row(case, "mstmm", t_m, mem_m, t_m, err(h), "error vs sparse NE")
             row(case, "NE sparse LU per frequency", t_s, mem_s, t_m)

@@ -153,3 +153,17 @@ def test_installed_command_prints_no_traceback(tmp_path):
                           capture_output=True, text=True)
     assert proc.returncode == 1
     assert "Traceback" not in proc.stderr and "bodies.gyro.mass" in proc.stderr
+
+
+def test_parallel_three_value_springs_are_a_valid_isolator_set(tmp_path):
+    """Each 3-value spring alone is singular; four of them in parallel restrain the body."""
+    springs = "".join(
+        f'\n[joints.iso{i}]\nconnects = ["platform", "base"]\nat = [{x}, 0.06, {z}]\n'
+        f"stiffness = [3e4, 1e5, 3e4]\n" for i, (x, z) in enumerate(
+            ((0.05, 0.04), (-0.05, 0.04), (0.0, -0.05), (0.04, -0.05))))
+    text = VALID[:VALID.index("[joints.isolators]")] + springs
+    result = run(["modes", str(write(tmp_path, text)), "--max-hz", "1000", "--json"])
+    assert result.exit_code == 0, result.output
+    result = run(["frf", str(write(tmp_path, text)), "--response", "platform.y", "--freq",
+                  "1:500:20", "--method", "mstmm-plain"])
+    assert result.exit_code == 1 and "use method='mstmm'" in result.output

@@ -14,7 +14,7 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from . import METHODS, Model, load
+from . import METHODS, load
 from .errors import MstmmError
 from .frequency import Frequency
 

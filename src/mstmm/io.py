@@ -6,7 +6,7 @@ import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["atomic_write_bytes", "atomic_write_text"]
+__all__ = ["atomic_write_bytes", "atomic_write_text", "write_csv"]
 
 
 def atomic_write_bytes(path: str | Path, data: bytes) -> None:
@@ -28,3 +28,14 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> None:
 def atomic_write_text(path: str | Path, text: str) -> None:
     """Text version of :func:`atomic_write_bytes` (UTF-8)."""
     atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def write_csv(path: str | Path, header: list[str], columns) -> None:
+    """Write columns (1-D or 2-D arrays, stacked side by side) as CSV, atomically.
+
+    Floats are written with ``repr`` so that they read back bit for bit.
+    """
+    import numpy as np
+    rows = np.column_stack(columns)
+    lines = [",".join(header)] + [",".join(repr(float(v)) for v in row) for row in rows]
+    atomic_write_text(path, "\n".join(lines) + "\n")

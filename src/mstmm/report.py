@@ -21,7 +21,7 @@ from .api import Model
 from .environments import RandomSpectrum, SineInput
 from .errors import SelectionError
 from .frequency import Frequency
-from .io import atomic_write_text
+from .io import atomic_write_text, write_csv
 from .model import BASE, scale_joint
 from .topology import build_forest
 
@@ -70,13 +70,6 @@ def _png(fig) -> str:
     return base64.b64encode(buffer.getvalue()).decode("ascii")
 
 
-def _csv(path: Path, header: list[str], columns: list[np.ndarray]) -> str:
-    rows = np.column_stack(columns)
-    atomic_write_text(path, ",".join(header) + "\n" + "\n".join(
-        ",".join(repr(float(v)) for v in row) for row in rows) + "\n")
-    return path.name
-
-
 def _dominant_motion(shape: np.ndarray, bodies, mass) -> str:
     energy = np.einsum("bi,bij,bj->bi", shape, mass, shape)
     b, d = np.unravel_index(np.argmax(energy), energy.shape)
@@ -111,7 +104,7 @@ def write_report(model: Model, spectrum: RandomSpectrum, output: str | Path,
 
     def figure(title: str, fig, csv_name: str, header, columns, caption: str = "") -> None:
         path = Path(f"{stem}-{csv_name}.csv")
-        _csv(path, header, columns)
+        write_csv(path, header, columns)
         written.append(path)
         sections.append(f"<h2>{html.escape(title)}</h2><img src='data:image/png;base64,"
                         f"{_png(fig)}' alt='{html.escape(title)}'><p class='caption'>"
@@ -127,7 +120,7 @@ def write_report(model: Model, spectrum: RandomSpectrum, output: str | Path,
         f"<td>{html.escape(_dominant_motion(s, bodies, mass))}</td></tr>"
         for i, (f, r, s) in enumerate(zip(modes.frequencies_hz, reference_hz, modes.shapes)))
     path = Path(f"{stem}-modes.csv")
-    _csv(path, ["mode", "frequency_hz", "newton_euler_hz"],
+    write_csv(path, ["mode", "frequency_hz", "newton_euler_hz"],
          [np.arange(1, len(modes.frequencies_hz) + 1), modes.frequencies_hz, reference_hz])
     written.append(path)
     mode_table = (f"<h2>Natural frequencies below {settings.modes_max_hz:g} Hz (base fixed, "

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -10,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from .frequency import Frequency
-from .io import atomic_write_text
+from .io import write_csv
 
 __all__ = ["FrequencyResponse"]
 
@@ -56,25 +55,13 @@ class FrequencyResponse:
     def to_csv(self, path: str | Path) -> None:
         """Write frequency, then re, im, magnitude and phase (deg) of each response."""
         header = ["frequency_hz"]
-        for name in self.responses:
+        columns = [self.frequency.hz]
+        for name, v in zip(self.responses, self.values.T):
             header += [f"{name}.re", f"{name}.im", f"{name}.abs", f"{name}.phase_deg"]
-        rows = [header]
-        for f, row in zip(self.frequency.hz, self.values):
-            line = [repr(float(f))]
-            for v in row:
-                line += [repr(v.real), repr(v.imag), repr(abs(v)),
-                         repr(float(np.degrees(np.angle(v))))]
-            rows.append(line)
-        atomic_write_text(path, _csv_text(rows))
+            columns += [v.real, v.imag, np.abs(v), np.degrees(np.angle(v))]
+        write_csv(path, header, columns)
 
     def plot(self, ax=None, label: str | None = None):
         """Magnitude (log) and phase on two stacked axes; returns the figure."""
         from .plots import plot_frequency_response
         return plot_frequency_response([self], ax=ax, labels=[label] if label else None)
-
-
-def _csv_text(rows) -> str:
-    import io
-    buffer = io.StringIO()
-    csv.writer(buffer, lineterminator="\n").writerows(rows)
-    return buffer.getvalue()

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Mapping
 
-from .elements import IsolatorGroup, static_stiffness_is_singular
+from .elements import IsolatorGroup
 from .errors import ModelError
 from .model.spec import BASE, Joint, ModelSpec
 
@@ -76,16 +76,10 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
     Raises
     ------
     ModelError
-        For a singular joint, a closed loop among bodies, or a body with no
-        path to the base.
+        For a closed loop among bodies, or a body with no path to the base.
+        (Statically unrestrained motions are found by the solver, which sees
+        all the joints acting together.)
     """
-    for joint in spec.joints:
-        if static_stiffness_is_singular(hinge_element((joint,)).stiffness):
-            raise ModelError(
-                "the joint's 6x6 stiffness is singular, so it leaves a motion unrestrained "
-                "(e.g. mounts on one line, or a single 3-value spring, with no rotational "
-                "stiffness); add non-collinear mounts or rotational stiffness",
-                f"joints.{joint.name}")
     pair_joints: dict[frozenset[str], list[Joint]] = defaultdict(list)
     base_joints: dict[str, list[Joint]] = defaultdict(list)
     for joint in spec.joints:

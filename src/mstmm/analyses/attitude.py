@@ -46,7 +46,7 @@ import numpy as np
 
 from ..environments import RandomSpectrum, SineInput
 from ..errors import SelectionError
-from ..io import atomic_write_text
+from ..io import write_csv
 from .random import SupportsFrf, analysis_grid, input_scale, integrate_psd
 
 __all__ = ["ALGORITHMS", "AttitudeRandomResult", "AttitudeSineResult", "DEG_PER_H",
@@ -145,9 +145,7 @@ class AttitudeSineResult:
             cols += [self.sculling_rate, self.velocity_error_rate]
             header += [f"sculling_{a}_m_per_s2" for a in "xyz"]
             header += [f"velocity_error_{a}_m_per_s2" for a in "xyz"]
-        rows = np.column_stack(cols)
-        atomic_write_text(path, ",".join(header) + "\n" + "\n".join(
-            ",".join(repr(float(v)) for v in row) for row in rows) + "\n")
+        write_csv(path, header, cols)
 
     def plot(self, ax=None, natural_frequencies_hz=None):
         from ..plots import plot_attitude_sine
@@ -188,9 +186,7 @@ class AttitudeRandomResult:
 
     def to_csv(self, path) -> None:
         header = ["frequency_hz"] + [f"error_density_{a}_deg_per_h_per_hz" for a in "xyz"]
-        rows = np.column_stack([self.frequency_hz, self.error_rate_density * DEG_PER_H])
-        atomic_write_text(path, ",".join(header) + "\n" + "\n".join(
-            ",".join(repr(float(v)) for v in row) for row in rows) + "\n")
+        write_csv(path, header, [self.frequency_hz, self.error_rate_density * DEG_PER_H])
 
 
 def _rotations(model, freq, excite, body, method):

@@ -20,7 +20,7 @@ import scipy.integrate
 from ..environments import RandomSpectrum
 from ..errors import SelectionError
 from ..frequency import Frequency
-from ..io import atomic_write_text
+from ..io import write_csv
 from .frf import QUANTITIES
 from .selection import parse_excitation
 
@@ -155,9 +155,7 @@ class RandomResponse:
     def to_csv(self, path) -> None:
         header = ["frequency_hz", *[f"input_{n}" for n in self.inputs],
                   *[f"{n}_psd" for n in self.responses]]
-        rows = np.column_stack([self.frequency.hz, self.input_psd, self.output_psd])
-        atomic_write_text(path, ",".join(header) + "\n" + "\n".join(
-            ",".join(repr(float(v)) for v in row) for row in rows) + "\n")
+        write_csv(path, header, [self.frequency.hz, self.input_psd, self.output_psd])
 
     def plot(self, ax=None):
         from ..plots import plot_random_response

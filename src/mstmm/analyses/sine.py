@@ -9,8 +9,7 @@ from typing import Sequence
 import numpy as np
 
 from ..environments import SineInput
-from ..io import atomic_write_text
-from .frf import QUANTITIES
+from ..io import write_csv
 from .random import STANDARD_GRAVITY, SupportsFrf
 
 __all__ = ["SineResponse", "sine_response"]
@@ -59,9 +58,7 @@ class SineResponse:
         cols = [self.frequency.hz]
         for i in range(len(self.responses)):
             cols += [self.amplitude[:, i], self.phase_deg[:, i]]
-        rows = np.column_stack(cols)
-        atomic_write_text(path, ",".join(header) + "\n" + "\n".join(
-            ",".join(repr(float(v)) for v in row) for row in rows) + "\n")
+        write_csv(path, header, cols)
 
     def plot(self, ax=None):
         from ..plots import plot_sine_response
@@ -91,6 +88,5 @@ def sine_response(model: SupportsFrf, sine: SineInput, responses: str | Sequence
         rot = name.split(".")[-1].startswith("r")
         units.append(("rad" if rot else "m") + {"displacement": "", "velocity": "/s",
                                                 "acceleration": "/s^2"}[quantity])
-    assert set(QUANTITIES) >= {quantity}
     return SineResponse(sine, amplitude, np.degrees(np.angle(ratio)), tuple(names), quantity,
                         tuple(units))

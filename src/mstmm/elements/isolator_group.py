@@ -97,15 +97,15 @@ class SpringDamper(IsolatorGroup):
         super().__init__([mount], reference=mount.at)
 
 
-def static_stiffness_is_singular(stiffness: np.ndarray, tol: float = 1e-10) -> bool:
-    """True when a joint's static 6x6 stiffness leaves a direction unrestrained.
+def static_stiffness_is_singular(stiffness: np.ndarray, tol: float = 1e-10) -> np.ndarray:
+    """True where a static 6x6 stiffness (..., 6, 6) leaves a direction unrestrained.
 
     The matrix is equilibrated by its diagonal first, so the test does not
     depend on units or on the size of the mount pattern.
     """
-    diag = np.diag(stiffness)
-    if np.any(diag <= 0):
-        return True
-    scale = 1 / np.sqrt(diag)
-    equilibrated = stiffness * scale[:, None] * scale[None, :]
-    return bool(np.linalg.eigvalsh(equilibrated)[0] < tol)
+    stiffness = np.asarray(stiffness).real
+    diag = np.diagonal(stiffness, axis1=-2, axis2=-1)
+    safe = np.where(diag > 0, diag, 1.0)
+    scale = 1 / np.sqrt(safe)
+    equilibrated = stiffness * scale[..., :, None] * scale[..., None, :]
+    return (np.linalg.eigvalsh(equilibrated)[..., 0] < tol) | np.any(diag <= 0, axis=-1)

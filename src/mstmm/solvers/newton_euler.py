@@ -122,11 +122,13 @@ class NewtonEulerModel:
                       refine: int = 2) -> np.ndarray:
         """Centroid motion per unit base motion, shape (nf, nbodies, 6, 6).
 
-        One batched dense solve.  The motion is split as x = x_rigid + y,
-        where x_rigid follows the base rigidly and strains no mount, so
-        (K + iΩC) x_rigid = (K_b + iΩC_b) w exactly and
-        (K − Ω²M + iΩC) y = Ω² M x_rigid.  Solving for y instead of x keeps
-        full relative precision at low frequency, where x − x_rigid is tiny.
+        One batched dense solve.  Below the modes the motion is split as
+        x = x_rigid + y, where x_rigid follows the base rigidly and strains no
+        mount, so (K + iΩC) x_rigid = (K_b + iΩC_b) w exactly and
+        (K − Ω²M + iΩC) y = Ω² M x_rigid: solving for y keeps full relative
+        precision at low frequency, where x − x_rigid is tiny.  Above them
+        (Ω²‖M‖ > ‖K‖) x itself is solved for, since there x → 0 and
+        x_rigid + y would cancel.
 
         ``refine`` steps of iterative refinement with residuals in extended
         precision make small components accurate to their own size, not only
@@ -140,7 +142,11 @@ class NewtonEulerModel:
             dynamic = self.dynamic_stiffness(omega, damped) - w2 * self.mass
         else:
             dynamic = self.stiffness - w2 * self.mass + 1j * w * self.damping
-        rhs = w2 * (self.mass @ self.rigid_motion)
+        relative = self._relative(omega)[:, None, None]
+        rigid = self.rigid_motion
+        # Rigid motion strains no mount: (K_b + iΩC_b) w = (D + Ω²M) x_rigid.
+        inertia = w2 * (self.mass @ rigid)
+        rhs = np.where(relative, inertia, dynamic @ rigid + inertia)
         y = np.linalg.solve(dynamic, rhs)
         if refine:
             wide = dynamic.astype(np.clongdouble)
@@ -149,7 +155,14 @@ class NewtonEulerModel:
                 residual = rhs_wide - wide @ y.astype(np.clongdouble)
                 y = (y.astype(np.clongdouble)
                      + np.linalg.solve(dynamic, residual.astype(complex))).astype(complex)
-        return (self.rigid_motion + y).reshape(len(omega), -1, 6, 6)
+        x = np.where(relative, rigid + y, y)
+        return x.reshape(len(omega), -1, 6, 6)
+
+    def _relative(self, omega: np.ndarray) -> np.ndarray:
+        """Where to solve for the motion relative to the rigid base motion (below the modes)."""
+        ratio = scipy.sparse.linalg.norm(self.sparse_mass) / scipy.sparse.linalg.norm(
+            self.sparse_stiffness)
+        return omega**2 * ratio < 1.0
 
     def dynamic_stiffness(self, omega: np.ndarray, damped: bool = True) -> np.ndarray:
         """K(Ω)(1 + iη(Ω)) + iΩC assembled mount by mount, shape (nf, 6n, 6n)."""
@@ -167,6 +180,7 @@ class NewtonEulerModel:
         rigid = self.rigid_motion[:, column]
         dofs = np.arange(len(rigid)) if dofs is None else np.asarray(dofs)
         out = np.empty((len(omega), len(dofs)), complex)
+        relative = self._relative(omega)
         for i, w in enumerate(omega):
             if self.frequency_dependent:
                 coefficients = self._coefficients(np.array([w]), True)[0]
@@ -174,8 +188,10 @@ class NewtonEulerModel:
             else:
                 dynamic = self.sparse_stiffness + 1j * w * self.sparse_damping
             dynamic = (dynamic - w**2 * self.sparse_mass).tocsc()
-            y = scipy.sparse.linalg.splu(dynamic).solve(w**2 * (self.sparse_mass @ rigid) + 0j)
-            out[i] = rigid[dofs] + y[dofs]
+            inertia = w**2 * (self.sparse_mass @ rigid)
+            rhs = inertia if relative[i] else dynamic @ rigid + inertia
+            y = scipy.sparse.linalg.splu(dynamic).solve(rhs + 0j)
+            out[i] = (rigid[dofs] + y[dofs]) if relative[i] else y[dofs]
         return out
 
     @cached_property

@@ -32,7 +32,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..elements import RigidBody, point_map
+from ..elements import RigidBody, point_map, static_stiffness_is_singular
+from ..errors import SolverError
 from ..model.spec import ModelSpec
 from ..topology import Tree, build_forest
 
@@ -58,6 +59,13 @@ class PlainSolver:
         self.spec = spec
         self.forest = build_forest(spec, root)
         self.body_index = {name: i for i, name in enumerate(spec.bodies)}
+        for tree in self.forest:
+            for hinge in [*tree.hinge.values(), *sum(tree.base_hinges.values(), ())]:
+                if static_stiffness_is_singular(hinge.stiffness):
+                    raise SolverError(
+                        "method 'mstmm-plain' inverts every joint's stiffness, and the joint "
+                        f"at {np.round(hinge.reference, 6).tolist()} (mounts: "
+                        f"{len(hinge.mounts)}) is singular on its own; use method='mstmm'")
 
     def order(self) -> list[int]:
         """Order of the overall transfer equation U_sub of each tree."""

@@ -53,7 +53,8 @@ from typing import Sequence
 
 import numpy as np
 
-from ..elements import inverse_point_map, point_map
+from ..elements import inverse_point_map, point_map, static_stiffness_is_singular
+from ..errors import ModelError
 from ..model.spec import ModelSpec
 from ..topology import Tree, build_forest
 
@@ -196,7 +197,7 @@ class _Plan:
                 p = self.parent[p]
         return np.array(sorted(keep), dtype=int)
 
-    def sweep(self, omega, columns, loads, damped, wanted, count=False):
+    def sweep(self, omega, columns, loads, damped, wanted, count=False, static_pivots=False):
         """One chunk: tip-to-root sweep, then back-substitution to ``wanted`` positions.
 
         Returns (motion (nf, nwanted, 6, nrhs), worst transmissibility (nf,),
@@ -217,6 +218,7 @@ class _Plan:
         logdet = np.zeros(nf) if count else None
         sign = np.ones(nf) if count else None
         root_motion = None
+        collected = []
         for k, level in enumerate(self.levels):
             nl = len(level.positions)
             real = (lambda m: m) if damped else np.real  # undamped: drop loss factors too
@@ -242,6 +244,8 @@ class _Plan:
                 if nrhs and loads is None:
                     g[:, slot] += (lever.T @ z @ lever_base)[..., columns]
             if level.is_root:
+                if static_pivots:
+                    return collected + [(len(self.names) - 1, a[:, 0].real)]
                 if count:
                     self._count(a, counts, doubtful, sign, logdet, root=True)
                 else:
@@ -260,8 +264,10 @@ class _Plan:
                 coupling[:, slot] = to_point.T @ z @ parent_to_point
             if count:
                 self._count(pivot, counts, doubtful, sign, logdet, root=False)
+            if static_pivots:
+                collected += [(p, pivot[:, slot].real) for slot, p in enumerate(level.positions)]
             y, singular = _solve(pivot, np.concatenate([coupling, g], axis=-1))
-            y_q, y_g = y[..., :6], y[..., 6:]
+            y_q = y[..., :6]
             measure = np.where(singular, np.inf, (np.abs(y_q) * self.scale).max(axis=(2, 3)))
             best = np.argmax(measure, axis=1)
             measure = measure[np.arange(nf), best]
@@ -341,6 +347,33 @@ class RiccatiSolver:
         self.frequency_dependent = any(h.frequency_dependent for t in trees
                                        for h in [*t.hinge.values(),
                                                  *sum(t.base_hinges.values(), ())])
+        for plan in self.forest:
+            self._check_statically_restrained(plan)
+
+    def _check_statically_restrained(self, plan: _Plan) -> None:
+        """Every pivot of the static (Ω = 0) elimination must be positive definite, which is
+        the case exactly when the global stiffness K is (Sylvester).  A singular pivot names
+        the subtree left free to move by the joints that hold it."""
+        pivots = plan.sweep(np.zeros(1), [], None, False, np.array([], int),
+                            static_pivots=True)
+        for position, pivot in pivots:
+            if not static_stiffness_is_singular(pivot[0]):
+                continue
+            tree = plan.tree
+            body = plan.names[position]
+            subtree, stack = [], [body]
+            while stack:
+                b = stack.pop()
+                subtree.append(b)
+                stack.extend(tree.children[b])
+            names = [j.name for j in self.spec.joints
+                     if (set(j.connects) & set(subtree)) and not set(j.connects) <= set(subtree)]
+            raise ModelError(
+                f"the static stiffness of joints {', '.join(names)} is singular: it leaves "
+                f"{', '.join(sorted(subtree))} free to move (a zero-frequency mechanism: e.g. "
+                "mounts on one line, or 3-value springs, with no rotational stiffness); add "
+                "non-collinear mounts or rotational stiffness",
+                f"joints.{names[0]}" if len(names) == 1 else "joints")
 
     def _plan(self, tree: Tree) -> _Plan:
         return _Plan(tree, self.spec, self.body_index, self.length_scale)
