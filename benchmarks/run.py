@@ -155,9 +155,14 @@ def case_b(sizes, nf=1000):
                     "extrapolated from 2 frequencies")
             else:
                 row(case, "NE dense", float("nan"), float("nan"), note=f"{(6 * n) ** 2 * 16 / 2**30:.0f} GiB per matrix: does not fit")
-            if make is chain:
-                t_p, mem_p, h_p = measure(lambda: plain_frf(model, f, response), 1)
-                row(case, "mstmm-plain (paper)", t_p, mem_p, t_m, err(h_p), "error vs sparse NE")
+            if make is chain and n <= 1000:
+                try:
+                    t_p, mem_p, h_p = measure(lambda: plain_frf(model, f, response), 1)
+                    row(case, "mstmm-plain (paper)", t_p, mem_p, t_m, err(h_p),
+                        "error vs sparse NE")
+                except mstmm.SolverError as exc:
+                    row(case, "mstmm-plain (paper)", float("nan"), float("nan"),
+                        note=f"refused: {str(exc)[:60]}...")
 
 
 def case_c(large):

@@ -41,3 +41,16 @@ def test_plain_form_is_accurate_at_low_frequency_on_the_same_chain():
     excess = (np.abs(model.base_response(f, method="mstmm-plain") - reference)
               - 1e-8 * np.abs(reference) - 1e-12)
     assert excess.max() <= 0
+
+
+def test_plain_form_refuses_to_return_overflowed_products():
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).parents[2] / "benchmarks"))
+    from models import chain
+
+    from mstmm.errors import SolverError
+    model = mstmm.Model.from_dict(chain(1000))
+    with pytest.raises(SolverError, match="overflow.*use method='mstmm'"):
+        model.frf([1500.0], "base.y", "b999.y", method="mstmm-plain")
+    assert np.isfinite(model.frf([1500.0], "base.y", "b999.y")).all()

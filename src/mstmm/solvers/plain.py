@@ -77,7 +77,14 @@ class PlainSolver:
         omega = np.asarray(omega, dtype=float)
         out = np.zeros((len(omega), len(self.spec.bodies), 6, 6), complex)
         for tree in self.forest:
-            equations, main_inputs, nunknown = self._deduce(tree, omega, damped)
+            with np.errstate(over="ignore", invalid="ignore"):
+                equations, main_inputs, nunknown = self._deduce(tree, omega, damped)
+            bad = ~np.isfinite(equations).all(axis=(1, 2))
+            if bad.any():
+                raise SolverError(
+                    f"the plain transfer-matrix products overflow at {bad.sum()} of "
+                    f"{len(omega)} frequencies (from {omega[bad].min() / (2 * np.pi):.4g} Hz) "
+                    f"on this {tree.depth}-deep tree; use method='mstmm', the stable form")
             unknowns = np.linalg.solve(equations[:, :, :nunknown], -equations[:, :, nunknown:])
             augmented = np.concatenate(
                 [unknowns, np.broadcast_to(np.eye(6), (len(omega), 6, 6))], axis=1)

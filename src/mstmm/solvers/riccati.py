@@ -201,7 +201,10 @@ class _Plan:
         """One chunk: tip-to-root sweep, then back-substitution to ``wanted`` positions.
 
         Returns (motion (nf, nwanted, 6, nrhs), worst transmissibility (nf,),
-        position where it occurs (nf,), mode count (nf,) or None, doubtful (nf,) or None).
+        position where it occurs (nf,), None, None).  With ``count`` the first
+        item is (sign, log|det|) of D(Ω) and the last two are the mode count
+        and the doubtful-count mask; with ``static_pivots`` it returns the
+        list of (position, real pivot) instead.
         """
         nf = len(omega)
         w = (omega if damped else np.zeros_like(omega))[:, None, None, None]
