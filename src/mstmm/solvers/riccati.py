@@ -347,9 +347,6 @@ class RiccatiSolver:
         self._plans: dict[str, _Plan] = {}
         for plan in self.forest:
             self._plans[plan.tree.root] = plan
-        self.frequency_dependent = any(h.frequency_dependent for t in trees
-                                       for h in [*t.hinge.values(),
-                                                 *sum(t.base_hinges.values(), ())])
         for plan in self.forest:
             self._check_statically_restrained(plan)
 
