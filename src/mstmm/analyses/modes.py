@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
+import scipy.linalg
 import scipy.optimize
 
 from ..solvers import PlainSolver, RiccatiSolver
@@ -205,18 +206,10 @@ def _apply_inverse(solver, sigma, mass, basis):
 
 def _m_orthonormal(basis, mass):
     flat = basis.reshape(-1, basis.shape[-1])
-    m_flat = _block_diag(mass)
+    m_flat = scipy.linalg.block_diag(*mass)
     gram = flat.T @ m_flat @ flat
     factor = np.linalg.cholesky(0.5 * (gram + gram.T))
     return np.linalg.solve(factor, flat.T).T.reshape(basis.shape)
-
-
-def _block_diag(mass):
-    n = mass.shape[0]
-    out = np.zeros((6 * n, 6 * n))
-    for b in range(n):
-        out[6 * b:6 * b + 6, 6 * b:6 * b + 6] = mass[b]
-    return out
 
 
 def scan_natural_frequencies(solver: PlainSolver, omega_max: float, npoints: int = 4000,

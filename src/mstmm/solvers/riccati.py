@@ -222,9 +222,9 @@ class _Plan:
         sign = np.ones(nf) if count else None
         root_motion = None
         collected = []
+        real = (lambda m: m) if damped else np.real  # undamped: drop loss factors too
         for k, level in enumerate(self.levels):
             nl = len(level.positions)
-            real = (lambda m: m) if damped else np.real  # undamped: drop loss factors too
             # Assemble real and imaginary parts separately: fewer complex temporaries.
             a = np.empty((nf, nl, 6, 6), complex)
             a.real = level.base_a.real - w2 * level.mass
