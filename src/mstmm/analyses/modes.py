@@ -22,7 +22,7 @@ import scipy.optimize
 
 from ..solvers import PlainSolver, RiccatiSolver
 
-__all__ = ["ModeShapes", "bisect_natural_frequencies", "mode_shapes_by_inverse_iteration",
+__all__ = ["ModeShapes", "bisect_design_natural_frequencies", "bisect_natural_frequencies", "mode_shapes_by_inverse_iteration",
            "scan_natural_frequencies"]
 
 
@@ -82,34 +82,83 @@ def bisect_natural_frequencies(count: Callable[[np.ndarray], np.ndarray], omega_
     >>> bisect_natural_frequencies(counter, 4.0).round(12).tolist()
     [1.0, 2.0, 2.0]
     """
-    total = int(count(np.array([omega_max]))[0])
-    lo, hi = np.array([0.0]), np.array([float(omega_max)])
-    n_lo, n_hi = np.array([0]), np.array([total])
-    roots: list[np.ndarray] = []
-    while lo.size:
-        narrow = (hi - lo) <= rtol * hi
-        roots.append(np.repeat(0.5 * (lo[narrow] + hi[narrow]), (n_hi - n_lo)[narrow]))
-        lo, hi, n_lo, n_hi = lo[~narrow], hi[~narrow], n_lo[~narrow], n_hi[~narrow]
+    roots, _ = bisect_design_natural_frequencies(
+        lambda w, owner: count(w), np.array([float(omega_max)]), rtol,
+        None if determinant is None else (lambda w, owner: determinant(w)))
+    return roots
+
+
+def bisect_design_natural_frequencies(count: Callable, omega_max: np.ndarray,
+                                      rtol: float = 1e-13, determinant: Callable | None = None,
+                                      first: int | None = None
+                                      ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`bisect_natural_frequencies` for several designs at once.
+
+    Every bracket of every design is refined in the same vectorised call, so
+    the Python overhead is paid once per iteration, not once per design.
+
+    Parameters
+    ----------
+    count, determinant : callable
+        ``count(omega, owner)`` and ``determinant(omega, owner)``, where
+        ``owner[k]`` is the design of trial frequency ``omega[k]``.
+    omega_max : ndarray, shape (ndesign,)
+        Upper limit of each design, rad/s.
+    first : int, optional
+        Keep only the lowest ``first`` roots of each design.
+
+    Returns
+    -------
+    roots, owners : ndarray
+        Roots with multiplicity, sorted by (owner, root).
+
+    Examples
+    --------
+    >>> roots = np.array([[1.0, 2.0, 3.0], [0.5, 0.6, 9.0]])
+    >>> counter = lambda w, o: np.sum(roots[o] < w[:, None], axis=1)
+    >>> r, o = bisect_design_natural_frequencies(counter, np.array([5.0, 5.0]), first=2)
+    >>> r.round(12).tolist(), o.tolist()
+    ([1.0, 2.0, 0.5, 0.6], [0, 0, 1, 1])
+    """
+    hi = np.asarray(omega_max, dtype=float)
+    owner = np.arange(len(hi))
+    n_hi = count(hi, owner).astype(int)
+    lo, n_lo = np.zeros(len(hi)), np.zeros(len(hi), dtype=int)
+    cap = np.iinfo(np.int64).max if first is None else int(first)
+    found: list[tuple[np.ndarray, np.ndarray]] = []
+
+    def emit(where, values):
+        k = np.maximum(np.minimum(n_hi[where], cap) - n_lo[where], 0)
+        found.append((np.repeat(values, k), np.repeat(owner[where], k)))
+
+    keep = n_hi > n_lo
+    while True:
+        lo, hi, n_lo, n_hi, owner = lo[keep], hi[keep], n_lo[keep], n_hi[keep], owner[keep]
         if not lo.size:
             break
+        narrow = (hi - lo) <= rtol * hi
+        emit(narrow, 0.5 * (lo[narrow] + hi[narrow]))
         # The other factors of det D vary little across a narrow bracket, which
         # is what false position needs; wide brackets keep bisecting.
-        single = ((n_hi - n_lo) == 1) & ((hi - lo) <= 1e-3 * hi)
+        single = ((n_hi - n_lo) == 1) & ((hi - lo) <= 1e-3 * hi) & ~narrow
         if determinant is not None and single.any():
-            roots.append(_illinois(determinant, lo[single], hi[single], rtol))
-            lo, hi, n_lo, n_hi = lo[~single], hi[~single], n_lo[~single], n_hi[~single]
-            if not lo.size:
-                break
+            emit(single, _illinois(determinant, lo[single], hi[single], owner[single], rtol))
+        active = ~narrow & ~single if determinant is not None else ~narrow
+        lo, hi, n_lo, n_hi, owner = lo[active], hi[active], n_lo[active], n_hi[active], \
+            owner[active]
         mid = 0.5 * (lo + hi)
-        n_mid = np.clip(count(mid), n_lo, n_hi)
+        n_mid = np.clip(count(mid, owner), n_lo, n_hi)
         lo, hi = np.r_[lo, mid], np.r_[mid, hi]
         n_lo, n_hi = np.r_[n_lo, n_mid], np.r_[n_mid, n_hi]
-        keep = n_hi > n_lo
-        lo, hi, n_lo, n_hi = lo[keep], hi[keep], n_lo[keep], n_hi[keep]
-    return np.sort(np.concatenate(roots)) if roots else np.zeros(0)
+        owner = np.r_[owner, owner]
+        keep = (n_hi > n_lo) & (n_lo < cap)
+    roots = np.concatenate([r for r, _ in found]) if found else np.zeros(0)
+    owners = np.concatenate([o for _, o in found]) if found else np.zeros(0, dtype=int)
+    order = np.lexsort((roots, owners))
+    return roots[order], owners[order]
 
 
-def _illinois(determinant, lo, hi, rtol, max_iterations=100):
+def _illinois(determinant, lo, hi, owner, rtol, max_iterations=100):
     """Vectorised Illinois (modified regula falsi) on det D in λ = Ω², one root per bracket.
 
     With f = s·e^l the false-position weight f_a/(f_a − f_b) is
@@ -118,8 +167,8 @@ def _illinois(determinant, lo, hi, rtol, max_iterations=100):
     finite) take a bisection step instead.
     """
     a, b = lo**2, hi**2
-    sa, la = determinant(lo)
-    sb, lb = determinant(hi)
+    sa, la = determinant(lo, owner)
+    sb, lb = determinant(hi, owner)
     side = np.zeros(len(a), dtype=int)
     root = 0.5 * (lo + hi)
     active = np.ones(len(a), dtype=bool)
@@ -131,7 +180,7 @@ def _illinois(determinant, lo, hi, rtol, max_iterations=100):
         usable = np.isfinite(weight) & np.isfinite(la[i]) & np.isfinite(lb[i]) & (
             sa[i] * sb[i] < 0)
         c = np.where(usable, a[i] + weight * (b[i] - a[i]), 0.5 * (a[i] + b[i]))
-        sc, lc = determinant(np.sqrt(c))
+        sc, lc = determinant(np.sqrt(c), owner[i])
         root[i] = np.sqrt(c)
         left = sc * sa[i] > 0  # the root lies in (c, b)
         # Illinois: halve the retained end's weight when the same end is kept twice.

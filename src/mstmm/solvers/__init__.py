@@ -2,6 +2,6 @@
 
 from .newton_euler import NewtonEulerModel
 from .plain import PlainSolver
-from .riccati import RiccatiSolver
+from .riccati import DesignBatch, RiccatiSolver
 
-__all__ = ["NewtonEulerModel", "PlainSolver", "RiccatiSolver"]
+__all__ = ["DesignBatch", "NewtonEulerModel", "PlainSolver", "RiccatiSolver"]

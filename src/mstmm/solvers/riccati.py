@@ -58,7 +58,7 @@ from ..errors import ModelError
 from ..model.spec import ModelSpec
 from ..topology import Tree, build_forest
 
-__all__ = ["RiccatiSolver"]
+__all__ = ["DesignBatch", "RiccatiSolver"]
 
 #: Subtree transmissibility above which a frequency is re-solved with another root.
 _TRANSMISSIBILITY_LIMIT = 1e6
@@ -91,6 +91,11 @@ def _solve(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return x.reshape(b.shape), singular.reshape(a.shape[:-2])
 
 
+#: Frequency-independent arrays of a level; (nl, 6, 6) each, or (ndesign, nl, 6, 6) stacked.
+_CONSTANTS = ("mass", "base_a", "base_c", "force_a", "force_c", "pivot_a", "pivot_c",
+              "coupling_a", "coupling_c", "transfer_t")
+
+
 class _Level:
     """Bodies of equal height in one oriented tree, with their stacked constants."""
 
@@ -121,6 +126,16 @@ class _Level:
         sorted_parents = parents[self.order]
         self.starts = np.flatnonzero(np.r_[True, sorted_parents[1:] != sorted_parents[:-1]])
         self.parents = sorted_parents[self.starts]
+
+    @classmethod
+    def stacked(cls, levels: Sequence["_Level"]) -> "_Level":
+        """One level of several design variants: their constants on a new leading axis."""
+        out = object.__new__(cls)
+        out.__dict__.update(levels[0].__dict__)
+        for name in _CONSTANTS:
+            if hasattr(levels[0], name):
+                setattr(out, name, np.stack([getattr(level, name) for level in levels]))
+        return out
 
 
 class _Plan:
@@ -188,6 +203,20 @@ class _Plan:
             transfer=inverse_point_map(hinge.reference - body.centroid) @ parent_to_point)
         return step
 
+    @classmethod
+    def stacked(cls, plans: Sequence["_Plan"]) -> "_Plan":
+        """Plans of design variants with one topology, swept together (see ``members``)."""
+        if any(getattr(level, "tabulated", ()) or level.tabulated_base for plan in plans
+               for level in plan.levels):
+            raise ValueError("design variants with tabulated joints are solved one by one")
+        out = object.__new__(cls)
+        out.__dict__.update(plans[0].__dict__)
+        out.levels = [_Level.stacked(group) for group in zip(*(p.levels for p in plans))]
+        for level, first in zip(out.levels, plans[0].levels):
+            if hasattr(first, "destinations"):
+                level.destinations = first.destinations
+        return out
+
     def kept_positions(self, wanted: np.ndarray) -> np.ndarray:
         """Positions on the paths from the root to ``wanted`` (root excluded)."""
         keep = set()
@@ -197,8 +226,11 @@ class _Plan:
                 p = self.parent[p]
         return np.array(sorted(keep), dtype=int)
 
-    def sweep(self, omega, columns, loads, damped, wanted, count=False, static_pivots=False):
+    def sweep(self, omega, columns, loads, damped, wanted, count=False, static_pivots=False,
+              members=None):
         """One chunk: tip-to-root sweep, then back-substitution to ``wanted`` positions.
+
+        For a stacked plan, ``members[k]`` is the design variant of ``omega[k]``.
 
         Returns (motion (nf, nwanted, 6, nrhs), worst transmissibility (nf,),
         position where it occurs (nf,), None, None).  With ``count`` the first
@@ -223,22 +255,23 @@ class _Plan:
         root_motion = None
         collected = []
         real = (lambda m: m) if damped else np.real  # undamped: drop loss factors too
+        pick = (lambda m: m) if members is None else (lambda m: m[members])
         for k, level in enumerate(self.levels):
             nl = len(level.positions)
             # Assemble real and imaginary parts separately: fewer complex temporaries.
             a = np.empty((nf, nl, 6, 6), complex)
-            a.real = level.base_a.real - w2 * level.mass
-            a.imag = level.base_a.imag if damped else 0.0
+            a.real = pick(level.base_a.real) - w2 * pick(level.mass)
+            a.imag = pick(level.base_a.imag) if damped else 0.0
             if damped:
-                a.imag += w * level.base_c
+                a.imag += w * pick(level.base_c)
             if k in pending_a:
                 a = a + pending_a.pop(k)
             g = np.zeros((nf, nl, 6, nrhs), complex)
             if k in pending_g:
                 g = g + pending_g.pop(k)
             if nrhs and loads is None:
-                g = g + (real(level.force_a[..., columns])
-                         + 1j * w * level.force_c[..., columns])
+                g = g + (real(pick(level.force_a[..., columns]))
+                         + 1j * w * pick(level.force_c[..., columns]))
             elif nrhs:
                 g = g + loads[:, level.index]
             for slot, hinge, lever, lever_base in level.tabulated_base:
@@ -254,13 +287,13 @@ class _Plan:
                 else:
                     root_motion, _ = _solve(a[:, 0], g[:, 0])
                 break
-            pivot = a + real(level.pivot_a)
-            coupling = np.empty((nf,) + level.coupling_a.shape, complex)
-            coupling.real = level.coupling_a.real
-            coupling.imag = level.coupling_a.imag if damped else 0.0
+            pivot = a + real(pick(level.pivot_a))
+            coupling = np.empty(a.shape, complex)
+            coupling.real = pick(level.coupling_a.real)
+            coupling.imag = pick(level.coupling_a.imag) if damped else 0.0
             if damped:
-                pivot.imag += w * level.pivot_c
-                coupling.imag += w * level.coupling_c
+                pivot.imag += w * pick(level.pivot_c)
+                coupling.imag += w * pick(level.coupling_c)
             for slot, hinge, to_point, parent_to_point in level.tabulated:
                 z = real(hinge.impedance(omega))
                 pivot[:, slot] = a[:, slot] + to_point.T @ z @ to_point
@@ -277,7 +310,7 @@ class _Plan:
             larger = measure > worst
             worst[larger] = measure[larger]
             worst_position[larger] = level.positions[best[larger]]
-            added_a = level.transfer_t @ (a @ y_q)
+            added_a = pick(level.transfer_t) @ (a @ y_q)
             added_g = np.swapaxes(y_q, -1, -2) @ g
             sums_a = np.add.reduceat(added_a[:, level.order], level.starts, axis=1)
             sums_g = np.add.reduceat(added_g[:, level.order], level.starts, axis=1)
@@ -388,7 +421,8 @@ class RiccatiSolver:
 
     def base_response(self, omega: np.ndarray, damped: bool = True,
                       bodies: Sequence[str] | None = None,
-                      columns: Sequence[int] = tuple(range(6))) -> np.ndarray:
+                      columns: Sequence[int] = tuple(range(6)),
+                      members: np.ndarray | None = None) -> np.ndarray:
         """Centroid motion of bodies per unit base motion.
 
         Parameters
@@ -403,6 +437,8 @@ class RiccatiSolver:
             to the others are back-substituted.
         columns : sequence of int
             Base DOFs (0..5 for x..rz at the global origin) to excite.
+        members : ndarray of int, shape (nf,), optional
+            For a :class:`DesignBatch`, the design variant of each frequency.
 
         Returns
         -------
@@ -410,7 +446,7 @@ class RiccatiSolver:
             ``[f, b, i, j]``: DOF i of body b per unit motion of base DOF ``columns[j]``.
         """
         return self._solve(np.asarray(omega, dtype=float), bodies, list(columns), None, damped,
-                           reroot=True)
+                           reroot=True, members=members)
 
     def load_response(self, omega: np.ndarray, loads: np.ndarray, damped: bool = True,
                       reroot: bool = True) -> np.ndarray:
@@ -423,23 +459,23 @@ class RiccatiSolver:
         return self._solve(np.asarray(omega, dtype=float), None, [],
                            np.asarray(loads, complex), damped, reroot)
 
-    def _solve(self, omega, bodies, columns, loads, damped, reroot):
+    def _solve(self, omega, bodies, columns, loads, damped, reroot, members=None):
         names = list(self.spec.bodies) if bodies is None else list(bodies)
         nrhs = len(columns) if loads is None else loads.shape[-1]
         out = np.zeros((len(omega), len(names), 6, nrhs), complex)
         for plan in self.forest:
-            members = [i for i, n in enumerate(names) if n in plan.tree.parent
-                       or n == plan.tree.root]
-            if not members:
+            rows = [i for i, n in enumerate(names) if n in plan.tree.parent
+                    or n == plan.tree.root]
+            if not rows:
                 continue  # an independent tree with nothing asked of it
             if bodies is not None:
-                plan = self._rooted_at(names[members[0]])
-            wanted = [names[i] for i in members]
-            out[:, members] = self._solve_tree(plan, omega, wanted, columns, loads, damped,
-                                               3 if reroot else None)
+                plan = self._rooted_at(names[rows[0]])
+            wanted = [names[i] for i in rows]
+            out[:, rows] = self._solve_tree(plan, omega, wanted, columns, loads, damped,
+                                            3 if reroot else None, members)
         return out
 
-    def _solve_tree(self, plan, omega, wanted, columns, loads, damped, attempts):
+    def _solve_tree(self, plan, omega, wanted, columns, loads, damped, attempts, members=None):
         """Solve one tree; ``attempts`` re-rootings are left (None: do not check)."""
         position = {n: i for i, n in enumerate(plan.names)}
         wanted_positions = np.array([position[n] for n in wanted])
@@ -451,7 +487,8 @@ class RiccatiSolver:
         for start in range(0, len(omega), chunk):
             s = slice(start, start + chunk)
             motion, worst[s], worst_position[s], _, _ = plan.sweep(
-                omega[s], columns, None if loads is None else loads[s], damped, wanted_positions)
+                omega[s], columns, None if loads is None else loads[s], damped, wanted_positions,
+                members=_part(members, s))
             out[s] = motion
         bad = np.flatnonzero(worst > _TRANSMISSIBILITY_LIMIT)
         if bad.size == 0 or attempts is None:
@@ -469,7 +506,7 @@ class RiccatiSolver:
             other = self._rooted_at(plan.names[offending])
             out[sel] = self._solve_tree(other, omega[sel], wanted, columns,
                                         None if loads is None else loads[sel], damped,
-                                        attempts - 1)
+                                        attempts - 1, _part(members, sel))
         return out
 
     @staticmethod
@@ -480,7 +517,8 @@ class RiccatiSolver:
 
     # -- mode counting -------------------------------------------------------
 
-    def determinant(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def determinant(self, omega: np.ndarray, members: np.ndarray | None = None
+                    ) -> tuple[np.ndarray, np.ndarray]:
         """Sign and log|det| of the undamped dynamic stiffness D(Ω), base fixed.
 
         det D is the product of the Riccati pivots' determinants; it changes
@@ -493,12 +531,13 @@ class RiccatiSolver:
             for start in range(0, len(omega), chunk):
                 s = slice(start, start + chunk)
                 (tree_sign, tree_log), *_ = plan.sweep(omega[s], [], None, False,
-                                                      np.array([], int), count=True)
+                                                      np.array([], int), count=True,
+                                                      members=_part(members, s))
                 sign[s] *= tree_sign
                 logdet[s] += tree_log
         return sign, logdet
 
-    def mode_count(self, omega: np.ndarray) -> np.ndarray:
+    def mode_count(self, omega: np.ndarray, members: np.ndarray | None = None) -> np.ndarray:
         """Number of undamped natural frequencies below each ``omega`` (base fixed).
 
         Counts the negative eigenvalues of the 6x6 pivots of the undamped
@@ -515,12 +554,14 @@ class RiccatiSolver:
             pending = np.arange(len(omega))
             for attempt, shift in enumerate(shifts):
                 trial = omega[pending] * (1 + shift)
+                trial_members = _part(members, pending)
                 tree_count = np.zeros(len(trial), dtype=int)
                 doubtful = np.zeros(len(trial), dtype=bool)
                 for start in range(0, len(trial), chunk):
                     s = slice(start, start + chunk)
-                    *_, tree_count[s], doubtful[s] = plan.sweep(trial[s], [], None, False,
-                                                                np.array([], int), count=True)
+                    *_, tree_count[s], doubtful[s] = plan.sweep(
+                        trial[s], [], None, False, np.array([], int), count=True,
+                        members=_part(trial_members, s))
                 if attempt == len(shifts) - 1:
                     doubtful[:] = False  # accept the last try rather than loop forever
                 count[pending[~doubtful]] += tree_count[~doubtful]
@@ -540,6 +581,78 @@ class RiccatiSolver:
             _, w, *_ = plan.sweep(omega, [1], None, True, np.array([len(plan.names) - 1]))
             worst = np.maximum(worst, w)
         return worst
+
+
+class DesignBatch(RiccatiSolver):
+    """Design variants of one model, solved together with a leading design axis.
+
+    Variants share the topology (bodies, joints, what connects to what) and
+    differ in masses, inertias, positions and joint coefficients.  Every
+    sweep then runs over (variant, frequency) pairs at once, so a batch costs
+    about as much as one solve at ``len(solvers) * nf`` frequencies, not a
+    Python loop over variants.
+
+    Parameters
+    ----------
+    solvers : sequence of RiccatiSolver
+        One per variant (each already checked for static restraint).
+
+    Raises
+    ------
+    ValueError
+        If the variants differ in topology or use tabulated joints (those are
+        solved one by one by the caller).
+
+    Examples
+    --------
+    >>> import numpy as np, mstmm
+    >>> from mstmm.model.variants import scale_joint
+    >>> spec = mstmm.load(mstmm.example_path()).spec
+    >>> variants = [scale_joint(spec, "platform_isolators", stiffness=s) for s in (0.5, 1, 2)]
+    >>> batch = DesignBatch([RiccatiSolver(v) for v in variants])
+    >>> batch.design_response(2 * np.pi * np.array([10.0, 50.0]), ["platform"], [1]).shape
+    (3, 2, 1, 6, 1)
+    """
+
+    def __init__(self, solvers: Sequence[RiccatiSolver]) -> None:
+        first = solvers[0]
+        for other in solvers[1:]:
+            if (list(other.spec.bodies) != list(first.spec.bodies)
+                    or [(p.names, p.parent.tolist()) for p in other.forest]
+                    != [(p.names, p.parent.tolist()) for p in first.forest]):
+                raise ValueError("design variants must share one topology")
+        self.spec = first.spec
+        self.body_index = first.body_index
+        self.length_scale = first.length_scale
+        self.solvers = tuple(solvers)
+        self.forest = tuple(_Plan.stacked(group) for group in zip(*(s.forest for s in solvers)))
+        self._plans = {plan.tree.root: plan for plan in self.forest}
+
+    def __len__(self) -> int:
+        return len(self.solvers)
+
+    def _rooted_at(self, body: str) -> _Plan:
+        if body not in self._plans:
+            self._plans[body] = _Plan.stacked([s._rooted_at(body) for s in self.solvers])
+        return self._plans[body]
+
+    def design_response(self, omega: np.ndarray, bodies: Sequence[str] | None = None,
+                        columns: Sequence[int] = tuple(range(6)), damped: bool = True
+                        ) -> np.ndarray:
+        """:meth:`base_response` of every variant at the same frequencies.
+
+        Returns
+        -------
+        ndarray, shape (ndesign, nf, nbodies, 6, ncolumns)
+        """
+        omega = np.asarray(omega, dtype=float)
+        members = np.repeat(np.arange(len(self)), len(omega))
+        out = self.base_response(np.tile(omega, len(self)), damped, bodies, columns, members)
+        return out.reshape(len(self), len(omega), *out.shape[1:])
+
+
+def _part(members: np.ndarray | None, index) -> np.ndarray | None:
+    return None if members is None else members[index]
 
 
 def _hz_list(omega: np.ndarray, limit: int = 5) -> str:
