@@ -65,6 +65,15 @@ class Model:
                    else exc) from None
 
     @classmethod
+    def from_solver(cls, spec: ModelSpec, riccati: RiccatiSolver) -> "Model":
+        """A model whose MSTMM responses come from ``riccati`` (for example the part of a
+        design batch that belongs to ``spec``) instead of its own solver."""
+        model = cls.__new__(cls)
+        model.spec, model.root = spec, None
+        model.__dict__["riccati"] = riccati
+        return model
+
+    @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "",
                   root: str | None = None) -> "Model":
         """Build a model from a dictionary with the TOML file's structure."""

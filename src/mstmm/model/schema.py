@@ -168,15 +168,27 @@ def _inertia(value: Any, path: str) -> np.ndarray:
         raise ModelError("mixes numbers and rows; give 3 numbers or a 3x3 tensor", path)
     else:
         tensor = np.diag([to_si(v, "inertia", f"{path}[{i}]") for i, v in enumerate(value)])
-    moments = np.linalg.eigvalsh(tensor)
-    if not moments[0] > 0:
-        raise ModelError("the inertia is not positive definite (principal moments "
-                         f"{_fmt(moments)} kg m^2); every principal moment must be positive", path)
-    # A real mass distribution has each principal moment at most the sum of the other two.
-    if moments[2] > (moments[0] + moments[1]) * (1 + 1e-9):
-        raise ModelError(f"principal moments {_fmt(moments)} kg m^2 violate the triangle "
-                         "inequality I3 <= I1 + I2, so no real body has them; check the values", path)
+    problem = inertia_problems(tensor[None])[0]
+    if problem:
+        raise ModelError(problem, path)
     return tensor
+
+
+def inertia_problems(tensors: np.ndarray) -> list[str]:
+    """What is physically wrong with each symmetric inertia tensor (n, 3, 3); "" if nothing."""
+    moments = np.linalg.eigvalsh(tensors)
+    out = []
+    for m in moments:
+        if not m[0] > 0:
+            out.append(f"the inertia is not positive definite (principal moments {_fmt(m)} "
+                       "kg m^2); every principal moment must be positive")
+        # A real mass distribution has each principal moment at most the sum of the other two.
+        elif m[2] > (m[0] + m[1]) * (1 + 1e-9):
+            out.append(f"principal moments {_fmt(m)} kg m^2 violate the triangle inequality "
+                       "I3 <= I1 + I2, so no real body has them; check the values")
+        else:
+            out.append("")
+    return out
 
 
 # -- joints -------------------------------------------------------------------

@@ -56,6 +56,9 @@ class Body:
         object.__setattr__(self, "points",
                            MappingProxyType({k: _frozen(v) for k, v in self.points.items()}))
 
+    def __reduce__(self):  # mappingproxy does not pickle; rebuild from a dict
+        return (Body, (self.name, self.mass, self.centroid, self.inertia, dict(self.points)))
+
     @property
     def mass_matrix(self) -> np.ndarray:
         """6x6 mass matrix at the centroid, DOF order (x, y, z, rx, ry, rz)."""
@@ -175,3 +178,6 @@ class ModelSpec:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "bodies", MappingProxyType(dict(self.bodies)))
+
+    def __reduce__(self):  # mappingproxy does not pickle; rebuild from a dict
+        return (ModelSpec, (dict(self.bodies), self.joints, self.title, self.source))

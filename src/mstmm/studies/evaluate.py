@@ -1,0 +1,141 @@
+"""Evaluate a batch of design points with a leading design axis.
+
+The points' variants share one topology, so their frequency responses come
+from one :class:`~mstmm.solvers.DesignBatch` sweep over (point, frequency)
+pairs.  A point that cannot be built or solved (say a joint that becomes
+statically singular) is recorded with its reason and the rest go on.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from ..api import Model
+from ..errors import MstmmError
+from ..model import ModelSpec
+from ..solvers import DesignBatch, RiccatiSolver
+from .metrics import Metric
+from .parameters import Parameter, apply_values, resolve_leaves
+
+__all__ = ["BatchResult", "evaluate_points"]
+
+
+@dataclass
+class BatchResult:
+    """Metric values of consecutive design points.
+
+    ``values[name]`` has shape (npoints, *extra dims); ``error[i]`` is "" for
+    a point that was evaluated and the reason otherwise (its values are NaN).
+    """
+
+    values: dict[str, np.ndarray]
+    error: np.ndarray
+
+
+class _Solved:
+    """Stands in for one point's RiccatiSolver: answers from the batch's responses."""
+
+    def __init__(self, responses) -> None:
+        self.responses = responses
+
+    def base_response(self, omega, damped=True, bodies=None, columns=(0, 1, 2, 3, 4, 5)):
+        hz_key = np.asarray(omega).tobytes()
+        names, dofs, motion = self.responses[hz_key]
+        rows = [names.index(b) for b in bodies]
+        cols = [dofs.index(c) for c in columns]
+        return motion[:, rows][..., cols]
+
+
+class _OneByOne:
+    """The batch interface over separate solvers, for variants that cannot be stacked
+    (tabulated joints)."""
+
+    def __init__(self, solvers: Sequence[RiccatiSolver]) -> None:
+        self.solvers = solvers
+
+    def mode_count(self, omega, members):
+        out = np.zeros(len(omega), dtype=int)
+        for m in np.unique(members):
+            rows = members == m
+            out[rows] = self.solvers[m].mode_count(omega[rows])
+        return out
+
+    def determinant(self, omega, members):
+        sign, logdet = np.ones(len(omega)), np.zeros(len(omega))
+        for m in np.unique(members):
+            rows = members == m
+            sign[rows], logdet[rows] = self.solvers[m].determinant(omega[rows])
+        return sign, logdet
+
+    def design_response(self, omega, bodies, columns):
+        return np.stack([s.base_response(omega, bodies=bodies, columns=columns)
+                         for s in self.solvers])
+
+
+def evaluate_points(spec: ModelSpec, parameters: Sequence[Parameter], samples: np.ndarray,
+                    metrics: Sequence[Metric]) -> BatchResult:
+    """Every metric at every design point (rows of ``samples``), batched.
+
+    Parameters
+    ----------
+    spec : ModelSpec
+        The base model.
+    parameters : sequence of Parameter
+        Resolved against ``spec``.
+    samples : ndarray, shape (npoints, nparameters)
+    metrics : sequence of Metric
+
+    Returns
+    -------
+    BatchResult
+    """
+    samples = np.asarray(samples, dtype=float).reshape(-1, len(parameters))
+    n = len(samples)
+    values = {v.name: np.full((n, *v.shape), np.nan) for m in metrics for v in m.variables()}
+    error = np.full(n, "", dtype=object)
+    leaves = resolve_leaves(spec, parameters, samples)
+    specs, solvers = {}, {}
+    for p in range(n):
+        try:
+            specs[p] = apply_values(spec, leaves, p)
+            solvers[p] = RiccatiSolver(specs[p])
+        except MstmmError as exc:
+            error[p] = str(exc)
+    ok = sorted(solvers)
+    if not ok:
+        return BatchResult(values, error)
+    try:
+        batch = DesignBatch([solvers[p] for p in ok])
+    except ValueError:  # tabulated joints: same results, solved point by point
+        batch = _OneByOne([solvers[p] for p in ok])
+    needs: dict[bytes, tuple] = {}
+    for metric in metrics:
+        for frequency, column, bodies in metric.grids():
+            key = frequency.omega.tobytes()
+            _, cols, names = needs.get(key, (frequency, [], []))
+            needs[key] = (frequency, sorted({*cols, column}), list(dict.fromkeys(names + bodies)))
+    responses = [{} for _ in ok]
+    for key, (frequency, cols, names) in needs.items():
+        motion = batch.design_response(frequency.omega, names, cols)
+        for k in range(len(ok)):
+            responses[k][key] = (names, cols, motion[k])
+    models = [Model.from_solver(specs[p], _Solved(r)) for p, r in zip(ok, responses)]
+    for metric in metrics:
+        batched = metric.evaluate_batch(batch, models)
+        if batched is not None:
+            for name, array in batched.items():
+                values[name][ok] = array
+            continue
+        for k, p in enumerate(ok):
+            try:
+                for name, value in metric.evaluate(models[k]).items():
+                    values[name][p] = value
+            except MstmmError as exc:
+                error[p] = error[p] or f"{metric.kind}: {exc}"
+    for p in np.flatnonzero(error != ""):
+        for array in values.values():
+            array[p] = np.nan
+    return BatchResult(values, error)

@@ -1,0 +1,353 @@
+"""Design parameters: paths into a model and how sampled values change it.
+
+A path names model values the way the TOML file does::
+
+    bodies.platform.mass
+    bodies.platform.centroid[1]
+    bodies.platform.inertia[0][0]
+    joints.gyro_x_hinge.stiffness[3]               (a single spring-damper)
+    joints.platform_isolators.mounts[*].damping[1]
+    joints.platform_isolators.mounts[0,3].stiffness[0,2]
+    joints.foundation_isolators.mounts[2].at[0]
+
+``[*]`` selects every entry, ``[0,3]`` a list.  One parameter moves every
+value it selects together: to an absolute value (``mode = "value"``), by a
+factor (``"scale"``) or by a shift (``"offset"``, e.g. a mount position).
+
+Values are resolved for all design points at once, as arrays over points,
+so that a million-point tolerance study is checked before anything runs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from dataclasses import dataclass
+from typing import Iterable, Mapping, Sequence
+
+import numpy as np
+
+from ..errors import ModelError
+from ..model import ModelSpec
+from ..model.schema import inertia_problems
+
+__all__ = ["MODES", "Leaf", "Parameter", "apply_values", "resolve_leaves"]
+
+#: How a sampled number changes the values a parameter selects.
+MODES = ("value", "scale", "offset")
+
+_MOUNT_FIELDS = ("stiffness", "damping", "loss_factor", "at")
+_BODY_FIELDS = ("mass", "centroid", "inertia")
+_SEGMENT = re.compile(r"^([A-Za-z0-9_\-]+)((?:\[[^\]]*\])*)$")
+
+
+@dataclass(frozen=True)
+class Leaf:
+    """One scalar of a model: ``("body", name, field, i, j)`` or
+    ``("mount", joint, mount, field, i)``."""
+
+    key: tuple
+
+    @property
+    def dimension(self) -> str:
+        field, index = (self.key[2], None) if self.key[0] == "body" else (self.key[3], self.key[4])
+        if field in ("centroid", "at"):
+            return "length"
+        if field in ("mass", "inertia"):
+            return field
+        if field == "loss_factor":
+            return "dimensionless"
+        return field if index < 3 else f"rotational_{field}"
+
+    def path(self) -> str:
+        k = self.key
+        if k[0] == "body":
+            index = "".join(f"[{i}]" for i in k[3:])
+            return f"bodies.{k[1]}.{k[2]}{index}"
+        return f"joints.{k[1]}.mounts[{k[2]}].{k[3]}[{k[4]}]"
+
+    def base_value(self, spec: ModelSpec) -> float:
+        k = self.key
+        if k[0] == "body":
+            value = getattr(spec.bodies[k[1]], k[2])
+            return float(value if k[2] == "mass" else value[k[3:]])
+        mount = _joint(spec, k[1]).mounts[k[2]]
+        return float(getattr(mount, k[3])[k[4]])
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A named design variable.
+
+    Parameters
+    ----------
+    name : str
+        Label in the results (a coordinate).
+    path : str
+        What it changes (see the module docstring).
+    mode : {"value", "scale", "offset"}
+    units : str
+        Units of the samples, for the results ("" for factors); samples are SI.
+    bounds : (float, float), optional
+        Allowed range of the samples (SI or factors); a sample outside is an error.
+    leaves : tuple of Leaf
+        The model scalars it moves, resolved against a model by :meth:`resolve`.
+    """
+
+    name: str
+    path: str
+    mode: str = "value"
+    units: str = ""
+    bounds: tuple[float, float] | None = None
+    leaves: tuple[Leaf, ...] = ()
+
+    def resolve(self, spec: ModelSpec, where: str = "") -> "Parameter":
+        """Copy with ``leaves`` found in ``spec``; errors name ``where`` (the study key)."""
+        if self.mode not in MODES:
+            raise ModelError(f"unknown mode {self.mode!r}; use one of {', '.join(MODES)}",
+                             f"{where}.mode")
+        leaves = tuple(_leaves(spec, self.path, f"{where}.path"))
+        dims = {leaf.dimension for leaf in leaves}
+        if self.mode != "scale" and len(dims) > 1:
+            raise ModelError(f"{self.path!r} selects values of different dimensions "
+                             f"({', '.join(sorted(dims))}); select translational [0,1,2] or "
+                             "rotational [3,4,5] entries, or use mode = 'scale'",
+                             f"{where}.path")
+        if self.mode != "scale" and any(_tabulated(spec, leaf) for leaf in leaves):
+            raise ModelError(f"{self.path!r} has a frequency table; only mode = 'scale' can "
+                             "change it", f"{where}.mode")
+        return dataclasses.replace(self, leaves=leaves)
+
+    @property
+    def dimension(self) -> str:
+        """Dimension of the samples (a key of :data:`mstmm.units.DIMENSIONS`)."""
+        return "dimensionless" if self.mode == "scale" else self.leaves[0].dimension
+
+
+def resolve_leaves(spec: ModelSpec, parameters: Sequence[Parameter], samples: np.ndarray,
+                   where: Sequence[str] | None = None) -> dict[tuple, np.ndarray]:
+    """Values of every moved model scalar at every design point.
+
+    Parameters are applied in order, so a ``scale`` after a ``value`` scales
+    the new value.
+
+    Parameters
+    ----------
+    spec : ModelSpec
+    parameters : sequence of Parameter
+        Resolved (see :meth:`Parameter.resolve`).
+    samples : ndarray, shape (npoints, nparameters)
+        SI values or factors.
+    where : sequence of str, optional
+        Study key of each parameter, for error messages.
+
+    Returns
+    -------
+    dict
+        Leaf key -> ndarray (npoints,).
+
+    Raises
+    ------
+    ModelError
+        If a sample is outside a parameter's bounds or makes a model value
+        impossible (mass <= 0, negative stiffness, non-SPD inertia).
+    """
+    where = list(where or [f"parameters[{i}]" for i in range(len(parameters))])
+    samples = np.asarray(samples, dtype=float).reshape(-1, len(parameters))
+    values: dict[tuple, np.ndarray] = {}
+    for k, parameter in enumerate(parameters):
+        column = samples[:, k]
+        _check_bounds(parameter, column, where[k])
+        for leaf in parameter.leaves:
+            current = values.get(leaf.key)
+            if current is None:
+                current = np.full(len(column), leaf.base_value(spec))
+            values[leaf.key] = {"value": column, "scale": current * column,
+                                "offset": current + column}[parameter.mode]
+    _check_domain(spec, values, parameters, where)
+    return values
+
+
+def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int) -> ModelSpec:
+    """The model at one design point (``values`` from :func:`resolve_leaves`)."""
+    bodies = dict(spec.bodies)
+    body_changes: dict[str, dict] = {}
+    mount_changes: dict[tuple[str, int], dict] = {}
+    for key, column in values.items():
+        if key[0] == "body":
+            body_changes.setdefault(key[1], {}).setdefault(key[2], []).append(
+                (key[3:], column[point]))
+        else:
+            mount_changes.setdefault((key[1], key[2]), {}).setdefault(key[3], []).append(
+                (key[4], column[point]))
+    for name, fields in body_changes.items():
+        body = bodies[name]
+        update = {}
+        for field, items in fields.items():
+            if field == "mass":
+                update["mass"] = items[0][1]
+                continue
+            array = np.array(getattr(body, field))
+            for index, value in items:
+                array[index] = value
+                if field == "inertia":
+                    array[index[::-1]] = value
+            update[field] = array
+        bodies[name] = dataclasses.replace(body, **update)
+    joints = list(spec.joints)
+    for (name, m), fields in mount_changes.items():
+        j = next(i for i, joint in enumerate(joints) if joint.name == name)
+        mounts = list(joints[j].mounts)
+        update = {}
+        for field, items in fields.items():
+            array = np.array(getattr(mounts[m], field))
+            old = array.copy()
+            for index, value in items:
+                array[index] = value
+            update[field] = array
+            table = mounts[m].stiffness_table if field == "stiffness" else None
+            if table is not None:  # a scaled tabulated stiffness keeps its shape
+                factor = np.divide(array, old, out=np.ones(6), where=old != 0)
+                update["stiffness_table"] = dataclasses.replace(table,
+                                                                values=table.values * factor)
+        mounts[m] = dataclasses.replace(mounts[m], **update)
+        reference = np.mean([mount.at for mount in mounts], axis=0)
+        joints[j] = dataclasses.replace(joints[j], mounts=tuple(mounts), reference=reference)
+    return dataclasses.replace(spec, bodies=bodies, joints=tuple(joints))
+
+
+# -- paths --------------------------------------------------------------------------------
+
+def _leaves(spec: ModelSpec, path: str, where: str) -> Iterable[Leaf]:
+    parts = path.split(".") if isinstance(path, str) else []
+    parsed = [_SEGMENT.match(p) for p in parts]
+    if len(parts) < 3 or not all(parsed) or parts[0] not in ("bodies", "joints"):
+        raise ModelError(f"cannot read the path {path!r}; write it like "
+                         "'bodies.platform.mass' or "
+                         "'joints.platform_isolators.mounts[*].damping[1]'", where)
+    names = [m.group(1) for m in parsed]
+    indices = [re.findall(r"\[([^\]]*)\]", m.group(2)) for m in parsed]
+    if parts[0] == "bodies":
+        return _body_leaves(spec, names, indices, path, where)
+    return _joint_leaves(spec, names, indices, path, where)
+
+
+def _body_leaves(spec, names, indices, path, where):
+    body = names[1]
+    if body not in spec.bodies or indices[1]:
+        raise ModelError(f"unknown body {body!r} in {path!r}; bodies: "
+                         f"{', '.join(spec.bodies)}", where)
+    if len(names) != 3 or names[2] not in _BODY_FIELDS:
+        raise ModelError(f"{path!r}: a body parameter is one of "
+                         f"{', '.join(_BODY_FIELDS)}", where)
+    field, idx = names[2], indices[2]
+    if field == "mass":
+        if idx:
+            raise ModelError(f"{path!r}: mass takes no index", where)
+        return [Leaf(("body", body, "mass"))]
+    if field == "centroid":
+        if len(idx) > 1:
+            raise ModelError(f"{path!r}: centroid takes one index [0..2]", where)
+        return [Leaf(("body", body, "centroid", i))
+                for i in _select(idx[0] if idx else "*", 3, path, where)]
+    if len(idx) == 1 or len(idx) > 2:
+        raise ModelError(f"{path!r}: give inertia[i][j] (the tensor entry; [j][i] moves "
+                         "with it) or the whole inertia", where)
+    rows = _select(idx[0] if idx else "*", 3, path, where)
+    cols = _select(idx[1] if idx else "*", 3, path, where)
+    pairs = dict.fromkeys((min(i, j), max(i, j)) for i in rows for j in cols)
+    return [Leaf(("body", body, "inertia", i, j)) for i, j in pairs]
+
+
+def _joint_leaves(spec, names, indices, path, where):
+    joint_names = [j.name for j in spec.joints]
+    if names[1] not in joint_names or indices[1]:
+        raise ModelError(f"unknown joint {names[1]!r} in {path!r}; joints: "
+                         f"{', '.join(joint_names)}", where)
+    joint = _joint(spec, names[1])
+    if len(names) == 4 and names[2] == "mounts" and len(indices[2]) == 1:
+        mounts = _select(indices[2][0], len(joint.mounts), path, where)
+        field, idx = names[3], indices[3]
+    elif len(names) == 3 and len(joint.mounts) == 1:
+        mounts, field, idx = [0], names[2], indices[2]
+    else:
+        raise ModelError(f"{path!r}: write joints.{names[1]}.mounts[k].FIELD[i] (k may be * "
+                         "or a list); the joint-level form is for single spring-dampers",
+                         where)
+    if field not in _MOUNT_FIELDS or len(idx) > 1:
+        raise ModelError(f"{path!r}: a mount parameter is one of "
+                         f"{', '.join(_MOUNT_FIELDS)} with at most one index", where)
+    size = 3 if field == "at" else 6
+    return [Leaf(("mount", names[1], m, field, i)) for m in mounts
+            for i in _select(idx[0] if idx else "*", size, path, where)]
+
+
+def _select(text: str, size: int, path: str, where: str) -> list[int]:
+    if text.strip() == "*":
+        return list(range(size))
+    try:
+        out = [int(t) for t in text.split(",")]
+    except ValueError:
+        out = []
+    if not out or any(not 0 <= i < size for i in out):
+        raise ModelError(f"{path!r}: index [{text}] is not *, or a list of integers in "
+                         f"0..{size - 1}", where)
+    return out
+
+
+def _joint(spec: ModelSpec, name: str):
+    return next(j for j in spec.joints if j.name == name)
+
+
+def _tabulated(spec: ModelSpec, leaf: Leaf) -> bool:
+    if leaf.key[0] != "mount":
+        return False
+    mount = _joint(spec, leaf.key[1]).mounts[leaf.key[2]]
+    return ((leaf.key[3] == "stiffness" and mount.stiffness_table is not None)
+            or (leaf.key[3] == "loss_factor" and mount.loss_factor_table is not None))
+
+
+# -- checks -------------------------------------------------------------------------------
+
+def _check_bounds(parameter: Parameter, column: np.ndarray, where: str) -> None:
+    bad = ~np.isfinite(column)
+    if parameter.bounds is not None:
+        lo, hi = parameter.bounds
+        bad |= (column < lo) | (column > hi)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        rule = (f"outside bounds [{parameter.bounds[0]:g}, {parameter.bounds[1]:g}]"
+                if parameter.bounds is not None else "not finite")
+        raise ModelError(f"{bad.sum()} of {len(column)} samples are {rule} (point {i}: "
+                         f"{column[i]:g}); narrow the distribution or widen the bounds", where)
+
+
+def _check_domain(spec, values, parameters, where) -> None:
+    """Impossible model values, found before anything runs."""
+    def owner(key):
+        return next(where[k] for k, p in enumerate(parameters)
+                    if any(leaf.key == key for leaf in p.leaves))
+
+    for key, column in values.items():
+        field = key[2] if key[0] == "body" else key[3]
+        positive = field == "mass"
+        if field in ("mass", "stiffness", "damping", "loss_factor"):
+            bad = ~(column > 0) if positive else ~(column >= 0)
+            if bad.any():
+                i = int(np.flatnonzero(bad)[0])
+                raise ModelError(
+                    f"makes {Leaf(key).path()} {'non-positive' if positive else 'negative'} at "
+                    f"{bad.sum()} of {len(column)} points (point {i}: {column[i]:g} SI); "
+                    "narrow the distribution or set bounds", owner(key))
+    for body in {key[1] for key in values if key[:3][0] == "body" and key[2] == "inertia"}:
+        keys = [key for key in values if key[:3] == ("body", body, "inertia")]
+        n = len(values[keys[0]])
+        tensors = np.repeat(spec.bodies[body].inertia[None], n, axis=0)
+        for key in keys:
+            tensors[:, key[3], key[4]] = tensors[:, key[4], key[3]] = values[key]
+        problems = inertia_problems(tensors)
+        bad = [i for i, p in enumerate(problems) if p]
+        if bad:
+            raise ModelError(f"at {len(bad)} of {n} points (first: point {bad[0]}) "
+                             f"bodies.{body}.inertia is impossible: {problems[bad[0]]}; narrow "
+                             "the distribution or set bounds", owner(keys[0]))

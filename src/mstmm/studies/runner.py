@@ -1,0 +1,107 @@
+"""Run a study: in this process, on a local Dask cluster, or on an existing one.
+
+Points are grouped into the study's fixed batches; each batch is one task
+and one batched solve.  Finished batches are stored as they arrive (see
+:mod:`mstmm.studies.store`), so an interrupted run resumes where it stopped,
+and a task lost with a dead worker is simply run again by the scheduler:
+results are written by this process only, once per batch, so no point is
+missing or duplicated.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Callable
+
+import xarray as xr
+
+from .evaluate import BatchResult, evaluate_points
+from .store import PartStore, assemble, write_dataset
+from .study import Study
+
+__all__ = ["SCHEDULER_VARIABLE", "evaluate_batch", "run_study"]
+
+#: Environment variable naming an existing dask.distributed scheduler.
+SCHEDULER_VARIABLE = "DASK_SCHEDULER_ADDRESS"
+
+
+def evaluate_batch(study: Study, index: int) -> BatchResult:
+    """Evaluate batch ``index`` of ``study`` (the task each worker runs)."""
+    rows = study.batches()[index]
+    return evaluate_points(study.model, study.parameters, study.design[rows], study.metrics)
+
+
+def run_study(study: Study, output: str | Path | None = None, scheduler: str | None = None,
+              workers: int | None = None,
+              on_batch: Callable[[int, int], None] | None = None) -> xr.Dataset:
+    """Evaluate every point of ``study`` and return the labelled result.
+
+    Parameters
+    ----------
+    study : Study
+    output : path, optional
+        netCDF file for the result.  Finished batches are kept in
+        ``OUTPUT.parts/`` until the end, so running again resumes.
+    scheduler : str, optional
+        Address of a dask.distributed scheduler (``tcp://HOST:PORT``); by
+        default the ``DASK_SCHEDULER_ADDRESS`` environment variable, and if
+        that is unset a local cluster with ``workers`` processes.
+    workers : int, optional
+        Local worker processes (default: all cores); 1 runs in this process.
+    on_batch : callable, optional
+        ``on_batch(done, total)`` after each batch, for progress bars.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dimension ``point``; one coordinate per parameter, one variable per
+        metric value, ``error`` per point.
+    """
+    store = PartStore(output, study) if output is not None else None
+    results = store.completed() if store else {}
+    total = len(study.batches())
+    pending = [i for i in range(total) if i not in results]
+
+    def finished(index: int, result: BatchResult) -> None:
+        if store:
+            store.write(index, result)
+        results[index] = result
+        if on_batch:
+            on_batch(len(results), total)
+
+    if on_batch:
+        on_batch(len(results), total)
+    address = scheduler or os.environ.get(SCHEDULER_VARIABLE)
+    workers = workers or os.cpu_count() or 1
+    if pending and (address or (workers > 1 and len(pending) > 1)):
+        _run_on_dask(study, pending, finished, address, workers)
+    else:
+        for index in pending:
+            finished(index, evaluate_batch(study, index))
+    dataset = assemble(study, results)
+    if output is not None:
+        write_dataset(dataset, output)
+        store.remove()
+    return dataset
+
+
+def _run_on_dask(study, pending, finished, address, workers) -> None:
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if address is None:
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+    try:
+        with Client(cluster or address) as client:
+            # The study is small (model, design table, settings); send it once.
+            shared = client.scatter(study, broadcast=True)
+            futures = {client.submit(evaluate_batch, shared, i, pure=False,
+                                     key=f"mstmm-batch-{study.fingerprint()}-{i}"): i
+                       for i in pending}
+            for future in as_completed(list(futures)):
+                finished(futures.pop(future), future.result())
+    finally:
+        if cluster is not None:
+            cluster.close()

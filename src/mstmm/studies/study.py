@@ -1,0 +1,273 @@
+"""The study file: a base model, parameters, a sampling plan and metrics.
+
+Example (``examples/lgsimu-damping-study.toml``)::
+
+    title = "Platform isolator damping"
+    model = "lgsimu.toml"               # relative to this file
+
+    [sampling]
+    method = "grid"                     # grid, list, random or lhs
+
+    [[parameters]]
+    name = "platform_damping"
+    path = "joints.platform_isolators.mounts[*].damping"
+    mode = "scale"                      # value, scale or offset
+    values = [0.25, 0.5, 1, 2, 4]       # or range = {start, stop, num, spacing}
+
+    [[metrics]]
+    kind = "natural_frequencies"
+    first = 6
+
+Random and Latin-hypercube sampling take ``samples`` and ``seed`` and a
+``distribution = {kind = "normal", mean = .., std = ..}`` (or ``uniform``
+with ``low``/``high``) per parameter.  Values may be numbers (SI, or
+factors for ``scale``) or strings with units (``"2 mm"``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import pickle
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from ..errors import ModelError
+from ..model import ModelSpec, read_model_file
+from ..units import to_si
+from .metrics import Metric, parse_metric
+from .parameters import Parameter, resolve_leaves
+from .sampling import (DISTRIBUTIONS, METHODS, Distribution, full_grid, list_of_cases,
+                       random_design)
+
+__all__ = ["SI_UNITS", "Study", "read_study"]
+
+#: SI unit label of each parameter dimension, stored with the results.
+SI_UNITS = {"mass": "kg", "length": "m", "inertia": "kg*m^2", "stiffness": "N/m",
+            "rotational_stiffness": "N*m/rad", "damping": "N*s/m",
+            "rotational_damping": "N*m*s/rad", "dimensionless": "1"}
+
+_STUDY_KEYS = {"title", "model", "sampling", "parameters", "metrics", "batch_size", "tune"}
+_PARAMETER_KEYS = {"name", "path", "mode", "values", "range", "distribution", "bounds"}
+
+
+@dataclass(frozen=True)
+class Study:
+    """A design study, ready to run.
+
+    Attributes
+    ----------
+    model : ModelSpec
+        The base model.
+    parameters : tuple of Parameter
+    design : ndarray, shape (npoints, nparameters)
+        Parameter values at every point (SI, or factors for ``scale``).
+    metrics : tuple of Metric
+    sampling : str
+        How ``design`` was made (grid, list, random, lhs).
+    batch_size : int
+        Points per task: one batched solve each.
+    grid_shape : tuple of int
+        Values per parameter for a full grid, else ().
+    tune : dict
+        The ``[tune]`` table, for :func:`mstmm.studies.tune`.
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> study = Study.from_dict({
+    ...     "model": str(mstmm.example_path()),
+    ...     "parameters": [{"path": "bodies.platform.mass", "mode": "scale",
+    ...                     "values": [0.9, 1.1]}],
+    ...     "metrics": [{"kind": "natural_frequencies", "first": 3}]})
+    >>> study.design.tolist()
+    [[0.9], [1.1]]
+    """
+
+    model: ModelSpec
+    parameters: tuple[Parameter, ...]
+    design: np.ndarray
+    metrics: tuple[Metric, ...]
+    sampling: str = "grid"
+    title: str = ""
+    batch_size: int = 16
+    grid_shape: tuple[int, ...] = ()
+    tune: Mapping[str, Any] = field(default_factory=dict)
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        design = np.asarray(self.design, dtype=float).reshape(-1, len(self.parameters))
+        object.__setattr__(self, "design", design)
+        names = [p.name for p in self.parameters]
+        if len(set(names)) != len(names):
+            raise ModelError(f"parameter names must be unique, got {names}", "parameters")
+        resolve_leaves(self.model, self.parameters, design,
+                       [f"parameters[{i}]" for i in range(len(self.parameters))])
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], base_dir: str | Path = ".",
+                  source: str = "") -> "Study":
+        """Build a study from a dictionary with the study file's structure."""
+        try:
+            return _parse(data, Path(base_dir), source)
+        except ModelError as exc:
+            raise (exc.with_source(source) if source and not exc.source else exc) from None
+
+    def __len__(self) -> int:
+        return len(self.design)
+
+    def batches(self) -> list[slice]:
+        """The fixed partition of points into tasks (resuming relies on it)."""
+        n, size = len(self), self.batch_size
+        return [slice(i, min(i + size, n)) for i in range(0, n, size)]
+
+    def fingerprint(self) -> str:
+        """Hash of everything that determines the results."""
+        payload = pickle.dumps((self.model, self.parameters, self.design.tobytes(),
+                                [(type(m).__name__, sorted(m.settings.items(), key=str))
+                                 for m in self.metrics], self.batch_size))
+        return hashlib.sha256(payload).hexdigest()[:16]
+
+    def run(self, output: str | Path | None = None, **options):
+        """Evaluate every point; see :func:`mstmm.studies.run_study`."""
+        from .runner import run_study
+        return run_study(self, output, **options)
+
+
+def read_study(path: str | Path) -> Study:
+    """Read a TOML study file (paths inside it are relative to it)."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ModelError("no such file; check the path", source=str(path)) from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ModelError(f"TOML syntax error: {exc}", source=str(path)) from None
+    return Study.from_dict(data, path.parent, str(path))
+
+
+# -- parsing ------------------------------------------------------------------------------
+
+def _parse(data: Mapping[str, Any], base_dir: Path, source: str) -> Study:
+    from ..api import Model  # the metrics check names against the model
+
+    _keys(data, "", _STUDY_KEYS, required=("model", "parameters", "metrics"))
+    model_path = base_dir / str(data["model"])
+    spec = read_model_file(model_path)
+    model = Model(spec)
+    sampling = dict(data.get("sampling", {}))
+    _keys(sampling, "sampling", {"method", "samples", "seed"})
+    method = sampling.get("method", "grid")
+    if method not in METHODS:
+        raise ModelError(f"unknown sampling method {method!r}; use one of {', '.join(METHODS)}",
+                         "sampling.method")
+    items = data["parameters"]
+    if not isinstance(items, list) or not items:
+        raise ModelError("expected a list of [[parameters]] tables", "parameters")
+    parameters, columns = [], []
+    for i, item in enumerate(items):
+        where = f"parameters[{i}]"
+        _keys(item, where, _PARAMETER_KEYS, required=("path",))
+        parameter = Parameter(str(item.get("name", item["path"])), item["path"],
+                              item.get("mode", "value")).resolve(spec, where)
+        dim = parameter.dimension
+        bounds = None
+        if "bounds" in item:
+            bounds = tuple(_numbers(item["bounds"], dim, f"{where}.bounds"))
+            if len(bounds) != 2 or not bounds[0] <= bounds[1]:
+                raise ModelError("bounds must be [LOW, HIGH] with LOW <= HIGH", f"{where}.bounds")
+        parameter = dataclasses.replace(parameter, units=SI_UNITS[dim], bounds=bounds)
+        parameters.append(parameter)
+        columns.append(_column(item, method, dim, where))
+    design, shape = _design(method, columns, sampling)
+    metrics = [parse_metric(m, f"metrics[{i}]", model, base_dir)
+               for i, m in enumerate(_list(data["metrics"], "metrics"))]
+    if not metrics:
+        raise ModelError("give at least one [[metrics]] table", "metrics")
+    batch_size = data.get("batch_size", 16)
+    if not (isinstance(batch_size, int) and batch_size > 0):
+        raise ModelError(f"batch_size must be a positive integer, got {batch_size!r}",
+                         "batch_size")
+    return Study(spec, tuple(parameters), design, tuple(metrics), method,
+                 str(data.get("title", "")), batch_size, shape, dict(data.get("tune", {})),
+                 source)
+
+
+def _column(item, method, dim, where):
+    """What a parameter contributes to the design: values or a distribution."""
+    if method in ("random", "lhs"):
+        dist = item.get("distribution")
+        if not isinstance(dist, Mapping) or dist.get("kind") not in DISTRIBUTIONS:
+            raise ModelError(f"{method} sampling needs distribution = {{kind = 'normal', mean "
+                             "= .., std = ..}} or {kind = 'uniform', low = .., high = ..}",
+                             f"{where}.distribution")
+        keys = ("mean", "std") if dist["kind"] == "normal" else ("low", "high")
+        _keys(dist, f"{where}.distribution", {"kind", *keys}, required=keys)
+        numbers = {k: to_si(dist[k], dim, f"{where}.distribution.{k}") for k in keys}
+        if dist["kind"] == "normal" and not numbers["std"] >= 0:
+            raise ModelError("std must be >= 0", f"{where}.distribution.std")
+        if dist["kind"] == "uniform" and not numbers["low"] <= numbers["high"]:
+            raise ModelError("low must be <= high", f"{where}.distribution")
+        return Distribution(dist["kind"], **numbers)
+    if "range" in item:
+        r = item["range"]
+        _keys(r, f"{where}.range", {"start", "stop", "num", "spacing"},
+              required=("start", "stop", "num"))
+        start, stop = (to_si(r[k], dim, f"{where}.range.{k}") for k in ("start", "stop"))
+        spacing = r.get("spacing", "linear")
+        if spacing not in ("linear", "log") or not (isinstance(r["num"], int) and r["num"] > 0):
+            raise ModelError("range needs num >= 1 and spacing 'linear' or 'log'",
+                             f"{where}.range")
+        if spacing == "log" and not (start > 0 and stop > 0):
+            raise ModelError("a log range needs start and stop > 0", f"{where}.range")
+        return (np.geomspace if spacing == "log" else np.linspace)(start, stop, r["num"])
+    if "values" not in item:
+        raise ModelError(f"{method} sampling needs values = [...] or range = {{start, stop, "
+                         "num}}", where)
+    values = _numbers(item["values"], dim, f"{where}.values")
+    if not values:
+        raise ModelError("values is empty", f"{where}.values")
+    return np.array(values)
+
+
+def _design(method, columns, sampling):
+    if method == "grid":
+        return full_grid(columns), tuple(len(c) for c in columns)
+    if method == "list":
+        lengths = {len(c) for c in columns}
+        if len(lengths) != 1:
+            raise ModelError(f"list sampling pairs the i-th values of every parameter, so "
+                             f"they need equal lengths; got {[len(c) for c in columns]}",
+                             "parameters")
+        return list_of_cases(columns), ()
+    samples, seed = sampling.get("samples"), sampling.get("seed")
+    if not (isinstance(samples, int) and samples > 0) or not isinstance(seed, int):
+        raise ModelError(f"{method} sampling needs samples = N (> 0) and seed = an integer, "
+                         "so that runs are reproducible", "sampling")
+    return random_design(columns, samples, seed, latin_hypercube=method == "lhs"), ()
+
+
+def _numbers(values, dim, where) -> list[float]:
+    return [to_si(v, dim, f"{where}[{i}]") for i, v in enumerate(_list(values, where))]
+
+
+def _list(value, where) -> Sequence:
+    if not isinstance(value, list):
+        raise ModelError(f"expected a list, got {type(value).__name__}", where)
+    return value
+
+
+def _keys(data, where, allowed, required=()) -> None:
+    if not isinstance(data, Mapping):
+        raise ModelError(f"expected a table, got {type(data).__name__}", where or "(top level)")
+    for key in data:
+        if key not in allowed:
+            raise ModelError(f"unknown key {key!r}; allowed keys: {', '.join(sorted(allowed))}",
+                             f"{where}.{key}" if where else key)
+    for key in required:
+        if key not in data:
+            raise ModelError(f"missing key {key!r}", where or "(top level)")
