@@ -15,7 +15,7 @@ from rich.table import Table
 from rich.text import Text
 
 from . import METHODS, load
-from .errors import MstmmError
+from .errors import MstmmError, SelectionError
 from .frequency import Frequency
 
 app = typer.Typer(add_completion=False, pretty_exceptions_enable=False, no_args_is_help=True,
@@ -350,6 +350,98 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
             written = write_report(m, spectrum, output, settings, progress=advance)
             bar.update(task, completed=steps, description="done")
     console.print(f"wrote {written[0]} and {len(written) - 1} CSV files next to it")
+
+
+@app.command()
+def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_default=False),
+          output: Path = typer.Option(..., "-o", "--output",
+                                      help="Result file (netCDF). Run again to resume."),
+          scheduler: Optional[str] = typer.Option(
+              None, "--scheduler", help="dask.distributed scheduler, tcp://HOST:PORT (default: "
+              "$DASK_SCHEDULER_ADDRESS, else a local cluster)."),
+          workers: Optional[int] = typer.Option(
+              None, "--workers", min=1, help="Local worker processes (default: all cores; 1 "
+              "runs in this process)."),
+          plot: Optional[Path] = typer.Option(None, "--plot", help="Save a figure (PNG/SVG/PDF)."),
+          variable: Optional[str] = typer.Option(None, "--variable",
+                                                 help="Variable to plot (default: the first)."),
+          as_json: bool = JsonOpt) -> None:
+    """Evaluate every point of a design study; results are stored as they finish."""
+    import time
+
+    from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
+                               TimeElapsedColumn)
+
+    from .studies import read_study, run_study, study_summary
+    with _user_errors():
+        spec = read_study(study)
+        started = time.perf_counter()
+        with Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(),
+                      TextColumn("batches"), TimeElapsedColumn(), console=errors,
+                      disable=as_json) as bar:
+            task = bar.add_task("sweep", total=len(spec.batches()))
+            result = run_study(spec, output, scheduler=scheduler, workers=workers,
+                               on_batch=lambda done, total: bar.update(task, completed=done))
+        elapsed = time.perf_counter() - started
+        names = [n for n in result.data_vars if n != "error"]
+        if plot:
+            from .plots import plot_study
+            if variable and variable not in names:
+                raise SelectionError(f"unknown variable {variable!r}; the study has "
+                                     f"{', '.join(names)}")
+            _save_figure(plot_study(result, variable or names[0]), plot)
+        summaries = {n: study_summary(result, n) for n in names}
+    failed = int(result.attrs["failed_points"])
+    if as_json:
+        _emit_json({"output": str(output), "points": len(spec), "failed_points": failed,
+                    "seconds": elapsed, "summary": summaries})
+        return
+    table = Table("variable", "units", "min", "mean", "max")
+    for name, s in summaries.items():
+        table.add_row(name, s["units"], *(_short(s[k]) for k in ("min", "mean", "max")))
+    console.print(table)
+    console.print(f"{len(spec)} points ({failed} failed) in {elapsed:.1f} s; wrote {output}")
+    if failed:
+        first = next(str(e) for e in result["error"].values if e)
+        console.print(f"[yellow]first failure:[/] {first}")
+
+
+def _short(value) -> str:
+    values = np.atleast_1d(value)
+    text = ", ".join(f"{v:.4g}" for v in values[:4])
+    return text + (" ..." if len(values) > 4 else "")
+
+
+@app.command()
+def tune(study: Path = typer.Argument(..., help="Study file with a [tune] table.",
+                                      show_default=False),
+         output: Path = typer.Option(..., "-o", "--output", help="Tuned model file (TOML)."),
+         report_path: Optional[Path] = typer.Option(
+             None, "--report", help="Markdown report (default: OUTPUT with .report.md)."),
+         as_json: bool = JsonOpt) -> None:
+    """Find parameter values that meet the study's targets; write the tuned model."""
+    from .io import atomic_write_text
+    from .model.writer import model_to_toml
+    from .studies import read_study, tune as tune_study
+    with _user_errors():
+        spec = read_study(study)
+        result = tune_study(spec)
+        header = (f"Tuned by `mstmm tune {study}` from {spec.model.source}.\n"
+                  + "".join(f"{k} = {v:.10g}\n" for k, v in result.parameters.items())
+                  + "Values are SI. The base model's assumptions apply unchanged.")
+        atomic_write_text(output, model_to_toml(result.model, header))
+        report_path = report_path or output.with_suffix(".report.md")
+        atomic_write_text(report_path, result.report())
+    if as_json:
+        _emit_json({"output": str(output), "report": str(report_path),
+                    "parameters": result.parameters, "success": result.success,
+                    "achieved": result.achieved.tolist(),
+                    "targets": [str(t) for t in result.targets]})
+    else:
+        console.print(result.report(), markup=False, highlight=False)
+        console.print(f"wrote {output} and {report_path}")
+    if not result.success:
+        raise typer.Exit(2)
 
 
 def main() -> None:

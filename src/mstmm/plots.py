@@ -6,7 +6,7 @@ from typing import Sequence
 
 import numpy as np
 
-__all__ = ["plot_frequency_response"]
+__all__ = ["plot_frequency_response", "plot_study"]
 
 
 def plot_frequency_response(results: Sequence, ax=None, labels: Sequence[str] | None = None):
@@ -122,3 +122,77 @@ def plot_metric_vs_parameter(x, y, xlabel: str, ylabel: str, ax=None):
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
     return ax.figure
+
+
+def plot_study(dataset, variable: str, ax=None, select: dict | None = None):
+    """A study result, drawn the way its sampling suggests.
+
+    * random or Latin-hypercube sampling: a histogram with its summary;
+    * a grid (or list) over one parameter: the variable against it, one line
+      per entry of its extra dims (e.g. each mode, as in the paper's Fig. 12);
+    * a grid over two parameters: a 2-D map.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        From :func:`mstmm.studies.run_study`.
+    variable : str
+    select : dict, optional
+        One entry of the variable's extra dims for histograms and maps, e.g.
+        ``{"mode": 1}`` (default: the first).
+    """
+    import matplotlib.pyplot as plt
+
+    from .studies.summary import study_summary
+    data = dataset[variable].where(dataset["error"] == "")
+    units = data.attrs.get("units", "")
+    label = f"{variable} [{units}]" if units else variable
+    params = [str(p) for p in np.atleast_1d(dataset.attrs["parameters"])]
+    shape = tuple(int(n) for n in np.atleast_1d(dataset.attrs.get("grid_shape", [])))
+    extra = [d for d in data.dims if d != "point"]
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig = ax.figure
+    sampling = dataset.attrs.get("sampling", "grid")
+    if extra and (sampling in ("random", "lhs") or len(params) == 2):
+        pick = select or {d: data[d].values[0] for d in extra}
+        data = data.sel(pick)
+        label += " (" + ", ".join(f"{k}={v}" for k, v in pick.items()) + ")"
+    if sampling in ("random", "lhs"):
+        values = data.values[np.isfinite(data.values)]
+        ax.hist(values, bins=max(10, int(np.sqrt(len(values)))), color="C0", alpha=0.8)
+        s = study_summary(dataset.assign({variable: data}), variable)
+        ax.set_xlabel(label)
+        ax.set_ylabel("points")
+        ax.set_title(f"mean {s['mean']:.4g}, std {s['std']:.3g}, 5-95% "
+                     f"[{s['p5']:.4g}, {s['p95']:.4g}], {s['failed']} failed of "
+                     f"{s['points'] + s['failed']}", fontsize=9)
+    elif len(params) == 2 and len(shape) == 2:
+        x = dataset[params[1]].values.reshape(shape)[0]
+        y = dataset[params[0]].values.reshape(shape)[:, 0]
+        mesh = ax.pcolormesh(x, y, data.values.reshape(shape), shading="nearest")
+        fig.colorbar(mesh, ax=ax, label=label)
+        ax.set_xlabel(_axis_label(dataset, params[1]))
+        ax.set_ylabel(_axis_label(dataset, params[0]))
+    else:
+        x = dataset[params[0]].values
+        order = np.argsort(x, kind="stable")
+        lines = data.values.reshape(len(x), -1)
+        names = (["" ] if not extra else [f"{extra[0]} {v}" for v in data[extra[0]].values])
+        for k in range(lines.shape[1]):
+            ax.plot(x[order], lines[order, k], "o-", ms=3, label=names[k] if extra else None)
+        if extra:
+            ax.legend(fontsize=8, ncol=2)
+        ax.set_xlabel(_axis_label(dataset, params[0]))
+        ax.set_ylabel(label)
+        if np.all(x > 0) and x.max() / x.min() > 20:
+            ax.set_xscale("log")
+    ax.grid(True, alpha=0.3)
+    return fig
+
+
+def _axis_label(dataset, name: str) -> str:
+    attrs = dataset[name].attrs
+    unit = attrs.get("units", "")
+    kind = " (factor)" if attrs.get("mode") == "scale" else ""
+    return f"{name}{kind} [{unit}]" if unit and unit != "1" else f"{name}{kind}"

@@ -1,1 +1,27 @@
-"""Design studies: parameter sweeps, Monte Carlo tolerances and isolator tuning."""
+"""Design studies: parameter sweeps, Monte Carlo tolerances and isolator tuning.
+
+>>> import mstmm
+>>> from mstmm.studies import Study
+>>> study = Study.from_dict({
+...     "model": str(mstmm.example_path()),
+...     "parameters": [{"name": "damping", "mode": "scale", "values": [0.5, 2.0],
+...                     "path": "joints.platform_isolators.mounts[*].damping"}],
+...     "metrics": [{"kind": "peak_transmissibility", "response": "platform.y"}]})
+>>> result = study.run(workers=1)
+>>> bool(result.peak_transmissibility[0] > result.peak_transmissibility[1])
+True
+"""
+
+from .evaluate import BatchResult, evaluate_points
+from .metrics import METRICS, Metric, Variable, parse_metric
+from .parameters import MODES, Parameter
+from .runner import SCHEDULER_VARIABLE, run_study
+from .store import ResultsError
+from .study import Study, read_study
+from .summary import study_summary
+from .tune import Target, TuneResult, tune
+
+__all__ = ["BatchResult", "METRICS", "MODES", "Metric", "Parameter", "ResultsError",
+           "SCHEDULER_VARIABLE", "Study", "Target", "TuneResult", "Variable",
+           "evaluate_points", "parse_metric", "read_study", "run_study", "study_summary",
+           "tune"]

@@ -182,6 +182,12 @@ def _parse(data: Mapping[str, Any], base_dir: Path, source: str) -> Study:
                 raise ModelError("bounds must be [LOW, HIGH] with LOW <= HIGH", f"{where}.bounds")
         parameter = dataclasses.replace(parameter, units=SI_UNITS[dim], bounds=bounds)
         parameters.append(parameter)
+        if "tune" in data and not {"values", "range", "distribution"} & set(item):
+            # A tuning-only parameter: the sweep evaluates the base model.
+            base = {"scale": 1.0, "offset": 0.0}.get(parameter.mode)
+            columns.append(np.array([parameter.leaves[0].base_value(spec) if base is None
+                                     else base]))
+            continue
         columns.append(_column(item, method, dim, where))
     design, shape = _design(method, columns, sampling)
     metrics = [parse_metric(m, f"metrics[{i}]", model, base_dir)

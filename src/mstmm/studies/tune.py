@@ -1,0 +1,268 @@
+"""Tuning: parameter values that meet targets, by scipy.optimize with bounds.
+
+The ``[tune]`` table of a study file::
+
+    [tune]
+    start = {platform_axial = 0.6, foundation = 1.4}   # default: mid-bounds
+    minimize = "mean_attitude_error_rate_deg_per_h"    # optional
+
+    [[tune.targets]]
+    variable = "natural_frequency_hz"
+    select = {mode = 3}          # a position along the variable's extra dims
+    equals = 25.0                # or at_most / at_least
+
+Every parameter needs ``bounds``.  Without ``minimize`` the targets are met
+by bounded least squares (``equals`` as relative residuals, ``at_most`` /
+``at_least`` as one-sided penalties); with it, SLSQP minimises the variable
+(its norm over extra dims) subject to the targets.  Finite-difference
+Jacobians are evaluated as one design batch: the point and its n
+perturbations are solved together.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+import numpy as np
+import scipy.optimize
+
+from ..errors import ModelError, SolverError
+from ..model import ModelSpec
+from ..units import to_si
+from .evaluate import evaluate_points
+from .parameters import apply_values, resolve_leaves
+from .study import Study
+
+__all__ = ["Target", "TuneResult", "tune"]
+
+_KINDS = ("equals", "at_most", "at_least")
+_STEP = 1e-6  # relative finite-difference step in the normalised parameters
+
+
+@dataclass(frozen=True)
+class Target:
+    """``variable[select] (equals | at_most | at_least) value``."""
+
+    variable: str
+    kind: str
+    value: float
+    select: Mapping[str, Any]
+
+    def __str__(self) -> str:
+        where = ", ".join(f"{k}={v}" for k, v in self.select.items())
+        sign = {"equals": "=", "at_most": "<=", "at_least": ">="}[self.kind]
+        return f"{self.variable}[{where}] {sign} {self.value:g}" if where else \
+            f"{self.variable} {sign} {self.value:g}"
+
+
+@dataclass(frozen=True)
+class TuneResult:
+    """Tuned parameters, the tuned model and the achieved target values."""
+
+    parameters: dict[str, float]
+    start: dict[str, float]
+    model: ModelSpec
+    targets: tuple[Target, ...]
+    achieved: np.ndarray
+    objective: float | None
+    success: bool
+    message: str
+    evaluations: int
+
+    def report(self) -> str:
+        """A short Markdown report."""
+        lines = ["# Tuning report", "", f"{self.message.rstrip('.')} after {self.evaluations} model "
+                 f"evaluations ({'converged' if self.success else 'NOT converged'}).", "",
+                 "| parameter | start | tuned |", "|---|---|---|"]
+        lines += [f"| {k} | {self.start[k]:.6g} | {v:.6g} |" for k, v in self.parameters.items()]
+        lines += ["", "| target | achieved | relative error |", "|---|---|---|"]
+        for target, value in zip(self.targets, self.achieved):
+            rel = (value - target.value) / target.value if target.value else value
+            lines.append(f"| {target} | {value:.6g} | {rel:+.2e} |")
+        if self.objective is not None:
+            lines += ["", f"Minimised objective: {self.objective:.6g}"]
+        return "\n".join(lines) + "\n"
+
+
+def tune(study: Study) -> TuneResult:
+    """Find parameter values that meet the study's ``[tune]`` targets.
+
+    Raises
+    ------
+    ModelError
+        For a missing or malformed ``[tune]`` table or unbounded parameters.
+    SolverError
+        If the model cannot be evaluated at a trial point.
+    """
+    settings = dict(study.tune)
+    if not settings:
+        raise ModelError("the study has no [tune] table; add [[tune.targets]]", "tune")
+    unknown = set(settings) - {"start", "targets", "minimize"}
+    if unknown:
+        raise ModelError(f"unknown key {sorted(unknown)[0]!r}; allowed: start, targets, "
+                         "minimize", f"tune.{sorted(unknown)[0]}")
+    variables = {v.name: v for m in study.metrics for v in m.variables()}
+    targets = tuple(_target(t, i, variables) for i, t in
+                    enumerate(settings.get("targets", [])))
+    minimize = settings.get("minimize")
+    if minimize is not None and minimize not in variables:
+        raise ModelError(f"unknown variable {minimize!r}; the metrics give "
+                         f"{', '.join(variables)}", "tune.minimize")
+    if not targets and minimize is None:
+        raise ModelError("give [[tune.targets]] or minimize = VARIABLE", "tune")
+    lower, upper = _bounds(study)
+    start = _start(study, settings.get("start", {}), lower, upper)
+    span = upper - lower
+    counter = {"n": 0}
+
+    def evaluate(u: np.ndarray) -> dict[str, np.ndarray]:
+        x = lower + np.atleast_2d(u) * span
+        counter["n"] += len(x)
+        result = evaluate_points(study.model, study.parameters, x, study.metrics)
+        bad = np.flatnonzero(result.error != "")
+        if bad.size:
+            raise SolverError(f"cannot evaluate the model at {dict(zip(_names(study), x[bad[0]]))}"
+                              f": {result.error[bad[0]]}")
+        return result.values
+
+    def measured(values) -> np.ndarray:  # (npoints, ntargets)
+        return np.column_stack([_pick(values[t.variable], t, variables[t.variable])
+                                for t in targets]) if targets else np.zeros((1, 0))
+
+    def residuals(m: np.ndarray) -> np.ndarray:
+        out = []
+        for k, t in enumerate(targets):
+            ratio = m[..., k] / t.value - 1
+            out.append({"equals": ratio, "at_most": np.maximum(ratio, 0),
+                        "at_least": np.maximum(-ratio, 0)}[t.kind])
+        return np.stack(out, axis=-1)
+
+    def with_jacobian(u, f):
+        """f at u and its forward-difference Jacobian, from one batch of n + 1 points."""
+        h = _STEP * np.maximum(1.0, np.abs(u))
+        step = np.where(u + h > 1, -h, h)
+        points = np.vstack([u, u + np.diag(step)])
+        values = f(evaluate(points))
+        return values[0], ((values[1:] - values[0]) / step[:, None]).T
+
+    u0 = (start - lower) / span
+    if minimize is None:
+        cache = {}
+
+        def fun(u):
+            cache["u"], (cache["f"], cache["j"]) = u.copy(), with_jacobian(
+                u, lambda v: residuals(measured(v)))
+            return cache["f"]
+
+        def jac(u):
+            return cache["j"] if np.array_equal(cache.get("u"), u) else with_jacobian(
+                u, lambda v: residuals(measured(v)))[1]
+
+        sol = scipy.optimize.least_squares(fun, u0, jac=jac, bounds=(0, 1), xtol=1e-12,
+                                           ftol=1e-12, gtol=1e-12)
+        u, success, message, objective = sol.x, sol.success, sol.message, None
+    else:
+        var = variables[minimize]
+
+        def objective_of(values):
+            v = values[minimize].reshape(len(values[minimize]), -1)
+            return np.linalg.norm(v, axis=1)[:, None] if var.dims else v
+
+        def split(kind):
+            rows = [k for k, t in enumerate(targets) if (t.kind == "equals") == (kind == "eq")]
+
+            def g(values):
+                m = measured(values)
+                return np.column_stack([
+                    {"equals": m[:, k] / targets[k].value - 1,
+                     "at_most": 1 - m[:, k] / targets[k].value,
+                     "at_least": m[:, k] / targets[k].value - 1}[targets[k].kind]
+                    for k in rows]) if rows else np.zeros((len(m), 0))
+            return rows, g
+        constraints = []
+        for kind in ("eq", "ineq"):
+            rows, g = split(kind)
+            if rows:
+                constraints.append({"type": kind, "fun": lambda u, g=g: g(evaluate(u))[0],
+                                    "jac": lambda u, g=g: with_jacobian(u, g)[1]})
+        sol = scipy.optimize.minimize(
+            lambda u: objective_of(evaluate(u))[0, 0], u0,
+            jac=lambda u: with_jacobian(u, objective_of)[1][0], method="SLSQP",
+            bounds=[(0, 1)] * len(u0), constraints=constraints,
+            options={"ftol": 1e-10, "maxiter": 200})
+        u, success, message = sol.x, sol.success, sol.message
+        objective = float(objective_of(evaluate(u))[0, 0])
+    x = lower + u * span
+    achieved = measured(evaluate(u))[0]
+    leaves = resolve_leaves(study.model, study.parameters, x[None])
+    model = apply_values(study.model, leaves, 0)
+    names = _names(study)
+    return TuneResult(dict(zip(names, x.tolist())), dict(zip(names, start.tolist())), model,
+                      targets, achieved, objective, bool(success), str(message),
+                      counter["n"])
+
+
+def _names(study: Study) -> list[str]:
+    return [p.name for p in study.parameters]
+
+
+def _target(data, i, variables) -> Target:
+    where = f"tune.targets[{i}]"
+    if not isinstance(data, Mapping) or "variable" not in data:
+        raise ModelError("a target is a table with variable = NAME and equals, at_most or "
+                         "at_least = VALUE", where)
+    kinds = [k for k in _KINDS if k in data]
+    extra = set(data) - {"variable", "select", *_KINDS}
+    if len(kinds) != 1 or extra:
+        raise ModelError("give exactly one of equals, at_most, at_least (and optionally "
+                         "select)", where)
+    name = data["variable"]
+    if name not in variables:
+        raise ModelError(f"unknown variable {name!r}; the metrics give {', '.join(variables)}",
+                         f"{where}.variable")
+    select = dict(data.get("select", {}))
+    var = variables[name]
+    if set(select) != set(var.dims):
+        raise ModelError(f"{name} has dims {list(var.dims) or 'none'}; select = "
+                         f"{{{', '.join(f'{d} = ..' for d in var.dims)}}} picks one value",
+                         f"{where}.select")
+    for dim, value in select.items():
+        if value not in list(var.coords[dim]):
+            raise ModelError(f"{dim} = {value!r} is not one of {list(var.coords[dim])}",
+                             f"{where}.select.{dim}")
+    value = data[kinds[0]]
+    if not isinstance(value, (int, float)) or isinstance(value, bool) or value == 0:
+        raise ModelError(f"{kinds[0]} must be a non-zero number in the variable's units "
+                         f"({var.units})", f"{where}.{kinds[0]}")
+    return Target(name, kinds[0], float(value), select)
+
+
+def _pick(values: np.ndarray, target: Target, var) -> np.ndarray:
+    index = tuple(list(var.coords[d]).index(target.select[d]) for d in var.dims)
+    return values[(slice(None), *index)]
+
+
+def _bounds(study: Study) -> tuple[np.ndarray, np.ndarray]:
+    for i, p in enumerate(study.parameters):
+        if p.bounds is None or not p.bounds[0] < p.bounds[1]:
+            raise ModelError("tuning needs bounds = [LOW, HIGH] (LOW < HIGH) on every "
+                             "parameter", f"parameters[{i}].bounds")
+    return (np.array([p.bounds[0] for p in study.parameters]),
+            np.array([p.bounds[1] for p in study.parameters]))
+
+
+def _start(study, given, lower, upper) -> np.ndarray:
+    names = _names(study)
+    unknown = set(given) - set(names)
+    if unknown:
+        raise ModelError(f"unknown parameter {sorted(unknown)[0]!r}; parameters: "
+                         f"{', '.join(names)}", "tune.start")
+    start = np.array([to_si(given[p.name], p.dimension, f"tune.start.{p.name}")
+                      if p.name in given else 0.5 * (lo + hi)
+                      for p, lo, hi in zip(study.parameters, lower, upper)])
+    outside = (start < lower) | (start > upper)
+    if outside.any():
+        raise ModelError(f"start of {names[int(np.flatnonzero(outside)[0])]} is outside its "
+                         "bounds", "tune.start")
+    return start
