@@ -174,6 +174,9 @@ def plot_study(dataset, variable: str, ax=None, select: dict | None = None):
         fig.colorbar(mesh, ax=ax, label=label)
         ax.set_xlabel(_axis_label(dataset, params[1]))
         ax.set_ylabel(_axis_label(dataset, params[0]))
+        for values, set_scale in ((x, ax.set_xscale), (y, ax.set_yscale)):
+            if np.all(values > 0) and values.max() / values.min() > 5:
+                set_scale("log")
     else:
         x = dataset[params[0]].values
         order = np.argsort(x, kind="stable")
@@ -185,7 +188,7 @@ def plot_study(dataset, variable: str, ax=None, select: dict | None = None):
             ax.legend(fontsize=8, ncol=2)
         ax.set_xlabel(_axis_label(dataset, params[0]))
         ax.set_ylabel(label)
-        if np.all(x > 0) and x.max() / x.min() > 20:
+        if np.all(x > 0) and x.max() / x.min() > 5:
             ax.set_xscale("log")
     ax.grid(True, alpha=0.3)
     return fig

@@ -108,8 +108,9 @@ class NaturalFrequencies(Metric):
         return self.settings["first"] or self.settings["max_modes"]
 
     def variables(self) -> list[Variable]:
-        out = [Variable(self._prefixed("natural_frequency_hz"), ("mode",),
-                        {"mode": list(range(1, self._size + 1))}, "Hz",
+        mode = self._prefixed("mode")
+        out = [Variable(self._prefixed("natural_frequency_hz"), (mode,),
+                        {mode: list(range(1, self._size + 1))}, "Hz",
                         "undamped natural frequency, base fixed")]
         if self.settings["band_hz"] is not None:
             out.append(Variable(self._prefixed("modes_in_band"), units="1",
@@ -204,8 +205,9 @@ class SineAmplitude(_ResponseMetric):
         rot = self.settings["response"].split(".")[-1].startswith("r")
         unit = ("rad" if rot else "m") + {"displacement": "", "velocity": "/s",
                                           "acceleration": "/s^2"}[self.settings["quantity"]]
-        return [Variable(self._prefixed("sine_amplitude"), ("sine_frequency_hz",),
-                         {"sine_frequency_hz": list(self.settings["frequencies_hz"])}, unit,
+        dim = self._prefixed("sine_frequency_hz")
+        return [Variable(self._prefixed("sine_amplitude"), (dim,),
+                         {dim: list(self.settings["frequencies_hz"])}, unit,
                          f"{self.settings['response']} amplitude under "
                          f"{self.settings['amplitude']} at {self.settings['excite']}")]
 
@@ -308,7 +310,9 @@ class AttitudeRandom(_RandomMetric):
         axis = {"axis": ["x", "y", "z"]}
         out = [Variable(self._prefixed("mean_coning_rate_deg_per_h"), ("axis",), axis, "deg/h"),
                Variable(self._prefixed("mean_attitude_error_rate_deg_per_h"), ("axis",), axis,
-                        "deg/h", f"{self.settings['algorithm']} algorithm")]
+                        "deg/h", f"{self.settings['algorithm']} algorithm"),
+               Variable(self._prefixed("mean_attitude_error_magnitude_deg_per_h"), (), {},
+                        "deg/h", "norm of the mean attitude error rate vector")]
         if self.settings["accelerometer"]:
             out += [Variable(self._prefixed("mean_sculling_rate_m_per_s2"), ("axis",), axis,
                              "m/s^2"),
@@ -323,7 +327,9 @@ class AttitudeRandom(_RandomMetric):
                                   points=int(self.settings["points"]))
         out = {self._prefixed("mean_coning_rate_deg_per_h"): r.mean_coning_rate * DEG_PER_H,
                self._prefixed("mean_attitude_error_rate_deg_per_h"):
-                   r.mean_error_rate * DEG_PER_H}
+                   r.mean_error_rate * DEG_PER_H,
+               self._prefixed("mean_attitude_error_magnitude_deg_per_h"):
+                   np.linalg.norm(r.mean_error_rate) * DEG_PER_H}
         if self.settings["accelerometer"]:
             out[self._prefixed("mean_sculling_rate_m_per_s2")] = r.mean_sculling_rate
             out[self._prefixed("mean_velocity_error_rate_m_per_s2")] = \

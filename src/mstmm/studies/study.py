@@ -194,6 +194,14 @@ def _parse(data: Mapping[str, Any], base_dir: Path, source: str) -> Study:
                for i, m in enumerate(_list(data["metrics"], "metrics"))]
     if not metrics:
         raise ModelError("give at least one [[metrics]] table", "metrics")
+    seen: dict[str, int] = {}
+    for i, metric in enumerate(metrics):
+        for var in metric.variables():
+            for name in (var.name, *var.dims):
+                if seen.setdefault(name, i) != i and name not in ("axis",):
+                    raise ModelError(f"metrics[{seen[name]}] and metrics[{i}] both give "
+                                     f"{name!r}; set name = '...' on one of them to tell "
+                                     "them apart", f"metrics[{i}].name")
     batch_size = data.get("batch_size", 16)
     if not (isinstance(batch_size, int) and batch_size > 0):
         raise ModelError(f"batch_size must be a positive integer, got {batch_size!r}",

@@ -1,0 +1,125 @@
+"""Study metrics against the single-model analyses of independently built variants."""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+import mstmm
+from mstmm.analyses.attitude import DEG_PER_H, attitude_error_random, attitude_error_sine
+from mstmm.environments import SineInput
+from mstmm.frequency import Frequency
+from mstmm.model import scale_joint
+from mstmm.studies import Study
+
+EXAMPLE = mstmm.example_path()
+PSD = str(mstmm.example_path("lgsimu-psd.csv"))
+FACTORS = [0.5, 2.0]
+
+
+@pytest.fixture(scope="module")
+def result():
+    study = Study.from_dict({
+        "model": str(EXAMPLE),
+        "parameters": [{"name": "damping", "mode": "scale", "values": FACTORS,
+                        "path": "joints.platform_isolators.mounts[*].damping"}],
+        "metrics": [
+            {"kind": "natural_frequencies", "first": 6},
+            {"kind": "natural_frequencies", "band_hz": [30, 60], "name": "band"},
+            {"kind": "random", "response": "platform.y", "psd": PSD},
+            {"kind": "index", "response": "platform.y", "psd": PSD, "limit": "2 g",
+             "min_drop_db_per_octave": 6.0},
+            {"kind": "attitude", "body": "platform", "psd": PSD,
+             "accelerometer": "platform.accelerometer_x"},
+            {"kind": "sine_attitude", "body": "platform", "points": 300},
+            {"kind": "peak_transmissibility", "response": "platform.accelerometer_y.y"},
+            {"kind": "sine", "response": "gyro_x.y", "frequencies_hz": [25.0, 150.0],
+             "amplitude": "2 g"}]})
+    return study.run(workers=1)
+
+
+def _variant(factor):
+    return mstmm.Model(scale_joint(mstmm.load(EXAMPLE).spec, "platform_isolators",
+                                   damping=factor))
+
+
+@pytest.mark.parametrize("point", [0, 1])
+def test_every_metric_equals_the_direct_analysis(result, point):
+    model = _variant(FACTORS[point])
+    r = result.isel(point=point)
+    psd = mstmm.RandomSpectrum.read(PSD)
+    hz, _ = model.newton_euler.natural_frequencies()  # independent: eigh(K, M)
+    assert_allclose(r.natural_frequency_hz, hz[:6], rtol=1e-9)
+    band = hz[(hz >= 30) & (hz < 60)]
+    assert int(r.band_modes_in_band) == len(band)
+    assert_allclose(r.band_natural_frequency_hz[:len(band)], band, rtol=1e-9)
+    assert np.isnan(r.band_natural_frequency_hz[len(band):]).all()
+    rms = mstmm.random_response(model, {"base.y": psd}, "platform.y", points=1000)
+    assert_allclose(r.grms, rms.rms[0], rtol=1e-10)
+    verdict = rms.check(2.0, 200.0, 6.0)
+    assert bool(r.index_pass) == verdict.passed
+    assert_allclose(r.index_slope_db_per_octave, verdict.slope_db_per_octave, rtol=1e-9)
+    att = attitude_error_random(model, {"base.y": psd}, "platform", 2.5e-3,
+                                accelerometer="platform.accelerometer_x", points=1000)
+    assert_allclose(r.mean_attitude_error_rate_deg_per_h, att.mean_error_rate * DEG_PER_H,
+                    rtol=1e-9)
+    assert_allclose(r.mean_sculling_rate_m_per_s2, att.mean_sculling_rate, rtol=1e-9)
+    sine = SineInput(Frequency.from_range(5, 2000, 300, log=True), 9.80665, "acceleration")
+    err = np.linalg.norm(attitude_error_sine(model, sine, "platform", 2.5e-3).error_rate,
+                         axis=1) * DEG_PER_H
+    assert_allclose(r.max_attitude_error_rate_deg_per_h, err.max(), rtol=1e-9)
+    grid = Frequency.from_range(1, 2000, 2000, log=True)
+    h = np.abs(model.frf(grid, "base.y", "platform.accelerometer_y.y", method="newton-euler"))
+    assert_allclose(r.peak_transmissibility, h.max(), rtol=1e-9)
+    assert float(r.peak_frequency_hz) == grid.hz[np.argmax(h)]
+    a = np.abs(model.frf([25.0, 150.0], "base.y", "gyro_x.y", method="newton-euler",
+                         quantity="acceleration")) * 2 * 9.80665 / (2 * np.pi * np.array(
+                             [25.0, 150.0])) ** 2
+    assert_allclose(r.sine_amplitude, a, rtol=1e-9)
+
+
+def test_more_damping_lowers_the_response(result):
+    assert result.grms[1] < result.grms[0]
+    assert result.max_attitude_error_rate_deg_per_h[1] < result.max_attitude_error_rate_deg_per_h[0]
+
+
+def test_a_singular_point_is_recorded_and_the_rest_goes_on():
+    study = Study.from_dict({
+        "model": str(EXAMPLE),
+        "parameters": [{"name": "k", "mode": "scale", "values": [1.0, 0.0, 0.5],
+                        "path": "joints.foundation_isolators.mounts[*].stiffness"}],
+        "metrics": [{"kind": "natural_frequencies", "first": 3},
+                    {"kind": "random", "response": "platform.y", "psd": PSD}]})
+    result = study.run(workers=1)
+    errors = result.error.values.tolist()
+    assert errors[0] == errors[2] == ""
+    assert "foundation_isolators" in errors[1] and "singular" in errors[1]
+    assert np.isnan(result.grms[1]) and np.isfinite(result.grms[[0, 2]]).all()
+    assert result.attrs["failed_points"] == 1
+
+
+def test_tabulated_joints_are_solved_point_by_point(tmp_path):
+    model = tmp_path / "rubber.toml"
+    model.write_text("""
+[bodies.box]
+mass = 2.0
+centroid = [0, 0.05, 0]
+inertia = [0.01, 0.012, 0.011]
+[joints.rubber]
+connects = ["box", "base"]
+mounts = [
+  {at = [0.05, 0, 0.05], stiffness = {frequency_hz = [1, 1000], values = [[1e4, 2e4, 1e4], [3e4, 6e4, 3e4]]}, loss_factor = [0.1, 0.1, 0.1]},
+  {at = [-0.05, 0, 0.05], stiffness = [1e4, 2e4, 1e4], loss_factor = [0.1, 0.1, 0.1]},
+  {at = [0, 0, -0.06], stiffness = [1e4, 2e4, 1e4], loss_factor = [0.1, 0.1, 0.1]},
+]
+""")
+    study = Study.from_dict({
+        "model": str(model),
+        "parameters": [{"name": "k", "mode": "scale", "values": [0.5, 1.0],
+                        "path": "joints.rubber.mounts[*].stiffness"}],
+        "metrics": [{"kind": "peak_transmissibility", "response": "box.y", "points": 200}]})
+    result = study.run(workers=1)
+    for point, factor in enumerate([0.5, 1.0]):
+        variant = mstmm.Model(scale_joint(mstmm.load(model).spec, "rubber", stiffness=factor))
+        h = np.abs(variant.frf(Frequency.from_range(1, 2000, 200, log=True), "base.y", "box.y",
+                               method="newton-euler"))
+        assert_allclose(result.peak_transmissibility[point], h.max(), rtol=1e-9)
