@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import pickle
+import json
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -126,11 +126,16 @@ class Study:
         return [slice(i, min(i + size, n)) for i in range(0, n, size)]
 
     def fingerprint(self) -> str:
-        """Hash of everything that determines the results."""
-        payload = pickle.dumps((self.model, self.parameters, self.design.tobytes(),
-                                [(type(m).__name__, sorted(m.settings.items(), key=str))
-                                 for m in self.metrics], self.batch_size))
-        return hashlib.sha256(payload).hexdigest()[:16]
+        """Hash of everything that determines the results (canonical JSON, not pickle,
+        whose bytes depend on object identity)."""
+        from ..model.writer import model_to_dict
+        payload = json.dumps({
+            "model": model_to_dict(self.model),
+            "parameters": [[p.name, p.path, p.mode, p.units, p.bounds]
+                           for p in self.parameters],
+            "design": self.design.tolist(), "batch_size": self.batch_size,
+            "metrics": [[m.kind, m.settings] for m in self.metrics]}, sort_keys=True)
+        return hashlib.sha256(payload.encode()).hexdigest()[:16]
 
     def run(self, output: str | Path | None = None, **options):
         """Evaluate every point; see :func:`mstmm.studies.run_study`."""
