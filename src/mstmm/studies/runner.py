@@ -17,7 +17,7 @@ from typing import Callable
 import xarray as xr
 
 from .evaluate import BatchResult, evaluate_points
-from .store import PartStore, assemble, write_dataset
+from .store import PartStore, ResultsError, assemble, write_dataset
 from .study import Study
 
 __all__ = ["SCHEDULER_VARIABLE", "evaluate_batch", "run_study"]
@@ -58,6 +58,8 @@ def run_study(study: Study, output: str | Path | None = None, scheduler: str | N
         Dimension ``point``; one coordinate per parameter, one variable per
         metric value, ``error`` per point.
     """
+    if output is not None and Path(output).exists():
+        return _finished(study, Path(output), on_batch)
     store = PartStore(output, study) if output is not None else None
     results = store.completed() if store else {}
     total = len(study.batches())
@@ -83,6 +85,22 @@ def run_study(study: Study, output: str | Path | None = None, scheduler: str | N
     if output is not None:
         write_dataset(dataset, output)
         store.remove()
+    return dataset
+
+
+def _finished(study: Study, output: Path, on_batch) -> xr.Dataset:
+    """A complete earlier run of the same study; any other file is left untouched."""
+    try:
+        dataset = xr.load_dataset(output, engine="h5netcdf")
+    except (OSError, ValueError) as exc:
+        raise ResultsError(f"{output} exists and is not a study result ({exc}); delete it "
+                           "or choose another -o") from None
+    if dataset.attrs.get("fingerprint") != study.fingerprint():
+        raise ResultsError(f"{output} holds the result of a different study; delete it or "
+                           "choose another -o")
+    if on_batch:
+        total = len(study.batches())
+        on_batch(total, total)
     return dataset
 
 

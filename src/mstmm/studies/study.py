@@ -222,7 +222,7 @@ def _column(item, method, dim, where):
         dist = item.get("distribution")
         if not isinstance(dist, Mapping) or dist.get("kind") not in DISTRIBUTIONS:
             raise ModelError(f"{method} sampling needs distribution = {{kind = 'normal', mean "
-                             "= .., std = ..}} or {kind = 'uniform', low = .., high = ..}",
+                             "= .., std = ..} or {kind = 'uniform', low = .., high = ..}",
                              f"{where}.distribution")
         keys = ("mean", "std") if dist["kind"] == "normal" else ("low", "high")
         _keys(dist, f"{where}.distribution", {"kind", *keys}, required=keys)
