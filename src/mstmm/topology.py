@@ -18,7 +18,7 @@ from .elements import IsolatorGroup
 from .errors import ModelError
 from .model.spec import BASE, Joint, ModelSpec
 
-__all__ = ["Tree", "build_forest", "hinge_element"]
+__all__ = ["Tree", "build_forest", "hinge_element", "with_joints_of"]
 
 
 @dataclass(frozen=True)
@@ -80,13 +80,7 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
         (Statically unrestrained motions are found by the solver, which sees
         all the joints acting together.)
     """
-    pair_joints: dict[frozenset[str], list[Joint]] = defaultdict(list)
-    base_joints: dict[str, list[Joint]] = defaultdict(list)
-    for joint in spec.joints:
-        if joint.to_base:
-            base_joints[joint.other(BASE)].append(joint)
-        else:
-            pair_joints[frozenset(joint.connects)].append(joint)
+    pair_joints, base_joints = _joints_by_connection(spec)
     neighbours: dict[str, set[str]] = {name: set() for name in spec.bodies}
     for pair in pair_joints:
         a, b = sorted(pair)
@@ -108,6 +102,35 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
     if root is not None and root not in spec.bodies:
         raise ModelError(f"unknown root body {root!r}; choose one of {', '.join(spec.bodies)}")
     return tuple(trees)
+
+
+def with_joints_of(tree: Tree, spec: ModelSpec) -> Tree:
+    """The same orientation with the joints of ``spec``, a design variant of the model the
+    tree was built from (same bodies, joint names and connections; other values)."""
+    pair_joints, base_joints = _joints_by_connection(spec)
+    hinge, base = _hinges(tree.parent, tree.order, pair_joints, base_joints)
+    return Tree(tree.root, tree.order, tree.parent, tree.children, hinge, base)
+
+
+def _joints_by_connection(spec: ModelSpec):
+    pair_joints: dict[frozenset[str], list[Joint]] = defaultdict(list)
+    base_joints: dict[str, list[Joint]] = defaultdict(list)
+    for joint in spec.joints:
+        if joint.to_base:
+            base_joints[joint.other(BASE)].append(joint)
+        else:
+            pair_joints[frozenset(joint.connects)].append(joint)
+    return pair_joints, base_joints
+
+
+def _hinges(parent, bodies, pair_joints, base_joints):
+    def name(joint):
+        return joint.name
+    hinge = {child: hinge_element(tuple(sorted(pair_joints[frozenset((child, up))], key=name)))
+             for child, up in parent.items()}
+    base = {body: tuple(hinge_element((j,)) for j in sorted(base_joints.get(body, []), key=name))
+            for body in bodies}
+    return MappingProxyType(hinge), MappingProxyType(base)
 
 
 def _components(neighbours: Mapping[str, set[str]]) -> list[list[str]]:
@@ -190,12 +213,6 @@ def _orient(root, neighbours, pair_joints, base_joints) -> Tree:
         for kid in kids:
             parent[kid] = body
         stack.extend(reversed(kids))
-    hinge = {child: hinge_element(tuple(sorted(pair_joints[frozenset((child, up))],
-                                               key=lambda j: j.name)))
-             for child, up in parent.items()}
-    base = {body: tuple(hinge_element((j,)) for j in sorted(base_joints.get(body, []),
-                                                            key=lambda j: j.name))
-            for body in preorder}
+    hinge, base = _hinges(parent, preorder, pair_joints, base_joints)
     return Tree(root=root, order=tuple(reversed(preorder)), parent=MappingProxyType(parent),
-                children=MappingProxyType(children), hinge=MappingProxyType(hinge),
-                base_hinges=MappingProxyType(base))
+                children=MappingProxyType(children), hinge=hinge, base_hinges=base)

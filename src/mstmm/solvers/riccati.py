@@ -56,7 +56,7 @@ import numpy as np
 from ..elements import inverse_point_map, point_map, static_stiffness_is_singular
 from ..errors import ModelError
 from ..model.spec import ModelSpec
-from ..topology import Tree, build_forest
+from ..topology import Tree, build_forest, with_joints_of
 
 __all__ = ["DesignBatch", "RiccatiSolver"]
 
@@ -66,7 +66,7 @@ _TRANSMISSIBILITY_LIMIT = 1e6
 #: at a slightly shifted frequency (the count is unreliable at a clamped subtree frequency).
 _COUNT_PIVOT_TOL = 1e-11
 #: Working-memory budget of one frequency chunk, bytes.
-_CHUNK_BYTES = 96 * 2**20
+_CHUNK_BYTES = 24 * 2**20
 
 
 def _solve(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -368,20 +368,28 @@ class RiccatiSolver:
     (1, 1, 6, 6)
     """
 
-    def __init__(self, spec: ModelSpec, root: str | None = None) -> None:
+    def __init__(self, spec: ModelSpec, root: str | None = None,
+                 forest: Sequence[Tree] | None = None) -> None:
         self.spec = spec
+        self.root = root
         self.body_index = {name: i for i, name in enumerate(spec.bodies)}
         points = [b.centroid for b in spec.bodies.values()]
         points += [j.reference for j in spec.joints]
         spread = float(np.max(np.linalg.norm(np.array(points) - np.mean(points, axis=0), axis=1)))
         self.length_scale = spread if spread > 0 else 1.0
-        trees = build_forest(spec, root)
+        trees = build_forest(spec, root) if forest is None else forest
         self.forest = tuple(self._plan(t) for t in trees)
         self._plans: dict[str, _Plan] = {}
         for plan in self.forest:
             self._plans[plan.tree.root] = plan
         for plan in self.forest:
             self._check_statically_restrained(plan)
+
+    def variant(self, spec: ModelSpec) -> "RiccatiSolver":
+        """A solver for a design variant of this model (same topology, other values),
+        reusing this one's tree orientation instead of searching the joint graph again."""
+        return RiccatiSolver(spec, self.root,
+                             tuple(with_joints_of(plan.tree, spec) for plan in self.forest))
 
     def _check_statically_restrained(self, plan: _Plan) -> None:
         """Every pivot of the static (Ω = 0) elimination must be positive definite, which is

@@ -97,11 +97,12 @@ def evaluate_points(spec: ModelSpec, parameters: Sequence[Parameter], samples: n
     values = {v.name: np.full((n, *v.shape), np.nan) for m in metrics for v in m.variables()}
     error = np.full(n, "", dtype=object)
     leaves = resolve_leaves(spec, parameters, samples)
+    base = RiccatiSolver(spec)
     specs, solvers = {}, {}
     for p in range(n):
         try:
             specs[p] = apply_values(spec, leaves, p)
-            solvers[p] = RiccatiSolver(specs[p])
+            solvers[p] = base.variant(specs[p])
         except MstmmError as exc:
             error[p] = str(exc)
     ok = sorted(solvers)
