@@ -149,3 +149,10 @@ def test_same_seed_same_design_and_lhs_stratifies():
     assert np.array_equal(a, b)
     bins = np.floor((a[:, 0] - 0.5) / 1.5 * 24).astype(int)
     assert sorted(bins.tolist()) == list(range(24))
+
+
+def test_an_unreachable_scheduler_is_explained():
+    import dask
+    with dask.config.set({"distributed.comm.timeouts.connect": "1s"}):
+        with pytest.raises(ResultsError, match="cannot reach the Dask scheduler at tcp://"):
+            run_study(_study(points=2), scheduler="tcp://127.0.0.1:9")

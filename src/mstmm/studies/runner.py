@@ -112,7 +112,14 @@ def _run_on_dask(study, pending, finished, address, workers) -> None:
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                dashboard_address=None)
     try:
-        with Client(cluster or address) as client:
+        try:
+            client = Client(cluster or address)
+        except (OSError, TimeoutError) as exc:
+            raise ResultsError(f"cannot reach the Dask scheduler at {address} ({exc}); start "
+                               "one (`dask scheduler`, then `dask worker ADDRESS` on each "
+                               "machine, with mstmm installed) or run without --scheduler and "
+                               f"with {SCHEDULER_VARIABLE} unset") from None
+        with client:
             # The study is small (model, design table, settings); send it once.
             shared = client.scatter(study, broadcast=True)
             futures = {client.submit(evaluate_batch, shared, i, pure=False,
