@@ -1,5 +1,7 @@
 """Study metrics against the single-model analyses of independently built variants."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
@@ -9,6 +11,7 @@ from mstmm.analyses.attitude import DEG_PER_H, attitude_error_random, attitude_e
 from mstmm.environments import SineInput
 from mstmm.frequency import Frequency
 from mstmm.model import scale_joint
+from mstmm.solvers import NewtonEulerModel
 from mstmm.studies import Study
 
 EXAMPLE = mstmm.example_path()
@@ -123,3 +126,29 @@ mounts = [
         h = np.abs(variant.frf(Frequency.from_range(1, 2000, 200, log=True), "base.y", "box.y",
                                method="newton-euler"))
         assert_allclose(result.peak_transmissibility[point], h.max(), rtol=1e-9)
+
+
+def test_a_point_that_breaks_the_batch_is_isolated(monkeypatch):
+    import mstmm.studies.evaluate as evaluate
+    real = evaluate.DesignBatch
+
+    class Fragile(real):  # stands for an unforeseen failure at one design point
+        def __init__(self, solvers):
+            if any(s.spec.bodies["platform"].mass > 3.0 for s in solvers):
+                raise RuntimeError("cannot handle this design")
+            super().__init__(solvers)
+
+    monkeypatch.setattr(evaluate, "DesignBatch", Fragile)
+    study = Study.from_dict({
+        "model": str(EXAMPLE),
+        "parameters": [{"name": "m", "mode": "value", "values": [2.0, 3.5, 2.5],
+                        "path": "bodies.platform.mass"}],
+        "metrics": [{"kind": "natural_frequencies", "first": 2}]})
+    result = study.run(workers=1)
+    assert result.error.values.tolist() == ["", "RuntimeError: cannot handle this design", ""]
+    spec = mstmm.load(EXAMPLE).spec
+    for point, mass in ((0, 2.0), (2, 2.5)):
+        bodies = {**spec.bodies,
+                  "platform": dataclasses.replace(spec.bodies["platform"], mass=mass)}
+        hz, _ = NewtonEulerModel(dataclasses.replace(spec, bodies=bodies)).natural_frequencies()
+        assert_allclose(result.natural_frequency_hz[point], hz[:2], rtol=1e-9)

@@ -22,8 +22,8 @@ import scipy.optimize
 
 from ..solvers import PlainSolver, RiccatiSolver
 
-__all__ = ["ModeShapes", "bisect_design_natural_frequencies", "bisect_natural_frequencies", "mode_shapes_by_inverse_iteration",
-           "scan_natural_frequencies"]
+__all__ = ["ModeShapes", "bisect_design_natural_frequencies", "bisect_natural_frequencies",
+           "mode_shapes_by_inverse_iteration", "scan_natural_frequencies"]
 
 
 @dataclass(frozen=True)

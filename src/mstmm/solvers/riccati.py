@@ -212,9 +212,6 @@ class _Plan:
         out = object.__new__(cls)
         out.__dict__.update(plans[0].__dict__)
         out.levels = [_Level.stacked(group) for group in zip(*(p.levels for p in plans))]
-        for level, first in zip(out.levels, plans[0].levels):
-            if hasattr(first, "destinations"):
-                level.destinations = first.destinations
         return out
 
     def kept_positions(self, wanted: np.ndarray) -> np.ndarray:
@@ -629,7 +626,7 @@ class DesignBatch(RiccatiSolver):
                     or [(p.names, p.parent.tolist()) for p in other.forest]
                     != [(p.names, p.parent.tolist()) for p in first.forest]):
                 raise ValueError("design variants must share one topology")
-        self.spec = first.spec
+        self.spec, self.root = first.spec, first.root
         self.body_index = first.body_index
         self.length_scale = first.length_scale
         self.solvers = tuple(solvers)

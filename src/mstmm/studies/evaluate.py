@@ -92,7 +92,7 @@ def evaluate_points(spec: ModelSpec, parameters: Sequence[Parameter], samples: n
     -------
     BatchResult
     """
-    samples = np.asarray(samples, dtype=float).reshape(-1, len(parameters))
+    samples = np.atleast_2d(np.asarray(samples, dtype=float))
     n = len(samples)
     values = {v.name: np.full((n, *v.shape), np.nan) for m in metrics for v in m.variables()}
     error = np.full(n, "", dtype=object)
@@ -106,8 +106,28 @@ def evaluate_points(spec: ModelSpec, parameters: Sequence[Parameter], samples: n
         except MstmmError as exc:
             error[p] = str(exc)
     ok = sorted(solvers)
-    if not ok:
-        return BatchResult(values, error)
+    if len(ok) > 1:
+        try:
+            _evaluate_batch(ok, specs, solvers, metrics, values, error)
+        except Exception:  # noqa: BLE001 - isolate the point that breaks the batch
+            for p in ok:
+                single = evaluate_points(specs[p], [], np.zeros((1, 0)), metrics)
+                error[p] = single.error[0]
+                for name, array in single.values.items():
+                    values[name][p] = array[0]
+    elif ok:
+        try:
+            _evaluate_batch(ok, specs, solvers, metrics, values, error)
+        except Exception as exc:  # noqa: BLE001 - a study records it and goes on
+            error[ok[0]] = f"{type(exc).__name__}: {exc}"
+    for p in np.flatnonzero(error != ""):
+        for array in values.values():
+            array[p] = np.nan
+    return BatchResult(values, error)
+
+
+def _evaluate_batch(ok, specs, solvers, metrics, values, error) -> None:
+    """Fill ``values`` (and per-point metric errors) for the points ``ok`` in one batch."""
     try:
         batch = DesignBatch([solvers[p] for p in ok])
     except ValueError:  # tabulated joints: same results, solved point by point
@@ -136,7 +156,3 @@ def evaluate_points(spec: ModelSpec, parameters: Sequence[Parameter], samples: n
                     values[name][p] = value
             except MstmmError as exc:
                 error[p] = error[p] or f"{metric.kind}: {exc}"
-    for p in np.flatnonzero(error != ""):
-        for array in values.values():
-            array[p] = np.nan
-    return BatchResult(values, error)

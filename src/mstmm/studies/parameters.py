@@ -153,7 +153,7 @@ def resolve_leaves(spec: ModelSpec, parameters: Sequence[Parameter], samples: np
         impossible (mass <= 0, negative stiffness, non-SPD inertia).
     """
     where = list(where or [f"parameters[{i}]" for i in range(len(parameters))])
-    samples = np.asarray(samples, dtype=float).reshape(-1, len(parameters))
+    samples = np.atleast_2d(np.asarray(samples, dtype=float))
     values: dict[tuple, np.ndarray] = {}
     for k, parameter in enumerate(parameters):
         column = samples[:, k]
