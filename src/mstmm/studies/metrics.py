@@ -18,7 +18,7 @@ import numpy as np
 
 from ..analyses.attitude import DEG_PER_H, attitude_error_random, attitude_error_sine
 from ..analyses.modes import bisect_design_natural_frequencies
-from ..analyses.random import analysis_grid, random_response
+from ..analyses.random import STANDARD_GRAVITY, analysis_grid, random_response
 from ..analyses.selection import parse_excitation, parse_response
 from ..analyses.sine import sine_response
 from ..environments import SineInput, spectrum_from
@@ -264,8 +264,8 @@ class ReductionIndex(RandomRms):
 
     def _limit(self) -> float:
         limit = self.settings["limit"]
-        return to_si(limit, "acceleration", "limit") / 9.80665 if isinstance(limit, str) \
-            else float(limit)
+        return to_si(limit, "acceleration", "limit") / STANDARD_GRAVITY if isinstance(
+            limit, str) else float(limit)
 
     def check(self, model):
         super().check(model)

@@ -36,6 +36,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from ..api import Model
 from ..errors import ModelError
 from ..model import ModelSpec, read_model_file
 from ..units import to_si
@@ -158,8 +159,6 @@ def read_study(path: str | Path) -> Study:
 # -- parsing ------------------------------------------------------------------------------
 
 def _parse(data: Mapping[str, Any], base_dir: Path, source: str) -> Study:
-    from ..api import Model  # the metrics check names against the model
-
     _keys(data, "", _STUDY_KEYS, required=("model", "parameters", "metrics"))
     model_path = base_dir / str(data["model"])
     spec = read_model_file(model_path)

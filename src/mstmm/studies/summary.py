@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import numpy as np
 import xarray as xr
 
 __all__ = ["study_summary"]
@@ -14,7 +13,7 @@ def study_summary(dataset: xr.Dataset, variable: str) -> dict:
 
     Examples
     --------
-    >>> ds = xr.Dataset({"grms": ("point", [1.0, 2.0, 3.0, np.nan]),
+    >>> ds = xr.Dataset({"grms": ("point", [1.0, 2.0, 3.0, float("nan")]),
     ...                  "error": ("point", ["", "", "", "singular"])})
     >>> s = study_summary(ds, "grms")
     >>> s["mean"], s["failed"], s["p50"]
