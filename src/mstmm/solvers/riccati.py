@@ -253,22 +253,27 @@ class _Plan:
         collected = []
         real = (lambda m: m) if damped else np.real  # undamped: drop loss factors too
         pick = (lambda m: m) if members is None else (lambda m: m[members])
+        # Undamped sweeps (mode counts, static checks) are real: half the memory traffic
+        # and real LAPACK kernels.
+        dtype = complex if damped or np.iscomplexobj(loads) else float
         for k, level in enumerate(self.levels):
             nl = len(level.positions)
             # Assemble real and imaginary parts separately: fewer complex temporaries.
-            a = np.empty((nf, nl, 6, 6), complex)
+            a = np.empty((nf, nl, 6, 6), dtype)
             a.real = pick(level.base_a.real) - w2 * pick(level.mass)
-            a.imag = pick(level.base_a.imag) if damped else 0.0
             if damped:
-                a.imag += w * pick(level.base_c)
+                a.imag = pick(level.base_a.imag) + w * pick(level.base_c)
+            elif dtype is complex:
+                a.imag = 0.0
             if k in pending_a:
                 a = a + pending_a.pop(k)
-            g = np.zeros((nf, nl, 6, nrhs), complex)
+            g = np.zeros((nf, nl, 6, nrhs), dtype)
             if k in pending_g:
                 g = g + pending_g.pop(k)
             if nrhs and loads is None:
-                g = g + (real(pick(level.force_a[..., columns]))
-                         + 1j * w * pick(level.force_c[..., columns]))
+                g = g + real(pick(level.force_a[..., columns]))
+                if damped:
+                    g = g + 1j * w * pick(level.force_c[..., columns])
             elif nrhs:
                 g = g + loads[:, level.index]
             for slot, hinge, lever, lever_base in level.tabulated_base:
@@ -285,12 +290,13 @@ class _Plan:
                     root_motion, _ = _solve(a[:, 0], g[:, 0])
                 break
             pivot = a + real(pick(level.pivot_a))
-            coupling = np.empty(a.shape, complex)
+            coupling = np.empty(a.shape, dtype)
             coupling.real = pick(level.coupling_a.real)
-            coupling.imag = pick(level.coupling_a.imag) if damped else 0.0
             if damped:
+                coupling.imag = pick(level.coupling_a.imag) + w * pick(level.coupling_c)
                 pivot.imag += w * pick(level.pivot_c)
-                coupling.imag += w * pick(level.coupling_c)
+            elif dtype is complex:
+                coupling.imag = 0.0
             for slot, hinge, to_point, parent_to_point in level.tabulated:
                 z = real(hinge.impedance(omega))
                 pivot[:, slot] = a[:, slot] + to_point.T @ z @ to_point
@@ -299,14 +305,17 @@ class _Plan:
                 self._count(pivot, counts, doubtful, sign, logdet, root=False)
             if static_pivots:
                 collected += [(p, pivot[:, slot].real) for slot, p in enumerate(level.positions)]
-            y, singular = _solve(pivot, np.concatenate([coupling, g], axis=-1))
+            y, singular = _solve(pivot, np.concatenate([coupling, g], axis=-1) if nrhs
+                                 else coupling)
             y_q = y[..., :6]
-            measure = np.where(singular, np.inf, (np.abs(y_q) * self.scale).max(axis=(2, 3)))
-            best = np.argmax(measure, axis=1)
-            measure = measure[np.arange(nf), best]
-            larger = measure > worst
-            worst[larger] = measure[larger]
-            worst_position[larger] = level.positions[best[larger]]
+            if not count:  # counts judge their pivots directly (see _count)
+                measure = np.where(singular, np.inf,
+                                   (np.abs(y_q) * self.scale).max(axis=(2, 3)))
+                best = np.argmax(measure, axis=1)
+                measure = measure[np.arange(nf), best]
+                larger = measure > worst
+                worst[larger] = measure[larger]
+                worst_position[larger] = level.positions[best[larger]]
             added_a = pick(level.transfer_t) @ (a @ y_q)
             added_g = np.swapaxes(y_q, -1, -2) @ g
             sums_a = np.add.reduceat(added_a[:, level.order], level.starts, axis=1)
@@ -314,8 +323,8 @@ class _Plan:
             for dest, rows, slots in level.destinations:
                 if dest not in pending_a:
                     width = len(self.levels[dest].positions)
-                    pending_a[dest] = np.zeros((nf, width, 6, 6), complex)
-                    pending_g[dest] = np.zeros((nf, width, 6, nrhs), complex)
+                    pending_a[dest] = np.zeros((nf, width, 6, 6), dtype)
+                    pending_g[dest] = np.zeros((nf, width, 6, nrhs), dtype)
                 pending_a[dest][:, slots] += sums_a[:, rows]
                 pending_g[dest][:, slots] += sums_g[:, rows]
             for slot in np.flatnonzero(np.isin(level.positions, list(keep))) if keep else ():
