@@ -181,9 +181,9 @@ def plot_study(dataset, variable: str, ax=None, select: dict | None = None):
         x = dataset[params[0]].values
         order = np.argsort(x, kind="stable")
         lines = data.values.reshape(len(x), -1)
-        names = (["" ] if not extra else [f"{extra[0]} {v}" for v in data[extra[0]].values])
+        names = [f"{extra[0]} {v}" for v in data[extra[0]].values] if extra else [None]
         for k in range(lines.shape[1]):
-            ax.plot(x[order], lines[order, k], "o-", ms=3, label=names[k] if extra else None)
+            ax.plot(x[order], lines[order, k], "o-", ms=3, label=names[k])
         if extra:
             ax.legend(fontsize=8, ncol=2)
         ax.set_xlabel(_axis_label(dataset, params[0]))

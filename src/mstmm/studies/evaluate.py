@@ -42,6 +42,8 @@ class _Solved:
         self.responses = responses
 
     def base_response(self, omega, damped=True, bodies=None, columns=(0, 1, 2, 3, 4, 5)):
+        if not damped:
+            raise ValueError("a design batch holds damped responses only")
         hz_key = np.asarray(omega).tobytes()
         names, dofs, motion = self.responses[hz_key]
         rows = [names.index(b) for b in bodies]

@@ -130,13 +130,17 @@ def tune(study: Study) -> TuneResult:
         return np.column_stack([_pick(values[t.variable], t, variables[t.variable])
                                 for t in targets]) if targets else np.zeros((1, 0))
 
-    def residuals(m: np.ndarray) -> np.ndarray:
-        out = []
-        for k, t in enumerate(targets):
-            ratio = m[..., k] / t.value - 1
-            out.append({"equals": ratio, "at_most": np.maximum(ratio, 0),
-                        "at_least": np.maximum(-ratio, 0)}[t.kind])
-        return np.stack(out, axis=-1)
+    def margins(values) -> np.ndarray:
+        """Relative target margins (npoints, ntargets): 0 when an ``equals`` target is met,
+        >= 0 when an ``at_most`` / ``at_least`` one is."""
+        ratio = measured(values) / np.array([t.value for t in targets]) - 1
+        sense = np.array([{"equals": 1, "at_most": -1, "at_least": 1}[t.kind] for t in targets])
+        return ratio * sense
+
+    def residuals(values) -> np.ndarray:
+        m = margins(values)
+        equality = np.array([t.kind == "equals" for t in targets])
+        return np.where(equality, m, np.maximum(-m, 0))
 
     def with_jacobian(u, f):
         """f at u and its forward-difference Jacobian, from one batch of n + 1 points."""
@@ -151,13 +155,12 @@ def tune(study: Study) -> TuneResult:
         cache = {}
 
         def fun(u):
-            cache["u"], (cache["f"], cache["j"]) = u.copy(), with_jacobian(
-                u, lambda v: residuals(measured(v)))
+            cache["u"], (cache["f"], cache["j"]) = u.copy(), with_jacobian(u, residuals)
             return cache["f"]
 
         def jac(u):
             return cache["j"] if np.array_equal(cache.get("u"), u) else with_jacobian(
-                u, lambda v: residuals(measured(v)))[1]
+                u, residuals)[1]
 
         sol = scipy.optimize.least_squares(fun, u0, jac=jac, bounds=(0, 1), xtol=1e-12,
                                            ftol=1e-12, gtol=1e-12)
@@ -169,21 +172,12 @@ def tune(study: Study) -> TuneResult:
             v = values[minimize].reshape(len(values[minimize]), -1)
             return np.linalg.norm(v, axis=1)[:, None] if var.dims else v
 
-        def split(kind):
-            rows = [k for k, t in enumerate(targets) if (t.kind == "equals") == (kind == "eq")]
-
-            def g(values):
-                m = measured(values)
-                return np.column_stack([
-                    {"equals": m[:, k] / targets[k].value - 1,
-                     "at_most": 1 - m[:, k] / targets[k].value,
-                     "at_least": m[:, k] / targets[k].value - 1}[targets[k].kind]
-                    for k in rows]) if rows else np.zeros((len(m), 0))
-            return rows, g
         constraints = []
         for kind in ("eq", "ineq"):
-            rows, g = split(kind)
+            rows = [k for k, t in enumerate(targets) if (t.kind == "equals") == (kind == "eq")]
             if rows:
+                def g(values, rows=rows):
+                    return margins(values)[:, rows]
                 constraints.append({"type": kind, "fun": lambda u, g=g: g(evaluate(u))[0],
                                     "jac": lambda u, g=g: with_jacobian(u, g)[1]})
         sol = scipy.optimize.minimize(
