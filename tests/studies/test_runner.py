@@ -8,16 +8,17 @@ import time
 
 import numpy as np
 import pytest
+import tomli_w
 import xarray as xr
 
 import mstmm
-from mstmm.studies import ResultsError, Study, run_study
+from mstmm.studies import ResultsError, Study, read_study, run_study
 
 PSD = str(mstmm.example_path("lgsimu-psd.csv"))
 
 
-def _study(points=24, batch_size=1):
-    return Study.from_dict({
+def _study_data(points=24, batch_size=1):
+    return {
         "model": str(mstmm.example_path()),
         "batch_size": batch_size,
         "sampling": {"method": "lhs", "samples": points, "seed": 7},
@@ -28,7 +29,11 @@ def _study(points=24, batch_size=1):
             {"name": "mass", "mode": "scale", "path": "bodies.platform.mass",
              "distribution": {"kind": "normal", "mean": 1.0, "std": 0.03}}],
         "metrics": [{"kind": "natural_frequencies", "first": 6},
-                    {"kind": "random", "response": "platform.y", "psd": PSD}]})
+                    {"kind": "random", "response": "platform.y", "psd": PSD}]}
+
+
+def _study(points=24, batch_size=1):
+    return Study.from_dict(_study_data(points, batch_size))
 
 
 @pytest.fixture(scope="module")
@@ -86,31 +91,7 @@ def test_killing_a_worker_mid_study_loses_and_repeats_nothing(cluster, local_res
 
 def test_an_interrupted_process_resumes_to_the_same_result(local_result, tmp_path):
     study_file = tmp_path / "study.toml"
-    study_file.write_text(f"""
-model = {str(mstmm.example_path())!r}
-batch_size = 1
-[sampling]
-method = "lhs"
-samples = 24
-seed = 7
-[[parameters]]
-name = "damping"
-mode = "scale"
-path = "joints.platform_isolators.mounts[*].damping"
-distribution = {{kind = "uniform", low = 0.5, high = 2.0}}
-[[parameters]]
-name = "mass"
-mode = "scale"
-path = "bodies.platform.mass"
-distribution = {{kind = "normal", mean = 1.0, std = 0.03}}
-[[metrics]]
-kind = "natural_frequencies"
-first = 6
-[[metrics]]
-kind = "random"
-response = "platform.y"
-psd = {PSD!r}
-""")
+    study_file.write_text(tomli_w.dumps(_study_data()))
     out = tmp_path / "out.nc"
     parts = tmp_path / "out.nc.parts"
     command = [sys.executable, "-m", "mstmm.cli", "sweep", str(study_file), "-o", str(out),
@@ -123,7 +104,6 @@ psd = {PSD!r}
     process.wait()
     finished = len(list(parts.glob("batch-*.npz")))
     assert 3 <= finished < 24 and not out.exists(), "the run was not caught mid-study"
-    from mstmm.studies import read_study
     reported = []
     resumed = run_study(read_study(study_file), out, workers=1,
                         on_batch=lambda done, total: reported.append(done))
