@@ -377,9 +377,9 @@ def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_defa
         spec = read_study(study)
         started = time.perf_counter()
         with Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(),
-                      TextColumn("batches"), TimeElapsedColumn(), console=errors,
+                      TextColumn("points"), TimeElapsedColumn(), console=errors,
                       disable=as_json) as bar:
-            task = bar.add_task("sweep", total=len(spec.batches()))
+            task = bar.add_task("sweep", total=len(spec))
             result = run_study(spec, output, scheduler=scheduler, workers=workers,
                                on_batch=lambda done, total: bar.update(task, completed=done))
         elapsed = time.perf_counter() - started

@@ -82,8 +82,8 @@ def test_killing_a_worker_mid_study_loses_and_repeats_nothing(cluster, local_res
     result = run_study(_study(), tmp_path / "out.nc", scheduler=cluster.scheduler_address,
                        on_batch=kill_once)
     _assert_complete_and_equal(result, local_result)
-    # Every batch was reported exactly once, in order of arrival.
-    assert done_counts == list(range(len(_study().batches()) + 1))
+    # Every batch was reported exactly once.
+    assert done_counts == list(range(len(_study()) + 1))  # batch size 1: a point each
     with Client(cluster.scheduler_address) as client:
         client.wait_for_workers(2, timeout=60)
         assert victim not in client.run(os.getpid).values()  # it really died

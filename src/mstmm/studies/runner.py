@@ -50,7 +50,8 @@ def run_study(study: Study, output: str | Path | None = None, scheduler: str | N
     workers : int, optional
         Local worker processes (default: all cores); 1 runs in this process.
     on_batch : callable, optional
-        ``on_batch(done, total)`` after each batch, for progress bars.
+        ``on_batch(points_done, points_total)`` at the start and after each batch, for
+        progress bars.
 
     Returns
     -------
@@ -65,15 +66,17 @@ def run_study(study: Study, output: str | Path | None = None, scheduler: str | N
     total = len(study.batches())
     pending = [i for i in range(total) if i not in results]
 
+    def report() -> None:
+        if on_batch:
+            on_batch(sum(len(r.error) for r in results.values()), len(study))
+
     def finished(index: int, result: BatchResult) -> None:
         if store:
             store.write(index, result)
         results[index] = result
-        if on_batch:
-            on_batch(len(results), total)
+        report()
 
-    if on_batch:
-        on_batch(len(results), total)
+    report()
     address = scheduler or os.environ.get(SCHEDULER_VARIABLE)
     workers = workers or os.cpu_count() or 1
     if pending and (address or (workers > 1 and len(pending) > 1)):
@@ -99,8 +102,7 @@ def _finished(study: Study, output: Path, on_batch) -> xr.Dataset:
         raise ResultsError(f"{output} holds the result of a different study; delete it or "
                            "choose another -o")
     if on_batch:
-        total = len(study.batches())
-        on_batch(total, total)
+        on_batch(len(study), len(study))
     return dataset
 
 
