@@ -290,7 +290,10 @@ class _Plan:
                     root_motion, _ = _solve(a[:, 0], g[:, 0])
                 break
             pivot = a + real(pick(level.pivot_a))
-            coupling = np.empty(a.shape, dtype)
+            # [coupling | forcing] are solved together: build them in one array.
+            rhs = np.empty(a.shape[:-1] + (6 + nrhs,), dtype)
+            coupling = rhs[..., :6]
+            rhs[..., 6:] = g
             coupling.real = pick(level.coupling_a.real)
             if damped:
                 coupling.imag = pick(level.coupling_a.imag) + w * pick(level.coupling_c)
@@ -305,8 +308,7 @@ class _Plan:
                 self._count(pivot, counts, doubtful, sign, logdet, root=False)
             if static_pivots:
                 collected += [(p, pivot[:, slot].real) for slot, p in enumerate(level.positions)]
-            y, singular = _solve(pivot, np.concatenate([coupling, g], axis=-1) if nrhs
-                                 else coupling)
+            y, singular = _solve(pivot, rhs)
             y_q = y[..., :6]
             if not count:  # counts judge their pivots directly (see _count)
                 measure = np.where(singular, np.inf,
@@ -318,8 +320,12 @@ class _Plan:
                 worst_position[larger] = level.positions[best[larger]]
             added_a = pick(level.transfer_t) @ (a @ y_q)
             added_g = np.swapaxes(y_q, -1, -2) @ g
-            sums_a = np.add.reduceat(added_a[:, level.order], level.starts, axis=1)
-            sums_g = np.add.reduceat(added_g[:, level.order], level.starts, axis=1)
+            if len(level.starts) == 1:  # one parent (a chain, or a star like the LGSIMU)
+                sums_a = added_a.sum(axis=1, keepdims=True)
+                sums_g = added_g.sum(axis=1, keepdims=True)
+            else:
+                sums_a = np.add.reduceat(added_a[:, level.order], level.starts, axis=1)
+                sums_g = np.add.reduceat(added_g[:, level.order], level.starts, axis=1)
             for dest, rows, slots in level.destinations:
                 if dest not in pending_a:
                     width = len(self.levels[dest].positions)
