@@ -96,6 +96,7 @@ def _drop_values(data):
      "both give"),
     (_with(metrics=[{"kind": "natural_frequencies"}]), "metrics[0].first", "either first"),
     (_with(batch_size=0), "batch_size", "positive integer"),
+    (_with(parameters__0__name="mode"), "parameters[0].name", "also a result variable"),
 ])
 def test_errors_name_the_key_before_anything_runs(data, path, message):
     with pytest.raises(ModelError, match=message) as exc:

@@ -206,6 +206,11 @@ def _parse(data: Mapping[str, Any], base_dir: Path, source: str) -> Study:
                     raise ModelError(f"metrics[{seen[name]}] and metrics[{i}] both give "
                                      f"{name!r}; set name = '...' on one of them to tell "
                                      "them apart", f"metrics[{i}].name")
+    taken = {"point", "error", *seen}
+    for i, parameter in enumerate(parameters):
+        if parameter.name in taken:
+            raise ModelError(f"the parameter name {parameter.name!r} is also a result variable "
+                             "or dimension; choose another name", f"parameters[{i}].name")
     batch_size = data.get("batch_size", 16)
     if not (isinstance(batch_size, int) and batch_size > 0):
         raise ModelError(f"batch_size must be a positive integer, got {batch_size!r}",
