@@ -186,9 +186,21 @@ def case_c(large):
                               which="LM", return_eigenvectors=False)
             f = np.sort(np.sqrt(np.abs(vals)) / (2 * np.pi))
             return f[f < 2000]
-        t_e, mem_e, ref = measure(shift_invert, 1)
-        _modes_rows(f"(c) chain N={n} modes < 2 kHz", "scipy eigsh shift-invert", t_m, mem_m,
-                    found, t_e, mem_e, ref)
+        t_e, mem_e, by_eigsh = measure(shift_invert, 1)
+        # cond(K, M) reaches 1e10 on this chain, where eigsh's lowest modes are off by up
+        # to 1e-6: the values are judged against the square-root form (eps·√cond).
+        t_r, mem_r, (hz, _) = measure(sparse.natural_frequencies, 1)
+        reference = hz[hz < 2000]
+        case = f"(c) chain N={n} modes < 2 kHz"
+        same = len(found) == len(by_eigsh) == len(reference)
+        error = (lambda x: float(np.max(np.abs(x - reference) / reference)) if same
+                 else float("nan"))
+        row(case, f"mstmm ({len(found)} modes)", t_m, mem_m, t_m, error(found),
+            f"count {'equals' if same else 'differs from'} eigsh's ({len(by_eigsh)}); "
+            "error vs square-root NE")
+        row(case, "scipy eigsh shift-invert", t_e, mem_e, t_m, error(by_eigsh),
+            "error vs square-root NE")
+        row(case, "NE square-root SVD (reference)", t_r, mem_r, t_m)
 
 
 def _modes_rows(case, reference_name, t_m, mem_m, found, t_e, mem_e, ref):

@@ -211,7 +211,8 @@ class Model:
         """Natural frequencies below ``max_hz`` and mass-normalised body motions.
 
         ``mstmm`` finds the shapes by inverse iteration with MSTMM solves;
-        ``newton-euler`` by ``eigh(K, M)``.
+        ``newton-euler`` from an SVD of the square-root factor of K (see
+        `NewtonEulerModel.natural_frequencies`).
         """
         method = _check_method(method)
         bodies = tuple(self.spec.bodies)

@@ -31,20 +31,21 @@ def test_long_chain_and_wide_tree_match_sparse_newton_euler(make, n):
     assert excess.max() <= 0
 
 
-def test_mode_count_of_a_long_chain_matches_eigsh():
+def test_modes_of_a_long_stiff_chain_match_eigsh_count_and_square_root_values():
     model = mstmm.Model.from_dict(chain(200, damped=False, stiffness_scale=100))
     found = model.natural_frequencies(2000)
     ne = model.newton_euler
     vals = spla.eigsh(ne.sparse_stiffness, k=len(found) + 20, M=ne.sparse_mass, sigma=0,
                       which="LM", return_eigenvectors=False)
-    reference = np.sort(np.sqrt(vals) / (2 * np.pi))
-    reference = reference[reference < 2000]
-    assert len(found) == len(reference)
-    # Below 1 Hz this chain's pencil has cond ~1e10, where double-precision solvers
-    # (eigsh, eigh and this one) differ at 1e-7; above it they agree to 1e-9.
-    high = reference > 1.0
-    assert_allclose(found[high], reference[high], rtol=1e-9)
-    assert_allclose(found[~high], reference[~high], rtol=1e-6)
+    by_eigsh = np.sort(np.sqrt(vals) / (2 * np.pi))
+    by_eigsh = by_eigsh[by_eigsh < 2000]
+    assert len(found) == len(by_eigsh)
+    # cond(K, M) ~1e9: eigsh's lowest modes are off by ~6e-9, the square-root form (an
+    # SVD of diag(√k) B R⁻¹, good to eps·√cond) resolves them to ~1e-12.
+    hz, _ = ne.natural_frequencies()
+    reference = hz[hz < 2000]
+    assert len(reference) == len(found)
+    assert_allclose(found, reference, rtol=1e-9)
 
 
 def test_repeated_frequencies_of_identical_chains():
