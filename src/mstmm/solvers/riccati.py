@@ -56,6 +56,7 @@ import numpy as np
 from ..elements import inverse_point_map, point_map, static_stiffness_is_singular
 from ..errors import ModelError
 from ..model.spec import ModelSpec
+from ._kernels import condense
 from ..topology import Tree, build_forest, with_joints_of
 
 __all__ = ["DesignBatch", "RiccatiSolver"]
@@ -101,14 +102,6 @@ def _affine(constant: np.ndarray, factor: np.ndarray, slope: np.ndarray, out: np
     """
     np.multiply(factor, slope, out=out)
     out += constant
-
-
-def _real_times(real: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """``real @ x`` for a real left factor: one real product on x's (re, im) pairs."""
-    if not np.iscomplexobj(x):
-        return real @ x
-    x = np.ascontiguousarray(x)
-    return (real @ x.view(float)).view(complex)
 
 
 #: Frequency-independent arrays of a level; (nl, 6, 6) each, or (ndesign, nl, 6, 6) stacked.
@@ -186,7 +179,7 @@ class _Plan:
             level.destinations = [(int(d), np.flatnonzero(dest == d),
                                    self.slot[level.parents[dest == d]]) for d in np.unique(dest)]
         scale = np.r_[np.ones(3), np.full(3, length_scale)]
-        self.scale = scale[:, None] / scale[None, :]
+        self.scale2 = (scale[:, None] / scale[None, :]) ** 2
         self.max_width = max(len(level.positions) for level in self.levels)
 
     @staticmethod
@@ -274,8 +267,9 @@ class _Plan:
         real = (lambda m: m) if damped else np.real  # undamped: drop loss factors too
         pick = (lambda m: m) if members is None else (lambda m: m[members])
         # Undamped sweeps (mode counts, static checks) are real: half the memory traffic
-        # and real LAPACK kernels.
+        # and real arithmetic.
         dtype = complex if damped or np.iscomplexobj(loads) else float
+        iw = 1j * omega if damped else np.zeros(nf, dtype)
         for k, level in enumerate(self.levels):
             nl = len(level.positions)
             # Assemble real and imaginary parts separately: fewer complex temporaries.
@@ -309,39 +303,22 @@ class _Plan:
                 else:
                     root_motion, _ = _solve(a[:, 0], g[:, 0])
                 break
-            pivot = a + real(pick(level.pivot_a))
-            # [coupling | forcing] are solved together: build them in one array.
-            rhs = np.empty(a.shape[:-1] + (6 + nrhs,), dtype)
-            coupling = rhs[..., :6]
-            rhs[..., 6:] = g
-            coupling.real = pick(level.coupling_a.real)
-            if damped:
-                coupling.imag = pick(level.coupling_a.imag) + w * pick(level.coupling_c)
-                pivot.imag += w * pick(level.pivot_c)
-            elif dtype is complex:
-                coupling.imag = 0.0
-            for slot, hinge, to_point, parent_to_point in level.tabulated:
-                z = real(hinge.impedance(omega))
-                pivot[:, slot] = a[:, slot] + to_point.T @ z @ to_point
-                coupling[:, slot] = to_point.T @ z @ parent_to_point
+            hinges = self._hinge_constants(level, omega, real, dtype, members)
+            kept_here = np.flatnonzero(np.isin(level.positions, list(keep))) if keep else ()
+            # The forcing columns' solution is only needed on the paths to the responses.
+            y, added_a, added_g, measure, pivot = condense(
+                a, np.ascontiguousarray(g), iw, *hinges, self.scale2, len(kept_here) > 0,
+                count or static_pivots)
             if count:
                 self._count(pivot, counts, doubtful, sign, logdet, root=False)
             if static_pivots:
                 collected += [(p, pivot[:, slot].real) for slot, p in enumerate(level.positions)]
-            kept_here = np.flatnonzero(np.isin(level.positions, list(keep))) if keep else ()
-            # The forcing columns' solution is only needed on the paths to the responses.
-            y, singular = _solve(pivot, rhs if len(kept_here) else coupling)
-            y_q = y[..., :6]
             if not count:  # counts judge their pivots directly (see _count)
-                measure = np.where(singular, np.inf,
-                                   (np.abs(y_q) * self.scale).max(axis=(2, 3)))
                 best = np.argmax(measure, axis=1)
                 measure = measure[np.arange(nf), best]
                 larger = measure > worst
                 worst[larger] = measure[larger]
                 worst_position[larger] = level.positions[best[larger]]
-            added_a = _real_times(pick(level.transfer_t), a @ y_q)
-            added_g = np.swapaxes(y_q, -1, -2) @ g
             if len(level.starts) == 1:  # one parent (a chain, or a star like the LGSIMU)
                 sums_a = added_a.sum(axis=1, keepdims=True)
                 sums_g = added_g.sum(axis=1, keepdims=True)
@@ -365,6 +342,26 @@ class _Plan:
             motion[position] = y[..., 6:] + y[..., :6] @ motion[self.parent[position]]
         out = np.stack([motion[p] for p in wanted], axis=1)
         return out, worst, worst_position, None, None
+
+    @staticmethod
+    def _hinge_constants(level, omega, real, dtype, members) -> tuple:
+        """The hinge arguments of `condense` for one level, with their row index."""
+        def contiguous(m, kind=float):
+            return np.ascontiguousarray(m if members is not None else m[None], kind)
+        out = [contiguous(real(level.pivot_a), dtype), contiguous(level.pivot_c),
+               contiguous(real(level.coupling_a), dtype), contiguous(level.coupling_c),
+               contiguous(level.transfer_t)]
+        rows = np.zeros(len(omega), np.int64) if members is None else np.asarray(members,
+                                                                                np.int64)
+        if level.tabulated:  # one row per frequency (design batches never have these)
+            out = [np.repeat(m, len(omega), axis=0) for m in out]
+            for slot, hinge, to_point, parent_to_point in level.tabulated:
+                z = real(hinge.impedance(omega))
+                out[0][:, slot] = to_point.T @ z @ to_point
+                out[2][:, slot] = to_point.T @ z @ parent_to_point
+                out[1][:, slot] = out[3][:, slot] = 0.0
+            rows = np.arange(len(omega), dtype=np.int64)
+        return (*out, rows)
 
     @staticmethod
     def _count(pivot, counts, doubtful, sign, logdet, root):
