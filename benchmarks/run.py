@@ -33,17 +33,30 @@ ROWS: list[tuple] = []
 
 def measure(func, repeats=3):
     """(median seconds, peak MiB of one call, result)."""
-    times = []
-    result = None
+    return measure_together([func], repeats)[0]
+
+
+def measure_together(funcs, repeats=3):
+    """`measure` for several methods, their repeats interleaved (A B C A B C ...).
+
+    This machine is shared: its speed drifts by tens of percent within a minute, so
+    methods timed one after the other would compare different machines.
+    """
+    times = [[] for _ in funcs]
+    results = [None] * len(funcs)
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        result = func()
-        times.append(time.perf_counter() - t0)
-    tracemalloc.start()
-    func()
-    _, peak = tracemalloc.get_traced_memory()
-    tracemalloc.stop()
-    return statistics.median(times), peak / 2**20, result
+        for k, func in enumerate(funcs):
+            t0 = time.perf_counter()
+            results[k] = func()
+            times[k].append(time.perf_counter() - t0)
+    out = []
+    for k, func in enumerate(funcs):
+        tracemalloc.start()
+        func()
+        _, peak = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+        out.append((statistics.median(times[k]), peak / 2**20, results[k]))
+    return out
 
 
 def row(case, method, seconds, memory, reference_seconds=None, error=None, note=""):
@@ -99,21 +112,21 @@ def case_a(counts):
     model = mstmm.load(mstmm.example_path())
     ne = model.newton_euler
     dof = 6 * list(model.spec.bodies).index("platform") + 1
+    model.frf([1.0, 2.0], "base.y", "platform.y")  # compiled kernels loaded
     for nf in counts:
         f = np.geomspace(1, 2000, nf)
         omega = 2 * np.pi * f
-        repeats = 3 if nf <= 10**4 else 1
-        t_m, mem_m, h = measure(lambda: model.frf(f, "base.y", "platform.y"), repeats)
-        t_d, mem_d, h_d = measure(lambda: dense_newton_euler(ne, omega, dof), repeats)
-        modal = ModalNewtonEuler(ne, dof)
-        t_s, mem_s, h_s = measure(lambda: ModalNewtonEuler(ne, dof)(omega), repeats)
+        repeats = 7 if nf <= 10**4 else 3
+        (t_m, mem_m, h), (t_d, mem_d, h_d), (t_s, mem_s, h_s) = measure_together(
+            [lambda: model.frf(f, "base.y", "platform.y"),
+             lambda: dense_newton_euler(ne, omega, dof),
+             lambda: ModalNewtonEuler(ne, dof)(omega)], repeats)
         err = lambda x: float(np.max(np.abs(x - h) / np.abs(h)))  # noqa: E731
         case = f"(a) LGSIMU FRF, {nf:.0e} freq"
         row(case, "mstmm", t_m, mem_m, t_m)
         row(case, "NE dense batched solve", t_d, mem_d, t_m, err(h_d))
         row(case, "NE modal superposition", t_s, mem_s, t_m, err(h_s),
             "no frequency-dependent joints")
-        del modal
 
 
 def case_a_memory():
@@ -132,8 +145,8 @@ def case_b(sizes, nf=1000):
             response = f"b{n - 1}.y"
             dof = 6 * (n - 1) + 1
             case = f"(b) {make.__name__} N={n}, {nf} freq"
-            repeats = 3 if n <= 100 else 1
-            t_m, mem_m, h = measure(lambda: model.frf(f, "base.y", response), repeats)
+            model.frf(f[:2], "base.y", response)  # compiled kernels loaded, tree planned
+            t_m, mem_m, h = measure(lambda: model.frf(f, "base.y", response), 3)
             sparse = mstmm.solvers.NewtonEulerModel(model.spec)
             t_s, mem_s, h_s = measure(lambda: sparse_newton_euler(sparse, omega, dof), 1)
             # Double-precision Newton–Euler cannot resolve the tip responses of long chains
@@ -145,7 +158,7 @@ def case_b(sizes, nf=1000):
             row(case, "NE sparse LU per frequency", t_s, mem_s, t_m)
             if n <= 100:
                 ne = sparse
-                t_d, mem_d, _ = measure(lambda: dense_newton_euler(ne, omega, dof), repeats)
+                t_d, mem_d, _ = measure(lambda: dense_newton_euler(ne, omega, dof), 3)
                 row(case, "NE dense batched solve", t_d, mem_d, t_m)
             elif n <= 1000:
                 ne = sparse

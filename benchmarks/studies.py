@@ -12,8 +12,9 @@ damping and stiffness) evaluated
 
 for three metric sets: the issue's "first 6 natural frequencies + Grms"
 and each half alone, and the ratio of each to batched on one core (the
-"1 process" figure).  Cluster times exclude the cluster's start-up, which
-is printed separately.  This script is not a test: CI never runs it.
+"1 process" figure).  Cluster times exclude the cluster's start-up (workers started,
+mstmm imported and its compiled kernels loaded), which is printed separately.  This
+script is not a test: CI never runs it.
 """
 
 from __future__ import annotations
@@ -48,6 +49,13 @@ def study(points: int, metrics: list, batch_size: int = 64) -> Study:
         "metrics": metrics})
 
 
+def warm_up() -> None:
+    """Import mstmm and load its compiled kernels in a worker (part of the start-up)."""
+    model = mstmm.load(mstmm.example_path())
+    model.frf([1.0, 2.0], "base.y", "platform.y")
+    model.natural_frequencies(50)
+
+
 def timed(func) -> float:
     start = time.perf_counter()
     func()
@@ -65,6 +73,10 @@ def main() -> int:
     local = LocalCluster(n_workers=cores, threads_per_worker=1, dashboard_address=None)
     two = local if cores == 2 else LocalCluster(n_workers=2, threads_per_worker=1,
                                                 dashboard_address=None)
+    from dask.distributed import Client
+    for cluster in {id(local): local, id(two): two}.values():
+        with Client(cluster) as client:
+            client.run(warm_up)
     startup = time.perf_counter() - started
     print(f"LGSIMU, {points} Latin-hypercube points, batch size 64, {cores} cores; "
           f"cluster start-up {startup:.1f} s (not counted)\n")
