@@ -35,7 +35,8 @@ Implementation
   stiffness and damping, base forcing) is built once per root.
 * Bodies are processed in levels of equal height, all bodies of a level in
   one batched operation: a wide tree costs one Python step per level, a
-  chain one per body.
+  chain one per body.  The pivots of a level are built, solved and
+  condensed by one compiled kernel (`._kernels.condense`).
 * Frequencies are processed in chunks, so memory stays bounded for 10⁶
   frequencies; only the bodies on the paths from the root to the requested
   ones keep their gains for back-substitution, and the root is put on a
@@ -56,8 +57,8 @@ import numpy as np
 from ..elements import inverse_point_map, point_map, static_stiffness_is_singular
 from ..errors import ModelError
 from ..model.spec import ModelSpec
-from ._kernels import condense
 from ..topology import Tree, build_forest, with_joints_of
+from ._kernels import condense
 
 __all__ = ["DesignBatch", "RiccatiSolver"]
 
