@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from mstmm.solvers._kernels import condense
+from mstmm.solvers._kernels import condense, count_pivots
 
 
 def level(rng, nf=7, nl=3, ng=2, nrow=1, complex_=True):
@@ -60,3 +60,42 @@ def test_an_exactly_singular_pivot_is_flagged_not_raised():
     assert np.isinf(measure[2, 1]) and np.isnan(y[2, 1]).all() and np.isnan(added_a[2, 1]).all()
     assert np.isnan(added_g[2, 1]).all()
     assert np.isfinite(measure[np.arange(4) != 2]).all() and np.isfinite(measure[2, 0])
+
+
+def by_eigvalsh(pivots, check_small, tol):
+    finite = np.isfinite(pivots).all(axis=(2, 3))
+    eig = np.linalg.eigvalsh(np.where(finite[..., None, None], pivots, 0.0))
+    doubtful = ~finite.all(axis=1)
+    if check_small:
+        size = np.abs(eig).max(axis=2)
+        doubtful |= (np.abs(eig).min(axis=2) <= tol * size).any(axis=1)
+    with np.errstate(divide="ignore"):
+        return ((eig < 0).sum(axis=(1, 2)), doubtful, np.prod(np.sign(eig), axis=(1, 2)),
+                np.log(np.abs(eig)).sum(axis=(1, 2)))
+
+
+@pytest.mark.parametrize("check_small", [True, False])
+def test_count_pivots_matches_eigvalsh(check_small):
+    rng = np.random.default_rng(5)
+    nf, nl = 300, 3
+    q, _ = np.linalg.qr(rng.standard_normal((nf, nl, 6, 6)))
+    lam = rng.standard_normal((nf, nl, 6)) * 10.0 ** rng.uniform(-3, 9, (nf, nl, 6))
+    lam[::7, :, 1] = lam[::7, :, 0]                                  # repeated eigenvalues
+    lam[::11, 0, 2] = 1e-13 * np.abs(lam[::11, 0]).max(axis=-1)       # nearly singular pivots
+    pivots = (q * lam[..., None, :]) @ np.swapaxes(q, -1, -2)
+    pivots[5, 1, 2, 3] = np.nan                                      # downstream of a singular one
+    pivots[::13, 2] = np.tril(pivots[::13, 2]) + np.triu(rng.standard_normal((6, 6)), 1)
+    counts, doubtful = np.zeros(nf, np.int64), np.zeros(nf, bool)
+    sign, logdet = np.ones(nf), np.zeros(nf)
+    count_pivots(pivots, check_small, 1e-11, counts, doubtful, sign, logdet)
+    ref_counts, ref_doubtful, ref_sign, ref_logdet = by_eigvalsh(pivots, check_small, 1e-11)
+    ok = ~ref_doubtful
+    assert np.array_equal(doubtful, ref_doubtful) and ref_doubtful.sum() >= (27 if check_small else 1)
+    assert np.array_equal(counts[ok], ref_counts[ok]) and np.array_equal(sign[ok], ref_sign[ok])
+    # Eigenvalues carry an absolute error ~eps·‖Π‖ in any backward-stable method, so log|λ|
+    # is judged against the constructed λ with that bound (eigvalsh meets it too).
+    exact = np.log(np.abs(lam)).sum(axis=(1, 2))
+    bound = 1e-14 * (np.abs(lam).max(axis=2, keepdims=True) / np.abs(lam)).sum(axis=(1, 2))
+    assert (np.abs(logdet - exact)[ok] <= bound[ok]).all()
+    assert (np.abs(ref_logdet - exact)[ok] <= bound[ok]).all()
+    assert sign[5] == 0 and logdet[5] == -np.inf

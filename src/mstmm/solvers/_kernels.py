@@ -17,7 +17,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["condense"]
+__all__ = ["condense", "count_pivots"]
 
 
 @numba.njit(cache=True, nogil=True)
@@ -150,3 +150,105 @@ def condense(a, g, iw, pivot_a, pivot_c, coupling_a, coupling_c, transfer_t, row
                         s += x[k, i] * g[f, b, k, j]
                     added_g[f, b, i, j] = s
     return y, added_a, added_g, measure, pivots
+
+
+@numba.njit(cache=True, nogil=True)
+def _eigenvalues_lower(m, a, out):
+    """Eigenvalues of the symmetric matrix whose lower triangle is ``m`` (cyclic Jacobi).
+
+    ``a`` is scratch of m's shape.  Jacobi is backward stable like LAPACK's
+    syevd (absolute error ~eps·‖m‖) and needs no workspace calls.
+    """
+    n = m.shape[0]
+    total = 0.0
+    for i in range(n):
+        for j in range(i + 1):
+            a[i, j] = m[i, j]
+            a[j, i] = m[i, j]
+            total += m[i, j] ** 2 * (1.0 if i == j else 2.0)
+    for _ in range(60):
+        off = 0.0
+        for i in range(n):
+            for j in range(i + 1, n):
+                off += a[i, j] ** 2
+        if off <= 1e-32 * total:  # off-diagonal at rounding level: (1e-16·‖m‖_F)²
+            break
+        for p in range(n - 1):
+            for q in range(p + 1, n):
+                apq = a[p, q]
+                if apq == 0.0:
+                    continue
+                # One rotation zeroing a[p, q] (Numerical Recipes' stable updates).
+                theta = (a[q, q] - a[p, p]) / (2.0 * apq)
+                if abs(theta) > 1e150:
+                    t = 0.5 / theta
+                else:
+                    t = 1.0 / (abs(theta) + np.sqrt(theta * theta + 1.0))
+                    if theta < 0.0:
+                        t = -t
+                c = 1.0 / np.sqrt(t * t + 1.0)
+                s = t * c
+                tau = s / (1.0 + c)
+                a[p, p] -= t * apq
+                a[q, q] += t * apq
+                a[p, q] = 0.0
+                a[q, p] = 0.0
+                for k in range(n):
+                    if k == p or k == q:
+                        continue
+                    g = a[k, p]
+                    h = a[k, q]
+                    a[k, p] = g - s * (h + g * tau)
+                    a[k, q] = h + s * (g - h * tau)
+                    a[p, k] = a[k, p]
+                    a[q, k] = a[k, q]
+    for i in range(n):
+        out[i] = a[i, i]
+
+
+@numba.njit(cache=True, nogil=True)
+def count_pivots(pivots, check_small, tol, counts, doubtful, sign, logdet):
+    """Add one level's pivots to the mode count and det D (Sylvester, Wittrick–Williams).
+
+    Parameters
+    ----------
+    pivots : ndarray, shape (nf, nl, 6, 6), real
+        Π_c of an undamped sweep (lower triangles used).
+    check_small : bool
+        Flag frequencies where a pivot eigenvalue is within ``tol`` of the
+        pivot's largest (the count is unreliable at a clamped subtree
+        frequency); not for the root, whose singularity *is* a mode.
+    counts, doubtful, sign, logdet : ndarray, shape (nf,)
+        Updated in place: negative eigenvalues, unreliable counts (also any
+        non-finite pivot), sign and log|det| of the product of the pivots.
+    """
+    nf, nl = pivots.shape[0], pivots.shape[1]
+    scratch = np.empty((6, 6))
+    eig = np.empty(6)
+    for f in range(nf):
+        for b in range(nl):
+            finite = True
+            for i in range(6):
+                for j in range(6):
+                    if not np.isfinite(pivots[f, b, i, j]):
+                        finite = False
+            if not finite:  # downstream of an exactly singular pivot
+                doubtful[f] = True
+                sign[f] = 0.0
+                logdet[f] = -np.inf
+                continue
+            _eigenvalues_lower(pivots[f, b], scratch, eig)
+            smallest = np.inf
+            largest = 0.0
+            for i in range(6):
+                if eig[i] < 0.0:
+                    counts[f] += 1
+                    sign[f] = -sign[f]
+                elif eig[i] == 0.0:
+                    sign[f] = 0.0
+                magnitude = abs(eig[i])
+                logdet[f] += np.log(magnitude) if magnitude > 0.0 else -np.inf
+                smallest = min(smallest, magnitude)
+                largest = max(largest, magnitude)
+            if check_small and smallest <= tol * largest:
+                doubtful[f] = True

@@ -58,7 +58,7 @@ from ..elements import inverse_point_map, point_map, static_stiffness_is_singula
 from ..errors import ModelError
 from ..model.spec import ModelSpec
 from ..topology import Tree, build_forest, with_joints_of
-from ._kernels import condense
+from ._kernels import condense, count_pivots
 
 __all__ = ["DesignBatch", "RiccatiSolver"]
 
@@ -366,17 +366,10 @@ class _Plan:
 
     @staticmethod
     def _count(pivot, counts, doubtful, sign, logdet, root):
-        finite = np.isfinite(pivot).all(axis=(2, 3))
-        doubtful |= ~finite.all(axis=1)  # downstream of an exactly singular pivot
-        eig = np.linalg.eigvalsh(np.where(finite[..., None, None], pivot.real, 0.0))
-        counts += np.sum(eig < 0, axis=(1, 2))
-        # det D(Ω) is the product of the pivot determinants (a polynomial in Ω²).
-        with np.errstate(divide="ignore"):
-            sign *= np.prod(np.sign(eig), axis=(1, 2))
-            logdet += np.sum(np.log(np.abs(eig)), axis=(1, 2))
-        if not root:
-            size = np.abs(eig).max(axis=2)
-            doubtful |= (np.abs(eig).min(axis=2) <= _COUNT_PIVOT_TOL * size).any(axis=1)
+        # det D(Ω) is the product of the pivot determinants (a polynomial in Ω²); the root's
+        # singularity is a mode, a non-root pivot's makes the count doubtful.
+        count_pivots(np.ascontiguousarray(pivot.real), not root, _COUNT_PIVOT_TOL, counts,
+                     doubtful, sign, logdet)
 
 
 class RiccatiSolver:
