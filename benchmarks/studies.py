@@ -77,6 +77,7 @@ def main() -> int:
     for cluster in {id(local): local, id(two): two}.values():
         with Client(cluster) as client:
             client.run(warm_up)
+    warm_up()  # and in this process, for the loop and the 1-process figures
     startup = time.perf_counter() - started
     print(f"LGSIMU, {points} Latin-hypercube points, batch size 64, {cores} cores; "
           f"cluster start-up {startup:.1f} s (not counted)\n")

@@ -1,15 +1,18 @@
 """Compiled 6x6 kernels of the Riccati sweep (numba).
 
-numpy's batched ``solve`` and ``matmul`` call LAPACK/BLAS once per 6x6
-matrix; for these sizes the per-call overhead costs more than the
+numpy's batched ``solve``, ``matmul`` and ``eigvalsh`` call LAPACK/BLAS once
+per 6x6 matrix; at this size the per-call overhead costs more than the
 arithmetic (1.3 µs for a complex 6x6 solve with 7 right-hand sides, of which
-about 0.2 µs is flops).  One compiled loop over (frequency, body) does the
-pivot solve, the transmissibility measure and both condensation products with
-everything in registers: 0.9 µs for all of it (measured, LGSIMU level shapes).
+about 0.2 µs is flops), and a chain's one-body levels pay numpy's Python-side
+overhead on every call.  `condense` builds, solves and condenses a level's
+pivots in one compiled loop over (frequency, body), about 1.3 µs per complex
+pivot in all against 2.8 µs for the numpy steps it replaced (measured, LGSIMU
+level shapes); `count_pivots` does the Sylvester count and det D of an
+undamped level.
 
 The solve is Gaussian elimination with partial pivoting on |Re| + |Im|, the
-pivot order of LAPACK's zgetrf.  No fast-math: results are IEEE-exact and the
-same on every machine.
+pivot order of LAPACK's zgetrf; eigenvalues come from cyclic Jacobi, backward
+stable like LAPACK's syevd.  No fast-math: strict IEEE arithmetic.
 """
 
 from __future__ import annotations
