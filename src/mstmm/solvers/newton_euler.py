@@ -51,6 +51,8 @@ class NewtonEulerModel:
     base_stiffness, base_damping : ndarray, shape (6n, 6)
         Forcing per unit base motion (DOF order x, y, z, rx, ry, rz at the origin).
     sparse_mass, sparse_stiffness, sparse_damping : scipy.sparse.csc_matrix
+    incidence, mount_stiffness : scipy.sparse.csr_matrix, ndarray
+        B and k of K = Bᵀ diag(k) B: mount relative motions and their stiffnesses.
 
     Examples
     --------
@@ -89,7 +91,7 @@ class NewtonEulerModel:
             (np.concatenate(values), (np.concatenate(rows), np.concatenate(cols))),
             shape=(row, n))
         self.base_incidence = base
-        k = np.concatenate([m.stiffness for m in self.mounts])
+        self.mount_stiffness = k = np.concatenate([m.stiffness for m in self.mounts])
         c = np.concatenate([m.damping for m in self.mounts])
         bt = self.incidence.T
         self.sparse_stiffness = (bt @ scipy.sparse.diags(k) @ self.incidence).tocsc()
@@ -220,11 +222,10 @@ class NewtonEulerModel:
             raise SolverError("the Newton–Euler eigenproblem needs a constant stiffness; this "
                               "model has tabulated joints: use method='mstmm', which counts "
                               "modes with K(Ω)")
-        k = np.concatenate([m.stiffness for m in self.mounts])
         chol_inv = scipy.linalg.block_diag(*[
             scipy.linalg.solve_triangular(scipy.linalg.cholesky(b.mass_matrix), np.eye(6))
             for b in self.spec.bodies.values()])
-        factor = np.sqrt(k)[:, None] * (self.incidence @ chol_inv)
+        factor = np.sqrt(self.mount_stiffness)[:, None] * (self.incidence @ chol_inv)
         # A tree has a joint (6 rows or more) per body, so F is never wider than tall.
         _, sigma, vt = scipy.linalg.svd(factor, full_matrices=False)
         order = np.argsort(sigma, kind="stable")
