@@ -14,7 +14,12 @@ import pint
 
 from .errors import ModelError
 
-__all__ = ["DIMENSIONS", "to_si", "unit_registry"]
+__all__ = ["DEG_PER_H", "DIMENSIONS", "STANDARD_GRAVITY", "to_si", "unit_registry"]
+
+#: Standard gravity, m/s² (the "g" of accelerations; CGPM 1901).
+STANDARD_GRAVITY = 9.80665
+#: Degrees per hour in one rad/s (attitude error rates are reported in °/h).
+DEG_PER_H = 180.0 / 3.141592653589793 * 3600.0
 
 # Dimension name -> (pint dimensionality expression, example for messages).
 # Radians are dimensionless in pint, so rotational quantities are checked

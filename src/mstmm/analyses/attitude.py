@@ -55,7 +55,7 @@ __all__ = ["ALGORITHMS", "AttitudeRandomResult", "AttitudeSineResult", "DEG_PER_
 
 ALGORITHMS = ("uncompensated", "two-sample")
 #: rad/s -> deg/h
-DEG_PER_H = np.degrees(1.0) * 3600.0
+from ..units import DEG_PER_H  # noqa: E402  (re-exported)
 
 
 def _sinc(x: np.ndarray) -> np.ndarray:

@@ -27,7 +27,7 @@ from .selection import parse_excitation
 __all__ = ["IndexVerdict", "RandomResponse", "SupportsFrf", "random_response",
            "STANDARD_GRAVITY", "analysis_grid"]
 
-STANDARD_GRAVITY = 9.80665
+from ..units import STANDARD_GRAVITY  # noqa: E402  (re-exported)
 
 
 class SupportsFrf(Protocol):

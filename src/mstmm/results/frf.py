@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .frequency import Frequency
-from .io import write_csv
+from ..frequency import Frequency
+from ..io import write_csv
 
 __all__ = ["FrequencyResponse"]
 
@@ -63,5 +63,5 @@ class FrequencyResponse:
 
     def plot(self, ax=None, label: str | None = None):
         """Magnitude (log) and phase on two stacked axes; returns the figure."""
-        from .plots import plot_frequency_response
+        from ..plots import plot_frequency_response
         return plot_frequency_response([self], ax=ax, labels=[label] if label else None)
