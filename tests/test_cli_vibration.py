@@ -67,7 +67,8 @@ def test_sine_json():
     out = run_json(["sine", EXAMPLE, "--response", "platform.y", "--freq", "46", "--amplitude",
                     "1 g"])
     entry = out["responses"]["platform.y"]
-    assert entry["units"] == "m/s^2" and len(entry["amplitude_g"]) == 1
+    # A sine input in g gives the translational acceleration in g (issue 10, item 12).
+    assert entry["units"] == "g" and entry["amplitude"] == entry["amplitude_g"]
     h = mstmm.load(EXAMPLE).frf([46.0], "base.y", "platform.y")[0]
     assert entry["amplitude_g"][0] == pytest.approx(abs(h), rel=1e-12)  # transmissibility
 

@@ -63,7 +63,10 @@ def test_steady_state_amplitude_and_phase(kind, amplitude):
         phase_sim = np.degrees(np.arctan2(b, a))
         if kind == "acceleration":  # phase is measured from the input acceleration
             phase_sim = (phase_sim + 180 + 180) % 360 - 180
-        assert amplitude_sim == pytest.approx(result.amplitude[0, k], rel=1e-5)
+        # Translational accelerations are reported in g (as the inputs are), rotations in SI.
+        reported = result.amplitude[0, k] * (9.80665 if result.units[k] == "g" else 1.0)
+        assert result.units[k] == ("g" if dof < 3 else "rad/s^2")
+        assert amplitude_sim == pytest.approx(reported, rel=1e-5)
         assert ((phase_sim - result.phase_deg[0, k] + 180) % 360 - 180) == pytest.approx(0,
                                                                                         abs=1e-3)
 
@@ -75,4 +78,6 @@ def test_acceleration_amplitude_is_displacement_times_omega_squared():
     by_acc = mstmm.sine_response(model, mstmm.SineInput.parse("10:500:20", "0.2 mm"),
                                  "platform.y", "acceleration")
     omega = by_disp.frequency.omega
-    assert_allclose(by_acc.amplitude[:, 0], by_disp.amplitude[:, 0] * omega**2, rtol=1e-13)
+    assert by_acc.units == ("g",) and by_disp.units == ("m",)
+    assert_allclose(by_acc.amplitude[:, 0] * 9.80665, by_disp.amplitude[:, 0] * omega**2,
+                    rtol=1e-13)

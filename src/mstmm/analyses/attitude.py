@@ -38,24 +38,24 @@ E[ε̇_z] = ∫ 2 e(Ω) Im G_{θy θx}(f) df, which for one input is
 
 from __future__ import annotations
 
-import json
-from dataclasses import dataclass
 from typing import Mapping
 
 import numpy as np
 
 from ..environments import RandomSpectrum, SineInput
 from ..errors import SelectionError
-from ..io import write_csv
-from .random import SupportsFrf, analysis_grid, input_scale, integrate_psd
+from ..results.attitude import AttitudeRandomResult, AttitudeSineResult
+from ..units import DEG_PER_H
+from .protocols import SupportsFrf
+from .psd import DEFAULT_POINTS, analysis_grid, input_scale, integrate_psd
 
 __all__ = ["ALGORITHMS", "AttitudeRandomResult", "AttitudeSineResult", "DEG_PER_H",
            "coning_error_factor", "coning_vector", "sculling_error_factor",
-           "sculling_vector", "attitude_error_sine", "attitude_error_random"]
+           "sculling_vector", "attitude_error_sine", "attitude_error_random", "DEFAULT_INTERVAL"]
 
 ALGORITHMS = ("uncompensated", "two-sample")
-#: rad/s -> deg/h
-from ..units import DEG_PER_H  # noqa: E402  (re-exported)
+#: Attitude update interval of every attitude analysis unless given (s).
+DEFAULT_INTERVAL = 0.020
 
 
 def _sinc(x: np.ndarray) -> np.ndarray:
@@ -102,93 +102,6 @@ def sculling_error_factor(omega: np.ndarray, interval: float, algorithm: str) ->
     return e
 
 
-@dataclass(frozen=True)
-class AttitudeSineResult:
-    """Coning and attitude error rates at each sine frequency (rad/s, (nf, 3)).
-
-    ``sculling_rate`` / ``velocity_error_rate`` (m/s², (nf, 3)) are present
-    when an accelerometer point was given.
-    """
-
-    frequency_hz: np.ndarray
-    coning_rate: np.ndarray
-    error_rate: np.ndarray
-    body: str
-    algorithm: str
-    interval: float
-    accelerometer: str | None = None
-    sculling_rate: np.ndarray | None = None
-    velocity_error_rate: np.ndarray | None = None
-
-    def to_dict(self) -> dict:
-        out = {"frequency_hz": self.frequency_hz.tolist(), "body": self.body,
-               "algorithm": self.algorithm, "interval_s": self.interval,
-               "convention": "error = computed minus true drift, body = global axes",
-               "coning_rate_deg_per_h": (self.coning_rate * DEG_PER_H).tolist(),
-               "error_rate_deg_per_h": (self.error_rate * DEG_PER_H).tolist(),
-               "error_rate_magnitude_deg_per_h":
-                   (np.linalg.norm(self.error_rate, axis=1) * DEG_PER_H).tolist()}
-        if self.sculling_rate is not None:
-            out.update(accelerometer=self.accelerometer,
-                       sculling_rate_m_per_s2=self.sculling_rate.tolist(),
-                       velocity_error_rate_m_per_s2=self.velocity_error_rate.tolist())
-        return out
-
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict())
-
-    def to_csv(self, path) -> None:
-        cols = [self.frequency_hz, self.coning_rate * DEG_PER_H, self.error_rate * DEG_PER_H]
-        header = ["frequency_hz"] + [f"coning_{a}_deg_per_h" for a in "xyz"] + [
-            f"error_{a}_deg_per_h" for a in "xyz"]
-        if self.sculling_rate is not None:
-            cols += [self.sculling_rate, self.velocity_error_rate]
-            header += [f"sculling_{a}_m_per_s2" for a in "xyz"]
-            header += [f"velocity_error_{a}_m_per_s2" for a in "xyz"]
-        write_csv(path, header, cols)
-
-    def plot(self, ax=None, natural_frequencies_hz=None):
-        from ..plots import plot_attitude_sine
-        return plot_attitude_sine(self, ax=ax, natural_frequencies_hz=natural_frequencies_hz)
-
-
-@dataclass(frozen=True)
-class AttitudeRandomResult:
-    """Mean coning and error rates under random vibration (rad/s, (3,)), with their
-    spectral densities per Hz on ``frequency_hz`` for plotting."""
-
-    frequency_hz: np.ndarray
-    mean_coning_rate: np.ndarray
-    mean_error_rate: np.ndarray
-    error_rate_density: np.ndarray
-    body: str
-    algorithm: str
-    interval: float
-    accelerometer: str | None = None
-    mean_sculling_rate: np.ndarray | None = None
-    mean_velocity_error_rate: np.ndarray | None = None
-
-    def to_dict(self) -> dict:
-        out = {"body": self.body, "algorithm": self.algorithm, "interval_s": self.interval,
-               "convention": "error = computed minus true drift, body = global axes",
-               "mean_coning_rate_deg_per_h": (self.mean_coning_rate * DEG_PER_H).tolist(),
-               "mean_error_rate_deg_per_h": (self.mean_error_rate * DEG_PER_H).tolist(),
-               "mean_error_rate_magnitude_deg_per_h":
-                   float(np.linalg.norm(self.mean_error_rate) * DEG_PER_H)}
-        if self.mean_sculling_rate is not None:
-            out.update(accelerometer=self.accelerometer,
-                       mean_sculling_rate_m_per_s2=self.mean_sculling_rate.tolist(),
-                       mean_velocity_error_rate_m_per_s2=self.mean_velocity_error_rate.tolist())
-        return out
-
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict())
-
-    def to_csv(self, path) -> None:
-        header = ["frequency_hz"] + [f"error_density_{a}_deg_per_h_per_hz" for a in "xyz"]
-        write_csv(path, header, [self.frequency_hz, self.error_rate_density * DEG_PER_H])
-
-
 def _rotations(model, freq, excite, body, method):
     return model.frf(freq, excite, [f"{body}.rx", f"{body}.ry", f"{body}.rz"], method=method)
 
@@ -229,14 +142,14 @@ def attitude_error_sine(model: SupportsFrf, sine: SineInput, body: str, interval
         result.update(accelerometer=accelerometer, sculling_rate=0.5 * r,
                       velocity_error_rate=sculling_error_factor(omega, interval,
                                                                 algorithm)[:, None] * r)
-    return AttitudeSineResult(sine.frequency.hz, body=body, algorithm=algorithm,
+    return AttitudeSineResult(sine.frequency, body=body, algorithm=algorithm,
                               interval=interval, **result)
 
 
 def attitude_error_random(model: SupportsFrf, inputs: Mapping[str, RandomSpectrum], body: str,
                           interval: float, algorithm: str = "uncompensated",
                           accelerometer: str | None = None, method: str = "mstmm",
-                          points: int = 4000) -> AttitudeRandomResult:
+                          points: int = DEFAULT_POINTS) -> AttitudeRandomResult:
     """Mean coning and attitude error rates under uncorrelated random base accelerations.
 
     Each input's PSD (g²/Hz for translations) is turned into a base
@@ -266,6 +179,6 @@ def attitude_error_random(model: SupportsFrf, inputs: Mapping[str, RandomSpectru
                      mean_velocity_error_rate=integrate_psd(
                          f, 2 * sculling_error_factor(omega, interval, algorithm)[:, None]
                          * r_density))
-    return AttitudeRandomResult(f, integrate_psd(f, coning_density),
+    return AttitudeRandomResult(frequency, integrate_psd(f, coning_density),
                                 integrate_psd(f, error_density), error_density, body, algorithm,
                                 interval, **extra)

@@ -7,9 +7,14 @@ from typing import Sequence
 import numpy as np
 
 from ..errors import SelectionError
-from .selection import ResponsePoint, parse_excitation
+from ..frequency import Frequency
+from ..model import ModelSpec
+from ..results.frf import FrequencyResponse
+from .protocols import SupportsBaseResponse
+from .selection import ResponsePoint, parse_excitation, parse_response
 
-__all__ = ["QUANTITIES", "response_units", "select_responses"]
+__all__ = ["QUANTITIES", "SolverFrf", "frequency_response", "response_units",
+           "select_responses"]
 
 #: Response quantity -> power of iΩ applied to the displacement response.
 QUANTITIES = {"displacement": 0, "velocity": 1, "acceleration": 2}
@@ -47,3 +52,64 @@ def response_units(point: ResponsePoint, excite: str, quantity: str) -> str:
     unit = "rad" if point.is_rotation else "m"
     suffix = {"displacement": "", "velocity": "/s", "acceleration": "/s^2"}[quantity]
     return f"({unit}{suffix})/{base}" if suffix else f"{unit}/{base}"
+
+
+def frequency_response(spec: ModelSpec, solver: SupportsBaseResponse, frequency: Frequency,
+                       excite: str, responses: Sequence[str], quantity: str = "displacement",
+                       method: str = "mstmm") -> FrequencyResponse:
+    """FRFs of ``responses`` per unit motion of the base DOF ``excite``.
+
+    Parameters
+    ----------
+    spec : ModelSpec
+    solver : SupportsBaseResponse
+        Gives centroid motions per unit base motion (a `RiccatiSolver`, a
+        `NewtonEulerModel`, or one member of a design batch).
+    frequency : Frequency
+    excite : str
+        ``base.x`` ... ``base.rz``.
+    responses : sequence of str
+        ``BODY.DOF`` or ``BODY.POINT.DOF``.
+    quantity : {"displacement", "velocity", "acceleration"}
+    method : str
+        Label stored in the result.
+    """
+    names = list(responses)
+    if not names or not all(isinstance(n, str) and n for n in names):
+        raise SelectionError("give at least one response, e.g. response='platform.y'")
+    points = [parse_response(name, spec) for name in names]
+    column = parse_excitation(excite)
+    if quantity not in QUANTITIES:
+        raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(QUANTITIES)}")
+    bodies = list(dict.fromkeys(p.body for p in points))
+    motion = solver.base_response(frequency.omega, bodies=bodies, columns=[column])[..., 0]
+    values = select_responses(motion, frequency.omega, bodies, points, quantity)
+    return FrequencyResponse(frequency, values, tuple(names), excite, quantity,
+                             tuple(response_units(p, excite, quantity) for p in points), method)
+
+
+class SolverFrf:
+    """``frf`` / ``frequency_response`` of one model from any `SupportsBaseResponse` solver.
+
+    This is how studies run the analyses on one member of a design batch
+    without going through the `Model` facade.
+    """
+
+    def __init__(self, spec: ModelSpec, solver: SupportsBaseResponse,
+                 method: str = "mstmm") -> None:
+        self.spec, self.solver, self.method = spec, solver, method
+
+    def frequency_response(self, freq_hz, excite: str = "base.y",
+                           response: str | Sequence[str] = (), method: str | None = None,
+                           quantity: str = "displacement") -> FrequencyResponse:
+        if method not in (None, self.method):
+            raise SelectionError(f"this model answers with method {self.method!r} only")
+        frequency = freq_hz if isinstance(freq_hz, Frequency) else Frequency(freq_hz)
+        names = [response] if isinstance(response, str) else list(response)
+        return frequency_response(self.spec, self.solver, frequency, excite, names, quantity,
+                                  self.method)
+
+    def frf(self, freq_hz, excite: str = "base.y", response: str | Sequence[str] = (),
+            method: str | None = None, quantity: str = "displacement") -> np.ndarray:
+        result = self.frequency_response(freq_hz, excite, response, method, quantity)
+        return result.values[:, 0] if isinstance(response, str) else result.values

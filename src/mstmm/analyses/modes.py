@@ -13,41 +13,17 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
 import scipy.linalg
 import scipy.optimize
 
+from ..results.modes import ModeShapes
 from ..solvers import PlainSolver, RiccatiSolver
 
 __all__ = ["ModeShapes", "bisect_design_natural_frequencies", "bisect_natural_frequencies",
            "mode_shapes_by_inverse_iteration", "scan_natural_frequencies"]
-
-
-@dataclass(frozen=True)
-class ModeShapes:
-    """Undamped modes of a model, base fixed.
-
-    Attributes
-    ----------
-    frequencies_hz : ndarray, shape (nmodes,)
-    shapes : ndarray, shape (nmodes, nbodies, 6)
-        Centroid motion (x, y, z, rx, ry, rz) of each body in each mode,
-        mass-normalised (φᵀ M φ = 1), sign chosen so the largest entry is positive.
-    bodies : tuple of str
-    """
-
-    frequencies_hz: np.ndarray
-    shapes: np.ndarray
-    bodies: tuple[str, ...]
-
-    def to_dict(self) -> dict:
-        return {"frequencies_hz": self.frequencies_hz.tolist(),
-                "bodies": list(self.bodies),
-                "shapes": [{b: s[i].tolist() for i, b in enumerate(self.bodies)}
-                           for s in self.shapes]}
 
 
 def bisect_natural_frequencies(count: Callable[[np.ndarray], np.ndarray], omega_max: float,

@@ -10,7 +10,7 @@ from ..elements import point_map
 from ..errors import SelectionError
 from ..model.spec import BASE, DOFS, ModelSpec
 
-__all__ = ["ResponsePoint", "parse_excitation", "parse_response"]
+__all__ = ["ResponsePoint", "names_rotation", "parse_excitation", "parse_response"]
 
 
 @dataclass(frozen=True)
@@ -63,3 +63,16 @@ def parse_response(name: str, spec: ModelSpec) -> ResponsePoint:
         offset = body.points[parts[1]] - body.centroid
     index = DOFS.index(dof)
     return ResponsePoint(name, body_name, index, point_map(offset)[index])
+
+
+def names_rotation(name: str) -> bool:
+    """Whether the DOF that ends a response name (``BODY[.POINT].DOF``) is a rotation.
+
+    >>> names_rotation("platform.acc1.rz"), names_rotation("platform.y")
+    (True, False)
+    """
+    dof = name.rsplit(".", 1)[-1]
+    if dof not in DOFS:
+        raise SelectionError(f"cannot read the DOF of {name!r}; end it with one of "
+                             f"{', '.join(DOFS)}")
+    return DOFS.index(dof) >= 3

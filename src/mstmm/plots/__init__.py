@@ -1,4 +1,9 @@
-"""Matplotlib figures.  Each function takes ``ax=None`` and returns the figure."""
+"""Matplotlib figures.  Each function takes ``ax=None`` and returns the figure.
+
+New figures are `matplotlib.figure.Figure` objects, not pyplot figures: no
+global state is touched, so a notebook's own figures and backend are left
+alone (a Figure displays itself in Jupyter and saves with ``savefig``).
+"""
 
 from __future__ import annotations
 
@@ -6,7 +11,19 @@ from typing import Sequence
 
 import numpy as np
 
-__all__ = ["plot_frequency_response", "plot_study"]
+from ..units import DEG_PER_H
+
+__all__ = ["new_figure", "plot_attitude_random", "plot_attitude_sine", "plot_frequency_response",
+           "plot_input_spectrum", "plot_metric_vs_parameter", "plot_random_response",
+           "plot_sine_response", "plot_study"]
+
+
+def new_figure(rows: int = 1, cols: int = 1, figsize=(8, 4.5), **subplot_kw):
+    """A Figure and its axes, without pyplot (see the module note)."""
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=figsize, layout="constrained")
+    axes = fig.subplots(rows, cols, **subplot_kw)
+    return fig, axes
 
 
 def plot_frequency_response(results: Sequence, ax=None, labels: Sequence[str] | None = None):
@@ -20,9 +37,8 @@ def plot_frequency_response(results: Sequence, ax=None, labels: Sequence[str] | 
     labels : sequence of str, optional
         One per result; defaults to the method and response names.
     """
-    import matplotlib.pyplot as plt
     if ax is None:
-        fig, ax = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
+        fig, ax = new_figure(2, 1, figsize=(8, 6), sharex=True)
     mag_ax, phase_ax = ax
     styles = ["-", "--", ":", "-."]
     for k, result in enumerate(results):
@@ -46,9 +62,8 @@ def plot_frequency_response(results: Sequence, ax=None, labels: Sequence[str] | 
 
 
 def _axes(ax, rows=1):
-    import matplotlib.pyplot as plt
     if ax is None:
-        fig, ax = plt.subplots(rows, 1, sharex=True, figsize=(8, 3.2 * rows + 0.6))
+        fig, ax = new_figure(rows, 1, figsize=(8, 3.2 * rows + 0.6), sharex=True)
     return ax
 
 
@@ -98,9 +113,8 @@ def plot_sine_response(result, ax=None):
 
 def plot_attitude_sine(result, ax=None, natural_frequencies_hz=None):
     """Attitude error rate magnitude vs sine frequency, natural frequencies marked."""
-    from .analyses.attitude import DEG_PER_H
     ax = _axes(ax)
-    f = result.frequency_hz
+    f = result.frequency.hz
     ax.loglog(f, np.linalg.norm(result.error_rate, axis=1) * DEG_PER_H,
               label=f"|error rate|, {result.algorithm}, h = {result.interval * 1e3:g} ms")
     ax.loglog(f, np.linalg.norm(result.coning_rate, axis=1) * DEG_PER_H, ":",
@@ -109,6 +123,23 @@ def plot_attitude_sine(result, ax=None, natural_frequencies_hz=None):
         ax.axvline(fn, color="grey", lw=0.6, alpha=0.6)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("rate [deg/h]")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small")
+    return ax.figure
+
+
+def plot_attitude_random(result, ax=None):
+    """Spectral density of the attitude error rate under random vibration, per axis."""
+    ax = _axes(ax)
+    f = result.frequency.hz
+    for k, axis in enumerate("xyz"):
+        density = result.error_rate_density[:, k] * DEG_PER_H
+        ax.semilogx(f, density, label=f"{axis}: mean {result.mean_error_rate[k] * DEG_PER_H:.4g}"
+                    " deg/h")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("error-rate density [deg/h/Hz]")
+    ax.set_title(f"{result.body}, {result.algorithm}, h = {result.interval * 1e3:g} ms",
+                 fontsize="small")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small")
     return ax.figure
@@ -141,9 +172,7 @@ def plot_study(dataset, variable: str, ax=None, select: dict | None = None):
         One entry of the variable's extra dims for histograms and maps, e.g.
         ``{"mode": 1}`` (default: the first).
     """
-    import matplotlib.pyplot as plt
-
-    from .studies.summary import study_summary
+    from ..studies.summary import study_summary
     data = dataset[variable].where(dataset["error"] == "")
     units = data.attrs.get("units", "")
     label = f"{variable} [{units}]" if units else variable
@@ -151,7 +180,7 @@ def plot_study(dataset, variable: str, ax=None, select: dict | None = None):
     shape = tuple(int(n) for n in np.atleast_1d(dataset.attrs.get("grid_shape", [])))
     extra = [d for d in data.dims if d != "point"]
     if ax is None:
-        fig, ax = plt.subplots(figsize=(7, 4.5))
+        fig, ax = new_figure(figsize=(7, 4.5))
     fig = ax.figure
     sampling = dataset.attrs.get("sampling", "grid")
     if extra and (sampling in ("random", "lhs") or len(params) == 2):

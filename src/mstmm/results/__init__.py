@@ -1,9 +1,13 @@
 """Result objects: small frozen dataclasses that carry their axis (frequency or time),
-their labels and units, with thin ``plot()``, ``to_csv()`` and ``to_json()``.
-
-One module per result kind.
+their labels and units, with thin ``plot()``, ``to_csv()``, ``to_json()`` and
+``to_xarray()``.  One module per result kind; a result never imports analyses.
 """
 
+from .attitude import AttitudeRandomResult, AttitudeSineResult
 from .frf import FrequencyResponse
+from .modes import ModeShapes
+from .random import IndexVerdict, RandomResponse
+from .sine import SineResponse
 
-__all__ = ["FrequencyResponse"]
+__all__ = ["AttitudeRandomResult", "AttitudeSineResult", "FrequencyResponse", "IndexVerdict",
+           "ModeShapes", "RandomResponse", "SineResponse"]

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -10,12 +9,13 @@ import numpy as np
 
 from ..frequency import Frequency
 from ..io import write_csv
+from ._base import ResultMixin, plot_with
 
 __all__ = ["FrequencyResponse"]
 
 
 @dataclass(frozen=True)
-class FrequencyResponse:
+class FrequencyResponse(ResultMixin):
     """Complex FRFs of several responses to one base excitation.
 
     Attributes
@@ -49,9 +49,6 @@ class FrequencyResponse:
                    im=first["im"])
         return out
 
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict())
-
     def to_csv(self, path: str | Path) -> None:
         """Write frequency, then re, im, magnitude and phase (deg) of each response."""
         header = ["frequency_hz"]
@@ -61,7 +58,17 @@ class FrequencyResponse:
             columns += [v.real, v.imag, np.abs(v), np.degrees(np.angle(v))]
         write_csv(path, header, columns)
 
+    def to_xarray(self):
+        """The FRFs as an ``xarray.DataArray`` (frequency_hz x response), units in attrs."""
+        import xarray as xr
+        return xr.DataArray(self.values, dims=("frequency_hz", "response"),
+                            coords={"frequency_hz": self.frequency.hz,
+                                    "response": list(self.responses),
+                                    "units": ("response", list(self.units))},
+                            attrs={"excite": self.excite, "quantity": self.quantity,
+                                   "method": self.method})
+
     def plot(self, ax=None, label: str | None = None):
         """Magnitude (log) and phase on two stacked axes; returns the figure."""
-        from ..plots import plot_frequency_response
-        return plot_frequency_response([self], ax=ax, labels=[label] if label else None)
+        return plot_with("plot_frequency_response", [self], ax=ax,
+                         labels=[label] if label else None)

@@ -19,13 +19,13 @@ import numpy as np
 from ..analyses.attitude import DEG_PER_H, attitude_error_random, attitude_error_sine
 from ..analyses.modes import bisect_design_natural_frequencies
 from ..analyses.random import STANDARD_GRAVITY, analysis_grid, random_response
-from ..analyses.selection import parse_excitation, parse_response
+from ..analyses.selection import names_rotation, parse_excitation, parse_response
 from ..analyses.sine import sine_response
 from ..environments import SineInput, spectrum_from
 from ..environments.sine import parse_amplitude
 from ..errors import MstmmError, ModelError
 from ..frequency import Frequency
-from ..units import to_si
+from ..units import quantity_unit, to_si
 
 __all__ = ["METRICS", "Metric", "Variable", "parse_metric"]
 
@@ -202,9 +202,8 @@ class SineAmplitude(_ResponseMetric):
                  [self.settings["response"].split(".")[0]])]
 
     def variables(self):
-        rot = self.settings["response"].split(".")[-1].startswith("r")
-        unit = ("rad" if rot else "m") + {"displacement": "", "velocity": "/s",
-                                          "acceleration": "/s^2"}[self.settings["quantity"]]
+        unit = quantity_unit(names_rotation(self.settings["response"]),
+                             self.settings["quantity"])
         dim = self._prefixed("sine_frequency_hz")
         return [Variable(self._prefixed("sine_amplitude"), (dim,),
                          {dim: list(self.settings["frequencies_hz"])}, unit,
@@ -247,8 +246,8 @@ class RandomRms(_RandomMetric):
         self._spectrum()
 
     def variables(self):
-        rot = self.settings["response"].split(".")[-1].startswith("r")
-        return [Variable(self._prefixed("grms"), units="rad/s^2" if rot else "g",
+        unit = quantity_unit(names_rotation(self.settings["response"]), "acceleration")
+        return [Variable(self._prefixed("grms"), units=unit,
                          description=f"RMS acceleration of {self.settings['response']}")]
 
     def evaluate(self, model):
