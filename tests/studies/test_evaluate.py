@@ -75,8 +75,8 @@ def test_every_metric_equals_the_direct_analysis(result, point):
     assert_allclose(r.peak_transmissibility, h.max(), rtol=1e-9)
     assert float(r.peak_frequency_hz) == grid.hz[np.argmax(h)]
     a = np.abs(model.frf([25.0, 150.0], "base.y", "gyro_x.y", method="newton-euler",
-                         quantity="acceleration")) * 2 * 9.80665 / (2 * np.pi * np.array(
-                             [25.0, 150.0])) ** 2
+                         quantity="acceleration")) * 2 / (2 * np.pi * np.array(
+                             [25.0, 150.0])) ** 2  # 2 g in, g out
     assert_allclose(r.sine_amplitude, a, rtol=1e-9)
 
 
