@@ -2,22 +2,21 @@
 
 from __future__ import annotations
 
-from functools import cached_property
+import functools
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from .analyses.frf import response_units, select_responses
-from .analyses.modes import (ModeShapes, bisect_natural_frequencies,
-                             mode_shapes_by_inverse_iteration, scan_natural_frequencies)
-from .analyses.selection import parse_excitation, parse_response
+from .analyses.frf import frequency_response
+from .analyses.modes import (bisect_natural_frequencies, mode_shapes_by_inverse_iteration,
+                             scan_natural_frequencies)
 from .errors import ModelError, SelectionError
 from .frequency import Frequency
 from .model import BASE, ModelSpec, parse_model, read_model_file
-from .results import FrequencyResponse
+from .results import FrequencyResponse, ModeShapes
 from .solvers import NewtonEulerModel, PlainSolver, RiccatiSolver
-from .topology import Tree
+from .topology import Tree, transfer_equation_order
 
 __all__ = ["METHODS", "Model", "load"]
 
@@ -58,20 +57,12 @@ class Model:
     def __init__(self, spec: ModelSpec, root: str | None = None) -> None:
         self.spec = spec
         self.root = root
+        self._solvers: dict[str, Any] = {}
         try:
             self.riccati  # validates the topology now, not at the first analysis
         except ModelError as exc:
             raise (exc.with_source(spec.source) if spec.source and not exc.source
                    else exc) from None
-
-    @classmethod
-    def from_solver(cls, spec: ModelSpec, riccati: RiccatiSolver) -> "Model":
-        """A model whose MSTMM responses come from ``riccati`` (for example the part of a
-        design batch that belongs to ``spec``) instead of its own solver."""
-        model = cls.__new__(cls)
-        model.spec, model.root = spec, None
-        model.__dict__["riccati"] = riccati
-        return model
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "",
@@ -83,19 +74,34 @@ class Model:
         title = f" {self.spec.title!r}" if self.spec.title else ""
         return (f"<Model{title}: {len(self.spec.bodies)} bodies, {len(self.spec.joints)} joints>")
 
-    # -- solvers (built once, reused by every analysis) -------------------------
+    # -- solvers (each built on first use by its method, then reused) ------------
 
-    @cached_property
+    def solver(self, method: str = "mstmm"):
+        """The solver of ``method``, built the first time it is asked for.
+
+        Only the solver a call needs is built, so one method's limitation
+        (the plain products cannot take a joint that is singular on its own)
+        never breaks an analysis that uses another.
+        """
+        method = _check_method(method)
+        if method not in self._solvers:
+            build = {"mstmm": lambda: RiccatiSolver(self.spec, self.root),
+                     "mstmm-plain": lambda: PlainSolver(self.spec, self.root),
+                     "newton-euler": lambda: NewtonEulerModel(self.spec)}[method]
+            self._solvers[method] = build()
+        return self._solvers[method]
+
+    @property
     def riccati(self) -> RiccatiSolver:
-        return RiccatiSolver(self.spec, self.root)
+        return self.solver("mstmm")
 
-    @cached_property
+    @property
     def plain(self) -> PlainSolver:
-        return PlainSolver(self.spec, self.root)
+        return self.solver("mstmm-plain")
 
-    @cached_property
+    @property
     def newton_euler(self) -> NewtonEulerModel:
-        return NewtonEulerModel(self.spec)
+        return self.solver("newton-euler")
 
     @property
     def forest(self) -> tuple[Tree, ...]:
@@ -114,10 +120,7 @@ class Model:
             ``[f, b, i, j]``: DOF i of body b per unit motion of base DOF j
             (at the global origin), bodies in file order.
         """
-        omega = _frequency(freq_hz).omega
-        solver = {"mstmm": self.riccati, "mstmm-plain": self.plain,
-                  "newton-euler": self.newton_euler}[_check_method(method)]
-        return solver.base_response(omega, damped=damped)
+        return self.solver(method).base_response(_frequency(freq_hz).omega, damped=damped)
 
     def frf(self, freq_hz: Any, excite: str = "base.y", response: str | Sequence[str] = "",
             method: str = "mstmm", quantity: str = "displacement") -> np.ndarray:
@@ -158,23 +161,10 @@ class Model:
                            response: str | Sequence[str] = "", method: str = "mstmm",
                            quantity: str = "displacement") -> FrequencyResponse:
         """Same as :meth:`frf`, as a result object with its axis, units and ``plot()``."""
-        frequency = _frequency(freq_hz)
         names = [response] if isinstance(response, str) else list(response)
-        if not names or not all(names):
-            raise SelectionError("give at least one response, e.g. response='platform.y'")
-        points = [parse_response(name, self.spec) for name in names]
-        column = parse_excitation(excite)
-        bodies = list(dict.fromkeys(p.body for p in points))
-        if _check_method(method) == "mstmm":  # solve only for the bodies asked for
-            motion = self.riccati.base_response(frequency.omega, bodies=bodies,
-                                                columns=[column])[..., 0]
-        else:
-            index = [list(self.spec.bodies).index(b) for b in bodies]
-            motion = self.base_response(frequency, method)[..., column][:, index]
-        values = select_responses(motion, frequency.omega, bodies, points, quantity)
-        return FrequencyResponse(frequency, values, tuple(names), excite, quantity,
-                                 tuple(response_units(p, excite, quantity) for p in points),
-                                 method)
+        return frequency_response(self.spec, _AllBodies(self.solver(method), self.spec)
+                                  if method != "mstmm" else self.riccati,
+                                  _frequency(freq_hz), excite, names, quantity, method)
 
     # -- modes -----------------------------------------------------------------------
 
@@ -200,7 +190,8 @@ class Model:
             return hz[hz < max_hz]
         if method == "mstmm-plain":
             return scan_natural_frequencies(self.plain, omega_max) / (2 * np.pi)
-        return bisect_natural_frequencies(self.riccati.mode_count, omega_max,
+        count = functools.partial(self.riccati.mode_count, warn_doubtful=False)
+        return bisect_natural_frequencies(count, omega_max,
                                           determinant=self.riccati.determinant) / (2 * np.pi)
 
     def mode_count(self, freq_hz: Any) -> np.ndarray:
@@ -232,7 +223,7 @@ class Model:
     def summary(self) -> dict:
         """Bodies, joints and the deduced trees, as a JSON-ready dictionary."""
         trees = []
-        for tree, order in zip(self.forest, self.plain.order()):
+        for tree in self.forest:
             tips = [b for b in tree.order if not tree.children[b]]
             trees.append({
                 "root": tree.root,
@@ -242,7 +233,7 @@ class Model:
                 "base_ends": [j.name for b in tree.order for h in tree.base_hinges[b]
                               for j in self.spec.joints if _same_joint(j, h, b)],
                 "depth": tree.depth,
-                "transfer_equation_order": order,
+                "transfer_equation_order": transfer_equation_order(tree),
                 "newton_euler_dof": 6 * len(tree.order),
             })
         return {
@@ -255,6 +246,19 @@ class Model:
             "trees": trees,
             "newton_euler_dof": 6 * len(self.spec.bodies),
         }
+
+
+class _AllBodies:
+    """`SupportsBaseResponse` over a solver that solves every body at once (plain
+    MSTMM, Newton–Euler): picks the bodies and columns asked for."""
+
+    def __init__(self, solver, spec: ModelSpec) -> None:
+        self.solver, self.names = solver, list(spec.bodies)
+
+    def base_response(self, omega, damped=True, bodies=None, columns=tuple(range(6))):
+        motion = self.solver.base_response(omega, damped=damped)
+        rows = [self.names.index(b) for b in (bodies or self.names)]
+        return motion[:, rows][..., list(columns)]
 
 
 def _same_joint(joint, hinge, body) -> bool:

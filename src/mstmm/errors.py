@@ -7,7 +7,8 @@ and each message names where the problem is, what is wrong and how to fix it.
 
 from __future__ import annotations
 
-__all__ = ["MstmmError", "ModelError", "SelectionError", "SolverError"]
+__all__ = ["DesignBatchError", "FrequencyError", "MstmmError", "ModelError", "ResultsError",
+           "SelectionError", "SolverError", "TimeError"]
 
 
 class MstmmError(Exception):
@@ -51,3 +52,19 @@ class SelectionError(MstmmError, KeyError):
 
 class SolverError(MstmmError, ArithmeticError):
     """A system is singular or ill-posed at the requested frequencies."""
+
+
+class DesignBatchError(MstmmError, ValueError):
+    """Design variants cannot be swept together (different topology, tabulated joints)."""
+
+
+class FrequencyError(MstmmError, ValueError):
+    """A frequency specification is malformed."""
+
+
+class TimeError(MstmmError, ValueError):
+    """A time axis specification is malformed."""
+
+
+class ResultsError(MstmmError, RuntimeError):
+    """A results file cannot be read, written or resumed."""

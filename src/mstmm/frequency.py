@@ -6,13 +6,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import MstmmError
+from .errors import FrequencyError
 
 __all__ = ["Frequency", "FrequencyError"]
 
-
-class FrequencyError(MstmmError, ValueError):
-    """A frequency specification is malformed."""
 
 
 @dataclass(frozen=True)

@@ -6,13 +6,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import MstmmError
+from .errors import TimeError
 
 __all__ = ["Time", "TimeError"]
 
-
-class TimeError(MstmmError, ValueError):
-    """A time axis specification is malformed."""
 
 
 @dataclass(frozen=True)

@@ -18,7 +18,7 @@ from .elements import IsolatorGroup
 from .errors import ModelError
 from .model.spec import BASE, Joint, ModelSpec
 
-__all__ = ["Tree", "build_forest", "hinge_element", "with_joints_of"]
+__all__ = ["Tree", "build_forest", "hinge_element", "transfer_equation_order", "with_joints_of"]
 
 
 @dataclass(frozen=True)
@@ -216,3 +216,15 @@ def _orient(root, neighbours, pair_joints, base_joints) -> Tree:
     hinge, base = _hinges(parent, preorder, pair_joints, base_joints)
     return Tree(root=root, order=tuple(reversed(preorder)), parent=MappingProxyType(parent),
                 children=MappingProxyType(children), hinge=hinge, base_hinges=base)
+
+
+def transfer_equation_order(tree: Tree) -> int:
+    """Order of the overall transfer equation U_sub of one tree (automatic deduction).
+
+    The root's free end gives 12 state variables; every body with k > 1
+    inputs (children and base ends) adds 6 (k - 1) unknowns at its extra
+    input ends.  It equals 6 x (bodies) when every body has one output, a
+    check of the deduction against the Newton–Euler DOF count.
+    """
+    return 12 + 6 * sum(max(len(tree.children[b]) + len(tree.base_hinges[b]) - 1, 0)
+                        for b in tree.order)

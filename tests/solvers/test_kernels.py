@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from mstmm.solvers._kernels import condense, count_pivots
+from mstmm.solvers.riccati._kernels import condense, count_pivots
 
 
 def level(rng, nf=7, nl=3, ng=2, nrow=1, complex_=True):

@@ -2,6 +2,6 @@
 
 from .newton_euler import NewtonEulerModel
 from .plain import PlainSolver
-from .riccati import DesignBatch, RiccatiSolver
+from .riccati import BatchMember, DesignBatch, RiccatiSolver
 
-__all__ = ["DesignBatch", "NewtonEulerModel", "PlainSolver", "RiccatiSolver"]
+__all__ = ["BatchMember", "DesignBatch", "NewtonEulerModel", "PlainSolver", "RiccatiSolver"]

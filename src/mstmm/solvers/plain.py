@@ -35,7 +35,7 @@ import numpy as np
 from ..elements import RigidBody, point_map, static_stiffness_is_singular
 from ..errors import SolverError
 from ..model.spec import ModelSpec
-from ..topology import Tree, build_forest
+from ..topology import transfer_equation_order, Tree, build_forest
 
 __all__ = ["PlainSolver"]
 
@@ -69,8 +69,7 @@ class PlainSolver:
 
     def order(self) -> list[int]:
         """Order of the overall transfer equation U_sub of each tree."""
-        return [12 + 6 * sum(max(len(_inputs(t, b)) - 1, 0) for b in t.order)
-                for t in self.forest]
+        return [transfer_equation_order(t) for t in self.forest]
 
     def base_response(self, omega: np.ndarray, damped: bool = True) -> np.ndarray:
         """Centroid motion per unit base motion, shape (nf, nbodies, 6, 6)."""

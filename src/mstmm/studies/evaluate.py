@@ -13,10 +13,10 @@ from typing import Sequence
 
 import numpy as np
 
-from ..api import Model
-from ..errors import MstmmError
+from ..analyses.frf import SolverFrf
+from ..errors import DesignBatchError, MstmmError
 from ..model import ModelSpec
-from ..solvers import DesignBatch, RiccatiSolver
+from ..solvers import BatchMember, DesignBatch, RiccatiSolver
 from .metrics import Metric
 from .parameters import Parameter, apply_values, resolve_leaves
 
@@ -35,22 +35,6 @@ class BatchResult:
     error: np.ndarray
 
 
-class _Solved:
-    """Stands in for one point's RiccatiSolver: answers from the batch's responses."""
-
-    def __init__(self, responses) -> None:
-        self.responses = responses
-
-    def base_response(self, omega, damped=True, bodies=None, columns=(0, 1, 2, 3, 4, 5)):
-        if not damped:
-            raise ValueError("a design batch holds damped responses only")
-        hz_key = np.asarray(omega).tobytes()
-        names, dofs, motion = self.responses[hz_key]
-        rows = [names.index(b) for b in bodies]
-        cols = [dofs.index(c) for c in columns]
-        return motion[:, rows][..., cols]
-
-
 class _OneByOne:
     """The batch interface over separate solvers, for variants that cannot be stacked
     (tabulated joints)."""
@@ -62,7 +46,7 @@ class _OneByOne:
         out = np.zeros(len(omega), dtype=int)
         for m in np.unique(members):
             rows = members == m
-            out[rows] = self.solvers[m].mode_count(omega[rows])
+            out[rows] = self.solvers[m].mode_count(omega[rows], warn_doubtful=False)
         return out
 
     def determinant(self, omega, members):
@@ -75,6 +59,9 @@ class _OneByOne:
     def design_response(self, omega, bodies, columns):
         return np.stack([s.base_response(omega, bodies=bodies, columns=columns)
                          for s in self.solvers])
+
+    def member(self, k: int) -> BatchMember:
+        return BatchMember(self, k)
 
 
 def evaluate_points(spec: ModelSpec, parameters: Sequence[Parameter], samples: np.ndarray,
@@ -132,20 +119,25 @@ def _evaluate_batch(ok, specs, solvers, metrics, values, error) -> None:
     """Fill ``values`` (and per-point metric errors) for the points ``ok`` in one batch."""
     try:
         batch = DesignBatch([solvers[p] for p in ok])
-    except ValueError:  # tabulated joints: same results, solved point by point
+    except DesignBatchError:  # tabulated joints: same results, solved point by point
         batch = _OneByOne([solvers[p] for p in ok])
-    needs: dict[bytes, tuple] = {}
+    # Group the metrics' grids so that each distinct grid is swept once for the batch.
+    needs: list[tuple] = []
     for metric in metrics:
         for frequency, column, bodies in metric.grids():
-            key = frequency.omega.tobytes()
-            _, cols, names = needs.get(key, (frequency, [], []))
-            needs[key] = (frequency, sorted({*cols, column}), list(dict.fromkeys(names + bodies)))
-    responses = [{} for _ in ok]
-    for key, (frequency, cols, names) in needs.items():
+            for k, (known, cols, names) in enumerate(needs):
+                if np.array_equal(known.hz, frequency.hz):
+                    needs[k] = (known, sorted({*cols, column}),
+                                list(dict.fromkeys(names + bodies)))
+                    break
+            else:
+                needs.append((frequency, [column], list(bodies)))
+    members = [batch.member(k) for k in range(len(ok))]
+    for frequency, cols, names in needs:
         motion = batch.design_response(frequency.omega, names, cols)
-        for k in range(len(ok)):
-            responses[k][key] = (names, cols, motion[k])
-    models = [Model.from_solver(specs[p], _Solved(r)) for p, r in zip(ok, responses)]
+        for k, member in enumerate(members):
+            member.remember(frequency.omega, names, cols, motion[k])
+    models = [SolverFrf(specs[p], member) for p, member in zip(ok, members)]
     for metric in metrics:
         batched = metric.evaluate_batch(batch, models)
         if batched is not None:

@@ -20,16 +20,12 @@ from typing import Mapping
 import numpy as np
 import xarray as xr
 
-from ..errors import MstmmError
+from ..errors import ResultsError
 from ..io import atomic_write_bytes, atomic_write_text
 from .evaluate import BatchResult
 from .study import Study
 
 __all__ = ["PartStore", "ResultsError", "assemble", "write_dataset"]
-
-
-class ResultsError(MstmmError, RuntimeError):
-    """A results location holds something that does not belong to this study."""
 
 
 class PartStore:

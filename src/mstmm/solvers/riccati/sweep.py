@@ -1,0 +1,229 @@
+"""The tip-to-root Riccati sweep of one plan, in three forms with one return shape each.
+
+* `response_sweep`: motions of wanted bodies under base motion or loads,
+  with the worst subtree transmissibility (for re-rooting);
+* `count_sweep`: the undamped pivots' Sylvester count, sign and log|det|;
+* `static_pivots`: every real pivot at Ω = 0 (static restraint check).
+
+All three run `_eliminate`, which assembles each level's impedances, calls
+the compiled `condense` kernel and passes the condensed impedance and
+forcing on to the parents; it returns what the root level holds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._kernels import condense, count_pivots
+from .plan import Level, Plan
+
+__all__ = ["CountSweep", "ResponseSweep", "count_sweep", "response_sweep", "static_pivots"]
+
+#: Relative size of a non-root pivot eigenvalue below which a mode count is re-taken
+#: at a slightly shifted frequency (the count is unreliable at a clamped subtree frequency).
+COUNT_PIVOT_TOL = 1e-11
+
+
+@dataclass(frozen=True)
+class ResponseSweep:
+    """Result of `response_sweep` for one chunk of frequencies."""
+
+    motion: np.ndarray          # (nf, nwanted, 6, nrhs)
+    worst: np.ndarray           # (nf,) largest scaled subtree transmissibility |Y_Q|
+    worst_position: np.ndarray  # (nf,) where it occurs (-1: nowhere)
+    singular_root: np.ndarray   # (nf,) bool: the root pivot was exactly singular
+
+
+@dataclass(frozen=True)
+class CountSweep:
+    """Result of `count_sweep` for one chunk of frequencies."""
+
+    sign: np.ndarray            # (nf,) sign of det D(Ω)
+    logdet: np.ndarray          # (nf,) log|det D(Ω)|
+    counts: np.ndarray          # (nf,) natural frequencies below Ω
+    doubtful: np.ndarray        # (nf,) a non-root pivot was nearly singular
+
+
+def _affine(constant: np.ndarray, factor: np.ndarray, slope: np.ndarray, out: np.ndarray
+            ) -> None:
+    """``out[...] = constant + factor * slope`` without a full-size temporary.
+
+    ``out`` may be a strided view (the real or imaginary part of a complex
+    array); writing into it in place is about three times faster than
+    assigning a broadcast expression to it.
+    """
+    np.multiply(factor, slope, out=out)
+    out += constant
+
+
+def _solve(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Batched solve that survives exactly singular members.
+
+    Returns the solutions and a mask (over all but the last two axes) of the
+    members that were singular; their solutions are NaN.
+    """
+    try:
+        return np.linalg.solve(a, b), np.zeros(a.shape[:-2], dtype=bool)
+    except np.linalg.LinAlgError:
+        pass
+    flat_a = a.reshape(-1, *a.shape[-2:])
+    flat_b = b.reshape(-1, *b.shape[-2:])
+    x = np.full(flat_b.shape, np.nan, dtype=np.result_type(a, b))
+    singular = np.zeros(len(flat_a), dtype=bool)
+    for k in range(len(flat_a)):  # rare path: only when a member is exactly singular
+        try:
+            x[k] = np.linalg.solve(flat_a[k], flat_b[k])
+        except np.linalg.LinAlgError:
+            singular[k] = True
+    return x.reshape(b.shape), singular.reshape(a.shape[:-2])
+
+
+def _hinge_constants(level: Level, omega, real, dtype, members) -> tuple:
+    """The hinge arguments of `condense` for one level, with their row index."""
+    def contiguous(m, kind=float):
+        return np.ascontiguousarray(m if members is not None else m[None], kind)
+    out = [contiguous(real(level.pivot_a), dtype), contiguous(level.pivot_c),
+           contiguous(real(level.coupling_a), dtype), contiguous(level.coupling_c),
+           contiguous(level.transfer_t)]
+    rows = (np.zeros(len(omega), np.int64) if members is None
+            else np.asarray(members, np.int64))
+    if level.tabulated:  # one row per frequency (design batches never have these)
+        out = [np.repeat(m, len(omega), axis=0) for m in out]
+        for slot, hinge, to_point, parent_to_point in level.tabulated:
+            z = real(hinge.impedance(omega))
+            out[0][:, slot] = to_point.T @ z @ to_point
+            out[2][:, slot] = to_point.T @ z @ parent_to_point
+            out[1][:, slot] = out[3][:, slot] = 0.0
+        rows = np.arange(len(omega), dtype=np.int64)
+    return (*out, rows)
+
+
+def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pivots,
+               on_level):
+    """Tip-to-root elimination; ``on_level(level, y, pivot, measure)`` sees each non-root
+    level after its condensation.  Returns the root level's (impedance, forcing)."""
+    nf = len(omega)
+    w = (omega if damped else np.zeros_like(omega))[:, None, None, None]
+    w2 = (omega**2)[:, None, None, None]
+    nrhs = 0 if columns is None and loads is None else (
+        len(columns) if loads is None else loads.shape[-1])
+    real = (lambda m: m) if damped else np.real  # undamped: drop loss factors too
+    pick = (lambda m: m) if members is None else (lambda m: m[members])
+    # Undamped sweeps (mode counts, static checks) are real: half the memory traffic.
+    dtype = complex if damped or np.iscomplexobj(loads) else float
+    iw = 1j * omega if damped else np.zeros(nf, dtype)
+    pending_a: dict[int, np.ndarray] = {}
+    pending_g: dict[int, np.ndarray] = {}
+    for k, level in enumerate(plan.levels):
+        nl = len(level.positions)
+        # Assemble real and imaginary parts separately: fewer complex temporaries.
+        a = np.empty((nf, nl, 6, 6), dtype)
+        _affine(pick(level.base_a.real), -w2, pick(level.mass), a.real)
+        if damped:
+            _affine(pick(level.base_a.imag), w, pick(level.base_c), a.imag)
+        elif dtype is complex:
+            a.imag = 0.0
+        if k in pending_a:
+            a = a + pending_a.pop(k)
+        g = np.zeros((nf, nl, 6, nrhs), dtype)
+        if k in pending_g:
+            g = g + pending_g.pop(k)
+        if nrhs and loads is None:
+            g = g + real(pick(level.force_a[..., columns]))
+            if damped:
+                g = g + 1j * w * pick(level.force_c[..., columns])
+        elif nrhs:
+            g = g + loads[:, level.index]
+        for slot, hinge, lever, lever_base in level.tabulated_base:
+            z = real(hinge.impedance(omega))
+            a[:, slot] += lever.T @ z @ lever
+            if nrhs and loads is None:
+                g[:, slot] += (lever.T @ z @ lever_base)[..., columns]
+        if level.is_root:
+            return a, g
+        hinges = _hinge_constants(level, omega, real, dtype, members)
+        kept_here = bool(keep) and bool(np.isin(level.positions, list(keep)).any())
+        # The forcing columns' solution is only needed on the paths to the responses.
+        y, added_a, added_g, measure, pivot = condense(
+            a, np.ascontiguousarray(g), iw, *hinges, plan.scale2, kept_here, want_pivots)
+        on_level(level, y, pivot, measure)
+        if len(level.starts) == 1:  # one parent (a chain, or a star like the LGSIMU)
+            sums_a = added_a.sum(axis=1, keepdims=True)
+            sums_g = added_g.sum(axis=1, keepdims=True)
+        else:
+            sums_a = np.add.reduceat(added_a[:, level.order], level.starts, axis=1)
+            sums_g = np.add.reduceat(added_g[:, level.order], level.starts, axis=1)
+        for dest, rows, slots in level.destinations:
+            if dest not in pending_a:
+                width = len(plan.levels[dest].positions)
+                pending_a[dest] = np.zeros((nf, width, 6, 6), dtype)
+                pending_g[dest] = np.zeros((nf, width, 6, nrhs), dtype)
+            pending_a[dest][:, slots] += sums_a[:, rows]
+            pending_g[dest][:, slots] += sums_g[:, rows]
+    raise AssertionError("a plan always ends with its root level")
+
+
+def response_sweep(plan: Plan, omega: np.ndarray, columns, loads, damped: bool,
+                   wanted: np.ndarray, members: np.ndarray | None = None) -> ResponseSweep:
+    """Motion of the ``wanted`` positions per unit base motion (``columns``) or under
+    centroid ``loads`` (nf, nbodies, 6, nrhs), base fixed."""
+    nf = len(omega)
+    keep = set(plan.kept_positions(wanted).tolist())
+    gains: dict[int, np.ndarray] = {}
+    worst = np.zeros(nf)
+    worst_position = np.full(nf, -1)
+
+    def on_level(level, y, pivot, measure):
+        best = np.argmax(measure, axis=1)
+        measure = measure[np.arange(nf), best]
+        larger = measure > worst
+        worst[larger] = measure[larger]
+        worst_position[larger] = level.positions[best[larger]]
+        for slot, p in enumerate(level.positions):
+            if int(p) in keep:
+                gains[int(p)] = y[:, slot]
+
+    a, g = _eliminate(plan, omega, list(columns) if loads is None else None, loads, damped,
+                      members, keep, False, on_level)
+    root_motion, singular = _solve(a[:, 0], g[:, 0])
+    motion = {plan.root_position: root_motion}
+    for position in sorted(keep, reverse=True):  # parents come after children in order
+        y = gains[position]
+        motion[position] = y[..., 6:] + y[..., :6] @ motion[plan.parent[position]]
+    out = np.stack([motion[p] for p in wanted], axis=1)
+    return ResponseSweep(out, worst, worst_position, singular)
+
+
+def count_sweep(plan: Plan, omega: np.ndarray, members: np.ndarray | None = None
+                ) -> CountSweep:
+    """Sylvester count of the undamped pivots below each Ω, with sign and log|det D(Ω)|.
+
+    det D is the product of the pivot determinants (a polynomial in Ω²); the
+    root's singularity is a mode, a non-root pivot's makes the count doubtful.
+    """
+    nf = len(omega)
+    out = CountSweep(np.ones(nf), np.zeros(nf), np.zeros(nf, dtype=int),
+                     np.zeros(nf, dtype=bool))
+
+    def count(pivot, root):
+        count_pivots(np.ascontiguousarray(pivot.real), not root, COUNT_PIVOT_TOL, out.counts,
+                     out.doubtful, out.sign, out.logdet)
+
+    a, _ = _eliminate(plan, omega, None, None, False, members, set(), True,
+                      lambda level, y, pivot, measure: count(pivot, False))
+    count(a, True)
+    return out
+
+
+def static_pivots(plan: Plan) -> list[tuple[int, np.ndarray]]:
+    """(position, real 6x6 pivot at Ω = 0) of every body, root last."""
+    collected: list[tuple[int, np.ndarray]] = []
+
+    def collect(level, y, pivot, measure):
+        collected.extend((int(p), pivot[0, slot].real) for slot, p in
+                         enumerate(level.positions))
+
+    a, _ = _eliminate(plan, np.zeros(1), None, None, False, None, set(), True, collect)
+    return collected + [(plan.root_position, a[0, 0].real)]
