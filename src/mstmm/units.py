@@ -35,6 +35,8 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "frequency": ("1 / [time]", "200 Hz"),
     "time": ("[time]", "20 ms"),
     "acceleration": ("[length] / [time] ** 2", "5 g"),
+    "angle": ("[]", "0.5 deg"),
+    "angular_acceleration": ("1 / [time] ** 2", "10 rad/s^2"),
     "dimensionless": ("[]", "0.1"),
 }
 

@@ -1,0 +1,144 @@
+"""True peaks of frequency responses, not grid points.
+
+A response's peak lies between grid points; on a coarse grid the largest
+sample can miss a lightly damped resonance altogether.  `refine_peaks`
+seeds one bracket at every local maximum of the sampled magnitude and at
+every natural frequency in range, then runs a golden-section search on
+log f in all brackets at once (one vectorised evaluation of the response
+per iteration), to a relative width of ``rtol``.  It also measures each
+peak's half-power bandwidth, so the caller can warn when the grid is
+coarser than a resonance.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+__all__ = ["Peak", "refine_peaks"]
+
+_GOLDEN = (np.sqrt(5.0) - 1) / 2
+
+
+@dataclass(frozen=True)
+class Peak:
+    """A local maximum of |H|: where, how high, and how wide (half-power band)."""
+
+    frequency_hz: float
+    magnitude: float
+    half_power_bandwidth_hz: float   # NaN when the half-power points are not within ±50 %
+    grid_spacing_hz: float           # spacing of the user's grid around the peak
+
+    @property
+    def grid_too_coarse(self) -> bool:
+        return bool(np.isfinite(self.half_power_bandwidth_hz)
+                    and self.grid_spacing_hz > self.half_power_bandwidth_hz)
+
+
+def _golden_max(f: Callable[[np.ndarray], np.ndarray], lo: np.ndarray, hi: np.ndarray,
+                rtol: float) -> tuple[np.ndarray, np.ndarray]:
+    """Maximise f (vectorised over brackets) on log-frequency brackets [lo, hi]."""
+    a, b = np.log(lo), np.log(hi)
+    c = b - _GOLDEN * (b - a)
+    d = a + _GOLDEN * (b - a)
+    fc, fd = np.split(f(np.exp(np.r_[c, d])), 2)
+    while np.any(b - a > rtol):
+        right = fc < fd  # the maximum is in [c, b]
+        a = np.where(right, c, a)
+        b = np.where(right, b, d)
+        c_new = np.where(right, d, b - _GOLDEN * (b - a))
+        d_new = np.where(right, a + _GOLDEN * (b - a), c)
+        trial = np.where(right, d_new, c_new)
+        ft = f(np.exp(trial))
+        fc, fd = np.where(right, fd, ft), np.where(right, ft, fc)
+        c, d = c_new, d_new
+    x = np.where(fc > fd, c, d)
+    return np.exp(x), np.maximum(fc, fd)
+
+
+def _crossing(f, inside, outside, level, iterations=60):
+    """Bisection for f = level between ``inside`` (f > level) and ``outside`` (f < level)."""
+    lo, hi = np.log(inside), np.log(outside)
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        above = f(np.exp(mid)) > level
+        lo, hi = np.where(above, mid, lo), np.where(above, hi, mid)
+    return np.exp(0.5 * (lo + hi))
+
+
+def refine_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndarray,
+                 sampled: np.ndarray, natural_hz: np.ndarray = np.array([]),
+                 rtol: float = 1e-6) -> list[Peak]:
+    """Every local maximum of one response magnitude, refined, highest first.
+
+    Parameters
+    ----------
+    magnitude : callable
+        ``magnitude(f_hz) -> |H|`` of shape (n,), vectorised.
+    grid_hz, sampled : ndarray
+        The user's grid and |H| on it.
+    natural_hz : ndarray
+        Natural frequencies: each seeds a bracket of ±5 % (or the grid step).
+    rtol : float
+        Relative width in frequency to which each peak is located.
+
+    Examples
+    --------
+    >>> f0, zeta = 51.0, 0.01
+    >>> h = lambda f: 1 / np.abs(1 - (f / f0) ** 2 + 2j * zeta * f / f0)
+    >>> grid = np.linspace(0, 2000, 100)
+    >>> peak = refine_peaks(h, grid, h(grid), np.array([f0]))[0]
+    >>> exact = f0 * np.sqrt(1 - 2 * zeta**2), 1 / (2 * zeta * np.sqrt(1 - zeta**2))
+    >>> bool(abs(peak.frequency_hz / exact[0] - 1) < 1e-6), peak.grid_too_coarse
+    (True, True)
+    >>> bool(abs(peak.magnitude / exact[1] - 1) < 1e-8)   # 2nd order in the 1e-6 location
+    True
+    """
+    grid = np.asarray(grid_hz, float)
+    values = np.asarray(sampled, float)
+    lo, hi = [], []
+    positive = grid > 0
+    for k in np.flatnonzero(positive):
+        left = values[k - 1] if k > 0 else -np.inf
+        right = values[k + 1] if k + 1 < len(grid) else -np.inf
+        if values[k] >= left and values[k] >= right:
+            lo.append(grid[k - 1] if k > 0 and grid[k - 1] > 0 else grid[k] * (1 - 1e-3))
+            hi.append(grid[k + 1] if k + 1 < len(grid) else grid[k])
+    top = grid.max() if grid.size else 0.0
+    bottom = grid[positive].min() if positive.any() else 0.0
+    for fn in np.asarray(natural_hz, float):
+        if bottom < fn < top:
+            k = np.searchsorted(grid, fn)
+            step = max(grid[min(k, len(grid) - 1)] - grid[max(k - 1, 0)], 0.05 * fn)
+            lo.append(max(fn - step, bottom))
+            hi.append(min(fn + step, top))
+    if not lo:
+        return []
+    lo, hi = np.array(lo), np.array(hi)
+    keep = hi > lo
+    f_peak, h_peak = _golden_max(magnitude, lo[keep], hi[keep], rtol)
+    # Brackets that found the same peak (to rtol) count once.
+    order = np.argsort(f_peak)
+    unique = [order[0]]
+    for i in order[1:]:
+        if abs(f_peak[i] - f_peak[unique[-1]]) > 10 * rtol * f_peak[i]:
+            unique.append(i)
+        elif h_peak[i] > h_peak[unique[-1]]:
+            unique[-1] = i
+    f_peak, h_peak = f_peak[unique], h_peak[unique]
+    level = h_peak / np.sqrt(2)
+    below = magnitude(f_peak / 1.5)
+    above = magnitude(np.minimum(f_peak * 1.5, top if top > 0 else f_peak * 1.5))
+    bandwidth = np.full(len(f_peak), np.nan)
+    ok = (below < level) & (above < level)
+    if ok.any():
+        f1 = _crossing(magnitude, f_peak[ok], f_peak[ok] / 1.5, level[ok])
+        f2 = _crossing(magnitude, f_peak[ok], f_peak[ok] * 1.5, level[ok])
+        bandwidth[ok] = f2 - f1
+    k = np.clip(np.searchsorted(grid, f_peak), 1, len(grid) - 1)
+    spacing = grid[k] - grid[k - 1]
+    peaks = [Peak(float(f), float(h), float(w), float(s))
+             for f, h, w, s in zip(f_peak, h_peak, bandwidth, spacing)]
+    return sorted(peaks, key=lambda p: -p.magnitude)
