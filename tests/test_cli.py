@@ -58,14 +58,26 @@ def test_frf_json_contract_and_outputs(tmp_path):
     assert out["max_relative_difference_vs_newton_euler"] < 1e-9
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     rows = list(csv.reader(table.read_text().splitlines()))
-    assert rows[0][:3] == ["frequency_hz", "platform.y.re", "platform.y.im"]
+    # Every column carries its unit (issue 10, item 12).
+    assert out["units"] == "1"   # displacement per unit base displacement
+    assert rows[0][:4] == ["frequency_hz", "platform.y.re_ratio", "platform.y.im_ratio",
+                           "platform.y.abs_ratio"]
     assert len(rows) == 51
 
 
 def test_frf_plain_method_and_acceleration():
     out = run_json(["frf", EXAMPLE, "--response", "platform.accelerometer_x.y", "--freq",
                     "5:50:10", "--method", "mstmm-plain", "--quantity", "acceleration"])
-    assert out["units"] == "(m/s^2)/m" and out["method"] == "mstmm-plain"
+    # Acceleration per unit base acceleration by default: the transmissibility.
+    assert out["units"] == "1" and out["per"] == "acceleration"
+    assert out["method"] == "mstmm-plain"
+    per_displacement = run_json(["frf", EXAMPLE, "--response", "platform.accelerometer_x.y",
+                                 "--freq", "5:50:10", "--quantity", "acceleration",
+                                 "--per", "displacement"])
+    assert per_displacement["units"] == "(m/s^2)/m"
+    omega = 2 * np.pi * np.array(out["frequency_hz"])
+    assert_allclose(np.array(per_displacement["re"]), -omega**2 * np.array(out["re"]),
+                    rtol=1e-9)
 
 
 def test_human_output():

@@ -94,8 +94,13 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
     assert result.exit_code == 0, result.output
     page = output.read_text()
     assert page.count("data:image/png;base64,") == 5  # Figs 7-8, 9, 10, 11, 12
-    for figure in ("Fig. 7–8", "Fig. 9", "Fig. 10", "Fig. 11", "Fig. 12", "Natural frequencies"):
+    for figure in ("cf. the paper's Figs. 7–8", "cf. the paper's Fig. 9",
+                   "cf. the paper's Fig. 10", "cf. the paper's Fig. 11",
+                   "cf. the paper's Fig. 12", "Natural frequencies"):
         assert figure in page
+    for n in range(1, 6):  # numbered by the report itself
+        assert f"Fig. {n}:" in page
+    assert "judged response</th><td>platform.y" in page
     assert "ILLUSTRATIVE" in page and "ASSUMED" in page
     assert "PASS" in page
     assert not re.search(r"""(src|href)=["'](?!data:)""", page)  # nothing to fetch
@@ -105,3 +110,20 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
                     "report-fig12-error-vs-damping.csv", "report-modes.csv"]
     difference = float(re.search(r"Newton–Euler: <b>([0-9.e+-]+)</b>", page).group(1))
     assert difference < 1e-9
+
+
+def test_report_judges_the_response_along_the_excitation(tmp_path):
+    """Issue 10, item 1: --excite base.z judges platform.z, not platform.y, and says so."""
+    output = tmp_path / "z.html"
+    result = runner.invoke(app, ["report", "-o", str(output), "--excite", "base.z",
+                                 "--limit", "3 g", "--interval", "10 ms", "--amplitude",
+                                 "0.1 mm"], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    page = output.read_text()
+    assert "judged response</th><td>platform.z" in page
+    assert "input (every analysis)</th><td>base.z" in page
+    assert "limit 3 g" in page and "10 ms" in page and "0.1 mm" in page
+    model = mstmm.load(EXAMPLE)
+    psd = mstmm.RandomSpectrum.read(mstmm.example_path("lgsimu-psd.csv"))
+    rms = mstmm.random_response(model, {"base.z": psd}, "platform.z").rms[0]
+    assert f"RMS {rms:.4g} g" in page

@@ -123,7 +123,8 @@ class Model:
         return self.solver(method).base_response(_frequency(freq_hz).omega, damped=damped)
 
     def frf(self, freq_hz: Any, excite: str = "base.y", response: str | Sequence[str] = "",
-            method: str = "mstmm", quantity: str = "displacement") -> np.ndarray:
+            method: str = "mstmm", quantity: str = "displacement",
+            per: str = "displacement") -> np.ndarray:
         """Frequency response functions per unit base motion.
 
         Parameters
@@ -137,7 +138,10 @@ class Model:
             x, y, z, rx, ry, rz.
         method : {"mstmm", "mstmm-plain", "newton-euler"}
         quantity : {"displacement", "velocity", "acceleration"}
-            Response quantity per unit base displacement (or rotation).
+            Response quantity.
+        per : {"displacement", "acceleration"}
+            Per unit base displacement (or rotation), or per unit base
+            acceleration (with ``quantity="acceleration"``: the transmissibility).
 
         Returns
         -------
@@ -154,17 +158,18 @@ class Model:
         >>> bool(abs(abs(model.frf([1e-3], "base.y", "platform.y")[0]) - 1) < 1e-6)
         True
         """
-        result = self.frequency_response(freq_hz, excite, response, method, quantity)
+        result = self.frequency_response(freq_hz, excite, response, method, quantity, per)
         return result.values[:, 0] if isinstance(response, str) else result.values
 
     def frequency_response(self, freq_hz: Any, excite: str = "base.y",
                            response: str | Sequence[str] = "", method: str = "mstmm",
-                           quantity: str = "displacement") -> FrequencyResponse:
+                           quantity: str = "displacement",
+                           per: str = "displacement") -> FrequencyResponse:
         """Same as :meth:`frf`, as a result object with its axis, units and ``plot()``."""
         names = [response] if isinstance(response, str) else list(response)
         return frequency_response(self.spec, _AllBodies(self.solver(method), self.spec)
                                   if method != "mstmm" else self.riccati,
-                                  _frequency(freq_hz), excite, names, quantity, method)
+                                  _frequency(freq_hz), excite, names, quantity, method, per)
 
     # -- modes -----------------------------------------------------------------------
 
@@ -207,16 +212,16 @@ class Model:
         """
         method = _check_method(method)
         bodies = tuple(self.spec.bodies)
+        mass = np.array([b.mass_matrix for b in self.spec.bodies.values()])
         if method == "newton-euler":
             hz, shapes = self.newton_euler.natural_frequencies()
             keep = hz < max_hz
-            return ModeShapes(hz[keep], _normalise_sign(shapes[keep]), bodies)
+            return ModeShapes(hz[keep], _normalise_sign(shapes[keep]), bodies, mass)
         if method == "mstmm-plain":
             raise SelectionError("mode shapes need method 'mstmm' or 'newton-euler'")
         omega = 2 * np.pi * self.natural_frequencies(max_hz, method="mstmm")
-        mass = np.array([b.mass_matrix for b in self.spec.bodies.values()])
         shapes = mode_shapes_by_inverse_iteration(self.riccati, omega, mass)
-        return ModeShapes(omega / (2 * np.pi), shapes, bodies)
+        return ModeShapes(omega / (2 * np.pi), shapes, bodies, mass)
 
     # -- description -------------------------------------------------------------------
 

@@ -35,6 +35,8 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "frequency": ("1 / [time]", "200 Hz"),
     "time": ("[time]", "20 ms"),
     "acceleration": ("[length] / [time] ** 2", "5 g"),
+    "velocity": ("[length] / [time]", "0.1 m/s"),
+    "angular_velocity": ("1 / [time]", "0.1 rad/s"),
     "angle": ("[]", "0.5 deg"),
     "angular_acceleration": ("1 / [time] ** 2", "10 rad/s^2"),
     "dimensionless": ("[]", "0.1"),
@@ -134,8 +136,10 @@ def unit_scale(unit: str) -> float:
 def unit_suffix(unit: str) -> str:
     """A unit as a CSV-header suffix: ``m/s^2`` -> ``m_per_s2``, ``g`` -> ``g``.
 
-    >>> unit_suffix("m/s^2"), unit_suffix("(m/s^2)/m"), unit_suffix("g^2/Hz")
-    ('m_per_s2', 'm_per_s2_per_m', 'g2_per_hz')
+    >>> unit_suffix("m/s^2"), unit_suffix("(m/s^2)/m"), unit_suffix("g^2/Hz"), unit_suffix("1")
+    ('m_per_s2', 'm_per_s2_per_m', 'g2_per_hz', 'ratio')
     """
+    if unit == "1":
+        return "ratio"
     text = unit.replace("(", "").replace(")", "").replace("^", "").replace("²", "2")
     return text.replace("/", "_per_").replace("*", "_").replace(" ", "").replace("Hz", "hz")

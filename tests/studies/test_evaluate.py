@@ -4,6 +4,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from scipy.optimize import minimize_scalar
 from numpy.testing import assert_allclose
 
 import mstmm
@@ -12,6 +13,7 @@ from mstmm.environments import SineInput
 from mstmm.frequency import Frequency
 from mstmm.model import scale_joint
 from mstmm.solvers import NewtonEulerModel
+from mstmm.errors import SolverError
 from mstmm.studies import Study
 
 EXAMPLE = mstmm.example_path()
@@ -56,24 +58,32 @@ def test_every_metric_equals_the_direct_analysis(result, point):
     assert int(r.band_modes_in_band) == len(band)
     assert_allclose(r.band_natural_frequency_hz[:len(band)], band, rtol=1e-9)
     assert np.isnan(r.band_natural_frequency_hz[len(band):]).all()
-    rms = mstmm.random_response(model, {"base.y": psd}, "platform.y", points=1000)
+    # Defaults on both sides: a study point is the direct analysis with the same settings.
+    rms = mstmm.random_response(model, {"base.y": psd}, "platform.y")
     assert_allclose(r.grms, rms.rms[0], rtol=1e-10)
     verdict = rms.check(2.0, 200.0, 6.0)
     assert bool(r.index_pass) == verdict.passed
     assert_allclose(r.index_slope_db_per_octave, verdict.slope_db_per_octave, rtol=1e-9)
-    att = attitude_error_random(model, {"base.y": psd}, "platform", 2.5e-3,
-                                accelerometer="platform.accelerometer_x", points=1000)
+    att = attitude_error_random(model, {"base.y": psd}, "platform", 20e-3,
+                                accelerometer="platform.accelerometer_x")
     assert_allclose(r.mean_attitude_error_rate_deg_per_h, att.mean_error_rate * DEG_PER_H,
                     rtol=1e-9)
     assert_allclose(r.mean_sculling_rate_m_per_s2, att.mean_sculling_rate, rtol=1e-9)
     sine = SineInput(Frequency.from_range(5, 2000, 300, log=True), 9.80665, "acceleration")
-    err = np.linalg.norm(attitude_error_sine(model, sine, "platform", 2.5e-3).error_rate,
+    err = np.linalg.norm(attitude_error_sine(model, sine, "platform", 20e-3).error_rate,
                          axis=1) * DEG_PER_H
     assert_allclose(r.max_attitude_error_rate_deg_per_h, err.max(), rtol=1e-9)
     grid = Frequency.from_range(1, 2000, 2000, log=True)
     h = np.abs(model.frf(grid, "base.y", "platform.accelerometer_y.y", method="newton-euler"))
-    assert_allclose(r.peak_transmissibility, h.max(), rtol=1e-9)
-    assert float(r.peak_frequency_hz) == grid.hz[np.argmax(h)]
+    # The true peak, found independently: scipy's bounded search on the Newton–Euler FRF.
+    k = int(np.argmax(h))
+    best = minimize_scalar(lambda f: -abs(model.frf([f], "base.y", "platform.accelerometer_y.y",
+                                                    method="newton-euler")[0]),
+                           bounds=(grid.hz[k - 1], grid.hz[k + 1]), method="bounded",
+                           options={"xatol": 1e-9})
+    assert float(r.peak_transmissibility) >= h.max()
+    assert_allclose(r.peak_transmissibility, -best.fun, rtol=1e-9)
+    assert_allclose(r.peak_frequency_hz, best.x, rtol=2e-6)
     a = np.abs(model.frf([25.0, 150.0], "base.y", "gyro_x.y", method="newton-euler",
                          quantity="acceleration")) * 2 / (2 * np.pi * np.array(
                              [25.0, 150.0])) ** 2  # 2 g in, g out
@@ -123,9 +133,14 @@ mounts = [
     result = study.run(workers=1)
     for point, factor in enumerate([0.5, 1.0]):
         variant = mstmm.Model(scale_joint(mstmm.load(model).spec, "rubber", stiffness=factor))
-        h = np.abs(variant.frf(Frequency.from_range(1, 2000, 200, log=True), "base.y", "box.y",
-                               method="newton-euler"))
-        assert_allclose(result.peak_transmissibility[point], h.max(), rtol=1e-9)
+        grid = Frequency.from_range(1, 2000, 200, log=True)
+        h = np.abs(variant.frf(grid, "base.y", "box.y", method="newton-euler"))
+        k = int(np.argmax(h))
+        best = minimize_scalar(lambda f: -abs(variant.frf([f], "base.y", "box.y",
+                                                          method="newton-euler")[0]),
+                               bounds=(grid.hz[k - 1], grid.hz[k + 1]), method="bounded",
+                               options={"xatol": 1e-9})
+        assert_allclose(result.peak_transmissibility[point], -best.fun, rtol=1e-9)
 
 
 def test_a_point_that_breaks_the_batch_is_isolated(monkeypatch):
@@ -135,7 +150,7 @@ def test_a_point_that_breaks_the_batch_is_isolated(monkeypatch):
     class Fragile(real):  # stands for an unforeseen failure at one design point
         def __init__(self, solvers):
             if any(s.spec.bodies["platform"].mass > 3.0 for s in solvers):
-                raise RuntimeError("cannot handle this design")
+                raise SolverError("cannot handle this design")
             super().__init__(solvers)
 
     monkeypatch.setattr(evaluate, "DesignBatch", Fragile)
@@ -145,10 +160,27 @@ def test_a_point_that_breaks_the_batch_is_isolated(monkeypatch):
                         "path": "bodies.platform.mass"}],
         "metrics": [{"kind": "natural_frequencies", "first": 2}]})
     result = study.run(workers=1)
-    assert result.error.values.tolist() == ["", "RuntimeError: cannot handle this design", ""]
+    assert result.error.values.tolist() == ["", "SolverError: cannot handle this design", ""]
     spec = mstmm.load(EXAMPLE).spec
     for point, mass in ((0, 2.0), (2, 2.5)):
         bodies = {**spec.bodies,
                   "platform": dataclasses.replace(spec.bodies["platform"], mass=mass)}
         hz, _ = NewtonEulerModel(dataclasses.replace(spec, bodies=bodies)).natural_frequencies()
         assert_allclose(result.natural_frequency_hz[point], hz[:2], rtol=1e-9)
+
+
+def test_a_programming_error_is_not_turned_into_a_point_failure(monkeypatch):
+    import mstmm.studies.evaluate as evaluate
+
+    class Broken(evaluate.DesignBatch):
+        def __init__(self, solvers):
+            raise TypeError("a bug")
+
+    monkeypatch.setattr(evaluate, "DesignBatch", Broken)
+    study = Study.from_dict({
+        "model": str(EXAMPLE),
+        "parameters": [{"name": "m", "mode": "value", "values": [2.0, 2.5],
+                        "path": "bodies.platform.mass"}],
+        "metrics": [{"kind": "natural_frequencies", "first": 2}]})
+    with pytest.raises(TypeError, match="a bug"):
+        study.run(workers=1)

@@ -88,7 +88,7 @@ def _drop_values(data):
     (_with(metrics=[{"kind": "random", "response": "platform.y"}]), "metrics[0]",
      "missing key 'psd'"),
     (_with(metrics=[{"kind": "random", "response": "platform.y", "psd": "nope.csv"}]),
-     "metrics[0]", "neither a PSD file nor a preset"),
+     "metrics[0].psd", "neither a PSD file nor a preset"),
     (_with(metrics=[{"kind": "random", "response": "plaform.y", "psd": "gevs-qual"}]),
      "metrics[0]", "plaform"),
     (_with(metrics=[{"kind": "natural_frequencies", "first": 3},

@@ -10,10 +10,11 @@ from ..errors import SelectionError
 from ..frequency import Frequency
 from ..model import ModelSpec
 from ..results.frf import FrequencyResponse
+from ..units import quantity_unit
 from .protocols import SupportsBaseResponse
 from .selection import ResponsePoint, parse_excitation, parse_response
 
-__all__ = ["QUANTITIES", "SolverFrf", "frequency_response", "response_units",
+__all__ = ["PER", "QUANTITIES", "SolverFrf", "frequency_response", "response_units",
            "select_responses"]
 
 #: Response quantity -> power of iΩ applied to the displacement response.
@@ -46,17 +47,25 @@ def select_responses(motion: np.ndarray, omega: np.ndarray, bodies: Sequence[str
     return out * ((1j * omega) ** QUANTITIES[quantity])[:, None]
 
 
-def response_units(point: ResponsePoint, excite: str, quantity: str) -> str:
-    """SI units of one FRF, e.g. ``"(m/s^2)/m"``."""
-    base = "rad" if parse_excitation(excite) >= 3 else "m"
-    unit = "rad" if point.is_rotation else "m"
-    suffix = {"displacement": "", "velocity": "/s", "acceleration": "/s^2"}[quantity]
-    return f"({unit}{suffix})/{base}" if suffix else f"{unit}/{base}"
+#: What an FRF is per: unit base displacement (or rotation) or unit base acceleration.
+PER = ("displacement", "acceleration")
+
+
+def response_units(point: ResponsePoint, excite: str, quantity: str,
+                   per: str = "displacement") -> str:
+    """SI units of one FRF, e.g. ``"(m/s^2)/m"``; ``"1"`` for a transmissibility."""
+    rotation_in = parse_excitation(excite) >= 3
+    unit = quantity_unit(point.is_rotation, quantity, si=True)
+    base = quantity_unit(rotation_in, per, si=True)
+    if unit == base:
+        return "1"
+    wrap = (lambda u: f"({u})" if "/" in u else u)
+    return f"{wrap(unit)}/{wrap(base)}"
 
 
 def frequency_response(spec: ModelSpec, solver: SupportsBaseResponse, frequency: Frequency,
                        excite: str, responses: Sequence[str], quantity: str = "displacement",
-                       method: str = "mstmm") -> FrequencyResponse:
+                       method: str = "mstmm", per: str = "displacement") -> FrequencyResponse:
     """FRFs of ``responses`` per unit motion of the base DOF ``excite``.
 
     Parameters
@@ -73,6 +82,10 @@ def frequency_response(spec: ModelSpec, solver: SupportsBaseResponse, frequency:
     quantity : {"displacement", "velocity", "acceleration"}
     method : str
         Label stored in the result.
+    per : {"displacement", "acceleration"}
+        Per unit base displacement (rotation), or per unit base acceleration:
+        with ``quantity="acceleration"`` the latter is the transmissibility
+        (acceleration out over acceleration in, dimensionless).
     """
     names = list(responses)
     if not names or not all(isinstance(n, str) and n for n in names):
@@ -83,9 +96,18 @@ def frequency_response(spec: ModelSpec, solver: SupportsBaseResponse, frequency:
         raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(QUANTITIES)}")
     bodies = list(dict.fromkeys(p.body for p in points))
     motion = solver.base_response(frequency.omega, bodies=bodies, columns=[column])[..., 0]
+    if per not in PER:
+        raise SelectionError(f"unknown per {per!r}; use one of {', '.join(PER)}")
     values = select_responses(motion, frequency.omega, bodies, points, quantity)
+    if per == "acceleration":
+        omega = frequency.omega
+        if np.any(omega == 0):
+            raise SelectionError("an FRF per unit base acceleration is undefined at 0 Hz; "
+                                 "start the frequencies above 0")
+        values = values / (-omega**2)[:, None]
     return FrequencyResponse(frequency, values, tuple(names), excite, quantity,
-                             tuple(response_units(p, excite, quantity) for p in points), method)
+                             tuple(response_units(p, excite, quantity, per) for p in points),
+                             method, per)
 
 
 class SolverFrf:

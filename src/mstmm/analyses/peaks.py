@@ -142,3 +142,25 @@ def refine_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndar
     peaks = [Peak(float(f), float(h), float(w), float(s))
              for f, h, w, s in zip(f_peak, h_peak, bandwidth, spacing)]
     return sorted(peaks, key=lambda p: -p.magnitude)
+
+
+def frf_peaks(magnitude_of: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndarray,
+              sampled: np.ndarray, natural_hz: np.ndarray, rtol: float = 1e-6
+              ) -> list[list[Peak]]:
+    """`refine_peaks` for each column of ``sampled`` (nf, nresp).
+
+    ``magnitude_of(f_hz)`` returns |H| of every response, shape (n, nresp).
+    """
+    out = []
+    for i in range(sampled.shape[1]):
+        out.append(refine_peaks(lambda f, i=i: magnitude_of(f)[:, i], grid_hz, sampled[:, i],
+                                natural_hz, rtol))
+    return out
+
+
+def natural_frequencies_for_peaks(model, top_hz: float, limit: int = 400) -> np.ndarray:
+    """Natural frequencies below ``top_hz`` to seed peak searches, if there are at most
+    ``limit`` of them (a long chain has thousands; its grid maxima seed the search then)."""
+    if top_hz <= 0 or model.mode_count([top_hz])[0] > limit:
+        return np.array([])
+    return model.natural_frequencies(top_hz)

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..frequency import Frequency
 from ..io import write_csv
+from ..units import unit_suffix
 from ._base import ResultMixin, plot_with
 
 __all__ = ["FrequencyResponse"]
@@ -36,11 +37,12 @@ class FrequencyResponse(ResultMixin):
     quantity: str
     units: tuple[str, ...]
     method: str
+    per: str = "displacement"
 
     def to_dict(self) -> dict:
         """JSON-ready dictionary; the first response also fills ``re``/``im`` at top level."""
         out = {"frequency_hz": self.frequency.hz.tolist(), "excite": self.excite,
-               "quantity": self.quantity, "method": self.method,
+               "quantity": self.quantity, "per": self.per, "method": self.method,
                "responses": {name: {"units": unit, "re": self.values[:, i].real.tolist(),
                                     "im": self.values[:, i].imag.tolist()}
                              for i, (name, unit) in enumerate(zip(self.responses, self.units))}}
@@ -53,10 +55,18 @@ class FrequencyResponse(ResultMixin):
         """Write frequency, then re, im, magnitude and phase (deg) of each response."""
         header = ["frequency_hz"]
         columns = [self.frequency.hz]
-        for name, v in zip(self.responses, self.values.T):
-            header += [f"{name}.re", f"{name}.im", f"{name}.abs", f"{name}.phase_deg"]
-            columns += [v.real, v.imag, np.abs(v), np.degrees(np.angle(v))]
+        db = self.magnitude_db()
+        for i, (name, unit, v) in enumerate(zip(self.responses, self.units, self.values.T)):
+            u = unit_suffix(unit)
+            header += [f"{name}.re_{u}", f"{name}.im_{u}", f"{name}.abs_{u}",
+                       f"{name}.abs_db", f"{name}.phase_deg"]
+            columns += [v.real, v.imag, np.abs(v), db[:, i], np.degrees(np.angle(v))]
         write_csv(path, header, columns)
+
+    def magnitude_db(self) -> np.ndarray:
+        """20 log10 |H| (dB re 1 of the FRF's unit), shape (nf, nresp); -inf where H = 0."""
+        with np.errstate(divide="ignore"):
+            return 20 * np.log10(np.abs(self.values))
 
     def to_xarray(self):
         """The FRFs as an ``xarray.DataArray`` (frequency_hz x response), units in attrs."""

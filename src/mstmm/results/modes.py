@@ -27,11 +27,33 @@ class ModeShapes(ResultMixin):
         mass matrices at their centroids), sign chosen so that the largest entry
         is positive.
     bodies : tuple of str
+    mass : ndarray, shape (nbodies, 6, 6), optional
+        The bodies' mass matrices at their centroids (for energy shares).
     """
 
     frequencies_hz: np.ndarray
     shapes: np.ndarray
     bodies: tuple[str, ...]
+    mass: np.ndarray | None = None
+
+    def kinetic_energy_shares(self, mode: int) -> np.ndarray:
+        """Share of mode ``mode``'s kinetic energy per body and DOF, (nbodies, 6), sums to 1.
+
+        With φᵀMφ = 1 the share of body b, DOF i is φ_bi (M_b φ_b)_i: the
+        diagonal terms of the energy, with the cross terms of each body's
+        mass matrix split between the DOFs they couple.
+        """
+        if self.mass is None:
+            raise ValueError("these mode shapes carry no mass matrices")
+        phi = self.shapes[mode]
+        energy = phi * np.einsum("bij,bj->bi", self.mass, phi)
+        return energy / energy.sum()
+
+    def dominant(self, mode: int) -> str:
+        """``BODY.DOF (NN% of kinetic energy)`` of the largest share."""
+        shares = self.kinetic_energy_shares(mode)
+        b, d = np.unravel_index(np.argmax(shares), shares.shape)
+        return f"{self.bodies[b]}.{_DOFS[d]} ({100 * shares[b, d]:.0f}% of kinetic energy)"
 
     def to_dict(self) -> dict:
         return {"frequencies_hz": self.frequencies_hz.tolist(),

@@ -98,7 +98,7 @@ def evaluate_points(spec: ModelSpec, parameters: Sequence[Parameter], samples: n
     if len(ok) > 1:
         try:
             _evaluate_batch(ok, specs, solvers, metrics, values, error)
-        except Exception:  # noqa: BLE001 - isolate the point that breaks the batch
+        except (MstmmError, np.linalg.LinAlgError):  # isolate the point that breaks the batch
             for p in ok:
                 single = evaluate_points(specs[p], [], np.zeros((1, 0)), metrics)
                 error[p] = single.error[0]
@@ -107,7 +107,7 @@ def evaluate_points(spec: ModelSpec, parameters: Sequence[Parameter], samples: n
     elif ok:
         try:
             _evaluate_batch(ok, specs, solvers, metrics, values, error)
-        except Exception as exc:  # noqa: BLE001 - a study records it and goes on
+        except (MstmmError, np.linalg.LinAlgError) as exc:  # recorded; the study goes on
             error[ok[0]] = f"{type(exc).__name__}: {exc}"
     for p in np.flatnonzero(error != ""):
         for array in values.values():

@@ -1,0 +1,5 @@
+"""``python -m mstmm.cli``."""
+
+from . import main
+
+main()

@@ -1,0 +1,119 @@
+"""What every command shares: one-line errors, strict JSON, outputs checked before work
+and written atomically, user text printed literally (never as rich markup)."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import sys
+from pathlib import Path
+from typing import Iterator, Optional, Sequence
+
+import typer
+from rich.console import Console
+from rich.text import Text
+
+from ..errors import MstmmError, SelectionError
+from ..results._base import finite_or_none
+
+__all__ = ["FIGURE_FORMATS", "check_outputs", "console", "emit_json", "errors", "print_error",
+           "save_figure", "say", "user_errors", "write_outputs"]
+
+# markup=False: model titles, body names and messages are printed as written.
+console = Console(highlight=False, markup=False)
+errors = Console(stderr=True, highlight=False, markup=False)
+
+#: Figure formats matplotlib's Agg canvas writes.
+FIGURE_FORMATS = ("png", "svg", "pdf", "eps", "ps", "jpg", "jpeg", "tif", "tiff", "webp")
+
+
+@contextlib.contextmanager
+def user_errors() -> Iterator[None]:
+    """Turn every error a user can cause into one clear line and exit status 1.
+
+    Errors mstmm raises on purpose, file-system errors and input that nests
+    too deeply or does not fit in memory are the user's; anything else is a
+    bug and keeps its traceback.
+    """
+    try:
+        yield
+    except MstmmError as exc:
+        print_error(str(exc))
+    except UnicodeDecodeError as exc:
+        print_error(f"cannot read the file: it is not UTF-8 text ({exc.reason} at byte "
+                    f"{exc.start}); give a text file")
+    except OSError as exc:
+        name = exc.filename or ""
+        print_error(f"{name}: {exc.strerror or exc}" if name else str(exc))
+    except RecursionError:
+        print_error("the input is nested too deeply to read; flatten it")
+    except MemoryError:
+        print_error("the request does not fit in memory; ask for fewer frequencies, samples "
+                    "or modes")
+
+
+def print_error(message: str) -> None:
+    errors.print(Text("error: ", style="bold red") + Text(message), soft_wrap=True)
+    raise typer.Exit(1)
+
+
+def say(text: str, style: str | None = None) -> None:
+    """Print one line of user-facing text literally."""
+    console.print(Text(text, style=style or ""), soft_wrap=True)
+
+
+def emit_json(data: dict) -> None:
+    """One strict JSON object on stdout (non-finite numbers become null)."""
+    sys.stdout.write(json.dumps(finite_or_none(data), allow_nan=False) + "\n")
+
+
+def check_outputs(**paths: Optional[Path]) -> None:
+    """Refuse, before any work, outputs that cannot be written as asked.
+
+    ``paths`` maps option names (``csv``, ``plot`` ...) to paths or None.  A
+    figure needs a known extension; two options may not name the same file,
+    nor a directory.  (Missing parent directories are created when writing.)
+    """
+    seen: dict[Path, str] = {}
+    for option, path in paths.items():
+        if path is None:
+            continue
+        flag = "--" + option.replace("_", "-")
+        if option == "plot" or option.endswith("_plot"):
+            suffix = path.suffix.lower().lstrip(".")
+            if suffix not in FIGURE_FORMATS:
+                raise SelectionError(f"{flag} {path}: unknown figure format "
+                                     f"{path.suffix or '(none)'!r}; use one of "
+                                     f"{', '.join('.' + f for f in FIGURE_FORMATS[:4])}")
+        resolved = path.resolve()
+        if resolved in seen:
+            raise SelectionError(f"{flag} and --{seen[resolved]} both write {path}; give "
+                                 "different files")
+        seen[resolved] = option.replace("_", "-")
+        if resolved.is_dir():
+            raise SelectionError(f"{flag} {path} is a directory; give a file name")
+
+
+def save_figure(fig, path: Path) -> None:
+    """Write a matplotlib Figure atomically (no pyplot state is touched)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from ..io import atomic_write_bytes
+    FigureCanvasAgg(fig)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format=path.suffix.lower().lstrip("."), dpi=120, bbox_inches="tight")
+    atomic_write_bytes(path, buffer.getvalue())
+
+
+def write_outputs(result, csv: Optional[Path], plot: Optional[Path], **plot_options) -> None:
+    if csv:
+        result.to_csv(csv)
+    if plot:
+        save_figure(result.plot(**plot_options), plot)
+
+
+def wrote(paths: Sequence[Optional[Path]]) -> None:
+    for path in paths:
+        if path:
+            say(f"wrote {path}")

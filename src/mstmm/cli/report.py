@@ -1,0 +1,66 @@
+"""``mstmm report``: the standalone HTML report."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from ._options import parse_interval
+from ._output import check_outputs, errors, say, user_errors
+
+__all__ = ["report"]
+
+
+def report(model: Path = typer.Argument(None, help="Model file (default: bundled LGSIMU)."),
+           output: Path = typer.Option(Path("report.html"), "-o", "--output",
+                                       help="HTML file to write; CSVs go next to it."),
+           psd: Optional[str] = typer.Option(None, "--psd", help="Input PSD, preset or file "
+                                             "(default: the bundled examples/lgsimu-psd.csv)."),
+           body: str = typer.Option("platform", "--body", help="Body carrying the gyros."),
+           response: Optional[str] = typer.Option(
+               None, "--response", help="Judged response (default: BODY along the --excite "
+               "axis, e.g. platform.z for base.z)."),
+           excite: str = typer.Option("base.y", "--excite", help="Base DOF of every input."),
+           amplitude: str = typer.Option("0.2 mm", "--amplitude",
+                                         help="Sine amplitude of the attitude sweep."),
+           interval: str = typer.Option("20 ms", "--interval", help="Attitude update interval."),
+           limit: str = typer.Option("2 g", "--limit", help="RMS limit of the index."),
+           isolators: Optional[str] = typer.Option(None, "--isolators",
+                                                   help="Joint whose damping Fig. 5 varies.")
+           ) -> None:
+    """Write a standalone HTML report reproducing the paper's Figs. 7-12, with CSVs."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from .. import example_path
+    from ..api import load
+    from ..environments import spectrum_from
+    from ..report import ReportSettings, model_notes, write_report
+    with user_errors():
+        check_outputs(output=output)
+        model = model or example_path()
+        bundled_psd = psd is None
+        spectrum = spectrum_from(str(example_path("lgsimu-psd.csv")) if bundled_psd else psd)
+        m = load(model)
+        notes = model_notes(model)
+        if bundled_psd:
+            notes.append("Input PSD (ASSUMED): the paper's Fig. 10 is lost; the NAVMAT P-9492 "
+                         "screening shape scaled to the paper's 6.03 Grms is used instead.")
+        settings = ReportSettings(excite=excite, body=body, response=response or "",
+                                  isolator_joint=isolators or "", sine_amplitude=amplitude,
+                                  interval_s=parse_interval(interval), rms_limit=limit,
+                                  psd_label=psd or "bundled examples/lgsimu-psd.csv",
+                                  notes=tuple(notes))
+        steps = 6
+        with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(),
+                      console=errors, transient=False) as bar:
+            task = bar.add_task("report", total=steps)
+
+            def advance(step: str) -> None:
+                bar.update(task, description=step)
+                if bar.tasks[0].completed < steps:
+                    bar.advance(task)
+            written = write_report(m, spectrum, output, settings, progress=advance)
+            bar.update(task, completed=steps, description="done")
+    say(f"wrote {written[0]} and {len(written) - 1} CSV files next to it")

@@ -1,0 +1,111 @@
+"""``mstmm sweep`` and ``mstmm tune``: design studies."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+import typer
+from rich.table import Table
+
+from ..errors import SelectionError
+from ._options import JsonOpt
+from ._output import (check_outputs, console, emit_json, errors, save_figure, say,
+                      user_errors)
+
+__all__ = ["sweep", "tune"]
+
+
+def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_default=False),
+          output: Path = typer.Option(..., "-o", "--output",
+                                      help="Result file (netCDF). Run again to resume."),
+          scheduler: Optional[str] = typer.Option(
+              None, "--scheduler", help="dask.distributed scheduler, tcp://HOST:PORT (default: "
+              "$DASK_SCHEDULER_ADDRESS, else a local cluster)."),
+          workers: Optional[int] = typer.Option(
+              None, "--workers", min=1, help="Local worker processes (default: all cores; 1 "
+              "runs in this process)."),
+          plot: Optional[Path] = typer.Option(None, "--plot", help="Save a figure (PNG/SVG/PDF)."),
+          variable: Optional[str] = typer.Option(None, "--variable",
+                                                 help="Variable to plot (default: the first)."),
+          as_json: bool = JsonOpt) -> None:
+    """Evaluate every point of a design study; results are stored as they finish."""
+    from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
+                               TimeElapsedColumn)
+
+    from ..studies import read_study, run_study, study_summary
+    with user_errors():
+        check_outputs(output=output, plot=plot)
+        if scheduler is not None and "://" not in scheduler:
+            raise SelectionError(f"--scheduler {scheduler!r}: give a scheduler address such as "
+                                 "tcp://127.0.0.1:8786")
+        spec = read_study(study)
+        started = time.perf_counter()
+        with Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(),
+                      TextColumn("points"), TimeElapsedColumn(), console=errors,
+                      disable=as_json) as bar:
+            task = bar.add_task("sweep", total=len(spec))
+            result = run_study(spec, output, scheduler=scheduler, workers=workers,
+                               on_batch=lambda done, total: bar.update(task, completed=done))
+        elapsed = time.perf_counter() - started
+        names = [n for n in result.data_vars if n != "error"]
+        if plot:
+            from ..plots import plot_study
+            if variable and variable not in names:
+                raise SelectionError(f"unknown variable {variable!r}; the study has "
+                                     f"{', '.join(names)}")
+            save_figure(plot_study(result, variable or names[0]), plot)
+        summaries = {n: study_summary(result, n) for n in names}
+    failed = int(result.attrs["failed_points"])
+    if as_json:
+        emit_json({"output": str(output), "points": len(spec), "failed_points": failed,
+                   "seconds": elapsed, "summary": summaries})
+        return
+    table = Table("variable", "units", "min", "mean", "max")
+    for name, s in summaries.items():
+        table.add_row(name, s["units"], *(_short(s[k]) for k in ("min", "mean", "max")))
+    console.print(table)
+    say(f"{len(spec)} points ({failed} failed) in {elapsed:.1f} s; wrote {output}")
+    if failed:
+        first = next(str(e) for e in result["error"].values if e)
+        say(f"first failure: {first}", style="yellow")
+
+
+def _short(value) -> str:
+    values = np.atleast_1d(value)
+    text = ", ".join(f"{v:.4g}" for v in values[:4])
+    return text + (" ..." if len(values) > 4 else "")
+
+
+def tune(study: Path = typer.Argument(..., help="Study file with a \\[tune] table.",
+                                      show_default=False),
+         output: Path = typer.Option(..., "-o", "--output", help="Tuned model file (TOML)."),
+         report_path: Optional[Path] = typer.Option(
+             None, "--report", help="Markdown report (default: OUTPUT with .report.md)."),
+         as_json: bool = JsonOpt) -> None:
+    """Find parameter values that meet the study's targets; write the tuned model."""
+    from ..io import atomic_write_text
+    from ..model.writer import model_to_toml
+    from ..studies import read_study, tune as tune_study
+    with user_errors():
+        report_path = report_path or output.with_suffix(".report.md")
+        check_outputs(output=output, report=report_path)
+        spec = read_study(study)
+        result = tune_study(spec)
+        header = (f"Tuned by `mstmm tune {study}` from {spec.model.source}.\n"
+                  + "".join(f"{k} = {v:.10g}\n" for k, v in result.parameters.items())
+                  + "Values are SI. The base model's assumptions apply unchanged.")
+        atomic_write_text(output, model_to_toml(result.model, header))
+        atomic_write_text(report_path, result.report())
+    if as_json:
+        emit_json({"output": str(output), "report": str(report_path),
+                   "parameters": result.parameters, "success": result.success,
+                   "achieved": result.achieved.tolist(),
+                   "targets": [str(t) for t in result.targets]})
+    else:
+        console.print(result.report(), markup=False, highlight=False)
+        say(f"wrote {output} and {report_path}")
+    if not result.success:
+        raise typer.Exit(2)

@@ -1,0 +1,306 @@
+"""``mstmm frf``, ``sine``, ``random`` and ``attitude``: vibration in the frequency domain."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+import typer
+
+from ..analyses.compare import max_relative_difference
+from ..analyses.peaks import frf_peaks, natural_frequencies_for_peaks
+from ..analyses.selection import names_rotation
+from ..api import load
+from ..errors import SelectionError
+from ..frequency import Frequency
+from ..units import DEG_PER_H
+from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, PlotOpt, one_excitation,
+                       parse_interval, parse_limit)
+from ._output import (check_outputs, emit_json, save_figure, say, user_errors, write_outputs,
+                      wrote)
+
+__all__ = ["attitude", "frf", "random_", "sine"]
+
+#: Largest model whose frf is checked against dense Newton–Euler unless --no-compare.
+COMPARE_BODIES = 50
+
+FreqHelp = ("START:STOP:N in Hz (log-spaced when it spans more than a decade, unless "
+            "--linear), or one frequency F.")
+
+
+def _frequency(freq: str, log: bool, linear: bool) -> Frequency:
+    if log and linear:
+        raise SelectionError("give at most one of --log and --linear")
+    return Frequency.parse(freq, log=True if log else (False if linear else None))
+
+
+def _peaks(m, frequency, values, evaluate):
+    """Refined peaks of |values| (nf, nresp) and warnings for grids that miss resonances."""
+    natural = natural_frequencies_for_peaks(m, float(frequency.hz.max()))
+    peaks = frf_peaks(lambda f: np.abs(evaluate(Frequency(f))), frequency.hz, np.abs(values),
+                      natural)
+    return peaks
+
+
+def _warn_coarse(name: str, peaks) -> None:
+    for p in peaks:
+        if p.grid_too_coarse:
+            say(f"warning: {name}: the grid step {p.grid_spacing_hz:.4g} Hz at "
+                f"{p.frequency_hz:.6g} Hz is wider than that resonance's half-power bandwidth "
+                f"{p.half_power_bandwidth_hz:.3g} Hz; the curve between grid points is not "
+                "resolved (the peak below is refined)", style="yellow")
+
+
+def frf(model: Path = ModelArg,
+        excite: str = typer.Option("base.y", "--excite", help="Base DOF, e.g. base.y."),
+        response: list[str] = typer.Option(..., "--response",
+                                           help="BODY.DOF or BODY.POINT.DOF; repeatable."),
+        freq: str = typer.Option("1:1000:1000", "--freq", help=FreqHelp),
+        log: bool = typer.Option(False, "--log", help="Log-spaced frequencies."),
+        linear: bool = typer.Option(False, "--linear", help="Linearly spaced frequencies."),
+        method: str = MethodOpt,
+        quantity: str = typer.Option("displacement", "--quantity",
+                                     help="displacement, velocity or acceleration."),
+        per: Optional[str] = typer.Option(
+            None, "--per", help="Per unit base 'displacement' or 'acceleration' (default: "
+            "acceleration for --quantity acceleration, i.e. the transmissibility; "
+            "displacement otherwise)."),
+        db: bool = typer.Option(False, "--db", help="Print magnitudes in dB (20 log10 |H|)."),
+        compare: Optional[bool] = typer.Option(
+            None, "--compare/--no-compare", help="Also solve by dense Newton–Euler and report "
+            f"the difference (default: only for models of at most {COMPARE_BODIES} bodies)."),
+        csv: Optional[Path] = typer.Option(None, "--csv", help="Write the FRF as CSV."),
+        plot: Optional[Path] = PlotOpt,
+        as_json: bool = JsonOpt) -> None:
+    """Frequency response per unit base motion (or transmissibility), with its true peaks."""
+    with user_errors():
+        check_outputs(csv=csv, plot=plot)
+        per = per or ("acceleration" if quantity == "acceleration" else "displacement")
+        m = load(model)
+        frequency = _frequency(freq, log, linear)
+        result = m.frequency_response(frequency, excite, response, method, quantity, per)
+        reference = difference = None
+        if compare is None:
+            compare = len(m.spec.bodies) <= COMPARE_BODIES
+        if compare:
+            reference = m.frequency_response(frequency, excite, response, "newton-euler",
+                                             quantity, per)
+            difference = max_relative_difference(result.values, reference.values)
+        peaks = _peaks(m, frequency, result.values, lambda f: m.frequency_response(
+            f, excite, response, method, quantity, per).values)
+        if csv:
+            result.to_csv(csv)
+        if plot:
+            fig = result.plot()
+            save_figure(fig, plot)
+    if as_json:
+        out = result.to_dict()
+        out["peaks"] = {name: [{"frequency_hz": p.frequency_hz, "magnitude": p.magnitude,
+                                "half_power_bandwidth_hz": p.half_power_bandwidth_hz}
+                               for p in ps] for name, ps in zip(result.responses, peaks)}
+        if compare:
+            out["max_relative_difference_vs_newton_euler"] = difference
+        emit_json(out)
+        return
+    for name, unit, ps in zip(result.responses, result.units, peaks):
+        _warn_coarse(name, ps)
+        if not ps:
+            say(f"{name}: no peak in the range")
+            continue
+        top = ps[0]
+        value = (f"{20 * np.log10(top.magnitude):.4g} dB re 1 {unit}" if db
+                 else f"{top.magnitude:.6g} {unit}")
+        say(f"{name}: peak |H| = {value} at {top.frequency_hz:.6g} Hz")
+    if compare:
+        say(f"max relative difference {method} vs newton-euler: {difference:.3g}")
+    wrote([csv, plot])
+
+
+def sine(model: Path = ModelArg,
+         excite: list[str] = typer.Option(["base.y"], "--excite", help="Base DOF (one)."),
+         response: list[str] = typer.Option(..., "--response", help="BODY[.POINT].DOF; "
+                                            "repeatable."),
+         freq: str = typer.Option(..., "--freq", help=FreqHelp),
+         log: bool = typer.Option(False, "--log", help="Log-spaced sweep."),
+         linear: bool = typer.Option(False, "--linear", help="Linearly spaced sweep."),
+         amplitude: str = typer.Option(
+             "0.2 mm", "--amplitude", help="Input amplitude with its unit: displacement ('0.2 mm') "
+             "or acceleration ('5 g'); for a rotational DOF '0.5 deg' or '10 rad/s^2'."),
+         quantity: str = typer.Option("acceleration", "--quantity",
+                                      help="Response: displacement, velocity or acceleration "
+                                           "(translational accelerations in g)."),
+         method: str = MethodOpt, csv: Optional[Path] = CsvOpt, plot: Optional[Path] = PlotOpt,
+         as_json: bool = JsonOpt) -> None:
+    """Steady-state amplitude and phase under sinusoidal base motion."""
+    from ..analyses.sine import sine_response
+    from ..environments import SineInput
+    with user_errors():
+        check_outputs(csv=csv, plot=plot)
+        axis = one_excitation(excite, "sine")
+        m = load(model)
+        sine_input = SineInput(_frequency(freq, log, linear), *_amplitude(amplitude, axis), axis)
+        result = sine_response(m, sine_input, response, quantity, method)
+        peaks = _peaks(m, sine_input.frequency, result.amplitude, lambda f: sine_response(
+            m, SineInput(f, sine_input.amplitude, sine_input.kind, axis), response, quantity,
+            method).amplitude)
+        write_outputs(result, csv, plot)
+    if as_json:
+        out = result.to_dict()
+        out["peaks"] = {name: [{"frequency_hz": p.frequency_hz, "amplitude": p.magnitude}
+                               for p in ps] for name, ps in zip(result.responses, peaks)}
+        emit_json(out)
+        return
+    for name, unit, ps in zip(result.responses, result.units, peaks):
+        _warn_coarse(name, ps)
+        if ps:
+            say(f"{name}: peak {quantity} amplitude {ps[0].magnitude:.6g} {unit} at "
+                f"{ps[0].frequency_hz:.6g} Hz")
+    wrote([csv, plot])
+
+
+def _amplitude(text: str, excite: str) -> tuple[float, str]:
+    from ..environments.sine import parse_amplitude
+    return parse_amplitude(text, names_rotation(excite), "--amplitude")
+
+
+def _inputs(psd: list[str], excite: list[str]) -> dict:
+    from ..environments import spectrum_from
+    if len(psd) != len(excite):
+        raise SelectionError(f"give one --excite per --psd, in order (got {len(excite)} "
+                             f"--excite and {len(psd)} --psd)")
+    repeated = sorted({e for e in excite if excite.count(e) > 1})
+    if repeated:
+        raise SelectionError(f"--excite {repeated[0]} is given twice; give each base DOF once "
+                             "(with one --psd)")
+    return {e: spectrum_from(p) for e, p in zip(excite, psd)}
+
+
+def random_(model: Path = ModelArg,
+            psd: list[str] = typer.Option(..., "--psd", help="Preset name or PSD file (CSV "
+                                          "frequency_hz,g2_per_hz, or TOML); one per --excite."),
+            excite: list[str] = typer.Option(["base.y"], "--excite",
+                                             help="Base DOF driven by each --psd (several "
+                                                  "inputs are taken as uncorrelated)."),
+            response: list[str] = typer.Option(..., "--response", help="BODY[.POINT].DOF."),
+            quantity: str = typer.Option("acceleration", "--quantity"),
+            limit: Optional[str] = typer.Option(
+                None, "--limit", help="RMS limit of the index, with its unit: '2 g' "
+                "(default for translational accelerations), '1 mm', '10 rad/s^2'."),
+            band_start: float = typer.Option(200.0, "--band-start",
+                                             help="Start of the falling-PSD band, Hz."),
+            min_drop: float = typer.Option(6.0, "--min-drop",
+                                           help="Required PSD fall above --band-start, dB/oct."),
+            points: Optional[int] = typer.Option(None, "--points", help="Expert override: "
+                                                 "size of a fixed log integration grid."),
+            method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
+            plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
+    """Output PSD, RMS and 3-sigma under random base vibration, and the index verdict."""
+    from ..analyses.psd import DEFAULT_POINTS
+    from ..analyses.random import random_response
+    with user_errors():
+        check_outputs(csv=csv, plot=plot)
+        if points is not None and points < 100:
+            raise SelectionError(f"--points {points}: a fixed grid needs at least 100 points "
+                                 "(fewer integrates between breakpoints only)")
+        inputs = _inputs(psd, excite)
+        m = load(model)
+        result = random_response(m, inputs, response, quantity, method,
+                                 points or DEFAULT_POINTS)
+        verdicts = {}
+        for i, name in enumerate(result.responses):
+            rotation = names_rotation(name)
+            if limit is None and (quantity != "acceleration" or rotation):
+                continue  # the default 2 g limit is for translational accelerations only
+            value = parse_limit(limit or "2 g", quantity, rotation, name)
+            verdicts[name] = result.check(value, band_start, min_drop, response=i)
+        write_outputs(result, csv, plot, verdict=next(iter(verdicts.values()), None))
+    if as_json:
+        out = result.to_dict()
+        first = out["responses"][result.responses[0]]
+        out.update(input_rms_g=float(result.input_rms[0]), output_rms_g=first["rms"],
+                   output_three_sigma_g=first["three_sigma"], output_units=first["units"],
+                   output_psd_g2_per_hz=first["output_psd"],
+                   index={name: v.to_dict() for name, v in verdicts.items()},
+                   passed=all(v.passed for v in verdicts.values()) if verdicts else None)
+        if verdicts:  # the first response's verdict also at top level, as before
+            out["index"].update(next(iter(verdicts.values())).to_dict())
+        emit_json(out)
+        return
+    for name, unit, r in zip(result.inputs, result.input_units, result.input_rms):
+        say(f"input {name}: {r:.4g} {'Grms' if unit == 'g' else unit + ' rms'}")
+    for i, name in enumerate(result.responses):
+        say(f"{name}: {result.rms[i]:.4g} {result.units[i]} rms, "
+            f"3σ {result.three_sigma[i]:.4g} {result.units[i]}")
+    for verdict in verdicts.values():
+        say(str(verdict), style="green" if verdict.passed else "red")
+    if not verdicts:
+        say("no index verdict: give --limit with a unit matching the quantity, e.g. "
+            "--limit '1 mm' for displacement")
+    wrote([csv, plot])
+
+
+def attitude(model: Path = ModelArg,
+             excite: list[str] = typer.Option(["base.y"], "--excite",
+                                              help="Base DOF; with --psd, repeat with one "
+                                                   "--psd each (uncorrelated inputs)."),
+             body: str = typer.Option("platform", "--body", help="Body carrying the gyros."),
+             sine_freq: Optional[str] = typer.Option(None, "--sine", help="START:STOP:N Hz."),
+             psd: list[str] = typer.Option([], "--psd", help="Preset or PSD file."),
+             amplitude: str = typer.Option("0.2 mm", "--amplitude",
+                                           help="Sine amplitude with its unit ('0.2 mm' or "
+                                                "'5 g')."),
+             log: bool = typer.Option(False, "--log", help="Log-spaced sine sweep."),
+             linear: bool = typer.Option(False, "--linear", help="Linearly spaced sweep."),
+             interval: str = typer.Option("20 ms", "--interval", help="Update interval h."),
+             algorithm: str = typer.Option("uncompensated", "--algorithm",
+                                           help="uncompensated or two-sample."),
+             accelerometer: Optional[str] = typer.Option(
+                 None, "--accelerometer", help="BODY.POINT for the sculling (velocity) error."),
+             method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
+             plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
+    """Savage coning and attitude-algorithm error rates (deg/h) under sine or random vibration."""
+    from ..analyses.attitude import attitude_error_random, attitude_error_sine
+    from ..environments import SineInput
+    with user_errors():
+        check_outputs(csv=csv, plot=plot)
+        if (sine_freq is None) == (not psd):
+            raise SelectionError("give exactly one of --sine START:STOP:N or --psd PRESET|FILE")
+        h = parse_interval(interval)
+        if sine_freq is not None:
+            axis = one_excitation(excite, "attitude --sine")
+            m = load(model)
+            sine_input = SineInput(_frequency(sine_freq, log, linear),
+                                   *_amplitude(amplitude, axis), axis)
+            result = attitude_error_sine(m, sine_input, body, h, algorithm, accelerometer,
+                                         method)
+            natural = m.natural_frequencies(float(result.frequency.hz.max()))
+            write_outputs(result, csv, plot, natural_frequencies_hz=natural)
+        else:
+            inputs = _inputs(psd, excite)
+            m = load(model)
+            result = attitude_error_random(m, inputs, body, h, algorithm, accelerometer, method)
+            write_outputs(result, csv, plot)
+    if as_json:
+        emit_json(result.to_dict())
+        return
+    if sine_freq is not None:
+        magnitude = np.linalg.norm(result.error_rate, axis=1) * DEG_PER_H
+        k = int(np.argmax(magnitude))
+        say(f"largest |error rate| {magnitude[k]:.4g} deg/h at {result.frequency.hz[k]:.4g} Hz "
+            f"(grid point; {algorithm}, h = {h * 1e3:g} ms)")
+        if accelerometer:
+            v = np.linalg.norm(result.velocity_error_rate, axis=1)
+            j = int(np.argmax(v))
+            say(f"largest |velocity error rate| at {accelerometer} {v[j]:.4g} m/s^2 at "
+                f"{result.frequency.hz[j]:.4g} Hz (sculling)")
+    else:
+        say(f"mean coning rate {np.round(result.mean_coning_rate * DEG_PER_H, 4)} deg/h")
+        say(f"mean error rate {np.round(result.mean_error_rate * DEG_PER_H, 4)} deg/h "
+            f"({algorithm}, h = {h * 1e3:g} ms)")
+        if accelerometer:
+            say(f"mean sculling rate {np.round(result.mean_sculling_rate, 6)} m/s^2, velocity "
+                f"error rate {np.round(result.mean_velocity_error_rate, 6)} m/s^2 at "
+                f"{accelerometer}")
+    wrote([csv, plot])
+

@@ -1,0 +1,10 @@
+"""``mstmm report``: one standalone HTML file reproducing the paper's analysis.
+
+`compute` runs the analyses and studies; `html` lays the results out.
+"""
+
+from .compute import ReportData, ReportSettings, Section, compute_report, default_isolator_joint
+from .html import model_notes, render_html, write_report
+
+__all__ = ["ReportData", "ReportSettings", "Section", "compute_report", "default_isolator_joint",
+           "model_notes", "render_html", "write_report"]

@@ -1,0 +1,220 @@
+"""What the report computes: analyses and studies only, no HTML and no global state.
+
+Each figure of the report is a `Section`: a title, a matplotlib `Figure`
+(made without pyplot), the CSV table of its curves and a caption.  The
+HTML layer (`report.html`) only lays them out.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+
+from ..analyses.attitude import DEFAULT_INTERVAL, attitude_error_random, attitude_error_sine
+from ..analyses.compare import max_relative_difference
+from ..analyses.limits import parse_limit
+from ..analyses.random import random_response
+from ..analyses.selection import names_rotation, parse_excitation
+from ..api import Model
+from ..environments import RandomSpectrum, SineInput
+from ..errors import SelectionError
+from ..frequency import Frequency
+from ..model import BASE
+from ..model.spec import DOFS
+from ..plots import (plot_attitude_sine, plot_frequency_response, plot_input_spectrum,
+                     plot_metric_vs_parameter, plot_random_response)
+from ..studies import Parameter, evaluate_points
+from ..studies.metrics import AttitudeRandom
+from ..topology import build_forest
+from ..units import DEG_PER_H
+
+__all__ = ["ReportData", "ReportSettings", "Section", "compute_report",
+           "default_isolator_joint"]
+
+
+@dataclass(frozen=True)
+class ReportSettings:
+    """What the report computes; the defaults are the paper's cases."""
+
+    excite: str = "base.y"
+    body: str = "platform"
+    response: str = ""                  # default: BODY.<axis of excite>
+    frf_range_hz: tuple[float, float, int] = (1.0, 2000.0, 1500)
+    sine_range_hz: tuple[float, float, int] = (10.0, 2000.0, 800)
+    sine_amplitude: str = "0.2 mm"
+    interval_s: float = DEFAULT_INTERVAL
+    algorithm: str = "uncompensated"
+    rms_limit: str = "2 g"
+    band_start_hz: float = 200.0
+    min_drop_db_per_octave: float = 6.0
+    isolator_joint: str = ""            # default: the body's first joint towards the base
+    damping_scales: tuple[float, ...] = (0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0)
+    modes_max_hz: float = 2000.0
+    psd_label: str = ""
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    def response_for(self, spec) -> str:
+        """The judged response: as given, else the body's DOF along the excitation."""
+        if self.response:
+            return self.response
+        return f"{self.body}.{DOFS[parse_excitation(self.excite)]}"
+
+
+@dataclass(frozen=True)
+class Section:
+    """One figure of the report with the data behind it."""
+
+    title: str
+    figure: object                     # matplotlib Figure
+    csv_name: str
+    header: Sequence[str]
+    columns: Sequence[np.ndarray]
+    caption: str = ""                  # HTML (already escaped where it holds user text)
+
+
+@dataclass(frozen=True)
+class ReportData:
+    """Everything the HTML layer lays out."""
+
+    model: Model
+    settings: ReportSettings
+    response: str
+    joint: str
+    modes_table: list[tuple[int, float, float, str]]   # mode, MSTMM Hz, NE Hz, dominant
+    modes_header: Sequence[str]
+    modes_columns: Sequence[np.ndarray]
+    verdict_text: str
+    sections: list[Section]
+
+
+def default_isolator_joint(model: Model, body: str) -> str:
+    """The joint joining ``body`` to its neighbour on the path to the base."""
+    tree = next(t for t in build_forest(model.spec, root=body) if body in t.order)
+    # Rooted at the body, the branch that contains a base joint leads to the base.
+    reaches = {}
+    for b in tree.order:  # children first
+        reaches[b] = bool(tree.base_hinges[b]) or any(reaches[c] for c in tree.children[b])
+    for child in tree.children[body]:
+        if reaches[child]:
+            pair = {body, child}
+            return next(j.name for j in model.spec.joints if set(j.connects) == pair)
+    return next(j.name for j in model.spec.joints if set(j.connects) == {body, BASE})
+
+
+def compute_report(model: Model, spectrum: RandomSpectrum, settings: ReportSettings,
+                   progress: Callable[[str], None] = lambda step: None) -> ReportData:
+    """Run the paper's analysis of ``model`` (Figs. 7–12) and return its sections."""
+    import html
+
+    body = settings.body
+    if body not in model.spec.bodies:
+        raise SelectionError(f"no body {body!r} carries the gyros in this model; pass --body "
+                             f"with one of {', '.join(model.spec.bodies)}")
+    response = settings.response_for(model.spec)
+    joint = settings.isolator_joint or default_isolator_joint(model, body)
+    if joint not in {j.name for j in model.spec.joints}:
+        raise SelectionError(f"--isolators {joint!r}: no such joint; joints: "
+                             f"{', '.join(j.name for j in model.spec.joints)}")
+    limit = parse_limit(settings.rms_limit, "acceleration", names_rotation(response), response)
+    sections: list[Section] = []
+
+    progress("natural frequencies and mode shapes")
+    modes = model.mode_shapes(settings.modes_max_hz)
+    reference_hz = model.natural_frequencies(settings.modes_max_hz, method="newton-euler")
+    n = max(len(modes.frequencies_hz), len(reference_hz))
+    ours = np.full(n, np.nan)
+    ours[:len(modes.frequencies_hz)] = modes.frequencies_hz
+    theirs = np.full(n, np.nan)
+    theirs[:len(reference_hz)] = reference_hz   # a missing mode shows as a gap, not dropped
+    table = [(i + 1, float(ours[i]), float(theirs[i]),
+              modes.dominant(i) if i < len(modes.frequencies_hz) else "")
+             for i in range(n)]
+
+    progress("Fig. 7-8: frequency response, MSTMM and Newton–Euler")
+    freq = Frequency.from_range(*settings.frf_range_hz, log=True)
+    frf = model.frequency_response(freq, settings.excite, response)
+    reference = model.frequency_response(freq, settings.excite, response, method="newton-euler")
+    difference = max_relative_difference(frf.values, reference.values)
+    fig = plot_frequency_response([frf, reference], labels=["MSTMM", "Newton–Euler"])
+    fig.suptitle(f"max relative difference {difference:.2e}", fontsize="small")
+    h, r = frf.values[:, 0], reference.values[:, 0]
+    sections.append(Section(
+        f"Fig. 1: FRF of {response} per unit {settings.excite}, MSTMM and Newton–Euler "
+        "(cf. the paper's Figs. 7–8)", fig, "fig07-08-frf",
+        ["frequency_hz", f"mstmm_abs_{_suffix(frf.units[0])}", "mstmm_phase_deg",
+         f"newton_euler_abs_{_suffix(frf.units[0])}", "newton_euler_phase_deg"],
+        [freq.hz, np.abs(h), np.degrees(np.angle(h)), np.abs(r), np.degrees(np.angle(r))],
+        f"Maximum relative difference MSTMM vs Newton–Euler: <b>{difference:.2e}</b>."))
+
+    progress("Fig. 9: attitude error rate under sine vibration")
+    lo, hi, npts = settings.sine_range_hz
+    sine = SineInput.parse(f"{lo}:{hi}:{npts}", settings.sine_amplitude, settings.excite,
+                           log=True)
+    attitude = attitude_error_sine(model, sine, body, settings.interval_s, settings.algorithm)
+    in_band = modes.frequencies_hz[(modes.frequencies_hz >= lo) & (modes.frequencies_hz <= hi)]
+    fig = plot_attitude_sine(attitude, natural_frequencies_hz=in_band)
+    magnitude = np.linalg.norm(attitude.error_rate, axis=1) * DEG_PER_H
+    peak = int(np.argmax(magnitude))
+    sections.append(Section(
+        f"Fig. 2: attitude error rate of {body} under a {settings.sine_amplitude} sine along "
+        f"{settings.excite}, h = {settings.interval_s * 1e3:g} ms, {settings.algorithm} "
+        "(cf. the paper's Fig. 9)", fig, "fig09-attitude-sine",
+        ["frequency_hz", "error_x_deg_per_h", "error_y_deg_per_h", "error_z_deg_per_h",
+         "error_magnitude_deg_per_h"],
+        [sine.frequency.hz, attitude.error_rate * DEG_PER_H, magnitude],
+        f"Grey lines: natural frequencies. Largest error {magnitude[peak]:.4g} deg/h at the "
+        f"grid point {sine.frequency.hz[peak]:.4g} Hz."))
+
+    progress("Fig. 10-11: random response and vibration-reduction index")
+    fig = plot_input_spectrum(spectrum)
+    f10 = np.geomspace(spectrum.frequency_hz[0], spectrum.frequency_hz[-1], 400)
+    sections.append(Section(
+        f"Fig. 3: input PSD along {settings.excite}, {spectrum.grms:.3f} Grms "
+        "(cf. the paper's Fig. 10)", fig, "fig10-input-psd", ["frequency_hz", "g2_per_hz"],
+        [f10, spectrum(f10)],
+        "Log-log interpolation between breakpoints; Grms from the exact segment areas."))
+    rand = random_response(model, {settings.excite: spectrum}, response)
+    verdict = rand.check(limit, settings.band_start_hz, settings.min_drop_db_per_octave)
+    fig = plot_random_response(rand, verdict=verdict)
+    unit = rand.units[0]
+    sections.append(Section(
+        f"Fig. 4: output PSD of {response} acceleration, {rand.rms[0]:.3f} {unit} rms "
+        "(cf. the paper's Fig. 11)", fig, "fig11-output-psd",
+        ["frequency_hz", "input_g2_per_hz", f"output_{_suffix(unit)}2_per_hz"],
+        [rand.frequency.hz, rand.input_psd[:, 0], rand.output_psd[:, 0]],
+        f"Vibration-reduction index on <b>{html.escape(response)}</b> under "
+        f"{html.escape(settings.excite)}: <b>{html.escape(str(verdict))}</b>"))
+
+    progress("Fig. 12: mean attitude error rate vs isolator damping")
+    scales = np.array(settings.damping_scales, dtype=float)
+    parameter = Parameter("damping", f"joints.{joint}.mounts[*].damping", "scale").resolve(
+        model.spec, "report")
+    metric = AttitudeRandom(excite=settings.excite, body=body, psd=spectrum,
+                            interval=settings.interval_s, algorithm=settings.algorithm,
+                            accelerometer=None, points=None, name="")
+    batch = evaluate_points(model.spec, [parameter], scales[:, None], [metric])
+    failed = [str(e) for e in batch.error if e]
+    if failed:
+        raise SelectionError(f"the damping study of {joint} failed: {failed[0]}")
+    means = batch.values["mean_attitude_error_magnitude_deg_per_h"]
+    axial = max(float(np.max(m.damping)) for j in model.spec.joints if j.name == joint
+                for m in j.mounts)
+    damping = axial * scales
+    fig = plot_metric_vs_parameter(damping, means, f"largest mount damping of {joint} [N s/m]",
+                                   "|mean attitude error rate| [deg/h]")
+    sections.append(Section(
+        f"Fig. 5: mean attitude error rate of {body} vs damping of {joint} "
+        "(cf. the paper's Fig. 12)", fig, "fig12-error-vs-damping",
+        ["damping_scale", "largest_mount_damping_n_s_per_m", "mean_error_rate_deg_per_h"],
+        [scales, damping, np.asarray(means)],
+        f"All mounts of {html.escape(joint)} scaled together; random input of Fig. 3."))
+    return ReportData(model, settings, response, joint, table,
+                      ["mode", "frequency_hz", "newton_euler_hz"],
+                      [np.arange(1, n + 1), ours, theirs], str(verdict), sections)
+
+
+def _suffix(unit: str) -> str:
+    from ..units import unit_suffix
+    return unit_suffix(unit)
