@@ -21,3 +21,130 @@ def test_wrong_dimension_is_named():
 def test_booleans_are_not_numbers():
     with pytest.raises(ModelError, match="boolean"):
         to_si(True, "mass")
+
+
+# -- issue 10: units read by meaning, bounded, g by dimension -------------------------------
+
+import time  # noqa: E402
+
+import mstmm  # noqa: E402
+from mstmm.units import (  # noqa: E402
+    G_RULE, MAX_MAGNITUDE, STANDARD_GRAVITY, parse_quantity, quantity_unit, unit_suffix)
+
+
+@pytest.mark.parametrize("text", ["10**10**10 kg", "10 kg**10**10", "1 kg^(10**10)",
+                                  "9" * 120 + " kg", "1 m" + "*m" * 60])
+def test_hostile_unit_strings_fail_fast(text):
+    start = time.perf_counter()
+    with pytest.raises(ModelError, match=r"bodies\.b\.mass: "):
+        to_si(text, "mass", "bodies.b.mass")
+    assert time.perf_counter() - start < 0.5  # generous: a tower would never return
+
+
+def test_hostile_unit_string_in_a_model_is_a_model_error():
+    data = {"bodies": {"b": {"mass": "10**10**10 kg", "centroid": [0, 0, 0],
+                             "inertia": [1, 1, 1]}},
+            "joints": {"s": {"connects": ["base", "b"], "at": [0, 0, 0], "stiffness": [1e4] * 6}}}
+    with pytest.raises(ModelError, match=r"bodies\.b\.mass: cannot read '10\*\*10\*\*10 kg'"):
+        mstmm.Model.from_dict(data)
+
+
+@pytest.mark.parametrize("value, fragment", [
+    (float("inf"), "not a finite number"), (float("nan"), "not a finite number"),
+    ("1e999 kg", "not a finite number"), ("inf kg", "not a finite number"),
+    (10**400, "far out of range"), (int("9" * 400), "far out of range"),
+    (1e300, "out of range: values must be at most 1e\\+15"),
+    ("1e300 kg", "out of range"), ("2e15 kg", "out of range")])
+def test_non_finite_and_huge_values_are_refused_with_the_bound(value, fragment):
+    with pytest.raises(ModelError, match=r"bodies\.b\.mass: .*" + fragment):
+        to_si(value, "mass", "bodies.b.mass")
+
+
+def test_the_bound_itself_is_accepted():
+    assert to_si(MAX_MAGNITUDE, "stiffness") == 1e15
+    assert to_si("1e12 kg", "mass") == 1e12
+
+
+@pytest.mark.parametrize("text, dimension, si", [
+    ("3012.5 g", "mass", 3.0125), ("12 g*cm^2", "inertia", 12e-7), ("5 g", "acceleration",
+                                                                    5 * STANDARD_GRAVITY),
+    ("2 g0", "acceleration", 2 * STANDARD_GRAVITY), ("9.81 m/s^2", "acceleration", 9.81),
+    ("3 gram", "mass", 3e-3), ("250 g/mm", "damping", None), ("3 N s/mm", "damping", 3e3),
+    ("200 1/s", "frequency", 200.0), ("5 m s^-2", "acceleration", 5.0), ("3 %", "dimensionless",
+                                                                          0.03)])
+def test_g_is_resolved_by_the_expected_dimension(text, dimension, si):
+    if si is None:  # g/mm as a damping: no reading of g gives kg/s, so it is refused
+        with pytest.raises(ModelError, match="reading g as gram"):
+            to_si(text, dimension)
+        return
+    assert to_si(text, dimension) == pytest.approx(si, rel=1e-15)
+
+
+def test_a_model_in_grams_is_read_as_grams():
+    data = {"bodies": {"b": {"mass": "3012.5 g", "centroid": [0, 0, 0],
+                             "inertia": ["30 g*cm^2", "40 g*cm^2", "50 g*cm^2"]}},
+            "joints": {"s": {"connects": ["base", "b"], "at": [0, 0, 0], "stiffness": [1e4] * 6}}}
+    body = mstmm.Model.from_dict(data).spec.bodies["b"]
+    assert body.mass == 3.0125
+    assert body.inertia[2, 2] == pytest.approx(50e-7, rel=1e-15)
+
+
+def test_an_unresolvable_g_states_the_rule():
+    with pytest.raises(ModelError, match="a lone 'g' is the gram where a mass") as info:
+        to_si("5 g", "length", "joints.j.at[0]")
+    assert G_RULE in str(info.value)
+
+
+def test_a_unitless_string_needs_units_except_when_dimensionless():
+    with pytest.raises(ModelError, match="'3' has no units; write them, e.g. '12 kg'"):
+        to_si("3", "mass")
+    assert to_si("0.25", "dimensionless") == 0.25
+
+
+@pytest.mark.parametrize("text, si, dimension", [
+    ("5 g", 5 * STANDARD_GRAVITY, "acceleration"), ("0.2 mm", 2e-4, "length"),
+    ("2 g0", 2 * STANDARD_GRAVITY, "acceleration"), ("0 mm", 0.0, "length")])
+def test_parse_quantity_returns_the_matching_dimension(text, si, dimension):
+    value, matched = parse_quantity(text, ("length", "acceleration"), "--amplitude")
+    assert matched == dimension
+    assert value == pytest.approx(si, rel=1e-15)
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ("2", "'2' has no units; write the units, e.g. '25 mm' or '5 g'"),
+    ("-5 g", "is negative"), ("nan g", "not a finite number"), ("inf mm", "not a finite"),
+    ("1e999 mm", "not a finite"), ("5 s", "has dimension"), ("10**10**10 mm", "too large")])
+def test_parse_quantity_refuses(text, fragment):
+    with pytest.raises(ModelError, match=r"^--amplitude: .*" + fragment):
+        parse_quantity(text, ("length", "acceleration"), "--amplitude")
+
+
+def test_parse_quantity_refuses_a_g_that_is_both_mass_and_acceleration():
+    with pytest.raises(ModelError, match=r"'5 g' is ambiguous here, a mass \(g read as gram\) or an acceleration "):
+        parse_quantity("5 g", ("mass", "acceleration"), "--x")
+
+
+def test_parse_quantity_refuses_a_number():
+    with pytest.raises(ModelError, match="expected a quantity with units"):
+        parse_quantity(2.0, ("length",), "--amplitude")
+
+
+@pytest.mark.parametrize("rotation, quantity, unit", [
+    (False, "displacement", "m"), (False, "velocity", "m/s"), (False, "acceleration", "g"),
+    (True, "displacement", "rad"), (True, "velocity", "rad/s"), (True, "acceleration", "rad/s^2"),
+    (False, "force", "N"), (True, "force", "N*m")])
+def test_quantity_unit(rotation, quantity, unit):
+    assert quantity_unit(rotation, quantity) == unit
+
+
+def test_quantity_unit_refuses_unknown():
+    with pytest.raises(mstmm.errors.SelectionError, match="unknown quantity 'jerk'"):
+        quantity_unit(False, "jerk")
+
+
+@pytest.mark.parametrize("unit, suffix", [
+    ("g", "_g"), ("m", "_m"), ("rad/s^2", "_rad_per_s2"), ("m/s", "_m_per_s"),
+    ("(m/s^2)/m", "_m_per_s2_per_m"), ("g^2/Hz", "_g2_per_hz"), ("deg/h", "_deg_per_h"),
+    ("N*m", "_N_m"), ("", "")])
+def test_unit_suffix(unit, suffix):
+    assert unit_suffix(unit) == suffix

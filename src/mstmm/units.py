@@ -3,23 +3,44 @@
 Model files hold SI numbers or strings with units (``"250 N/mm"``).
 :func:`to_si` turns either into a float in SI units after checking the
 dimension, so that nothing past the model layer ever sees pint.
+
+Strings are read by meaning, never evaluated as arithmetic: a string is one
+decimal number followed by a unit expression made of unit names, ``*``,
+``/``, whitespace, parentheses and small integer powers (``^2``, ``**-1``).
+Only that unit expression reaches pint, so a data file cannot make pint
+evaluate ``10**10**10``.
+
+The symbol ``g`` is resolved by the dimension that is expected: it is the
+gram where a mass (or a unit containing a mass, such as ``g*cm^2``) is
+expected and standard gravity where an acceleration is expected.
 """
 
 from __future__ import annotations
 
+import math
+import numbers
 import re
 from functools import lru_cache
+from typing import Sequence
 
 import pint
 
-from .errors import ModelError
+from .errors import ModelError, SelectionError
 
-__all__ = ["DEG_PER_H", "DIMENSIONS", "STANDARD_GRAVITY", "to_si", "unit_registry"]
+__all__ = ["DEG_PER_H", "DIMENSIONS", "G_RULE", "MAX_MAGNITUDE", "STANDARD_GRAVITY",
+           "parse_quantity", "quantity_unit", "to_si", "unit_registry", "unit_suffix"]
 
 #: Standard gravity, m/s² (the "g" of accelerations; CGPM 1901).
 STANDARD_GRAVITY = 9.80665
 #: Degrees per hour in one rad/s (attitude error rates are reported in °/h).
 DEG_PER_H = 180.0 / 3.141592653589793 * 3600.0
+#: Largest magnitude accepted for any value, in SI units.  It is physically generous (a 1e15 kg
+#: body, a 1e15 N/m spring) and keeps every product the solvers form far from overflow.
+MAX_MAGNITUDE = 1e15
+#: How a lone ``g`` is read; quoted in the messages where it cannot be resolved.
+G_RULE = ("a lone 'g' is the gram where a mass (or a unit containing a mass, such as "
+          "'g*cm^2') is expected and standard gravity (9.80665 m/s^2) where an acceleration is "
+          "expected; write 'gram' or 'g0' (or '9.81 m/s^2') to say which")
 
 # Dimension name -> (pint dimensionality expression, example for messages).
 # Radians are dimensionless in pint, so rotational quantities are checked
@@ -38,15 +59,18 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "dimensionless": ("[]", "0.1"),
 }
 
+_MAX_TEXT = 100          # characters in one quantity string
+_MAX_POWER = 9           # |n| in unit^n
+_MAX_DEPTH = 3           # nested parentheses in a unit expression
+_NUMBER = re.compile(r"\s*([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)")
+_TOKEN = re.compile(r"\s*(?:(?P<name>[^\W\d]\w*|°)|(?P<pow>\*\*|\^)|(?P<op>[*/])"
+                    r"|(?P<paren>[()])|(?P<int>-?\d+)|(?P<percent>%))")
+
 
 @lru_cache(maxsize=1)
 def unit_registry() -> pint.UnitRegistry:
-    """Return the shared pint registry (``g`` means standard gravity)."""
+    """Return the shared pint registry (pint's own definitions: ``g`` is the gram there)."""
     return pint.UnitRegistry()
-
-
-# In vibration work a lone "g" is standard gravity, never gram ("gram" still works).
-_LONE_G = re.compile(r"(?<![A-Za-z_])g(?![A-Za-z_0-9])")
 
 
 def to_si(value: object, dimension: str, path: str = "") -> float:
@@ -64,12 +88,19 @@ def to_si(value: object, dimension: str, path: str = "") -> float:
     Returns
     -------
     float
-        The value in SI units (kg, m, s, N, rad).
+        The value in SI units (kg, m, s, N, rad), finite and at most
+        :data:`MAX_MAGNITUDE` in magnitude.
 
     Raises
     ------
     ModelError
-        If the value is not a number, cannot be parsed, or has the wrong dimension.
+        If the value is not a number, cannot be parsed, has the wrong dimension,
+        is not finite or is out of range.
+
+    Notes
+    -----
+    A lone ``g`` is read by :data:`G_RULE`: ``"3012.5 g"`` as a mass is 3.0125 kg,
+    ``"5 g"`` as an acceleration is 49.03325 m/s².
 
     Examples
     --------
@@ -77,28 +108,257 @@ def to_si(value: object, dimension: str, path: str = "") -> float:
     250000.0
     >>> to_si(3, "mass")
     3.0
+    >>> to_si("3012.5 g", "mass")
+    3.0125
+    >>> to_si("2 g", "acceleration")
+    19.6133
     """
     expected, example = DIMENSIONS[dimension]
     if isinstance(value, bool):
         raise ModelError(f"expected a number ({example!r}), got the boolean {value!r}", path)
-    if isinstance(value, (int, float)):
-        return float(value)
+    if isinstance(value, numbers.Real):
+        return _checked(_as_float(value, path), path, example)
     if not isinstance(value, str):
         raise ModelError(
             f"expected a number or a string with units such as {example!r}, "
             f"got {type(value).__name__} {value!r}", path)
-    ureg = unit_registry()
+    number, units = _split(value, path, example)
+    if units is None:
+        if dimension != "dimensionless":
+            raise ModelError(f"{value!r} has no units; write them, e.g. {example!r}, or give "
+                             "a plain number (SI)", path)
+        return _checked(number, path, example)
+    (matched, factor), = _match(value, units, (dimension,), path).items()
+    return _checked(number * factor, path, example, value)
+
+
+def parse_quantity(text: str, dimensions: Sequence[str], option: str) -> tuple[float, str]:
+    """Read a command-line quantity that must carry its units.
+
+    Parameters
+    ----------
+    text : str
+        For example ``"5 g"`` or ``"0.2 mm"``.
+    dimensions : sequence of str
+        Keys of :data:`DIMENSIONS` that the option accepts, e.g.
+        ``("acceleration", "length")``.
+    option : str
+        Option name for messages, e.g. ``"--amplitude"``.
+
+    Returns
+    -------
+    si_value : float
+        Non-negative, finite value in SI units.
+    dimension : str
+        The entry of ``dimensions`` that matched.
+
+    Raises
+    ------
+    ModelError
+        For a bare number, text that is not a quantity, a dimension not in
+        ``dimensions``, a negative or non-finite value, or a ``g`` that could
+        be both a mass and an acceleration here.
+
+    Examples
+    --------
+    >>> parse_quantity("5 g", ("length", "acceleration"), "--amplitude")
+    (49.033249999999995, 'acceleration')
+    >>> parse_quantity("0.2 mm", ("length", "acceleration"), "--amplitude")
+    (0.0002, 'length')
+    """
+    forms = " or ".join(repr(DIMENSIONS[d][1]) for d in dimensions)
+    if not isinstance(text, str):
+        raise ModelError(f"expected a quantity with units such as {forms}, got "
+                         f"{type(text).__name__} {text!r}", option)
+    number, units = _split(text, option, DIMENSIONS[dimensions[0]][1])
+    if units is None:
+        raise ModelError(f"{text!r} has no units; write the units, e.g. {forms}", option)
+    matches = _match(text, units, tuple(dimensions), option)
+    (dimension, factor), = matches.items()
+    value = _checked(number * factor, option, DIMENSIONS[dimension][1], text)
+    if value < 0:
+        raise ModelError(f"{text!r} is negative; give a magnitude >= 0 such as {forms}", option)
+    return value, dimension
+
+
+def quantity_unit(is_rotation: bool, quantity: str) -> str:
+    """Unit label of a response quantity as mstmm reports it.
+
+    Translational accelerations are reported in g, everything else in SI.
+
+    Examples
+    --------
+    >>> quantity_unit(False, "acceleration"), quantity_unit(True, "acceleration")
+    ('g', 'rad/s^2')
+    >>> quantity_unit(False, "displacement"), quantity_unit(True, "velocity")
+    ('m', 'rad/s')
+    """
+    units = {"displacement": ("m", "rad"), "velocity": ("m/s", "rad/s"),
+             "acceleration": ("g", "rad/s^2"), "force": ("N", "N*m")}
+    if quantity not in units:
+        raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(units)}")
+    return units[quantity][bool(is_rotation)]
+
+
+def unit_suffix(unit: str) -> str:
+    """Suffix naming ``unit`` in a CSV column, with its leading underscore.
+
+    ``/`` becomes ``_per_``, ``*`` an underscore, powers lose their ``^``,
+    ``Hz`` is written ``hz``; a dimensionless unit (``""``) has no suffix.
+
+    Examples
+    --------
+    >>> "platform.y_amplitude" + unit_suffix("g")
+    'platform.y_amplitude_g'
+    >>> unit_suffix("rad/s^2"), unit_suffix("(m/s^2)/m"), unit_suffix("g^2/Hz"), unit_suffix("")
+    ('_rad_per_s2', '_m_per_s2_per_m', '_g2_per_hz', '')
+    """
+    text = re.sub(r"[\s()]", "", unit).replace("**", "").replace("^", "")
+    text = re.sub(r"\bHz\b", "hz", text).replace("/", "_per_").replace("*", "_")
+    return f"_{text}" if text else ""
+
+
+# -- parsing ------------------------------------------------------------------
+
+def _as_float(value: numbers.Real, path: str) -> float:
     try:
-        quantity = ureg.Quantity(_LONE_G.sub("g_0", value))
-    except Exception as exc:  # pint raises many unrelated types on bad text
-        raise ModelError(f"cannot read {value!r} as a quantity ({exc}); write it like {example!r}",
+        return float(value)
+    except OverflowError:
+        raise ModelError(f"the number {str(value)[:12]}... ({len(str(value))} digits) is far "
+                         f"out of range; values must be at most {MAX_MAGNITUDE:g} in SI units",
                          path) from None
-    target = ureg.get_dimensionality(expected)
-    if quantity.dimensionality != target:
-        got = quantity.dimensionality
-        raise ModelError(
-            f"{value!r} has dimension {got if got else 'dimensionless'}, but a value of "
-            f"{dimension.replace('_', ' ')} needs {target if target else 'no dimension'}; "
-            f"write it like {example!r}", path)
-    magnitude = quantity.to_base_units().magnitude
-    return float(magnitude)
+
+
+def _checked(value: float, path: str, example: str, text: object = None) -> float:
+    shown = repr(text) if text is not None else repr(value)
+    if not math.isfinite(value):
+        raise ModelError(f"{shown} is not a finite number; write a value such as {example!r}",
+                         path)
+    if abs(value) > MAX_MAGNITUDE:
+        raise ModelError(f"{shown} is out of range: values must be at most {MAX_MAGNITUDE:g} "
+                         "in SI units; check the exponent", path)
+    return value
+
+
+def _split(text: str, path: str, example: str) -> tuple[float, tuple[tuple[str, str], ...] | None]:
+    """Number and unit tokens ``(kind, text)`` of a quantity string (None: no units)."""
+    hint = f"write it like {example!r}"
+    if len(text) > _MAX_TEXT:
+        raise ModelError(f"a quantity of {len(text)} characters is too long (at most "
+                         f"{_MAX_TEXT}); {hint}", path)
+    match = _NUMBER.match(text)
+    if match is None and re.match(r"\s*[+-]?(inf|nan)", text, re.IGNORECASE):
+        raise ModelError(f"{text!r} is not a finite number; {hint}", path)
+    if match is None:
+        raise ModelError(f"cannot read {text!r} as a quantity: it must start with a number; "
+                         f"{hint}", path)
+    number = float(match.group(1))
+    rest, tokens, position = text[match.end():], [], 0
+    while position < len(rest):
+        if rest[position:].isspace():
+            break
+        token = _TOKEN.match(rest, position)
+        if token is None:
+            raise ModelError(f"cannot read {text!r} as a quantity: unexpected "
+                             f"{rest[position:].strip()[:10]!r} (a number, then units made of "
+                             f"names, '*', '/', '^' and parentheses); {hint}", path)
+        tokens.append((token.lastgroup, token.group(token.lastgroup)))
+        position = token.end()
+    if not tokens:
+        return number, None
+    _check_unit_grammar(text, tokens, path, hint)
+    return number, tuple(tokens)
+
+
+def _check_unit_grammar(text: str, tokens, path: str, hint: str) -> None:
+    depth = 0
+    for i, (kind, value) in enumerate(tokens):
+        previous = tokens[i - 1][0] if i else None
+        if kind == "int":
+            if previous == "pow":
+                if abs(int(value)) > _MAX_POWER:
+                    raise ModelError(f"cannot read {text!r}: the power {value} is too large "
+                                     f"(at most {_MAX_POWER}); {hint}", path)
+                if i + 1 < len(tokens) and tokens[i + 1][0] == "pow":
+                    raise ModelError(f"cannot read {text!r}: a power of a power is not a unit; "
+                                     f"{hint}", path)
+            elif value != "1":
+                raise ModelError(f"cannot read {text!r}: a unit expression holds no numbers "
+                                 f"other than powers and '1/...' (got {value}); {hint}", path)
+        elif kind == "pow" and (i + 1 == len(tokens) or tokens[i + 1][0] != "int"):
+            raise ModelError(f"cannot read {text!r}: '^' must be followed by an integer power; "
+                             f"{hint}", path)
+        elif kind == "paren":
+            depth += 1 if value == "(" else -1
+            if depth < 0 or depth > _MAX_DEPTH:
+                raise ModelError(f"cannot read {text!r}: unbalanced or too deeply nested "
+                                 f"parentheses; {hint}", path)
+    if depth:
+        raise ModelError(f"cannot read {text!r}: unbalanced parentheses; {hint}", path)
+
+
+def _expression(tokens, g_means: str) -> str:
+    """The unit expression in pint syntax with ``g`` replaced by ``g_means``."""
+    out, operand_ended = [], False
+    for i, (kind, value) in enumerate(tokens):
+        power = kind == "int" and i > 0 and tokens[i - 1][0] == "pow"
+        if kind == "name":
+            value = {"g": g_means, "°": "degree"}.get(value, value)
+        elif kind == "pow":
+            value = "**"
+        elif kind == "percent":
+            value = "percent"
+        starts = (kind in ("name", "percent") or (kind == "int" and not power)
+                  or value == "(")
+        if starts and operand_ended:
+            out.append("*")  # juxtaposition multiplies ("N s/m")
+        out.append(value)
+        operand_ended = kind in ("name", "percent", "int") or value == ")"
+    return " ".join(out)
+
+
+@lru_cache(maxsize=4096)
+def _unit(expression: str) -> tuple[float, str]:
+    """SI factor and dimensionality string of a unit expression (pint on units only)."""
+    ureg = unit_registry()
+    unit = ureg.parse_units(expression)
+    quantity = ureg.Quantity(1.0, unit)
+    return float(quantity.to_base_units().magnitude), str(quantity.dimensionality)
+
+
+@lru_cache(maxsize=64)
+def _target(dimension: str) -> str:
+    return str(unit_registry().get_dimensionality(DIMENSIONS[dimension][0]))
+
+
+def _match(text: str, tokens, dimensions: tuple[str, ...], path: str) -> dict[str, float]:
+    """The one dimension of ``dimensions`` that ``tokens`` has, with its SI factor."""
+    has_g = ("name", "g") in tokens
+    readings: dict[str, tuple[float, str]] = {}
+    for meaning in ("gram", "g0") if has_g else ("gram",):
+        try:
+            readings[meaning] = _unit(_expression(tokens, meaning))
+        except (pint.PintError, ValueError, TypeError, SyntaxError, AttributeError) as exc:
+            example = DIMENSIONS[dimensions[0]][1]
+            raise ModelError(f"cannot read {text!r} as a quantity ({exc}); write it like "
+                             f"{example!r}", path) from None
+    matches = {d: (m, f) for d in dimensions for m, (f, dim) in readings.items()
+               if dim == _target(d)}
+    if len(matches) == 1:
+        (dimension, (_, factor)), = matches.items()
+        return {dimension: factor}
+    wanted = " or ".join(d.replace("_", " ") for d in dimensions)
+    if len(matches) > 1:
+        kinds = " or ".join(f"{'an' if d[0] in 'aeiou' else 'a'} {d.replace('_', ' ')} "
+                            f"(g read as {m})" for d, (m, _) in matches.items())
+        raise ModelError(f"{text!r} is ambiguous here, {kinds}: {G_RULE}", path)
+    if has_g:
+        got = (f"{readings['gram'][1]} reading g as gram and {readings['g0'][1]} reading it "
+               "as standard gravity")
+    else:
+        got = readings["gram"][1]
+    needs = " or ".join(_target(d) for d in dimensions)
+    forms = " or ".join(repr(DIMENSIONS[d][1]) for d in dimensions)
+    rule = f" ({G_RULE})" if has_g else ""
+    raise ModelError(f"{text!r} has dimension {got}, but a value of {wanted} needs {needs}; "
+                     f"write it like {forms}{rule}", path)
