@@ -25,3 +25,73 @@ def test_parallel_joints_act_as_one_hinge():
     f = np.geomspace(1, 3000, 100)
     ne = model.base_response(f, method="newton-euler")
     assert np.max(np.abs(model.base_response(f) - ne) - 1e-8 * np.abs(ne)) <= 1e-12
+
+
+# -- issue 10 item 16 / issue 13 item 5: no recursion, an O(N) centre ------------------------
+
+import time  # noqa: E402
+
+import pytest  # noqa: E402
+
+from mstmm import topology  # noqa: E402
+from mstmm.model import parse_model  # noqa: E402
+
+
+def _chain(n: int) -> dict:
+    bodies = {f"b{i}": {"mass": 1.0, "centroid": [0, 0, 0.01 * i], "inertia": [1e-3] * 3}
+              for i in range(n)}
+    joints = {f"j{i}": {"connects": [f"b{i - 1}" if i else "base", f"b{i}"],
+                        "at": [0, 0, 0.01 * i - 0.005], "stiffness": [1e5] * 6}
+              for i in range(n)}
+    return {"bodies": bodies, "joints": joints}
+
+
+def _centre_by_every_eccentricity(component, neighbours) -> str:
+    """The previous O(N^2) definition: least eccentricity, then most neighbours, then name."""
+    def eccentricity(start):
+        distance, frontier = {start: 0}, [start]
+        while frontier:
+            nxt = []
+            for body in frontier:
+                for other in neighbours[body]:
+                    if other not in distance:
+                        distance[other] = distance[body] + 1
+                        nxt.append(other)
+            frontier = nxt
+        return max(distance.values())
+    return min(component, key=lambda b: (eccentricity(b), -len(neighbours[b]), b))
+
+
+@pytest.mark.parametrize("seed", range(60))
+def test_centre_equals_the_least_eccentricity_definition(seed):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 40))
+    names = [f"n{int(k)}" for k in rng.permutation(n)]  # names unrelated to the shape
+    neighbours = {name: set() for name in names}
+    for i in range(1, n):
+        j = int(rng.integers(max(0, i - 3), i)) if rng.random() < 0.5 else int(rng.integers(i))
+        neighbours[names[i]].add(names[j])
+        neighbours[names[j]].add(names[i])
+    component = sorted(names)
+    assert topology._centre(component, neighbours) == _centre_by_every_eccentricity(
+        component, neighbours)
+
+
+def test_depth_of_a_3000_body_chain_needs_no_recursion():
+    (tree,) = build_forest(parse_model(_chain(3000)))
+    # Rooted at b1499 (of the two middle bodies, the first by name): b2999 is 1500 hinges away.
+    assert tree.depth == 1500
+    assert tree.root == "b1499"
+
+
+def test_a_20000_body_chain_is_oriented_in_linear_time(monkeypatch):
+    spec = parse_model(_chain(20000))
+    # Time the topology work only: the hinge elements' 6x6 algebra is not topology.
+    monkeypatch.setattr(topology, "hinge_element", lambda joints: joints[0].name)
+    start = time.perf_counter()
+    (tree,) = build_forest(spec)
+    depth = tree.depth
+    elapsed = time.perf_counter() - start
+    assert (tree.root, depth) == ("b10000", 10000)
+    # Measured about 0.15 s; the old per-body eccentricity search took minutes here.
+    assert elapsed < 1.0

@@ -51,9 +51,11 @@ class Tree:
     @property
     def depth(self) -> int:
         """Number of hinges on the longest path from a body to the root."""
-        def level(body: str) -> int:
-            return 0 if body == self.root else 1 + level(self.parent[body])
-        return max(level(b) for b in self.order)
+        level = {self.root: 0}
+        for body in reversed(self.order):  # parents before children
+            if body != self.root:
+                level[body] = level[self.parent[body]] + 1
+        return max(level.values())
 
 
 def hinge_element(joints: tuple[Joint, ...]) -> IsolatorGroup:
@@ -187,18 +189,37 @@ def _find_cycle(component, neighbours) -> list[str]:
 
 
 def _centre(component, neighbours) -> str:
-    def eccentricity(start: str) -> int:
-        distance, frontier = {start: 0}, [start]
-        while frontier:
-            nxt = []
-            for body in frontier:
-                for other in neighbours[body]:
-                    if other not in distance:
-                        distance[other] = distance[body] + 1
-                        nxt.append(other)
-            frontier = nxt
-        return max(distance.values())
-    return min(component, key=lambda b: (eccentricity(b), -len(neighbours[b]), b))
+    """The body of least eccentricity (longest hinge path to another body); ties go to
+    more neighbours, then the first name.
+
+    In a tree the bodies of least eccentricity are the middle one or two of any longest
+    path, which two breadth-first searches find (from any body to a farthest one u, then
+    from u to a farthest one v): O(N) instead of one search per body.
+    """
+    far, _ = _farthest(component[0], neighbours)
+    end, parent = _farthest(far, neighbours)
+    path = [end]
+    while path[-1] != far:
+        path.append(parent[path[-1]])
+    length = len(path) - 1
+    middle = {path[length // 2], path[(length + 1) // 2]}
+    return min(middle, key=lambda b: (-len(neighbours[b]), b))
+
+
+def _farthest(start: str, neighbours) -> tuple[str, dict[str, str]]:
+    """A body farthest from ``start`` (the first in breadth-first order) and the
+    breadth-first parents."""
+    parent, frontier, last = {start: start}, [start], start
+    while frontier:
+        last = frontier[0]
+        nxt = []
+        for body in frontier:
+            for other in neighbours[body]:
+                if other not in parent:
+                    parent[other] = body
+                    nxt.append(other)
+        frontier = nxt
+    return last, parent
 
 
 def _orient(root, neighbours, pair_joints, base_joints) -> Tree:

@@ -8,7 +8,7 @@ import numpy as np
 
 from ..model.spec import Mount
 from .base import Element
-from .kinematics import point_map
+from .kinematics import skew
 
 __all__ = ["IsolatorGroup", "SpringDamper", "static_stiffness_is_singular"]
 
@@ -51,14 +51,21 @@ class IsolatorGroup(Element):
     def __init__(self, mounts: Sequence[Mount], reference: np.ndarray) -> None:
         self.mounts = tuple(mounts)
         self.reference = np.asarray(reference, dtype=float)
-        self._levers = np.array([point_map(m.at - self.reference) for m in self.mounts])
+        offsets = np.array([m.at for m in self.mounts]) - self.reference
+        levers = np.zeros((len(self.mounts), 6, 6))
+        levers[:, range(6), range(6)] = 1.0
+        levers[:, :3, 3:] = -skew(offsets)  # point_map of every mount at once
+        self._levers = levers
+        k = np.array([m.stiffness for m in self.mounts])
+        c = np.array([m.damping for m in self.mounts])
+        eta_k = k * np.array([m.loss_factor for m in self.mounts])
+        stiffness, damping, loss = self._reduce(np.stack([k, c, eta_k]))
         #: Static (reference) stiffness, real, for checks and Newton–Euler modes.
-        self.stiffness = self._reduce(np.array([m.stiffness for m in self.mounts]))
+        self.stiffness = stiffness
         #: Viscous damping matrix.
-        self.damping = self._reduce(np.array([m.damping for m in self.mounts]))
+        self.damping = damping
         #: Frequency-independent complex stiffness K (1 + iη), used when no mount is tabulated.
-        self.complex_stiffness = self._reduce(
-            np.array([m.stiffness * (1 + 1j * m.loss_factor) for m in self.mounts]))
+        self.complex_stiffness = stiffness + 1j * loss
         self.frequency_dependent = any(m.frequency_dependent for m in self.mounts)
 
     def _reduce(self, coefficients: np.ndarray) -> np.ndarray:

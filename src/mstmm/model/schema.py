@@ -20,15 +20,17 @@ The file format (a contract; extend, never rename)::
     [joints.isolators]                # a group of point isolators
     connects = ["platform", "base"]
     mounts = [{at = [...], stiffness = [...], damping = [...]}, ...]
+    # a mount may give damping_ratio = 0.03 instead of damping (see
+    # mstmm.model.damping) and its free travel, travel = "4 mm" or [x, y, z]
 
-Every number may be a string with units, converted with pint.  Errors name
+Every number may be a string with units (:func:`mstmm.units.to_si`: a lone ``g``
+is the gram for a mass, standard gravity for an acceleration).  Errors name
 the key path (``joints.isolators.mounts[2].stiffness``), what is wrong and
 how to fix it.
 """
 
 from __future__ import annotations
 
-import difflib
 import tomllib
 from pathlib import Path
 from typing import Any, Mapping
@@ -37,18 +39,25 @@ import numpy as np
 
 from ..errors import ModelError
 from ..units import to_si
-from .spec import BASE, Body, Joint, ModelSpec, Mount, Table
+from ._checks import check_keys as _check_keys
+from ._checks import check_name as _check_name
+from ._checks import describe as _describe
+from ._checks import expect_table as _expect_table
+from ._checks import fmt as _fmt
+from ._checks import suggest as _suggest
+from ._checks import vector as _vector
+from .damping import damping_from_ratio
+from .mounts import MOUNT_KEYS, parse_mount
+from .spec import BASE, Body, Joint, ModelSpec
 
 __all__ = ["parse_model", "read_model_file"]
 
 _TOP_KEYS = {"title", "bodies", "joints"}
 _BODY_KEYS = {"mass", "centroid", "inertia", "points"}
 _REQUIRED_BODY_KEYS = ("mass", "centroid", "inertia")
-_COEFFICIENT_KEYS = {"stiffness", "damping", "loss_factor"}
-_SPRING_KEYS = {"connects", "at"} | _COEFFICIENT_KEYS
+_SPRING_KEYS = {"connects"} | MOUNT_KEYS
 _GROUP_KEYS = {"connects", "mounts"}
-_MOUNT_KEYS = {"at"} | _COEFFICIENT_KEYS
-_TABLE_KEYS = {"frequency_hz", "values"}
+_MOUNT_KEYS = MOUNT_KEYS
 
 
 def read_model_file(path: str | Path) -> ModelSpec:
@@ -64,14 +73,29 @@ def read_model_file(path: str | Path) -> ModelSpec:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ModelError("no such file; check the path", source=str(path)) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ModelError(f"cannot read the file ({exc})", source=str(path)) from None
+    except UnicodeDecodeError as exc:
+        raise ModelError(f"not a UTF-8 text file (byte {exc.start}); a model file is TOML "
+                         "text", source=str(path)) from None
+    except OSError as exc:
+        raise ModelError(f"cannot read the file ({exc.strerror or exc})",
+                         source=str(path)) from None
+    data = load_toml_text(text, str(path))
+    return parse_model(data, source=str(path))
+
+
+def load_toml_text(text: str, source: str) -> dict[str, Any]:
+    """Parse TOML text, turning syntax errors, integers of more than 4300 digits and
+    nesting too deep for the parser into one-line :class:`ModelError` messages."""
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ModelError(f"TOML syntax error: {exc}; see https://toml.io for the syntax",
-                         source=str(path)) from None
-    return parse_model(data, source=str(path))
+                         source=source) from None
+    except RecursionError:
+        raise ModelError("arrays or tables are nested too deeply to read; a model file needs "
+                         "at most a few levels", source=source) from None
+    except ValueError as exc:  # e.g. an integer too long to convert
+        raise ModelError(f"cannot read a value ({exc})", source=source) from None
 
 
 def parse_model(data: Mapping[str, Any], source: str = "") -> ModelSpec:
@@ -121,6 +145,7 @@ def _parse(data: Mapping[str, Any], source: str) -> ModelSpec:
     joints_data = data["joints"]
     _expect_table(joints_data, "joints", "a table of joints, [joints.NAME]")
     joints = tuple(_parse_joint(name, joint, bodies) for name, joint in joints_data.items())
+    joints = damping_from_ratio(bodies, joints)
     return ModelSpec(bodies=bodies, joints=joints, title=title, source=source)
 
 
@@ -201,7 +226,7 @@ def _parse_joint(name: str, data: Any, bodies: Mapping[str, Body]) -> Joint:
         raise ModelError('missing key "connects"; add connects = ["BODY_A", "BODY_B"]', path)
     connects = _connects(data["connects"], f"{path}.connects", bodies)
     if "mounts" in data:
-        if ({"at"} | _COEFFICIENT_KEYS) & set(data):
+        if MOUNT_KEYS & set(data):
             raise ModelError("give either mounts = [...] (an isolator group) or at/stiffness/"
                              "damping (a single spring-damper), not both", path)
         _check_keys(data, path, _GROUP_KEYS, required=("mounts",))
@@ -214,11 +239,11 @@ def _parse_joint(name: str, data: Any, bodies: Mapping[str, Body]) -> Joint:
             mpath = f"{path}.mounts[{i}]"
             _expect_table(mount, mpath, "a table {at = [...], stiffness = [...], damping = [...]}")
             _check_keys(mount, mpath, _MOUNT_KEYS, required=("at", "stiffness"))
-            mounts.append(_mount(mount, mpath))
+            mounts.append(parse_mount(mount, mpath))
         reference = np.mean([m.at for m in mounts], axis=0)
     else:
         _check_keys(data, path, _SPRING_KEYS, required=("connects", "at", "stiffness"))
-        mount = _mount(data, path)
+        mount = parse_mount(data, path)
         mounts = [mount]
         reference = mount.at
     return Joint(name=name, connects=connects, mounts=tuple(mounts), reference=reference)
@@ -240,114 +265,4 @@ def _connects(value: Any, path: str, bodies: Mapping[str, Body]) -> tuple[str, s
     return value[0], value[1]
 
 
-def _mount(data: Mapping[str, Any], path: str) -> Mount:
-    """A mount: ``stiffness`` and ``loss_factor`` are lists or frequency tables
-    ``{frequency_hz = [...], values = [[...], ...]}``; ``damping`` is a list."""
-    at = _vector(data["at"], f"{path}.at", "length")
-    stiffness, stiffness_table, n = _maybe_table(data["stiffness"], f"{path}.stiffness",
-                                                 ("stiffness", "rotational_stiffness"))
-    coefficients = {"damping": np.zeros(6), "loss_factor": np.zeros(6)}
-    tables = {}
-    for key, dims in (("damping", ("damping", "rotational_damping")),
-                      ("loss_factor", ("dimensionless", "dimensionless"))):
-        if key not in data:
-            continue
-        if key == "damping":
-            values, table, count = _coefficients(data[key], f"{path}.{key}", dims), None, (
-                len(data[key]))
-        else:
-            values, table, count = _maybe_table(data[key], f"{path}.{key}", dims)
-        if count != n:
-            raise ModelError(f"{key} has {count} values but stiffness has {n}; give the same "
-                             "number (3 or 6)", f"{path}.{key}")
-        coefficients[key], tables[key] = values, table
-    return Mount(at=at, stiffness=stiffness, damping=coefficients["damping"],
-                 loss_factor=coefficients["loss_factor"], stiffness_table=stiffness_table,
-                 loss_factor_table=tables.get("loss_factor"))
-
-
-def _maybe_table(value: Any, path: str, dimensions: tuple[str, str]):
-    """A coefficient list, or a table against frequency.  Returns (first row, Table or
-    None, number of values per row)."""
-    if not isinstance(value, Mapping):
-        return _coefficients(value, path, dimensions), None, len(value) if isinstance(
-            value, list) else 0
-    _check_keys(value, path, _TABLE_KEYS, required=tuple(sorted(_TABLE_KEYS)))
-    freq, rows = value["frequency_hz"], value["values"]
-    if not isinstance(freq, list) or not isinstance(rows, list) or len(freq) != len(rows) \
-            or len(freq) < 1:
-        raise ModelError("a table needs frequency_hz = [f1, ...] and values = [[...], ...] "
-                         "with one row per frequency", path)
-    hz = np.array([to_si(f, "frequency", f"{path}.frequency_hz[{i}]") for i, f in
-                   enumerate(freq)])
-    if np.any(hz <= 0) or np.any(np.diff(hz) <= 0):
-        raise ModelError(f"table frequencies must be positive and increasing, got {hz.tolist()}",
-                         f"{path}.frequency_hz")
-    table = np.array([_coefficients(row, f"{path}.values[{i}]", dimensions)
-                      for i, row in enumerate(rows)])
-    counts = {len(row) for row in rows}
-    if len(counts) != 1:
-        raise ModelError("every row of the table needs the same number of values (3 or 6)",
-                         f"{path}.values")
-    return table[0], Table(hz, table), counts.pop()
-
-
-def _coefficients(value: Any, path: str, dimensions: tuple[str, str]) -> np.ndarray:
-    """3 translational or 6 (translational then rotational) non-negative coefficients."""
-    if not isinstance(value, list) or len(value) not in (3, 6):
-        raise ModelError("expected 3 values [x, y, z] or 6 values [x, y, z, rx, ry, rz], "
-                         f"got {_describe(value)}", path)
-    out = np.zeros(6)
-    for i, v in enumerate(value):
-        out[i] = to_si(v, dimensions[i // 3], f"{path}[{i}]")
-        if not (np.isfinite(out[i]) and out[i] >= 0):
-            raise ModelError(f"must be finite and non-negative, got {out[i]:g}", f"{path}[{i}]")
-    return out
-
-
 # -- helpers ------------------------------------------------------------------
-
-def _vector(value: Any, path: str, dimension: str) -> np.ndarray:
-    if not isinstance(value, list) or len(value) != 3:
-        raise ModelError(f"expected a point [x, y, z], got {_describe(value)}", path)
-    out = np.array([to_si(v, dimension, f"{path}[{i}]") for i, v in enumerate(value)])
-    if not np.all(np.isfinite(out)):
-        raise ModelError(f"coordinates must be finite, got {_fmt(out)}", path)
-    return out
-
-
-def _expect_table(value: Any, path: str, what: str) -> None:
-    if not isinstance(value, Mapping):
-        raise ModelError(f"expected {what}, got {_describe(value)}", path or "(top level)")
-
-
-def _check_keys(data: Mapping[str, Any], path: str, allowed: set[str],
-                required: tuple[str, ...] = ()) -> None:
-    for key in data:
-        if key not in allowed:
-            raise ModelError(f"unknown key {key!r}{_suggest(key, allowed)}; allowed keys: "
-                             f"{', '.join(sorted(allowed))}", f"{path}.{key}" if path else key)
-    for key in required:
-        if key not in data:
-            raise ModelError(f"missing key {key!r}; it is required here", path or "(top level)")
-
-
-def _check_name(name: str, path: str) -> None:
-    if not name or "." in name or name.strip() != name:
-        raise ModelError(f"invalid name {name!r}: names must be non-empty, without dots or "
-                         "surrounding spaces (they are used in response names BODY.POINT.DOF)", path)
-
-
-def _suggest(word: str, options) -> str:
-    close = difflib.get_close_matches(word, list(options), n=1)
-    return f" (did you mean {close[0]!r}?)" if close else ""
-
-
-def _describe(value: Any) -> str:
-    if isinstance(value, list):
-        return f"a list of {len(value)} value{'s' if len(value) != 1 else ''}"
-    return f"{type(value).__name__} {value!r}"
-
-
-def _fmt(values) -> str:
-    return "[" + ", ".join(f"{v:.6g}" for v in values) + "]"

@@ -13,6 +13,8 @@ from typing import Mapping
 
 import numpy as np
 
+from ..errors import ModelError
+
 __all__ = ["BASE", "DOFS", "Body", "Joint", "ModelSpec", "Mount", "Table"]
 
 #: Reserved name of the vehicle: a rigid body whose motion is prescribed at the origin.
@@ -75,6 +77,19 @@ class Table:
     ``values[i]`` holds the 6 coefficients at ``frequency_hz[i]``.  Between
     points stiffness is interpolated log-log and loss factor linearly in
     log f; outside the table the end values hold.
+
+    Notes
+    -----
+    Log-log interpolation of column d between rows i and i + 1 is
+    k(f) = k_i (k_{i+1}/k_i)^t with t = ln(f/f_i)/ln(f_{i+1}/f_i): it needs every
+    row of the column positive.  A column that is zero in every row (a DOF
+    without stiffness, as in a 3-value table) stays zero.
+
+    Examples
+    --------
+    >>> table = Table([10.0, 1000.0], [[1e5] * 6, [4e5] * 6])
+    >>> round(float(table(np.array([100.0]), log_values=True)[0, 0]), 6)  # halfway in log f
+    200000.0
     """
 
     frequency_hz: np.ndarray
@@ -85,14 +100,29 @@ class Table:
         object.__setattr__(self, "values", _frozen(self.values))
 
     def __call__(self, freq_hz: np.ndarray, log_values: bool) -> np.ndarray:
-        """(nf, 6) interpolated coefficients."""
+        """(nf, 6) interpolated coefficients.
+
+        Raises
+        ------
+        ModelError
+            With ``log_values``, for a column mixing positive and non-positive rows.
+        """
         x = np.log(np.clip(freq_hz, self.frequency_hz[0], self.frequency_hz[-1]))
         xp = np.log(self.frequency_hz)
-        if log_values:
-            logs = np.log(np.where(self.values > 0, self.values, 1.0))
-            out = np.exp(np.stack([np.interp(x, xp, logs[:, d]) for d in range(6)], axis=-1))
-            return np.where(np.all(self.values > 0, axis=0), out, 0.0)
-        return np.stack([np.interp(x, xp, self.values[:, d]) for d in range(6)], axis=-1)
+        if not log_values:
+            return np.stack([np.interp(x, xp, self.values[:, d]) for d in range(6)], axis=-1)
+        positive = self.values > 0
+        absent = np.all(self.values == 0, axis=0)
+        mixed = ~(np.all(positive, axis=0) | absent)
+        if np.any(mixed):
+            d = int(np.argmax(mixed))
+            raise ModelError(f"column {d} of a stiffness table has non-positive rows "
+                             f"{np.nonzero(~positive[:, d])[0].tolist()}; log-log interpolation "
+                             "needs every row > 0 (or 0 in every row for a DOF without "
+                             "stiffness)", "stiffness_table")
+        logs = np.log(np.where(positive, self.values, 1.0))
+        out = np.exp(np.stack([np.interp(x, xp, logs[:, d]) for d in range(6)], axis=-1))
+        return np.where(absent, 0.0, out)
 
 
 @dataclass(frozen=True)
@@ -112,6 +142,11 @@ class Mount:
         Hysteretic loss factor η: the dynamic stiffness is k (1 + iη) + iΩc.
     stiffness_table, loss_factor_table : Table, optional
         Frequency-dependent values replacing ``stiffness`` / ``loss_factor``.
+    travel : ndarray, shape (3,), optional
+        Free travel (sway space) along global x, y, z, m, positive; None if not given.
+    damping_ratio : ndarray, shape (6,), optional
+        The damping ratios ``damping`` was converted from (see
+        :func:`mstmm.model.damping.damping_from_ratio`); None when ``damping`` was given.
     """
 
     at: np.ndarray
@@ -120,10 +155,15 @@ class Mount:
     loss_factor: np.ndarray = field(default_factory=lambda: np.zeros(6))
     stiffness_table: Table | None = None
     loss_factor_table: Table | None = None
+    travel: np.ndarray | None = None
+    damping_ratio: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         for name in ("at", "stiffness", "damping", "loss_factor"):
             object.__setattr__(self, name, _frozen(getattr(self, name)))
+        for name in ("travel", "damping_ratio"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, _frozen(getattr(self, name)))
 
     @property
     def frequency_dependent(self) -> bool:

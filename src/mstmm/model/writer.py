@@ -53,4 +53,6 @@ def _mount(mount: Mount) -> dict[str, Any]:
                               "values": mount.loss_factor_table.values.tolist()}
     elif mount.loss_factor.any():
         out["loss_factor"] = mount.loss_factor.tolist()
+    if mount.travel is not None:
+        out["travel"] = mount.travel.tolist()
     return out
