@@ -1,0 +1,107 @@
+"""Model files from the user's side: travel, names, deep or huge input (issue 10, 12)."""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+import mstmm
+from mstmm.errors import ModelError
+from mstmm.model import parse_model, read_model_file
+from mstmm.model.writer import model_to_dict
+
+
+def _data(**mount):
+    return {"bodies": {"imu": {"mass": 1.0, "centroid": [0, 0, 0], "inertia": [1e-3] * 3}},
+            "joints": {"iso": {"connects": ["imu", "base"], "mounts": [
+                {"at": [0.05 * np.cos(a), 0.05 * np.sin(a), 0], "stiffness": [1e5] * 3, **mount}
+                for a in (0, 2.1, 4.2)]}}}
+
+
+def test_travel_is_one_length_or_three():
+    spec = mstmm.Model.from_dict(_data(travel="4 mm")).spec
+    assert_allclose(spec.joints[0].mounts[0].travel, [4e-3] * 3, rtol=1e-15)
+    spec = mstmm.Model.from_dict(_data(travel=["4 mm", "3 mm", 0.005])).spec
+    assert_allclose(spec.joints[0].mounts[2].travel, [4e-3, 3e-3, 5e-3], rtol=1e-15)
+    assert mstmm.Model.from_dict(_data()).spec.joints[0].mounts[0].travel is None
+
+
+def test_travel_survives_writing_the_model():
+    spec = mstmm.Model.from_dict(_data(travel=["4 mm", "3 mm", 0.005])).spec
+    again = parse_model(model_to_dict(spec))
+    assert_allclose(again.joints[0].mounts[1].travel, [4e-3, 3e-3, 5e-3], rtol=0)
+
+
+@pytest.mark.parametrize("travel, fragment", [
+    ("-4 mm", r"mounts\[0\]\.travel: travel must be a positive length"),
+    (["4 mm", "0 mm", "4 mm"], r"mounts\[0\]\.travel\[1\]: travel must be a positive"),
+    (["4 mm", "4 mm"], r"mounts\[0\]\.travel: expected one length"),
+    ("4 g", r"mounts\[0\]\.travel: '4 g' has dimension"),
+    ("inf mm", "not a finite number")])
+def test_bad_travel(travel, fragment):
+    with pytest.raises(ModelError, match=fragment):
+        mstmm.Model.from_dict(_data(travel=travel))
+
+
+def test_the_example_declares_its_travel_as_an_assumption():
+    spec = mstmm.load(mstmm.example_path()).spec
+    for joint in spec.joints:
+        if joint.name.endswith("isolators"):
+            assert all(m.travel is not None and np.all(m.travel > 0) for m in joint.mounts)
+    text = mstmm.example_path().read_text()
+    assert "travel" in text and "ASSUMPTION" in text
+
+
+@pytest.mark.parametrize("name", ["imu\nx", "imu\tx", "a\rb"])
+def test_names_with_control_characters_are_refused(name):
+    data = _data()
+    data["bodies"] = {name: data["bodies"]["imu"]}
+    data["joints"]["iso"]["connects"] = [name, "base"]
+    with pytest.raises(ModelError, match="control character"):
+        mstmm.Model.from_dict(data)
+
+
+def test_a_400_digit_integer_mass_names_its_key():
+    data = _data()
+    data["bodies"]["imu"]["mass"] = int("1" * 400)
+    with pytest.raises(ModelError, match=r"bodies\.imu\.mass: the number .* far out of range"):
+        mstmm.Model.from_dict(data)
+
+
+def test_a_1e300_kg_mass_is_refused():
+    data = _data()
+    data["bodies"]["imu"]["mass"] = "1e300 kg"
+    with pytest.raises(ModelError, match=r"bodies\.imu\.mass: '1e300 kg' is out of range: "
+                                         r"values must be at most 1e\+15"):
+        mstmm.Model.from_dict(data)
+
+
+def _file(tmp_path, text: str):
+    path = tmp_path / "model.toml"
+    path.write_text(text)
+    return path
+
+
+def test_a_toml_file_nested_5000_deep_is_one_message(tmp_path):
+    path = _file(tmp_path, "title = " + "[" * 5000 + "]" * 5000 + "\n")
+    with pytest.raises(ModelError, match=r"model\.toml: arrays or tables are nested too deeply"):
+        read_model_file(path)
+
+
+def test_a_5000_digit_integer_in_a_file_is_one_message(tmp_path):
+    path = _file(tmp_path, "[bodies.b]\nmass = " + "1" * 5000 + "\n")
+    with pytest.raises(ModelError, match=r"model\.toml: cannot read a value \(Exceeds the limit"):
+        read_model_file(path)
+
+
+def test_a_binary_model_file_is_one_message(tmp_path):
+    path = tmp_path / "model.toml"
+    path.write_bytes(b"\xff\xfe\x00binary")
+    with pytest.raises(ModelError, match=r"model\.toml: not a UTF-8 text file"):
+        mstmm.load(path)
+
+
+def test_a_hostile_unit_string_in_a_file_names_file_and_key(tmp_path):
+    path = _file(tmp_path, '[bodies.b]\nmass = "10**10**10 kg"\ncentroid = [0, 0, 0]\n'
+                           'inertia = [1, 1, 1]\n[joints]\n')
+    with pytest.raises(ModelError, match=r"model\.toml: bodies\.b\.mass: cannot read"):
+        mstmm.load(path)
