@@ -74,7 +74,7 @@ def test_toml_files(tmp_path):
 
 @pytest.mark.parametrize("text, fragment", [
     ("freq,psd\n20,0.01\n", "header frequency_hz,g2_per_hz"),
-    ("frequency_hz,g2_per_hz\n20,0.01\n80,abc\n", "row 3"),
+    ("frequency_hz,g2_per_hz\n20,0.01\n80,abc\n", "line 3"),
     ("frequency_hz,g2_per_hz\n20,0.01\n10,0.04\n", "strictly increasing"),
     ("frequency_hz,g2_per_hz\n20,0.01\n80,0\n", "positive"),
     ("frequency_hz,g2_per_hz\n20,0.01\n", "at least 2 breakpoints"),
@@ -90,3 +90,77 @@ def test_bad_psd_files(tmp_path, text, fragment):
 def test_unknown_preset():
     with pytest.raises(ModelError, match="neither a PSD file nor a preset"):
         spectrum_from("gevs-qualificaton")
+
+
+# -- issue 10 items 16, 18: malformed, binary and rotational PSD files ----------------------
+
+@pytest.mark.parametrize("text, fragment", [
+    ("frequency_hz,g2_per_hz\n20,0.01,5\n80,0.04\n", r"line 2: expected two columns .* got 3"),
+    ("# comment\nfrequency_hz,g2_per_hz\n20,0.01\n80,abc\n", "line 4: expected two numbers"),
+    ("frequency_hz,g2_per_hz,extra\n20,0.01,1\n", "header frequency_hz,g2_per_hz"),
+    ("frequency_hz,g2_per_hz\n20,0.01\n80,nan\n", "positive"),
+    ("frequency_hz,g2_per_hz\n20,0.01\n80,1e999\n", "positive"),
+])
+def test_malformed_csv_files_name_the_line(tmp_path, text, fragment):
+    path = tmp_path / "bad.csv"
+    path.write_text(text)
+    with pytest.raises(ModelError, match=fragment) as info:
+        RandomSpectrum.read(path)
+    assert str(info.value).startswith(str(path))
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".toml"])
+def test_binary_psd_files_are_one_message(tmp_path, suffix):
+    path = tmp_path / f"bad{suffix}"
+    path.write_bytes(bytes(range(256)))
+    with pytest.raises(ModelError, match="not a UTF-8 text file") as info:
+        spectrum_from(str(path))
+    assert str(info.value).startswith(str(path))
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ("breakpoints = [[20, 0.01], [80]]\n", r"breakpoints\[1\]: expected a pair of numbers"),
+    ('breakpoints = [[20, 0.01], [80, "0.04"]]\n', r"breakpoints\[1\]: expected a pair"),
+    ('breakpoints = [[20, 0.01], ["x", 0.04]]\n', r"breakpoints\[1\]: expected a pair"),
+    ("breakpoints = 5\n", "breakpoints: expected a list of pairs"),
+    ("breakpoints = [[20, 0.01], [80, [0.04]]]\n", r"breakpoints\[1\]"),
+    ("start = [20]\nslopes = [[80, 3]]\n", r"start\[0\]: expected a pair"),
+    ("start = [20, 0.01]\nslopes = [[80, 3, 4]]\n", r"slopes\[0\]: expected a pair"),
+    ("breakpoints = [[20, 0.01], [80, 0.04]]\nscale_to_grms = -6.0\n",
+     "scale_to_grms: must be a positive, finite RMS, got -6.0"),
+    ("breakpoints = [[20, 0.01], [80, 0.04]]\nscale_to_grms = nan\n", "scale_to_grms: must be"),
+    ('breakpoints = [[20, 0.01], [80, 0.04]]\nscale_to_grms = "6"\n', "scale_to_grms: expected"),
+    ("breakpoints = [[20, 0.01], [80, 0.04]]\nscale_to_gmrs = 6\n", "unknown key 'scale_to_gmrs'"),
+    ("breakpoints = [[20, 0.01], [80, 0.04]]\nname = 5\n", "name: expected a string"),
+    ("breakpoints = " + "[" * 5000 + "]" * 5000 + "\n", "nested too deeply"),
+    ("breakpoints = [[20, " + "1" * 5000 + "]]\n", "cannot read a value"),
+])
+def test_malformed_toml_files_name_file_and_key(tmp_path, text, fragment):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    with pytest.raises(ModelError, match=fragment) as info:
+        spectrum_from(str(path))
+    assert str(info.value).startswith(str(path))
+
+
+def test_negative_scale_is_refused_in_code_too():
+    with pytest.raises(ModelError, match="positive"):
+        PRESETS["gevs-workmanship"].spectrum.scaled_to(-6.0)
+
+
+def test_a_rotational_spectrum_is_not_in_g():
+    spectrum = PRESETS["gevs-workmanship"].spectrum
+    assert (spectrum.rms_units, spectrum.level_units, spectrum.rms_label) == (
+        "g", "g^2/Hz", "Grms")
+    rotational = spectrum.for_excitation("base.ry")
+    assert (rotational.rms_units, rotational.level_units, rotational.rms_label) == (
+        "rad/s^2", "(rad/s^2)^2/Hz", "rad/s^2 RMS")
+    assert rotational.rms == spectrum.grms  # same levels, other units
+    assert not rotational.for_excitation("base.z").rotational
+    assert rotational.scaled_to(2.0).rotational
+
+
+@pytest.mark.parametrize("name", ["a\0b", "x" * 5000])
+def test_unusable_names_are_not_a_traceback(name):
+    with pytest.raises(ModelError, match="neither a PSD file nor a preset"):
+        spectrum_from(name)

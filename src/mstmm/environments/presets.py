@@ -42,11 +42,21 @@ PRESETS: dict[str, Preset] = {p.spectrum.name: p for p in (
 
 
 def spectrum_from(name_or_path: str) -> RandomSpectrum:
-    """A preset by name, or a PSD file (CSV or TOML) by path."""
+    """A preset by name, or a PSD file (CSV or TOML) by path.
+
+    Examples
+    --------
+    >>> round(spectrum_from("gevs-qualification").grms, 1)
+    14.1
+    """
     if name_or_path in PRESETS:
         return PRESETS[name_or_path].spectrum
     path = Path(name_or_path)
-    if not path.exists():
+    try:
+        exists = path.exists()
+    except (OSError, ValueError):  # e.g. an embedded NUL byte or a name too long
+        exists = False
+    if not exists:
         raise ModelError(f"{name_or_path!r} is neither a PSD file nor a preset; presets: "
                          f"{', '.join(PRESETS)}")
     return RandomSpectrum.read(path)

@@ -19,7 +19,10 @@ loses no digits near it.  A slope of s dB/octave gives P2 = P1·10^(s/10·log2 r
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
+import math
+import numbers
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,9 +35,12 @@ from ..errors import ModelError
 __all__ = ["RandomSpectrum"]
 
 
+_TOML_KEYS = {"breakpoints", "start", "slopes", "scale_to_grms", "name"}
+
+
 @dataclass(frozen=True)
 class RandomSpectrum:
-    """A one-sided acceleration PSD given by breakpoints, in g²/Hz.
+    """A one-sided acceleration PSD given by breakpoints, in g²/Hz ((rad/s²)²/Hz for a rotation).
 
     Attributes
     ----------
@@ -43,12 +49,17 @@ class RandomSpectrum:
     level : ndarray
         PSD at the breakpoints, g²/Hz (or (rad/s²)²/Hz when it drives a rotation), > 0.
     name : str
+    rotational : bool
+        True when the spectrum drives a rotational DOF: its levels are then
+        (rad/s²)²/Hz and its RMS is in rad/s², never "Grms".
 
     Examples
     --------
     >>> gevs = RandomSpectrum([20, 50, 800, 2000], [0.026, 0.16, 0.16, 0.026])
-    >>> round(gevs.grms, 1)
-    14.1
+    >>> round(gevs.grms, 1), gevs.rms_label
+    (14.1, 'Grms')
+    >>> gevs.for_excitation("base.rx").rms_label
+    'rad/s^2 RMS'
     >>> RandomSpectrum.from_slopes(20, 0.01, [(80, 3), (350, 0), (2000, -3)]).level.round(3).tolist()
     [0.01, 0.04, 0.04, 0.007]
     """
@@ -56,11 +67,16 @@ class RandomSpectrum:
     frequency_hz: np.ndarray
     level: np.ndarray
     name: str = ""
+    rotational: bool = False
 
     def __post_init__(self) -> None:
-        f = np.asarray(self.frequency_hz, dtype=float)
-        p = np.asarray(self.level, dtype=float)
         where = self.name or "PSD"
+        try:
+            f = np.asarray(self.frequency_hz, dtype=float)
+            p = np.asarray(self.level, dtype=float)
+        except (TypeError, ValueError):
+            raise ModelError("breakpoints must be numbers (frequency in Hz, level in "
+                             f"{self._level_units()}), one level per frequency", where) from None
         if f.ndim != 1 or f.shape != p.shape or len(f) < 2:
             raise ModelError("a PSD needs at least 2 breakpoints (frequency, level) of equal "
                              "count", where)
@@ -74,6 +90,7 @@ class RandomSpectrum:
         p.setflags(write=False)
         object.__setattr__(self, "frequency_hz", f)
         object.__setattr__(self, "level", p)
+        object.__setattr__(self, "rotational", bool(self.rotational))
 
     # -- construction ----------------------------------------------------------
 
@@ -93,11 +110,20 @@ class RandomSpectrum:
 
         TOML files hold ``breakpoints = [[f, P], ...]``, or ``start = [f, P]``
         with ``slopes = [[f_end, dB_per_octave], ...]``; either may add
-        ``scale_to_grms`` and ``name``.
+        ``scale_to_grms`` (> 0) and ``name``.
+
+        Raises
+        ------
+        ModelError
+            Naming the file (and the key or row) for an unreadable, binary or
+            malformed file.
         """
         path = Path(path)
         try:
             text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError as exc:
+            raise ModelError(f"not a UTF-8 text file (byte {exc.start}); a PSD file is CSV or "
+                             "TOML text", source=str(path)) from None
         except OSError as exc:
             raise ModelError(f"cannot read the PSD file ({exc.strerror or exc})",
                              source=str(path)) from None
@@ -110,39 +136,48 @@ class RandomSpectrum:
 
     @classmethod
     def _from_csv(cls, text: str, path: Path) -> "RandomSpectrum":
-        rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].startswith("#")]
-        if not rows or [c.strip() for c in rows[0]] != ["frequency_hz", "g2_per_hz"]:
-            raise ModelError("the first line must be the header frequency_hz,g2_per_hz", "line 1")
+        rows = [(i, r) for i, r in enumerate(csv.reader(io.StringIO(text)), 1)
+                if r and not r[0].lstrip().startswith("#")]
+        if not rows or [c.strip() for c in rows[0][1]] != ["frequency_hz", "g2_per_hz"]:
+            raise ModelError("the first line must be the header frequency_hz,g2_per_hz (two "
+                             "columns)", f"line {rows[0][0] if rows else 1}")
         values = []
-        for i, row in enumerate(rows[1:], 2):
+        for i, row in rows[1:]:
+            if len(row) != 2:
+                raise ModelError(f"expected two columns (frequency_hz, g2_per_hz), got "
+                                 f"{len(row)}: {','.join(row)[:60]!r}; remove the extra "
+                                 "columns", f"line {i}")
             try:
                 values.append([float(row[0]), float(row[1])])
-            except (ValueError, IndexError):
-                raise ModelError(f"expected two numbers, got {','.join(row)!r}",
-                                 f"row {i}") from None
+            except ValueError:
+                raise ModelError(f"expected two numbers, got {','.join(row)[:60]!r}",
+                                 f"line {i}") from None
         data = np.array(values).reshape(-1, 2)
         return cls(data[:, 0], data[:, 1], path.stem)
 
     @classmethod
     def _from_toml(cls, text: str, path: Path) -> "RandomSpectrum":
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise ModelError(f"TOML syntax error: {exc}") from None
-        name = str(data.get("name", path.stem))
+        from ..model.schema import load_toml_text
+        data = load_toml_text(text, "")
+        for key in data:
+            if key not in _TOML_KEYS:
+                raise ModelError(f"unknown key {key!r}; allowed keys: "
+                                 f"{', '.join(sorted(_TOML_KEYS))}", key)
+        name = data.get("name", path.stem)
+        if not isinstance(name, str):
+            raise ModelError(f"expected a string, got {type(name).__name__}", "name")
         if "breakpoints" in data:
-            points = np.asarray(data["breakpoints"], dtype=float)
-            if points.ndim != 2 or points.shape[1] != 2:
-                raise ModelError("expected [[frequency_hz, g2_per_hz], ...]", "breakpoints")
+            points = _pairs(data["breakpoints"], "breakpoints", "[frequency_hz, g2_per_hz]")
             spectrum = cls(points[:, 0], points[:, 1], name)
         elif "start" in data and "slopes" in data:
-            (f0, p0), slopes = data["start"], data["slopes"]
+            (f0, p0), = _pairs([data["start"]], "start", "[frequency_hz, g2_per_hz]")
+            slopes = _pairs(data["slopes"], "slopes", "[f_end_hz, dB_per_octave]")
             spectrum = cls.from_slopes(f0, p0, [tuple(s) for s in slopes], name)
         else:
             raise ModelError("give breakpoints = [[f, P], ...] or start = [f, P] with "
                              "slopes = [[f_end, dB_per_octave], ...]")
         if "scale_to_grms" in data:
-            spectrum = spectrum.scaled_to(float(data["scale_to_grms"]))
+            spectrum = spectrum.scaled_to(_positive(data["scale_to_grms"], "scale_to_grms"))
         return spectrum
 
     # -- properties ------------------------------------------------------------
@@ -186,11 +221,72 @@ class RandomSpectrum:
         out[inside] = np.exp(logs)
         return out
 
+    @property
+    def rms(self) -> float:
+        """Root mean square in :attr:`rms_units` (the same number as :attr:`grms`)."""
+        return self.grms
+
+    @property
+    def rms_units(self) -> str:
+        """``"g"``, or ``"rad/s^2"`` for a rotational spectrum."""
+        return "rad/s^2" if self.rotational else "g"
+
+    @property
+    def level_units(self) -> str:
+        """``"g^2/Hz"``, or ``"(rad/s^2)^2/Hz"`` for a rotational spectrum."""
+        return self._level_units()
+
+    def _level_units(self) -> str:
+        return "(rad/s^2)^2/Hz" if self.rotational else "g^2/Hz"
+
+    @property
+    def rms_label(self) -> str:
+        """How to print the RMS: ``"Grms"``, or ``"rad/s^2 RMS"`` for a rotation."""
+        return "rad/s^2 RMS" if self.rotational else "Grms"
+
+    def for_excitation(self, excite: str) -> "RandomSpectrum":
+        """The same levels, marked rotational when ``excite`` (``base.rx``) is a rotation."""
+        rotational = excite.rsplit(".", 1)[-1].startswith("r")
+        return dataclasses.replace(self, rotational=rotational)
+
     def scaled_to(self, grms: float) -> "RandomSpectrum":
-        """The same shape with levels scaled to the given overall Grms."""
-        return RandomSpectrum(self.frequency_hz, self.level * (grms / self.grms) ** 2, self.name)
+        """The same shape with levels scaled to the given overall RMS (> 0, in :attr:`rms_units`)."""
+        grms = _positive(grms, "scale_to_grms")
+        return dataclasses.replace(self, level=self.level * (grms / self.grms) ** 2)
 
     def to_csv_text(self) -> str:
+        """The breakpoints as a CSV file that :meth:`read` reads back."""
         lines = ["frequency_hz,g2_per_hz"]
         lines += [f"{f!r},{p!r}" for f, p in zip(self.frequency_hz.tolist(), self.level.tolist())]
         return "\n".join(lines) + "\n"
+
+
+def _pairs(value, key: str, form: str) -> np.ndarray:
+    """A TOML list of number pairs as an (n, 2) array; errors name the entry."""
+    if not isinstance(value, list) or not value:
+        raise ModelError(f"expected a list of pairs {form}, got {type(value).__name__}", key)
+    out = np.zeros((len(value), 2))
+    for i, pair in enumerate(value):
+        if (not isinstance(pair, list) or len(pair) != 2
+                or not all(isinstance(v, numbers.Real) and not isinstance(v, bool)
+                           for v in pair)):
+            raise ModelError(f"expected a pair of numbers {form}, got {pair!r}"[:120],
+                             f"{key}[{i}]")
+        try:
+            out[i] = [float(v) for v in pair]
+        except OverflowError:
+            raise ModelError("number out of range", f"{key}[{i}]") from None
+    return out
+
+
+def _positive(value, key: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ModelError(f"expected a positive number, got {type(value).__name__} {value!r}",
+                         key)
+    try:
+        value = float(value)
+    except OverflowError:
+        raise ModelError("number out of range", key) from None
+    if not (math.isfinite(value) and value > 0):
+        raise ModelError(f"must be a positive, finite RMS, got {value!r}", key)
+    return value
