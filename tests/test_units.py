@@ -148,3 +148,7 @@ def test_quantity_unit_refuses_unknown():
     ("N*m", "_N_m"), ("", "")])
 def test_unit_suffix(unit, suffix):
     assert unit_suffix(unit) == suffix
+
+
+def test_a_middle_dot_multiplies():
+    assert to_si("3 N·s/mm", "damping") == 3e3

@@ -64,7 +64,7 @@ _MAX_POWER = 9           # |n| in unit^n
 _MAX_DEPTH = 3           # nested parentheses in a unit expression
 _NUMBER = re.compile(r"\s*([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)")
 _TOKEN = re.compile(r"\s*(?:(?P<name>[^\W\d]\w*|°)|(?P<pow>\*\*|\^)|(?P<op>[*/])"
-                    r"|(?P<paren>[()])|(?P<int>-?\d+)|(?P<percent>%))")
+                    r"|(?P<paren>[()])|(?P<int>-?\d+)|(?P<percent>%)|(?P<dot>·))")
 
 
 @lru_cache(maxsize=1)
@@ -308,6 +308,8 @@ def _expression(tokens, g_means: str) -> str:
             value = "**"
         elif kind == "percent":
             value = "percent"
+        elif kind == "dot":
+            kind, value = "op", "*"
         starts = (kind in ("name", "percent") or (kind == "int" and not power)
                   or value == "(")
         if starts and operand_ended:

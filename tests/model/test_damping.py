@@ -143,3 +143,15 @@ def test_bad_damping_ratios(extra, fragment):
                                  "stiffness": [1e5] * 6, **extra}}}
     with pytest.raises(ModelError, match=r"joints\.mount\.damping_ratio.*" + fragment):
         mstmm.Model.from_dict(data)
+
+
+def test_scaling_a_joint_keeps_its_recorded_ratio_consistent():
+    from mstmm.model import scale_joint
+    spec = mstmm.Model.from_dict(_chain_data("lower")).spec
+    scaled = scale_joint(spec, "lower", stiffness=4.0, damping=3.0)
+    mount, before = scaled.joints[0].mounts[0], spec.joints[0].mounts[0]
+    assert_allclose(mount.damping_ratio, 0.04 * 3.0 / 2.0, rtol=1e-15)
+    # The recorded ratio is still c / (2 sqrt(k m_eff)) with the same carried load.
+    assert_allclose(mount.damping / (2 * np.sqrt(mount.stiffness)),
+                    mount.damping_ratio * before.damping / (2 * 0.04 * np.sqrt(before.stiffness)),
+                    rtol=1e-14)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
+
 from ..errors import ModelError
 from .spec import ModelSpec
 
@@ -32,8 +34,12 @@ def scale_joint(spec: ModelSpec, joint: str, stiffness: float = 1.0,
         table = mount.stiffness_table
         if table is not None:
             table = dataclasses.replace(table, values=table.values * stiffness)
+        ratio = mount.damping_ratio
+        if ratio is not None:  # c = 2ζ sqrt(k m): ζ scales as c / sqrt(k)
+            ratio = ratio * (damping / np.sqrt(stiffness))
         return dataclasses.replace(mount, stiffness=mount.stiffness * stiffness,
-                                   damping=mount.damping * damping, stiffness_table=table)
+                                   damping=mount.damping * damping, stiffness_table=table,
+                                   damping_ratio=ratio)
     joints = tuple(dataclasses.replace(j, mounts=tuple(scaled(m) for m in j.mounts))
                    if j.name == joint else j for j in spec.joints)
     return dataclasses.replace(spec, joints=joints)
