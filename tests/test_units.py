@@ -120,7 +120,8 @@ def test_parse_quantity_refuses(text, fragment):
 
 
 def test_parse_quantity_refuses_a_g_that_is_both_mass_and_acceleration():
-    with pytest.raises(ModelError, match=r"'5 g' is ambiguous here, a mass \(g read as gram\) or an acceleration "):
+    with pytest.raises(ModelError, match=r"'5 g' is ambiguous here, a mass \(g read as gram\) "
+                                         r"or an acceleration "):
         parse_quantity("5 g", ("mass", "acceleration"), "--x")
 
 

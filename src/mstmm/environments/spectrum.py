@@ -23,7 +23,6 @@ import dataclasses
 import io
 import math
 import numbers
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
@@ -250,7 +249,7 @@ class RandomSpectrum:
         return dataclasses.replace(self, rotational=rotational)
 
     def scaled_to(self, grms: float) -> "RandomSpectrum":
-        """The same shape with levels scaled to the given overall RMS (> 0, in :attr:`rms_units`)."""
+        """The same shape with levels scaled to an overall RMS (> 0, in :attr:`rms_units`)."""
         grms = _positive(grms, "scale_to_grms")
         return dataclasses.replace(self, level=self.level * (grms / self.grms) ** 2)
 
