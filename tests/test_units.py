@@ -27,6 +27,8 @@ def test_booleans_are_not_numbers():
 
 import time  # noqa: E402
 
+import numpy as np  # noqa: E402
+
 import mstmm  # noqa: E402
 from mstmm.units import (  # noqa: E402
     G_RULE, MAX_MAGNITUDE, STANDARD_GRAVITY, parse_quantity, quantity_unit, unit_suffix)
@@ -153,3 +155,25 @@ def test_unit_suffix(unit, suffix):
 
 def test_a_middle_dot_multiplies():
     assert to_si("3 N·s/mm", "damping") == 3e3
+
+
+@pytest.mark.parametrize("text, si, dimension", [
+    ("0.01 rad", 0.01, "angle"), ("0.5 deg", 0.5 * np.pi / 180, "angle"),
+    ("50 rad/s^2", 50.0, "angular_acceleration"), ("2 mrad", 2e-3, "angle")])
+def test_rotational_amplitudes(text, si, dimension):
+    value, matched = parse_quantity(text, ("angle", "angular_acceleration"), "--amplitude")
+    assert (matched, value) == (dimension, pytest.approx(si, rel=1e-15))
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ("5 g", "has dimension"), ("0.2 mm", "has dimension"), ("5 %", "is not an angle")])
+def test_translational_amplitudes_on_a_rotation_are_refused(text, fragment):
+    with pytest.raises(ModelError, match=fragment):
+        parse_quantity(text, ("angle", "angular_acceleration"), "--amplitude")
+
+
+@pytest.mark.parametrize("text", ["6.283 rad/s", "60 rpm", "1 cycle/s"])
+def test_an_angular_frequency_is_not_a_frequency_in_hz(text):
+    with pytest.raises(ModelError, match="is an angular frequency; give a frequency in Hz"):
+        to_si(text, "frequency", "tables.frequency_hz[0]")
+    assert to_si("1.5 kHz", "frequency") == 1500.0

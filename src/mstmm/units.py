@@ -44,7 +44,8 @@ G_RULE = ("a lone 'g' is the gram where a mass (or a unit containing a mass, suc
 
 # Dimension name -> (pint dimensionality expression, example for messages).
 # Radians are dimensionless in pint, so rotational quantities are checked
-# as their SI equivalents (N*m/rad == N*m).
+# as their SI equivalents (N*m/rad == N*m); an "angle" must name an angle unit
+# (rad, deg, mrad, ...) and a "frequency" must not (see _fits).
 DIMENSIONS: dict[str, tuple[str, str]] = {
     "mass": ("[mass]", "12 kg"),
     "length": ("[length]", "25 mm"),
@@ -56,6 +57,8 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "frequency": ("1 / [time]", "200 Hz"),
     "time": ("[time]", "20 ms"),
     "acceleration": ("[length] / [time] ** 2", "5 g"),
+    "angle": ("[]", "0.01 rad"),
+    "angular_acceleration": ("1 / [time] ** 2", "50 rad/s^2"),
     "dimensionless": ("[]", "0.1"),
 }
 
@@ -320,12 +323,29 @@ def _expression(tokens, g_means: str) -> str:
 
 
 @lru_cache(maxsize=4096)
-def _unit(expression: str) -> tuple[float, str]:
-    """SI factor and dimensionality string of a unit expression (pint on units only)."""
+def _unit(expression: str) -> tuple[float, str, float]:
+    """SI factor, dimensionality string and power of radian of a unit expression (pint sees
+    the units only)."""
     ureg = unit_registry()
     unit = ureg.parse_units(expression)
-    quantity = ureg.Quantity(1.0, unit)
-    return float(quantity.to_base_units().magnitude), str(quantity.dimensionality)
+    base = ureg.Quantity(1.0, unit).to_base_units()
+    radians = float(dict(base.unit_items()).get("radian", 0))
+    return float(base.magnitude), str(base.dimensionality), radians
+
+
+def _fits(dimension: str, dimensionality: str, radians: float) -> bool:
+    """Whether a unit of this dimensionality (and power of radian) is a ``dimension``.
+
+    Radians are dimensionless, so an angle must name an angle unit, and a frequency (Hz)
+    must not: ``rad/s`` or ``rpm`` as a frequency would be off by 2π.
+    """
+    if dimensionality != _target(dimension):
+        return False
+    if dimension == "angle":
+        return radians == 1
+    if dimension == "frequency":
+        return radians == 0
+    return True
 
 
 @lru_cache(maxsize=64)
@@ -336,7 +356,7 @@ def _target(dimension: str) -> str:
 def _match(text: str, tokens, dimensions: tuple[str, ...], path: str) -> dict[str, float]:
     """The one dimension of ``dimensions`` that ``tokens`` has, with its SI factor."""
     has_g = ("name", "g") in tokens
-    readings: dict[str, tuple[float, str]] = {}
+    readings: dict[str, tuple[float, str, float]] = {}
     for meaning in ("gram", "g0") if has_g else ("gram",):
         try:
             readings[meaning] = _unit(_expression(tokens, meaning))
@@ -344,12 +364,19 @@ def _match(text: str, tokens, dimensions: tuple[str, ...], path: str) -> dict[st
             example = DIMENSIONS[dimensions[0]][1]
             raise ModelError(f"cannot read {text!r} as a quantity ({exc}); write it like "
                              f"{example!r}", path) from None
-    matches = {d: (m, f) for d in dimensions for m, (f, dim) in readings.items()
-               if dim == _target(d)}
+    matches = {d: (m, f) for d in dimensions for m, (f, dim, rad) in readings.items()
+               if _fits(d, dim, rad)}
     if len(matches) == 1:
         (dimension, (_, factor)), = matches.items()
         return {dimension: factor}
     wanted = " or ".join(d.replace("_", " ") for d in dimensions)
+    if "frequency" in dimensions and any(
+            dim == _target("frequency") and rad for _, dim, rad in readings.values()):
+        raise ModelError(f"{text!r} is an angular frequency; give a frequency in Hz "
+                         "(divide rad/s by 2π), e.g. '200 Hz'", path)
+    if "angle" in dimensions and any(dim == "dimensionless" for _, dim, _ in readings.values()):
+        raise ModelError(f"{text!r} is not an angle; write an angle unit such as '0.01 rad' "
+                         "or '0.5 deg'", path)
     if len(matches) > 1:
         kinds = " or ".join(f"{'an' if d[0] in 'aeiou' else 'a'} {d.replace('_', ' ')} "
                             f"(g read as {m})" for d, (m, _) in matches.items())
