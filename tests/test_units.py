@@ -177,3 +177,10 @@ def test_an_angular_frequency_is_not_a_frequency_in_hz(text):
     with pytest.raises(ModelError, match="is an angular frequency; give a frequency in Hz"):
         to_si(text, "frequency", "tables.frequency_hz[0]")
     assert to_si("1.5 kHz", "frequency") == 1500.0
+
+
+@pytest.mark.parametrize("text", ["2 kg*", "2 *kg", "2 kg**", "2 kg//m", "2 (kg*)", "2 ()",
+                                  "2 kg^", "2 ((kg)", "2 kg)("])
+def test_malformed_unit_expressions_are_model_errors(text):
+    with pytest.raises(ModelError, match=r"bodies\.b\.mass: cannot read"):
+        to_si(text, "mass", "bodies.b.mass")

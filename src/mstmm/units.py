@@ -291,7 +291,14 @@ def _check_unit_grammar(text: str, tokens, path: str, hint: str) -> None:
         elif kind == "pow" and (i + 1 == len(tokens) or tokens[i + 1][0] != "int"):
             raise ModelError(f"cannot read {text!r}: '^' must be followed by an integer power; "
                              f"{hint}", path)
+        elif kind in ("op", "dot") and (previous in (None, "op", "dot", "pow") or
+                                        tokens[i - 1][1] == "(" or i + 1 == len(tokens)):
+            raise ModelError(f"cannot read {text!r}: {value!r} needs a unit on each side; "
+                             f"{hint}", path)
         elif kind == "paren":
+            if value == ")" and (previous in ("op", "dot", "pow") or tokens[i - 1][1] == "("):
+                raise ModelError(f"cannot read {text!r}: empty or unfinished parentheses; "
+                                 f"{hint}", path)
             depth += 1 if value == "(" else -1
             if depth < 0 or depth > _MAX_DEPTH:
                 raise ModelError(f"cannot read {text!r}: unbalanced or too deeply nested "
@@ -360,7 +367,8 @@ def _match(text: str, tokens, dimensions: tuple[str, ...], path: str) -> dict[st
     for meaning in ("gram", "g0") if has_g else ("gram",):
         try:
             readings[meaning] = _unit(_expression(tokens, meaning))
-        except (pint.PintError, ValueError, TypeError, SyntaxError, AttributeError) as exc:
+        except (pint.PintError, ValueError, TypeError, SyntaxError, AttributeError,
+                AssertionError) as exc:  # pint asserts on some malformed expressions
             example = DIMENSIONS[dimensions[0]][1]
             raise ModelError(f"cannot read {text!r} as a quantity ({exc}); write it like "
                              f"{example!r}", path) from None
