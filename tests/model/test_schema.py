@@ -105,3 +105,43 @@ def test_a_hostile_unit_string_in_a_file_names_file_and_key(tmp_path):
                            'inertia = [1, 1, 1]\n[joints]\n')
     with pytest.raises(ModelError, match=r"model\.toml: bodies\.b\.mass: cannot read"):
         mstmm.load(path)
+
+
+_HOSTILE = [None, True, 0, -1, 1e308, float("nan"), float("inf"), 10**400, "", "abc", "5 g",
+            "10**10**10 kg", "1e999 kg", [], [1], [1, 2], [[1]], {}, {"a": 1}, "2 kg*", "(",
+            "3 m^99", "nan kg", {"frequency_hz": [1, 2], "values": [[1, 2, 3], [4, 5]]},
+            {"frequency_hz": ["a"], "values": [[1, 1, 1]]}, [[1, 2, 3]] * 3, "0.03",
+            ["1 mm"] * 3, 1e-300, "x" * 200, [float("nan")] * 3, [1e300] * 6,
+            {"frequency_hz": [1, 10], "values": [[1, 0, 1], [1, 1, 1]]}]
+
+
+def _paths(node, prefix=()):
+    items = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(
+        node, list) else ()
+    for key, value in items:
+        yield prefix + (key,)
+        yield from _paths(value, prefix + (key,))
+
+
+def test_mutated_example_models_raise_only_model_errors():
+    import copy
+    import random
+    import tomllib
+    base = tomllib.loads(mstmm.example_path().read_text())
+    paths = list(_paths(base))
+    rng = random.Random(1)
+    for _ in range(400):
+        data = copy.deepcopy(base)
+        path = rng.choice(paths)
+        node = data
+        for key in path[:-1]:
+            node = node[key]
+        if isinstance(node[path[-1]], dict) and rng.random() < 0.3:
+            node[path[-1]][rng.choice(["damping_ratio", "travel", "damping", "bogus"])] = \
+                copy.deepcopy(rng.choice(_HOSTILE))
+        else:
+            node[path[-1]] = copy.deepcopy(rng.choice(_HOSTILE))
+        try:
+            mstmm.Model.from_dict(data)  # model checks and the topology
+        except ModelError:
+            pass
