@@ -17,11 +17,14 @@ and its damping is c_id = 2 ζ_id √(k_id m_id) = 2 ζ_id k_id √(M_d / Σ_j k
 Notes
 -----
 With one ratio ζ on every mount, Σ_i c_id = 2 ζ √(M_d Σ_j k_jd): the joint as a
-whole is ζ of critical for its carried load along d, and c ∝ k within the
-group, so a body on its joints alone (the carried set reaches the base only
-through them) has modal damping exactly ζ in every mode that is a pure motion
-along or about one axis.  Coupled modes and modes of deeper trees get damping
-near, not equal to, ζ.  The stiffness used is ``Mount.stiffness`` (the first row
+whole is ζ of critical for its carried load along (or about) d, and c ∝ k within
+the group.  So a body carried by one 6-value spring at its centroid, principal
+axes along x, y, z, has modal damping exactly ζ in all six modes, and a body on
+an isolator group has exactly ζ in each translation mode that is uncoupled.
+Rocking modes of a group of 3-value mounts are damped by the same translational
+dampers: with isotropic mounts C = 2ζ√(M/Σk) K, so a mode at ω has ζ ω/ω_t
+(ω_t = √(Σk/M)).  Coupled modes and modes of deeper trees get damping near,
+not equal to, ζ.  The stiffness used is ``Mount.stiffness`` (the first row
 of a stiffness table).  A carried set that reaches the base by another path as
 well (two joints to the base from different bodies of one tree) has no single
 load share: such a joint must give ``damping`` in N*s/m instead.
