@@ -145,3 +145,10 @@ def test_mutated_example_models_raise_only_model_errors():
             mstmm.Model.from_dict(data)  # model checks and the topology
         except ModelError:
             pass
+
+
+def test_nan_inertia_is_named_as_not_finite_rather_than_not_positive_definite():
+    data = _data()
+    data["bodies"]["imu"]["inertia"] = [float("nan"), 1e-3, 1e-3]
+    with pytest.raises(ModelError, match=r"bodies\.imu\.inertia\[0\]: nan is not a finite"):
+        mstmm.Model.from_dict(data)
