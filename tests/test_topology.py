@@ -88,10 +88,13 @@ def test_a_20000_body_chain_is_oriented_in_linear_time(monkeypatch):
     spec = parse_model(_chain(20000))
     # Time the topology work only: the hinge elements' 6x6 algebra is not topology.
     monkeypatch.setattr(topology, "hinge_element", lambda joints: joints[0].name)
-    start = time.perf_counter()
-    (tree,) = build_forest(spec)
-    depth = tree.depth
-    elapsed = time.perf_counter() - start
+    elapsed = []
+    for _ in range(3):  # the best of three, as the machine may be shared
+        start = time.perf_counter()
+        (tree,) = build_forest(spec)
+        depth = tree.depth
+        elapsed.append(time.perf_counter() - start)
     assert (tree.root, depth) == ("b10000", 10000)
-    # Measured about 0.15 s; the old per-body eccentricity search took minutes here.
-    assert elapsed < 1.0
+    # Measured 0.4-0.7 s on a loaded 2-core machine; the old search from every body (N^2 =
+    # 4e8 steps) takes minutes here.
+    assert min(elapsed) < 1.0
