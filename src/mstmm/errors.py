@@ -7,8 +7,8 @@ and each message names where the problem is, what is wrong and how to fix it.
 
 from __future__ import annotations
 
-__all__ = ["DesignBatchError", "FrequencyError", "MstmmError", "ModelError", "ResultsError",
-           "SelectionError", "SolverError", "TimeError"]
+__all__ = ["DesignBatchError", "FrequencyError", "MstmmError", "ModelError", "OutputError",
+           "ResultsError", "SelectionError", "SolverError", "TimeError"]
 
 
 class MstmmError(Exception):
@@ -68,3 +68,7 @@ class TimeError(MstmmError, ValueError):
 
 class ResultsError(MstmmError, RuntimeError):
     """A results file cannot be read, written or resumed."""
+
+
+class OutputError(MstmmError, OSError):
+    """An output file cannot be written (the message names the user's path)."""

@@ -23,13 +23,9 @@ from typing import Any
 
 import numpy as np
 
-from .errors import MstmmError
+from .errors import OutputError
 
 __all__ = ["OutputError", "atomic_write_bytes", "atomic_write_text", "json_dumps", "write_csv"]
-
-
-class OutputError(MstmmError, OSError):
-    """An output file cannot be written (the message names the user's path)."""
 
 
 def atomic_write_bytes(path: str | Path, data: bytes) -> None:

@@ -210,6 +210,8 @@ def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int
                 factor = np.divide(array, old, out=np.ones(6), where=old != 0)
                 update["stiffness_table"] = dataclasses.replace(table,
                                                                 values=table.values * factor)
+        if mounts[m].damping_ratio is not None and {"damping", "stiffness"} & set(update):
+            update["damping_ratio"] = None  # the file's ratio no longer describes this mount
         mounts[m] = dataclasses.replace(mounts[m], **update)
         reference = np.mean([mount.at for mount in mounts], axis=0)
         joints[j] = dataclasses.replace(joints[j], mounts=tuple(mounts), reference=reference)
