@@ -170,6 +170,7 @@ def _base_plate(base_points: np.ndarray, cloud: np.ndarray, size: float):
     if normal @ (centre - anchor) < 0:
         normal = -normal
     normal = np.where(np.abs(normal) < 1e-12, 0.0, normal)
+    normal = normal / np.linalg.norm(normal)
     height = min(base_points @ normal) if len(base_points) else float(cloud.min(axis=0) @ normal)
     # An in-plane basis and the footprint of everything, projected on the plate.
     u = np.cross(normal, np.eye(3)[int(np.argmin(np.abs(normal)))])
