@@ -75,6 +75,12 @@ def test_example_agrees_with_eigh_assembled_here(example, method):
     assert_allclose(tables.effective_mass_fraction, [r["fraction"] for r in reference],
                     rtol=0, atol=1e-9)
     assert_allclose(tables.rayleigh_ratio, 1.0, rtol=1e-9)
+    # Isolator groups: the platform's 4 mounts, then the foundation's 4.
+    strain = np.array([r["strain"] for r in reference])
+    assert tables.joints[3:] == ("joints.platform_isolators", "joints.foundation_isolators")
+    assert_allclose(tables.strain_energy_by_joint,
+                    np.c_[strain[:, :3], strain[:, 3:7].sum(axis=1), strain[:, 7:].sum(axis=1)],
+                    rtol=0, atol=1e-9)
 
 
 def test_shares_sum_to_one_and_effective_masses_to_the_rigid_body(example):
@@ -194,6 +200,7 @@ def test_outputs(tmp_path, example):
     assert set(first["effective_mass_fraction"]) == {"x", "y", "z", "rx", "ry", "rz"}
     assert set(first["kinetic_energy_share"]) == set(example.spec.bodies)
     assert "joints.platform_isolators.mounts[3]" in first["strain_energy_share"]
+    assert sum(first["strain_energy_share_by_joint"].values()) == pytest.approx(1, abs=1e-12)
     assert first["dominant"] == tables.dominant[0] and "." in first["dominant"]
     assert first["frequency_hz"] == tables.frequencies_hz[0]
     tables.to_csv(tmp_path / "modes.csv")
@@ -201,6 +208,9 @@ def test_outputs(tmp_path, example):
     header = lines[0].split(",")
     assert header[:2] == ["mode [1]", "frequency [Hz]"]
     assert "effective_mass.rz [kg*m^2]" in header and "effective_mass.y [kg]" in header
+    assert "strain_energy_share.joints.platform_isolators [1]" in header
+    assert header.count("strain_energy_share.joints.gyro_x_hinge [1]") == 1
+    assert len(set(header)) == len(header)
     assert len(lines) == 1 + len(tables.frequencies_hz)
     row = dict(zip(header, map(float, lines[1].split(","))))
     assert row["frequency [Hz]"] == tables.frequencies_hz[0]  # repr round-trips

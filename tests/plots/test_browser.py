@@ -31,7 +31,10 @@ ERROR_HOOK = """<script>
   window.addEventListener('error', function (e) { note(e.message); });
   window.addEventListener('unhandledrejection', function (e) { note('rejection: ' + e.reason); });
   var original = console.error;
-  console.error = function () { note(Array.prototype.join.call(arguments, ' ')); original.apply(console, arguments); };
+  console.error = function () {
+    note(Array.prototype.join.call(arguments, ' '));
+    original.apply(console, arguments);
+  };
 })();
 </script>"""
 

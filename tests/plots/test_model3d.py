@@ -162,3 +162,14 @@ def test_large_models_are_drawn_in_metres():
     geometry = model_geometry(model.spec)
     assert display_unit(geometry) == ("m", 1.0)
     assert model_figure(model.spec).layout.scene.xaxis.title.text == "x [m]"
+
+
+def test_a_single_spring_below_the_body_puts_the_plate_under_it():
+    model = mstmm.Model.from_dict({
+        "bodies": {"mass": {"mass": 1.0, "centroid": [0, 0, 0.2], "inertia": [1e-3] * 3}},
+        "joints": {"spring": {"connects": ["base", "mass"], "at": [0, 0, 0],
+                              "stiffness": [1e4] * 6}}})
+    geometry = model_geometry(model.spec)
+    assert_allclose(geometry.normal, [0, 0, 1])
+    assert_allclose(geometry.plate[:, 2], 0.0, atol=1e-15)
+    assert model_figure(model.spec).layout.scene.camera.up.z == 1

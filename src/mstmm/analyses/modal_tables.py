@@ -76,7 +76,9 @@ def modal_tables(spec: ModelSpec, modes: ModeShapes) -> ModalTables:
     d is Γ_kd².  For a complete set, Σ_k φ_k φ_kᵀ = M⁻¹, so
     Σ_k Γ_kᵀ Γ_k = Rᵀ M R: the total mass for translations and the inertia
     about the origin for rotations; each fraction Γ_kd² / (Rᵀ M R)_dd sums
-    to 1 over all 6n modes.
+    to 1 over all 6n modes.  With frequency-dependent (tabulated) mounts the
+    modes solve K(ω)φ = ω²Mφ with a different K for each mode, are not
+    M-orthogonal, and the sums are close to, not exactly, 1.
 
     Examples
     --------

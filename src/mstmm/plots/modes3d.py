@@ -93,9 +93,9 @@ def _positions(geometry: Geometry, motion: np.ndarray):
 
 
 def _texts(geometry: Geometry, tables: ModalTables, k: int) -> tuple[list, list, str]:
-    unit, factor = display_unit(geometry)
     f = tables.frequencies_hz[k]
-    head = f"mode {k + 1}: {f:.4g} Hz"
+    head = (f"mode {k + 1}: {f:.4g} Hz, dominant {tables.dominant[k]} "
+            f"({100 * tables.decoupling[k]:.0f}%)")
     body = []
     for b, name in enumerate(geometry.bodies):
         share = tables.kinetic_energy[k, b]
@@ -162,7 +162,7 @@ def modes_figure(spec: ModelSpec, modes: ModeShapes, tables: ModalTables | None 
     if phases < 2 or phases % 2:
         raise SelectionError(f"phases: expected an even number >= 2, got {phases}")
     geometry = model_geometry(spec)
-    unit, factor = display_unit(geometry)
+    _, factor = display_unit(geometry)
     motion, scales = _motions(geometry, modes, phases)
     corners, springs, points = _positions(geometry, motion)
     unique = motion.shape[1]

@@ -26,7 +26,8 @@ class ModalTables:
     """Where each undamped mode keeps its energy, and how much mass a base input excites.
 
     Shapes are the centroid motions of the bodies in global axes, mass
-    normalised (φᵀ M φ = 1) with the largest entry positive; every quantity
+    normalised (φᵀ M φ = 1) with the largest entry positive (the sign rule
+    of ``mstmm.api._normalise_sign`` and of the MSTMM inverse iteration); every quantity
     below is quadratic in φ, so neither the normalisation nor the sign
     changes it (except the sign of ``participation``).
 
@@ -79,6 +80,19 @@ class ModalTables:
         return self.strain_energy.sum(axis=2)
 
     @property
+    def joints(self) -> tuple[str, ...]:
+        """``joints.J`` of every joint, in model order."""
+        return tuple(dict.fromkeys(e.split(".mounts[")[0] for e in self.elements))
+
+    @property
+    def strain_energy_by_joint(self) -> np.ndarray:
+        """(nmodes, njoints) strain-energy share of each joint, its mounts summed."""
+        owner = np.array([self.joints.index(e.split(".mounts[")[0]) for e in self.elements])
+        out = np.zeros((len(self.frequencies_hz), len(self.joints)))
+        np.add.at(out.T, owner, self.strain_energy_by_element.T)
+        return out
+
+    @property
     def effective_mass(self) -> np.ndarray:
         """(nmodes, 6) modal effective mass Γ_d² (kg, rotations kg m²)."""
         return self.participation**2
@@ -124,7 +138,7 @@ class ModalTables:
         fraction, cumulative = self.effective_mass_fraction, \
             self.cumulative_effective_mass_fraction
         by_body, by_direction = self.kinetic_energy_by_body, self.kinetic_energy_by_direction
-        strain = self.strain_energy_by_element
+        strain, by_joint = self.strain_energy_by_element, self.strain_energy_by_joint
         modes = []
         for k, f in enumerate(self.frequencies_hz):
             modes.append({
@@ -138,6 +152,7 @@ class ModalTables:
                 "kinetic_energy_share": dict(zip(self.bodies, by_body[k].tolist())),
                 "kinetic_energy_share_by_direction": dict(zip(DOFS, by_direction[k].tolist())),
                 "strain_energy_share": dict(zip(self.elements, strain[k].tolist())),
+                "strain_energy_share_by_joint": dict(zip(self.joints, by_joint[k].tolist())),
             })
         return {"shapes_refer_to": "body centroids, global axes; mass-normalised "
                                    "(phi^T M phi = 1), largest entry positive",
@@ -165,13 +180,16 @@ class ModalTables:
         header += [f"kinetic_energy_share.{d} [1]" for d in DOFS]
         header += [f"kinetic_energy_share.{b}.{d} [1]" for b in self.bodies for d in DOFS]
         header += [f"strain_energy_share.{e} [1]" for e in self.elements]
+        header += [f"strain_energy_share.{j} [1]" for j in self.joints
+                   if f"{j}" not in self.elements]
         n = len(self.frequencies_hz)
         columns = [np.arange(1, n + 1), self.frequencies_hz, self.decoupling,
                    self.direction_decoupling,
                    self.effective_mass_fraction, self.cumulative_effective_mass_fraction,
                    self.effective_mass, self.kinetic_energy_by_body,
                    self.kinetic_energy_by_direction, self.kinetic_energy.reshape(n, -1),
-                   self.strain_energy_by_element]
+                   self.strain_energy_by_element,
+                   self.strain_energy_by_joint[:, [j not in self.elements for j in self.joints]]]
         write_csv(path, header, [np.reshape(c, (n, -1)) for c in columns])
 
     def to_table(self, kind: str = "summary", top: int = 3
@@ -186,7 +204,8 @@ class ModalTables:
             largest body and mount energy shares; ``effective_mass``: the
             fraction per base direction with its cumulative sum in
             parentheses; ``kinetic_energy``: the share per body and per
-            direction; ``strain_energy``: the share per mount.
+            direction; ``strain_energy``: the share per mount, then per
+            isolator group (its mounts summed).
         top : int
             Entries listed per mode in the summary.
         """
@@ -218,8 +237,11 @@ class ModalTables:
             return head + [f"{name} [%]" for name in (*self.bodies, *DOFS)], \
                 [lead[k] + list(values[k]) for k in range(n)]
         if kind == "strain_energy":
-            values = percent(self.strain_energy_by_element)
-            return head + [f"{e} [%]" for e in self.elements], \
+            groups = [j not in self.elements for j in self.joints]
+            values = percent(np.hstack([self.strain_energy_by_element,
+                                        self.strain_energy_by_joint[:, groups]]))
+            names = [*self.elements, *(j for j, g in zip(self.joints, groups) if g)]
+            return head + [f"{e} [%]" for e in names], \
                 [lead[k] + list(values[k]) for k in range(n)]
         raise SelectionError(f"to_table: unknown kind {kind!r}; use one of summary, "
                              "effective_mass, kinetic_energy, strain_energy")
