@@ -26,7 +26,8 @@ from ..model.spec import ModelSpec
 from ._geometry import (BOX_EDGES, BOX_FACES, BOX_TRIANGLES, Geometry, display_unit,
                         model_geometry, mount_ends, stiffness_text)
 
-__all__ = ["model_axes", "model_figure", "model_png", "model_static_figure", "write_model_html"]
+__all__ = ["model_axes", "model_figure", "model_html", "model_png", "model_static_figure",
+           "write_model_html"]
 
 #: Colours of the bodies, cycled (matplotlib's tab10, which plotly also knows).
 COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
@@ -136,7 +137,7 @@ def _mount_text(mount, unit: str, factor: float) -> str:
             f"at [{at}] {unit}<br>{stiffness_text(mount.stiffness)}")
 
 
-def scene_layout(geometry: Geometry, title: str, eye_distance: float = 1.9) -> dict:
+def scene_layout(geometry: Geometry, title: str, eye_distance: float = 2.3) -> dict:
     """Layout: equal axes with units, the base normal up, legend clear of the drawing."""
     unit, _ = display_unit(geometry)
     up = dict(zip("xyz", geometry.normal.tolist()))
@@ -151,7 +152,7 @@ def scene_layout(geometry: Geometry, title: str, eye_distance: float = 1.9) -> d
                       "camera": {"up": up, "eye": dict(zip("xyz", eye.tolist()))}},
             "legend": {"x": 0.0, "y": 0.0, "xanchor": "left", "yanchor": "bottom",
                        "bgcolor": "rgba(255,255,255,0.7)"},
-            "margin": {"l": 0, "r": 0, "t": 60, "b": 0}, "height": 720}
+            "margin": {"l": 0, "r": 0, "t": 60, "b": 0}}
 
 
 def model_figure(spec: ModelSpec):
@@ -178,6 +179,18 @@ def model_figure(spec: ModelSpec):
     return go.Figure(scene_traces(geometry), layout=scene_layout(geometry, title))
 
 
+def model_html(spec: ModelSpec, *, full_html: bool = True,
+               include_plotlyjs: bool | str = True) -> str:
+    """HTML of :func:`model_figure`: a page filling the window, or a 720 px ``<div>``.
+
+    ``include_plotlyjs=False`` leaves plotly.js out, for a page that embeds
+    it once for several figures.
+    """
+    return model_figure(spec).to_html(include_plotlyjs=include_plotlyjs, full_html=full_html,
+                                      default_height="100%" if full_html else "720px",
+                                      config={"displaylogo": False})
+
+
 def write_model_html(spec: ModelSpec, path: str | Path) -> Path:
     """Write :func:`model_figure` as one standalone HTML file (plotly.js embedded, offline).
 
@@ -189,9 +202,7 @@ def write_model_html(spec: ModelSpec, path: str | Path) -> Path:
     >>> out.read_text().count("<script") >= 1
     True
     """
-    html = model_figure(spec).to_html(include_plotlyjs=True, full_html=True,
-                                      config={"displaylogo": False})
-    atomic_write_text(path, html)
+    atomic_write_text(path, model_html(spec))
     return Path(path)
 
 

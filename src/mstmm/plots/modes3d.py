@@ -193,7 +193,7 @@ def modes_figure(spec: ModelSpec, modes: ModeShapes, tables: ModalTables | None 
     traces.append(go.Scatter3d(x=edges[:, 0], y=edges[:, 1], z=edges[:, 2], mode="lines",
                                line={"color": "#aaaaaa", "width": 1.5}, hoverinfo="skip",
                                name="undeformed"))
-    layout = scene_layout(geometry, title, eye_distance=2.3)
+    layout = scene_layout(geometry, title)
     layout["title"]["y"] = 0.97
     layout["scene"]["domain"] = {"y": [0.12, 1.0]}
     layout["meta"] = {"mode_frames": mode_frames, "scales": scales.tolist()}
@@ -209,7 +209,6 @@ def modes_figure(spec: ModelSpec, modes: ModeShapes, tables: ModalTables | None 
     layout["legend"] = {"x": 0.0, "y": 0.98, "xanchor": "left", "yanchor": "top",
                         "bgcolor": "rgba(255,255,255,0.7)"}
     layout["margin"] = {"l": 0, "r": 0, "t": 80, "b": 0}
-    layout["height"] = 780
     return go.Figure(traces, layout=layout, frames=frames)
 
 
@@ -223,7 +222,8 @@ def _frame_traces(geometry, corners, springs, points):
 def modes_html(spec: ModelSpec, modes: ModeShapes, tables: ModalTables | None = None, *,
                full_html: bool = True, include_plotlyjs: bool | str = True,
                autoplay: bool = False, frame_ms: int = 60) -> str:
-    """HTML of :func:`modes_figure` with its play loop (a ``<div>`` when not ``full_html``).
+    """HTML of :func:`modes_figure` with its play loop: a page filling the window, or a
+    780 px ``<div>`` when not ``full_html``.
 
     ``include_plotlyjs=False`` leaves plotly.js out, for a page that embeds
     it once for several figures; ``autoplay`` starts looping mode 1.
@@ -231,6 +231,7 @@ def modes_html(spec: ModelSpec, modes: ModeShapes, tables: ModalTables | None = 
     script = _PLAY_SCRIPT % {"duration": int(frame_ms), "autoplay": json.dumps(bool(autoplay))}
     return modes_figure(spec, modes, tables).to_html(
         include_plotlyjs=include_plotlyjs, full_html=full_html, auto_play=False,
+        default_height="100%" if full_html else "780px",
         post_script=script, config={"displaylogo": False})
 
 
