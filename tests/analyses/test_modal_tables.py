@@ -6,6 +6,8 @@ import json
 import numpy as np
 import pytest
 import scipy.linalg
+from hypothesis import given
+from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
 import mstmm
@@ -125,6 +127,16 @@ def test_random_trees_agree_with_eigh():
                         rtol=0, atol=1e-8)
         assert_allclose(tables.effective_mass_fraction, [r["fraction"] for r in reference],
                         rtol=0, atol=1e-8)
+
+
+@given(seed=st.integers(0, 2**32 - 1))
+def test_every_random_tree_sums_to_its_rigid_body_over_all_modes(seed):
+    model = mstmm.Model.from_dict(random_tree(seed))
+    tables = modal_tables(model.spec, model.mode_shapes(np.inf, method="newton-euler"))
+    assert len(tables.frequencies_hz) == 6 * len(model.spec.bodies)
+    assert_allclose(tables.cumulative_effective_mass_fraction[-1], 1.0, rtol=1e-9)
+    assert_allclose(tables.rayleigh_ratio, 1.0, rtol=1e-8)
+    assert np.all(tables.strain_energy >= 0)
 
 
 def offset_body(height=0.5, mass=2.0, inertia=(0.5, 0.4, 0.3)):
