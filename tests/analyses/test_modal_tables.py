@@ -258,3 +258,18 @@ def test_a_zero_frequency_mode_is_refused():
                       np.concatenate([np.zeros((1, 1, 6)), shapes.shapes[1:]]), shapes.bodies)
     with pytest.raises(mstmm.SolverError, match="mode 1 .* strains no mount"):
         modal_tables(model.spec, zero)
+
+
+def test_effective_mass_plot(example):
+    import matplotlib.pyplot as plt
+    before = plt.get_fignums()
+    tables = modal_tables(example.spec, example.mode_shapes(100))
+    fig = tables.plot()
+    bars, cumulative = fig.axes[:2]
+    n = len(tables.frequencies_hz)
+    heights = np.array([p.get_height() for p in bars.patches]).reshape(6, n).T
+    assert_allclose(heights, 100 * tables.effective_mass_fraction, rtol=1e-12)
+    lines = np.array([line.get_ydata() for line in cumulative.get_lines()]).T
+    assert_allclose(lines, 100 * tables.cumulative_effective_mass_fraction, rtol=1e-12)
+    assert bars.get_ylabel() == "effective mass [%]"
+    assert plt.get_fignums() == before

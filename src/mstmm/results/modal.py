@@ -192,6 +192,11 @@ class ModalTables:
                    self.strain_energy_by_joint[:, [j not in self.elements for j in self.joints]]]
         write_csv(path, header, [np.reshape(c, (n, -1)) for c in columns])
 
+    def plot(self, ax=None):
+        """Effective mass fractions and their cumulative sums; returns the figure."""
+        from ..plots.modal import plot_effective_mass
+        return plot_effective_mass(self, ax=ax)
+
     def to_table(self, kind: str = "summary", top: int = 3
                  ) -> tuple[list[str], list[list[str]]]:
         """Header and rows of strings for a console table.
