@@ -39,6 +39,21 @@ ERROR_HOOK = """<script>
 </script>"""
 
 
+# Presses "play", then moves the slider to mode 3, through the events plotly emits on a click.
+DRIVER = """<script>
+window.addEventListener('load', function () {
+  var gd = document.querySelector('.plotly-graph-div');
+  setTimeout(function () {
+    gd.emit('plotly_buttonclicked', {button: {label: '▶ play'}});
+    setTimeout(function () {
+      var steps = gd.layout.sliders[0].steps;
+      gd.emit('plotly_sliderchange', {slider: {steps: steps}, step: steps[2]});
+    }, 1000);
+  }, 500);
+});
+</script>"""
+
+
 def chromium(tmp_path: Path, page: Path, *extra: str, budget_ms: int = 15000):
     profile = tmp_path / f"profile-{len(list(tmp_path.glob('profile-*')))}"
     command = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu",
@@ -51,11 +66,12 @@ def chromium(tmp_path: Path, page: Path, *extra: str, budget_ms: int = 15000):
     return done.stdout, done.stderr
 
 
-def hooked(path: Path) -> Path:
+def hooked(path: Path, driver: str = "") -> Path:
     text = path.read_text()
-    assert text.count("<head>") == 1
+    assert text.count("<head>") == 1 and text.count("</body>") == 1
     copy = path.with_name(f"hooked-{path.name}")
-    copy.write_text(text.replace("<head>", "<head>" + ERROR_HOOK, 1))
+    copy.write_text(text.replace("<head>", "<head>" + ERROR_HOOK, 1)
+                    .replace("</body>", driver + "</body>"))
     return copy
 
 
@@ -126,3 +142,8 @@ def test_mode_animation_renders_and_plays(tmp_path, example):
     frame = re.search(r'data-mstmm-frame="m(\d+)p(\d+)"', dom)
     assert frame is not None, "the play loop showed no frame"
     assert frame.group(1) == "0" and int(frame.group(2)) >= 1
+    # "play", then the slider: the loop goes on with the chosen mode.
+    dom, log = chromium(tmp_path, hooked(page, DRIVER), "--dump-dom", budget_ms=20000)
+    assert_no_javascript_error(dom, log)
+    frame = re.search(r'data-mstmm-frame="m(\d+)p(\d+)"', dom)
+    assert frame is not None and frame.group(1) == "2", frame and frame.group(0)

@@ -40,32 +40,34 @@ __all__ = ["mode_shape_figure", "mode_shape_pngs", "modes_figure", "modes_html",
 #: Animation frames per cycle (the cycle is symmetric, so half of them are stored).
 PHASES = 16
 
-# Loops the slider's mode while "play" is on; plotly fills in {plot_id}.
+# Plays the slider's mode while "play" is on: a timer shows the next frame of its cycle,
+# each frame an independent "immediate" animation, so a slider move or a slow frame never
+# stalls the loop.  plotly fills in {plot_id}.
 _PLAY_SCRIPT = """
 (function () {
   var gd = document.getElementById('{plot_id}');
-  var frames = gd.layout.meta.mode_frames, current = 0, playing = false;
-  var options = {frame: {duration: %(duration)d, redraw: true}, transition: {duration: 0},
-                 mode: 'afterall'};
-  function loop() {
-    if (!playing) { return; }
-    Plotly.animate(gd, frames[current], options).then(loop, function () {});
+  var frames = gd.layout.meta.mode_frames, current = 0, phase = 0, timer = null;
+  var options = {frame: {duration: 0, redraw: true}, transition: {duration: 0},
+                 mode: 'immediate'};
+  function next() {
+    var cycle = frames[current];
+    phase = (phase + 1) %% cycle.length;
+    Plotly.animate(gd, [cycle[phase]], options).catch(function () {});
   }
+  function play() { if (timer === null) { timer = setInterval(next, %(duration)d); } }
+  function pause() { if (timer !== null) { clearInterval(timer); timer = null; } }
   // The frame on screen, for tests and scripts: <div data-mstmm-frame="m0p3">.
   gd.on('plotly_animatingframe', function (event) {
     gd.setAttribute('data-mstmm-frame', event.name);
   });
   gd.on('plotly_sliderchange', function (event) {
     var index = event.slider.steps.indexOf(event.step);
-    current = index >= 0 ? index : current;
-    if (playing) { setTimeout(loop, 50); }
+    if (index >= 0) { current = index; phase = 0; }
   });
   gd.on('plotly_buttonclicked', function (event) {
-    var start = event.button.label.indexOf('play') >= 0;
-    if (start && !playing) { playing = true; loop(); }
-    if (!start) { playing = false; }
+    if (event.button.label.indexOf('play') >= 0) { play(); } else { pause(); }
   });
-  if (%(autoplay)s) { playing = true; loop(); }
+  if (%(autoplay)s) { play(); }
 })();
 """
 
