@@ -197,10 +197,11 @@ def write_model_html(spec: ModelSpec, path: str | Path) -> Path:
     Examples
     --------
     >>> import mstmm, tempfile, pathlib
-    >>> out = write_model_html(mstmm.load(mstmm.example_path()).spec,
-    ...                        pathlib.Path(tempfile.mkdtemp()) / "model.html")
-    >>> out.read_text().count("<script") >= 1
-    True
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     out = write_model_html(mstmm.load(mstmm.example_path()).spec,
+    ...                            pathlib.Path(folder) / "model.html")
+    ...     "<script src=" in out.read_text()
+    False
     """
     atomic_write_text(path, model_html(spec))
     return Path(path)

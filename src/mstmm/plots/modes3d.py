@@ -245,9 +245,10 @@ def write_modes_html(spec: ModelSpec, modes: ModeShapes, path: str | Path,
     --------
     >>> import mstmm, tempfile, pathlib
     >>> model = mstmm.load(mstmm.example_path())
-    >>> out = write_modes_html(model.spec, model.mode_shapes(30),
-    ...                        pathlib.Path(tempfile.mkdtemp()) / "modes.html")
-    >>> "plotly_sliderchange" in out.read_text()
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     out = write_modes_html(model.spec, model.mode_shapes(30),
+    ...                            pathlib.Path(folder) / "modes.html")
+    ...     "plotly_sliderchange" in out.read_text()
     True
     """
     atomic_write_text(path, modes_html(spec, modes, tables, autoplay=autoplay))
