@@ -49,7 +49,7 @@ Examples
 >>> round(pulse.peak, 4), pulse.duration
 (294.1995, 0.011)
 >>> round(pulse.velocity_change, 4)   # 2 A T / π
-2.0601
+2.0602
 >>> compensated = HalfSine.from_g(30, 0.011, compensation=0.1)
 >>> round(compensated.main_start, 4), abs(compensated.velocity(compensated.end)) < 1e-12
 (0.055, True)
