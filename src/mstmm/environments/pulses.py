@@ -51,7 +51,7 @@ Examples
 >>> round(pulse.velocity_change, 4)   # 2 A T / π
 2.0602
 >>> compensated = HalfSine.from_g(30, 0.011, compensation=0.1)
->>> round(compensated.main_start, 4), abs(compensated.velocity(compensated.end)) < 1e-12
+>>> round(compensated.main_start, 4), bool(abs(compensated.velocity(compensated.end)) < 1e-12)
 (0.055, True)
 """
 
