@@ -25,8 +25,9 @@ filter is exact at the samples for piecewise-linear input; the tests check
 it against closed-form SDOF responses and against pyyeti.srs.
 
 **Sampling of the peaks.**  Extremes are taken at the samples; with p points
-per cycle the peak can be missed by up to 1 − cos(π/p).  Each frequency is
-therefore run at ``points_per_cycle`` or more points per cycle by splitting
+per cycle the peak can be missed by up to 1 − cos(π/p) (1.2 % at the default
+p = 20, 4.9 % at 10).  Each frequency is therefore run at
+``points_per_cycle`` or more points per cycle by splitting
 every input step into m equal sub-steps (m = ⌈p f h⌉) with the input
 interpolated linearly, which is the same piecewise-linear input the filter
 assumes.  Before the first sample the input is zero (a jump at t = 0 becomes
@@ -124,7 +125,7 @@ def _srs_kernel(x, step, frequency, zeta, ppc, residual_periods, positive, negat
 
 
 def shock_response_spectrum(acceleration: np.ndarray, step_s: float, frequency_hz: np.ndarray,
-                            q: float = 10.0, points_per_cycle: int = 10,
+                            q: float = 10.0, points_per_cycle: int = 20,
                             residual_periods: float = 1.5
                             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Absolute-acceleration SRS of one or several uniformly sampled signals.
