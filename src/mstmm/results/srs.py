@@ -1,0 +1,128 @@
+"""The shock response spectrum result: positive, negative and maximax SRS of several signals."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from ..environments.srs import RequiredSRS, SRSCheck, shock_response_spectrum
+from ..frequency import Frequency
+from ..io import write_csv
+from ..units import STANDARD_GRAVITY
+
+__all__ = ["ShockSpectrum"]
+
+_SCALE = {"g": STANDARD_GRAVITY, "m/s^2": 1.0, "rad/s^2": 1.0}
+
+
+@dataclass(frozen=True)
+class ShockSpectrum:
+    """Absolute-acceleration SRS of named signals at natural frequencies ``frequency``.
+
+    Attributes
+    ----------
+    frequency : Frequency
+    q : float
+        Quality factor Q = 1/(2ζ).
+    names : tuple of str
+        One per signal (e.g. ``"input"``, ``"platform.y"``).
+    positive, negative, maximax : ndarray, shape (nf, nsignals)
+        max ÿ, −min ÿ (a magnitude) and the larger, in ``units``.
+    units : tuple of str
+        ``"g"`` for translations, ``"rad/s^2"`` for rotations.
+    requirement : RequiredSRS, optional
+        Drawn and checked when given.
+
+    Examples
+    --------
+    >>> from mstmm.environments.pulses import HalfSine
+    >>> from mstmm.environments.srs import octave_frequencies
+    >>> pulse = HalfSine.from_g(30, 0.011)
+    >>> t = np.arange(0, 0.011, 2e-5)
+    >>> srs = ShockSpectrum.compute({"input": pulse(t)}, 2e-5, octave_frequencies(10, 2000, 6))
+    >>> srs.units, round(float(srs.maximax.max()), 1)
+    (('g',), 49.5)
+    """
+
+    frequency: Frequency
+    q: float
+    names: tuple[str, ...]
+    positive: np.ndarray
+    negative: np.ndarray
+    maximax: np.ndarray
+    units: tuple[str, ...]
+    requirement: RequiredSRS | None = None
+
+    @classmethod
+    def compute(cls, signals: Mapping[str, np.ndarray], step_s: float, frequency_hz,
+                q: float = 10.0, units: str | Sequence[str] = "g",
+                requirement: RequiredSRS | None = None, **options) -> "ShockSpectrum":
+        """SRS of signals given in SI (m/s², rad/s²) on one uniform time step.
+
+        ``units`` (one for all or one per signal) is the unit of the result:
+        ``"g"`` divides by standard gravity.  ``options`` go to
+        :func:`~mstmm.environments.srs.shock_response_spectrum`.
+        """
+        names = tuple(signals)
+        units = (units,) * len(names) if isinstance(units, str) else tuple(units)
+        for unit in units:
+            if unit not in _SCALE:
+                from ..environments.input_errors import InputError
+                raise InputError(f"unknown SRS unit {unit!r}; use one of {', '.join(_SCALE)}",
+                                 "units")
+        scale = np.array([_SCALE[u] for u in units])
+        data = np.column_stack([np.asarray(signals[n], float) for n in names]) / scale
+        frequency = Frequency(np.asarray(frequency_hz, float))
+        pos, neg, mm = shock_response_spectrum(data, step_s, frequency.hz, q=q, **options)
+        return cls(frequency, float(q), names, pos, neg, mm, units, requirement)
+
+    def check(self, signal: int | str = 0) -> SRSCheck:
+        """The maximax SRS of one signal against ``requirement``."""
+        if self.requirement is None:
+            from ..environments.input_errors import InputError
+            raise InputError("no required SRS was given; pass requirement=RequiredSRS(...)",
+                             "requirement")
+        index = self.names.index(signal) if isinstance(signal, str) else signal
+        return self.requirement.check(self.frequency.hz, self.maximax[:, index])
+
+    def to_dict(self) -> dict:
+        """JSON-ready: ``{"frequency_hz", "q", NAME: {"units", "positive", "negative",
+        "maximax"}, ...}``, plus ``requirement`` (band and check of the first signal)."""
+        out = {"frequency_hz": self.frequency.hz.tolist(), "q": self.q}
+        for i, (name, unit) in enumerate(zip(self.names, self.units)):
+            out[name] = {"units": unit, "positive": self.positive[:, i].tolist(),
+                         "negative": self.negative[:, i].tolist(),
+                         "maximax": self.maximax[:, i].tolist()}
+        if self.requirement is not None:
+            lower, upper = self.requirement.band(self.frequency.hz)
+            out["requirement"] = {
+                "name": self.requirement.name,
+                "breakpoints": np.c_[self.requirement.frequency_hz,
+                                     self.requirement.level].tolist(),
+                "tolerance_db": list(self.requirement.tolerance_db),
+                "lower": [None if np.isnan(v) else v for v in lower.tolist()],
+                "upper": [None if np.isnan(v) else v for v in upper.tolist()],
+                "check": self.check(0).to_dict()}
+        return out
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict())
+
+    def to_csv(self, path: str | Path) -> None:
+        """frequency_hz, then positive, negative and maximax of each signal."""
+        header, columns = ["frequency_hz"], [self.frequency.hz]
+        for i, (name, unit) in enumerate(zip(self.names, self.units)):
+            unit_tag = unit.replace("/", "_per_").replace("^", "")
+            header += [f"{name}.{kind}_{unit_tag}" for kind in ("positive", "negative",
+                                                               "maximax")]
+            columns += [self.positive[:, i], self.negative[:, i], self.maximax[:, i]]
+        write_csv(path, header, columns)
+
+    def plot(self, ax=None, which: Sequence[str] = ("maximax",)):
+        """Log-log SRS with the requirement band when given; returns the figure."""
+        from ..plots.srs import plot_shock_spectrum
+        return plot_shock_spectrum(self, ax=ax, which=which)
