@@ -44,19 +44,22 @@ the same holds.
 from __future__ import annotations
 
 from fractions import Fraction
-from typing import Sequence
+from typing import Mapping, Sequence
 
 import numba
 import numpy as np
 
+from ..environments import RandomSpectrum
+from ..environments.synthesis import random_lines
 from ..errors import SelectionError
 from ..results.attitude_time import AttitudeTimeResult
 from ..time_axis import Time
-from .attitude import ALGORITHMS, coning_error_factor, coning_vector
-from .rotation_history import RotationHistory, SinusoidalRotation
+from .attitude import ALGORITHMS, attitude_error_random, coning_error_factor, coning_vector
+from .random import SupportsFrf, input_scale, random_response
+from .rotation_history import PeriodicRotation, RotationHistory, SinusoidalRotation
 
-__all__ = ["attitude_error_sine_time", "body_rate", "gyro_increments",
-           "simulate_attitude_error"]
+__all__ = ["attitude_error_random_time", "attitude_error_sine_time", "body_rate",
+           "gyro_increments", "simulate_attitude_error"]
 
 
 def _jacobian_coefficients(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -142,15 +145,14 @@ def gyro_increments(history: RotationHistory, interval: float, updates: int,
         nodes = int(np.ceil(2 * np.pi * history.max_frequency_hz * tau)) + 6
     x, w = np.polynomial.legendre.leggauss(min(int(nodes), 60))
     inner = tau * (1 + x) / 2
-    offsets = np.concatenate([[0.0, tau], inner, tau + inner])
-    angle, rate = history.sample_grid(start, interval, updates + 1, offsets)
-    remainder = body_rate(angle[:-1, 2:], rate[:-1, 2:]) - rate[:-1, 2:]   # (k, 2n, 3)
+    offsets = np.concatenate([[0.0, tau, interval], inner, tau + inner])
+    angle, rate = history.sample_grid(start, interval, updates, offsets)
+    remainder = body_rate(angle[:, 3:], rate[:, 3:]) - rate[:, 3:]   # (k, 2n, 3)
     n = len(w)
-    first = angle[:-1, 1] - angle[:-1, 0] + (tau / 2) * np.einsum("g,kgi->ki", w,
-                                                                   remainder[:, :n])
-    second = angle[1:, 0] - angle[:-1, 1] + (tau / 2) * np.einsum("g,kgi->ki", w,
-                                                                   remainder[:, n:])
-    return first, second, angle[:, 0]
+    first = angle[:, 1] - angle[:, 0] + (tau / 2) * np.einsum("g,kgi->ki", w, remainder[:, :n])
+    second = angle[:, 2] - angle[:, 1] + (tau / 2) * np.einsum("g,kgi->ki", w,
+                                                                remainder[:, n:])
+    return first, second, np.concatenate([angle[:, 0], angle[-1:, 2]])
 
 
 def simulate_attitude_error(history: RotationHistory, interval: float, updates: int,
@@ -251,3 +253,82 @@ def attitude_error_sine_time(amplitude: np.ndarray, frequency_hz: float, interva
     return simulate_attitude_error(SinusoidalRotation([frequency_hz], theta[None]), interval,
                                    updates, algorithms=algorithms, nodes=nodes, body=body,
                                    formula_error_rate=formula)
+
+
+def attitude_error_random_time(model: SupportsFrf, inputs: Mapping[str, RandomSpectrum],
+                               body: str, interval: float, duration: float,
+                               realisations: int = 8, seed: int = 0,
+                               algorithms: Sequence[str] = ALGORITHMS,
+                               amplitudes: str = "gaussian", method: str = "mstmm",
+                               points: int = 4000) -> AttitudeTimeResult:
+    """Monte Carlo attitude error under random base vibration, beside the PSD formulas.
+
+    Each realisation synthesises every input's acceleration as spectral lines
+    f_k = k/T up to the highest breakpoint (:func:`~mstmm.environments.synthesis.random_lines`,
+    independent inputs), turns them into the body's rotation lines through the
+    model's FRF (displacement FRF / (−Ω²), g → m/s²), and runs
+    :func:`simulate_attitude_error` over the record's period T.  The result holds
+    the mean over realisations with its standard error (sample std / √R), the
+    frequency-domain :func:`~mstmm.analyses.attitude.attitude_error_random` rates,
+    and the RMS of φ (Parseval over the period) beside
+    :func:`~mstmm.analyses.random.random_response`.
+
+    Parameters
+    ----------
+    model : Model
+    inputs : mapping of base DOF to RandomSpectrum
+    body : str
+        The body carrying the gyros.
+    interval : float
+        Update interval h, s; it must divide ``duration``.
+    duration : float
+        Record length T, s (frequency resolution 1/T).
+    realisations : int
+        Independent records (at least 2, for the standard error).
+    seed : int
+        Seed of the ``numpy.random.Generator``.
+    amplitudes : {"gaussian", "fixed"}
+        Rayleigh amplitudes with random phases, or random phases only.
+    """
+    updates = duration / interval
+    if not (np.isfinite(updates) and abs(updates - round(updates)) < 1e-9 * updates
+            and round(updates) >= 1):
+        raise SelectionError(f"the update interval {interval!r} s must divide the duration "
+                             f"{duration!r} s a whole number of times")
+    if int(realisations) != realisations or realisations < 2:
+        raise SelectionError(f"need at least 2 realisations for a standard error, got "
+                             f"{realisations!r}")
+    updates = int(round(updates))
+    f_max = max(float(s.frequency_hz[-1]) for s in inputs.values())
+    k_max = int(np.ceil(f_max * duration))
+    step = duration / (2 * (k_max + 1))
+    f = np.arange(1, k_max + 1) / duration
+    omega = 2 * np.pi * f
+    names = [f"{body}.{axis}" for axis in ("rx", "ry", "rz")]
+    transfer = {e: model.frf(f, e, names, method=method) * (input_scale(e) / -omega**2)[:, None]
+                for e in inputs}
+    rng = np.random.default_rng(seed)
+    rates, mean_squares, result = [], [], None
+    for _ in range(int(realisations)):
+        lines = np.zeros((k_max + 1, 3), complex)
+        for excite, spectrum in inputs.items():
+            c = random_lines(spectrum, duration, step, rng, amplitudes)[1]
+            lines[1:] += transfer[excite] * c[1:k_max + 1, None]
+        result = simulate_attitude_error(PeriodicRotation(duration, lines), interval, updates,
+                                         algorithms=algorithms, body=body)
+        rates.append(result.mean_error_rate)
+        mean_squares.append(np.sum(np.abs(lines) ** 2, axis=0) / 2)
+    rates, mean_squares = np.array(rates), np.array(mean_squares)
+    formula = np.stack([attitude_error_random(model, inputs, body, interval, a, method=method,
+                                              points=points).mean_error_rate
+                        for a in algorithms])
+    rms = np.sqrt(mean_squares.mean(axis=0))
+    ms_error = mean_squares.std(axis=0, ddof=1) / np.sqrt(len(mean_squares))
+    formula_rms = random_response(model, inputs, names, quantity="displacement", method=method,
+                                  points=points).rms
+    return AttitudeTimeResult(
+        result.time, tuple(algorithms), result.error, rates.mean(axis=0), interval, body=body,
+        formula_error_rate=formula,
+        standard_error=rates.std(axis=0, ddof=1) / np.sqrt(len(rates)),
+        realisations=int(realisations), rotation_rms=rms, formula_rotation_rms=formula_rms,
+        rotation_rms_standard_error=ms_error / (2 * rms))

@@ -125,6 +125,7 @@ class PeriodicRotation:
         size = p * m
         padded = np.zeros((size // 2 + 1, 3), complex)
         padded[: k_max + 1] = self.lines
+        padded[0] *= 2                     # irfft halves every line but k = 0 (the mean)
         omega = 2 * np.pi * np.arange(size // 2 + 1) / self.period
         index = (np.arange(n) * p) % size
         angle = np.empty((n, len(offsets), 3))

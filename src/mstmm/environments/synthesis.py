@@ -82,9 +82,18 @@ def random_lines(spectrum: RandomSpectrum, duration_s: float, step_s: float,
 
 
 def record_from_lines(lines: np.ndarray, n: int) -> np.ndarray:
-    """Σ_k Re(c_k e^{2πi k j/n}) at samples j = 0 … n−1 (lines on axis 0, any trailing axes)."""
-    lines = np.asarray(lines)
-    return np.fft.irfft(lines * (n / 2), n=n, axis=0)
+    """Σ_k Re(c_k e^{2πi k j/n}) at samples j = 0 … n−1 (lines on axis 0, any trailing axes).
+
+    The lines k = 0 … n/2 − 1 are used; a line at the Nyquist frequency must be zero
+    (its phase is not defined on the samples)."""
+    lines = np.array(lines, dtype=complex)
+    if len(lines) > n // 2 and np.any(lines[n // 2:] != 0):
+        raise InputError(f"lines at or above the Nyquist index {n // 2} must be zero",
+                         "lines")
+    x = np.zeros((n // 2 + 1,) + lines.shape[1:], complex)
+    x[:min(len(lines), n // 2)] = lines[:n // 2] * (n / 2)
+    x[0] *= 2                              # irfft halves every line but k = 0 (the mean)
+    return np.fft.irfft(x, n=n, axis=0)
 
 
 def _samples(duration_s: float, step_s: float) -> int:
