@@ -316,10 +316,10 @@ def pulse_from_name(name: str, peak_g: float, duration_s: float, **options) -> P
     --------
     >>> pulse_from_name("trapezoid", 20, 0.01, rise=0.2).breakpoints.round(6).tolist()
     [0.0, 0.002, 0.009, 0.01]
-    >>> pulse_from_name("sine", 20, 0.01)
+    >>> pulse_from_name("sine", 20, 0.01)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    mstmm.environments.input_errors.InputError: pulse: unknown pulse 'sine'; use one of half-sine, haversine, terminal-peak-sawtooth, initial-peak-sawtooth, trapezoid, square
+    mstmm.environments.input_errors.InputError: pulse: unknown pulse 'sine'; use one of ...
     """
     if name not in PULSES:
         raise InputError(f"unknown pulse {name!r}; use one of {', '.join(PULSES)}", "pulse")

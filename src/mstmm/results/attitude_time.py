@@ -25,8 +25,8 @@ class AttitudeTimeResult:
         Update instants t_k (the first is the start, where the error is zero).
     algorithms : tuple of str
     error : ndarray, shape (nalg, n, 3)
-        Rotation vector of q_computed ⊗ q_true⁻¹ (reference axes) at each t_k, rad (the last realisation's
-        when there are several).
+        Rotation vector of q_computed ⊗ q_true⁻¹ (reference axes) at each t_k, rad (the
+        last realisation's when there are several).
     mean_error_rate : ndarray, shape (nalg, 3)
         ε(T)/T, rad/s (the mean over realisations when there are several).
     interval : float
