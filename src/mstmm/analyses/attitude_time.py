@@ -145,13 +145,15 @@ def gyro_increments(history: RotationHistory, interval: float, updates: int,
         nodes = int(np.ceil(2 * np.pi * history.max_frequency_hz * tau)) + 6
     x, w = np.polynomial.legendre.leggauss(min(int(nodes), 60))
     inner = tau * (1 + x) / 2
-    offsets = np.concatenate([[0.0, tau, interval], inner, tau + inner])
-    angle, rate = history.sample_grid(start, interval, updates, offsets)
-    remainder = body_rate(angle[:, 3:], rate[:, 3:]) - rate[:, 3:]   # (k, 2n, 3)
-    n = len(w)
-    first = angle[:, 1] - angle[:, 0] + (tau / 2) * np.einsum("g,kgi->ki", w, remainder[:, :n])
-    second = angle[:, 2] - angle[:, 1] + (tau / 2) * np.einsum("g,kgi->ki", w,
-                                                                remainder[:, n:])
+    angle = history.sample_grid(start, interval, updates, np.array([0.0, tau, interval]))[0]
+    first = angle[:, 1] - angle[:, 0]
+    second = angle[:, 2] - angle[:, 1]
+    # One quadrature node at a time (both halves), so memory stays O(updates).
+    for node, weight in zip(inner, w):
+        phi, rate = history.sample_grid(start, interval, updates, np.array([node, tau + node]))
+        remainder = body_rate(phi, rate) - rate                     # (updates, 2, 3)
+        first += (tau / 2) * weight * remainder[:, 0]
+        second += (tau / 2) * weight * remainder[:, 1]
     return first, second, np.concatenate([angle[:, 0], angle[-1:, 2]])
 
 
