@@ -139,6 +139,15 @@ def gyro_increments(history: RotationHistory, interval: float, updates: int,
         ∫ω over [t_k, t_k + h/2] and [t_k + h/2, t_k + h], rad.
     angle : ndarray, shape (updates + 1, 3)
         φ(t_k), t_k = start + k h.
+
+    Examples
+    --------
+    Planar motion: the increments are the changes of φ.
+
+    >>> motion = SinusoidalRotation([10.0], [[1e-3, 0, 0]])
+    >>> first, second, angle = gyro_increments(motion, 0.01, 3)
+    >>> bool(np.allclose(first + second, np.diff(angle, axis=0), rtol=0, atol=1e-18))
+    True
     """
     tau = interval / 2
     if nodes is None:
@@ -291,6 +300,16 @@ def attitude_error_random_time(model: SupportsFrf, inputs: Mapping[str, RandomSp
         Seed of the ``numpy.random.Generator``.
     amplitudes : {"gaussian", "fixed"}
         Rayleigh amplitudes with random phases, or random phases only.
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> model = mstmm.load(mstmm.example_path())
+    >>> psd = mstmm.PRESETS["navmat-p9492"].spectrum
+    >>> result = attitude_error_random_time(model, {"base.y": psd}, "platform", 0.01, 0.5,
+    ...                                     realisations=2, amplitudes="fixed")
+    >>> result.mean_error_rate.shape, result.realisations, len(result.time)
+    ((2, 3), 2, 51)
     """
     updates = duration / interval
     if not (np.isfinite(updates) and abs(updates - round(updates)) < 1e-9 * updates

@@ -145,6 +145,15 @@ class SampledRotation:
     ----------
     time : Time
     angle : ndarray, shape (n, 3), rad
+
+    Examples
+    --------
+    >>> time = Time(1e-3, 101)
+    >>> angle = np.outer(np.sin(2 * np.pi * 5 * time.seconds), [1e-3, 0, 0])
+    >>> _, rate = SampledRotation(time, angle).sample_grid(0.0, 0.02, 2, np.array([0.0]))
+    >>> exact = 2 * np.pi * 5 * 1e-3 * np.cos(2 * np.pi * 5 * np.array([0, 0.02]))
+    >>> bool(np.allclose(rate[:, 0, 0], exact, rtol=1e-6, atol=0))
+    True
     """
 
     time: Time

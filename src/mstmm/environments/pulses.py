@@ -139,7 +139,13 @@ class Pulse:
 
     @classmethod
     def from_g(cls, peak_g: float, duration_s: float, **options) -> "Pulse":
-        """The pulse with its peak given in g (standard gravity) and its duration in s."""
+        """The pulse with its peak given in g (standard gravity) and its duration in s.
+
+        Examples
+        --------
+        >>> Square.from_g(2, 0.5).velocity_change       # 2 g for 0.5 s
+        9.80665
+        """
         peak_g = _positive(peak_g, "peak", "g", "e.g. --peak 30")
         return cls(peak_g * STANDARD_GRAVITY, duration_s, **options)
 

@@ -100,6 +100,12 @@ class Record:
         The unit each column was given in.
     note : str
         What was done to the data, for the user ("" when nothing).
+
+    Examples
+    --------
+    >>> record = Record(Time(0.001, 3), {"base.y": np.array([0.0, 9.8, 0.0])})
+    >>> record.excites, record["base.y"](np.array([0.0005])).tolist()
+    (('base.y',), [4.9])
     """
 
     time: Time

@@ -85,7 +85,13 @@ def record_from_lines(lines: np.ndarray, n: int) -> np.ndarray:
     """Σ_k Re(c_k e^{2πi k j/n}) at samples j = 0 … n−1 (lines on axis 0, any trailing axes).
 
     The lines k = 0 … n/2 − 1 are used; a line at the Nyquist frequency must be zero
-    (its phase is not defined on the samples)."""
+    (its phase is not defined on the samples).
+
+    Examples
+    --------
+    >>> record_from_lines(np.array([0.5, 1.0j]), 4).round(12).tolist()   # 0.5 − sin(2π j/4)
+    [0.5, -0.5, 0.5, 1.5]
+    """
     lines = np.array(lines, dtype=complex)
     if len(lines) > n // 2 and np.any(lines[n // 2:] != 0):
         raise InputError(f"lines at or above the Nyquist index {n // 2} must be zero",
