@@ -19,7 +19,7 @@ def exact_at_filter_samples(pieces, f, q, dt, n, ppc=20, residual_periods=1.5):
     t = −dt + (j + 1) h, h = dt/m (the response is zero before 0)."""
     m = max(1, int(np.ceil(ppc * f * dt))) if ppc else 1
     h = dt / m
-    nres = int(np.ceil(residual_periods / (f * h)))
+    nres = int(np.ceil(residual_periods / (f * np.sqrt(1 - 1 / (4 * q * q)) * h)))
     total = m * (n + 1 + (nres + m - 1) // m)
     t = -dt + (np.arange(total) + 1) * h
     y = np.where(t >= 0, sdof_response(pieces, f, q, np.maximum(t, 0))[2], 0.0)
@@ -209,3 +209,18 @@ def test_required_srs_files(tmp_path):
         RequiredSRS([1, 2], [1, 1], tolerance_db=-3)
     with pytest.raises(InputError, match="strictly increasing"):
         RequiredSRS([2, 1], [1, 1])
+
+
+@pytest.mark.parametrize("q", [0.6, 10.0, 50.0])
+def test_residual_window_holds_the_extremes(q):
+    """Following the free response for 1.5 damped periods gives the same SRS as for 20.
+    (At very high Q the next cycle's peak, smaller by e^{−π/Q}, could beat a sampled peak
+    missed by up to 1 − cos(π/20) = 1.2 %, the stated sampling error; Q ≤ 50 keeps clear.)"""
+    dt = T / 200
+    t = np.arange(201) * dt
+    x = PULSES["half-sine"](A, T)(t)
+    f = np.array([2.0, 20.0, 300.0])
+    short = shock_response_spectrum(x, dt, f, q=q)
+    long = shock_response_spectrum(x, dt, f, q=q, residual_periods=20.0)
+    for a, b in zip(short, long):
+        assert_allclose(a, b, rtol=0, atol=1e-12 * A)

@@ -35,11 +35,10 @@ a ramp over the step before it, as in pyyeti with ``ic="zero"``).
 
 **Residual response.**  After the last sample the input ramps to zero over
 one step, then the free, decaying oscillation is followed for
-``residual_periods`` undamped periods (default 1.5).  Successive peaks of a
-free damped oscillation decrease, and one damped period is
-1/(f_n √(1 − ζ²)) < 1.5/f_n for Q ≥ 0.7, so the residual's largest positive
-and negative excursions are inside that window.  No padded copy of the
-record is made.
+``residual_periods`` damped periods 1/(f_n √(1 − ζ²)) (default 1.5).  The
+free response of ÿ is one damped sinusoid, e^{−ζω_n t} R cos(ω_d t − ψ), whose
+successive peaks decrease, so its largest positive and negative excursions
+lie in its first damped period.  No padded copy of the record is made.
 """
 
 from __future__ import annotations
@@ -98,7 +97,7 @@ def _srs_kernel(x, step, frequency, zeta, ppc, residual_periods, positive, negat
         sp = e * np.sin(kk) / kk
         b0, b1, b2 = 1 - sp, 2 * (sp - c), e * e - sp
         a1, a2 = -2 * c, e * e
-        nres = int(np.ceil(residual_periods / (frequency[i] * h)))
+        nres = int(np.ceil(residual_periods / (frequency[i] * np.sqrt(1 - zeta * zeta) * h)))
         for j in range(nsig):
             y1 = 0.0
             y2 = 0.0
@@ -143,7 +142,7 @@ def shock_response_spectrum(acceleration: np.ndarray, step_s: float, frequency_h
     points_per_cycle : int
         Minimum samples per cycle at which the response is evaluated (0: the input's).
     residual_periods : float
-        How long the free response after the input is followed, in periods of each f_n.
+        How long the free response after the input is followed, in damped periods.
 
     Returns
     -------
