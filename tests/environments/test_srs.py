@@ -115,7 +115,9 @@ def test_low_frequency_asymptote():
 
 
 def test_against_pyyeti():
+    saved = np.get_printoptions()
     pyyeti_srs = pytest.importorskip("pyyeti.srs")
+    np.set_printoptions(**saved)      # pyyeti sets legacy="1.13" printing on import
     rng = np.random.default_rng(12)
     sr = 20000.0
     signals = rng.standard_normal((3000, 2)) * np.array([1.0, 30.0])
