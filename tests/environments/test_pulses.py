@@ -147,6 +147,7 @@ def test_sustained_acceleration():
     assert load.axis == "z" and load.excite == "base.z"
     assert load.acceleration == 15 * 9.80665
     assert load.vector.tolist() == [0, 0, 15 * 9.80665, 0, 0, 0]
+    assert load.peak == 15 * 9.80665 and load.breakpoints.tolist() == [0.0]
     assert load(np.array([-1.0, 0.0, 5.0])).tolist() == [0, 15 * 9.80665, 15 * 9.80665]
     assert SustainedAcceleration(-2, "x").vector[0] == -2 * 9.80665
     with pytest.raises(InputError, match="axis: unknown axis 'w'; use x, y or z"):

@@ -36,6 +36,17 @@ def test_compute_converts_units():
         ShockSpectrum.compute({"a": PULSE(T)}, STEP, F, units="G")
 
 
+def test_from_record(tmp_path):
+    from mstmm.environments.records import read_record
+    rows = "".join(f"{t!r},{float(PULSE(np.array(t))) / 9.80665!r},"
+                   f"{0.5 * float(PULSE(np.array(t)))!r}\n"
+                   for t in T.tolist())
+    (tmp_path / "rec.csv").write_text("time_s,base.y,base.rx\n" + rows)
+    srs = ShockSpectrum.from_record(read_record(tmp_path / "rec.csv"), F, q=12.0)
+    assert srs.names == ("base.y", "base.rx") and srs.units == ("g", "rad/s^2")
+    assert_allclose(srs.maximax, make().maximax, rtol=1e-11)
+
+
 def test_serialisation(tmp_path):
     srs = make(RequiredSRS([20, 100, 2000], [5, 40, 40], tolerance_db=6, name="516"))
     data = json.loads(srs.to_json())

@@ -386,6 +386,16 @@ class SustainedAcceleration:
         return f"base.{self.axis}"
 
     @property
+    def peak(self) -> float:
+        """|acceleration|, m/s²."""
+        return abs(self.acceleration)
+
+    @property
+    def breakpoints(self) -> np.ndarray:
+        """The step at t = 0, s."""
+        return np.array([0.0])
+
+    @property
     def vector(self) -> np.ndarray:
         """Base acceleration as 6 values (x, y, z, rx, ry, rz), SI."""
         out = np.zeros(6)

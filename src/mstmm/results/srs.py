@@ -9,6 +9,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from ..environments.input_errors import InputError
 from ..environments.srs import RequiredSRS, SRSCheck, shock_response_spectrum
 from ..frequency import Frequency
 from ..io import write_csv
@@ -71,7 +72,6 @@ class ShockSpectrum:
         units = (units,) * len(names) if isinstance(units, str) else tuple(units)
         for unit in units:
             if unit not in _SCALE:
-                from ..environments.input_errors import InputError
                 raise InputError(f"unknown SRS unit {unit!r}; use one of {', '.join(_SCALE)}",
                                  "units")
         scale = np.array([_SCALE[u] for u in units])
@@ -80,10 +80,28 @@ class ShockSpectrum:
         pos, neg, mm = shock_response_spectrum(data, step_s, frequency.hz, q=q, **options)
         return cls(frequency, float(q), names, pos, neg, mm, units, requirement)
 
+    @classmethod
+    def from_record(cls, record, frequency_hz, q: float = 10.0,
+                    requirement: RequiredSRS | None = None, **options) -> "ShockSpectrum":
+        """SRS of every column of a measured :class:`~mstmm.environments.records.Record`
+        (translations in g, rotations in rad/s²).
+
+        Examples
+        --------
+        >>> from mstmm.environments.records import Record
+        >>> from mstmm.time_axis import Time
+        >>> record = Record(Time(1e-4, 3), {"base.y": np.array([0.0, 9.80665, 0.0])})
+        >>> ShockSpectrum.from_record(record, [100.0]).units
+        ('g',)
+        """
+        units = ["rad/s^2" if name.split(".")[-1].startswith("r") else "g"
+                 for name in record.acceleration]
+        return cls.compute(record.acceleration, record.time.step, frequency_hz, q=q,
+                           units=units, requirement=requirement, **options)
+
     def check(self, signal: int | str = 0) -> SRSCheck:
         """The maximax SRS of one signal against ``requirement``."""
         if self.requirement is None:
-            from ..environments.input_errors import InputError
             raise InputError("no required SRS was given; pass requirement=RequiredSRS(...)",
                              "requirement")
         index = self.names.index(signal) if isinstance(signal, str) else signal
