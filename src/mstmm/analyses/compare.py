@@ -11,8 +11,9 @@ def max_relative_difference(values: np.ndarray, reference: np.ndarray) -> float:
     """max |values − reference| / |reference|, with each column's floor at 1e-12 of its
     largest |reference| (so a zero of the reference does not divide by zero).
 
-    >>> max_relative_difference(np.array([[1.0, 2.0]]), np.array([[1.0, 2.0 + 2e-9]]))
-    1e-09
+    >>> d = max_relative_difference(np.array([[1.0, 2.0]]), np.array([[1.0, 2.0 + 2e-9]]))
+    >>> bool(abs(d - 1e-9) < 1e-15)
+    True
     """
     values, reference = np.asarray(values), np.asarray(reference)
     if values.ndim == 1:
