@@ -1,0 +1,384 @@
+"""RMS and mean attitude error rates under random vibration, with a guaranteed error.
+
+The same integrals as :func:`~mstmm.analyses.random.random_response` (mean
+square of each response) and :func:`~mstmm.analyses.attitude.attitude_error_random`
+(mean coning, attitude-error, sculling and velocity-error rates), taken by the
+pole-aware adaptive quadrature of :mod:`mstmm.analyses.quadrature` instead of a
+fixed log grid.  One tolerance, :data:`DEFAULT_RTOL`, serves every caller.
+
+Notes
+-----
+**Poles.**  The initial panels need the damped natural frequencies f_k and
+their half-power bandwidths Δf_k = 2 ζ_k f_k.  :func:`modal_poles` freezes the
+Newton–Euler dynamic stiffness at each undamped natural frequency ω_k,
+D_k = K(ω_k)(1 + iη(ω_k)) + iω_k C, and takes the eigenvalue λ of
+L⁻¹ D_k L⁻ᵀ (M = L Lᵀ) nearest ω_k²; then √λ = 2π(f_k + i Δf_k/2).  For
+viscous damping this is the exact pole to O(ζ²) relative: for one DOF,
+λ = ω_n²(1 + 2iζ), √λ ≈ ω_n(1 + iζ), against the exact ω_n(√(1−ζ²) + iζ).
+Hysteretic and tabulated (frequency-dependent) joints are handled alike.
+The quadrature's accuracy does not rest on these values, only its cost.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Mapping, Sequence
+
+import numpy as np
+import scipy.linalg
+
+from ..environments import RandomSpectrum
+from ..errors import SelectionError
+from ..model.spec import ModelSpec
+from ..solvers import NewtonEulerModel
+from .attitude import coning_error_factor, coning_vector, sculling_error_factor, sculling_vector
+from .frf import QUANTITIES
+from .quadrature import DEFAULT_MAX_EVALUATIONS, QuadratureResult, integrate_psd
+from .random import STANDARD_GRAVITY, analysis_grid, input_scale
+from .random import integrate_psd as simpson_log
+
+__all__ = ["DEFAULT_RTOL", "AttitudeRates", "RmsResult", "attitude_rates", "modal_poles",
+           "random_integrand", "random_rms"]
+
+#: Relative tolerance on every mean-square integral (the RMS is then good to rtol / 2).
+DEFAULT_RTOL = 1e-6
+#: Poles up to this multiple of the band's top frequency grade the panels.
+POLE_MARGIN = 2.0
+
+
+def modal_poles(spec: ModelSpec, max_hz: float,
+                natural_frequencies_hz: np.ndarray | None = None) -> tuple[np.ndarray,
+                                                                            np.ndarray]:
+    """Damped natural frequencies and half-power bandwidths of the modes below ``max_hz``.
+
+    Parameters
+    ----------
+    spec : ModelSpec
+    max_hz : float
+    natural_frequencies_hz : ndarray, optional
+        Undamped natural frequencies, Hz (for example ``Model.natural_frequencies``).
+        By default from the Newton–Euler eigenproblem, which needs constant
+        stiffness: pass them for a model with tabulated joints.
+
+    Returns
+    -------
+    frequency_hz, half_power_bandwidth_hz : ndarray, shape (nmodes,)
+        Re √λ / 2π and 2 Im √λ / 2π (see the module notes); Δf = 2 ζ f.
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> model = mstmm.Model.from_dict({
+    ...     "bodies": {"m": {"mass": 2.0, "centroid": [0, 0, 0], "inertia": [1, 1, 1]}},
+    ...     "joints": {"s": {"connects": ["base", "m"], "at": [0, 0, 0],
+    ...                      "stiffness": [8e5] * 6, "damping": [80.0] * 6}}})
+    >>> f, width = modal_poles(model.spec, 200)
+    >>> zeta = 80.0 / (2 * (8e5 * 2.0) ** 0.5)
+    >>> bool(abs(width[0] / (2 * f[0]) - zeta) < zeta**2)
+    True
+    """
+    ne = NewtonEulerModel(spec)
+    if natural_frequencies_hz is None:
+        natural_frequencies_hz, _ = ne.natural_frequencies()
+    fn = np.asarray(natural_frequencies_hz, dtype=float)
+    fn = fn[(fn > 0) & (fn < max_hz)]
+    if fn.size == 0:
+        return np.empty(0), np.empty(0)
+    omega = 2 * np.pi * fn
+    chol_inv = scipy.linalg.block_diag(*[
+        scipy.linalg.solve_triangular(scipy.linalg.cholesky(b.mass_matrix, lower=True),
+                                      np.eye(6), lower=True) for b in spec.bodies.values()])
+    lam = np.empty(fn.size, complex)
+    chunk = max(1, int(2e7 // max(1, chol_inv.shape[0] ** 2)))  # bounds memory, not a hot loop
+    for start in range(0, fn.size, chunk):
+        w = omega[start:start + chunk]
+        dynamic = chol_inv @ ne.dynamic_stiffness(w) @ chol_inv.T
+        eig = np.linalg.eigvals(dynamic)
+        pick = np.argmin(np.abs(eig - (w**2)[:, None]), axis=1)
+        lam[start:start + chunk] = eig[np.arange(w.size), pick]
+    root = np.sqrt(lam) / (2 * np.pi)
+    return np.abs(root.real), 2 * np.abs(root.imag)
+
+
+def random_integrand(model, inputs: Mapping[str, RandomSpectrum], responses: Sequence[str],
+                     quantity: str = "acceleration", method: str = "mstmm",
+                     cross_psd: Mapping[tuple[str, str], Callable] | None = None
+                     ) -> tuple[Callable[[np.ndarray], np.ndarray], tuple[str, ...]]:
+    """Output PSD of each response as a function of frequency, as in ``random_response``.
+
+    Returns ``evaluate(f_hz) -> (nf, nresp)`` (g²/Hz for translational
+    accelerations, SI²/Hz otherwise) and the responses' units; one ``model.frf``
+    call per input per evaluation.
+    """
+    names = list(responses)
+    excites = list(inputs)
+    if not excites:
+        raise SelectionError("give at least one input spectrum")
+    if quantity not in QUANTITIES:
+        raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(QUANTITIES)}")
+    scales = np.array([input_scale(e) for e in excites])
+    units, out_scale = [], []
+    for name in names:
+        rotation = name.split(".")[-1].startswith("r")
+        translational_acc = quantity == "acceleration" and not rotation
+        suffix = {"displacement": "", "velocity": "/s", "acceleration": "/s^2"}[quantity]
+        units.append("g" if translational_acc else ("rad" if rotation else "m") + suffix)
+        out_scale.append(STANDARD_GRAVITY if translational_acc else 1.0)
+    out_scale = np.array(out_scale)
+    pairs = [(excites.index(a), excites.index(b), func)
+             for (a, b), func in (cross_psd or {}).items()]
+
+    def evaluate(f_hz: np.ndarray) -> np.ndarray:
+        omega = 2 * np.pi * f_hz
+        g_in = np.zeros((f_hz.size, len(excites), len(excites)), complex)
+        for k, e in enumerate(excites):
+            g_in[:, k, k] = inputs[e](f_hz)
+        for i, j, func in pairs:
+            g_in[:, i, j] = func(f_hz)
+            g_in[:, j, i] = np.conj(g_in[:, i, j])
+        g_in *= scales[:, None] * scales[None, :]
+        transfer = np.stack([np.asarray(model.frf(f_hz, e, names, method=method,
+                                                  quantity=quantity)).reshape(f_hz.size, -1)
+                             for e in excites], axis=-1) / (-omega**2)[:, None, None]
+        g_out = np.einsum("fri,fij,frj->fr", transfer, g_in, transfer.conj()).real
+        return g_out / out_scale**2
+
+    return evaluate, tuple(units)
+
+
+@dataclass(frozen=True)
+class RmsResult:
+    """RMS of responses to random base vibration, with the integral's error bound.
+
+    Attributes
+    ----------
+    responses, units : tuple of str
+        Response names and the unit of each RMS (g for translational accelerations).
+    quantity : str
+    mean_square, mean_square_error_estimate : ndarray, shape (nresp,)
+        ∫ G_y df and the quadrature's bound on its error (NaN on a fixed grid).
+    evaluations : int
+        Frequencies at which the FRFs were evaluated.
+    frequency_hz : ndarray, shape (nf,)
+        Ascending nodes (adaptive) or the fixed grid.
+    output_psd : ndarray, shape (nf, nresp)
+        G_y at ``frequency_hz``.  Adaptive nodes cluster at the peaks: fit slopes
+        or plot on a log grid instead.
+    rtol : float or None
+        Tolerance met (None on a fixed grid).
+    quadrature : QuadratureResult or None
+        The adaptive integral (None on a fixed grid).
+    """
+
+    responses: tuple[str, ...]
+    units: tuple[str, ...]
+    quantity: str
+    mean_square: np.ndarray
+    mean_square_error_estimate: np.ndarray
+    evaluations: int
+    frequency_hz: np.ndarray
+    output_psd: np.ndarray
+    rtol: float | None
+    quadrature: QuadratureResult | None = None
+
+    @property
+    def rms(self) -> np.ndarray:
+        return np.sqrt(self.mean_square)
+
+    @property
+    def three_sigma(self) -> np.ndarray:
+        return 3 * self.rms
+
+    @property
+    def rms_error_estimate(self) -> np.ndarray:
+        """Bound on the RMS error: √I − √(I − E) ≥ |√(I ± E) − √I|, about E / (2 RMS)."""
+        low = np.maximum(self.mean_square - self.mean_square_error_estimate, 0.0)
+        return self.rms - np.sqrt(low)
+
+    def to_dict(self) -> dict:
+        return {"quantity": self.quantity, "evaluations": self.evaluations, "rtol": self.rtol,
+                "responses": {n: {"units": u, "rms": float(r), "three_sigma": 3 * float(r),
+                                  "rms_error_estimate": _json_float(e)}
+                              for n, u, r, e in zip(self.responses, self.units, self.rms,
+                                                    self.rms_error_estimate)}}
+
+
+def random_rms(model, inputs: Mapping[str, RandomSpectrum], responses: str | Sequence[str],
+               quantity: str = "acceleration", method: str = "mstmm",
+               rtol: float = DEFAULT_RTOL, points: int | None = None,
+               cross_psd: Mapping[tuple[str, str], Callable] | None = None,
+               poles: tuple[np.ndarray, np.ndarray] | None = None,
+               max_evaluations: int = DEFAULT_MAX_EVALUATIONS) -> RmsResult:
+    """RMS of responses to random base accelerations, to a guaranteed relative error.
+
+    The same quantity as ``random_response(...).rms``; the integral is adaptive
+    (:func:`~mstmm.analyses.quadrature.integrate_psd`) unless ``points`` is given.
+
+    Parameters
+    ----------
+    model : Model
+        Anything with ``spec`` and ``frf(freq_hz, excite, responses, method, quantity)``;
+        ``natural_frequencies(max_hz)`` is used for the poles when it exists.
+    inputs : mapping of base DOF to RandomSpectrum
+        Uncorrelated unless ``cross_psd`` gives G_ab(f) for a pair (as in ``random_response``).
+    responses : str or sequence of str
+    quantity : {"acceleration", "velocity", "displacement"}
+    method : {"mstmm", "mstmm-plain", "newton-euler"}
+    rtol : float
+        Relative tolerance on each mean square; the RMS is then good to rtol / 2.
+    points : int, optional
+        Expert override: Simpson's rule in ln f on the old fixed log grid of
+        this size (no error estimate: NaN).
+    poles : (ndarray, ndarray), optional
+        Damped natural frequencies and half-power bandwidths, Hz, instead of
+        :func:`modal_poles` (for example computed once for a batch).
+    max_evaluations : int
+
+    Returns
+    -------
+    RmsResult
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> from mstmm.environments import RandomSpectrum
+    >>> model = mstmm.load(mstmm.example_path())
+    >>> psd = RandomSpectrum.read(mstmm.example_path("lgsimu-psd.csv"))
+    >>> r = random_rms(model, {"base.y": psd}, "platform.y")
+    >>> round(float(r.rms[0]), 2), bool(r.rms_error_estimate[0] < 1e-6 * r.rms[0])
+    (1.55, True)
+    >>> bool(r.evaluations < 4000)
+    True
+    """
+    names = [responses] if isinstance(responses, str) else list(responses)
+    if not names:
+        raise SelectionError("give at least one response, e.g. responses='platform.y'")
+    evaluate, units = random_integrand(model, inputs, names, quantity, method, cross_psd)
+    spectra = list(inputs.values())
+    if points is not None:
+        f = analysis_grid(spectra, int(points)).hz
+        psd = evaluate(f)
+        return RmsResult(tuple(names), units, quantity, simpson_log(f, psd),
+                         np.full(len(names), np.nan), f.size, f, psd, None)
+    band, breakpoints = _band(spectra)
+    pole_hz, width_hz = _poles(model, band, poles)
+    q = integrate_psd(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
+                      max_evaluations=max_evaluations)
+    return RmsResult(tuple(names), units, quantity, q.value, q.error_estimate, q.evaluations,
+                     q.frequency_hz, q.integrand, rtol, q)
+
+
+@dataclass(frozen=True)
+class AttitudeRates:
+    """Mean coning, attitude-error (and sculling, velocity-error) rates under random
+    vibration, each (3,) in rad/s (m/s² for the velocity rates), with error bounds.
+
+    ``error_estimates[name]`` bounds the error of each component of the rate
+    ``name`` (one of ``mean_coning_rate``, ``mean_error_rate``, ``mean_sculling_rate``,
+    ``mean_velocity_error_rate``); ``evaluations`` counts the frequencies solved.
+    """
+
+    body: str
+    algorithm: str
+    interval: float
+    mean_coning_rate: np.ndarray
+    mean_error_rate: np.ndarray
+    error_estimates: Mapping[str, np.ndarray]
+    evaluations: int
+    frequency_hz: np.ndarray
+    accelerometer: str | None = None
+    mean_sculling_rate: np.ndarray | None = None
+    mean_velocity_error_rate: np.ndarray | None = None
+
+
+def attitude_rates(model, inputs: Mapping[str, RandomSpectrum], body: str, interval: float,
+                   algorithm: str = "uncompensated", accelerometer: str | None = None,
+                   method: str = "mstmm", rtol: float = DEFAULT_RTOL,
+                   points: int | None = None,
+                   poles: tuple[np.ndarray, np.ndarray] | None = None,
+                   max_evaluations: int = DEFAULT_MAX_EVALUATIONS) -> AttitudeRates:
+    """The integrals of ``attitude_error_random``, adaptively, to a guaranteed error.
+
+    Each rate is a vector of three components integrated as one group: every
+    component's error is below ``rtol`` × the largest ∫|density| df of the
+    three (a component that cancels to nearly zero is judged on the vector's
+    scale).  Arguments as in
+    :func:`~mstmm.analyses.attitude.attitude_error_random` and :func:`random_rms`.
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> from mstmm.environments import RandomSpectrum
+    >>> model = mstmm.load(mstmm.example_path())
+    >>> psd = RandomSpectrum.read(mstmm.example_path("lgsimu-psd.csv"))
+    >>> r = attitude_rates(model, {"base.y": psd}, "platform", 2.5e-3)
+    >>> old = mstmm.attitude_error_random(model, {"base.y": psd}, "platform", 2.5e-3)
+    >>> bool(abs(r.mean_error_rate - old.mean_error_rate).max()
+    ...      < 1e-5 * abs(old.mean_error_rate).max())
+    True
+    """
+    if not interval > 0:
+        raise SelectionError(f"the update interval must be positive, got {interval!r} s")
+    coning_error_factor(np.zeros(1), interval, algorithm)  # checks the algorithm's name
+    if not inputs:
+        raise SelectionError("give at least one input spectrum")
+    rotations = [f"{body}.rx", f"{body}.ry", f"{body}.rz"]
+    point = [f"{accelerometer}.x", f"{accelerometer}.y", f"{accelerometer}.z"]
+    nrates = 4 if accelerometer else 2
+
+    def evaluate(f_hz: np.ndarray) -> np.ndarray:
+        omega = 2 * np.pi * f_hz
+        s_density = np.zeros((f_hz.size, 3))
+        r_density = np.zeros((f_hz.size, 3))
+        for excite, spectrum in inputs.items():
+            displacement_psd = spectrum(f_hz) * input_scale(excite) ** 2 / omega**4
+            theta = model.frf(f_hz, excite, rotations, method=method)
+            s_density += coning_vector(theta) * displacement_psd[:, None]
+            if accelerometer:
+                accel = model.frf(f_hz, excite, point, method=method, quantity="acceleration")
+                r_density += sculling_vector(theta, accel) * displacement_psd[:, None]
+        out = [2 * (-0.5 * omega)[:, None] * s_density,
+               2 * coning_error_factor(omega, interval, algorithm)[:, None] * s_density]
+        if accelerometer:
+            out += [r_density,
+                    2 * sculling_error_factor(omega, interval, algorithm)[:, None] * r_density]
+        return np.stack(out, axis=1)
+
+    spectra = list(inputs.values())
+    if points is not None:
+        f = analysis_grid(spectra, int(points)).hz
+        value = simpson_log(f, evaluate(f))
+        error, evaluations = np.full(value.shape, np.nan), f.size
+    else:
+        band, breakpoints = _band(spectra)
+        pole_hz, width_hz = _poles(model, band, poles)
+        q = integrate_psd(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
+                          groups=np.repeat(np.arange(nrates), 3),
+                          max_evaluations=max_evaluations)
+        value, error, evaluations, f = q.value, q.error_estimate, q.evaluations, q.frequency_hz
+    names = ["mean_coning_rate", "mean_error_rate", "mean_sculling_rate",
+             "mean_velocity_error_rate"][:nrates]
+    extra = {}
+    if accelerometer:
+        extra = dict(accelerometer=accelerometer, mean_sculling_rate=value[2],
+                     mean_velocity_error_rate=value[3])
+    return AttitudeRates(body, algorithm, interval, value[0], value[1],
+                         dict(zip(names, error)), evaluations, f, **extra)
+
+
+def _band(spectra: Sequence[RandomSpectrum]) -> tuple[tuple[float, float], np.ndarray]:
+    lo = min(s.frequency_hz[0] for s in spectra)
+    hi = max(s.frequency_hz[-1] for s in spectra)
+    return (float(lo), float(hi)), np.unique(np.concatenate([s.frequency_hz for s in spectra]))
+
+
+def _poles(model, band, poles) -> tuple[np.ndarray, np.ndarray]:
+    if poles is not None:
+        return np.asarray(poles[0], float), np.asarray(poles[1], float)
+    top = POLE_MARGIN * band[1]
+    natural = model.natural_frequencies(top) if hasattr(model, "natural_frequencies") else None
+    return modal_poles(model.spec, top, natural)
+
+
+def _json_float(value: float) -> float | None:
+    return float(value) if np.isfinite(value) else None

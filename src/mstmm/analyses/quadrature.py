@@ -1,0 +1,369 @@
+"""Adaptive Gauss–Kronrod quadrature of response spectra that knows where the poles are.
+
+A response PSD G_y(f) = |H(f)|² G_u(f) of a lightly damped structure is a sum
+of sharp peaks of half-power bandwidth Δf_k = 2 ζ_k f_k on a smooth, log-log
+piecewise-power background.  A fixed log grid either wastes points or misses
+peaks; this module integrates with panels placed where the integrand is not
+smooth and refines them until an error estimate is met for every channel.
+
+Notes
+-----
+**Where the integrand is not smooth.**  On the real axis G_y is smooth except
+at the PSD breakpoints (kinks of a log-log interpolant).  Off the axis it has
+poles at f_k ± i Δf_k/2 (the complex natural frequencies of H and H̄) and a
+branch point of f^n at f = 0.  Gauss rules on a panel [a, b] converge like
+ρ^(-2n), where ρ > 1 is the largest Bernstein ellipse with foci a, b free of
+singularities; zeros of H (anti-resonances) are harmless, since multiplying a
+well-resolved function by a quadratic costs only two polynomial degrees.
+
+**Initial panels.**  The knots are the band edges, every breakpoint, octave
+knots f_lo·2^i (which keep the branch point at 0 at ρ ≈ 5.8) and every pole's
+frequency f_k.  A knot on the peak puts Kronrod nodes within 0.9 % of the
+panel's half-width of it, so no peak can hide between nodes: the panels next
+to it show a large |K − G| and are bisected towards it, which grades them
+geometrically down to the bandwidth, and only as far as that pole's share of
+the integral requires.  Optionally (``levels``) the grading is laid out in
+advance: knots f_k ± Δf_k/2·(2^(j+1) − 1), j < levels, panels doubling in
+width that keep the pole about one panel width away (ρ ≳ 3).
+
+**Rule and error estimate.**  Each panel is integrated by the 15-point Kronrod
+rule K and its embedded 7-point Gauss rule G.  The estimate |K − G| is the
+error of G, which for analytic integrands exceeds that of K (exact to degree 22
+against 13) by orders of magnitude once the panel is resolved, so the sum over
+panels is a conservative bound on the error of the returned K value.
+
+**Refinement.**  With E_c = Σ_p |K_p − G_p| and the tolerance
+τ_c = max(rtol·S_c, atol) (S_c = ∫|g_c| df, taken as the largest S over the
+channel's group), each round bisects, for every channel with E_c > τ_c, its
+panels of largest error until the remaining error is below τ_c / 2.  All new
+nodes of a round go to ``evaluate`` in one call.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from ..errors import MstmmError, SelectionError
+
+__all__ = ["DEFAULT_MAX_EVALUATIONS", "QuadratureError", "QuadratureResult",
+           "gauss_kronrod_15", "initial_knots", "integrate_psd"]
+
+#: Budget of integrand evaluations before :func:`integrate_psd` gives up.
+DEFAULT_MAX_EVALUATIONS = 200_000
+
+# 15-point Kronrod nodes on [-1, 1] (non-negative half, QUADPACK qk15) and weights,
+# and the weights of the embedded 7-point Gauss rule (its nodes are xgk[1::2]).
+_XGK = np.array([0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
+                 0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
+                 0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
+                 0.207784955007898467600689403773245, 0.0])
+_WGK = np.array([0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
+                 0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
+                 0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+                 0.204432940075298892414161999234649, 0.209482141084727828012999174891714])
+_WG = np.array([0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
+                0.381830050505118944950369775488975, 0.417959183673469387755102040816327])
+
+
+class QuadratureError(MstmmError, ArithmeticError):
+    """The adaptive quadrature could not meet its tolerance within its budget."""
+
+
+def gauss_kronrod_15() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Nodes and weights of the 15-point Kronrod rule with its embedded 7-point Gauss rule.
+
+    Returns
+    -------
+    nodes : ndarray, shape (15,)
+        Ascending on [-1, 1].
+    kronrod_weights : ndarray, shape (15,)
+    gauss_weights : ndarray, shape (15,)
+        Zero at the nodes that are not Gauss nodes.
+
+    Examples
+    --------
+    >>> x, wk, wg = gauss_kronrod_15()
+    >>> float(wk @ x**22), 2 / 23       # exact to degree 3·7 + 1 = 22
+    (0.08695652173913..., 0.08695652173913...)
+    """
+    nodes = np.concatenate([-_XGK[:-1], _XGK[::-1]])
+    wk = np.concatenate([_WGK[:-1], _WGK[::-1]])
+    wg_half = np.zeros(8)
+    wg_half[1::2] = _WG
+    wg = np.concatenate([wg_half[:-1], wg_half[::-1]])
+    return nodes, wk, wg
+
+
+@dataclass(frozen=True)
+class QuadratureResult:
+    """An integral over frequency with its error estimate and the nodes used.
+
+    Attributes
+    ----------
+    value : ndarray, shape (...)
+        ∫ g(f) df of each channel (the trailing shape of ``evaluate``'s output).
+    error_estimate : ndarray, shape (...)
+        Σ over panels of |Kronrod − Gauss|: a conservative bound on ``value``'s error.
+    scale : ndarray, shape (...)
+        ∫ |g| df of each channel's group, the scale ``rtol`` applies to.
+    evaluations : int
+        Number of frequencies passed to ``evaluate`` (all rounds).
+    rounds : int
+        Calls to ``evaluate``.
+    frequency_hz : ndarray, shape (nf,)
+        Ascending nodes of the final panels (``evaluations`` ≥ nf: bisected
+        parents' nodes are not kept).
+    weights : ndarray, shape (nf,)
+        Kronrod weights, Hz: ``value = weights @ integrand``.
+    integrand : ndarray, shape (nf, ...)
+        g at ``frequency_hz``.
+    panels_hz : ndarray, shape (npanels + 1,)
+        Edges of the final panels.
+    """
+
+    value: np.ndarray
+    error_estimate: np.ndarray
+    scale: np.ndarray
+    evaluations: int
+    rounds: int
+    frequency_hz: np.ndarray
+    weights: np.ndarray
+    integrand: np.ndarray
+    panels_hz: np.ndarray
+
+
+def initial_knots(band_hz: tuple[float, float], poles_hz=(), half_power_bandwidth_hz=(),
+                  breakpoints_hz=(), levels: int | None = 0) -> np.ndarray:
+    """Panel edges before refinement: band edges, breakpoints, pole gradings, octaves.
+
+    Parameters
+    ----------
+    band_hz : (float, float)
+        Integration range, 0 < f_lo < f_hi.
+    poles_hz, half_power_bandwidth_hz : array_like, shape (npoles,)
+        Damped natural frequencies and their half-power bandwidths 2 ζ f (> 0).
+        Poles outside the band grade the panels next to it.
+    breakpoints_hz : array_like
+        Where the integrand has kinks (PSD breakpoints); those outside the band are ignored.
+    levels : int or None
+        Graded knots per side of each pole, at f_k ± Δf_k/2·(2^(j+1) − 1),
+        j < levels, besides the knot at f_k.  ``None`` grades until the panels
+        are as wide as an octave panel there (about f_k/2).
+
+    Returns
+    -------
+    ndarray
+        Ascending, unique, from f_lo to f_hi.
+
+    Examples
+    --------
+    >>> initial_knots((10, 100), [50.0], [1.0], levels=2).tolist()
+    [10.0, 20.0, 40.0, 48.5, 49.5, 50.0, 50.5, 51.5, 80.0, 100.0]
+    """
+    lo, hi = _check_band(band_hz)
+    poles = np.asarray(poles_hz, dtype=float).ravel()
+    width = np.asarray(half_power_bandwidth_hz, dtype=float).ravel()
+    if poles.shape != width.shape:
+        raise SelectionError(f"poles_hz and half_power_bandwidth_hz must have the same length, "
+                             f"got {poles.size} and {width.size}")
+    if not (np.all(np.isfinite(poles)) and np.all(width > 0) and np.all(np.isfinite(width))):
+        raise SelectionError("half_power_bandwidth_hz must be finite and > 0 for every pole "
+                             "(an undamped mode has no finite integral); add damping")
+    octaves = lo * 2.0 ** np.arange(1, np.ceil(np.log2(hi / lo)))
+    knots = [np.array([lo, hi]), octaves, np.asarray(breakpoints_hz, dtype=float).ravel()]
+    if poles.size:
+        half = 0.5 * width
+        # Grade until a panel is as wide as an octave panel at the pole (about f/2).
+        need = np.ceil(np.log2(np.maximum(0.5 * np.abs(poles) / half, 2.0) + 1)).astype(int)
+        top = int(need.max()) if levels is None else int(levels)
+        j = np.arange(top)
+        offsets = half[:, None] * (2.0 ** (j + 1) - 1)[None, :]
+        keep = j[None, :] < (need[:, None] if levels is None else np.full((poles.size, 1), top))
+        knots += [poles, (poles[:, None] - offsets)[keep], (poles[:, None] + offsets)[keep]]
+    knots = np.concatenate(knots)
+    knots = np.unique(knots[(knots >= lo) & (knots <= hi)])
+    # Drop knots that would make panels narrower than roundoff can resolve.
+    close = np.diff(knots) <= 1e-12 * knots[1:]
+    return knots[np.concatenate([[True], ~close[:-1], [True]])] if close.any() else knots
+
+
+def integrate_psd(evaluate: Callable[[np.ndarray], np.ndarray], band_hz: tuple[float, float],
+                  poles_hz=(), half_power_bandwidth_hz=(), breakpoints_hz=(),
+                  rtol: float = 1e-6, atol: float = 0.0, groups=None,
+                  max_evaluations: int = DEFAULT_MAX_EVALUATIONS,
+                  levels: int | None = 0) -> QuadratureResult:
+    """∫ g(f) df over a band, adaptively, to a relative tolerance on every channel.
+
+    Parameters
+    ----------
+    evaluate : callable
+        ``evaluate(f_hz)`` with f_hz of shape (nf,) returns g, shape (nf, ...),
+        real: one or many channels (responses, a flattened PSD matrix, the
+        three components of a rate).  It is called once per refinement round
+        with every new frequency of that round.
+    band_hz : (float, float)
+        Integration range, 0 < f_lo < f_hi, Hz.
+    poles_hz, half_power_bandwidth_hz : array_like, shape (npoles,)
+        Damped natural frequencies and half-power bandwidths 2 ζ f, Hz
+        (see :func:`mstmm.analyses.psd_integrals.modal_poles`).  They place the
+        initial panels; accuracy comes from the refinement, so estimates do.
+    breakpoints_hz : array_like
+        Kinks of the integrand (PSD breakpoints), Hz.
+    rtol : float
+        Relative tolerance on each channel's integral, relative to
+        S = ∫|g| df (equal to the integral for a PSD; for signed integrands
+        such as coning rates it keeps cancelling components meaningful).
+    atol : float or array_like
+        Absolute tolerance, broadcast over the channels.
+    groups : array_like of int, optional
+        Channels (flattened, C order) that share one scale: each gets
+        rtol × the largest S in its group.  By default every channel is its own group.
+    max_evaluations : int
+        Raise :class:`QuadratureError` rather than evaluate more frequencies.
+    levels : int or None
+        Graded knots per pole side laid out in advance (see :func:`initial_knots`);
+        0 (default) lets the refinement grade the panels only where needed.
+
+    Returns
+    -------
+    QuadratureResult
+
+    Raises
+    ------
+    QuadratureError
+        If the tolerance is not met within ``max_evaluations``.
+    SelectionError
+        For a malformed band, tolerance or pole list.
+
+    Examples
+    --------
+    One lightly damped Lorentzian, ζ = 1e-3 at 100 Hz, against its closed form:
+
+    >>> import numpy as np
+    >>> f0, g = 100.0, 0.1
+    >>> lorentz = lambda f: g / ((f - f0) ** 2 + g**2)
+    >>> r = integrate_psd(lorentz, (10.0, 1000.0), [f0], [2 * g], rtol=1e-9)
+    >>> exact = np.arctan((1000 - f0) / g) - np.arctan((10 - f0) / g)
+    >>> bool(abs(r.value - exact) <= r.error_estimate <= 1e-9 * exact)
+    True
+    """
+    lo, hi = _check_band(band_hz)
+    if not (np.isfinite(rtol) and 1e-13 <= rtol < 1):
+        raise SelectionError(f"rtol must be between 1e-13 and 1, got {rtol!r}: the solver's "
+                             "own relative accuracy is about 1e-13")
+    if int(max_evaluations) < 15:
+        raise SelectionError(f"max_evaluations must be at least 15, got {max_evaluations!r}")
+    knots = initial_knots((lo, hi), poles_hz, half_power_bandwidth_hz, breakpoints_hz, levels)
+    nodes, wk, wg = gauss_kronrod_15()
+    a, b = knots[:-1], knots[1:]
+    # Leaves: edges, Kronrod and Gauss sums, ∫|g| and integrand values per panel.
+    leaf_a = np.empty(0)
+    leaf_b = np.empty(0)
+    leaf_k = leaf_err = leaf_abs = leaf_values = None
+    evaluations = rounds = 0
+    shape = None
+    while True:
+        if evaluations + 15 * a.size > max_evaluations:
+            raise QuadratureError(
+                f"the quadrature needs more than max_evaluations={max_evaluations} integrand "
+                f"values to reach rtol={rtol:g} (error estimate {_worst(leaf_err, leaf_abs)} "
+                f"of the scale after {evaluations}); raise max_evaluations or rtol")
+        centre, half = 0.5 * (a + b), 0.5 * (b - a)
+        f = (centre[:, None] + half[:, None] * nodes[None, :]).ravel()
+        values = np.asarray(evaluate(f), dtype=float)
+        if values.shape[:1] != f.shape:
+            raise SelectionError(f"evaluate returned shape {values.shape} for {f.size} "
+                                 "frequencies; the frequency must be axis 0")
+        if not np.all(np.isfinite(values)):
+            bad = f[~np.isfinite(values.reshape(f.size, -1)).all(axis=1)]
+            raise QuadratureError(f"the integrand is not finite at {bad[:3].tolist()} Hz; "
+                                  "check the model's damping and the band")
+        shape = values.shape[1:]
+        values = values.reshape(a.size, 15, -1)
+        evaluations += f.size
+        rounds += 1
+        kron = half[:, None] * np.einsum("k,pkc->pc", wk, values)
+        gauss = half[:, None] * np.einsum("k,pkc->pc", wg, values)
+        absolute = half[:, None] * np.einsum("k,pkc->pc", wk, np.abs(values))
+        if leaf_k is None:
+            leaf_k, leaf_err, leaf_abs, leaf_values = (np.empty((0,) + kron.shape[1:]),) * 3 + (
+                np.empty((0, 15) + kron.shape[1:]),)
+        leaf_a, leaf_b = np.concatenate([leaf_a, a]), np.concatenate([leaf_b, b])
+        leaf_k = np.concatenate([leaf_k, kron])
+        leaf_err = np.concatenate([leaf_err, np.abs(kron - gauss)])
+        leaf_abs = np.concatenate([leaf_abs, absolute])
+        leaf_values = np.concatenate([leaf_values, values])
+        scale = _group_scale(leaf_abs.sum(axis=0), groups)
+        tolerance = np.maximum(rtol * scale, np.broadcast_to(np.asarray(atol, float).ravel(),
+                                                             scale.shape))
+        error = leaf_err.sum(axis=0)
+        if np.all(error <= tolerance):
+            break
+        split = _panels_to_split(leaf_err, error, tolerance)
+        narrow = split & (leaf_b - leaf_a <= 1e-11 * leaf_b)
+        if narrow.any():
+            raise QuadratureError(
+                f"panels near {leaf_a[narrow][:3].tolist()} Hz are down to roundoff width and "
+                f"the error estimate is still above rtol={rtol:g}; the integrand is not smooth "
+                "there (a breakpoint or pole missing from the lists?) or rtol is below its noise")
+        mid = 0.5 * (leaf_a[split] + leaf_b[split])
+        a = np.concatenate([leaf_a[split], mid])
+        b = np.concatenate([mid, leaf_b[split]])
+        keep = ~split
+        leaf_a, leaf_b = leaf_a[keep], leaf_b[keep]
+        leaf_k, leaf_err, leaf_abs = leaf_k[keep], leaf_err[keep], leaf_abs[keep]
+        leaf_values = leaf_values[keep]
+    order = np.argsort(leaf_a)
+    half = 0.5 * (leaf_b - leaf_a)[order]
+    freq = (0.5 * (leaf_a + leaf_b)[order, None] + half[:, None] * nodes[None, :]).ravel()
+    weights = (half[:, None] * wk[None, :]).ravel()
+    integrand = leaf_values[order].reshape((freq.size,) + shape)
+    edges = np.append(leaf_a[order], leaf_b[order][-1])
+    return QuadratureResult(leaf_k.sum(axis=0).reshape(shape), error.reshape(shape),
+                            scale.reshape(shape), evaluations, rounds, freq, weights, integrand,
+                            edges)
+
+
+def _check_band(band_hz) -> tuple[float, float]:
+    try:
+        lo, hi = (float(v) for v in band_hz)
+    except (TypeError, ValueError):
+        raise SelectionError(f"band_hz must be two frequencies (f_lo, f_hi) in Hz, got "
+                             f"{band_hz!r}") from None
+    if not (0 < lo < hi < np.inf):
+        raise SelectionError(f"band_hz must satisfy 0 < f_lo < f_hi < inf, got ({lo!r}, {hi!r})")
+    return lo, hi
+
+
+def _group_scale(scale: np.ndarray, groups) -> np.ndarray:
+    """Each channel's scale replaced by the largest scale in its group."""
+    if groups is None:
+        return scale
+    groups = np.asarray(groups).ravel()
+    if groups.shape != scale.shape:
+        raise SelectionError(f"groups must label each of the {scale.size} channels, got "
+                             f"{groups.size} labels")
+    labels, inverse = np.unique(groups, return_inverse=True)
+    largest = np.zeros(labels.size)
+    np.maximum.at(largest, inverse, scale)
+    return largest[inverse]
+
+
+def _panels_to_split(err: np.ndarray, total: np.ndarray, tolerance: np.ndarray) -> np.ndarray:
+    """Panels to bisect: per failing channel, its largest errors until the rest is < τ/2."""
+    order = np.argsort(-err, axis=0)
+    ranked = np.take_along_axis(err, order, axis=0)
+    before = total[None, :] - np.cumsum(ranked, axis=0) + ranked  # error left before this one
+    chosen = (before > 0.5 * tolerance[None, :]) & (total > tolerance)[None, :]
+    split = np.zeros(err.shape[0], bool)
+    split[order[chosen]] = True
+    return split
+
+
+def _worst(err, absolute) -> str:
+    if err is None:
+        return "unknown"
+    return f"{np.max(err.sum(axis=0) / np.maximum(absolute.sum(axis=0), 1e-300)):.2g}"
