@@ -9,14 +9,17 @@ fixed log grid.  One tolerance, :data:`DEFAULT_RTOL`, serves every caller.
 Notes
 -----
 **Poles.**  The initial panels need the damped natural frequencies f_k and
-their half-power bandwidths Δf_k = 2 ζ_k f_k.  :func:`modal_poles` freezes the
-Newton–Euler dynamic stiffness at each undamped natural frequency ω_k,
-D_k = K(ω_k)(1 + iη(ω_k)) + iω_k C, and takes the eigenvalue λ of
-L⁻¹ D_k L⁻ᵀ (M = L Lᵀ) nearest ω_k²; then √λ = 2π(f_k + i Δf_k/2).  For
-viscous damping this is the exact pole to O(ζ²) relative: for one DOF,
-λ = ω_n²(1 + 2iζ), √λ ≈ ω_n(1 + iζ), against the exact ω_n(√(1−ζ²) + iζ).
-Hysteretic and tabulated (frequency-dependent) joints are handled alike.
-The quadrature's accuracy does not rest on these values, only its cost.
+their half-power bandwidths Δf_k = 2 ζ_k f_k, which :func:`modal_poles` takes
+from the damped Newton–Euler model.  With constant joints the FRF's poles are
+exact: the roots s of det(s² M + s C + K(1 + iη)) = 0, from the linearised
+pencil [[0, I], [−K̂, −C]] − s [[I, 0], [0, M]], give Ω = s / i = 2π(f_k + i Δf_k/2)
+(those with Re Ω > 0; overdamped roots make no peak).  With tabulated
+(frequency-dependent) joints, the dynamic stiffness is frozen at each
+undamped natural frequency ω_k, D_k = K(ω_k)(1 + iη(ω_k)) + iω_k C, and the
+eigenvalue λ of L⁻¹ D_k L⁻ᵀ (M = L Lᵀ) nearest ω_k² gives √λ = 2π(f_k + i Δf_k/2):
+exact to O(ζ²) relative for light damping (one DOF: λ = ω_n²(1 + 2iζ),
+√λ ≈ ω_n(1 + iζ), against the exact ω_n(√(1−ζ²) + iζ)).  The quadrature's
+accuracy does not rest on these values, only its cost.
 """
 
 from __future__ import annotations
@@ -54,16 +57,16 @@ def modal_poles(spec: ModelSpec, max_hz: float,
     Parameters
     ----------
     spec : ModelSpec
+        Solved densely (the pencil has order 12 × the number of bodies).
     max_hz : float
     natural_frequencies_hz : ndarray, optional
-        Undamped natural frequencies, Hz (for example ``Model.natural_frequencies``).
-        By default from the Newton–Euler eigenproblem, which needs constant
-        stiffness: pass them for a model with tabulated joints.
+        Undamped natural frequencies, Hz (for example ``Model.natural_frequencies``),
+        needed only for a model with tabulated joints (see the module notes).
 
     Returns
     -------
     frequency_hz, half_power_bandwidth_hz : ndarray, shape (nmodes,)
-        Re √λ / 2π and 2 Im √λ / 2π (see the module notes); Δf = 2 ζ f.
+        Re Ω / 2π and 2 |Im Ω| / 2π of each pole Ω, ascending; Δf = 2 ζ f.
 
     Examples
     --------
@@ -73,17 +76,35 @@ def modal_poles(spec: ModelSpec, max_hz: float,
     ...     "joints": {"s": {"connects": ["base", "m"], "at": [0, 0, 0],
     ...                      "stiffness": [8e5] * 6, "damping": [80.0] * 6}}})
     >>> f, width = modal_poles(model.spec, 200)
-    >>> zeta = 80.0 / (2 * (8e5 * 2.0) ** 0.5)
-    >>> bool(abs(width[0] / (2 * f[0]) - zeta) < zeta**2)
+    >>> zeta, fn = 80.0 / (2 * (8e5 * 2.0) ** 0.5), (8e5 / 2.0) ** 0.5 / (2 * np.pi)
+    >>> bool(abs(width[0] / 2 - zeta * fn) < 1e-12 * fn)
     True
     """
     ne = NewtonEulerModel(spec)
-    if natural_frequencies_hz is None:
-        natural_frequencies_hz, _ = ne.natural_frequencies()
-    fn = np.asarray(natural_frequencies_hz, dtype=float)
+    if _tabulated(spec):
+        if natural_frequencies_hz is None:
+            raise SelectionError("a model with tabulated joints needs natural_frequencies_hz "
+                                 "(e.g. model.natural_frequencies(max_hz)) to find its poles")
+        omega = _frozen_poles(ne, spec, np.asarray(natural_frequencies_hz, dtype=float),
+                              max_hz)
+    else:
+        n = ne.mass.shape[0]
+        stiffness = ne.dynamic_stiffness(np.zeros(1))[0]  # K (1 + iη), no viscous part
+        eye, zero = np.eye(n), np.zeros((n, n))
+        s = scipy.linalg.eigvals(np.block([[zero, eye], [-stiffness, -ne.damping]]),
+                                 np.block([[eye, zero], [zero, ne.mass]]))
+        omega = -1j * s[np.isfinite(s)]
+    omega = omega[omega.real > 0]
+    hz = omega.real / (2 * np.pi)
+    keep = hz < max_hz
+    order = np.argsort(hz[keep])
+    return hz[keep][order], (2 * np.abs(omega.imag) / (2 * np.pi))[keep][order]
+
+
+def _frozen_poles(ne: NewtonEulerModel, spec: ModelSpec, fn: np.ndarray,
+                  max_hz: float) -> np.ndarray:
+    """√λ of the dynamic stiffness frozen at each undamped natural frequency (rad/s)."""
     fn = fn[(fn > 0) & (fn < max_hz)]
-    if fn.size == 0:
-        return np.empty(0), np.empty(0)
     omega = 2 * np.pi * fn
     chol_inv = scipy.linalg.block_diag(*[
         scipy.linalg.solve_triangular(scipy.linalg.cholesky(b.mass_matrix, lower=True),
@@ -96,8 +117,7 @@ def modal_poles(spec: ModelSpec, max_hz: float,
         eig = np.linalg.eigvals(dynamic)
         pick = np.argmin(np.abs(eig - (w**2)[:, None]), axis=1)
         lam[start:start + chunk] = eig[np.arange(w.size), pick]
-    root = np.sqrt(lam) / (2 * np.pi)
-    return np.abs(root.real), 2 * np.abs(root.imag)
+    return np.sqrt(lam)
 
 
 def random_integrand(model, inputs: Mapping[str, RandomSpectrum], responses: Sequence[str],
@@ -376,8 +396,12 @@ def _poles(model, band, poles) -> tuple[np.ndarray, np.ndarray]:
     if poles is not None:
         return np.asarray(poles[0], float), np.asarray(poles[1], float)
     top = POLE_MARGIN * band[1]
-    natural = model.natural_frequencies(top) if hasattr(model, "natural_frequencies") else None
+    natural = model.natural_frequencies(top) if _tabulated(model.spec) else None
     return modal_poles(model.spec, top, natural)
+
+
+def _tabulated(spec: ModelSpec) -> bool:
+    return any(m.frequency_dependent for j in spec.joints for m in j.mounts)
 
 
 def _json_float(value: float) -> float | None:

@@ -144,8 +144,9 @@ def initial_knots(band_hz: tuple[float, float], poles_hz=(), half_power_bandwidt
     band_hz : (float, float)
         Integration range, 0 < f_lo < f_hi.
     poles_hz, half_power_bandwidth_hz : array_like, shape (npoles,)
-        Damped natural frequencies and their half-power bandwidths 2 ζ f (> 0).
-        Poles outside the band grade the panels next to it.
+        Damped natural frequencies and their half-power bandwidths 2 ζ f (≥ 0;
+        an undamped mode gets a knot only, and its integral converges only if
+        the integrand does not see it).  Poles outside the band grade the panels next to it.
     breakpoints_hz : array_like
         Where the integrand has kinks (PSD breakpoints); those outside the band are ignored.
     levels : int or None
@@ -169,15 +170,16 @@ def initial_knots(band_hz: tuple[float, float], poles_hz=(), half_power_bandwidt
     if poles.shape != width.shape:
         raise SelectionError(f"poles_hz and half_power_bandwidth_hz must have the same length, "
                              f"got {poles.size} and {width.size}")
-    if not (np.all(np.isfinite(poles)) and np.all(width > 0) and np.all(np.isfinite(width))):
-        raise SelectionError("half_power_bandwidth_hz must be finite and > 0 for every pole "
-                             "(an undamped mode has no finite integral); add damping")
+    if not (np.all(np.isfinite(poles)) and np.all(width >= 0) and np.all(np.isfinite(width))):
+        raise SelectionError("half_power_bandwidth_hz must be finite and >= 0 for every pole, "
+                             f"got {width[~(np.isfinite(width) & (width >= 0))][:3].tolist()}")
     octaves = lo * 2.0 ** np.arange(1, np.ceil(np.log2(hi / lo)))
     knots = [np.array([lo, hi]), octaves, np.asarray(breakpoints_hz, dtype=float).ravel()]
     if poles.size:
         half = 0.5 * width
         # Grade until a panel is as wide as an octave panel at the pole (about f/2).
-        need = np.ceil(np.log2(np.maximum(0.5 * np.abs(poles) / half, 2.0) + 1)).astype(int)
+        ratio = 0.5 * np.abs(poles) / np.maximum(half, 1e-300)
+        need = np.ceil(np.log2(np.clip(ratio, 2.0, 1e15) + 1)).astype(int)
         top = int(need.max()) if levels is None else int(levels)
         j = np.arange(top)
         offsets = half[:, None] * (2.0 ** (j + 1) - 1)[None, :]
