@@ -1,10 +1,7 @@
-"""RMS and attitude-rate integrals with error bounds, on the bundled LGSIMU.
+"""RMS with error bounds on the bundled LGSIMU and small models.
 
-The reference is a composite 24-point Gauss–Legendre rule (numpy's leggauss) on
-a mesh built here, independently of the code under test: 16 panels per octave,
-the PSD breakpoints, and around every pole (from the state-space eigenvalues of
-the Newton–Euler M, C, K) knots at f ± γ·{1/4, 1/2, 1, 2, 4, ...}.  Its own
-convergence is checked by bisecting every panel.
+References: the composite Gauss–Legendre rule of ``psd_reference`` (independent
+of the code under test), the old fixed grid, and exact poles.
 """
 
 import inspect
@@ -15,61 +12,11 @@ from numpy.testing import assert_allclose
 
 import mstmm
 from mstmm.analyses import psd_integrals
-from mstmm.analyses.psd_integrals import (DEFAULT_RTOL, attitude_rates, modal_poles,
-                                          random_integrand, random_rms)
-from mstmm.environments import RandomSpectrum
+from mstmm.analyses.attitude_psd import attitude_rates
+from mstmm.analyses.psd_integrals import (DEFAULT_RTOL, modal_poles, random_integrand,
+                                          random_rms)
 from mstmm.errors import MstmmError
-from mstmm.model import scale_joint
-from mstmm.solvers import NewtonEulerModel
-
-PSD = RandomSpectrum.read(mstmm.example_path("lgsimu-psd.csv"))
-
-
-def lgsimu(damping=1.0):
-    spec = mstmm.load(mstmm.example_path()).spec
-    for joint in spec.joints:
-        spec = scale_joint(spec, joint.name, damping=damping)
-    return mstmm.Model(spec)
-
-
-def state_space_poles(spec):
-    ne = NewtonEulerModel(spec)
-    n = ne.mass.shape[0]
-    inv = np.linalg.inv(ne.mass)
-    s = np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)],
-                                    [-inv @ ne.stiffness, -inv @ ne.damping]]))
-    s = s[s.imag > 0]
-    return s.imag / (2 * np.pi), -s.real / (2 * np.pi)
-
-
-def reference_mesh(spec, lo, hi, breakpoints):
-    f, gamma = state_space_poles(spec)
-    knots = [lo * 2.0 ** (np.arange(0, 16 * np.log2(hi / lo)) / 16), breakpoints, [hi], f]
-    for fk, gk in zip(f, gamma):
-        d = gk * 2.0 ** np.arange(-2, np.log2(fk / gk))
-        knots += [fk - d, fk + d]
-    knots = np.concatenate(knots)
-    return np.unique(knots[(knots >= lo) & (knots <= hi)])
-
-
-def composite_gauss(evaluate, knots):
-    x, w = np.polynomial.legendre.leggauss(24)
-    centre, half = 0.5 * (knots[1:] + knots[:-1]), 0.5 * (knots[1:] - knots[:-1])
-    f = (centre[:, None] + half[:, None] * x).ravel()
-    g = evaluate(f)
-    weights = (half[:, None] * w).ravel()
-    return np.tensordot(weights, g, axes=(0, 0))
-
-
-def reference(evaluate, spec, checked=slice(None)):
-    """The integral on the mesh with every panel bisected, checked (on the channels
-    ``checked``) against the mesh itself to 1e-12 of the largest."""
-    knots = reference_mesh(spec, 20.0, 2000.0, PSD.frequency_hz)
-    value = composite_gauss(evaluate, knots)
-    finer = composite_gauss(evaluate, np.unique(np.r_[knots, 0.5 * (knots[1:] + knots[:-1])]))
-    scale = np.max(np.abs(finer[checked]))
-    assert np.all(np.abs(finer[checked] - value[checked]) <= 1e-12 * scale)
-    return finer
+from psd_reference import PSD, lgsimu, reference
 
 
 @pytest.fixture(scope="module")
@@ -135,50 +82,6 @@ def test_correlated_inputs_and_other_quantities_match_random_response(nominal):
         assert_allclose(result.output_psd, evaluate(result.frequency_hz), rtol=1e-14)
         assert_allclose(result.rms, old.rms, rtol=1e-6)
         assert result.units == old.units
-
-
-@pytest.mark.parametrize("damping, algorithm", [(1.0, "uncompensated"),
-                                                (1 / 50, "two-sample")])
-def test_attitude_rates_against_the_reference_and_the_old_grid(damping, algorithm):
-    light = lgsimu(damping)
-    inputs = {"base.y": PSD, "base.x": PSD.scaled_to(2.0)}
-    result = attitude_rates(light, inputs, "platform", 2.5e-3, algorithm,
-                            accelerometer="platform.accelerometer_x")
-    old = mstmm.attitude_error_random(light, inputs, "platform", 2.5e-3, algorithm,
-                                      accelerometer="platform.accelerometer_x", points=40000)
-
-    def density(f):  # the old function's densities, independent of the new integrand
-        from mstmm.analyses.attitude import (coning_error_factor, coning_vector,
-                                             sculling_error_factor, sculling_vector)
-        omega = 2 * np.pi * f
-        s = np.zeros((f.size, 3))
-        r = np.zeros((f.size, 3))
-        for excite, spectrum in inputs.items():
-            u = spectrum(f) * (9.80665**2) / omega**4
-            theta = light.frf(f, excite, ["platform.rx", "platform.ry", "platform.rz"])
-            acc = light.frf(f, excite, [f"platform.accelerometer_x.{a}" for a in "xyz"],
-                            quantity="acceleration")
-            s += coning_vector(theta) * u[:, None]
-            r += sculling_vector(theta, acc) * u[:, None]
-        return np.stack([-omega[:, None] * s,
-                         2 * coning_error_factor(omega, 2.5e-3, algorithm)[:, None] * s, r,
-                         2 * sculling_error_factor(omega, 2.5e-3, algorithm)[:, None] * r], 1)
-
-    # rtol applies to each vector's largest ∫|density| df (the integrands change sign;
-    # |density| has kinks there, so only the signed integrals are checked for convergence)
-    both = reference(lambda f: np.stack([d := density(f), np.abs(d)]).swapaxes(0, 1),
-                     light.spec, checked=0)
-    exact, scale = both[0], both[1].max(axis=1)
-    names = ["mean_coning_rate", "mean_error_rate", "mean_sculling_rate",
-             "mean_velocity_error_rate"]
-    for k, name in enumerate(names):
-        value = getattr(result, name)
-        bound = result.error_estimates[name]
-        assert np.all(np.abs(value - exact[k]) <= bound + 1e-13 * scale[k])
-        assert np.all(bound <= DEFAULT_RTOL * scale[k])
-        # the fixed grid at 40,000 points agrees to its own accuracy (about 1e-8 here)
-        assert_allclose(getattr(old, name), value, rtol=0, atol=1e-7 * np.abs(value).max())
-    assert result.evaluations < 40000
 
 
 def test_modal_poles_of_a_tabulated_joint_freeze_the_stiffness():

@@ -269,3 +269,27 @@ def test_rms_of_small_models_against_mpmath(zeta, masses, stiffness, response):
     y_modes = [np.argmin(np.abs(f - fe)) for fe, _ in exact]
     assert_allclose(f[y_modes], [p[0] for p in exact], rtol=1e-9)
     assert_allclose(width[y_modes] / 2, [p[1] for p in exact], rtol=1e-6)
+
+
+def test_a_batch_refines_each_member_as_if_it_were_alone():
+    from mstmm.analyses.quadrature import integrate_psd_batch
+    centres = np.array([[30.0, 300.0], [31.0, 700.0], [500.0, 501.0]])
+    zetas = np.array([1e-4, 1e-2, 3e-3])
+    calls = []
+
+    def g(f, members):
+        calls.append(f.size)
+        c, hw = centres[members], (zetas[members] * centres[members].T).T
+        return np.sum(hw / ((f[:, None] - c) ** 2 + hw**2), axis=1)[:, None] * [1.0, 2.0]
+
+    batch = integrate_psd_batch(g, (10.0, 1000.0), list(centres),
+                                list(2 * zetas[:, None] * centres), rtol=1e-8)
+    assert len(calls) == max(r.rounds for r in batch)
+    assert sum(calls) == sum(r.evaluations for r in batch)
+    for k, r in enumerate(batch):
+        alone = integrate_psd(lambda f: g(f, np.full(f.size, k)), (10.0, 1000.0), centres[k],
+                              2 * zetas[k] * centres[k], rtol=1e-8)
+        assert r.evaluations == alone.evaluations
+        assert_allclose(r.value, alone.value, rtol=1e-14)
+        exact = lorentz_area(centres[k], zetas[k] * centres[k], np.ones(2), 10, 1000)
+        assert np.all(np.abs(r.value - [exact, 2 * exact]) <= r.error_estimate)

@@ -2,7 +2,8 @@
 
 The same integrals as :func:`~mstmm.analyses.random.random_response` (mean
 square of each response) and :func:`~mstmm.analyses.attitude.attitude_error_random`
-(mean coning, attitude-error, sculling and velocity-error rates), taken by the
+(mean coning, attitude-error, sculling and velocity-error rates, in
+:mod:`mstmm.analyses.attitude_psd`), taken by the
 pole-aware adaptive quadrature of :mod:`mstmm.analyses.quadrature` instead of a
 fixed log grid.  One tolerance, :data:`DEFAULT_RTOL`, serves every caller.
 
@@ -34,14 +35,13 @@ from ..environments import RandomSpectrum
 from ..errors import SelectionError
 from ..model.spec import ModelSpec
 from ..solvers import NewtonEulerModel
-from .attitude import coning_error_factor, coning_vector, sculling_error_factor, sculling_vector
 from .frf import QUANTITIES
 from .quadrature import DEFAULT_MAX_EVALUATIONS, QuadratureResult, integrate_psd
 from .random import STANDARD_GRAVITY, analysis_grid, input_scale
 from .random import integrate_psd as simpson_log
 
-__all__ = ["DEFAULT_RTOL", "AttitudeRates", "RmsResult", "attitude_rates", "modal_poles",
-           "random_integrand", "random_rms"]
+__all__ = ["DEFAULT_RTOL", "POLE_MARGIN", "RmsResult", "modal_poles", "model_poles",
+           "psd_integrand", "random_integrand", "random_rms", "spectra_band"]
 
 #: Relative tolerance on every mean-square integral (the RMS is then good to rtol / 2).
 DEFAULT_RTOL = 1e-6
@@ -131,6 +131,27 @@ def random_integrand(model, inputs: Mapping[str, RandomSpectrum], responses: Seq
     call per input per evaluation.
     """
     names = list(responses)
+
+    def transfer(f_hz: np.ndarray) -> np.ndarray:
+        return np.stack([np.asarray(model.frf(f_hz, e, names, method=method,
+                                              quantity=quantity)).reshape(f_hz.size, -1)
+                         for e in inputs], axis=-1)
+
+    return psd_integrand(transfer, inputs, names, quantity, cross_psd)
+
+
+def psd_integrand(transfer: Callable[..., np.ndarray], inputs: Mapping[str, RandomSpectrum],
+                  responses: Sequence[str], quantity: str = "acceleration",
+                  cross_psd: Mapping[tuple[str, str], Callable] | None = None
+                  ) -> tuple[Callable[..., np.ndarray], tuple[str, ...]]:
+    """Output PSDs G_y = T G_u Tᴴ from FRFs per unit base motion.
+
+    ``transfer(f_hz, *args)`` returns (nf, nresp, ninputs): the ``quantity`` of
+    each response per unit displacement of each base DOF of ``inputs`` (in
+    order), as ``Model.frf`` gives it; the returned ``evaluate(f_hz, *args)``
+    passes ``args`` on (e.g. the design members of a batch).
+    """
+    names = list(responses)
     excites = list(inputs)
     if not excites:
         raise SelectionError("give at least one input spectrum")
@@ -148,7 +169,7 @@ def random_integrand(model, inputs: Mapping[str, RandomSpectrum], responses: Seq
     pairs = [(excites.index(a), excites.index(b), func)
              for (a, b), func in (cross_psd or {}).items()]
 
-    def evaluate(f_hz: np.ndarray) -> np.ndarray:
+    def evaluate(f_hz: np.ndarray, *args) -> np.ndarray:
         omega = 2 * np.pi * f_hz
         g_in = np.zeros((f_hz.size, len(excites), len(excites)), complex)
         for k, e in enumerate(excites):
@@ -157,10 +178,9 @@ def random_integrand(model, inputs: Mapping[str, RandomSpectrum], responses: Seq
             g_in[:, i, j] = func(f_hz)
             g_in[:, j, i] = np.conj(g_in[:, i, j])
         g_in *= scales[:, None] * scales[None, :]
-        transfer = np.stack([np.asarray(model.frf(f_hz, e, names, method=method,
-                                                  quantity=quantity)).reshape(f_hz.size, -1)
-                             for e in excites], axis=-1) / (-omega**2)[:, None, None]
-        g_out = np.einsum("fri,fij,frj->fr", transfer, g_in, transfer.conj()).real
+        # Per unit base acceleration: divide the per-displacement FRF by -Ω².
+        t = transfer(f_hz, *args) / (-omega**2)[:, None, None]
+        g_out = np.einsum("fri,fij,frj->fr", t, g_in, t.conj()).real
         return g_out / out_scale**2
 
     return evaluate, tuple(units)
@@ -280,119 +300,24 @@ def random_rms(model, inputs: Mapping[str, RandomSpectrum], responses: str | Seq
         psd = evaluate(f)
         return RmsResult(tuple(names), units, quantity, simpson_log(f, psd),
                          np.full(len(names), np.nan), f.size, f, psd, None)
-    band, breakpoints = _band(spectra)
-    pole_hz, width_hz = _poles(model, band, poles)
+    band, breakpoints = spectra_band(spectra)
+    pole_hz, width_hz = model_poles(model, band, poles)
     q = integrate_psd(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
                       max_evaluations=max_evaluations)
     return RmsResult(tuple(names), units, quantity, q.value, q.error_estimate, q.evaluations,
                      q.frequency_hz, q.integrand, rtol, q)
 
 
-@dataclass(frozen=True)
-class AttitudeRates:
-    """Mean coning, attitude-error (and sculling, velocity-error) rates under random
-    vibration, each (3,) in rad/s (m/s² for the velocity rates), with error bounds.
-
-    ``error_estimates[name]`` bounds the error of each component of the rate
-    ``name`` (one of ``mean_coning_rate``, ``mean_error_rate``, ``mean_sculling_rate``,
-    ``mean_velocity_error_rate``); ``evaluations`` counts the frequencies solved.
-    """
-
-    body: str
-    algorithm: str
-    interval: float
-    mean_coning_rate: np.ndarray
-    mean_error_rate: np.ndarray
-    error_estimates: Mapping[str, np.ndarray]
-    evaluations: int
-    frequency_hz: np.ndarray
-    accelerometer: str | None = None
-    mean_sculling_rate: np.ndarray | None = None
-    mean_velocity_error_rate: np.ndarray | None = None
-
-
-def attitude_rates(model, inputs: Mapping[str, RandomSpectrum], body: str, interval: float,
-                   algorithm: str = "uncompensated", accelerometer: str | None = None,
-                   method: str = "mstmm", rtol: float = DEFAULT_RTOL,
-                   points: int | None = None,
-                   poles: tuple[np.ndarray, np.ndarray] | None = None,
-                   max_evaluations: int = DEFAULT_MAX_EVALUATIONS) -> AttitudeRates:
-    """The integrals of ``attitude_error_random``, adaptively, to a guaranteed error.
-
-    Each rate is a vector of three components integrated as one group: every
-    component's error is below ``rtol`` × the largest ∫|density| df of the
-    three (a component that cancels to nearly zero is judged on the vector's
-    scale).  Arguments as in
-    :func:`~mstmm.analyses.attitude.attitude_error_random` and :func:`random_rms`.
-
-    Examples
-    --------
-    >>> import mstmm
-    >>> from mstmm.environments import RandomSpectrum
-    >>> model = mstmm.load(mstmm.example_path())
-    >>> psd = RandomSpectrum.read(mstmm.example_path("lgsimu-psd.csv"))
-    >>> r = attitude_rates(model, {"base.y": psd}, "platform", 2.5e-3)
-    >>> old = mstmm.attitude_error_random(model, {"base.y": psd}, "platform", 2.5e-3)
-    >>> bool(abs(r.mean_error_rate - old.mean_error_rate).max()
-    ...      < 1e-5 * abs(old.mean_error_rate).max())
-    True
-    """
-    if not interval > 0:
-        raise SelectionError(f"the update interval must be positive, got {interval!r} s")
-    coning_error_factor(np.zeros(1), interval, algorithm)  # checks the algorithm's name
-    if not inputs:
-        raise SelectionError("give at least one input spectrum")
-    rotations = [f"{body}.rx", f"{body}.ry", f"{body}.rz"]
-    point = [f"{accelerometer}.x", f"{accelerometer}.y", f"{accelerometer}.z"]
-    nrates = 4 if accelerometer else 2
-
-    def evaluate(f_hz: np.ndarray) -> np.ndarray:
-        omega = 2 * np.pi * f_hz
-        s_density = np.zeros((f_hz.size, 3))
-        r_density = np.zeros((f_hz.size, 3))
-        for excite, spectrum in inputs.items():
-            displacement_psd = spectrum(f_hz) * input_scale(excite) ** 2 / omega**4
-            theta = model.frf(f_hz, excite, rotations, method=method)
-            s_density += coning_vector(theta) * displacement_psd[:, None]
-            if accelerometer:
-                accel = model.frf(f_hz, excite, point, method=method, quantity="acceleration")
-                r_density += sculling_vector(theta, accel) * displacement_psd[:, None]
-        out = [2 * (-0.5 * omega)[:, None] * s_density,
-               2 * coning_error_factor(omega, interval, algorithm)[:, None] * s_density]
-        if accelerometer:
-            out += [r_density,
-                    2 * sculling_error_factor(omega, interval, algorithm)[:, None] * r_density]
-        return np.stack(out, axis=1)
-
-    spectra = list(inputs.values())
-    if points is not None:
-        f = analysis_grid(spectra, int(points)).hz
-        value = simpson_log(f, evaluate(f))
-        error, evaluations = np.full(value.shape, np.nan), f.size
-    else:
-        band, breakpoints = _band(spectra)
-        pole_hz, width_hz = _poles(model, band, poles)
-        q = integrate_psd(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
-                          groups=np.repeat(np.arange(nrates), 3),
-                          max_evaluations=max_evaluations)
-        value, error, evaluations, f = q.value, q.error_estimate, q.evaluations, q.frequency_hz
-    names = ["mean_coning_rate", "mean_error_rate", "mean_sculling_rate",
-             "mean_velocity_error_rate"][:nrates]
-    extra = {}
-    if accelerometer:
-        extra = dict(accelerometer=accelerometer, mean_sculling_rate=value[2],
-                     mean_velocity_error_rate=value[3])
-    return AttitudeRates(body, algorithm, interval, value[0], value[1],
-                         dict(zip(names, error)), evaluations, f, **extra)
-
-
-def _band(spectra: Sequence[RandomSpectrum]) -> tuple[tuple[float, float], np.ndarray]:
+def spectra_band(spectra: Sequence[RandomSpectrum]) -> tuple[tuple[float, float], np.ndarray]:
+    """The band covered by the spectra (the old grid's range) and all their breakpoints."""
     lo = min(s.frequency_hz[0] for s in spectra)
     hi = max(s.frequency_hz[-1] for s in spectra)
     return (float(lo), float(hi)), np.unique(np.concatenate([s.frequency_hz for s in spectra]))
 
 
-def _poles(model, band, poles) -> tuple[np.ndarray, np.ndarray]:
+def model_poles(model, band: tuple[float, float], poles=None) -> tuple[np.ndarray, np.ndarray]:
+    """``poles`` if given, else :func:`modal_poles` of ``model.spec`` up to
+    POLE_MARGIN × the band's top (with ``model.natural_frequencies`` for tabulated joints)."""
     if poles is not None:
         return np.asarray(poles[0], float), np.asarray(poles[1], float)
     top = POLE_MARGIN * band[1]

@@ -42,14 +42,14 @@ nodes of a round go to ``evaluate`` in one call.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Sequence
 
 import numpy as np
 
 from ..errors import MstmmError, SelectionError
 
 __all__ = ["DEFAULT_MAX_EVALUATIONS", "QuadratureError", "QuadratureResult",
-           "gauss_kronrod_15", "initial_knots", "integrate_psd"]
+           "gauss_kronrod_15", "initial_knots", "integrate_psd", "integrate_psd_batch"]
 
 #: Budget of integrand evaluations before :func:`integrate_psd` gives up.
 DEFAULT_MAX_EVALUATIONS = 200_000
@@ -252,30 +252,68 @@ def integrate_psd(evaluate: Callable[[np.ndarray], np.ndarray], band_hz: tuple[f
     >>> bool(abs(r.value - exact) <= r.error_estimate <= 1e-9 * exact)
     True
     """
+    return integrate_psd_batch(lambda f, members: evaluate(f), band_hz, [poles_hz],
+                               [half_power_bandwidth_hz], breakpoints_hz, rtol, atol, groups,
+                               max_evaluations, levels)[0]
+
+
+def integrate_psd_batch(evaluate: Callable[[np.ndarray, np.ndarray], np.ndarray],
+                        band_hz: tuple[float, float], poles_hz: Sequence, half_power_bandwidth_hz:
+                        Sequence, breakpoints_hz=(), rtol: float = 1e-6, atol: float = 0.0,
+                        groups=None, max_evaluations: int = DEFAULT_MAX_EVALUATIONS,
+                        levels: int | None = 0) -> list[QuadratureResult]:
+    """:func:`integrate_psd` for several integrands at once (design points of a study).
+
+    Member m has its own poles ``poles_hz[m]`` and panels; every round's new
+    frequencies of all members go to ``evaluate(f_hz, members)`` in one call,
+    with ``members`` (int, same shape as f_hz) saying whose integrand is wanted,
+    the convention of :class:`~mstmm.solvers.DesignBatch`'s ``members``.
+    ``max_evaluations`` applies to each member.  Returns one result per member
+    (``rounds`` counts the shared calls).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> peaks = np.array([50.0, 80.0])
+    >>> g = lambda f, m: 0.1 / ((f - peaks[m]) ** 2 + 0.01)
+    >>> a, b = integrate_psd_batch(g, (10.0, 100.0), [[50.0], [80.0]], [[0.2], [0.2]])
+    >>> exact = [np.arctan((100 - p) / 0.1) - np.arctan((10 - p) / 0.1) for p in peaks]
+    >>> bool(abs(a.value - exact[0]) <= a.error_estimate and a.rounds == b.rounds)
+    True
+    """
     lo, hi = _check_band(band_hz)
     if not (np.isfinite(rtol) and 1e-13 <= rtol < 1):
         raise SelectionError(f"rtol must be between 1e-13 and 1, got {rtol!r}: the solver's "
                              "own relative accuracy is about 1e-13")
     if int(max_evaluations) < 15:
         raise SelectionError(f"max_evaluations must be at least 15, got {max_evaluations!r}")
-    knots = initial_knots((lo, hi), poles_hz, half_power_bandwidth_hz, breakpoints_hz, levels)
+    if len(poles_hz) != len(half_power_bandwidth_hz) or len(poles_hz) == 0:
+        raise SelectionError(f"give poles_hz and half_power_bandwidth_hz for each member, got "
+                             f"{len(poles_hz)} and {len(half_power_bandwidth_hz)} lists")
+    count = len(poles_hz)
+    knots = [initial_knots((lo, hi), p, w, breakpoints_hz, levels)
+             for p, w in zip(poles_hz, half_power_bandwidth_hz)]
     nodes, wk, wg = gauss_kronrod_15()
-    a, b = knots[:-1], knots[1:]
-    # Leaves: edges, Kronrod and Gauss sums, ∫|g| and integrand values per panel.
-    leaf_a = np.empty(0)
-    leaf_b = np.empty(0)
+    a = np.concatenate([k[:-1] for k in knots])
+    b = np.concatenate([k[1:] for k in knots])
+    m = np.repeat(np.arange(count), [k.size - 1 for k in knots])
+    # Leaves: edges, member, Kronrod sums, |K - G|, ∫|g| and integrand values per panel.
+    leaf_a, leaf_b, leaf_m = np.empty(0), np.empty(0), np.empty(0, int)
     leaf_k = leaf_err = leaf_abs = leaf_values = None
-    evaluations = rounds = 0
-    shape = None
+    evaluations = np.zeros(count, int)
+    rounds = 0
     while True:
-        if evaluations + 15 * a.size > max_evaluations:
+        new = evaluations + 15 * np.bincount(m, minlength=count)
+        if np.any(new > max_evaluations):
+            worst = int(np.argmax(new))
             raise QuadratureError(
                 f"the quadrature needs more than max_evaluations={max_evaluations} integrand "
-                f"values to reach rtol={rtol:g} (error estimate {_worst(leaf_err, leaf_abs)} "
-                f"of the scale after {evaluations}); raise max_evaluations or rtol")
+                f"values to reach rtol={rtol:g}" + (f" for member {worst}" if count > 1 else "")
+                + f" (error estimate {_worst(leaf_err, leaf_abs, leaf_m, worst)} of the scale "
+                f"after {evaluations[worst]}); raise max_evaluations or rtol")
         centre, half = 0.5 * (a + b), 0.5 * (b - a)
         f = (centre[:, None] + half[:, None] * nodes[None, :]).ravel()
-        values = np.asarray(evaluate(f), dtype=float)
+        values = np.asarray(evaluate(f, np.repeat(m, 15)), dtype=float)
         if values.shape[:1] != f.shape:
             raise SelectionError(f"evaluate returned shape {values.shape} for {f.size} "
                                  "frequencies; the frequency must be axis 0")
@@ -285,26 +323,26 @@ def integrate_psd(evaluate: Callable[[np.ndarray], np.ndarray], band_hz: tuple[f
                                   "check the model's damping and the band")
         shape = values.shape[1:]
         values = values.reshape(a.size, 15, -1)
-        evaluations += f.size
-        rounds += 1
+        evaluations, rounds = new, rounds + 1
         kron = half[:, None] * np.einsum("k,pkc->pc", wk, values)
         gauss = half[:, None] * np.einsum("k,pkc->pc", wg, values)
         absolute = half[:, None] * np.einsum("k,pkc->pc", wk, np.abs(values))
         if leaf_k is None:
-            leaf_k, leaf_err, leaf_abs, leaf_values = (np.empty((0,) + kron.shape[1:]),) * 3 + (
-                np.empty((0, 15) + kron.shape[1:]),)
+            leaf_k = leaf_err = leaf_abs = np.empty((0, kron.shape[1]))
+            leaf_values = np.empty((0, 15, kron.shape[1]))
         leaf_a, leaf_b = np.concatenate([leaf_a, a]), np.concatenate([leaf_b, b])
+        leaf_m = np.concatenate([leaf_m, m])
         leaf_k = np.concatenate([leaf_k, kron])
         leaf_err = np.concatenate([leaf_err, np.abs(kron - gauss)])
         leaf_abs = np.concatenate([leaf_abs, absolute])
         leaf_values = np.concatenate([leaf_values, values])
-        scale = _group_scale(leaf_abs.sum(axis=0), groups)
-        tolerance = np.maximum(rtol * scale, np.broadcast_to(np.asarray(atol, float).ravel(),
-                                                             scale.shape))
-        error = leaf_err.sum(axis=0)
+        scale = _group_scale(_member_sum(leaf_abs, leaf_m, count), groups)
+        tolerance = np.maximum(rtol * scale, np.broadcast_to(
+            np.asarray(atol, float).ravel(), scale.shape[1:])[None, :])
+        error = _member_sum(leaf_err, leaf_m, count)
         if np.all(error <= tolerance):
             break
-        split = _panels_to_split(leaf_err, error, tolerance)
+        split = _panels_to_split(leaf_err, leaf_m, error, tolerance)
         narrow = split & (leaf_b - leaf_a <= 1e-11 * leaf_b)
         if narrow.any():
             raise QuadratureError(
@@ -314,19 +352,25 @@ def integrate_psd(evaluate: Callable[[np.ndarray], np.ndarray], band_hz: tuple[f
         mid = 0.5 * (leaf_a[split] + leaf_b[split])
         a = np.concatenate([leaf_a[split], mid])
         b = np.concatenate([mid, leaf_b[split]])
+        m = np.tile(leaf_m[split], 2)
         keep = ~split
-        leaf_a, leaf_b = leaf_a[keep], leaf_b[keep]
+        leaf_a, leaf_b, leaf_m = leaf_a[keep], leaf_b[keep], leaf_m[keep]
         leaf_k, leaf_err, leaf_abs = leaf_k[keep], leaf_err[keep], leaf_abs[keep]
         leaf_values = leaf_values[keep]
-    order = np.argsort(leaf_a)
-    half = 0.5 * (leaf_b - leaf_a)[order]
-    freq = (0.5 * (leaf_a + leaf_b)[order, None] + half[:, None] * nodes[None, :]).ravel()
-    weights = (half[:, None] * wk[None, :]).ravel()
-    integrand = leaf_values[order].reshape((freq.size,) + shape)
-    edges = np.append(leaf_a[order], leaf_b[order][-1])
-    return QuadratureResult(leaf_k.sum(axis=0).reshape(shape), error.reshape(shape),
-                            scale.reshape(shape), evaluations, rounds, freq, weights, integrand,
-                            edges)
+    value = _member_sum(leaf_k, leaf_m, count)
+    order = np.lexsort((leaf_a, leaf_m))
+    bounds = np.r_[0, np.cumsum(np.bincount(leaf_m, minlength=count))]
+    results = []
+    for i in range(count):  # one result object per member (not a numerical loop)
+        rows = order[bounds[i]:bounds[i + 1]]
+        half = 0.5 * (leaf_b - leaf_a)[rows]
+        freq = (0.5 * (leaf_a + leaf_b)[rows, None] + half[:, None] * nodes[None, :]).ravel()
+        results.append(QuadratureResult(
+            value[i].reshape(shape), error[i].reshape(shape), scale[i].reshape(shape),
+            int(evaluations[i]), rounds, freq, (half[:, None] * wk[None, :]).ravel(),
+            leaf_values[rows].reshape((freq.size,) + shape),
+            np.append(leaf_a[rows], leaf_b[rows][-1])))
+    return results
 
 
 def _check_band(band_hz) -> tuple[float, float]:
@@ -340,32 +384,49 @@ def _check_band(band_hz) -> tuple[float, float]:
     return lo, hi
 
 
+def _member_sum(x: np.ndarray, members: np.ndarray, count: int) -> np.ndarray:
+    """Per-member sums of panel rows: (npanels, nch) -> (count, nch)."""
+    out = np.zeros((count, x.shape[1]))
+    np.add.at(out, members, x)
+    return out
+
+
 def _group_scale(scale: np.ndarray, groups) -> np.ndarray:
-    """Each channel's scale replaced by the largest scale in its group."""
+    """Each channel's scale (count, nch) replaced by the largest scale in its group."""
     if groups is None:
         return scale
     groups = np.asarray(groups).ravel()
-    if groups.shape != scale.shape:
-        raise SelectionError(f"groups must label each of the {scale.size} channels, got "
+    if groups.shape != scale.shape[1:]:
+        raise SelectionError(f"groups must label each of the {scale.shape[1]} channels, got "
                              f"{groups.size} labels")
     labels, inverse = np.unique(groups, return_inverse=True)
-    largest = np.zeros(labels.size)
-    np.maximum.at(largest, inverse, scale)
-    return largest[inverse]
+    largest = np.zeros((scale.shape[0], labels.size))
+    np.maximum.at(largest, (slice(None), inverse), scale)
+    return largest[:, inverse]
 
 
-def _panels_to_split(err: np.ndarray, total: np.ndarray, tolerance: np.ndarray) -> np.ndarray:
-    """Panels to bisect: per failing channel, its largest errors until the rest is < τ/2."""
-    order = np.argsort(-err, axis=0)
-    ranked = np.take_along_axis(err, order, axis=0)
-    before = total[None, :] - np.cumsum(ranked, axis=0) + ranked  # error left before this one
-    chosen = (before > 0.5 * tolerance[None, :]) & (total > tolerance)[None, :]
+def _panels_to_split(err: np.ndarray, members: np.ndarray, total: np.ndarray,
+                     tolerance: np.ndarray) -> np.ndarray:
+    """Panels to bisect: per failing (member, channel), its largest errors until the rest
+    is below τ/2."""
     split = np.zeros(err.shape[0], bool)
-    split[order[chosen]] = True
+    failing = total > tolerance
+    for c in np.flatnonzero(failing.any(axis=0)):  # channels, not frequencies
+        order = np.lexsort((-err[:, c], members))
+        owner = members[order]
+        ranked = err[order, c]
+        running = np.cumsum(ranked)
+        start = np.searchsorted(owner, np.arange(total.shape[0]))
+        within = running - np.r_[0.0, running][start][owner]
+        before = total[owner, c] - within + ranked  # error left before this panel
+        chosen = (before > 0.5 * tolerance[owner, c]) & failing[owner, c]
+        split[order[chosen]] = True
     return split
 
 
-def _worst(err, absolute) -> str:
+def _worst(err, absolute, members, member) -> str:
     if err is None:
         return "unknown"
-    return f"{np.max(err.sum(axis=0) / np.maximum(absolute.sum(axis=0), 1e-300)):.2g}"
+    rows = members == member
+    ratio = err[rows].sum(axis=0) / np.maximum(absolute[rows].sum(axis=0), 1e-300)
+    return f"{ratio.max():.2g}"
