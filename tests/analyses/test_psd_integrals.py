@@ -128,3 +128,11 @@ def test_one_default_tolerance_serves_every_caller():
 def test_bad_requests_raise_named_errors(nominal, call, match):
     with pytest.raises(MstmmError, match=match):
         call(nominal)
+
+
+def test_an_undamped_mode_the_response_sees_is_named():
+    model = mstmm.Model.from_dict({
+        "bodies": {"m": {"mass": 2.0, "centroid": [0, 0, 0], "inertia": [1, 1, 1]}},
+        "joints": {"s": {"connects": ["base", "m"], "at": [0, 0, 0], "stiffness": [8e5] * 6}}})
+    with pytest.raises(MstmmError, match="undamped mode at 100.658 Hz"):
+        random_rms(model, {"base.y": PSD}, "m.y")

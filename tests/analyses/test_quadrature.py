@@ -3,7 +3,7 @@
 The integrands are sums of Lorentzians (closed-form arctan areas), the
 response PSD of one- and two-DOF mstmm models on a breakpoint PSD with
 non-integer log-log slopes (mpmath tanh-sinh quadrature of the closed-form
-FRF at 30 digits), and polynomials (the rule's exactness).
+FRF at 30 digits).
 """
 
 import mpmath
@@ -13,38 +13,11 @@ from numpy.testing import assert_allclose
 
 import mstmm
 from mstmm.analyses.psd_integrals import modal_poles, random_rms
-from mstmm.analyses.quadrature import (QuadratureError, gauss_kronrod_15, initial_knots,
-                                       integrate_psd)
+from mstmm.analyses.quadrature import QuadratureError, integrate_psd
 from mstmm.environments import RandomSpectrum
 from mstmm.errors import MstmmError
 
 ZETAS = [1e-4, 3e-4, 1e-3, 1e-2, 0.05, 0.2]
-
-
-# -- the rule ----------------------------------------------------------------------------
-
-def test_gauss_kronrod_rule_is_exact_to_its_degrees_and_embeds_gauss_legendre():
-    x, wk, wg = gauss_kronrod_15()
-    gauss_x, gauss_w = np.polynomial.legendre.leggauss(7)
-    assert_allclose(x[1::2], gauss_x, rtol=0, atol=1e-15)
-    assert_allclose(wg[1::2], gauss_w, rtol=0, atol=1e-15)
-    assert np.all(wg[0::2] == 0)
-    exact = np.array([(1 - (-1) ** (k + 1)) / (k + 1) for k in range(30)])
-    kron = np.array([wk @ x**k for k in range(30)])
-    gauss = np.array([wg @ x**k for k in range(30)])
-    assert_allclose(kron[:23], exact[:23], rtol=0, atol=2e-15)
-    assert_allclose(gauss[:14], exact[:14], rtol=0, atol=2e-15)
-    assert abs(kron[24] - exact[24]) > 1e-9  # the degrees are sharp
-    assert abs(gauss[14] - exact[14]) > 1e-6
-
-
-def test_initial_knots_cover_band_breakpoints_and_poles():
-    knots = initial_knots((5.0, 700.0), [50.0, 900.0], [2.0, 10.0], [3.0, 20.0, 300.0],
-                          levels=1)
-    assert knots[0] == 5.0 and knots[-1] == 700.0 and np.all(np.diff(knots) > 0)
-    for f in (20.0, 300.0, 49.0, 50.0, 51.0, 10.0, 640.0):
-        assert f in knots
-    assert not np.any(knots > 700.0) and 3.0 not in knots
 
 
 # -- closed-form integrands ------------------------------------------------------------

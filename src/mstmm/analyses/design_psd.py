@@ -28,7 +28,15 @@ __all__ = ["design_modal_poles", "design_random_rms"]
 def design_modal_poles(specs: Sequence[ModelSpec], max_hz: float
                        ) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """:func:`~mstmm.analyses.psd_integrals.modal_poles` of each design point (constant
-    joints; a small dense eigenproblem per point, done once per batch)."""
+    joints; a small dense eigenproblem per point, done once per batch).
+
+    >>> import mstmm
+    >>> from mstmm.model import scale_joint
+    >>> spec = mstmm.load(mstmm.example_path()).spec
+    >>> f, _ = design_modal_poles([spec, scale_joint(spec, "platform_isolators", 4.0)], 30.0)
+    >>> bool(f[1][0] > f[0][0])
+    True
+    """
     poles = [modal_poles(spec, max_hz) for spec in specs]
     return [p[0] for p in poles], [p[1] for p in poles]
 

@@ -129,6 +129,18 @@ def random_integrand(model, inputs: Mapping[str, RandomSpectrum], responses: Seq
     Returns ``evaluate(f_hz) -> (nf, nresp)`` (g²/Hz for translational
     accelerations, SI²/Hz otherwise) and the responses' units; one ``model.frf``
     call per input per evaluation.
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> from mstmm.environments import RandomSpectrum
+    >>> model = mstmm.load(mstmm.example_path())
+    >>> psd = RandomSpectrum.read(mstmm.example_path("lgsimu-psd.csv"))
+    >>> evaluate, units = random_integrand(model, {"base.y": psd}, ["platform.y"])
+    >>> old = mstmm.random_response(model, {"base.y": psd}, "platform.y", points=50)
+    >>> f = old.frequency.hz
+    >>> bool(np.allclose(evaluate(f), old.output_psd, rtol=1e-12)), units
+    (True, ('g',))
     """
     names = list(responses)
 
@@ -150,6 +162,19 @@ def psd_integrand(transfer: Callable[..., np.ndarray], inputs: Mapping[str, Rand
     each response per unit displacement of each base DOF of ``inputs`` (in
     order), as ``Model.frf`` gives it; the returned ``evaluate(f_hz, *args)``
     passes ``args`` on (e.g. the design members of a batch).
+
+    Examples
+    --------
+    One input, a response that follows the base rigidly (T = 1): G_y = G_u.
+
+    >>> from mstmm.environments import RandomSpectrum
+    >>> psd = RandomSpectrum([20.0, 2000.0], [0.04, 0.04])
+    >>> rigid = lambda f: np.ones((f.size, 1, 1))
+    >>> evaluate, units = psd_integrand(rigid, {"base.y": psd}, ["box.y"],
+    ...                                 quantity="displacement")
+    >>> f = np.array([100.0])
+    >>> bool(np.isclose(evaluate(f)[0, 0], 0.04 * 9.80665**2 / (2 * np.pi * 100) ** 4))
+    True
     """
     names = list(responses)
     excites = list(inputs)
@@ -309,7 +334,12 @@ def random_rms(model, inputs: Mapping[str, RandomSpectrum], responses: str | Seq
 
 
 def spectra_band(spectra: Sequence[RandomSpectrum]) -> tuple[tuple[float, float], np.ndarray]:
-    """The band covered by the spectra (the old grid's range) and all their breakpoints."""
+    """The band covered by the spectra (the old grid's range) and all their breakpoints.
+
+    >>> spectra_band([RandomSpectrum([20, 80, 2000], [0.01, 0.04, 0.01]),
+    ...               RandomSpectrum([10, 500], [0.02, 0.02])])[0]
+    (10.0, 2000.0)
+    """
     lo = min(s.frequency_hz[0] for s in spectra)
     hi = max(s.frequency_hz[-1] for s in spectra)
     return (float(lo), float(hi)), np.unique(np.concatenate([s.frequency_hz for s in spectra]))
@@ -317,7 +347,13 @@ def spectra_band(spectra: Sequence[RandomSpectrum]) -> tuple[tuple[float, float]
 
 def model_poles(model, band: tuple[float, float], poles=None) -> tuple[np.ndarray, np.ndarray]:
     """``poles`` if given, else :func:`modal_poles` of ``model.spec`` up to
-    POLE_MARGIN × the band's top (with ``model.natural_frequencies`` for tabulated joints)."""
+    POLE_MARGIN × the band's top (with ``model.natural_frequencies`` for tabulated joints).
+
+    >>> import mstmm
+    >>> f, width = model_poles(mstmm.load(mstmm.example_path()), (20.0, 2000.0))
+    >>> len(f), bool(np.all(width > 0))
+    (30, True)
+    """
     if poles is not None:
         return np.asarray(poles[0], float), np.asarray(poles[1], float)
     top = POLE_MARGIN * band[1]
