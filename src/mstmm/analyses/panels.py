@@ -52,7 +52,7 @@ def gauss_kronrod_15() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def initial_knots(band_hz: tuple[float, float], poles_hz=(), half_power_bandwidth_hz=(),
-                  breakpoints_hz=(), levels: int | None = 0) -> np.ndarray:
+                  breakpoints_hz=(), levels: int | None = 1) -> np.ndarray:
     """Panel edges before refinement: band edges, breakpoints, pole gradings, octaves.
 
     Parameters
@@ -67,7 +67,8 @@ def initial_knots(band_hz: tuple[float, float], poles_hz=(), half_power_bandwidt
         Where the integrand has kinks (PSD breakpoints); those outside the band are ignored.
     levels : int or None
         Graded knots per side of each pole, at f_k ± Δf_k/2·(2^(j+1) − 1),
-        j < levels, besides the knot at f_k.  ``None`` grades until the panels
+        j < levels, besides the knot at f_k (1: a panel one bandwidth wide on
+        the peak).  ``None`` grades until the panels
         are as wide as an octave panel there (about f_k/2).
 
     Returns

@@ -17,14 +17,16 @@ singularities; zeros of H (anti-resonances) are harmless, since multiplying a
 well-resolved function by a quadratic costs only two polynomial degrees.
 
 **Initial panels.**  The knots are the band edges, every breakpoint, octave
-knots f_lo·2^i (which keep the branch point at 0 at ρ ≈ 5.8) and every pole's
-frequency f_k.  A knot on the peak puts Kronrod nodes within 0.9 % of the
-panel's half-width of it, so no peak can hide between nodes: the panels next
-to it show a large |K − G| and are bisected towards it, which grades them
-geometrically down to the bandwidth, and only as far as that pole's share of
-the integral requires.  Optionally (``levels``) the grading is laid out in
-advance: knots f_k ± Δf_k/2·(2^(j+1) − 1), j < levels, panels doubling in
-width that keep the pole about one panel width away (ρ ≳ 3).
+knots f_lo·2^i (which keep the branch point at 0 at ρ ≈ 5.8) and, for every
+pole, f_k and f_k ± Δf_k/2: a panel one bandwidth wide centred on each peak
+(ρ = 1 + √2 for its pole), so that every peak is integrated by a panel that
+resolves it and whose |K − G| measures it, whatever the coarse panels around
+it.  The panels next to it start on the peak's flank; where the pole's share
+of the integral requires, they show a large |K − G| and are bisected towards
+it, which grades them geometrically down to the bandwidth.  ``levels`` > 1
+lays more of that grading out in advance: knots f_k ± Δf_k/2·(2^(j+1) − 1),
+j < levels, panels doubling in width that keep the pole about one panel width
+away (ρ ≳ 3).
 
 **Rule and error estimate.**  Each panel is integrated by the 15-point Kronrod
 rule K and its embedded 7-point Gauss rule G.  The estimate |K − G| is the
@@ -102,7 +104,7 @@ def integrate_psd(evaluate: Callable[[np.ndarray], np.ndarray], band_hz: tuple[f
                   poles_hz=(), half_power_bandwidth_hz=(), breakpoints_hz=(),
                   rtol: float = 1e-6, atol: float = 0.0, groups=None,
                   max_evaluations: int = DEFAULT_MAX_EVALUATIONS,
-                  levels: int | None = 0) -> QuadratureResult:
+                  levels: int | None = 1) -> QuadratureResult:
     """∫ g(f) df over a band, adaptively, to a relative tolerance on every channel.
 
     Parameters
@@ -132,8 +134,9 @@ def integrate_psd(evaluate: Callable[[np.ndarray], np.ndarray], band_hz: tuple[f
     max_evaluations : int
         Raise :class:`QuadratureError` rather than evaluate more frequencies.
     levels : int or None
-        Graded knots per pole side laid out in advance (see :func:`initial_knots`);
-        0 (default) lets the refinement grade the panels only where needed.
+        Graded knots per pole side laid out in advance (see
+        :func:`~mstmm.analyses.panels.initial_knots`); the default 1 is the
+        panel on each peak, the refinement grades the rest only where needed.
 
     Returns
     -------
@@ -167,7 +170,7 @@ def integrate_psd_batch(evaluate: Callable[[np.ndarray, np.ndarray], np.ndarray]
                         band_hz: tuple[float, float], poles_hz: Sequence, half_power_bandwidth_hz:
                         Sequence, breakpoints_hz=(), rtol: float = 1e-6, atol: float = 0.0,
                         groups=None, max_evaluations: int = DEFAULT_MAX_EVALUATIONS,
-                        levels: int | None = 0) -> list[QuadratureResult]:
+                        levels: int | None = 1) -> list[QuadratureResult]:
     """:func:`integrate_psd` for several integrands at once (design points of a study).
 
     Member m has its own poles ``poles_hz[m]`` and panels; every round's new
