@@ -18,8 +18,8 @@ import time
 import numpy as np
 
 import mstmm
-from mstmm.analyses.psd_integrals import (DEFAULT_RTOL, attitude_rates, modal_poles,
-                                          random_integrand, random_rms)
+from mstmm.analyses.attitude_psd import attitude_rates
+from mstmm.analyses.psd_integrals import DEFAULT_RTOL, modal_poles, random_integrand, random_rms
 from mstmm.analyses.quadrature import integrate_psd
 from mstmm.environments import RandomSpectrum
 from mstmm.model import scale_joint

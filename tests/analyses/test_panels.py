@@ -28,3 +28,12 @@ def test_initial_knots_cover_band_breakpoints_and_poles():
     for f in (20.0, 300.0, 49.0, 50.0, 51.0, 10.0, 640.0):
         assert f in knots
     assert not np.any(knots > 700.0) and 3.0 not in knots
+
+
+def test_clustered_poles_share_their_knots_and_fixed_knots_stay():
+    knots = initial_knots((10.0, 100.0), [50.0, 50.05, 70.0], [1.0, 1.0, 0.0], [50.01])
+    # 50.05's knots lie within a quarter bandwidth of 50's; 50 yields to the breakpoint.
+    assert knots.tolist() == [10.0, 20.0, 40.0, 49.5, 50.01, 50.5, 70.0, 80.0, 100.0]
+    # A narrower pole keeps its knots next to a wider one's.
+    knots = initial_knots((10.0, 100.0), [50.0, 50.05], [1.0, 0.01])
+    assert {50.045, 50.05, 50.055} <= set(np.round(knots, 10)) and 50.0 not in knots

@@ -91,7 +91,8 @@ def initial_knots(band_hz: tuple[float, float], poles_hz=(), half_power_bandwidt
         raise SelectionError("half_power_bandwidth_hz must be finite and >= 0 for every pole, "
                              f"got {width[~(np.isfinite(width) & (width >= 0))][:3].tolist()}")
     octaves = lo * 2.0 ** np.arange(1, np.ceil(np.log2(hi / lo)))
-    knots = [np.array([lo, hi]), octaves, np.asarray(breakpoints_hz, dtype=float).ravel()]
+    fixed = np.concatenate([[lo, hi], octaves, np.asarray(breakpoints_hz, dtype=float).ravel()])
+    knots, spacing = fixed, np.zeros(fixed.size)
     if poles.size:
         half = 0.5 * width
         # Grade until a panel is as wide as an octave panel at the pole (about f/2).
@@ -101,9 +102,21 @@ def initial_knots(band_hz: tuple[float, float], poles_hz=(), half_power_bandwidt
         j = np.arange(top)
         offsets = half[:, None] * (2.0 ** (j + 1) - 1)[None, :]
         keep = j[None, :] < (need[:, None] if levels is None else np.full((poles.size, 1), top))
-        knots += [poles, (poles[:, None] - offsets)[keep], (poles[:, None] + offsets)[keep]]
-    knots = np.concatenate(knots)
-    knots = np.unique(knots[(knots >= lo) & (knots <= hi)])
+        scale = np.broadcast_to(half[:, None] * 2.0 ** j[None, :], offsets.shape)[keep]
+        knots = np.concatenate([fixed, poles, (poles[:, None] - offsets)[keep],
+                                (poles[:, None] + offsets)[keep]])
+        spacing = np.concatenate([np.zeros(fixed.size), half, scale, scale])
+    inside = (knots >= lo) & (knots <= hi)
+    knots, spacing = knots[inside], spacing[inside]
+    order = np.lexsort((spacing, knots))
+    knots, spacing = knots[order], spacing[order]
+    # A pole's knot within a quarter of its panel width of a knot that matters more (a
+    # fixed one, or one of a narrower pole's) is dropped: clustered poles share panels.
+    gap = np.diff(knots)
+    left = np.r_[False, (gap < 0.25 * spacing[1:]) & (spacing[:-1] <= spacing[1:])]
+    right = np.r_[(gap < 0.25 * spacing[:-1]) & (spacing[1:] < spacing[:-1]), False]
+    knots = knots[~((left | right) & (spacing > 0))]
+    knots = np.unique(knots)
     # Drop knots that would make panels narrower than roundoff can resolve.
     close = np.diff(knots) <= 1e-12 * knots[1:]
     return knots[np.concatenate([[True], ~close[:-1], [True]])] if close.any() else knots
