@@ -136,3 +136,33 @@ def test_an_undamped_mode_the_response_sees_is_named():
         "joints": {"s": {"connects": ["base", "m"], "at": [0, 0, 0], "stiffness": [8e5] * 6}}})
     with pytest.raises(MstmmError, match="undamped mode at 100.658 Hz"):
         random_rms(model, {"base.y": PSD}, "m.y")
+
+
+def test_a_stiffness_table_with_kinks_in_the_band_against_scipy_quad():
+    """One mass on a rubber mount whose stiffness is tabulated log-log at 30, 90 and 300 Hz
+    (kinks inside the band): the closed-form |H|² G by scipy's adaptive quad, split at
+    every kink and at the resonance."""
+    import scipy.integrate
+    table_hz, table_k = np.array([30.0, 90.0, 300.0]), np.array([6e5, 8e5, 1.4e6])
+    mass, c = 2.0, 15.0
+    model = mstmm.Model.from_dict({
+        "bodies": {"m": {"mass": mass, "centroid": [0, 0, 0], "inertia": [1.0, 1.2, 1.4]}},
+        "joints": {"s": {"connects": ["base", "m"], "at": [0, 0, 0], "damping": [c] * 6,
+                         "stiffness": {"frequency_hz": table_hz.tolist(),
+                                       "values": [[k] * 6 for k in table_k]}}}})
+
+    def integrand(f):
+        k = np.exp(np.interp(np.log(f), np.log(table_hz), np.log(table_k)))
+        w = 2 * np.pi * f
+        h = (k + 1j * w * c) / (k - mass * w**2 + 1j * w * c)
+        return abs(h) ** 2 * PSD(np.array([f]))[0]
+
+    fn = model.natural_frequencies(2000.0)
+    points = np.unique(np.r_[PSD.frequency_hz[1:-1], table_hz, fn[:3]])
+    exact, error = scipy.integrate.quad(integrand, 20.0, 2000.0, points=points, limit=500,
+                                        epsabs=0, epsrel=1e-12)
+    assert error < 1e-11 * exact
+    result = random_rms(model, {"base.y": PSD}, "m.y")
+    bound = result.mean_square_error_estimate[0]
+    assert abs(result.mean_square[0] - exact) <= bound + 1e-12 * exact
+    assert result.mean_square_error_estimate[0] <= 1e-6 * exact

@@ -16,7 +16,7 @@ import numpy as np
 from ..environments import RandomSpectrum
 from ..errors import SelectionError
 from .attitude import coning_error_factor, coning_vector, sculling_error_factor, sculling_vector
-from .psd_integrals import DEFAULT_RTOL, model_poles, spectra_band
+from .psd_integrals import DEFAULT_RTOL, kinks_hz, model_poles, spectra_band
 from .quadrature import DEFAULT_MAX_EVALUATIONS, integrate_psd
 from .random import analysis_grid, input_scale
 from .random import integrate_psd as simpson_log
@@ -108,6 +108,7 @@ def attitude_rates(model, inputs: Mapping[str, RandomSpectrum], body: str, inter
     else:
         band, breakpoints = spectra_band(spectra)
         pole_hz, width_hz = model_poles(model, band, poles)
+        breakpoints = np.r_[breakpoints, kinks_hz(model.spec)]
         q = integrate_psd(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
                           groups=np.repeat(np.arange(nrates), 3),
                           max_evaluations=max_evaluations)

@@ -17,8 +17,8 @@ import numpy as np
 from ..environments import RandomSpectrum
 from ..model.spec import ModelSpec
 from .frf import QUANTITIES
-from .psd_integrals import (DEFAULT_RTOL, POLE_MARGIN, RmsResult, modal_poles, psd_integrand,
-                            spectra_band)
+from .psd_integrals import (DEFAULT_RTOL, POLE_MARGIN, RmsResult, kinks_hz, modal_poles,
+                            psd_integrand, spectra_band)
 from .quadrature import DEFAULT_MAX_EVALUATIONS, integrate_psd_batch
 from .selection import parse_excitation, parse_response
 
@@ -97,6 +97,7 @@ def design_random_rms(batch, specs: Sequence[ModelSpec], inputs: Mapping[str, Ra
     band, breakpoints = spectra_band(list(inputs.values()))
     pole_hz, width_hz = poles if poles is not None else design_modal_poles(
         specs, POLE_MARGIN * band[1])
+    breakpoints = np.r_[breakpoints, kinks_hz(specs[0])]  # the batch has constant joints
     results = integrate_psd_batch(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
                                   max_evaluations=max_evaluations)
     return [RmsResult(tuple(names), units, quantity, q.value, q.error_estimate, q.evaluations,

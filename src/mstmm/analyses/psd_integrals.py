@@ -40,7 +40,7 @@ from .quadrature import DEFAULT_MAX_EVALUATIONS, QuadratureResult, integrate_psd
 from .random import STANDARD_GRAVITY, analysis_grid, input_scale
 from .random import integrate_psd as simpson_log
 
-__all__ = ["DEFAULT_RTOL", "POLE_MARGIN", "RmsResult", "modal_poles", "model_poles",
+__all__ = ["DEFAULT_RTOL", "POLE_MARGIN", "RmsResult", "kinks_hz", "modal_poles", "model_poles",
            "psd_integrand", "random_integrand", "random_rms", "spectra_band"]
 
 #: Relative tolerance on every mean-square integral (the RMS is then good to rtol / 2).
@@ -285,7 +285,8 @@ def random_rms(model, inputs: Mapping[str, RandomSpectrum], responses: str | Seq
         Anything with ``spec`` and ``frf(freq_hz, excite, responses, method, quantity)``;
         ``natural_frequencies(max_hz)`` is used for the poles when it exists.
     inputs : mapping of base DOF to RandomSpectrum
-        Uncorrelated unless ``cross_psd`` gives G_ab(f) for a pair (as in ``random_response``).
+        Uncorrelated unless ``cross_psd`` gives G_ab(f) for a pair (as in
+        ``random_response``; taken to be smooth between the inputs' breakpoints).
     responses : str or sequence of str
     quantity : {"acceleration", "velocity", "displacement"}
     method : {"mstmm", "mstmm-plain", "newton-euler"}
@@ -327,10 +328,23 @@ def random_rms(model, inputs: Mapping[str, RandomSpectrum], responses: str | Seq
                          np.full(len(names), np.nan), f.size, f, psd, None)
     band, breakpoints = spectra_band(spectra)
     pole_hz, width_hz = model_poles(model, band, poles)
+    breakpoints = np.r_[breakpoints, kinks_hz(model.spec)]
     q = integrate_psd(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
                       max_evaluations=max_evaluations)
     return RmsResult(tuple(names), units, quantity, q.value, q.error_estimate, q.evaluations,
                      q.frequency_hz, q.integrand, rtol, q)
+
+
+def kinks_hz(spec: ModelSpec) -> np.ndarray:
+    """Frequencies where a tabulated joint's interpolation has a kink (its table points).
+
+    >>> import mstmm
+    >>> kinks_hz(mstmm.load(mstmm.example_path()).spec).size   # constant joints
+    0
+    """
+    tables = [t.frequency_hz for j in spec.joints for m in j.mounts
+              for t in (m.stiffness_table, m.loss_factor_table) if t is not None]
+    return np.unique(np.concatenate(tables)) if tables else np.empty(0)
 
 
 def spectra_band(spectra: Sequence[RandomSpectrum]) -> tuple[tuple[float, float], np.ndarray]:
