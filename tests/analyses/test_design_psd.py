@@ -56,3 +56,21 @@ def test_bad_quantity_is_named(designs):
     specs, batch = designs
     with pytest.raises(MstmmError, match="quantity"):
         design_random_rms(batch, specs, {"base.y": PSD}, "platform.y", quantity="jerk")
+
+
+def test_batched_attitude_rates_are_each_points_own(designs):
+    from mstmm.analyses.attitude_psd import attitude_rates
+    from mstmm.analyses.design_psd import design_attitude_rates
+    specs, batch = designs
+    inputs = {"base.y": PSD, "base.z": PSD.scaled_to(2.0)}
+    together = design_attitude_rates(batch, specs, inputs, "platform", 2.5e-3, "two-sample",
+                                     accelerometer="platform.accelerometer_z")
+    for spec, result in zip(specs, together):
+        alone = attitude_rates(mstmm.Model(spec), inputs, "platform", 2.5e-3, "two-sample",
+                               accelerometer="platform.accelerometer_z")
+        assert result.evaluations == alone.evaluations
+        for name in ("mean_coning_rate", "mean_error_rate", "mean_sculling_rate",
+                     "mean_velocity_error_rate"):
+            scale = np.abs(getattr(alone, name)).max()
+            np.testing.assert_allclose(getattr(result, name), getattr(alone, name), rtol=0,
+                                       atol=1e-12 * scale)

@@ -1,4 +1,4 @@
-"""Random RMS of many design points at once: one batched solve per refinement round.
+"""Random RMS and attitude rates of many design points at once: one batched solve per round.
 
 For study metrics: the design points of a :class:`~mstmm.solvers.DesignBatch`
 each get their own adaptive panels (their own poles), and every round's new
@@ -17,12 +17,13 @@ import numpy as np
 from ..environments import RandomSpectrum
 from ..model.spec import ModelSpec
 from .frf import QUANTITIES
+from .attitude_psd import AttitudeRates, attitude_integrand, rates_result
 from .psd_integrals import (DEFAULT_RTOL, POLE_MARGIN, RmsResult, kinks_hz, modal_poles,
                             psd_integrand, spectra_band)
 from .quadrature import DEFAULT_MAX_EVALUATIONS, integrate_psd_batch
 from .selection import parse_excitation, parse_response
 
-__all__ = ["design_modal_poles", "design_random_rms"]
+__all__ = ["design_attitude_rates", "design_modal_poles", "design_random_rms"]
 
 
 def design_modal_poles(specs: Sequence[ModelSpec], max_hz: float
@@ -102,3 +103,57 @@ def design_random_rms(batch, specs: Sequence[ModelSpec], inputs: Mapping[str, Ra
                                   max_evaluations=max_evaluations)
     return [RmsResult(tuple(names), units, quantity, q.value, q.error_estimate, q.evaluations,
                       q.frequency_hz, q.integrand, rtol, q) for q in results]
+
+
+def design_attitude_rates(batch, specs: Sequence[ModelSpec],
+                          inputs: Mapping[str, RandomSpectrum], body: str, interval: float,
+                          algorithm: str = "uncompensated", accelerometer: str | None = None,
+                          rtol: float = DEFAULT_RTOL,
+                          poles: tuple[Sequence[np.ndarray], Sequence[np.ndarray]] | None = None,
+                          max_evaluations: int = DEFAULT_MAX_EVALUATIONS) -> list[AttitudeRates]:
+    """:func:`~mstmm.analyses.attitude_psd.attitude_rates` of every design point of a batch.
+
+    Arguments as in :func:`design_random_rms` and ``attitude_rates``.
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> from mstmm.environments import RandomSpectrum
+    >>> from mstmm.model import scale_joint
+    >>> from mstmm.solvers import DesignBatch, RiccatiSolver
+    >>> spec = mstmm.load(mstmm.example_path()).spec
+    >>> specs = [scale_joint(spec, "platform_isolators", damping=d) for d in (0.5, 2.0)]
+    >>> batch = DesignBatch([RiccatiSolver(s) for s in specs])
+    >>> psd = RandomSpectrum.read(mstmm.example_path("lgsimu-psd.csv"))
+    >>> low, high = design_attitude_rates(batch, specs, {"base.y": psd}, "platform", 2.5e-3)
+    >>> bool(abs(high.mean_error_rate).max() < abs(low.mean_error_rate).max())
+    True
+    """
+    columns = {e: parse_excitation(e) for e in inputs}
+    rows = [[parse_response(f"{accelerometer}.{a}", spec) for a in "xyz"] for spec in specs
+            ] if accelerometer else None
+    bodies = [body] + ([rows[0][0].body] if accelerometer and rows[0][0].body != body else [])
+    selectors = np.array([[p.selector for p in row] for row in rows]) if rows else None
+    order = list(columns.values())
+
+    def motion(f_hz: np.ndarray, excite: str, members: np.ndarray):
+        omega = 2 * np.pi * f_hz
+        solved = batch.base_response(omega, True, bodies, order, members)
+        column = order.index(columns[excite])
+        theta = solved[:, 0, 3:, column]
+        if selectors is None:
+            return theta, None
+        point = solved[:, bodies.index(rows[0][0].body), :, column]
+        accel = np.einsum("fi,fai->fa", point, selectors[members]) * (-omega**2)[:, None]
+        return theta, accel
+
+    evaluate, groups = attitude_integrand(motion, inputs, interval, algorithm,
+                                          bool(accelerometer))
+    band, breakpoints = spectra_band(list(inputs.values()))
+    pole_hz, width_hz = poles if poles is not None else design_modal_poles(
+        specs, POLE_MARGIN * band[1])
+    breakpoints = np.r_[breakpoints, kinks_hz(specs[0])]
+    results = integrate_psd_batch(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
+                                  groups=groups, max_evaluations=max_evaluations)
+    return [rates_result(q.value, q.error_estimate, q.evaluations, q.frequency_hz, body,
+                         algorithm, interval, accelerometer) for q in results]
