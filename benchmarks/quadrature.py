@@ -41,6 +41,41 @@ def timed(func):
     return out, time.perf_counter() - start
 
 
+def design_batch(points: int = 40) -> None:
+    """A study's batch: isolator stiffness and damping scaled at random, the old metric
+    (1000-point grid, one batched solve) against the batched adaptive integral."""
+    from mstmm.analyses.design_psd import design_random_rms
+    from mstmm.analyses.random import analysis_grid
+    from mstmm.analyses.random import integrate_psd as simpson_log
+    from mstmm.solvers import DesignBatch, RiccatiSolver
+
+    rng = np.random.default_rng(0)
+    base = mstmm.load(mstmm.example_path()).spec
+    specs = []
+    for s, d in zip(rng.uniform(0.5, 2, points), rng.uniform(0.02, 1, points)):
+        spec = scale_joint(base, "platform_isolators", stiffness=s, damping=d)
+        specs.append(scale_joint(spec, "foundation_isolators", damping=d))
+    batch = DesignBatch([RiccatiSolver(s) for s in specs])
+    batch.design_response(np.array([60.0]), ["platform"], [1])  # warm up
+
+    def old():
+        grid = analysis_grid([PSD], 1000)
+        h = batch.design_response(grid.omega, ["platform"], [1])[:, :, 0, 1, 0]
+        psd = np.abs(h) ** 2 * PSD(grid.hz)  # |x/w|² G: acceleration per acceleration
+        return np.sqrt(simpson_log(grid.hz, psd.T)), points * len(grid)
+
+    (grid_rms, grid_evals), t_grid = timed(old)
+    new, t_new = timed(lambda: design_random_rms(batch, specs, {"base.y": PSD}, RESPONSE))
+    exact = np.array([random_rms(mstmm.Model(s), {"base.y": PSD}, RESPONSE, rtol=1e-11).rms[0]
+                      for s in specs])
+    rms = np.array([r.rms[0] for r in new])
+    print(f"design batch of {points} points (damping x 0.02 ... 1): fixed 1000-point grid "
+          f"{grid_evals} evaluations, worst error {np.max(abs(grid_rms / exact - 1)):.1e}, "
+          f"{t_grid:.2f} s; adaptive {sum(r.evaluations for r in new)} evaluations in "
+          f"{max(r.quadrature.rounds for r in new)} rounds, worst error "
+          f"{np.max(abs(rms / exact - 1)):.1e}, {t_new:.2f} s")
+
+
 def main() -> None:
     print(f"{'model':<14} {'method':<22} {'evaluations':>11} {'RMS [g]':>12} "
           f"{'true rel err':>12} {'bound':>9} {'time [s]':>9}")
@@ -88,3 +123,4 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+    design_batch()
