@@ -1,11 +1,10 @@
-"""RMS and mean attitude error rates under random vibration, with a guaranteed error.
+"""RMS under random vibration with a guaranteed error, and the poles that place the panels.
 
-The same integrals as :func:`~mstmm.analyses.random.random_response` (mean
-square of each response) and :func:`~mstmm.analyses.attitude.attitude_error_random`
-(mean coning, attitude-error, sculling and velocity-error rates, in
-:mod:`mstmm.analyses.attitude_psd`), taken by the
-pole-aware adaptive quadrature of :mod:`mstmm.analyses.quadrature` instead of a
-fixed log grid.  One tolerance, :data:`DEFAULT_RTOL`, serves every caller.
+The mean square of each response of :func:`~mstmm.analyses.random.random_response`,
+taken by the pole-aware adaptive quadrature of :mod:`mstmm.analyses.quadrature`
+instead of a fixed log grid (the attitude rates of ``attitude_error_random`` are in
+:mod:`mstmm.analyses.attitude_psd`, design batches in :mod:`mstmm.analyses.design_psd`).
+One tolerance, :data:`DEFAULT_RTOL`, serves every caller.
 
 Notes
 -----
@@ -282,8 +281,8 @@ def random_rms(model, inputs: Mapping[str, RandomSpectrum], responses: str | Seq
     Parameters
     ----------
     model : Model
-        Anything with ``spec`` and ``frf(freq_hz, excite, responses, method, quantity)``;
-        ``natural_frequencies(max_hz)`` is used for the poles when it exists.
+        Anything with ``spec`` and ``frf(freq_hz, excite, responses, method, quantity)``,
+        and ``natural_frequencies(max_hz)`` if it has tabulated joints.
     inputs : mapping of base DOF to RandomSpectrum
         Uncorrelated unless ``cross_psd`` gives G_ab(f) for a pair (as in
         ``random_response``; taken to be smooth between the inputs' breakpoints).
