@@ -1,0 +1,176 @@
+"""Results of transient (shock) and static overload analyses."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..io import write_csv
+from ..time_axis import Time
+
+__all__ = ["MountTable", "OverloadResult", "TransientResponse"]
+
+
+@dataclass(frozen=True)
+class MountTable:
+    """Peak deflection of every mount against its travel (sway space).
+
+    Attributes
+    ----------
+    names : tuple of str
+        ``joints.J.mounts[i]``.
+    peak_deflection : ndarray, shape (nmounts, 3)
+        Peak |deflection| per global axis x, y, z, m (first body of the joint's
+        ``connects`` relative to the second, at the mount point).
+    peak_time_s : ndarray, shape (nmounts, 3) or None
+        When each peak occurs (None for a static load).
+    travel : tuple of (ndarray (3,) or None)
+        Free travel per axis, m, where the model declares it.
+    """
+
+    names: tuple[str, ...]
+    peak_deflection: np.ndarray
+    peak_time_s: np.ndarray | None
+    travel: tuple[np.ndarray | None, ...]
+
+    def margin(self, k: int) -> np.ndarray | None:
+        """Travel minus peak deflection per axis (m) of mount ``k``; None without travel."""
+        t = self.travel[k]
+        return None if t is None else t - self.peak_deflection[k]
+
+    def passed(self, k: int) -> bool | None:
+        margin = self.margin(k)
+        return None if margin is None else bool(np.all(margin >= 0))
+
+    @property
+    def first_to_bottom_out(self) -> str | None:
+        """The mount with the smallest margin ratio (travel − peak) / travel, if any travel."""
+        ratios = [(float(np.min((t - p) / t)), name) for t, p, name in
+                  zip(self.travel, self.peak_deflection, self.names) if t is not None]
+        return min(ratios)[1] if ratios else None
+
+    def to_dict(self) -> dict:
+        out = {}
+        for k, name in enumerate(self.names):
+            margin = self.margin(k)
+            out[name] = {"peak_deflection_m": self.peak_deflection[k].tolist(),
+                         "travel_m": None if self.travel[k] is None else
+                         self.travel[k].tolist(),
+                         "margin": None if margin is None else margin.tolist(),
+                         "passed": self.passed(k)}
+            if self.peak_time_s is not None:
+                out[name]["peak_time_s"] = self.peak_time_s[k].tolist()
+        return out
+
+
+@dataclass(frozen=True)
+class TransientResponse:
+    """Time histories of responses to base acceleration, with peaks and mount deflections.
+
+    Attributes
+    ----------
+    time : Time
+        Output axis (the user's step, to the end time).
+    responses : tuple of str
+    quantity : str
+        ``acceleration``, ``velocity`` or ``displacement`` (absolute) or
+        ``relative_*`` (relative to the base's rigid motion).
+    units : tuple of str
+        Per response: translations' acceleration in g, otherwise SI.
+    history : ndarray, shape (nt, nresp)
+        In ``units``.
+    peak, peak_time_s : ndarray, shape (nresp,)
+        Signed extreme value (refined between samples) and when it occurs.
+    error_estimate : ndarray, shape (nresp,)
+        Estimated absolute error of ``peak``, in ``units``.
+    inputs : tuple of str
+        Excited base DOFs (``base.y``).
+    input_history : ndarray, shape (nt, ninputs)
+        Base acceleration on the output axis (m/s² and rad/s²).
+    mounts : MountTable
+    method : str
+        ``step`` (Newmark on the tree, Richardson-extrapolated) or ``fft``.
+    step_s : float
+        Finest solver step (``step``) or sample step (``fft``).
+    """
+
+    time: Time
+    responses: tuple[str, ...]
+    quantity: str
+    units: tuple[str, ...]
+    history: np.ndarray
+    peak: np.ndarray
+    peak_time_s: np.ndarray
+    error_estimate: np.ndarray
+    inputs: tuple[str, ...]
+    input_history: np.ndarray
+    mounts: MountTable
+    method: str
+    step_s: float
+
+    def to_dict(self) -> dict:
+        """JSON-ready dictionary with ``time_s``, ``responses`` and ``mounts``."""
+        return {"time_s": self.time.seconds.tolist(), "quantity": self.quantity,
+                "method": self.method, "step_s": self.step_s,
+                "responses": {name: {"units": unit, "peak": float(self.peak[i]),
+                                     "peak_time_s": float(self.peak_time_s[i]),
+                                     "error_estimate": float(self.error_estimate[i]),
+                                     "history": self.history[:, i].tolist()}
+                              for i, (name, unit) in enumerate(zip(self.responses,
+                                                                   self.units))},
+                "mounts": self.mounts.to_dict(),
+                "first_to_bottom_out": self.mounts.first_to_bottom_out}
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict())
+
+    def to_csv(self, path: str | Path) -> None:
+        """Time, then each response, units in every header (``platform.y_acceleration_g``)."""
+        header = ["time_s"] + [f"{name}_{self.quantity}_{unit_suffix(unit)}"
+                               for name, unit in zip(self.responses, self.units)]
+        write_csv(path, header, [self.time.seconds, self.history])
+
+    def plot(self, ax=None):
+        """Response histories with the base acceleration overlaid; returns the figure."""
+        from ..plots.transient import plot_transient_response
+        return plot_transient_response(self, ax=ax)
+
+
+@dataclass(frozen=True)
+class OverloadResult:
+    """Static response to a sustained base acceleration.
+
+    Attributes
+    ----------
+    acceleration : float
+        m/s² along ``axis`` (positive: the base accelerates along +axis).
+    axis : str
+    bodies : tuple of str
+    displacement : ndarray, shape (nbodies, 6)
+        Centroid displacement of each body relative to the base, SI (m, rad).
+    mounts : MountTable
+    """
+
+    acceleration: float
+    axis: str
+    bodies: tuple[str, ...]
+    displacement: np.ndarray
+    mounts: MountTable
+
+    def to_dict(self) -> dict:
+        return {"acceleration_m_s2": self.acceleration, "axis": self.axis,
+                "bodies": {name: {"displacement": self.displacement[i].tolist()}
+                           for i, name in enumerate(self.bodies)},
+                "mounts": self.mounts.to_dict(),
+                "first_to_bottom_out": self.mounts.first_to_bottom_out}
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict())
+
+
+def unit_suffix(unit: str) -> str:
+    """``m/s^2`` → ``m_s2``: a unit as a CSV header suffix."""
+    return unit.replace("/", "_").replace("^", "").replace(" ", "")
