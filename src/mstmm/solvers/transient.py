@@ -65,7 +65,9 @@ class TreeData:
     c_diag: np.ndarray         # diagonal blocks of the global C (as seen by each body)
 
     @classmethod
-    def from_spec(cls, spec: ModelSpec) -> "TreeData":
+    def from_spec(cls, spec: ModelSpec, static: bool = False) -> "TreeData":
+        """Build the data; ``static`` accepts frequency-dependent joints (their
+        reference stiffness is used, for static solves only)."""
         names: list[str] = []
         parent: list[int] = []
         for tree in build_forest(spec):
@@ -83,14 +85,16 @@ class TreeData:
             mass[k] = body.mass_matrix
             rigid[k] = point_map(body.centroid)
             for hinge in tree.base_hinges[name]:
-                _constant_coefficients(hinge, f"joint to the base of {name!r}")
+                if not static:
+                    _constant_coefficients(hinge, f"joint to the base of {name!r}")
                 lever = point_map(hinge.reference - body.centroid)
                 k_base[k] += lever.T @ hinge.stiffness @ lever
                 c_base[k] += lever.T @ hinge.damping @ lever
             if parent[k] < 0:
                 continue
             hinge = tree.hinge[name]
-            _constant_coefficients(hinge, f"joint between {name!r} and {names[parent[k]]!r}")
+            if not static:
+                _constant_coefficients(hinge, f"joint between {name!r} and {names[parent[k]]!r}")
             up = spec.bodies[names[parent[k]]]
             lc, lp = point_map(hinge.reference - body.centroid), point_map(
                 hinge.reference - up.centroid)
@@ -189,6 +193,9 @@ class TreeStepper:
     ----------
     spec : ModelSpec
         A model with constant-coefficient joints (stiffness and viscous damping).
+    static : bool
+        Only static solves will be made: frequency-dependent joints are
+        accepted with their reference stiffness.
 
     Examples
     --------
@@ -203,9 +210,9 @@ class TreeStepper:
     -0.980665
     """
 
-    def __init__(self, spec: ModelSpec) -> None:
+    def __init__(self, spec: ModelSpec, static: bool = False) -> None:
         self.spec = spec
-        self.data = TreeData.from_spec(spec)
+        self.data = TreeData.from_spec(spec, static)
         self._position = {n: i for i, n in enumerate(self.data.names)}
 
     def position(self, body: str) -> int:
