@@ -11,16 +11,97 @@ error of the quintic at the peak of a sine sampled at ω h is about
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
-__all__ = ["refine_peak", "richardson"]
+__all__ = ["refine_peak", "refine_peaks", "richardson"]
 
 
-def _segment_of(tau: float, knots: np.ndarray) -> tuple[float, float]:
-    """Smooth segment (in step units) that contains the open interval around ``tau``."""
-    left = knots[knots <= tau]
-    right = knots[knots > tau]
-    return (left.max() if left.size else -np.inf, right.min() if right.size else np.inf)
+@numba.njit(cache=True)
+def _poly_eval(c, t):
+    """Value and first two derivatives of the polynomial sum c[k] t^k."""
+    p, d1, d2 = 0.0, 0.0, 0.0
+    for k in range(c.shape[0] - 1, -1, -1):
+        d2 = d2 * t + 2.0 * d1
+        d1 = d1 * t + p
+        p = p * t + c[k]
+    return p, d1, d2
+
+
+@numba.njit(cache=True)
+def _refine_one(window, index, knots):
+    """Compiled core of :func:`refine_peak`; ``knots`` sorted (steps)."""
+    best_value = window[3]
+    best_at = float(index)
+    lo_k = np.searchsorted(knots, index - 4.0)
+    hi_k = np.searchsorted(knots, index + 4.0, side="right")
+    near = knots[lo_k:hi_k] - index            # window coordinates (sample at 0)
+    for side in (-0.5, 0.5):
+        lo, hi = -np.inf, np.inf               # smooth segment containing the interval
+        for q in near:
+            if q <= side and q > lo:
+                lo = q
+            if q > side and q < hi:
+                hi = q
+        tau = np.empty(7)
+        val = np.empty(7)
+        dist = np.empty(7)
+        m = 0
+        ahead = False
+        for k in range(7):
+            t = k - 3.0
+            if not np.isnan(window[k]) and t >= lo and t <= hi:
+                tau[m] = t
+                val[m] = window[k]
+                dist[m] = abs(t - side)
+                if t * side > 0:
+                    ahead = True
+                m += 1
+        if m < 2 or not ahead:
+            continue
+        order = np.argsort(dist[:m], kind="mergesort")[:6]
+        npts = order.shape[0]
+        vander = np.empty((npts, npts))
+        rhs = np.empty(npts)
+        for r in range(npts):
+            for c in range(npts):
+                vander[r, c] = tau[order[r]] ** c
+            rhs[r] = val[order[r]]
+        coef = np.linalg.solve(vander, rhs)
+        a, b = min(2.0 * side, 0.0), max(2.0 * side, 0.0)   # [-1, 0] or [0, 1]
+        # Coarse search, then Newton on p' from the best point (stays in [a, b]).
+        t_best, p_best = a, -np.inf
+        for k in range(65):
+            t = a + (b - a) * k / 64.0
+            p, _, _ = _poly_eval(coef, t)
+            if p > p_best:
+                t_best, p_best = t, p
+        t = t_best
+        for _ in range(30):
+            p, d1, d2 = _poly_eval(coef, t)
+            if d2 >= 0.0:
+                break
+            step = d1 / d2
+            t_new = min(max(t - step, a), b)
+            if abs(t_new - t) < 1e-15:
+                t = t_new
+                break
+            t = t_new
+        p, _, _ = _poly_eval(coef, t)
+        if p > best_value:
+            best_value, best_at = p, index + t
+    return best_value, best_at
+
+
+@numba.njit(cache=True)
+def refine_peaks(windows, indices, knots):
+    """:func:`refine_peak` for many signals: (nsignals,) values and positions."""
+    n = indices.shape[0]
+    values = np.empty(n)
+    positions = np.empty(n)
+    for s in range(n):
+        values[s], positions[s] = _refine_one(windows[s], indices[s], knots)
+    return values, positions
 
 
 def refine_peak(window: np.ndarray, index: int, knots: np.ndarray) -> tuple[float, float]:
@@ -37,7 +118,9 @@ def refine_peak(window: np.ndarray, index: int, knots: np.ndarray) -> tuple[floa
 
     Returns
     -------
-    (value, position) with position a fractional step.
+    (value, position) with position a fractional step.  On each side of the
+    sample the interpolating polynomial through the (up to 6) nearest samples
+    of the same smooth segment is maximised over that step.
 
     Examples
     --------
@@ -48,26 +131,9 @@ def refine_peak(window: np.ndarray, index: int, knots: np.ndarray) -> tuple[floa
     >>> round(value, 8), round(at, 6)
     (1.0, 10.5)
     """
-    steps = np.arange(-3, 4, dtype=float)
-    best_value, best_at = float(window[3]), float(index)
-    for side in (-0.5, 0.5):                    # the interval left and right of the sample
-        lo, hi = _segment_of(index + side, knots)
-        keep = ~np.isnan(window) & (index + steps >= lo) & (index + steps <= hi)
-        tau, values = steps[keep], window[keep]
-        if len(tau) < 2 or not np.any(tau * side > 0):
-            continue
-        nearest = np.argsort(np.abs(tau - side), kind="stable")[:6]   # interpolate, 6 points
-        tau, values = tau[nearest], values[nearest]
-        coeffs = np.polyfit(tau, values, len(tau) - 1)
-        span = (min(side * 2, 0.0), max(side * 2, 0.0))   # [-1, 0] or [0, 1]
-        roots = np.roots(np.polyder(coeffs)) if len(coeffs) > 1 else np.array([])
-        candidates = [r.real for r in roots if abs(r.imag) < 1e-12
-                      and span[0] <= r.real <= span[1]]
-        for t in candidates:
-            value = float(np.polyval(coeffs, t))
-            if value > best_value:
-                best_value, best_at = value, float(index + t)
-    return best_value, best_at
+    value, at = _refine_one(np.asarray(window, dtype=float), int(index),
+                            np.sort(np.asarray(knots, dtype=float)))
+    return float(value), float(at)
 
 
 def richardson(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

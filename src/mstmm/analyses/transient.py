@@ -31,7 +31,7 @@ from ..solvers import NewtonEulerModel
 from ..solvers.transient import SignalSet, TreeStepper
 from ..time_axis import Time
 from ..units import STANDARD_GRAVITY
-from ._peaks import refine_peak, richardson
+from ._peaks import refine_peaks, richardson
 from .selection import parse_excitation, parse_response
 
 __all__ = ["QUANTITIES", "TransientError", "mount_signals", "response_signals",
@@ -80,14 +80,16 @@ def response_signals(spec: ModelSpec, stepper: TreeStepper, names: Sequence[str]
     return signals, tuple(units)
 
 
-def mount_signals(spec: ModelSpec, stepper: TreeStepper) -> tuple[SignalSet, list]:
+def mount_signals(spec: ModelSpec, stepper: TreeStepper, wanted: bool = True
+                  ) -> tuple[SignalSet, list]:
     """Deflection (x, y, z) of every mount: first body of ``connects`` relative to the second.
 
-    Returns the signals (3 per mount) and the mounts, named ``joints.J.mounts[i]``.
+    Returns the signals (3 per mount) and the mounts, named ``joints.J.mounts[i]``
+    (none if not ``wanted``).
     """
     from ..elements import point_map
     names, body, selector, mounts = [], [], [], []
-    for joint in spec.joints:
+    for joint in spec.joints if wanted else ():
         for i, mount in enumerate(joint.mounts):
             mounts.append((f"joints.{joint.name}.mounts[{i}]", mount))
             for axis in range(3):
@@ -105,11 +107,11 @@ def mount_signals(spec: ModelSpec, stepper: TreeStepper) -> tuple[SignalSet, lis
                      np.zeros((n, 6))), mounts
 
 
-def _join(a: SignalSet, b: SignalSet, sign: float = 1.0) -> SignalSet:
+def _join(a: SignalSet, b: SignalSet) -> SignalSet:
     return SignalSet(a.names + b.names, np.concatenate([a.body, b.body]),
-                     np.concatenate([a.selector, sign * b.selector]),
+                     np.concatenate([a.selector, b.selector]),
                      np.concatenate([a.quantity, b.quantity]),
-                     np.concatenate([a.base, sign * b.base]))
+                     np.concatenate([a.base, b.base]))
 
 
 def signed_peaks(peaks: np.ndarray, errors: np.ndarray, times: np.ndarray, n: int):
@@ -244,7 +246,7 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray,
                        responses: Sequence[str], quantity: str = "acceleration",
                        tolerance: float = 1e-4, method: str = "auto",
                        step_s: float | None = None, end_s: float | None = None,
-                       levels: int | None = None) -> TransientResponse:
+                       levels: int | None = None, mounts: bool = True) -> TransientResponse:
     """Response histories to base acceleration, starting from rest.
 
     Parameters
@@ -271,6 +273,9 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray,
         the end time instead of choosing them.
     levels : int, optional
         Fix the number of Richardson levels (1: plain Newmark, no estimate).
+    mounts : bool
+        Track every mount's peak deflection (default); False skips them
+        (faster on large models; the mount table is then empty).
 
     Returns
     -------
@@ -299,13 +304,12 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray,
     if method == "fft" or (method == "auto" and frequency_dependent):
         from .transient_fft import fft_transient_response
         return fft_transient_response(spec, time, base_acceleration, responses, quantity,
-                                      tolerance, end_s)
+                                      tolerance, end_s, mounts)
     source = BaseInput(time, base_acceleration)
     stepper = TreeStepper(spec)
     wanted, units = response_signals(spec, stepper, responses, quantity)
-    deflections, mounts = mount_signals(spec, stepper)
-    tracked = _join(wanted, deflections)
-    signals = _join(tracked, tracked, -1.0)   # maxima of y and of −y
+    deflections, mounts = mount_signals(spec, stepper, mounts)
+    signals = tracked = _join(wanted, deflections)   # the stepper tracks y and −y
     if step_s is None or end_s is None:
         omega_max, decay = model_rates(spec)
     if end_s is None:
@@ -336,8 +340,7 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray,
             m = every * 2 ** len(runs)
             runs.append(stepper.run(time.step / m, (nout - 1) * m, source.columns,
                                     source.forcing(time.step / m, m), signals, record, m))
-        peaks = np.array([[_peak(run, s, source.knots(run.every)) for s in range(len(signals))]
-                          for run in runs])          # (levels, nsignals, 2)
+        peaks = np.array([_peaks_of(run, source.knots(run.every)) for run in runs])
         value, error = richardson(peaks[..., 0])
         value, error, peak_time = signed_peaks(value, error, peaks[-1, :, 1] * runs[-1].step_s,
                                                len(tracked))
@@ -365,12 +368,13 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray,
                              "step", runs[-1].step_s)
 
 
-def _peak(run, s: int, knots: np.ndarray) -> tuple[float, float]:
-    """Refined signed peak of signal ``s`` of a run and its position in steps."""
-    value, at = refine_peak(run.window[s], int(run.best_index[s]), knots)
-    if run.jump_index[s] >= 0 and abs(run.jump_value[s]) > abs(value):
-        return float(run.jump_value[s]), float(run.jump_index[s])
-    return value, at
+def _peaks_of(run, knots: np.ndarray) -> np.ndarray:
+    """(nsignals, 2): refined maximum of every signal of a run and its position in steps."""
+    values, at = refine_peaks(run.window, run.best_index.astype(np.int64),
+                              np.sort(knots.astype(float)))
+    jump = (run.jump_index >= 0) & (np.nan_to_num(run.jump_value, nan=-np.inf) > values)
+    return np.stack([np.where(jump, run.jump_value, values),
+                     np.where(jump, run.jump_index, at)], axis=1)
 
 
 def _time_axis(time_s) -> Time:

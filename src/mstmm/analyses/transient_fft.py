@@ -83,8 +83,8 @@ def _signal_frf(solver, stepper, signals, rigid, columns, freq_hz, orders):
 def fft_transient_response(spec: ModelSpec, time: Time,
                            base_acceleration: Mapping[str, Acceleration],
                            responses: Sequence[str], quantity: str = "acceleration",
-                           tolerance: float = 1e-4, end_s: float | None = None
-                           ) -> TransientResponse:
+                           tolerance: float = 1e-4, end_s: float | None = None,
+                           mounts: bool = True) -> TransientResponse:
     """Transient response by FFT; the arguments are those of :func:`transient_response`.
 
     Callables are sampled on the output step and taken linear between
@@ -94,7 +94,7 @@ def fft_transient_response(spec: ModelSpec, time: Time,
     source = BaseInput(time, base_acceleration)
     stepper = TreeStepper(spec, static=True)
     wanted, units = response_signals(spec, stepper, responses, quantity)
-    deflections, mounts = mount_signals(spec, stepper)
+    deflections, mounts = mount_signals(spec, stepper, mounts)
     signals = _join(wanted, deflections)
     nr = len(responses)
     order = int(wanted.quantity[0]) if nr else 0

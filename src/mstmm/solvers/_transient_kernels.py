@@ -129,86 +129,92 @@ def solve(parent, pinv, gain, load):
 
 
 @numba.njit(cache=True)
-def _value(s, sig_body, sig_sel, sig_qty, sig_base, x, v, a, w, wd, wdd):
+def _value(s, sig_body, sig_sel, sig_qty, sig_base, state, base):
+    """Signal s from the stacked state (x, v, a) and base motion (w, ẇ, ẅ)."""
     q = sig_qty[s]
     val = 0.0
     for t in range(2):
         b = sig_body[s, t]
-        if b < 0:
-            continue
-        for i in range(6):
-            if q == 0:
-                val += sig_sel[s, t, i] * x[b, i]
-            elif q == 1:
-                val += sig_sel[s, t, i] * v[b, i]
-            else:
-                val += sig_sel[s, t, i] * a[b, i]
-    for j in range(w.shape[0]):
-        if q == 0:
-            val += sig_base[s, j] * w[j]
-        elif q == 1:
-            val += sig_base[s, j] * wd[j]
-        else:
-            val += sig_base[s, j] * wdd[j]
+        if b >= 0:
+            for i in range(6):
+                val += sig_sel[s, t, i] * state[q, b, i]
+    for j in range(base.shape[1]):
+        val += sig_base[s, j] * base[q, j]
     return val
 
 
 @numba.njit(cache=True)
-def observe(n, x, v, a, w, wd, wdd, sig_body, sig_sel, sig_qty, sig_base, record, every,
+def observe(n, state, base, sig_body, sig_sel, sig_qty, sig_base, record, every,
             out0, hist, best, best_index, window, ring, pending):
     """Feed the sample of global step ``n`` to the histories and the peak trackers.
 
-    Each signal keeps its largest value so far (signed: track −y for the
-    minimum) with the 3 samples before and after it (``window[s]``, NaN where missing); ``ring[s]`` holds the last 3
-    samples.
+    Signal s has two trackers: s for its maximum, s + nsignals for the maximum
+    of its negation.  Each keeps its largest value so far with the 3 samples
+    before and after it (``window[k]``, NaN where missing); ``ring[k]`` holds
+    the last 3 samples, sample m at m % 3.  (Written out in one loop: helper
+    calls with many array arguments cost 10x the arithmetic here, measured.)
     """
     ns = sig_body.shape[0]
+    slot = n % 3
     for s in range(ns):
-        y = _value(s, sig_body, sig_sel, sig_qty, sig_base, x, v, a, w, wd, wdd)
-        if pending[s] > 0:
-            window[s, 7 - pending[s]] = y
-            pending[s] -= 1
-        if y > best[s] or best_index[s] < 0:
-            best[s] = y
-            best_index[s] = n
-            for k in range(3):
-                window[s, k] = ring[s, k]
-            window[s, 3] = y
-            for k in range(4, 7):
-                window[s, k] = np.nan
-            pending[s] = 3
-        ring[s, 0] = ring[s, 1]
-        ring[s, 1] = ring[s, 2]
-        ring[s, 2] = y
+        q = sig_qty[s]
+        y = 0.0
+        for t in range(2):
+            b = sig_body[s, t]
+            if b >= 0:
+                for i in range(6):
+                    y += sig_sel[s, t, i] * state[q, b, i]
+        for j in range(base.shape[1]):
+            y += sig_base[s, j] * base[q, j]
+        for k in (s, s + ns):
+            value = y if k == s else -y
+            p = pending[k]
+            if p > 0:
+                window[k, 7 - p] = value
+                pending[k] = p - 1
+            if value > best[k] or best_index[k] < 0:
+                best[k] = value
+                best_index[k] = n
+                for j in range(3):              # the 3 samples before n, oldest first
+                    window[k, j] = ring[k, (slot + j) % 3]
+                window[k, 3] = value
+                window[k, 4] = np.nan
+                window[k, 5] = np.nan
+                window[k, 6] = np.nan
+                pending[k] = 3
+            ring[k, slot] = value
     if n % every == 0:
         row = n // every - out0
         if 0 <= row < hist.shape[0]:
             for r in range(record.shape[0]):
                 hist[row, r] = _value(record[r], sig_body, sig_sel, sig_qty, sig_base,
-                                      x, v, a, w, wd, wdd)
+                                      state, base)
 
 
 @numba.njit(cache=True)
-def _jump_peak(n, x, v, a, w, wd, wdd, sig_body, sig_sel, sig_qty, sig_base,
+def _jump_peak(n, state, base, sig_body, sig_sel, sig_qty, sig_base,
                jump_best, jump_value, jump_index):
-    for s in range(sig_body.shape[0]):
-        y = _value(s, sig_body, sig_sel, sig_qty, sig_base, x, v, a, w, wd, wdd)
-        if y > jump_best[s] or jump_index[s] < 0:
-            jump_best[s] = y
-            jump_value[s] = y
-            jump_index[s] = n
+    ns = sig_body.shape[0]
+    for s in range(ns):
+        y = _value(s, sig_body, sig_sel, sig_qty, sig_base, state, base)
+        for k, value in ((s, y), (s + ns, -y)):
+            if value > jump_best[k] or jump_index[k] < 0:
+                jump_best[k] = value
+                jump_value[k] = value
+                jump_index[k] = n
 
 
 @numba.njit(cache=True)
 def step_chunk(n0, h, parent, pinv, gain, mass, force_map, rigid_map, c_diag, c_coupling,
-               accel, jumps, x, v, a, w, wd, wdd,
+               accel, jumps, state, base,
                sig_body, sig_sel, sig_qty, sig_base, record, every, out0, hist,
                best, best_index, window, ring, pending, jump_best, jump_value, jump_index):
     """Newmark average acceleration from global step n0 to n0 + len(accel).
 
     ``accel[i]`` is the base acceleration (excited columns) at step n0 + 1 + i
     after any jump there, ``jumps[i]`` the jump (right minus left value).  The
-    state (x, v, a relative, w, wd, wdd of the base) is updated in place.
+    state ``state`` = (x, v, a) relative, (nb, 6) each, and ``base`` = (w, ẇ, ẅ)
+    of the base, (ncol,) each, are updated in place.
 
     Notes
     -----
@@ -220,6 +226,8 @@ def step_chunk(n0, h, parent, pinv, gain, mass, force_map, rigid_map, c_diag, c_
     over the step.
     """
     nb = parent.shape[0]
+    x, v, a = state[0], state[1], state[2]
+    w, wd, wdd = base[0], base[1], base[2]
     ncol = w.shape[0]
     s0 = 4.0 / (h * h)
     s1 = 2.0 / h
@@ -273,7 +281,7 @@ def step_chunk(n0, h, parent, pinv, gain, mass, force_map, rigid_map, c_diag, c_
             if jumps[i, j] != 0.0:
                 jumped = True
         if jumped:
-            _jump_peak(n, x, v, a, w, wd, wdd, sig_body, sig_sel, sig_qty, sig_base,
+            _jump_peak(n, state, base, sig_body, sig_sel, sig_qty, sig_base,
                        jump_best, jump_value, jump_index)
             for b in range(nb):
                 for k in range(6):
@@ -283,5 +291,5 @@ def step_chunk(n0, h, parent, pinv, gain, mass, force_map, rigid_map, c_diag, c_
                     a[b, k] -= t
             for j in range(ncol):
                 wdd[j] = accel[i, j]
-        observe(n, x, v, a, w, wd, wdd, sig_body, sig_sel, sig_qty, sig_base, record, every,
+        observe(n, state, base, sig_body, sig_sel, sig_qty, sig_base, record, every,
                 out0, hist, best, best_index, window, ring, pending)

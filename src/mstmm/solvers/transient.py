@@ -70,7 +70,11 @@ class TreeData:
         reference stiffness is used, for static solves only)."""
         names: list[str] = []
         parent: list[int] = []
-        for tree in build_forest(spec):
+        # Any root gives the same solution; rooting at a body on the base skips the centre
+        # search of build_forest, which is O(N²) on a chain.
+        on_base = next((j.other(BASE) for j in spec.joints if j.to_base), None)
+        forest = build_forest(spec, root=on_base)
+        for tree in forest:
             start = len(names)
             local = {n: start + i for i, n in enumerate(tree.order)}
             names += tree.order
@@ -79,7 +83,7 @@ class TreeData:
         z = np.zeros((nb, 6, 6))
         k_base, c_base, k_piv, c_piv, k_cpl, c_cpl, transfer = (z.copy() for _ in range(7))
         mass, rigid = z.copy(), z.copy()
-        trees = {n: t for t in build_forest(spec) for n in t.order}
+        trees = {n: t for t in forest for n in t.order}
         for k, name in enumerate(names):
             body, tree = spec.bodies[name], trees[name]
             mass[k] = body.mass_matrix
@@ -173,7 +177,8 @@ class StepRun:
     steps; ``window`` (nsignals, 7) the samples around each signal's largest
     sample, at step ``best_index`` (-3..+3, NaN where missing);
     ``jump_value``/``jump_index`` the largest left-limit value at a jump.
-    Maxima are signed: a signal's minimum is the maximum of its negation.
+    Rows 0..n-1 track the signals' maxima, rows n..2n-1 the maxima of their
+    negations (minus their minima).
     """
 
     step_s: float
@@ -255,7 +260,7 @@ class TreeStepper:
         force_map = np.ascontiguousarray(d.mass @ d.rigid_map[:, :, cols])
         rigid_map = np.ascontiguousarray(d.rigid_map[:, :, cols])
         base = np.ascontiguousarray(signals.base[:, cols])
-        ns = len(signals)
+        ns = 2 * len(signals)              # trackers: maxima of y and of −y
         nb, ncol = len(d.names), len(cols)
         record = np.asarray(record, dtype=np.int64)
         nout = nsteps // every + 1
@@ -269,12 +274,12 @@ class TreeStepper:
         jump_value = np.zeros(ns)
         jump_index = np.full(ns, -1, dtype=np.int64)
         accel0, _ = forcing(0, 1)
-        w, wd = np.zeros(ncol), np.zeros(ncol)
-        wdd = np.ascontiguousarray(accel0[0], dtype=float)
-        x, v = np.zeros((nb, 6)), np.zeros((nb, 6))
-        a = np.ascontiguousarray(-(rigid_map @ wdd))   # at rest: M a = F = −M R ẅ
+        motion = np.zeros((3, ncol))               # base (w, ẇ, ẅ)
+        motion[2] = accel0[0]
+        state = np.zeros((3, nb, 6))               # relative (x, v, a)
+        state[2] = -(rigid_map @ motion[2])        # at rest: M a = F = −M R ẅ
         sig = (signals.body, signals.selector, signals.quantity, base)
-        kernels.observe(0, x, v, a, w, wd, wdd, *sig, record, every, 0, hist, best,
+        kernels.observe(0, state, motion, *sig, record, every, 0, hist, best,
                         best_index, window, ring, pending)
         for start in range(1, nsteps + 1, chunk):
             stop = min(start + chunk, nsteps + 1)
@@ -282,7 +287,7 @@ class TreeStepper:
             kernels.step_chunk(start - 1, h, d.parent, pinv, gain, d.mass, force_map,
                                rigid_map, d.c_diag, d.c_coupling,
                                np.ascontiguousarray(accel, float),
-                               np.ascontiguousarray(jumps, float), x, v, a, w, wd, wdd,
+                               np.ascontiguousarray(jumps, float), state, motion,
                                *sig, record, every, 0, hist, best, best_index, window, ring,
                                pending, jump_best, jump_value, jump_index)
         return StepRun(h, nsteps, every, hist, best_index, window,
