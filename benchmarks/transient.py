@@ -59,25 +59,33 @@ def lgsimu(nsteps: int) -> None:
         solver = ode.SolveUnc(ne.mass, ne.damping, ne.stiffness, h, order=1, rb=[])
         return (solver.tsolve(force).a[6 * b + 1] + a) / G
 
-    def mstmm_run(levels, mounts=True):
+    def pulse(t):
+        return half_sine(t)
+    pulse.breakpoints = (0.0, 0.011)
+
+    def mstmm_run(levels, mounts=True, record=False):
         def go():
-            r = transient_response(spec, time_axis, {"base.y": a}, ["platform.y"],
-                                   end_s=time_axis.duration, levels=levels, mounts=mounts)
+            r = transient_response(spec, time_axis, {"base.y": a if record else pulse},
+                                   ["platform.y"], end_s=time_axis.duration, levels=levels,
+                                   mounts=mounts)
             return r.history[:, 0], r.peak[0]
         return go
 
-    cases = [("pyyeti SolveUnc (1st-order hold)", pyyeti_run),
+    cases = [("pyyeti SolveUnc (1st-order hold on the samples)", pyyeti_run),
              ("mstmm Newmark, 1 level", mstmm_run(1)),
              ("mstmm Newmark + Richardson, 2 levels", mstmm_run(2)),
              ("mstmm 2 levels, no mount peaks", mstmm_run(2, mounts=False)),
-             ("mstmm default (3 levels)", mstmm_run(None))]
+             ("mstmm default (tolerance 1e-4, 3 levels)", mstmm_run(None)),
+             ("mstmm 2 levels, input as samples (4 steps/sample)", mstmm_run(2, record=True))]
     pyyeti_run(), mstmm_run(1)()  # compile / warm up
     results = measure_together([f for _, f in cases], repeats=3)
-    # Exact reference: 8x finer grid, 1e4 output samples compared (the first 1e4 * 8 steps).
+    # Exact reference for the continuous half-sine: 16x finer grid (input linear between
+    # the fine samples: relative error (π h / 16 T)² / 8 ≈ 4e-9); first 2e4 samples compared.
+    sub = 16
     nref = min(nsteps, 20_000)
-    fine_t = np.arange(nref * 8 + 1) * (h / 8)
-    x, v, acc, *_ = ExactStateSpace(spec, [1]).run(h / 8, half_sine(fine_t)[:, None])
-    exact = (acc[::8, 6 * b + 1] + half_sine(fine_t[::8])) / G
+    fine_t = np.arange(nref * sub + 1) * (h / sub)
+    x, v, acc, *_ = ExactStateSpace(spec, [1]).run(h / sub, half_sine(fine_t)[:, None])
+    exact = (acc[::sub, 6 * b + 1] + half_sine(fine_t[::sub])) / G
     k = int(np.argmax(np.abs(exact)))
     from mstmm.analyses._peaks import refine_peak
     fine = (acc[:, 6 * b + 1] + half_sine(fine_t)) / G
@@ -135,15 +143,21 @@ def main() -> int:
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--memory-child", type=int)
+    parser.add_argument("--part", choices=["lgsimu", "chains", "memory"], action="append",
+                        help="run only these parts (default: all)")
     args = parser.parse_args()
     if args.memory_child:
         memory_child(args.memory_child)
         return 0
     print("case | method | seconds | speed-up vs first row | peak MiB | history error | "
           "peak error")
-    lgsimu(10_000 if args.quick else 100_000)
-    chains([200, 1000] if args.quick else [1000, 5000])
-    memory(100_000 if args.quick else 1_000_000)
+    parts = args.part or ["lgsimu", "chains", "memory"]
+    if "lgsimu" in parts:
+        lgsimu(10_000 if args.quick else 100_000)
+    if "chains" in parts:
+        chains([200, 1000] if args.quick else [1000, 5000])
+    if "memory" in parts:
+        memory(100_000 if args.quick else 1_000_000)
     print("\n| " + " | ".join(("case", "method", "s", "speed-up", "MiB", "history err",
                                 "peak err")) + " |")
     for r in ROWS:

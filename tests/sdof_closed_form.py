@@ -1,4 +1,4 @@
-"""Closed-form response of a damped single-DOF oscillator to a base half-sine acceleration.
+"""Closed-form responses of a damped single-DOF oscillator to base half-sine and square pulses.
 
 z'' + 2ζω z' + ω² z = −a(t), a = A sin(Ω t) for 0 ≤ t ≤ T (Ω = π/T), 0 after;
 z is the displacement relative to the base, the absolute acceleration is
@@ -14,15 +14,9 @@ import numpy as np
 mp.mp.dps = 30
 
 
-def half_sine_sdof(t, omega, zeta, amplitude, duration):
-    """(z, z', absolute acceleration) at times t (array, s)."""
-    w, z, A, T = (mp.mpf(v) for v in (omega, zeta, amplitude, duration))
-    W = mp.pi / T
+def _free(w, z):
     wd = w * mp.sqrt(1 - z**2)
     s = z * w
-    det = (w**2 - W**2) ** 2 + (2 * z * w * W) ** 2
-    X = -A * (w**2 - W**2) / det
-    Y = A * 2 * z * w * W / det
 
     def free(t0, z0, v0, tt):
         """Homogeneous solution from state (z0, v0) at t0."""
@@ -33,6 +27,38 @@ def half_sine_sdof(t, omega, zeta, amplitude, duration):
         zz = e * (c1 * mp.cos(u) + c2 * mp.sin(u))
         vv = e * (-s * (c1 * mp.cos(u) + c2 * mp.sin(u)) + wd * (-c1 * mp.sin(u) + c2 * mp.cos(u)))
         return zz, vv
+    return free
+
+
+def square_sdof(t, omega, zeta, amplitude, duration):
+    """(z, z', relative acceleration z'') for a base acceleration A on 0 <= t < T."""
+    w, z, A, T = (mp.mpf(v) for v in (omega, zeta, amplitude, duration))
+    free = _free(w, z)
+    static = -A / w**2
+
+    def during(tt):
+        zh, vh = free(0, -static, 0, tt)
+        return static + zh, vh
+
+    zT, vT = during(T)
+    out = np.empty((len(t), 3))
+    for i, ti in enumerate(np.asarray(t, dtype=float)):
+        tt = mp.mpf(ti)
+        inside = tt < T
+        zz, vv = during(tt) if inside else free(T, zT, vT, tt)
+        acc = -(2 * z * w * vv + w**2 * zz) - (A if inside else 0)
+        out[i] = [float(zz), float(vv), float(acc)]
+    return out
+
+
+def half_sine_sdof(t, omega, zeta, amplitude, duration):
+    """(z, z', absolute acceleration) at times t (array, s)."""
+    w, z, A, T = (mp.mpf(v) for v in (omega, zeta, amplitude, duration))
+    W = mp.pi / T
+    det = (w**2 - W**2) ** 2 + (2 * z * w * W) ** 2
+    X = -A * (w**2 - W**2) / det
+    Y = A * 2 * z * w * W / det
+    free = _free(w, z)
 
     def during(tt):
         zp = X * mp.sin(W * tt) + Y * mp.cos(W * tt)

@@ -13,7 +13,7 @@ from mstmm.errors import ModelError, SelectionError, SolverError
 from mstmm.results.transient import MountTable
 from mstmm.time_axis import Time, TimeError
 from random_models import random_tree
-from sdof_closed_form import half_sine_sdof
+from sdof_closed_form import half_sine_sdof, square_sdof
 from transient_reference import ExactStateSpace
 
 G = 9.80665
@@ -61,6 +61,32 @@ def test_sdof_half_sine_against_closed_form(tolerance, quantity, column):
     history = exact(result.time.seconds[::40])
     np.testing.assert_allclose(result.history[::40, 0], history, rtol=0,
                                atol=tolerance * abs(peak))
+
+
+@pytest.mark.parametrize("quantity,column", [("relative_displacement", 0),
+                                             ("relative_acceleration", 2)])
+def test_sdof_square_pulse_jumps(quantity, column):
+    """A square pulse jumps at 0 and T: the relative acceleration jumps with it (the
+    Newmark state is reset there), and its peak is the left limit at T or the start."""
+    k, m, c, amplitude, duration = 4e4, 1.0, 20.0, 10 * G, 0.004
+    def pulse(t):
+        return np.where((t >= 0) & (t < duration), amplitude, 0.0)
+    pulse.breakpoints = (0.0, duration)
+    time = Time(1e-4, 301)
+    result = transient_response(_sdof(k, m, c), time, {"base.y": pulse}, ["m.y"],
+                                quantity=quantity, tolerance=1e-7)
+    omega, zeta = np.sqrt(k / m), c / (2 * np.sqrt(k * m))
+    scale = G if quantity.endswith("acceleration") else 1.0
+    t = result.time.seconds[1:]            # t = 0 is the jump itself
+    exact = square_sdof(t, omega, zeta, amplitude, duration)[:, column] / scale
+    peak = np.abs(exact).max() if column == 2 else abs(_exact_peak(
+        lambda tt: square_sdof(tt, omega, zeta, amplitude, duration)[:, 0],
+        result.peak_time_s[0], 2e-4))
+    np.testing.assert_allclose(result.history[1:, 0], exact, rtol=0, atol=1e-7 * peak)
+    if column == 0:
+        assert abs(abs(result.peak[0]) - peak) <= 1e-7 * peak
+    else:   # relative acceleration: −A just after t = 0 (the largest |value|)
+        assert abs(result.peak[0] + amplitude / G) <= 1e-7 * amplitude / G
 
 
 def _record_case(seed):

@@ -4,15 +4,17 @@ Notes
 -----
 Average-acceleration Newmark has an error expansion in even powers of the
 step, c₂h² + c₄h⁴ + ..., for an input that is smooth between breakpoints on
-the step grid.  Runs at h, h/2, h/4 sharing the output samples are combined
-by Romberg extrapolation (O(h⁶)); the difference to the O(h⁴) value is the
-reported error estimate.  Peaks are refined between samples on each run
-(:mod:`._peaks`) and extrapolated the same way.  While the estimate exceeds
-the tolerance, a finer level is added (h/8, ...).
+the step grid.  Runs at h, h/2 (then h/4) sharing the output samples are
+combined by Romberg extrapolation (O(h⁴), then O(h⁶)); the difference to the
+value one order lower is the reported error estimate (conservative: it is
+about the error of the lower-order value).  Peaks are refined between
+samples on each run (:mod:`._peaks`) and extrapolated the same way.  While
+the estimate exceeds the tolerance, a level is added: h/4, then h/8 with h
+dropped, and so on (at most three runs are kept).
 
 The first step is chosen from the model (ω_max h ≤ 0.5 for the highest
-undamped natural frequency) and the input (4 steps per breakpoint interval),
-and divides the output step.  The end time, unless given, is the input's end
+undamped natural frequency) and the input (4 steps per breakpoint interval,
+and per sample of a record), and divides the output step.  The end time, unless given, is the input's end
 plus ln(1/tol)/σ, σ the slowest modal decay rate, so that the response left
 after it is below the tolerance.
 """
@@ -325,8 +327,12 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray,
     if step_s is not None and not (np.isfinite(step_s) and step_s > 0):
         raise TransientError(f"step_s: expected a positive time step, got {step_s!r}")
     every = max(1, int(np.ceil(time.step / first - 1e-9)))
-    nlevels = levels if levels is not None else 3
-    need = 8 * nout * len(responses) * (nlevels + 2) + 8 * len(signals) * 64
+    if source.sampled and step_s is None:
+        # A record is linear between samples: every sample is a kink of ẅ.  Four steps per
+        # sample let the peak search interpolate inside each smooth piece.
+        every = max(every, 4)
+    nlevels = levels if levels is not None else 2
+    need = 8 * nout * len(responses) * 5 + 8 * len(signals) * 64
     if need > MEMORY_LIMIT:
         raise TransientError(f"the request needs about {need / 2**20:.0f} MiB for {nout} output "
                              f"samples of {len(responses)} histories (limit "
@@ -348,11 +354,14 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray,
         scale = np.r_[np.abs(value[:nr]), np.full(len(value) - nr, np.abs(value[nr:]).max(
             initial=0.0))]
         done = levels is not None or np.all(error <= tolerance * scale)
-        if done or refinements >= MAX_LEVELS - nlevels:
+        if done or refinements >= MAX_LEVELS - 2:
             break
         refinements += 1
-        runs = runs[1:]            # drop the coarsest level, add a finer one
-        every *= 2
+        if nlevels < 3:
+            nlevels += 1           # one more Romberg column: O(h⁶)
+        else:
+            runs = runs[1:]        # drop the coarsest level, add a finer one
+            every *= 2
     history, _ = richardson(np.array([r.history for r in runs]))
     scale = np.array([STANDARD_GRAVITY if u == "g" else 1.0 for u in units])
     table = MountTable(tuple(name for name, _ in mounts),
