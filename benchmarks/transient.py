@@ -75,7 +75,7 @@ def lgsimu(nsteps: int) -> None:
              ("mstmm Newmark, 1 level", mstmm_run(1)),
              ("mstmm Newmark + Richardson, 2 levels", mstmm_run(2)),
              ("mstmm 2 levels, no mount peaks", mstmm_run(2, mounts=False)),
-             ("mstmm default (tolerance 1e-4, 3 levels)", mstmm_run(None)),
+             ("mstmm default (tolerance 1e-4: 2 levels suffice)", mstmm_run(None)),
              ("mstmm 2 levels, input as samples (4 steps/sample)", mstmm_run(2, record=True))]
     pyyeti_run(), mstmm_run(1)()  # compile / warm up
     results = measure_together([f for _, f in cases], repeats=3)
@@ -136,7 +136,7 @@ def memory(nsteps: int) -> None:
     out = subprocess.run([sys.executable, __file__, "--memory-child", str(nsteps)],
                          capture_output=True, text=True, check=True).stdout.split()
     row(f"LGSIMU {nsteps} output steps, one history, default tolerance",
-        "mstmm (3 levels: 7x steps)", out[1], "", f"peak RSS {out[0]} MiB", "", "")
+        "mstmm default (2 levels: 3x steps)", out[1], "", f"peak RSS {out[0]} MiB", "", "")
 
 
 def main() -> int:

@@ -26,6 +26,7 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 import scipy.linalg
 
+from ..elements import point_map
 from ..errors import MstmmError, SolverError
 from ..model.spec import BASE, DOFS, ModelSpec
 from ..results.transient import MountTable, TransientResponse
@@ -73,7 +74,6 @@ def response_signals(spec: ModelSpec, stepper: TreeStepper, names: Sequence[str]
     for i, p in enumerate(points):
         selector[i, 0] = p.selector
         if absolute:
-            from ..elements import point_map
             base[i] = p.selector @ point_map(spec.bodies[p.body].centroid)
         unit = "rad" if p.is_rotation else "m"
         units.append({0: unit, 1: unit + "/s", 2: "rad/s^2" if p.is_rotation else "g"}[order])
@@ -89,7 +89,6 @@ def mount_signals(spec: ModelSpec, stepper: TreeStepper, wanted: bool = True
     Returns the signals (3 per mount) and the mounts, named ``joints.J.mounts[i]``
     (none if not ``wanted``).
     """
-    from ..elements import point_map
     names, body, selector, mounts = [], [], [], []
     for joint in spec.joints if wanted else ():
         for i, mount in enumerate(joint.mounts):

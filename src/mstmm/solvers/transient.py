@@ -293,7 +293,3 @@ class TreeStepper:
         return StepRun(h, nsteps, every, hist, best_index, window,
                        np.where(jump_index >= 0, jump_value, np.nan), jump_index)
 
-
-def body_rows(spec: ModelSpec, body: str, row: np.ndarray) -> np.ndarray:
-    """Row over the base motion that gives ``row`` applied to the rigid motion of ``body``."""
-    return row @ point_map(spec.bodies[body].centroid) if body != BASE else row
