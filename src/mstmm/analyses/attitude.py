@@ -47,59 +47,19 @@ from ..errors import SelectionError
 from ..results.attitude import AttitudeRandomResult, AttitudeSineResult
 from ..units import DEG_PER_H
 from .protocols import SupportsFrf
+from .attitude_psd import attitude_rates
+from .savage import (ALGORITHMS, check_algorithm, coning_error_factor, coning_vector,
+                     sculling_error_factor, sculling_vector)
 from .psd import DEFAULT_POINTS, analysis_grid, input_scale, integrate_psd
+from .psd_integrals import DEFAULT_RTOL
+from .random import ADAPTIVE_DOF_LIMIT
 
 __all__ = ["ALGORITHMS", "AttitudeRandomResult", "AttitudeSineResult", "DEG_PER_H",
            "coning_error_factor", "coning_vector", "sculling_error_factor",
            "sculling_vector", "attitude_error_sine", "attitude_error_random", "DEFAULT_INTERVAL"]
 
-ALGORITHMS = ("uncompensated", "two-sample")
 #: Attitude update interval of every attitude analysis unless given (s).
 DEFAULT_INTERVAL = 0.020
-
-
-def _sinc(x: np.ndarray) -> np.ndarray:
-    return np.sinc(x / np.pi)
-
-
-def _check_algorithm(algorithm: str) -> None:
-    if algorithm not in ALGORITHMS:
-        raise SelectionError(f"unknown algorithm {algorithm!r}; use one of "
-                             f"{', '.join(ALGORITHMS)}")
-
-
-def coning_vector(theta: np.ndarray) -> np.ndarray:
-    """S = [Im(θy* θz), Im(θz* θx), Im(θx* θy)] of complex rotation amplitudes (..., 3)."""
-    t = np.asarray(theta)
-    return np.stack([np.imag(t[..., 1].conj() * t[..., 2]), np.imag(t[..., 2].conj() * t[..., 0]),
-                     np.imag(t[..., 0].conj() * t[..., 1])], axis=-1)
-
-
-def sculling_vector(theta: np.ndarray, accel: np.ndarray) -> np.ndarray:
-    """R = Re(θ × a*) of complex rotation and specific-force amplitudes (..., 3)."""
-    return np.real(np.cross(theta, np.conj(accel)))
-
-
-def coning_error_factor(omega: np.ndarray, interval: float, algorithm: str) -> np.ndarray:
-    """e(Ω) with attitude error rate = e · S (rad/s per rad²)."""
-    _check_algorithm(algorithm)
-    x = np.asarray(omega) * interval
-    e = 0.5 * np.asarray(omega) * (1 - _sinc(x))
-    if algorithm == "two-sample":
-        y = 0.5 * x
-        e = e - (4 / 3) * (1 - np.cos(y)) * np.sin(y) / interval
-    return e
-
-
-def sculling_error_factor(omega: np.ndarray, interval: float, algorithm: str) -> np.ndarray:
-    """e(Ω) with velocity error rate = e · R (per unit of R = rad · m/s²)."""
-    _check_algorithm(algorithm)
-    x = np.asarray(omega) * interval
-    e = -0.5 * (1 - _sinc(x))
-    if algorithm == "two-sample":
-        y = 0.5 * x
-        e = e + (4 / 3) * (1 - np.cos(y)) * np.sin(y) / x
-    return e
 
 
 def _rotations(model, freq, excite, body, method):
@@ -149,16 +109,21 @@ def attitude_error_sine(model: SupportsFrf, sine: SineInput, body: str, interval
 def attitude_error_random(model: SupportsFrf, inputs: Mapping[str, RandomSpectrum], body: str,
                           interval: float, algorithm: str = "uncompensated",
                           accelerometer: str | None = None, method: str = "mstmm",
-                          points: int = DEFAULT_POINTS) -> AttitudeRandomResult:
+                          points: int | None = None, rtol: float = DEFAULT_RTOL
+                          ) -> AttitudeRandomResult:
     """Mean coning and attitude error rates under uncorrelated random base accelerations.
 
     Each input's PSD (g²/Hz for translations) is turned into a base
     displacement PSD, G_u/Ω⁴ in SI; the rates integrate 2 e(Ω) times the
-    quadrature part of the rotations' cross-PSD.
+    quadrature part of the rotations' cross-PSD.  The mean rates are
+    integrated adaptively to ``rtol`` (`analyses.attitude_psd.attitude_rates`);
+    the error-rate density is sampled on a log grid for plots and CSV.
+    ``points`` (expert override) integrates on that fixed grid instead.
     """
     if not interval > 0:
         raise SelectionError(f"the update interval must be positive, got {interval!r} s")
-    frequency = analysis_grid(list(inputs.values()), points)
+    frequency = analysis_grid(list(inputs.values()),
+                              DEFAULT_POINTS if points is None else int(points))
     f, omega = frequency.hz, frequency.omega
     s_density = np.zeros((len(f), 3))
     r_density = np.zeros((len(f), 3))
@@ -179,6 +144,16 @@ def attitude_error_random(model: SupportsFrf, inputs: Mapping[str, RandomSpectru
                      mean_velocity_error_rate=integrate_psd(
                          f, 2 * sculling_error_factor(omega, interval, algorithm)[:, None]
                          * r_density))
-    return AttitudeRandomResult(frequency, integrate_psd(f, coning_density),
-                                integrate_psd(f, error_density), error_density, body, algorithm,
-                                interval, **extra)
+    means = dict(mean_coning_rate=integrate_psd(f, coning_density),
+                 mean_error_rate=integrate_psd(f, error_density), **extra)
+    spec = getattr(model, "spec", None)
+    if points is None and spec is not None and 6 * len(spec.bodies) <= ADAPTIVE_DOF_LIMIT:
+        rates = attitude_rates(model, inputs, body, interval, algorithm, accelerometer, method,
+                               rtol=rtol)
+        means.update(mean_coning_rate=rates.mean_coning_rate,
+                     mean_error_rate=rates.mean_error_rate)
+        if accelerometer:
+            means.update(mean_sculling_rate=rates.mean_sculling_rate,
+                         mean_velocity_error_rate=rates.mean_velocity_error_rate)
+    return AttitudeRandomResult(frequency, error_rate_density=error_density, body=body,
+                                algorithm=algorithm, interval=interval, **means)

@@ -15,11 +15,11 @@ import numpy as np
 
 from ..environments import RandomSpectrum
 from ..errors import SelectionError
-from .attitude import coning_error_factor, coning_vector, sculling_error_factor, sculling_vector
+from .savage import coning_error_factor, coning_vector, sculling_error_factor, sculling_vector
 from .psd_integrals import DEFAULT_RTOL, kinks_hz, model_poles, spectra_band
 from .quadrature import DEFAULT_MAX_EVALUATIONS, integrate_psd
-from .random import analysis_grid, input_scale
-from .random import integrate_psd as simpson_log
+from .psd import analysis_grid, input_scale
+from .psd import integrate_psd as simpson_log
 
 __all__ = ["AttitudeRates", "attitude_integrand", "attitude_rates", "rates_result"]
 

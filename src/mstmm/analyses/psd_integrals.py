@@ -36,8 +36,9 @@ from ..model.spec import ModelSpec
 from ..solvers import NewtonEulerModel
 from .frf import QUANTITIES
 from .quadrature import DEFAULT_MAX_EVALUATIONS, QuadratureResult, integrate_psd
-from .random import STANDARD_GRAVITY, analysis_grid, input_scale
-from .random import integrate_psd as simpson_log
+from ..units import STANDARD_GRAVITY
+from .psd import analysis_grid, input_scale
+from .psd import integrate_psd as simpson_log
 
 __all__ = ["DEFAULT_RTOL", "POLE_MARGIN", "RmsResult", "kinks_hz", "modal_poles", "model_poles",
            "psd_integrand", "random_integrand", "random_rms", "spectra_band"]

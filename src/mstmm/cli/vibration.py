@@ -196,7 +196,6 @@ def random_(model: Path = ModelArg,
             method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
             plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
     """Output PSD, RMS and 3-sigma under random base vibration, and the index verdict."""
-    from ..analyses.psd import DEFAULT_POINTS
     from ..analyses.random import random_response
     with user_errors():
         check_outputs(csv=csv, plot=plot)
@@ -205,8 +204,7 @@ def random_(model: Path = ModelArg,
                                  "(fewer integrates between breakpoints only)")
         inputs = _inputs(psd, excite)
         m = load(model)
-        result = random_response(m, inputs, response, quantity, method,
-                                 points or DEFAULT_POINTS)
+        result = random_response(m, inputs, response, quantity, method, points)
         verdicts = {}
         for i, name in enumerate(result.responses):
             rotation = names_rotation(name)

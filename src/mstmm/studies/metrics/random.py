@@ -61,10 +61,12 @@ class _RandomMetric(Metric):
             raise ModelError(str(exc), "psd") from None
 
     @property
-    def _points(self) -> int:
+    def _points(self) -> int | None:
+        """The fixed-grid override, or None for the analyses' adaptive default."""
         if self.points is None:
-            return DEFAULT_POINTS
-        if not (isinstance(self.points, int) and self.points >= 100):
+            return None
+        if not (isinstance(self.points, int) and not isinstance(self.points, bool)
+                and self.points >= 100):
             raise ModelError(f"points must be an integer >= 100, got {self.points!r}", "points")
         return self.points
 
@@ -72,8 +74,8 @@ class _RandomMetric(Metric):
         return []
 
     def grids(self):
-        return [(analysis_grid([self.spectrum], self._points), parse_excitation(self.excite),
-                 self._bodies())]
+        return [(analysis_grid([self.spectrum], self._points or DEFAULT_POINTS),
+                 parse_excitation(self.excite), self._bodies())]
 
 
 @dataclass(frozen=True, kw_only=True)
