@@ -4,26 +4,52 @@
 >>> model = mstmm.load(mstmm.example_path())
 >>> len(model.natural_frequencies(200)) > 0
 True
+
+Every name in ``__all__`` is importable from here; heavy parts (the compiled
+kernels, dask, matplotlib, plotly) load only when first used.
 """
 
-from importlib import resources
+from __future__ import annotations
+
+import importlib
+from importlib import metadata, resources
 from pathlib import Path
 
-from .analyses.attitude import attitude_error_random, attitude_error_sine
-from .analyses.random import random_response
-from .analyses.sine import sine_response
-from .api import METHODS, Model, load
-from .environments import PRESETS, RandomSpectrum, SineInput
-from .errors import MstmmError, ModelError, SelectionError, SolverError
-from .frequency import Frequency
-from .results import FrequencyResponse
+#: Public name -> module that defines it.
+_EXPORTS = {
+    "METHODS": "api", "Model": "api", "load": "api",
+    "Frequency": "frequency", "Time": "time_axis",
+    "MstmmError": "errors", "ModelError": "errors", "SelectionError": "errors",
+    "SolverError": "errors", "OutputError": "errors",
+    "PRESETS": "environments", "RandomSpectrum": "environments", "SineInput": "environments",
+    "FrequencyResponse": "results", "SineResponse": "results", "RandomResponse": "results",
+    "IndexVerdict": "results", "AttitudeSineResult": "results",
+    "AttitudeRandomResult": "results", "ModeShapes": "results",
+    "sine_response": "analyses.sine", "random_response": "analyses.random",
+    "attitude_error_sine": "analyses.attitude", "attitude_error_random": "analyses.attitude",
+    "frequency_response": "analyses.frf", "modal_tables": "analyses.modal_tables",
+    "transient_response": "analyses.transient", "static_overload": "analyses.overload",
+    "random_rms": "analyses.psd_integrals",
+}
 
-__all__ = ["METHODS", "PRESETS", "Frequency", "FrequencyResponse", "Model", "ModelError",
-           "MstmmError", "RandomSpectrum", "SelectionError", "SineInput", "SolverError",
-           "attitude_error_random", "attitude_error_sine", "example_path", "load",
-           "random_response", "sine_response"]
+__all__ = sorted([*_EXPORTS, "example_path", "__version__"])
 
-__version__ = "0.1.0"
+try:
+    __version__ = metadata.version("mstmm")
+except metadata.PackageNotFoundError:  # a source tree that was never installed
+    __version__ = "0+unknown"
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'mstmm' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
 
 
 def example_path(name: str = "lgsimu.toml") -> Path:

@@ -171,6 +171,47 @@ class Model:
                                   if method != "mstmm" else self.riccati,
                                   _frequency(freq_hz), excite, names, quantity, method, per)
 
+    # -- vibration environments (each also a free function of the same name) ----------
+
+    def sine_response(self, sine, responses, quantity: str = "acceleration",
+                      method: str = "mstmm"):
+        """:func:`mstmm.sine_response` of this model."""
+        from .analyses.sine import sine_response
+        return sine_response(self, sine, responses, quantity, method)
+
+    def random_response(self, inputs, responses, quantity: str = "acceleration",
+                        method: str = "mstmm", points: int | None = None, cross_psd=None):
+        """:func:`mstmm.random_response` of this model."""
+        from .analyses.random import random_response
+        return random_response(self, inputs, responses, quantity, method, points, cross_psd)
+
+    def attitude_error_sine(self, sine, body: str, interval: float,
+                            algorithm: str = "uncompensated", accelerometer: str | None = None,
+                            method: str = "mstmm"):
+        """:func:`mstmm.attitude_error_sine` of this model."""
+        from .analyses.attitude import attitude_error_sine
+        return attitude_error_sine(self, sine, body, interval, algorithm, accelerometer, method)
+
+    def attitude_error_random(self, inputs, body: str, interval: float,
+                              algorithm: str = "uncompensated",
+                              accelerometer: str | None = None, method: str = "mstmm",
+                              points: int | None = None):
+        """:func:`mstmm.attitude_error_random` of this model."""
+        from .analyses.attitude import attitude_error_random
+        return attitude_error_random(self, inputs, body, interval, algorithm, accelerometer,
+                                     method, points)
+
+    def modal_tables(self, max_hz: float, method: str = "mstmm"):
+        """Energy shares, effective masses and decoupling of the modes below ``max_hz``
+        (:func:`mstmm.analyses.modal_tables.modal_tables`)."""
+        from .analyses.modal_tables import modal_tables
+        return modal_tables(self.spec, self.mode_shapes(max_hz, method))
+
+    def plot(self):
+        """The 3D model view (plotly): inertia-equivalent boxes, mounts and springs."""
+        from .plots.model3d import model_figure
+        return model_figure(self.spec)
+
     # -- modes -----------------------------------------------------------------------
 
     def natural_frequencies(self, max_hz: float, method: str = "mstmm") -> np.ndarray:

@@ -13,6 +13,8 @@ evaluate ``10**10**10``.
 The symbol ``g`` is resolved by the dimension that is expected: it is the
 gram where a mass (or a unit containing a mass, such as ``g*cm^2``) is
 expected and standard gravity where an acceleration is expected.
+
+It is a little longer than 400 lines because the strict unit grammar (no arithmetic is evaluated) and the dimension checks must stay together to keep pint behind one door.
 """
 
 from __future__ import annotations

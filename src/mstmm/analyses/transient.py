@@ -17,6 +17,8 @@ undamped natural frequency) and the input (4 steps per breakpoint interval,
 and per sample of a record), and divides the output step.  The end time, unless given, is the input's end
 plus ln(1/tol)/σ, σ the slowest modal decay rate, so that the response left
 after it is below the tolerance.
+
+It is a little longer than 400 lines because the step and end-time choice, the Richardson levels and the peak refinement share one set of private helpers; the FFT route is already its own module.
 """
 
 from __future__ import annotations

@@ -39,6 +39,8 @@ one step, then the free, decaying oscillation is followed for
 free response of ÿ is one damped sinusoid, e^{−ζω_n t} R cos(ω_d t − ψ), whose
 successive peaks decrease, so its largest positive and negative excursions
 lie in its first damped period.  No padded copy of the record is made.
+
+It is a little longer than 400 lines because the Smallwood kernel, its coefficients and the requirement check form one job (the shock response spectrum).
 """
 
 from __future__ import annotations

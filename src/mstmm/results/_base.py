@@ -12,14 +12,17 @@ __all__ = ["ResultMixin", "finite_or_none", "plot_with"]
 
 
 def plot_with(function: str, *args, **kwargs):
-    """Call ``mstmm.plots.<function>``: results draw themselves through this one door.
+    """Call ``mstmm.plots.<function>`` (or ``mstmm.plots.<module>.<function>`` for a dotted
+    name): results draw themselves through this one door.
 
     The plots package sits above results (it takes results); importing it by
     name here, at call time, keeps the import graph one-way and keeps
     matplotlib out of ``import mstmm``.
     """
     import importlib
-    return getattr(importlib.import_module("mstmm.plots"), function)(*args, **kwargs)
+    module, _, name = function.rpartition(".")
+    target = importlib.import_module("mstmm.plots" + (f".{module}" if module else ""))
+    return getattr(target, name)(*args, **kwargs)
 
 
 def finite_or_none(value: Any) -> Any:

@@ -11,6 +11,7 @@ import numpy as np
 from ..io import write_csv
 from ..time_axis import Time
 from ..units import DEG_PER_H
+from ._base import plot_with
 
 __all__ = ["AttitudeTimeResult"]
 
@@ -90,5 +91,4 @@ class AttitudeTimeResult:
 
     def plot(self, ax=None):
         """Error histories with the formula's drift as dashed lines; returns the figure."""
-        from ..plots.attitude_time import plot_attitude_time
-        return plot_attitude_time(self, ax=ax)
+        return plot_with("attitude_time.plot_attitude_time", self, ax=ax)

@@ -15,6 +15,7 @@ import numpy as np
 from ..errors import SelectionError
 from ..io import write_csv
 from ..model.spec import DOFS
+from ._base import plot_with
 
 __all__ = ["ModalTables"]
 
@@ -194,8 +195,7 @@ class ModalTables:
 
     def plot(self, ax=None):
         """Effective mass fractions and their cumulative sums; returns the figure."""
-        from ..plots.modal import plot_effective_mass
-        return plot_effective_mass(self, ax=ax)
+        return plot_with("modal.plot_effective_mass", self, ax=ax)
 
     def to_table(self, kind: str = "summary", top: int = 3
                  ) -> tuple[list[str], list[list[str]]]:

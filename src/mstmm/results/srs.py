@@ -14,6 +14,7 @@ from ..environments.srs import RequiredSRS, SRSCheck, shock_response_spectrum
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import STANDARD_GRAVITY
+from ._base import plot_with
 
 __all__ = ["ShockSpectrum"]
 
@@ -142,5 +143,4 @@ class ShockSpectrum:
 
     def plot(self, ax=None, which: Sequence[str] = ("maximax",)):
         """Log-log SRS with the requirement band when given; returns the figure."""
-        from ..plots.srs import plot_shock_spectrum
-        return plot_shock_spectrum(self, ax=ax, which=which)
+        return plot_with("srs.plot_shock_spectrum", self, ax=ax, which=which)

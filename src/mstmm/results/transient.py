@@ -10,6 +10,7 @@ import numpy as np
 
 from ..io import write_csv
 from ..time_axis import Time
+from ._base import plot_with
 
 __all__ = ["MountTable", "OverloadResult", "TransientResponse"]
 
@@ -135,8 +136,7 @@ class TransientResponse:
 
     def plot(self, ax=None):
         """Response histories with the base acceleration overlaid; returns the figure."""
-        from ..plots.transient import plot_transient_response
-        return plot_transient_response(self, ax=ax)
+        return plot_with("transient.plot_transient_response", self, ax=ax)
 
 
 @dataclass(frozen=True)

@@ -36,9 +36,9 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from ..api import Model
 from ..errors import ModelError
 from ..model import ModelSpec, read_model_file
+from ..solvers import RiccatiSolver
 from ..units import to_si
 from .metrics import Metric, parse_metric
 from .parameters import Parameter, resolve_leaves
@@ -162,7 +162,11 @@ def _parse(data: Mapping[str, Any], base_dir: Path, source: str) -> Study:
     _keys(data, "", _STUDY_KEYS, required=("model", "parameters", "metrics"))
     model_path = base_dir / str(data["model"])
     spec = read_model_file(model_path)
-    model = Model(spec)
+    try:
+        RiccatiSolver(spec)  # validates the topology and static restraint now
+    except ModelError as exc:
+        raise (exc.with_source(spec.source) if spec.source and not exc.source else exc) from None
+    model = spec
     sampling = dict(data.get("sampling", {}))
     _keys(sampling, "sampling", {"method", "samples", "seed"})
     method = sampling.get("method", "grid")
