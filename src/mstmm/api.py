@@ -22,6 +22,8 @@ __all__ = ["METHODS", "Model", "load"]
 
 #: Solution methods: stable MSTMM (Riccati form), the paper's plain products, Newton–Euler.
 METHODS = ("mstmm", "mstmm-plain", "newton-euler")
+#: Largest number of natural frequencies found in one call (memory and time guard).
+MAX_MODES = 100_000
 
 
 def load(path: str | Path, root: str | None = None) -> "Model":
@@ -230,7 +232,14 @@ class Model:
         True
         """
         method = _check_method(method)
+        if not (np.isfinite(max_hz) and max_hz > 0):
+            raise SelectionError(f"max_hz must be finite and > 0 Hz, got {max_hz!r}")
         omega_max = 2 * np.pi * float(max_hz)
+        if method == "mstmm":
+            count = int(self.riccati.mode_count(np.array([omega_max]))[0])
+            if count > MAX_MODES:
+                raise SelectionError(f"{count:,} natural frequencies lie below {max_hz:g} Hz; "
+                                     f"at most {MAX_MODES:,} are found at once: lower max_hz")
         if method == "newton-euler":
             hz, _ = self.newton_euler.natural_frequencies()
             return hz[hz < max_hz]

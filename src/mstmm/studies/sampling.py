@@ -7,12 +7,18 @@ reproducible: random designs depend only on the seed.
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
 import scipy.stats
 import scipy.stats.qmc
+
+from ..errors import ModelError
+
+#: Largest number of design points in one study (a 1000³ grid would exhaust memory).
+MAX_POINTS = 1_000_000
 
 __all__ = ["DISTRIBUTIONS", "METHODS", "Distribution", "full_grid", "list_of_cases",
            "random_design"]
@@ -51,6 +57,11 @@ def full_grid(values: Sequence[Sequence[float]]) -> np.ndarray:
     >>> full_grid([[1, 2], [10, 20, 30]]).tolist()[:3]
     [[1.0, 10.0], [1.0, 20.0], [1.0, 30.0]]
     """
+    size = math.prod(len(v) for v in values)
+    if size > MAX_POINTS:
+        raise ModelError(f"the grid has {size:,} points ({' x '.join(str(len(v)) for v in values)}"
+                         f"); at most {MAX_POINTS:,} are allowed: use fewer values, or sampling "
+                         "= 'lhs' with a number of samples", "parameters")
     return np.array(list(itertools.product(*values)), dtype=float).reshape(-1, len(values))
 
 
@@ -81,6 +92,9 @@ def random_design(distributions: Sequence[Distribution], samples: int, seed: int
     >>> sorted(np.floor(x[:, 0] * 4).astype(int).tolist())   # one sample per quarter
     [0, 1, 2, 3]
     """
+    if not (isinstance(samples, int) and 0 < samples <= MAX_POINTS):
+        raise ModelError(f"samples must be a whole number from 1 to {MAX_POINTS:,}, got "
+                         f"{samples!r}", "sampling.samples")
     if latin_hypercube:
         u = scipy.stats.qmc.LatinHypercube(d=len(distributions), seed=seed).random(samples)
     else:
