@@ -1,0 +1,344 @@
+"""Every natural frequency below a limit: Sturm counts to isolate, Brent to converge.
+
+The Wittrick–Williams count N(Ω) of the Riccati sweep is exact: it is what
+guarantees that no mode is missed and that multiplicities are right.  It is
+used here only to cut [0, Ω_max] into brackets that hold known numbers of
+roots.  Inside each bracket the root is then found from a smooth function
+of the same sweep, det D(λ), λ = Ω², by Brent's method (inverse quadratic
+interpolation and secant steps, safeguarded by bisection), which converges
+superlinearly where bisection gains one bit per count.
+
+Notes
+-----
+Let a bracket (λ_a, λ_b) hold k = N(Ω_b) − N(Ω_a) roots.  The search
+function is::
+
+    g(λ) = σ(λ) · |det D(λ) / det D_ref|^(1/k)
+
+where σ = +1 if N(√λ) = N(Ω_a) (left of every root in the bracket) and −1
+if N(√λ) = N(Ω_b), and det D_ref is the larger end value.  det D is a
+polynomial in λ with no poles (the product of the pivot determinants), so
+for k = 1 g is smooth with a simple root, and for an exact k-fold root
+(symmetric branches) |det|^(1/k) ∝ |λ − λ₀| is again linear: Brent converges
+superlinearly in both cases.  Taking σ from the count rather than from
+sign(det) keeps the bracket exact even where det is rounding noise.  A trial
+whose count lies strictly between N(Ω_a) and N(Ω_b) splits the bracket in two.
+
+Isolation: a bracket with k ≥ 2 roots is cut into k + 1 equal parts, all
+trial frequencies of all brackets in one sweep.  A part that keeps all k
+roots is a cluster at the bracket's scale and goes to Brent with the 1/k
+root above; its trials split it as soon as they fall between its roots.
+A bracket narrower than ``rtol`` times its upper end returns its k roots
+at its midpoint, as bisection did: exact multiplicities and clusters
+closer than ``rtol`` come out k times.
+
+Every iteration evaluates the trial points of every bracket in one call,
+so the sweep's cost is paid once per iteration for all modes.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from ..errors import MstmmError, SolverError
+from ..solvers._mode_kernels import sturm_sweep
+
+__all__ = ["SearchOptionError", "find_natural_frequencies", "search_natural_frequencies"]
+
+#: Evaluations of one trial vector before the search gives up (a safeguard; never reached
+#: in tests: Brent halves every bracket at least every few steps).
+_MAX_ITERATIONS = 400
+_TINY = 1e-300
+
+
+class SearchOptionError(MstmmError, ValueError):
+    """An option of the natural-frequency search is out of range."""
+
+
+def find_natural_frequencies(solver, omega_max: float, rtol: float = 1e-13) -> np.ndarray:
+    """Every undamped natural frequency below ``omega_max``, base fixed, with multiplicity.
+
+    Parameters
+    ----------
+    solver : RiccatiSolver
+    omega_max : float
+        Upper limit, rad/s.
+    rtol : float
+        Each root is located to within ``rtol`` times itself (the final bracket's
+        width); clusters narrower than that are returned as repeated roots.
+
+    Returns
+    -------
+    ndarray
+        Sorted natural frequencies, rad/s; a root of multiplicity k appears k times.
+
+    Raises
+    ------
+    SearchOptionError
+        If ``omega_max`` is not positive and finite or ``rtol`` is outside [1e-15, 0.1].
+
+    Examples
+    --------
+    >>> import numpy as np, mstmm
+    >>> model = mstmm.load(mstmm.example_path())
+    >>> hz = find_natural_frequencies(model.riccati, 2 * np.pi * 200) / (2 * np.pi)
+    >>> reference = model.natural_frequencies(200, method="newton-euler")
+    >>> len(hz) == len(reference), bool(np.allclose(hz, reference, rtol=1e-9, atol=0))
+    (True, True)
+    """
+    return search_natural_frequencies(lambda omega: sturm_sweep(solver, omega), omega_max,
+                                      rtol)
+
+
+def search_natural_frequencies(evaluate: Callable, omega_max: float, rtol: float = 1e-13
+                               ) -> np.ndarray:
+    """The search of :func:`find_natural_frequencies` on any count and determinant.
+
+    Parameters
+    ----------
+    evaluate : callable
+        ``evaluate(omega) -> (count, sign, logdet)`` for an array of trial
+        frequencies: the number of roots below each, and det D(Ω) as
+        ``sign * exp(logdet)`` (``sign`` and ``logdet`` may be None: the
+        search then bisects on the count alone).  ``count(0) == 0``.
+    omega_max, rtol : float
+        As in :func:`find_natural_frequencies`.
+
+    Returns
+    -------
+    ndarray
+        Sorted roots with multiplicity.
+
+    Examples
+    --------
+    >>> roots = np.array([1.0, 2.0, 2.0, 3.0 + 1e-11, 3.0, 5.0])
+    >>> def evaluate(w):
+    ...     d = np.subtract.outer(roots, np.asarray(w) ** 2 / 4)  # det = prod(r - λ/4)
+    ...     return ((roots[None, :] < np.asarray(w)[:, None] / 2).sum(axis=1),
+    ...             np.prod(np.sign(d), axis=0), np.log(np.abs(d)).sum(axis=0))
+    >>> (search_natural_frequencies(evaluate, 8.0) / 2).round(12).tolist()
+    [1.0, 2.0, 2.0, 3.0, 3.0]
+    """
+    omega_max = float(omega_max)
+    if not np.isfinite(omega_max) or omega_max <= 0:
+        raise SearchOptionError(f"omega_max: expected a positive finite frequency in rad/s, "
+                                f"got {omega_max!r}; pass the upper limit of the search")
+    if not 1e-15 <= rtol <= 0.1:
+        raise SearchOptionError(f"rtol: expected a relative tolerance in [1e-15, 0.1], got "
+                                f"{rtol!r}; the default 1e-13 is near the count's accuracy")
+    return _Search(evaluate, rtol).run(omega_max)
+
+
+class _Search:
+    """Brackets being subdivided (``open``) and brackets under Brent (``brent``)."""
+
+    def __init__(self, evaluate, rtol) -> None:
+        self.evaluate = evaluate
+        self.rtol = rtol
+        self.found: list[np.ndarray] = []
+        self.open = _empty(("lo", "hi", "l_lo", "l_hi"), ("n_lo", "n_hi"))
+        self.brent = _empty(("xpre", "xcur", "xblk", "fpre", "fcur", "fblk", "lpre", "lcur",
+                             "lblk", "spre", "scur", "lref"), ("n_lo", "n_hi"))
+
+    def call(self, omega):
+        count, sign, logdet = self.evaluate(np.asarray(omega, dtype=float))
+        count = np.asarray(count, dtype=np.int64)
+        self.has_det = logdet is not None
+        if logdet is None:
+            logdet = np.full(len(count), np.nan)
+        return count, np.asarray(logdet, dtype=float)
+
+    def run(self, omega_max: float) -> np.ndarray:
+        count, logdet = self.call(np.array([0.0, omega_max]))
+        self.add(np.array([0.0]), np.array([omega_max]), count[:1], count[1:], logdet[:1],
+                 logdet[1:], clustered=np.zeros(1, dtype=bool))
+        for _ in range(_MAX_ITERATIONS):
+            if not (len(self.open["lo"]) or len(self.brent["xcur"])):
+                roots = np.concatenate(self.found) if self.found else np.zeros(0)
+                return np.sort(roots)
+            self.step()
+        raise SolverError(f"natural frequency search: {len(self.open['lo'])} brackets still "
+                          f"open after {_MAX_ITERATIONS} sweeps; report this model")
+
+    # -- bookkeeping ------------------------------------------------------------------
+
+    def emit(self, values, multiplicity):
+        self.found.append(np.repeat(values, multiplicity))
+
+    def add(self, lo, hi, n_lo, n_hi, l_lo, l_hi, clustered):
+        """New brackets (ω ends, counts, log|det| at the ends)."""
+        keep = n_hi > n_lo
+        lo, hi, n_lo, n_hi, l_lo, l_hi, clustered = (
+            v[keep] for v in (lo, hi, n_lo, n_hi, l_lo, l_hi, clustered))
+        narrow = hi - lo <= self.rtol * hi
+        self.emit(0.5 * (lo[narrow] + hi[narrow]), n_hi[narrow] - n_lo[narrow])
+        k = n_hi - n_lo
+        to_brent = ~narrow & self.has_det & ((k == 1) | clustered)
+        sub = ~narrow & ~to_brent
+        _append(self.open, lo=lo[sub], hi=hi[sub], l_lo=l_lo[sub], l_hi=l_hi[sub],
+                n_lo=n_lo[sub], n_hi=n_hi[sub])
+        b = to_brent
+        if not b.any():
+            return
+        a_, b_ = lo[b] ** 2, hi[b] ** 2
+        la, lb = l_lo[b], l_hi[b]
+        ends = np.where(np.isfinite(la), la, -np.inf), np.where(np.isfinite(lb), lb, -np.inf)
+        lref = np.maximum(*ends)
+        lref = np.where(np.isfinite(lref), lref, 0.0)
+        kk = k[b]
+        fa = _g(la, lref, kk, 1.0)
+        fb = _g(lb, lref, kk, -1.0)
+        # Brent's first pass sets the contrapoint to xpre: start with (xpre, xcur) = (a, b).
+        _append(self.brent, xpre=a_, xcur=b_, xblk=a_, fpre=fa, fcur=fb, fblk=fa, lpre=la,
+                lcur=lb, lblk=la, spre=b_ - a_, scur=b_ - a_, lref=lref, n_lo=n_lo[b],
+                n_hi=n_hi[b])
+
+    # -- one sweep for every bracket --------------------------------------------------
+
+    def step(self):
+        opened = self.open
+        self.open = _empty(("lo", "hi", "l_lo", "l_hi"), ("n_lo", "n_hi"))
+        trials_open, owner = self.subdivision_points(opened)
+        trials_brent = self.brent_points()
+        count, logdet = self.call(np.r_[trials_open, np.sqrt(trials_brent)])
+        n = len(trials_open)
+        self.update_brent(count[n:], logdet[n:])  # before any bracket is added
+        self.update_open(opened, trials_open, owner, count[:n], logdet[:n])
+
+    @staticmethod
+    def subdivision_points(o):
+        k = o["n_hi"] - o["n_lo"]
+        owner = np.repeat(np.arange(len(k)), k)
+        first = np.repeat(np.cumsum(k) - k, k)
+        j = np.arange(len(owner)) - first + 1
+        points = o["lo"][owner] + (o["hi"] - o["lo"])[owner] * j / (k[owner] + 1)
+        return points, owner
+
+    def update_open(self, o, points, owner, count, logdet):
+        if not len(o["lo"]):
+            return
+        nb = len(o["lo"])
+        k = o["n_hi"] - o["n_lo"]
+        # Ends and trial points of every bracket in order: lo, t1..tk, hi.
+        size = k + 2
+        start = np.cumsum(size) - size
+        total = int(size.sum())
+        x, c, ld = np.empty(total), np.empty(total, np.int64), np.empty(total)
+        inner = np.arange(total)
+        is_end = np.zeros(total, dtype=bool)
+        is_end[start] = is_end[start + size - 1] = True
+        x[start], c[start], ld[start] = o["lo"], o["n_lo"], o["l_lo"]
+        last = start + size - 1
+        x[last], c[last], ld[last] = o["hi"], o["n_hi"], o["l_hi"]
+        x[inner[~is_end]], ld[inner[~is_end]] = points, logdet
+        bracket = np.repeat(np.arange(nb), size)
+        # Counts are monotone: clip rounding-level disagreements into [n_lo, n_hi].
+        c[inner[~is_end]] = np.clip(count, o["n_lo"][owner], o["n_hi"][owner])
+        c = _monotone(c, bracket)
+        pair = np.flatnonzero(bracket[:-1] == bracket[1:])
+        jump = c[pair + 1] - c[pair]
+        # A part holding every root of its bracket is a cluster at the bracket's scale.
+        clustered = jump == k[bracket[pair]]
+        self.add(x[pair], x[pair + 1], c[pair], c[pair + 1], ld[pair], ld[pair + 1],
+                 clustered)
+
+    def brent_points(self):
+        """Emit converged Brent brackets; return the next trial λ of the others.
+
+        One pass of the loop of scipy's ``brentq`` (Brent 1973), vectorised; the
+        current point ``xcur`` has just been evaluated.
+        """
+        s = self.brent
+        if not len(s["xcur"]):
+            return np.zeros(0)
+        opposite = s["fpre"] * s["fcur"] < 0
+        for key in ("xblk", "fblk", "lblk"):
+            s[key] = np.where(opposite, s[key.replace("blk", "pre")], s[key])
+        s["spre"] = np.where(opposite, s["xcur"] - s["xpre"], s["spre"])
+        s["scur"] = np.where(opposite, s["spre"], s["scur"])
+        swap = np.abs(s["fblk"]) < np.abs(s["fcur"])  # make xcur the best point
+        for x in ("x", "f", "l"):
+            cur, blk = s[x + "cur"].copy(), s[x + "blk"].copy()
+            s[x + "pre"] = np.where(swap, cur, s[x + "pre"])
+            s[x + "cur"] = np.where(swap, blk, cur)
+            s[x + "blk"] = np.where(swap, cur, blk)
+        delta = self.rtol * np.abs(s["xcur"])  # half-width in λ: Ω-width below rtol·Ω
+        sbis = 0.5 * (s["xblk"] - s["xcur"])
+        done = np.abs(sbis) < delta
+        if done.any():
+            k = s["n_hi"][done] - s["n_lo"][done]
+            single = np.sqrt(s["xcur"][done])
+            middle = np.sqrt(0.5 * (s["xcur"][done] + s["xblk"][done]))
+            self.emit(np.where(k == 1, single, middle), k)
+            for key in s:
+                s[key] = s[key][~done]
+            delta, sbis = delta[~done], sbis[~done]
+        fpre, fcur, fblk = s["fpre"], s["fcur"], s["fblk"]
+        xpre, xcur, xblk = s["xpre"], s["xcur"], s["xblk"]
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            secant = -fcur * (xcur - xpre) / (fcur - fpre)
+            dpre = (fpre - fcur) / (xpre - xcur)
+            dblk = (fblk - fcur) / (xblk - xcur)
+            iqi = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
+        stry = np.where(xpre == xblk, secant, iqi)
+        interpolate = (np.abs(s["spre"]) > delta) & (np.abs(fcur) < np.abs(fpre))
+        accept = interpolate & np.isfinite(stry) & (
+            2 * np.abs(stry) < np.minimum(np.abs(s["spre"]), 3 * np.abs(sbis) - delta))
+        s["spre"] = np.where(accept, s["scur"], sbis)
+        s["scur"] = np.where(accept, stry, sbis)
+        s["xpre"], s["fpre"], s["lpre"] = xcur.copy(), fcur.copy(), s["lcur"].copy()
+        step = np.where(np.abs(s["scur"]) > delta, s["scur"], np.copysign(delta, sbis))
+        s["xcur"] = xcur + step
+        return s["xcur"]
+
+    def update_brent(self, count, logdet):
+        s = self.brent
+        if not len(s["xcur"]):
+            return
+        count = np.clip(count, s["n_lo"], s["n_hi"])
+        split = (count > s["n_lo"]) & (count < s["n_hi"])
+        k = s["n_hi"] - s["n_lo"]
+        side = np.where(count == s["n_lo"], 1.0, -1.0)
+        s["fcur"] = _g(logdet, s["lref"], k, side)
+        s["lcur"] = logdet
+        if split.any():
+            # The bracket before this trial was (xpre, xblk): cut it at xcur.
+            lower = np.minimum(s["xpre"], s["xblk"])[split]
+            upper = np.maximum(s["xpre"], s["xblk"])[split]
+            l_lower = np.where(s["xpre"] < s["xblk"], s["lpre"], s["lblk"])[split]
+            l_upper = np.where(s["xpre"] < s["xblk"], s["lblk"], s["lpre"])[split]
+            mid, l_mid, n_mid = np.sqrt(s["xcur"][split]), logdet[split], count[split]
+            n_lo, n_hi = s["n_lo"][split], s["n_hi"][split]
+            for key in s:
+                s[key] = s[key][~split]
+            no = np.zeros(len(mid), dtype=bool)
+            self.add(np.r_[np.sqrt(lower), mid], np.r_[mid, np.sqrt(upper)], np.r_[n_lo, n_mid],
+                     np.r_[n_mid, n_hi], np.r_[l_lower, l_mid], np.r_[l_mid, l_upper],
+                     np.r_[no, no])
+
+
+def _g(logdet, lref, k, side):
+    """σ·|det/det_ref|^(1/k), never exactly zero (an exact zero still gets a tol step)."""
+    with np.errstate(invalid="ignore"):
+        scaled = np.clip((logdet - lref) / k, -745.0, 700.0)
+    magnitude = np.where(np.isfinite(scaled), np.exp(np.nan_to_num(scaled)), 0.0)
+    return side * np.maximum(magnitude, _TINY)
+
+
+def _monotone(count, bracket):
+    """Running maximum of ``count`` within each bracket (``bracket`` sorted)."""
+    offset = bracket.astype(np.int64) * (int(count.max()) + 1 if len(count) else 1)
+    return np.maximum.accumulate(count + offset) - offset
+
+
+def _empty(floats, ints) -> dict:
+    out = {name: np.zeros(0) for name in floats}
+    out.update({name: np.zeros(0, np.int64) for name in ints})
+    return out
+
+
+def _append(state: dict, **values) -> None:
+    for name, value in values.items():
+        state[name] = np.r_[state[name], value]
