@@ -114,12 +114,15 @@ def search_natural_frequencies(evaluate: Callable, omega_max: float, rtol: float
     Examples
     --------
     >>> roots = np.array([1.0, 2.0, 2.0, 3.0 + 1e-11, 3.0, 5.0])
-    >>> def evaluate(w):
-    ...     d = np.subtract.outer(roots, np.asarray(w) ** 2 / 4)  # det = prod(r - λ/4)
-    ...     return ((roots[None, :] < np.asarray(w)[:, None] / 2).sum(axis=1),
-    ...             np.prod(np.sign(d), axis=0), np.log(np.abs(d)).sum(axis=0))
-    >>> (search_natural_frequencies(evaluate, 8.0) / 2).round(12).tolist()
-    [1.0, 2.0, 2.0, 3.0, 3.0]
+    >>> def evaluate(w):  # det D = prod(ω_i² − ω²); log 0 = -inf at an exact root
+    ...     d = np.subtract.outer(roots**2, np.asarray(w) ** 2)
+    ...     with np.errstate(divide="ignore"):
+    ...         logdet = np.log(np.abs(d)).sum(axis=0)
+    ...     count = (roots[None, :] < np.asarray(w)[:, None]).sum(axis=1)
+    ...     return count, np.prod(np.sign(d), axis=0), logdet
+    >>> found = search_natural_frequencies(evaluate, 4.2)
+    >>> found.round(9).tolist(), bool(abs(found[4] - found[3] - 1e-11) < 1e-12)
+    ([1.0, 2.0, 2.0, 3.0, 3.0], True)
     """
     omega_max = float(omega_max)
     if not np.isfinite(omega_max) or omega_max <= 0:

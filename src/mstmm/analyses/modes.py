@@ -21,6 +21,7 @@ import scipy.linalg
 import scipy.optimize
 
 from ..solvers import PlainSolver, RiccatiSolver
+from .mode_search import search_natural_frequencies
 
 __all__ = ["ModeShapes", "bisect_design_natural_frequencies", "bisect_natural_frequencies",
            "mode_shapes_by_inverse_iteration", "scan_natural_frequencies"]
@@ -55,6 +56,10 @@ def bisect_natural_frequencies(count: Callable[[np.ndarray], np.ndarray], omega_
                                determinant: Callable | None = None) -> np.ndarray:
     """Every root below ``omega_max`` of a monotone mode count, with multiplicity.
 
+    Delegates to :func:`.mode_search.search_natural_frequencies`: the count
+    isolates the roots, and with ``determinant`` each is converged by Brent's
+    method on det D(Ω²); without it, by subdivision on the count alone.
+
     Parameters
     ----------
     count : callable
@@ -63,12 +68,9 @@ def bisect_natural_frequencies(count: Callable[[np.ndarray], np.ndarray], omega_
     omega_max : float
         Upper limit, rad/s.
     rtol : float
-        Brackets are halved until narrower than ``rtol`` times their upper end.
+        Each root is located to within ``rtol`` times itself.
     determinant : callable, optional
         ``determinant(omega) -> (sign, log|det|)`` of the dynamic stiffness.
-        Once a bracket holds a single root, it is refined by the Illinois
-        method on det D(Ω²), which converges superlinearly, instead of by
-        bisection.
 
     Returns
     -------
@@ -82,10 +84,11 @@ def bisect_natural_frequencies(count: Callable[[np.ndarray], np.ndarray], omega_
     >>> bisect_natural_frequencies(counter, 4.0).round(12).tolist()
     [1.0, 2.0, 2.0]
     """
-    roots, _ = bisect_design_natural_frequencies(
-        lambda w, owner: count(w), np.array([float(omega_max)]), rtol,
-        None if determinant is None else (lambda w, owner: determinant(w)))
-    return roots
+    def evaluate(omega):
+        if determinant is None:
+            return count(omega), None, None
+        return (count(omega), *determinant(omega))
+    return search_natural_frequencies(evaluate, omega_max, rtol)
 
 
 def bisect_design_natural_frequencies(count: Callable, omega_max: np.ndarray,
