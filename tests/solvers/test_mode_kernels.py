@@ -47,7 +47,7 @@ def test_bunch_kaufman_inertia_determinant_and_solve(kind):
         ref_sign, ref_log = np.linalg.slogdet(a)
         assert sign == ref_sign and not singular
         assert abs(logabs - ref_log) < 1e-11 * max(1.0, abs(ref_log))
-        rhs = rng.standard_normal((6, 4))
+        rhs = rng.standard_normal((6, 6))
         x = rhs.copy()
         _bk_solve(m, perm, blocks, x, np.zeros_like(x))
         residual = np.abs(a @ x - rhs).max() / (np.abs(a).max() * np.abs(x).max())

@@ -24,8 +24,8 @@ superlinearly in both cases.  Taking σ from the count rather than from
 sign(det) keeps the bracket exact even where det is rounding noise.  A trial
 whose count lies strictly between N(Ω_a) and N(Ω_b) splits the bracket in two.
 
-Isolation: a bracket with k ≥ 2 roots is cut into k + 1 equal parts, all
-trial frequencies of all brackets in one sweep.  A part that keeps all k
+Isolation: a bracket with k ≥ 2 roots is cut into k equal parts (halved for
+k = 2), all trial frequencies of all brackets in one sweep.  A part that keeps all k
 roots is a cluster at the bracket's scale and goes to Brent with the 1/k
 root above; its trials split it as soon as they fall between its roots.
 A bracket narrower than ``rtol`` times its upper end returns its k roots
@@ -143,7 +143,7 @@ class _Search:
         self.found: list[np.ndarray] = []
         self.open = _empty(("lo", "hi", "l_lo", "l_hi"), ("n_lo", "n_hi"))
         self.brent = _empty(("xpre", "xcur", "xblk", "fpre", "fcur", "fblk", "lpre", "lcur",
-                             "lblk", "spre", "scur", "lref"), ("n_lo", "n_hi"))
+                             "lblk", "spre", "scur", "lref", "interpolated"), ("n_lo", "n_hi"))
 
     def call(self, omega):
         count, sign, logdet = self.evaluate(np.asarray(omega, dtype=float))
@@ -195,7 +195,8 @@ class _Search:
         fb = _g(lb, lref, kk, -1.0)
         # Brent's first pass sets the contrapoint to xpre: start with (xpre, xcur) = (a, b).
         _append(self.brent, xpre=a_, xcur=b_, xblk=a_, fpre=fa, fcur=fb, fblk=fa, lpre=la,
-                lcur=lb, lblk=la, spre=b_ - a_, scur=b_ - a_, lref=lref, n_lo=n_lo[b],
+                lcur=lb, lblk=la, spre=b_ - a_, scur=b_ - a_, lref=lref,
+                interpolated=np.zeros(len(la)), n_lo=n_lo[b],
                 n_hi=n_hi[b])
 
     # -- one sweep for every bracket --------------------------------------------------
@@ -212,11 +213,11 @@ class _Search:
 
     @staticmethod
     def subdivision_points(o):
-        k = o["n_hi"] - o["n_lo"]
-        owner = np.repeat(np.arange(len(k)), k)
-        first = np.repeat(np.cumsum(k) - k, k)
+        pieces = _pieces(o["n_hi"] - o["n_lo"])
+        owner = np.repeat(np.arange(len(pieces)), pieces - 1)
+        first = np.repeat(np.cumsum(pieces - 1) - (pieces - 1), pieces - 1)
         j = np.arange(len(owner)) - first + 1
-        points = o["lo"][owner] + (o["hi"] - o["lo"])[owner] * j / (k[owner] + 1)
+        points = o["lo"][owner] + (o["hi"] - o["lo"])[owner] * j / pieces[owner]
         return points, owner
 
     def update_open(self, o, points, owner, count, logdet):
@@ -224,8 +225,8 @@ class _Search:
             return
         nb = len(o["lo"])
         k = o["n_hi"] - o["n_lo"]
-        # Ends and trial points of every bracket in order: lo, t1..tk, hi.
-        size = k + 2
+        # Ends and trial points of every bracket in order: lo, t1.., hi.
+        size = _pieces(k) + 1
         start = np.cumsum(size) - size
         total = int(size.sum())
         x, c, ld = np.empty(total), np.empty(total, np.int64), np.empty(total)
@@ -256,6 +257,7 @@ class _Search:
         s = self.brent
         if not len(s["xcur"]):
             return np.zeros(0)
+        self.deflate()
         opposite = s["fpre"] * s["fcur"] < 0
         for key in ("xblk", "fblk", "lblk"):
             s[key] = np.where(opposite, s[key.replace("blk", "pre")], s[key])
@@ -286,15 +288,91 @@ class _Search:
             dblk = (fblk - fcur) / (xblk - xcur)
             iqi = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
         stry = np.where(xpre == xblk, secant, iqi)
+        # Three points: fit log|g| = log|r − λ| + α + βλ instead (the roots outside the
+        # deflated neighbours act across a bracket like e^(βλ), which IQI models poorly).
+        three = xpre != xblk
+        if three.any():
+            fitted = _log_linear_root(xcur[three], fcur[three], xblk[three], fblk[three],
+                                      xpre[three], fpre[three], xcur[three] + stry[three])
+            stry[three] = np.where(np.isfinite(fitted), fitted - xcur[three], stry[three])
         interpolate = (np.abs(s["spre"]) > delta) & (np.abs(fcur) < np.abs(fpre))
         accept = interpolate & np.isfinite(stry) & (
             2 * np.abs(stry) < np.minimum(np.abs(s["spre"]), 3 * np.abs(sbis) - delta))
+        # Two interpolation steps in a row, the second below a quarter of the tolerance and
+        # a tenth of the first: superlinear convergence makes the error of xcur + stry
+        # smaller still, so the root is taken without the bracket-closing evaluation (one
+        # sweep per root saved).
+        k = s["n_hi"] - s["n_lo"]
+        # The contraction |stry / previous step| ≈ C·e_(n−1) bounds the next error by
+        # itself times |stry|: require it below 0.1 as well.
+        settled = (accept & (s["interpolated"] > 0) & (k == 1) & (np.abs(stry) < 0.25 * delta)
+                   & (np.abs(stry) <= 0.1 * np.abs(s["scur"])))
+        if settled.any():
+            self.emit(np.sqrt(xcur[settled] + stry[settled]), 1)
+            for key in s:
+                s[key] = s[key][~settled]
+            keep = ~settled
+            accept, stry, sbis, delta = accept[keep], stry[keep], sbis[keep], delta[keep]
+            xcur, fcur = xcur[keep], fcur[keep]
+        s["interpolated"] = accept.astype(float)
         s["spre"] = np.where(accept, s["scur"], sbis)
         s["scur"] = np.where(accept, stry, sbis)
         s["xpre"], s["fpre"], s["lpre"] = xcur.copy(), fcur.copy(), s["lcur"].copy()
         step = np.where(np.abs(s["scur"]) > delta, s["scur"], np.copysign(delta, sbis))
         s["xcur"] = xcur + step
         return s["xcur"]
+
+    def deflate(self, reach: int = 2) -> None:
+        """Re-form every Brent bracket's g with its neighbours' roots divided out.
+
+        det D(λ) = C ∏(λ_i − λ): near-double roots in adjacent brackets make det
+        strongly curved across a bracket, and secant steps then crawl (measured:
+        a tenth of the brackets of a stiff chain still 1e-3 off after ten steps).
+        Dividing by (μ_j − λ) for the ``reach`` nearest estimates μ_j on each side
+        (false position in the other brackets, and roots already found; all lie
+        outside this bracket) leaves a nearly linear function.  The estimates improve from
+        one sweep to the next, so all three points' values are re-formed from their
+        log|det| each time; Brent's steps depend only on ratios of g, so the common
+        scale may change too.
+        """
+        s = self.brent
+        found = np.concatenate(self.found) ** 2 if self.found else np.zeros(0)
+        opposite = s["fpre"] * s["fcur"] < 0
+        other = np.where(opposite, s["xpre"], s["xblk"])
+        f_other = np.where(opposite, s["fpre"], s["fblk"])
+        lo, hi = np.minimum(s["xcur"], other), np.maximum(s["xcur"], other)
+        # Each bracket's root estimate: false position between its ends (last values).
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            guess = s["xcur"] - s["fcur"] * (other - s["xcur"]) / (f_other - s["fcur"])
+        guess = np.where(np.isfinite(guess), np.clip(guess, lo, hi), s["xcur"])
+        order = np.argsort(np.r_[guess, found])
+        estimates = np.r_[guess, found][order]
+        # How far each estimate may be off: its bracket, or the tolerance of a found root.
+        spread = np.r_[hi - lo, 2 * self.rtol * found][order]
+        left = np.searchsorted(estimates, lo, side="left")
+        right = np.searchsorted(estimates, hi, side="right")
+        offsets = np.r_[-np.arange(1, reach + 1), np.arange(reach)]
+        index = np.r_[[left + o if o < 0 else right + o for o in offsets]]  # (2 reach, nb)
+        valid = ((index >= 0) & (index < len(estimates)))
+        safe = np.clip(index, 0, max(len(estimates) - 1, 0))
+        mu = np.where(valid, estimates[safe] if len(estimates) else 0.0, np.nan)
+        # Divide out only estimates good to 10% of their distance from this bracket: a
+        # rough one next to the bracket would bend g more than the root it removes.
+        distance = np.maximum(lo - mu, mu - hi)
+        valid &= np.where(valid, spread[safe] if len(estimates) else np.inf, np.inf) < (
+            0.1 * distance)
+        k = s["n_hi"] - s["n_lo"]
+        reduced = {}
+        for point in ("pre", "cur", "blk"):
+            x = s["x" + point]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                terms = np.log(np.abs(mu - x[None, :]))
+            reduced[point] = s["l" + point] - np.where(valid, terms, 0.0).sum(axis=0)
+        finite = [np.where(np.isfinite(v), v, -np.inf) for v in reduced.values()]
+        ref = np.maximum.reduce(finite)
+        ref = np.where(np.isfinite(ref), ref, 0.0)
+        for point, value in reduced.items():
+            s["f" + point] = _g(value, ref, k, np.sign(s["f" + point]))
 
     def update_brent(self, count, logdet):
         s = self.brent
@@ -320,6 +398,41 @@ class _Search:
             self.add(np.r_[np.sqrt(lower), mid], np.r_[mid, np.sqrt(upper)], np.r_[n_lo, n_mid],
                      np.r_[n_mid, n_hi], np.r_[l_lower, l_mid], np.r_[l_mid, l_upper],
                      np.r_[no, no])
+
+
+def _log_linear_root(x1, f1, x2, f2, x3, f3, start, iterations=6):
+    """Root r of the model log|f| = log|r − x| + α + βx through three points.
+
+    (x1, f1) and (x2, f2) bracket the root (opposite signs).  Eliminating α and β
+    leaves one equation F(r) = 0, solved by Newton from ``start`` (clipped to the
+    bracket); NaN where it does not settle inside the bracket.
+    """
+    lo, hi = np.minimum(x1, x2), np.maximum(x1, x2)
+    width = hi - lo
+    u1, u2, u3 = (x1 - lo) / width, (x2 - lo) / width, (x3 - lo) / width
+    l1, l2, l3 = np.log(np.abs(f1)), np.log(np.abs(f2)), np.log(np.abs(f3))
+    u = np.clip((start - lo) / width, 1e-3, 1 - 1e-3)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for _ in range(iterations):
+            d1, d2, d3 = u - u1, u - u2, u - u3
+            value = ((l1 - l2 - np.log(np.abs(d1 / d2))) / (u1 - u2)
+                     - (l1 - l3 - np.log(np.abs(d1 / d3))) / (u1 - u3))
+            slope = (-(1 / d1 - 1 / d2) / (u1 - u2) + (1 / d1 - 1 / d3) / (u1 - u3))
+            u = np.clip(u - value / slope, 1e-12, 1 - 1e-12)
+        d1, d2, d3 = u - u1, u - u2, u - u3
+        value = ((l1 - l2 - np.log(np.abs(d1 / d2))) / (u1 - u2)
+                 - (l1 - l3 - np.log(np.abs(d1 / d3))) / (u1 - u3))
+    settled = np.isfinite(u) & (np.abs(value) < 1e-8 * (1 + np.abs(l1 - l2)))
+    return np.where(settled, lo + u * width, np.nan)
+
+
+def _pieces(k):
+    """Parts a bracket of k roots is cut into: k (bisection for k ≤ 2).
+
+    One cut per expected gap: for two roots anywhere in a bracket, halving takes
+    about two counts to part them and thirds about three.
+    """
+    return np.maximum(k, 2)
 
 
 def _g(logdet, lref, k, side):
