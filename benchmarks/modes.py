@@ -12,7 +12,8 @@ Methods:
   `RiccatiSolver.mode_count` with Illinois on `RiccatiSolver.determinant` for
   narrow single-root brackets.
 * ``eigsh``: scipy's ARPACK in shift-invert mode about 0, given k = count + 10 (its best
-  case: one call that covers the band; growing k from a guess costs more calls).
+  case: one call that covers the band), and as a user without the count would call it:
+  k = 32, doubled until the band is covered.
 * ``eig_banded``: LAPACK dsbevx on R⁻ᵀ K R⁻¹ (M = RᵀR body by body) in band storage,
   eigenvalues in [0, Ω_max²]; the band is formed inside the timed call.  The
   specialist's bound for a chain (bandwidth 11).
@@ -67,13 +68,16 @@ def old_bisection(solver):
     return roots
 
 
-def eigsh(ne, count):
-    values = spla.eigsh(ne.sparse_stiffness, k=min(count + 10, ne.mass.shape[0] - 1),
-                        M=ne.sparse_mass, sigma=0, which="LM", return_eigenvectors=False)
-    omega = np.sort(np.sqrt(np.abs(values)))
-    if omega[-1] < OMEGA_MAX:
-        raise RuntimeError("eigsh did not cover the band")
-    return omega[omega < OMEGA_MAX]
+def eigsh(ne, k):
+    """Shift-invert about 0 with k given, then with k doubled until the band is covered."""
+    while True:
+        k = min(k, ne.mass.shape[0] - 1)
+        values = spla.eigsh(ne.sparse_stiffness, k=k, M=ne.sparse_mass, sigma=0, which="LM",
+                            return_eigenvectors=False)
+        omega = np.sort(np.sqrt(np.abs(values)))
+        if omega[-1] >= OMEGA_MAX or k == ne.mass.shape[0] - 1:
+            return omega[omega < OMEGA_MAX]
+        k *= 2
 
 
 def _inverse_mass_factor(spec):
@@ -138,8 +142,9 @@ def chain_case(n, repeats):
     ne = mstmm.solvers.NewtonEulerModel(spec)
     count = int(solver.mode_count(np.array([OMEGA_MAX]))[0])
     (t_s, found), (t_e, by_eigsh), (t_b, (by_band, band)) = timed(
-        [lambda: find_natural_frequencies(solver, OMEGA_MAX), lambda: eigsh(ne, count),
+        [lambda: find_natural_frequencies(solver, OMEGA_MAX), lambda: eigsh(ne, count + 10),
          lambda: banded(spec, ne)], repeats)
+    t_g, grown = timed([lambda: eigsh(ne, 32)], 1 if n > 300 else repeats)[0]
     t_o, old = timed([lambda: old_bisection(solver)], 1)[0]
     t0 = time.perf_counter()
     sigma = square_root_reference(spec, ne)
@@ -157,7 +162,9 @@ def chain_case(n, repeats):
     print_row(case, "search", t_s, t_s, len(found), errors(found))
     print_row(case, "old bisection", t_o, t_s, len(old), errors(old), "timed once")
     print_row(case, "scipy eigsh shift-invert", t_e, t_s, len(by_eigsh), errors(by_eigsh),
-              "k = count + 10 given")
+              "k = count + 10 given: its best case")
+    print_row(case, "scipy eigsh shift-invert", t_g, t_s, len(grown), errors(grown),
+              "k = 32, doubled until the band is covered")
     print_row(case, "LAPACK eig_banded", t_b, t_s, len(by_band), errors(by_band),
               "specialist bound")
     print_row(case, "NE square-root svdvals", t_r, t_s, len(ref), note="reference, timed once")

@@ -32,6 +32,19 @@ A bracket narrower than ``rtol`` times its upper end returns its k roots
 at its midpoint, as bisection did: exact multiplicities and clusters
 closer than ``rtol`` come out k times.
 
+Convergence: det D = C ∏(λ_i − λ) over all 6n roots, so across a bracket
+the nearest roots outside it bend g, and the many roots above Ω_max act like
+a factor e^(βλ).  Each sweep therefore (1) divides g by (μ_j − λ) for the
+two nearest root estimates μ_j on each side (when they are good to 10% of
+their distance), and (2) once three points are known, steps to the root of
+the model log|g| = log|r − λ| + α + βλ through them instead of Brent's
+inverse quadratic interpolation; Brent's acceptance tests and bisection
+fallback are kept.  A simple root is taken without the bracket-closing
+evaluation when two interpolation steps in a row contract by 10x or more
+and the second is below a quarter of the tolerance.  Measured on a stiff
+chain of 100 bodies: 8.3 sweeps' worth of evaluations per mode (1.4 to
+isolate), against 45 for bisection.
+
 Every iteration evaluates the trial points of every bracket in one call,
 so the sweep's cost is paid once per iteration for all modes.
 """
@@ -143,7 +156,7 @@ class _Search:
         self.found: list[np.ndarray] = []
         self.open = _empty(("lo", "hi", "l_lo", "l_hi"), ("n_lo", "n_hi"))
         self.brent = _empty(("xpre", "xcur", "xblk", "fpre", "fcur", "fblk", "lpre", "lcur",
-                             "lblk", "spre", "scur", "lref", "interpolated"), ("n_lo", "n_hi"))
+                             "lblk", "spre", "scur", "interpolated"), ("n_lo", "n_hi"))
 
     def call(self, omega):
         count, sign, logdet = self.evaluate(np.asarray(omega, dtype=float))
@@ -187,17 +200,12 @@ class _Search:
             return
         a_, b_ = lo[b] ** 2, hi[b] ** 2
         la, lb = l_lo[b], l_hi[b]
-        ends = np.where(np.isfinite(la), la, -np.inf), np.where(np.isfinite(lb), lb, -np.inf)
-        lref = np.maximum(*ends)
-        lref = np.where(np.isfinite(lref), lref, 0.0)
-        kk = k[b]
-        fa = _g(la, lref, kk, 1.0)
-        fb = _g(lb, lref, kk, -1.0)
+        # Only the sides are set here; `deflate` forms every magnitude before a step.
+        fa, fb = np.ones(len(la)), -np.ones(len(la))
         # Brent's first pass sets the contrapoint to xpre: start with (xpre, xcur) = (a, b).
         _append(self.brent, xpre=a_, xcur=b_, xblk=a_, fpre=fa, fcur=fb, fblk=fa, lpre=la,
-                lcur=lb, lblk=la, spre=b_ - a_, scur=b_ - a_, lref=lref,
-                interpolated=np.zeros(len(la)), n_lo=n_lo[b],
-                n_hi=n_hi[b])
+                lcur=lb, lblk=la, spre=b_ - a_, scur=b_ - a_, interpolated=np.zeros(len(la)),
+                n_lo=n_lo[b], n_hi=n_hi[b])
 
     # -- one sweep for every bracket --------------------------------------------------
 
@@ -206,7 +214,7 @@ class _Search:
         self.open = _empty(("lo", "hi", "l_lo", "l_hi"), ("n_lo", "n_hi"))
         trials_open, owner = self.subdivision_points(opened)
         trials_brent = self.brent_points()
-        count, logdet = self.call(np.r_[trials_open, np.sqrt(trials_brent)])
+        count, logdet = self.call(np.concatenate([trials_open, np.sqrt(trials_brent)]))
         n = len(trials_open)
         self.update_brent(count[n:], logdet[n:])  # before any bracket is added
         self.update_open(opened, trials_open, owner, count[:n], logdet[:n])
@@ -345,14 +353,15 @@ class _Search:
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             guess = s["xcur"] - s["fcur"] * (other - s["xcur"]) / (f_other - s["fcur"])
         guess = np.where(np.isfinite(guess), np.clip(guess, lo, hi), s["xcur"])
-        order = np.argsort(np.r_[guess, found])
-        estimates = np.r_[guess, found][order]
+        estimates = np.concatenate([guess, found])
+        order = np.argsort(estimates)
+        estimates = estimates[order]
         # How far each estimate may be off: its bracket, or the tolerance of a found root.
-        spread = np.r_[hi - lo, 2 * self.rtol * found][order]
+        spread = np.concatenate([hi - lo, 2 * self.rtol * found])[order]
         left = np.searchsorted(estimates, lo, side="left")
         right = np.searchsorted(estimates, hi, side="right")
-        offsets = np.r_[-np.arange(1, reach + 1), np.arange(reach)]
-        index = np.r_[[left + o if o < 0 else right + o for o in offsets]]  # (2 reach, nb)
+        index = np.array([left - o for o in range(1, reach + 1)]
+                         + [right + o for o in range(reach)])  # (2 reach, nb)
         valid = ((index >= 0) & (index < len(estimates)))
         safe = np.clip(index, 0, max(len(estimates) - 1, 0))
         mu = np.where(valid, estimates[safe] if len(estimates) else 0.0, np.nan)
@@ -380,9 +389,8 @@ class _Search:
             return
         count = np.clip(count, s["n_lo"], s["n_hi"])
         split = (count > s["n_lo"]) & (count < s["n_hi"])
-        k = s["n_hi"] - s["n_lo"]
         side = np.where(count == s["n_lo"], 1.0, -1.0)
-        s["fcur"] = _g(logdet, s["lref"], k, side)
+        s["fcur"] = side  # magnitude formed by `deflate` before the next step
         s["lcur"] = logdet
         if split.any():
             # The bracket before this trial was (xpre, xblk): cut it at xcur.
@@ -395,9 +403,10 @@ class _Search:
             for key in s:
                 s[key] = s[key][~split]
             no = np.zeros(len(mid), dtype=bool)
-            self.add(np.r_[np.sqrt(lower), mid], np.r_[mid, np.sqrt(upper)], np.r_[n_lo, n_mid],
-                     np.r_[n_mid, n_hi], np.r_[l_lower, l_mid], np.r_[l_mid, l_upper],
-                     np.r_[no, no])
+            join = np.concatenate
+            self.add(join([np.sqrt(lower), mid]), join([mid, np.sqrt(upper)]),
+                     join([n_lo, n_mid]), join([n_mid, n_hi]), join([l_lower, l_mid]),
+                     join([l_mid, l_upper]), join([no, no]))
 
 
 def _log_linear_root(x1, f1, x2, f2, x3, f3, start, iterations=6):
@@ -439,7 +448,7 @@ def _g(logdet, lref, k, side):
     """σ·|det/det_ref|^(1/k), never exactly zero (an exact zero still gets a tol step)."""
     with np.errstate(invalid="ignore"):
         scaled = np.clip((logdet - lref) / k, -745.0, 700.0)
-    magnitude = np.where(np.isfinite(scaled), np.exp(np.nan_to_num(scaled)), 0.0)
+    magnitude = np.exp(np.where(np.isfinite(scaled), scaled, -745.0))
     return side * np.maximum(magnitude, _TINY)
 
 
@@ -457,4 +466,4 @@ def _empty(floats, ints) -> dict:
 
 def _append(state: dict, **values) -> None:
     for name, value in values.items():
-        state[name] = np.r_[state[name], value]
+        state[name] = np.concatenate([state[name], value])
