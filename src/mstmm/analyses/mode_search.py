@@ -57,13 +57,13 @@ import numpy as np
 
 from ..errors import MstmmError, SolverError
 from ..solvers._mode_kernels import sturm_sweep
+from ._search_steps import _append, _empty, _g, _log_linear_root, _monotone, _pieces
 
 __all__ = ["SearchOptionError", "find_natural_frequencies", "search_natural_frequencies"]
 
 #: Evaluations of one trial vector before the search gives up (a safeguard; never reached
 #: in tests: Brent halves every bracket at least every few steps).
 _MAX_ITERATIONS = 400
-_TINY = 1e-300
 
 
 class SearchOptionError(MstmmError, ValueError):
@@ -407,63 +407,3 @@ class _Search:
             self.add(join([np.sqrt(lower), mid]), join([mid, np.sqrt(upper)]),
                      join([n_lo, n_mid]), join([n_mid, n_hi]), join([l_lower, l_mid]),
                      join([l_mid, l_upper]), join([no, no]))
-
-
-def _log_linear_root(x1, f1, x2, f2, x3, f3, start, iterations=6):
-    """Root r of the model log|f| = log|r − x| + α + βx through three points.
-
-    (x1, f1) and (x2, f2) bracket the root (opposite signs).  Eliminating α and β
-    leaves one equation F(r) = 0, solved by Newton from ``start`` (clipped to the
-    bracket); NaN where it does not settle inside the bracket.
-    """
-    lo, hi = np.minimum(x1, x2), np.maximum(x1, x2)
-    width = hi - lo
-    u1, u2, u3 = (x1 - lo) / width, (x2 - lo) / width, (x3 - lo) / width
-    l1, l2, l3 = np.log(np.abs(f1)), np.log(np.abs(f2)), np.log(np.abs(f3))
-    u = np.clip((start - lo) / width, 1e-3, 1 - 1e-3)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for _ in range(iterations):
-            d1, d2, d3 = u - u1, u - u2, u - u3
-            value = ((l1 - l2 - np.log(np.abs(d1 / d2))) / (u1 - u2)
-                     - (l1 - l3 - np.log(np.abs(d1 / d3))) / (u1 - u3))
-            slope = (-(1 / d1 - 1 / d2) / (u1 - u2) + (1 / d1 - 1 / d3) / (u1 - u3))
-            u = np.clip(u - value / slope, 1e-12, 1 - 1e-12)
-        d1, d2, d3 = u - u1, u - u2, u - u3
-        value = ((l1 - l2 - np.log(np.abs(d1 / d2))) / (u1 - u2)
-                 - (l1 - l3 - np.log(np.abs(d1 / d3))) / (u1 - u3))
-    settled = np.isfinite(u) & (np.abs(value) < 1e-8 * (1 + np.abs(l1 - l2)))
-    return np.where(settled, lo + u * width, np.nan)
-
-
-def _pieces(k):
-    """Parts a bracket of k roots is cut into: k (bisection for k ≤ 2).
-
-    One cut per expected gap: for two roots anywhere in a bracket, halving takes
-    about two counts to part them and thirds about three.
-    """
-    return np.maximum(k, 2)
-
-
-def _g(logdet, lref, k, side):
-    """σ·|det/det_ref|^(1/k), never exactly zero (an exact zero still gets a tol step)."""
-    with np.errstate(invalid="ignore"):
-        scaled = np.clip((logdet - lref) / k, -745.0, 700.0)
-    magnitude = np.exp(np.where(np.isfinite(scaled), scaled, -745.0))
-    return side * np.maximum(magnitude, _TINY)
-
-
-def _monotone(count, bracket):
-    """Running maximum of ``count`` within each bracket (``bracket`` sorted)."""
-    offset = bracket.astype(np.int64) * (int(count.max()) + 1 if len(count) else 1)
-    return np.maximum.accumulate(count + offset) - offset
-
-
-def _empty(floats, ints) -> dict:
-    out = {name: np.zeros(0) for name in floats}
-    out.update({name: np.zeros(0, np.int64) for name in ints})
-    return out
-
-
-def _append(state: dict, **values) -> None:
-    for name, value in values.items():
-        state[name] = np.concatenate([state[name], value])
