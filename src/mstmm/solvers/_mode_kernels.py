@@ -150,6 +150,7 @@ def _bk_factor(m, perm, kind):
 def _bk_solve(m, perm, kind, x, work):
     """Overwrite ``x`` (6, 6) with m⁻¹ x, m factored by `_bk_factor`.
 
+    ``x`` and ``work`` must be 6x6: the sizes are not checked (no bounds checks).
     The sizes are literals: numba then unrolls the inner loops (measured 2x).
     """
     n = 6
