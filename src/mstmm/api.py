@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-import functools
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
 from .analyses.frf import frequency_response
-from .analyses.modes import (bisect_natural_frequencies, mode_shapes_by_inverse_iteration,
-                             scan_natural_frequencies)
+from .analyses.mode_search import find_natural_frequencies
+from .analyses.modes import mode_shapes_by_inverse_iteration, scan_natural_frequencies
 from .errors import ModelError, SelectionError
 from .frequency import Frequency
 from .model import BASE, ModelSpec, parse_model, read_model_file
@@ -221,7 +220,10 @@ class Model:
 
         With ``method="mstmm"`` every root is found with its multiplicity:
         a Sturm / Wittrick–Williams count of the modes below a trial
-        frequency drives a bisection to 1e-13 relative.
+        frequency isolates each root in its own bracket (so none is missed),
+        then a safeguarded Brent iteration on det D(Ω²) converges it to 1e-13
+        relative; clusters and exact multiplicities stay on bisection
+        (`mstmm.analyses.mode_search`).
 
         Examples
         --------
@@ -245,9 +247,7 @@ class Model:
             return hz[hz < max_hz]
         if method == "mstmm-plain":
             return scan_natural_frequencies(self.plain, omega_max) / (2 * np.pi)
-        count = functools.partial(self.riccati.mode_count, warn_doubtful=False)
-        return bisect_natural_frequencies(count, omega_max,
-                                          determinant=self.riccati.determinant) / (2 * np.pi)
+        return find_natural_frequencies(self.riccati, omega_max) / (2 * np.pi)
 
     def mode_count(self, freq_hz: Any) -> np.ndarray:
         """Number of natural frequencies below each frequency (Wittrick–Williams)."""

@@ -72,3 +72,7 @@ class ResultsError(MstmmError, RuntimeError):
 
 class OutputError(MstmmError, OSError):
     """An output file cannot be written (the message names the user's path)."""
+
+
+class SearchOptionError(MstmmError, ValueError):
+    """An option of the natural-frequency search is out of range."""

@@ -55,7 +55,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..errors import MstmmError, SolverError
+from ..errors import SearchOptionError, SolverError
 from ..solvers._mode_kernels import sturm_sweep
 from ._search_steps import _append, _empty, _g, _log_linear_root, _monotone, _pieces
 
@@ -66,8 +66,6 @@ __all__ = ["SearchOptionError", "find_natural_frequencies", "search_natural_freq
 _MAX_ITERATIONS = 400
 
 
-class SearchOptionError(MstmmError, ValueError):
-    """An option of the natural-frequency search is out of range."""
 
 
 def find_natural_frequencies(solver, omega_max: float, rtol: float = 1e-13) -> np.ndarray:
