@@ -47,6 +47,8 @@ isolate), against 45 for bisection.
 
 Every iteration evaluates the trial points of every bracket in one call,
 so the sweep's cost is paid once per iteration for all modes.
+
+It is a little longer than 400 lines because isolation, the Brent steps and the cluster fallback share the bracket state; the vectorised step helpers are already in `_search_steps`.
 """
 
 from __future__ import annotations

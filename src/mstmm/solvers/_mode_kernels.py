@@ -27,6 +27,8 @@ scaled transmissibility max|Y_Q| exceeds `DOUBTFUL_TRANSMISSIBILITY` (it grows
 like κ(Π_c) next to a clamped subtree frequency), or a pivot is exactly
 singular or not finite.  `sturm_sweep` re-evaluates those at the shifted
 frequencies `RiccatiSolver.mode_count` uses.
+
+It is a little longer than 400 lines because the Bunch–Kaufman factorisation, its solve and the whole-tree sweep are compiled together (numba inlines them into one call); splitting them apart would not change that they are one kernel.
 """
 
 from __future__ import annotations
