@@ -3,19 +3,18 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
 
-from .analyses.frf import frequency_response
-from .analyses.mode_search import find_natural_frequencies
-from .analyses.modes import mode_shapes_by_inverse_iteration, scan_natural_frequencies
 from .errors import ModelError, SelectionError
 from .frequency import Frequency
 from .model import BASE, ModelSpec, parse_model, read_model_file
 from .results import FrequencyResponse, ModeShapes
-from .solvers import NewtonEulerModel, PlainSolver, RiccatiSolver
-from .topology import Tree, transfer_equation_order
+
+if TYPE_CHECKING:  # the solvers (numba kernels) load on first use, not with the facade
+    from .solvers import NewtonEulerModel, PlainSolver, RiccatiSolver
+    from .topology import Tree
 
 __all__ = ["METHODS", "Model", "load"]
 
@@ -86,6 +85,7 @@ class Model:
         """
         method = _check_method(method)
         if method not in self._solvers:
+            from .solvers import NewtonEulerModel, PlainSolver, RiccatiSolver
             build = {"mstmm": lambda: RiccatiSolver(self.spec, self.root),
                      "mstmm-plain": lambda: PlainSolver(self.spec, self.root),
                      "newton-euler": lambda: NewtonEulerModel(self.spec)}[method]
@@ -167,6 +167,7 @@ class Model:
                            quantity: str = "displacement",
                            per: str = "displacement") -> FrequencyResponse:
         """Same as :meth:`frf`, as a result object with its axis, units and ``plot()``."""
+        from .analyses.frf import frequency_response
         names = [response] if isinstance(response, str) else list(response)
         return frequency_response(self.spec, _AllBodies(self.solver(method), self.spec)
                                   if method != "mstmm" else self.riccati,
@@ -246,7 +247,9 @@ class Model:
             hz, _ = self.newton_euler.natural_frequencies()
             return hz[hz < max_hz]
         if method == "mstmm-plain":
+            from .analyses.modes import scan_natural_frequencies
             return scan_natural_frequencies(self.plain, omega_max) / (2 * np.pi)
+        from .analyses.mode_search import find_natural_frequencies
         return find_natural_frequencies(self.riccati, omega_max) / (2 * np.pi)
 
     def mode_count(self, freq_hz: Any) -> np.ndarray:
@@ -270,6 +273,7 @@ class Model:
         if method == "mstmm-plain":
             raise SelectionError("mode shapes need method 'mstmm' or 'newton-euler'")
         omega = 2 * np.pi * self.natural_frequencies(max_hz, method="mstmm")
+        from .analyses.modes import mode_shapes_by_inverse_iteration
         shapes = mode_shapes_by_inverse_iteration(self.riccati, omega, mass)
         return ModeShapes(omega / (2 * np.pi), shapes, bodies, mass)
 
@@ -288,7 +292,7 @@ class Model:
                 "base_ends": [j.name for b in tree.order for h in tree.base_hinges[b]
                               for j in self.spec.joints if _same_joint(j, h, b)],
                 "depth": tree.depth,
-                "transfer_equation_order": transfer_equation_order(tree),
+                "transfer_equation_order": _order(tree),
                 "newton_euler_dof": 6 * len(tree.order),
             })
         return {
@@ -301,6 +305,11 @@ class Model:
             "trees": trees,
             "newton_euler_dof": 6 * len(self.spec.bodies),
         }
+
+
+def _order(tree) -> int:
+    from .topology import transfer_equation_order
+    return transfer_equation_order(tree)
 
 
 class _AllBodies:

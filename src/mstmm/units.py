@@ -14,7 +14,8 @@ The symbol ``g`` is resolved by the dimension that is expected: it is the
 gram where a mass (or a unit containing a mass, such as ``g*cm^2``) is
 expected and standard gravity where an acceleration is expected.
 
-It is a little longer than 400 lines because the strict unit grammar (no arithmetic is evaluated) and the dimension checks must stay together to keep pint behind one door.
+It is a little longer than 400 lines because the strict unit grammar (no arithmetic is
+evaluated) and the dimension checks must stay together to keep pint behind one door.
 """
 
 from __future__ import annotations
@@ -25,7 +26,6 @@ import re
 from functools import lru_cache
 from typing import Sequence
 
-import pint
 
 from .errors import ModelError, SelectionError
 
@@ -75,8 +75,9 @@ _TOKEN = re.compile(r"\s*(?:(?P<name>[^\W\d]\w*|°)|(?P<pow>\*\*|\^)|(?P<op>[*/]
 
 
 @lru_cache(maxsize=1)
-def unit_registry() -> pint.UnitRegistry:
+def unit_registry() -> "pint.UnitRegistry":  # noqa: F821 - pint loads on first use
     """Return the shared pint registry (pint's own definitions: ``g`` is the gram there)."""
+    import pint  # imported here: a command that reads no units (``--help``) never pays for it
     return pint.UnitRegistry()
 
 
@@ -370,6 +371,7 @@ def _target(dimension: str) -> str:
 def _match(text: str, tokens, dimensions: tuple[str, ...], path: str) -> dict[str, float]:
     """The one dimension of ``dimensions`` that ``tokens`` has, with its SI factor."""
     has_g = ("name", "g") in tokens
+    import pint
     readings: dict[str, tuple[float, str, float]] = {}
     for meaning in ("gram", "g0") if has_g else ("gram",):
         try:
