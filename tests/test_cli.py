@@ -49,7 +49,8 @@ def test_modes_with_shapes():
 def test_frf_json_contract_and_outputs(tmp_path):
     png, table = tmp_path / "frf.png", tmp_path / "frf.csv"
     out = run_json(["frf", EXAMPLE, "--excite", "base.y", "--response", "platform.y",
-                    "--freq", "10:1000:50", "--log", "--csv", str(table), "--plot", str(png)])
+                    "--freq", "10:1000:50", "--log", "--csv", str(table), "--plot", str(png),
+                    "--compare"])
     f = np.array(out["frequency_hz"])
     assert_allclose(f, np.geomspace(10, 1000, 50))
     h = np.array(out["re"]) + 1j * np.array(out["im"])
@@ -85,3 +86,8 @@ def test_human_output():
     assert result.exit_code == 0 and "46.0000" in result.output
     result = runner.invoke(app, ["check", EXAMPLE])
     assert result.exit_code == 0 and "platform" in result.output
+
+
+def test_frf_compares_with_newton_euler_only_when_asked():
+    out = run_json(["frf", EXAMPLE, "--response", "platform.y", "--freq", "10:100:5"])
+    assert out["max_relative_difference_vs_newton_euler"] is None

@@ -340,7 +340,66 @@ def _expression(tokens, g_means: str) -> str:
 @lru_cache(maxsize=4096)
 def _unit(expression: str) -> tuple[float, str, float]:
     """SI factor, dimensionality string and power of radian of a unit expression (pint sees
-    the units only)."""
+    the units only).
+
+    Answers are also kept in a small JSON file in the user's cache directory
+    (keyed by pint's version), because building pint's registry costs about
+    0.4 s per process, more than the rest of ``mstmm modes`` on a small model.
+    """
+    cache = _disk_cache()
+    if expression in cache:
+        factor, dimensionality, radians = cache[expression]
+        return float(factor), str(dimensionality), float(radians)
+    answer = _unit_from_pint(expression)
+    cache[expression] = list(answer)
+    _save_disk_cache(cache)
+    return answer
+
+
+def _cache_path():
+    import importlib.metadata
+    from pathlib import Path
+
+    import platformdirs
+    version = importlib.metadata.version("pint")
+    return Path(platformdirs.user_cache_dir("mstmm")) / f"units-pint-{version}-v1.json"
+
+
+@lru_cache(maxsize=1)
+def _disk_cache() -> dict:
+    import json
+    try:
+        data = json.loads(_cache_path().read_text(encoding="utf-8"))
+        return {k: v for k, v in data.items()
+                if isinstance(v, list) and len(v) == 3 and isinstance(v[1], str)}
+    except (OSError, ValueError):
+        return {}
+
+
+def _save_disk_cache(cache: dict) -> None:
+    import json
+    import os
+    import tempfile
+    try:
+        path = _cache_path()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            json.dump(cache, handle)
+        os.replace(tmp, path)
+    except OSError:  # a read-only home: the cache is an optimisation only
+        pass
+
+
+def _unit_from_pint(expression: str) -> tuple[float, str, float]:
+    import pint
+    try:
+        return _pint_unit(expression)
+    except pint.PintError as exc:  # pint's own errors, as the ValueError the caller reports
+        raise ValueError(str(exc)) from None
+
+
+def _pint_unit(expression: str) -> tuple[float, str, float]:
     ureg = unit_registry()
     unit = ureg.parse_units(expression)
     base = ureg.Quantity(1.0, unit).to_base_units()
@@ -365,18 +424,24 @@ def _fits(dimension: str, dimensionality: str, radians: float) -> bool:
 
 @lru_cache(maxsize=64)
 def _target(dimension: str) -> str:
-    return str(unit_registry().get_dimensionality(DIMENSIONS[dimension][0]))
+    """pint's dimensionality string of a ``DIMENSIONS`` entry (kept in the disk cache too)."""
+    key = f"dimension:{DIMENSIONS[dimension][0]}"
+    cache = _disk_cache()
+    if key not in cache:
+        cache[key] = [1.0, str(unit_registry().get_dimensionality(DIMENSIONS[dimension][0])),
+                      0.0]
+        _save_disk_cache(cache)
+    return cache[key][1]
 
 
 def _match(text: str, tokens, dimensions: tuple[str, ...], path: str) -> dict[str, float]:
     """The one dimension of ``dimensions`` that ``tokens`` has, with its SI factor."""
     has_g = ("name", "g") in tokens
-    import pint
     readings: dict[str, tuple[float, str, float]] = {}
     for meaning in ("gram", "g0") if has_g else ("gram",):
         try:
             readings[meaning] = _unit(_expression(tokens, meaning))
-        except (pint.PintError, ValueError, TypeError, SyntaxError, AttributeError,
+        except (ValueError, TypeError, SyntaxError, AttributeError,
                 AssertionError) as exc:  # pint asserts on some malformed expressions
             example = DIMENSIONS[dimensions[0]][1]
             raise ModelError(f"cannot read {text!r} as a quantity ({exc}); write it like "

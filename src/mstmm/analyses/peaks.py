@@ -58,8 +58,11 @@ def _golden_max(f: Callable[[np.ndarray], np.ndarray], lo: np.ndarray, hi: np.nd
     return np.exp(x), np.maximum(fc, fd)
 
 
-def _crossing(f, inside, outside, level, iterations=60):
-    """Bisection for f = level between ``inside`` (f > level) and ``outside`` (f < level)."""
+def _crossing(f, inside, outside, level, iterations=32):
+    """Bisection for f = level between ``inside`` (f > level) and ``outside`` (f < level).
+
+    32 halvings of a log bracket of width ln 1.5 locate the half-power point to 1e-10
+    relative: more than a grid-resolution warning needs."""
     lo, hi = np.log(inside), np.log(outside)
     for _ in range(iterations):
         mid = 0.5 * (lo + hi)

@@ -22,9 +22,6 @@ from ._output import (check_outputs, emit_json, save_figure, say, user_errors, w
 
 __all__ = ["attitude", "frf", "random_", "sine"]
 
-#: Largest model whose frf is checked against dense Newton–Euler unless --no-compare.
-COMPARE_BODIES = 50
-
 FreqHelp = ("START:STOP:N in Hz (log-spaced when it spans more than a decade, unless "
             "--linear), or one frequency F.")
 
@@ -67,9 +64,9 @@ def frf(model: Path = ModelArg,
             "acceleration for --quantity acceleration, i.e. the transmissibility; "
             "displacement otherwise)."),
         db: bool = typer.Option(False, "--db", help="Print magnitudes in dB (20 log10 |H|)."),
-        compare: Optional[bool] = typer.Option(
-            None, "--compare/--no-compare", help="Also solve by dense Newton–Euler and report "
-            f"the difference (default: only for models of at most {COMPARE_BODIES} bodies)."),
+        compare: bool = typer.Option(
+            False, "--compare", help="Also solve by dense Newton–Euler (memory grows as "
+            "bodies² x frequencies) and report the largest relative difference."),
         csv: Optional[Path] = typer.Option(None, "--csv", help="Write the FRF as CSV."),
         plot: Optional[Path] = PlotOpt,
         as_json: bool = JsonOpt) -> None:
@@ -81,8 +78,6 @@ def frf(model: Path = ModelArg,
         frequency = _frequency(freq, log, linear)
         result = m.frequency_response(frequency, excite, response, method, quantity, per)
         reference = difference = None
-        if compare is None:
-            compare = len(m.spec.bodies) <= COMPARE_BODIES
         if compare:
             reference = m.frequency_response(frequency, excite, response, "newton-euler",
                                              quantity, per)
@@ -99,8 +94,8 @@ def frf(model: Path = ModelArg,
         out["peaks"] = {name: [{"frequency_hz": p.frequency_hz, "magnitude": p.magnitude,
                                 "half_power_bandwidth_hz": p.half_power_bandwidth_hz}
                                for p in ps] for name, ps in zip(result.responses, peaks)}
-        if compare:
-            out["max_relative_difference_vs_newton_euler"] = difference
+        # The key stays (null unless --compare): the dense reference is opt-in.
+        out["max_relative_difference_vs_newton_euler"] = difference
         emit_json(out)
         return
     for name, unit, ps in zip(result.responses, result.units, peaks):
