@@ -14,9 +14,10 @@ from .analyses.modes import (bisect_natural_frequencies, mode_shapes_by_inverse_
 from .errors import ModelError, SelectionError
 from .frequency import Frequency
 from .model import BASE, ModelSpec, parse_model, read_model_file
-from .results import FrequencyResponse, ModeShapes
+from .results import FrequencyResponse, ModeShapes, OverloadResult, TransientResponse
 from .solvers import NewtonEulerModel, PlainSolver, RiccatiSolver
 from .topology import Tree, transfer_equation_order
+from .units import STANDARD_GRAVITY
 
 __all__ = ["METHODS", "Model", "load"]
 
@@ -223,6 +224,90 @@ class Model:
         shapes = mode_shapes_by_inverse_iteration(self.riccati, omega, mass)
         return ModeShapes(omega / (2 * np.pi), shapes, bodies, mass)
 
+    # -- shock and overload ----------------------------------------------------------------
+
+    def transient(self, time_s: Any, base_acceleration: Mapping[str, Any],
+                  responses: str | Sequence[str], quantity: str = "acceleration",
+                  tolerance: float = 1e-4, **options) -> TransientResponse:
+        """Response histories to base acceleration, starting from rest.
+
+        Parameters
+        ----------
+        time_s : Time or array_like
+            Uniform output axis, s.  Sampled inputs are given on it.
+        base_acceleration : mapping
+            ``{"base.y": a}``.  ``a`` is an array on ``time_s`` or a callable of
+            time in s: translations in g, rotations in rad/s².  A pulse, record
+            channel or sustained acceleration of :mod:`mstmm.environments`
+            (already in SI, built from g) is passed as is.
+        responses : str or sequence of str
+            ``BODY[.POINT].DOF`` as in :meth:`frf`.
+        quantity : str
+            ``acceleration`` (absolute, translations in g; default), ``velocity``,
+            ``displacement`` or ``relative_...``.
+        tolerance : float
+            Target relative error of the peaks, 1e-4 by default (down to 1e-7).
+        **options
+            ``method``, ``step_s``, ``end_s``, ``levels``, ``mounts`` of
+            :func:`~mstmm.analyses.transient.transient_response`.
+
+        Returns
+        -------
+        TransientResponse
+            With ``plot()``, ``to_csv()``, ``to_json()`` and ``srs()``.
+
+        Examples
+        --------
+        >>> import numpy as np, mstmm
+        >>> model = mstmm.Model.from_dict({
+        ...     "bodies": {"m": {"mass": 1.0, "centroid": [0, 0, 0], "inertia": [1, 1, 1]}},
+        ...     "joints": {"k": {"connects": ["base", "m"], "at": [0, 0, 0],
+        ...                      "stiffness": [4e4] * 6, "damping": [20] * 6}}})
+        >>> t = np.arange(0, 0.02, 1e-4)
+        >>> a = np.where(t < 0.01, np.sin(np.pi * t / 0.01), 0.0)     # 1 g half-sine
+        >>> result = model.transient(t, {"base.y": a}, "m.y", end_s=0.1)
+        >>> result.units, bool(1.0 < result.peak[0] < 2.0)
+        (('g',), True)
+        """
+        from .analyses.transient import transient_response
+        si = {name: _acceleration_si(name, value) for name, value in base_acceleration.items()}
+        names = [responses] if isinstance(responses, str) else list(responses)
+        return transient_response(self.spec, time_s, si, names, quantity, tolerance, **options)
+
+    def overload(self, accel_g: float, axis: str = "y") -> OverloadResult:
+        """Static displacement of every body and deflection of every mount under n g.
+
+        Parameters
+        ----------
+        accel_g : float
+            Sustained base acceleration along +axis, g (rad/s² for a rotation axis).
+        axis : str
+            ``x`` ... ``rz`` (or ``base.y``).
+
+        Raises
+        ------
+        ModelError
+            If the static stiffness leaves a mechanism (a free rigid-body mode).
+
+        Examples
+        --------
+        >>> import mstmm
+        >>> model = mstmm.Model.from_dict({
+        ...     "bodies": {"m": {"mass": 2.0, "centroid": [0, 0, 0], "inertia": [1, 1, 1]}},
+        ...     "joints": {"k": {"connects": ["base", "m"], "at": [0, 0, 0],
+        ...                      "stiffness": [1e5] * 6}}})
+        >>> round(float(model.overload(15, "y").displacement[0, 1]) * 1e3, 6)   # -m a / k, mm
+        -2.941995
+        """
+        from .analyses.overload import static_overload
+        from .analyses.selection import names_rotation
+        from .errors import TransientError
+        if isinstance(accel_g, bool) or not isinstance(accel_g, (int, float, np.floating)) \
+                or not np.isfinite(accel_g):
+            raise TransientError(f"accel: expected a finite number of g, got {accel_g!r}")
+        scale = 1.0 if names_rotation(f"base.{axis.split('.')[-1]}") else STANDARD_GRAVITY
+        return static_overload(self.spec, float(accel_g) * scale, axis)
+
     # -- description -------------------------------------------------------------------
 
     def summary(self) -> dict:
@@ -264,6 +349,23 @@ class _AllBodies:
         motion = self.solver.base_response(omega, damped=damped)
         rows = [self.names.index(b) for b in (bodies or self.names)]
         return motion[:, rows][..., list(columns)]
+
+
+def _acceleration_si(name: str, value: Any):
+    """A base acceleration given in g (translations) as SI; mstmm's input objects as they are."""
+    from .analyses.selection import names_rotation, parse_excitation
+    from .environments import Pulse, RecordChannel, SustainedAcceleration
+    parse_excitation(name)                        # a clear error for a bad DOF name
+    if isinstance(value, (Pulse, RecordChannel, SustainedAcceleration)):
+        return value
+    scale = 1.0 if names_rotation(name) else STANDARD_GRAVITY
+    if callable(value):
+        def scaled(t):
+            return scale * np.asarray(value(t), dtype=float)
+        if hasattr(value, "breakpoints"):
+            scaled.breakpoints = value.breakpoints
+        return scaled
+    return scale * np.asarray(value, dtype=float)
 
 
 def _same_joint(joint, hinge, body) -> bool:

@@ -7,8 +7,9 @@ and each message names where the problem is, what is wrong and how to fix it.
 
 from __future__ import annotations
 
-__all__ = ["DesignBatchError", "FrequencyError", "MstmmError", "ModelError", "OutputError",
-           "ResultsError", "SelectionError", "SolverError", "TimeError"]
+__all__ = ["DesignBatchError", "FrequencyError", "InputError", "MstmmError", "ModelError",
+           "OutputError", "ResultsError", "SelectionError", "SolverError", "TimeError",
+           "TransientError"]
 
 
 class MstmmError(Exception):
@@ -41,6 +42,22 @@ class ModelError(MstmmError, ValueError):
     def with_source(self, source: str) -> "ModelError":
         """Return a copy of this error that names the file it came from."""
         return ModelError(self.message, self.path, source)
+
+
+class InputError(ModelError):
+    """A shock pulse, measured record or required SRS is invalid.
+
+    Subclasses :class:`ModelError` (hence ``MstmmError`` and ``ValueError``);
+    ``path`` names the option, column or row, ``source`` the file.
+    """
+
+    def with_source(self, source: str) -> "InputError":
+        """Return a copy of this error that names the file it came from."""
+        return InputError(self.message, self.path, source)
+
+
+class TransientError(MstmmError, ValueError):
+    """A transient request is malformed (input, time axis or size)."""
 
 
 class SelectionError(MstmmError, KeyError):

@@ -27,7 +27,7 @@ import numpy as np
 import scipy.linalg
 
 from ..elements import point_map
-from ..errors import MstmmError, SolverError
+from ..errors import SolverError, TransientError  # TransientError re-exported
 from ..model.spec import BASE, DOFS, ModelSpec
 from ..results.transient import MountTable, TransientResponse
 from ..solvers import NewtonEulerModel
@@ -50,10 +50,6 @@ MAX_LEVELS = 6
 MEMORY_LIMIT = 2**30
 #: Largest model (DOFs) whose modes are found by a dense eigensolution for the step choice.
 DENSE_MODES_LIMIT = 600
-
-
-class TransientError(MstmmError, ValueError):
-    """A transient request is malformed (input, time axis or size)."""
 
 
 Acceleration = np.ndarray | Callable[[np.ndarray], np.ndarray]

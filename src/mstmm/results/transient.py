@@ -138,6 +138,71 @@ class TransientResponse:
         from ..plots.transient import plot_transient_response
         return plot_transient_response(self, ax=ax)
 
+    def srs(self, frequency_hz=None, q: float = 10.0, requirement=None, **options):
+        """Maximax absolute-acceleration SRS of the input(s) and of every response.
+
+        Parameters
+        ----------
+        frequency_hz : array_like, optional
+            Natural frequencies, Hz; by default 1/12 octave from 10 Hz up to the
+            Nyquist frequency of the output step (at most 10 kHz).
+        q : float
+            Quality factor (10 by default).
+        requirement : RequiredSRS, optional
+            Checked against the first input's SRS and drawn by ``plot()``.
+        **options
+            Passed to :func:`~mstmm.environments.srs.shock_response_spectrum`.
+
+        Returns
+        -------
+        ShockSpectrum
+            Signals named ``input`` (the first excited DOF; further ones by their
+            name, ``base.x``), then each response, translations in g.
+
+        Notes
+        -----
+        The signals are the histories on the output axis, taken as linear
+        between samples (the filter's assumption); the input is the base
+        acceleration sampled there, so a coarse output step clips a short pulse.
+        Only an absolute acceleration has an SRS: other quantities raise.
+
+        Examples
+        --------
+        >>> import numpy as np, mstmm
+        >>> from mstmm.environments import HalfSine
+        >>> model = mstmm.Model.from_dict({
+        ...     "bodies": {"m": {"mass": 1.0, "centroid": [0, 0, 0], "inertia": [1, 1, 1]}},
+        ...     "joints": {"k": {"connects": ["base", "m"], "at": [0, 0, 0],
+        ...                      "stiffness": [4e4] * 6, "damping": [20] * 6}}})
+        >>> result = model.transient(np.arange(0, 0.02, 1e-4),
+        ...                          {"base.y": HalfSine.from_g(30, 0.01)}, ["m.y"], end_s=0.1)
+        >>> spectrum = result.srs([20.0, 100.0])
+        >>> spectrum.names, spectrum.units
+        (('input', 'm.y'), ('g', 'g'))
+        """
+        from ..errors import TransientError
+        from .srs import ShockSpectrum
+        if self.quantity != "acceleration":
+            raise TransientError(f"srs: the SRS is of absolute acceleration, this result holds "
+                                 f"{self.quantity!r}; compute it with quantity='acceleration'")
+        if frequency_hz is None:
+            from ..environments.srs import octave_frequencies
+            top = min(10_000.0, 0.5 / self.time.step)
+            if top <= 10.0:
+                raise TransientError(f"srs: the output step {self.time.step:.6g} s resolves "
+                                     "nothing above 10 Hz; give frequency_hz or a finer step")
+            frequency_hz = octave_frequencies(10.0, top, 12)
+        from ..units import STANDARD_GRAVITY
+        signals, units = {}, []
+        for j, name in enumerate(self.inputs):
+            signals["input" if j == 0 else name] = np.asarray(self.input_history)[:, j]
+            units.append("rad/s^2" if name.split(".")[-1].startswith("r") else "g")
+        for i, (name, unit) in enumerate(zip(self.responses, self.units)):
+            signals[name] = self.history[:, i] * (STANDARD_GRAVITY if unit == "g" else 1.0)
+            units.append(unit)
+        return ShockSpectrum.compute(signals, self.time.step, frequency_hz, q=q, units=units,
+                                     requirement=requirement, **options)
+
 
 @dataclass(frozen=True)
 class OverloadResult:
