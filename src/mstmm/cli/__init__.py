@@ -1,7 +1,7 @@
 """Command-line interface.  It parses arguments and prints; all numerics live in the package.
 
 One module per group of commands: `model` (check, modes), `vibration` (frf,
-sine, random, attitude), `studies` (sweep, tune), `report`; `_output` and
+sine, random, attitude), `shock` (shock, srs, overload), `studies` (sweep, tune), `report`; `_output` and
 `_options` hold what they share.
 """
 
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import typer
 
-from . import model, report, studies, vibration
+from . import model, report, shock, studies, vibration
 
 __all__ = ["app", "main"]
 
@@ -21,6 +21,9 @@ app.command()(vibration.frf)
 app.command()(vibration.sine)
 app.command("random")(vibration.random_)
 app.command()(vibration.attitude)
+app.command()(shock.shock)
+app.command()(shock.srs)
+app.command()(shock.overload)
 app.command()(report.report)
 app.command()(studies.sweep)
 app.command()(studies.tune)

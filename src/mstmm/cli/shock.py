@@ -1,0 +1,275 @@
+"""``mstmm shock``, ``srs`` and ``overload``: classical pulses and records, shock response
+spectra and sustained acceleration, with every mount's deflection against its travel."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+import typer
+
+from ..errors import InputError, SelectionError
+from ..time_axis import Time
+from ._options import CsvOpt, JsonOpt, ModelArg, PlotOpt, one_excitation
+from ._output import check_outputs, emit_json, save_figure, say, user_errors, wrote
+
+__all__ = ["overload", "pulse_step", "shock", "srs"]
+
+#: Smallest and largest number of output steps per pulse duration tried for the default --dt.
+STEPS_PER_PULSE = (100, 4000)
+
+
+def pulse_step(pulse, dt: Optional[float]) -> float:
+    """The output step: ``dt`` as given, else the coarsest T/N (N ≥ 100) on which every
+    breakpoint of the pulse (compensation included) falls on a sample."""
+    if dt is not None:
+        if not (np.isfinite(dt) and dt > 0):
+            raise InputError(f"must be a finite time step > 0 s, got {dt!r}", "--dt")
+        return float(dt)
+    n = np.arange(*STEPS_PER_PULSE)
+    steps = pulse.duration / n
+    ratio = pulse.breakpoints[None, :] / steps[:, None]
+    on_grid = np.all(np.abs(ratio - np.round(ratio)) < 1e-6, axis=1)
+    if not np.any(on_grid):
+        raise InputError(f"no step T/N (N < {STEPS_PER_PULSE[1]}) puts every breakpoint of "
+                         f"this pulse on a sample; give --dt dividing {pulse.breakpoints.round(9)}"
+                         " s", "--dt")
+    return float(steps[np.argmax(on_grid)])
+
+
+def _requirement(path: Optional[Path]):
+    if path is None:
+        return None
+    from ..environments import RequiredSRS
+    return RequiredSRS.read(path)
+
+
+def _print_mounts(table) -> None:
+    """Each mount's peak deflection, margin and verdict, then the first to bottom out."""
+    if not table.names:
+        return
+    for k, name in enumerate(table.names):
+        peak = table.peak_deflection[k] * 1e3
+        text = f"{name}: peak deflection x, y, z = {np.array2string(peak, precision=4)} mm"
+        margin = table.margin(k)
+        if margin is None:
+            say(text + " (no travel declared)")
+            continue
+        verdict = "PASS" if table.passed(k) else "FAIL"
+        say(f"{text}, margin {np.array2string(margin * 1e3, precision=4)} mm: {verdict}",
+            style="green" if table.passed(k) else "red")
+    first = table.first_to_bottom_out
+    if first is not None:
+        verdicts = [table.passed(k) for k in range(len(table.names))]
+        judged = [v for v in verdicts if v is not None]
+        say(f"first to bottom out: {first}; travel "
+            f"{'PASS' if all(judged) else 'FAIL'} ({sum(judged)}/{len(judged)} mounts pass)",
+            style="green" if all(judged) else "red")
+
+
+def _srs_json(spectrum) -> dict:
+    """The contract's ``srs`` object: frequencies, Q, the maximax per signal, units."""
+    out = {"frequency_hz": spectrum.frequency.hz.tolist(), "q": spectrum.q}
+    for i, name in enumerate(spectrum.names):
+        out[name] = spectrum.maximax[:, i].tolist()
+    out["units"] = dict(zip(spectrum.names, spectrum.units))
+    if spectrum.requirement is not None:
+        out["requirement"] = spectrum.to_dict()["requirement"]
+    return out
+
+
+def _print_requirement(spectrum) -> None:
+    if spectrum.requirement is None:
+        return
+    check = spectrum.check(0)
+    say(f"{spectrum.names[0]} against the required SRS: "
+        f"{'PASS' if check.all_passed else 'FAIL'}, worst margin {check.worst_margin_db:.2f} dB "
+        f"at {check.worst_frequency_hz:.4g} Hz", style="green" if check.all_passed else "red")
+
+
+def _frequencies(octave: int, step: float, min_hz: float, max_hz: Optional[float]):
+    from ..environments import octave_frequencies
+    top = max_hz if max_hz is not None else min(10_000.0, 0.5 / step)
+    return octave_frequencies(min_hz, top, octave)
+
+
+def shock(model: Path = ModelArg,
+          pulse: Optional[str] = typer.Option(
+              None, "--pulse", help="half-sine, haversine, terminal-peak-sawtooth, "
+              "initial-peak-sawtooth, trapezoid or square."),
+          peak: Optional[float] = typer.Option(None, "--peak", help="Pulse peak, g."),
+          duration_ms: Optional[float] = typer.Option(None, "--duration-ms",
+                                                      help="Pulse duration, ms."),
+          history: Optional[Path] = typer.Option(
+              None, "--history", help="Measured record instead of --pulse: CSV with time_s "
+              "and one column per base DOF (base.y in g)."),
+          excite: list[str] = typer.Option([], "--excite", help="Base DOF of the pulse "
+                                           "(default base.y); with --history, the columns used."),
+          response: list[str] = typer.Option(..., "--response",
+                                             help="BODY[.POINT].DOF; repeatable."),
+          quantity: str = typer.Option("acceleration", "--quantity",
+                                       help="acceleration (absolute, g), velocity or "
+                                            "displacement."),
+          with_srs: bool = typer.Option(False, "--srs", help="Also the SRS of input and "
+                                        "responses."),
+          q: float = typer.Option(10.0, "--q", help="SRS quality factor."),
+          octave: int = typer.Option(12, "--octave", help="SRS frequencies per octave."),
+          dt: Optional[float] = typer.Option(None, "--dt", help="Output step, s (default: a "
+                                             "divisor of the pulse's times, >= 100 per pulse)."),
+          end: Optional[float] = typer.Option(None, "--end", help="End time, s (default: until "
+                                              "the response has decayed below the tolerance)."),
+          tolerance: float = typer.Option(1e-4, "--tolerance",
+                                          help="Relative accuracy of the peaks (1e-4 to 1e-7)."),
+          compensation: Optional[float] = typer.Option(
+              None, "--compensation", help="Pre- and post-pulses (MIL-STD-810H 516) of this "
+              "fraction of the peak, so that the base ends at rest."),
+          required_srs: Optional[Path] = typer.Option(
+              None, "--required-srs", help="Required SRS (CSV frequency_hz,g or TOML) the "
+              "input is checked against."),
+          csv: Optional[Path] = CsvOpt, plot: Optional[Path] = PlotOpt,
+          srs_csv: Optional[Path] = typer.Option(None, "--srs-csv", help="Write the SRS as CSV."),
+          srs_plot: Optional[Path] = typer.Option(None, "--srs-plot",
+                                                  help="Write the SRS figure (log-log)."),
+          as_json: bool = JsonOpt) -> None:
+    """Response histories to a classical shock pulse or a measured record, with mount travel."""
+    from ..api import load
+    from ..environments import pulse_from_name, read_record
+    with user_errors():
+        check_outputs(csv=csv, plot=plot, srs_csv=srs_csv, srs_plot=srs_plot)
+        if (srs_csv or srs_plot or required_srs) and not with_srs:
+            raise SelectionError("--srs-csv, --srs-plot and --required-srs need --srs")
+        if (pulse is None) == (history is None):
+            raise SelectionError("give exactly one of --pulse NAME (with --peak and "
+                                 "--duration-ms) or --history FILE.csv")
+        if pulse is not None:
+            if peak is None or duration_ms is None:
+                raise SelectionError("--pulse needs --peak (g) and --duration-ms")
+            options = {} if compensation is None else {"compensation": compensation}
+            try:
+                source = pulse_from_name(pulse, peak, duration_ms * 1e-3, **options)
+            except InputError as exc:
+                flag = {"peak": "--peak", "duration": "--duration-ms"}.get(exc.path,
+                                                                           f"--{exc.path}")
+                raise InputError(exc.message, flag) from None
+            axis = one_excitation(excite, "shock --pulse")
+            step = pulse_step(source, dt)
+            time = Time(step, int(round(source.end / step)) + 1)
+            inputs = {axis: source}
+        else:
+            if any(v is not None for v in (peak, duration_ms, compensation)):
+                raise SelectionError("--peak, --duration-ms and --compensation go with "
+                                     "--pulse, not --history")
+            record = read_record(history)
+            if record.note:
+                say(f"note: {record.note}", style="yellow")
+            if dt is not None:
+                raise SelectionError("--dt goes with --pulse; a record is computed on its own "
+                                     "time step")
+            inputs = {e: record[e] for e in (excite or record.excites)}
+            time = record.time
+        requirement = _requirement(required_srs) if with_srs else None
+        m = load(model)
+        result = m.transient(time, inputs, response, quantity, tolerance, end_s=end)
+        spectrum = None
+        if with_srs:
+            spectrum = result.srs(_frequencies(octave, result.time.step, 10.0, None), q=q,
+                                  requirement=requirement)
+        if csv:
+            result.to_csv(csv)
+        if plot:
+            from ..plots.shock import plot_shock_history
+            save_figure(plot_shock_history(result), plot)
+        if srs_csv:
+            spectrum.to_csv(srs_csv)
+        if srs_plot:
+            save_figure(spectrum.plot(), srs_plot)
+    if as_json:
+        out = result.to_dict()
+        if spectrum is not None:
+            out["srs"] = _srs_json(spectrum)
+        emit_json(out)
+        return
+    say(f"{result.method} solution to {result.time.duration:.6g} s, finest step "
+        f"{result.step_s:.3g} s, output step {result.time.step:.3g} s")
+    for i, (name, unit) in enumerate(zip(result.responses, result.units)):
+        say(f"{name}: peak {quantity} {result.peak[i]:.6g} {unit} at "
+            f"{result.peak_time_s[i]:.6g} s (error estimate {result.error_estimate[i]:.2g} "
+            f"{unit})")
+    _print_mounts(result.mounts)
+    if spectrum is not None:
+        for i, name in enumerate(spectrum.names):
+            k = int(np.argmax(spectrum.maximax[:, i]))
+            say(f"SRS {name} (Q = {q:g}): largest {spectrum.maximax[k, i]:.4g} "
+                f"{spectrum.units[i]} at {spectrum.frequency.hz[k]:.4g} Hz")
+        _print_requirement(spectrum)
+    wrote([csv, plot, srs_csv, srs_plot])
+
+
+def srs(record_file: Path = typer.Argument(..., help="Record CSV: time_s and base.DOF "
+                                           "columns (translations in g).", show_default=False),
+        q: float = typer.Option(10.0, "--q", help="Quality factor Q = 1/(2 zeta)."),
+        octave: int = typer.Option(12, "--octave", help="Natural frequencies per octave."),
+        min_hz: float = typer.Option(10.0, "--min-hz", help="Lowest natural frequency, Hz."),
+        max_hz: Optional[float] = typer.Option(
+            None, "--max-hz", help="Highest natural frequency, Hz (default: the record's "
+            "Nyquist frequency, at most 10 kHz)."),
+        required_srs: Optional[Path] = typer.Option(
+            None, "--required-srs", help="Required SRS checked against the first column."),
+        csv: Optional[Path] = CsvOpt, plot: Optional[Path] = PlotOpt,
+        as_json: bool = JsonOpt) -> None:
+    """Shock response spectrum (maximax absolute acceleration) of a measured record."""
+    from ..environments import read_record
+    from ..results import ShockSpectrum
+    with user_errors():
+        check_outputs(csv=csv, plot=plot)
+        record = read_record(record_file)
+        requirement = _requirement(required_srs)
+        frequency = _frequencies(octave, record.time.step, min_hz, max_hz)
+        spectrum = ShockSpectrum.from_record(record, frequency, q=q, requirement=requirement)
+        if csv:
+            spectrum.to_csv(csv)
+        if plot:
+            save_figure(spectrum.plot(), plot)
+    if as_json:
+        out = spectrum.to_dict()
+        out["note"] = record.note
+        emit_json(out)
+        return
+    if record.note:
+        say(f"note: {record.note}", style="yellow")
+    for i, name in enumerate(spectrum.names):
+        k = int(np.argmax(spectrum.maximax[:, i]))
+        say(f"{name}: largest maximax SRS {spectrum.maximax[k, i]:.4g} {spectrum.units[i]} at "
+            f"{spectrum.frequency.hz[k]:.4g} Hz (Q = {q:g}, {len(spectrum.frequency.hz)} "
+            f"frequencies {spectrum.frequency.hz[0]:.4g}-{spectrum.frequency.hz[-1]:.4g} Hz)")
+    _print_requirement(spectrum)
+    wrote([csv, plot])
+
+
+def overload(model: Path = ModelArg,
+             accel: float = typer.Option(..., "--accel", help="Sustained base acceleration, g "
+                                         "(rad/s^2 for a rotation axis)."),
+             axis: str = typer.Option("y", "--axis", help="Base axis: x, y, z (or rx, ry, rz)."),
+             plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
+    """Static displacement of every body and every mount's sag under sustained acceleration."""
+    from ..api import load
+    with user_errors():
+        check_outputs(plot=plot)
+        if not np.isfinite(accel) or accel == 0:
+            raise InputError(f"must be a finite non-zero number of g, got {accel!r}", "--accel")
+        m = load(model)
+        result = m.overload(accel, axis)
+        if plot:
+            from ..plots.mounts import plot_mount_deflections
+            save_figure(plot_mount_deflections(result.mounts,
+                                               title=f"{accel:g} {'rad/s^2' if result.axis.startswith('r') else 'g'} along +{result.axis}"), plot)
+    if as_json:
+        emit_json(result.to_dict())
+        return
+    say(f"base accelerating at {accel:g} {'rad/s^2' if result.axis.startswith('r') else 'g'} "
+        f"along +{result.axis}: displacement relative to the base (mm, mrad)")
+    for i, name in enumerate(result.bodies):
+        say(f"{name}: {np.array2string(result.displacement[i] * 1e3, precision=4)}")
+    _print_mounts(result.mounts)
+    wrote([plot])

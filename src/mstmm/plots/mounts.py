@@ -1,0 +1,48 @@
+"""Peak mount deflections against their travel (sway space)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["plot_mount_deflections"]
+
+
+def plot_mount_deflections(table, ax=None, title: str = ""):
+    """Grouped bars of each mount's peak |deflection| along x, y, z (mm), travel as ticks.
+
+    Parameters
+    ----------
+    table : MountTable
+    ax : matplotlib Axes, optional
+    title : str
+        Prefix of the title (the load case); the first mount to bottom out follows.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from . import new_figure
+    if ax is None:
+        _, ax = new_figure(figsize=(8, 4))
+    n = len(table.names)
+    x = np.arange(n)
+    width = 0.27
+    for axis in range(3):
+        ax.bar(x + (axis - 1) * width, table.peak_deflection[:, axis] * 1e3, width,
+               color=f"C{axis}", label=f"peak |deflection| {'xyz'[axis]}")
+        travel = [np.nan if t is None else t[axis] * 1e3 for t in table.travel]
+        ax.plot(x + (axis - 1) * width, travel, "_", color="k", ms=14, mew=2,
+                label="travel" if axis == 0 else None)
+    ax.set_xticks(x, [name.replace("joints.", "") for name in table.names], rotation=30,
+                  ha="right", fontsize="small")
+    ax.set_ylabel("deflection [mm]")
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.legend(fontsize="small")
+    first = table.first_to_bottom_out
+    verdicts = [table.passed(k) for k in range(n) if table.passed(k) is not None]
+    status = ""
+    if first is not None:
+        status = (f"{'all within travel' if all(verdicts) else 'BOTTOMS OUT'}; smallest "
+                  f"margin: {first.replace('joints.', '')}")
+    ax.set_title("; ".join(p for p in (title, status) if p), fontsize="small")
+    return ax.figure
