@@ -38,6 +38,10 @@ def plot_shock_history(result, ax=None):
     fig = plot_transient_response(result, ax=ax)
     end = active_window(result)
     ax.set_xlim(result.time.start, end)
+    for axes in [a for a in fig.axes if a.bbox.bounds == ax.bbox.bounds]:
+        low, high = axes.get_ylim()          # symmetric limits: the two zeros line up
+        size = max(abs(low), abs(high))
+        axes.set_ylim(-size, size)
     if end < result.time.seconds[-1]:
         ax.set_xlabel(f"time [s] (shown to {end:.3g} s of {result.time.seconds[-1]:.3g} s)")
     return fig

@@ -29,6 +29,7 @@ from ..studies import Parameter, evaluate_points
 from ..studies.metrics import AttitudeRandom
 from ..topology import build_forest
 from ..units import DEG_PER_H
+from .shock import shock_sections
 
 __all__ = ["ReportData", "ReportSettings", "Section", "compute_report",
            "default_isolator_joint"]
@@ -210,6 +211,8 @@ def compute_report(model: Model, spectrum: RandomSpectrum, settings: ReportSetti
         ["damping_scale", "largest_mount_damping_n_s_per_m", "mean_error_rate_deg_per_h"],
         [scales, damping, np.asarray(means)],
         f"All mounts of {html.escape(joint)} scaled together; random input of Fig. 3."))
+    progress("Shock and overload: 30 g half-sine, SRS, mount travel, 15 g")
+    sections += shock_sections(model, settings.excite, response, len(sections) + 1)
     return ReportData(model, settings, response, joint, table,
                       ["mode", "frequency_hz", "newton_euler_hz"],
                       [np.arange(1, n + 1), ours, theirs], str(verdict), sections)

@@ -1,0 +1,134 @@
+"""The report's "Shock and overload" part: a classical shock and a sustained acceleration.
+
+The isolated IMU under a 30 g, 11 ms half-sine along the report's excitation
+axis (history of the judged response with the pulse, SRS of the input and of
+the response, every mount's peak deflection against its travel), then the
+static deflections under 15 g along the same axis.  Numbers come from
+:meth:`Model.transient` and :meth:`Model.overload`; this module only builds
+`Section` objects.
+"""
+
+from __future__ import annotations
+
+import html
+
+import numpy as np
+
+from ..analyses.selection import names_rotation
+from ..api import Model
+from ..environments import HalfSine, octave_frequencies
+from ..plots.mounts import plot_mount_deflections
+from ..plots.shock import plot_shock_history
+from ..time_axis import Time
+from ..units import STANDARD_GRAVITY
+
+__all__ = ["OVERLOAD_G", "SHOCK_DURATION_S", "SHOCK_PEAK_G", "shock_sections"]
+
+#: The classical shock of the report (MIL-STD-810H Method 516 functional shock).
+SHOCK_PEAK_G = 30.0
+SHOCK_DURATION_S = 0.011
+#: The sustained acceleration of the report (Method 513).
+OVERLOAD_G = 15.0
+#: Output steps per pulse duration.
+STEPS_PER_PULSE = 100
+
+
+def _mount_columns(table) -> tuple[list[str], list[np.ndarray]]:
+    travel = np.array([np.full(3, np.nan) if t is None else t for t in table.travel])
+    travel = travel.reshape(len(table.names), 3)
+    header = (["mount"] + [f"peak_deflection_{a}_mm" for a in "xyz"]
+              + [f"travel_{a}_mm" for a in "xyz"] + [f"margin_{a}_mm" for a in "xyz"])
+    return header, [np.arange(1, len(table.names) + 1), table.peak_deflection * 1e3,
+                    travel * 1e3, (travel - table.peak_deflection) * 1e3]
+
+
+def _mount_caption(table) -> str:
+    names = ", ".join(f"{k + 1}: {html.escape(n)}" for k, n in enumerate(table.names))
+    first = table.first_to_bottom_out
+    if first is None:
+        return f"Mounts ({names}). No mount declares a travel, so none is judged."
+    verdicts = [table.passed(k) for k in range(len(table.names))]
+    judged = [v for v in verdicts if v is not None]
+    worst = table.names.index(first)
+    margin = table.margin(worst)
+    return (f"Mounts ({names}). Travel as declared in the model file. "
+            f"<b>{'PASS' if all(judged) else 'FAIL'}</b>: {sum(judged)} of {len(judged)} mounts "
+            f"within travel; smallest margin {np.min(margin) * 1e3:.3g} mm at "
+            f"<b>{html.escape(first)}</b> (the first to bottom out).")
+
+
+def shock_sections(model: Model, excite: str, response: str, first_number: int = 1) -> list:
+    """The "Shock and overload" sections of the report.
+
+    Parameters
+    ----------
+    model : Model
+    excite : str
+        Base DOF of the shock and of the overload; a rotation is replaced by ``base.y``
+        (the pulses are translational).
+    response : str
+        The judged response (its absolute acceleration is drawn).
+    first_number : int
+        Number of the first figure (the report numbers its figures in order).
+
+    Returns
+    -------
+    list of Section
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> sections = shock_sections(mstmm.load(mstmm.example_path()), "base.y", "platform.y")
+    >>> [s.csv_name for s in sections]   # doctest: +NORMALIZE_WHITESPACE
+    ['shock-history', 'shock-srs', 'shock-mounts', 'overload-mounts']
+    """
+    from .compute import Section
+    if names_rotation(excite):
+        excite = "base.y"
+    axis = excite.split(".")[-1]
+    pulse = HalfSine.from_g(SHOCK_PEAK_G, SHOCK_DURATION_S)
+    step = SHOCK_DURATION_S / STEPS_PER_PULSE
+    time = Time(step, STEPS_PER_PULSE + 1)
+    shock = model.transient(time, {excite: pulse}, [response], "acceleration")
+    name = html.escape(response)
+    load = f"a {SHOCK_PEAK_G:g} g, {SHOCK_DURATION_S * 1e3:g} ms half-sine along {excite}"
+    sections = []
+    unit = shock.units[0]
+    fig = plot_shock_history(shock)
+    sections.append(Section(
+        f"Fig. {first_number}: absolute acceleration of {response} under {load}", fig,
+        "shock-history", ["time_s", "input_g", f"{response}_acceleration_{unit}"],
+        [shock.time.seconds, np.asarray(shock.input_history)[:, 0] / STANDARD_GRAVITY,
+         shock.history[:, 0]],
+        f"Peak <b>{shock.peak[0]:.4g} {unit}</b> at {shock.peak_time_s[0] * 1e3:.4g} ms "
+        f"(estimated error {shock.error_estimate[0]:.2g} {unit}; Newmark on the tree, "
+        f"Richardson-extrapolated, finest step {shock.step_s:.2g} s). Dashed: the pulse."))
+    spectrum = shock.srs(octave_frequencies(10.0, min(10_000.0, 0.5 / step), 12))
+    fig = spectrum.plot()
+    k = int(np.argmax(spectrum.maximax[:, 1]))
+    sections.append(Section(
+        f"Fig. {first_number + 1}: shock response spectrum (maximax, Q = 10) of the input and "
+        f"of {response}", fig, "shock-srs",
+        ["frequency_hz", "input_maximax_g", f"{response}_maximax_{unit}"],
+        [spectrum.frequency.hz, spectrum.maximax[:, 0], spectrum.maximax[:, 1]],
+        f"1/12 octave. The response's SRS peaks at {spectrum.maximax[k, 1]:.4g} {unit} at "
+        f"{spectrum.frequency.hz[k]:.4g} Hz; {name} sees the isolators' amplification "
+        "at their modes and their attenuation above."))
+    header, columns = _mount_columns(shock.mounts)
+    sections.append(Section(
+        f"Fig. {first_number + 2}: peak mount deflections under {load}, against travel",
+        plot_mount_deflections(shock.mounts, title=load), "shock-mounts", header, columns,
+        _mount_caption(shock.mounts)))
+    static = model.overload(OVERLOAD_G, axis)
+    header, columns = _mount_columns(static.mounts)
+    moved = np.linalg.norm(static.displacement[:, :3], axis=1)
+    worst = int(np.argmax(moved))
+    sections.append(Section(
+        f"Fig. {first_number + 3}: static mount deflections under a sustained {OVERLOAD_G:g} g "
+        f"along +{axis}", plot_mount_deflections(static.mounts,
+                                                 title=f"{OVERLOAD_G:g} g along +{axis}"),
+        "overload-mounts", header, columns,
+        f"The bodies lag behind the base (displacement along −{axis}); the largest is "
+        f"{html.escape(static.bodies[worst])}, {moved[worst] * 1e3:.3g} mm. "
+        + _mount_caption(static.mounts)))
+    return sections
