@@ -270,7 +270,8 @@ class Model:
         (('g',), True)
         """
         from .analyses.transient import transient_response
-        si = {name: _acceleration_si(name, value) for name, value in base_acceleration.items()}
+        si = {name: _acceleration_si(name, value, time_s)
+              for name, value in base_acceleration.items()}
         names = [responses] if isinstance(responses, str) else list(responses)
         return transient_response(self.spec, time_s, si, names, quantity, tolerance, **options)
 
@@ -351,11 +352,18 @@ class _AllBodies:
         return motion[:, rows][..., list(columns)]
 
 
-def _acceleration_si(name: str, value: Any):
-    """A base acceleration given in g (translations) as SI; mstmm's input objects as they are."""
+def _acceleration_si(name: str, value: Any, time_s: Any):
+    """A base acceleration given in g (translations) as SI; mstmm's input objects as they are.
+
+    A record channel on the output axis itself becomes its samples (linear between
+    them): as a callable, its every sample would be a breakpoint one step apart.
+    """
     from .analyses.selection import names_rotation, parse_excitation
     from .environments import Pulse, RecordChannel, SustainedAcceleration
+    from .time_axis import Time
     parse_excitation(name)                        # a clear error for a bad DOF name
+    if isinstance(value, RecordChannel) and isinstance(time_s, Time) and value.time == time_s:
+        return np.asarray(value.values, dtype=float)
     if isinstance(value, (Pulse, RecordChannel, SustainedAcceleration)):
         return value
     scale = 1.0 if names_rotation(name) else STANDARD_GRAVITY
