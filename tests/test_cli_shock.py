@@ -1,0 +1,214 @@
+"""``mstmm shock``, ``srs``, ``overload`` and ``attitude --time-domain`` from the user's side."""
+
+import json
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from typer.testing import CliRunner
+
+import mstmm
+from mstmm.cli import app
+from mstmm.environments import HalfSine, read_record
+from mstmm.results import ShockSpectrum
+import reference_sdof
+
+G = 9.80665
+MASS, K, C = 2.0, 2e5, 40.0
+runner = CliRunner()
+
+MODEL = """
+title = "one box on one mount"
+[bodies.box]
+mass = "2 kg"
+centroid = [0, 0, 0]
+inertia = [0.01, 0.01, 0.01]
+[joints.mount]
+connects = ["base", "box"]
+mounts = [{ at = [0, 0, 0], stiffness = [2e5, 2e5, 2e5, 100, 100, 100], damping = [40, 40, 40, 0.5, 0.5, 0.5], travel = "3 mm" }]
+"""
+
+
+@pytest.fixture
+def model(tmp_path):
+    path = tmp_path / "box.toml"
+    path.write_text(MODEL)
+    return str(path)
+
+
+def run(args, code=0):
+    result = runner.invoke(app, args, catch_exceptions=False)
+    assert result.exit_code == code, result.output
+    return result
+
+
+def run_json(args):
+    return json.loads(run([*args, "--json"]).stdout)
+
+
+def exact(frequency_hz, q, t, pieces):
+    return reference_sdof.sdof_response(pieces, frequency_hz, q, t)
+
+
+FN, Q = np.sqrt(K / MASS) / (2 * np.pi), np.sqrt(K * MASS) / C
+SHOCK = ["--pulse", "half-sine", "--peak", "30", "--duration-ms", "11"]
+
+
+def test_shock_json_contract_and_numbers(model, tmp_path):
+    out = run_json(["shock", model, *SHOCK, "--response", "box.y", "--end", "0.3", "--srs",
+                    "--q", "10"])
+    assert {"time_s", "responses", "mounts", "srs"} <= set(out)
+    entry = out["responses"]["box.y"]
+    assert {"units", "peak", "peak_time_s", "history"} <= set(entry) and entry["units"] == "g"
+    t = np.array(out["time_s"])
+    assert_allclose(np.diff(t), 0.011 / 100, rtol=1e-9)
+    pieces = reference_sdof.half_sine(30 * G, 0.011)
+    dense = np.linspace(0, 0.3, 600_001)
+    accel = exact(FN, Q, dense, pieces)[2]
+    k = int(np.argmax(np.abs(accel)))
+    assert_allclose(entry["peak"] * G, accel[k], rtol=2e-4)          # default tolerance 1e-4
+    assert_allclose(entry["history"], exact(FN, Q, t, pieces)[2] / G, rtol=0,
+                    atol=2e-4 * abs(accel[k]) / G)
+    mount = out["mounts"]["joints.mount.mounts[0]"]
+    assert {"peak_deflection_m", "travel_m", "margin", "passed"} <= set(mount)
+    z = np.abs(exact(FN, Q, dense, pieces)[0]).max()
+    assert_allclose(mount["peak_deflection_m"][1], z, rtol=2e-4)
+    assert_allclose(mount["travel_m"], [3e-3] * 3)
+    assert_allclose(mount["margin"][1], 3e-3 - mount["peak_deflection_m"][1], rtol=1e-12)
+    assert mount["passed"] is False                                   # 4.6 mm > 3 mm
+    srs = out["srs"]
+    assert {"frequency_hz", "q", "input", "box.y"} <= set(srs) and srs["q"] == 10.0
+    assert len(srs["input"]) == len(srs["frequency_hz"]) == len(srs["box.y"])
+    # The same numbers as the API.
+    api = mstmm.load(model).transient(mstmm.time_axis.Time(0.011 / 100, 101),
+                                      {"base.y": HalfSine.from_g(30, 0.011)}, ["box.y"],
+                                      end_s=0.3)
+    assert_allclose(entry["peak"], api.peak[0], rtol=1e-12)
+    assert_allclose(srs["box.y"], api.srs(srs["frequency_hz"]).maximax[:, 1], rtol=1e-12)
+
+
+def test_shock_text_and_files(model, tmp_path):
+    files = {name: tmp_path / name for name in ("h.csv", "h.png", "s.csv", "s.png")}
+    result = run(["shock", model, *SHOCK, "--response", "box.y", "--end", "0.2", "--srs",
+                  "--csv", str(files["h.csv"]), "--plot", str(files["h.png"]),
+                  "--srs-csv", str(files["s.csv"]), "--srs-plot", str(files["s.png"])])
+    text = result.stdout
+    assert "box.y: peak acceleration" in text and " g at " in text and "error estimate" in text
+    assert "margin" in text and "FAIL" in text and "first to bottom out: joints.mount" in text
+    for name in ("h.png", "s.png"):
+        assert files[name].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert files["h.csv"].read_text().splitlines()[0] == "time_s,box.y_acceleration_g"
+    assert files["s.csv"].read_text().startswith("frequency_hz,input.positive_g")
+
+
+def test_shock_of_a_record_and_a_required_srs(model, tmp_path):
+    step = 1e-4
+    t = np.arange(0, 0.0201, step)
+    g = np.where(t <= 0.01, 20 * np.sin(np.pi * t / 0.01), 0.0)
+    record = tmp_path / "rec.csv"
+    record.write_text("time_s,base.y\n" + "".join(f"{float(a)!r},{float(b)!r}\n" for a, b in zip(t, g)))
+    required = tmp_path / "req.csv"
+    required.write_text("frequency_hz,g\n10,5\n1000,30\n")
+    out = run_json(["shock", model, "--history", str(record), "--response", "box.y",
+                    "--end", "0.2", "--srs", "--required-srs", str(required)])
+    rec = read_record(record)
+    api = mstmm.load(model).transient(rec.time, {"base.y": rec["base.y"]}, ["box.y"],
+                                      end_s=0.2)
+    assert_allclose(out["responses"]["box.y"]["peak"], api.peak[0], rtol=1e-12)
+    check = out["srs"]["requirement"]["check"]
+    assert set(check) >= {"passed", "worst_margin_db"}
+
+
+def test_srs_command_against_exact_oscillators(tmp_path):
+    step = 0.011 / 2000
+    t = np.arange(2001) * step
+    g = 30 * np.sin(np.pi * t / 0.011)
+    g[-1] = 0.0
+    record = tmp_path / "pulse.csv"
+    record.write_text("time_s,base.y\n" + "".join(f"{float(a)!r},{float(b)!r}\n" for a, b in zip(t, g)))
+    png = tmp_path / "srs.png"
+    out = run_json(["srs", str(record), "--q", "10", "--octave", "3", "--max-hz", "1000",
+                    "--plot", str(png)])
+    f = np.array(out["frequency_hz"])
+    assert_allclose(f, 10 * 2.0 ** (np.arange(len(f)) / 3))
+    # Exact: oscillators driven by the continuous half-sine; the record is it sampled at
+    # T/2000, linear between samples (relative error ~ (π/2000)²/12 ~ 2e-7), hence 1e-5.
+    for i in (0, 5, len(f) - 1):
+        accel = exact(f[i], 10.0, np.linspace(0, 0.011 + 3 / f[i], 400_001),
+                      reference_sdof.half_sine(30 * G, 0.011))[2]
+        assert_allclose(out["base.y"]["maximax"][i], np.abs(accel).max() / G, rtol=1e-5)
+    same = ShockSpectrum.from_record(read_record(record), f, q=10)
+    assert_allclose(out["base.y"]["maximax"], same.maximax[:, 0], rtol=1e-12)
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    assert "largest maximax SRS" in run(["srs", str(record)]).stdout
+
+
+def test_overload_json_is_m_a_over_k(model):
+    out = run_json(["overload", model, "--accel", "15", "--axis", "y"])
+    sag = MASS * 15 * G / K
+    assert_allclose(out["bodies"]["box"]["displacement"], [0, -sag, 0, 0, 0, 0], rtol=1e-12,
+                    atol=1e-15)
+    mount = out["mounts"]["joints.mount.mounts[0]"]
+    assert_allclose(mount["peak_deflection_m"], [0, sag, 0], rtol=1e-12, atol=1e-15)
+    assert mount["passed"] is True
+    text = run(["overload", model, "--accel", "15", "--axis", "y"]).stdout
+    assert "PASS" in text and "box:" in text
+
+
+def test_attitude_time_domain_sine_matches_the_formula():
+    out = run_json(["attitude", str(mstmm.example_path()), "--sine", "30:90:2",
+                    "--amplitude", "1 g", "--time-domain"])
+    points = out["time_domain"]["points"]
+    assert [p["grid_frequency_hz"] for p in points] == [30.0, 90.0]
+    for p in points:
+        assert p["relative_difference"] < 1e-5
+    # The formula at the grid point (f h = 0.6, 1.8: already whole) is the frequency result.
+    assert_allclose(points[0]["formula_error_rate_deg_per_h"], out["error_rate_deg_per_h"][0],
+                    rtol=1e-9)
+
+
+def test_attitude_time_domain_random_reports_standard_errors():
+    out = run_json(["attitude", str(mstmm.example_path()), "--psd", "navmat-p9492",
+                    "--time-domain", "--realisations", "3", "--duration", "0.2"])
+    sim = out["time_domain"]
+    assert sim["realisations"] == 3 and sim["duration_s"] == pytest.approx(0.2)
+    assert_allclose(sim["formula_mean_error_rate_deg_per_h"], out["mean_error_rate_deg_per_h"],
+                    rtol=1e-9)
+    assert np.all(np.array(sim["standard_error_deg_per_h"]) > 0)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--pulse", "half-sine", "--peak", "30", "--duration-ms", "0"], "--duration-ms"),
+    (["--pulse", "half-sine", "--peak", "30", "--duration-ms", "-2"], "--duration-ms"),
+    (["--pulse", "half-sine", "--peak", "nan", "--duration-ms", "11"], "--peak"),
+    (["--pulse", "half-sine", "--peak", "0", "--duration-ms", "11"], "--peak"),
+    (["--pulse", "sine", "--peak", "30", "--duration-ms", "11"], "half-sine, haversine"),
+    (["--pulse", "half-sine", "--peak", "30", "--duration-ms", "11", "--dt", "0.011"],
+     "too coarse"),
+    (["--pulse", "half-sine", "--peak", "30", "--duration-ms", "11", "--dt", "0.004"],
+     "not on the time axis"),
+    (["--pulse", "half-sine", "--peak", "30", "--duration-ms", "11", "--end", "1e5"], "MiB"),
+    (["--pulse", "half-sine", "--peak", "30"], "--duration-ms"),
+    (["--peak", "30"], "exactly one of --pulse"),
+])
+def test_shock_bad_input_is_one_line_and_writes_nothing(model, tmp_path, args, message):
+    target = tmp_path / "out.csv"
+    result = run(["shock", model, *args, "--response", "box.y", "--csv", str(target)], code=1)
+    assert message in result.stderr and result.stderr.count("\n") == 1
+    assert "Traceback" not in result.output and not target.exists()
+
+
+def test_bad_records_and_a_mechanism(model, tmp_path):
+    bad = tmp_path / "nan.csv"
+    bad.write_text("time_s,base.y\n0,0\n0.001,nan\n0.002,0\n")
+    result = run(["shock", model, "--history", str(bad), "--response", "box.y"], code=1)
+    assert "not finite" in result.stderr
+    assert "not finite" in run(["srs", str(bad)], code=1).stderr
+    uneven = tmp_path / "uneven.csv"
+    uneven.write_text("time_s,base.y\n0,0\n0.001,1\n0.003,0\n0.004,0\n")
+    assert "resampled" in run(["srs", str(uneven)]).stdout        # said, not silent
+    loose = tmp_path / "loose.toml"
+    loose.write_text(MODEL.replace("100, 100, 100]", "0, 0, 0]"))
+    result = run(["overload", str(loose), "--accel", "15"], code=1)
+    assert result.stderr.startswith("error:") and result.stderr.count("\n") == 1
+    assert "--accel" in run(["overload", model, "--accel", "0"], code=1).stderr
