@@ -14,6 +14,19 @@ def active_window(result, fraction: float = 0.01) -> float:
     The automatic end time runs until the slowest mode has decayed below the
     tolerance, which can be hundreds of pulse durations; drawn in full, the pulse
     is a line at t = 0.
+
+    Examples
+    --------
+    >>> import numpy as np, mstmm
+    >>> from mstmm.environments import HalfSine
+    >>> model = mstmm.Model.from_dict({
+    ...     "bodies": {"m": {"mass": 1.0, "centroid": [0, 0, 0], "inertia": [1, 1, 1]}},
+    ...     "joints": {"k": {"connects": ["base", "m"], "at": [0, 0, 0],
+    ...                      "stiffness": [4e4] * 6, "damping": [20] * 6}}})
+    >>> result = model.transient(np.arange(0, 0.011, 1e-4), {"base.y": HalfSine.from_g(30, 0.01)},
+    ...                          ["m.y"], end_s=2.0)
+    >>> bool(0.02 <= active_window(result) < 1.0)      # decays at 10 /s: 1 % after ~0.46 s
+    True
     """
     t = result.time.seconds
     size = np.abs(result.history)
@@ -25,12 +38,8 @@ def active_window(result, fraction: float = 0.01) -> float:
 
 
 def plot_shock_history(result, ax=None):
-    """:func:`~mstmm.plots.transient.plot_transient_response` on the active window.
-
-    Examples
-    --------
-    >>> # see Model.transient for a result; plot_shock_history(result) returns the figure
-    """
+    """:func:`~mstmm.plots.transient.plot_transient_response` on the :func:`active_window`,
+    with the response and input axes sharing their zero; returns the figure."""
     from . import new_figure
     from .transient import plot_transient_response
     if ax is None:

@@ -96,7 +96,8 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
     unit = shock.units[0]
     fig = plot_shock_history(shock)
     sections.append(Section(
-        f"Fig. {first_number}: absolute acceleration of {response} under {load}", fig,
+        f"Fig. {first_number}: shock and overload: absolute acceleration of {response} under "
+        f"{load}", fig,
         "shock-history", ["time_s", "input_g", f"{response}_acceleration_{unit}"],
         [shock.time.seconds, np.asarray(shock.input_history)[:, 0] / STANDARD_GRAVITY,
          shock.history[:, 0]],

@@ -1,0 +1,33 @@
+"""The report's Shock and overload sections hold the API's numbers."""
+
+import numpy as np
+from numpy.testing import assert_allclose
+
+import mstmm
+from mstmm.environments import HalfSine
+from mstmm.report.shock import shock_sections
+from mstmm.time_axis import Time
+
+
+def test_sections_carry_the_api_results():
+    model = mstmm.load(mstmm.example_path())
+    sections = shock_sections(model, "base.y", "platform.y", first_number=6)
+    assert [s.csv_name for s in sections] == ["shock-history", "shock-srs", "shock-mounts",
+                                              "overload-mounts"]
+    assert sections[0].title.startswith("Fig. 6: shock and overload")
+    for section in sections:          # every CSV is rectangular with its header
+        rows = np.column_stack(section.columns)
+        assert rows.shape[1] == len(section.header)
+    shock = model.transient(Time(0.011 / 100, 101), {"base.y": HalfSine.from_g(30, 0.011)},
+                            ["platform.y"])
+    history = sections[0].columns[2]
+    assert_allclose(history, shock.history[:, 0], rtol=1e-12)
+    assert f"{shock.peak[0]:.4g} g" in sections[0].caption
+    static = model.overload(15, "y")
+    assert_allclose(sections[3].columns[1], static.mounts.peak_deflection * 1e3, rtol=1e-12)
+    # The example declares 4 mm of travel on its isolators; the hinges declare none.
+    travel = sections[3].columns[2]
+    assert np.all(np.isnan(travel[:3])) and np.allclose(travel[3:], 4.0)
+    expected = "PASS" if all(static.mounts.passed(k) is not False
+                             for k in range(len(static.mounts.names))) else "FAIL"
+    assert f"<b>{expected}</b>" in sections[3].caption
