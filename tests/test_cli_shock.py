@@ -212,3 +212,31 @@ def test_bad_records_and_a_mechanism(model, tmp_path):
     result = run(["overload", str(loose), "--accel", "15"], code=1)
     assert result.stderr.startswith("error:") and result.stderr.count("\n") == 1
     assert "--accel" in run(["overload", model, "--accel", "0"], code=1).stderr
+
+
+def test_a_compensated_sawtooth_is_sampled_and_says_so(model):
+    """Its pre-pulse lasts an irrational multiple of T: no step fits, so the CLI samples it at
+    T/2000.  Against the exact response the linear interpolation across the jump costs about
+    1.5e-4 of the peak (hence rtol 5e-4, looser than the solver's own estimate)."""
+    from mstmm.environments import pulse_from_name
+    args = ["shock", model, "--pulse", "terminal-peak-sawtooth", "--peak", "20",
+            "--duration-ms", "6", "--compensation", "0.3", "--response", "box.y",
+            "--end", "0.06"]
+    assert "note: no output step fits" in run(args).stdout
+    out = run_json(args)
+    assert out["note"].startswith("no output step fits")
+    pulse = pulse_from_name("terminal-peak-sawtooth", 20, 0.006, compensation=0.3)
+    pieces = reference_sdof.terminal_peak_sawtooth(20 * G, 0.006)
+    t1 = pulse.main_start
+    t2 = pulse.end - t1 - 0.006                    # the half-sine pre/post-pulses, -0.3 A
+    pieces = ([(0.0, t1, 0.0, 0.0, -6 * G, np.pi / t1, 0.0)]
+              + [(a + t1, b + t1, *rest) for a, b, *rest in pieces]
+              + [(t1 + 0.006, pulse.end, 0.0, 0.0, -6 * G, np.pi / t2, 0.0)])
+    accel = exact(FN, Q, np.linspace(0, 0.06, 600_001), pieces)[2]
+    assert_allclose(out["responses"]["box.y"]["peak"] * G, accel[np.argmax(np.abs(accel))],
+                    rtol=5e-4)
+
+
+def test_a_pulse_on_a_rotation_is_refused(model):
+    result = run(["shock", model, *SHOCK, "--excite", "base.rx", "--response", "box.rx"], code=1)
+    assert "translational" in result.stderr

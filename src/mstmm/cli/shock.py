@@ -9,20 +9,26 @@ from typing import Optional
 import numpy as np
 import typer
 
+from ..analyses.selection import names_rotation
 from ..errors import InputError, SelectionError
 from ..time_axis import Time
 from ._options import CsvOpt, JsonOpt, ModelArg, PlotOpt, one_excitation
 from ._output import check_outputs, emit_json, save_figure, say, user_errors, wrote
 
-__all__ = ["overload", "pulse_step", "shock", "srs"]
+__all__ = ["overload", "pulse_input", "pulse_step", "shock", "srs"]
 
 #: Smallest and largest number of output steps per pulse duration tried for the default --dt.
 STEPS_PER_PULSE = (100, 4000)
 
 
-def pulse_step(pulse, dt: Optional[float]) -> float:
+#: Output steps per pulse duration when a pulse must be sampled (no step fits its times).
+SAMPLED_STEPS_PER_PULSE = 2000
+
+
+def pulse_step(pulse, dt: Optional[float]) -> Optional[float]:
     """The output step: ``dt`` as given, else the coarsest T/N (N ≥ 100) on which every
-    breakpoint of the pulse (compensation included) falls on a sample."""
+    breakpoint of the pulse (compensation included) falls on a sample; None if there is
+    none (a compensated sawtooth's pre-pulse lasts an irrational multiple of T)."""
     if dt is not None:
         if not (np.isfinite(dt) and dt > 0):
             raise InputError(f"must be a finite time step > 0 s, got {dt!r}", "--dt")
@@ -31,11 +37,22 @@ def pulse_step(pulse, dt: Optional[float]) -> float:
     steps = pulse.duration / n
     ratio = pulse.breakpoints[None, :] / steps[:, None]
     on_grid = np.all(np.abs(ratio - np.round(ratio)) < 1e-6, axis=1)
-    if not np.any(on_grid):
-        raise InputError(f"no step T/N (N < {STEPS_PER_PULSE[1]}) puts every breakpoint of "
-                         f"this pulse on a sample; give --dt dividing {pulse.breakpoints.round(9)}"
-                         " s", "--dt")
-    return float(steps[np.argmax(on_grid)])
+    return float(steps[np.argmax(on_grid)]) if np.any(on_grid) else None
+
+
+def pulse_input(pulse, dt: Optional[float]) -> tuple[Time, object, str]:
+    """Output axis, input and a note: the exact pulse on a step that fits its times, or,
+    when no step does, its samples at T/2000, linear between them (said in the note)."""
+    from ..environments import RecordChannel
+    step = pulse_step(pulse, dt)
+    if step is not None:
+        return Time(step, int(round(pulse.end / step)) + 1), pulse, ""
+    step = pulse.duration / SAMPLED_STEPS_PER_PULSE
+    time = Time(step, int(np.ceil(pulse.end / step)) + 2)
+    note = (f"no output step fits all of the pulse's times {pulse.breakpoints.round(9)} s, so "
+            f"it is sampled at T/{SAMPLED_STEPS_PER_PULSE} = {step:.3g} s and taken as linear "
+            "between samples (an error of about one step's share of the pulse at each jump)")
+    return time, RecordChannel(time, pulse(time.seconds)), note
 
 
 def _requirement(path: Optional[Path]):
@@ -153,16 +170,22 @@ def shock(model: Path = ModelArg,
                                                                            f"--{exc.path}")
                 raise InputError(exc.message, flag) from None
             axis = one_excitation(excite, "shock --pulse")
-            step = pulse_step(source, dt)
-            time = Time(step, int(round(source.end / step)) + 1)
+            if names_rotation(axis):
+                raise SelectionError(f"--excite {axis}: the pulses are translational, their "
+                                     "--peak is in g; give a rotation as a --history record "
+                                     "(rad/s^2)")
+            time, source, note = pulse_input(source, dt)
+            if note and not as_json:
+                say(f"note: {note}", style="yellow")
             inputs = {axis: source}
         else:
             if any(v is not None for v in (peak, duration_ms, compensation)):
                 raise SelectionError("--peak, --duration-ms and --compensation go with "
                                      "--pulse, not --history")
             record = read_record(history)
-            if record.note:
-                say(f"note: {record.note}", style="yellow")
+            note = record.note
+            if note and not as_json:
+                say(f"note: {note}", style="yellow")
             if dt is not None:
                 raise SelectionError("--dt goes with --pulse; a record is computed on its own "
                                      "time step")
@@ -186,6 +209,7 @@ def shock(model: Path = ModelArg,
             save_figure(spectrum.plot(), srs_plot)
     if as_json:
         out = result.to_dict()
+        out["note"] = note
         if spectrum is not None:
             out["srs"] = _srs_json(spectrum)
         emit_json(out)
