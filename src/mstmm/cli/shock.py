@@ -198,15 +198,15 @@ def shock(model: Path = ModelArg,
         if with_srs:
             spectrum = result.srs(_frequencies(octave, result.time.step, 10.0, None), q=q,
                                   requirement=requirement)
-        if csv:
+        from ..plots.shock import plot_shock_history
+        figures = {path: make() for path, make in ((plot, lambda: plot_shock_history(result)),
+                                                    (srs_plot, lambda: spectrum.plot())) if path}
+        if csv:                                 # every figure is drawn before any file is written
             result.to_csv(csv)
-        if plot:
-            from ..plots.shock import plot_shock_history
-            save_figure(plot_shock_history(result), plot)
         if srs_csv:
             spectrum.to_csv(srs_csv)
-        if srs_plot:
-            save_figure(spectrum.plot(), srs_plot)
+        for path, figure in figures.items():
+            save_figure(figure, path)
     if as_json:
         out = result.to_dict()
         out["note"] = note
