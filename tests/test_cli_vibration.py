@@ -93,12 +93,13 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
     result = runner.invoke(app, ["report", "-o", str(output)], catch_exceptions=False)
     assert result.exit_code == 0, result.output
     page = output.read_text()
-    assert page.count("data:image/png;base64,") == 5  # Figs 7-8, 9, 10, 11, 12
+    # Figs 7-8, 9, 10, 11, 12 of the paper, then shock (history, SRS, mounts) and overload.
+    assert page.count("data:image/png;base64,") == 9
     for figure in ("cf. the paper's Figs. 7–8", "cf. the paper's Fig. 9",
                    "cf. the paper's Fig. 10", "cf. the paper's Fig. 11",
                    "cf. the paper's Fig. 12", "Natural frequencies"):
         assert figure in page
-    for n in range(1, 6):  # numbered by the report itself
+    for n in range(1, 10):  # numbered by the report itself
         assert f"Fig. {n}:" in page
     assert "judged response</th><td>platform.y" in page
     assert "ILLUSTRATIVE" in page and "ASSUMED" in page
@@ -107,7 +108,9 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
     csvs = sorted(p.name for p in output.parent.glob("*.csv"))
     assert csvs == ["report-fig07-08-frf.csv", "report-fig09-attitude-sine.csv",
                     "report-fig10-input-psd.csv", "report-fig11-output-psd.csv",
-                    "report-fig12-error-vs-damping.csv", "report-modes.csv"]
+                    "report-fig12-error-vs-damping.csv", "report-modes.csv",
+                    "report-overload-mounts.csv", "report-shock-history.csv",
+                    "report-shock-mounts.csv", "report-shock-srs.csv"]
     difference = float(re.search(r"Newton–Euler: <b>([0-9.e+-]+)</b>", page).group(1))
     assert difference < 1e-9
 

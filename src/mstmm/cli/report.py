@@ -52,7 +52,7 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
                                   interval_s=parse_interval(interval), rms_limit=limit,
                                   psd_label=psd or "bundled examples/lgsimu-psd.csv",
                                   notes=tuple(notes))
-        steps = 6
+        steps = 7
         with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(),
                       console=errors, transient=False) as bar:
             task = bar.add_task("report", total=steps)

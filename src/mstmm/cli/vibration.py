@@ -250,6 +250,14 @@ def attitude(model: Path = ModelArg,
                                            help="uncompensated or two-sample."),
              accelerometer: Optional[str] = typer.Option(
                  None, "--accelerometer", help="BODY.POINT for the sculling (velocity) error."),
+             time_domain: bool = typer.Option(
+                 False, "--time-domain", help="Also simulate the algorithm in time (exact "
+                 "quaternion beside it) and print the simulated error rate beside the formula."),
+             realisations: int = typer.Option(8, "--realisations",
+                                              help="Random records simulated with "
+                                                   "--time-domain --psd."),
+             duration: float = typer.Option(1.0, "--duration", help="Length of each random "
+                                            "record with --time-domain --psd, s."),
              method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
              plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
     """Savage coning and attitude-algorithm error rates (deg/h) under sine or random vibration."""
@@ -274,8 +282,18 @@ def attitude(model: Path = ModelArg,
             m = load(model)
             result = attitude_error_random(m, inputs, body, h, algorithm, accelerometer, method)
             write_outputs(result, csv, plot)
+        simulated = None
+        if time_domain:
+            from ._attitude_time import attitude_random_time, attitude_sine_time
+            simulated = (attitude_sine_time(m, sine_input, body, h, algorithm, result, method)
+                         if sine_freq is not None else
+                         attitude_random_time(m, inputs, body, h, algorithm, duration,
+                                               realisations, method))
     if as_json:
-        emit_json(result.to_dict())
+        out = result.to_dict()
+        if simulated is not None:
+            out["time_domain"] = simulated
+        emit_json(out)
         return
     if sine_freq is not None:
         magnitude = np.linalg.norm(result.error_rate, axis=1) * DEG_PER_H
@@ -295,5 +313,8 @@ def attitude(model: Path = ModelArg,
             say(f"mean sculling rate {np.round(result.mean_sculling_rate, 6)} m/s^2, velocity "
                 f"error rate {np.round(result.mean_velocity_error_rate, 6)} m/s^2 at "
                 f"{accelerometer}")
+    if simulated is not None:
+        from ._attitude_time import print_time_domain
+        print_time_domain(simulated, sine_freq is not None)
     wrote([csv, plot])
 

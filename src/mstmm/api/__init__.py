@@ -7,14 +7,15 @@ from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
 
-from .errors import ModelError, SelectionError
-from .frequency import Frequency
-from .model import BASE, ModelSpec, parse_model, read_model_file
-from .results import FrequencyResponse, ModeShapes
+from ..errors import ModelError, SelectionError
+from ..frequency import Frequency
+from ..model import BASE, ModelSpec, parse_model, read_model_file
+from ..results import FrequencyResponse, ModeShapes
+from .environments import EnvironmentAnalyses
 
 if TYPE_CHECKING:  # the solvers (numba kernels) load on first use, not with the facade
-    from .solvers import NewtonEulerModel, PlainSolver, RiccatiSolver
-    from .topology import Tree
+    from ..solvers import NewtonEulerModel, PlainSolver, RiccatiSolver
+    from ..topology import Tree
 
 __all__ = ["METHODS", "Model", "load"]
 
@@ -37,7 +38,7 @@ def load(path: str | Path, root: str | None = None) -> "Model":
     return Model(read_model_file(path), root=root)
 
 
-class Model:
+class Model(EnvironmentAnalyses):
     """A tree of rigid bodies and elastic joints on a moving base.
 
     Parameters
@@ -85,7 +86,7 @@ class Model:
         """
         method = _check_method(method)
         if method not in self._solvers:
-            from .solvers import NewtonEulerModel, PlainSolver, RiccatiSolver
+            from ..solvers import NewtonEulerModel, PlainSolver, RiccatiSolver
             build = {"mstmm": lambda: RiccatiSolver(self.spec, self.root),
                      "mstmm-plain": lambda: PlainSolver(self.spec, self.root),
                      "newton-euler": lambda: NewtonEulerModel(self.spec)}[method]
@@ -167,51 +168,21 @@ class Model:
                            quantity: str = "displacement",
                            per: str = "displacement") -> FrequencyResponse:
         """Same as :meth:`frf`, as a result object with its axis, units and ``plot()``."""
-        from .analyses.frf import frequency_response
+        from ..analyses.frf import frequency_response
         names = [response] if isinstance(response, str) else list(response)
         return frequency_response(self.spec, _AllBodies(self.solver(method), self.spec)
                                   if method != "mstmm" else self.riccati,
                                   _frequency(freq_hz), excite, names, quantity, method, per)
 
-    # -- vibration environments (each also a free function of the same name) ----------
-
-    def sine_response(self, sine, responses, quantity: str = "acceleration",
-                      method: str = "mstmm"):
-        """:func:`mstmm.sine_response` of this model."""
-        from .analyses.sine import sine_response
-        return sine_response(self, sine, responses, quantity, method)
-
-    def random_response(self, inputs, responses, quantity: str = "acceleration",
-                        method: str = "mstmm", points: int | None = None, cross_psd=None):
-        """:func:`mstmm.random_response` of this model."""
-        from .analyses.random import random_response
-        return random_response(self, inputs, responses, quantity, method, points, cross_psd)
-
-    def attitude_error_sine(self, sine, body: str, interval: float,
-                            algorithm: str = "uncompensated", accelerometer: str | None = None,
-                            method: str = "mstmm"):
-        """:func:`mstmm.attitude_error_sine` of this model."""
-        from .analyses.attitude import attitude_error_sine
-        return attitude_error_sine(self, sine, body, interval, algorithm, accelerometer, method)
-
-    def attitude_error_random(self, inputs, body: str, interval: float,
-                              algorithm: str = "uncompensated",
-                              accelerometer: str | None = None, method: str = "mstmm",
-                              points: int | None = None):
-        """:func:`mstmm.attitude_error_random` of this model."""
-        from .analyses.attitude import attitude_error_random
-        return attitude_error_random(self, inputs, body, interval, algorithm, accelerometer,
-                                     method, points)
-
     def modal_tables(self, max_hz: float, method: str = "mstmm"):
         """Energy shares, effective masses and decoupling of the modes below ``max_hz``
         (:func:`mstmm.analyses.modal_tables.modal_tables`)."""
-        from .analyses.modal_tables import modal_tables
+        from ..analyses.modal_tables import modal_tables
         return modal_tables(self.spec, self.mode_shapes(max_hz, method))
 
     def plot(self):
         """The 3D model view (plotly): inertia-equivalent boxes, mounts and springs."""
-        from .plots.model3d import model_figure
+        from ..plots.model3d import model_figure
         return model_figure(self.spec)
 
     # -- modes -----------------------------------------------------------------------
@@ -247,9 +218,9 @@ class Model:
             hz, _ = self.newton_euler.natural_frequencies()
             return hz[hz < max_hz]
         if method == "mstmm-plain":
-            from .analyses.modes import scan_natural_frequencies
+            from ..analyses.modes import scan_natural_frequencies
             return scan_natural_frequencies(self.plain, omega_max) / (2 * np.pi)
-        from .analyses.mode_search import find_natural_frequencies
+        from ..analyses.mode_search import find_natural_frequencies
         return find_natural_frequencies(self.riccati, omega_max) / (2 * np.pi)
 
     def mode_count(self, freq_hz: Any) -> np.ndarray:
@@ -273,9 +244,11 @@ class Model:
         if method == "mstmm-plain":
             raise SelectionError("mode shapes need method 'mstmm' or 'newton-euler'")
         omega = 2 * np.pi * self.natural_frequencies(max_hz, method="mstmm")
-        from .analyses.modes import mode_shapes_by_inverse_iteration
+        from ..analyses.modes import mode_shapes_by_inverse_iteration
         shapes = mode_shapes_by_inverse_iteration(self.riccati, omega, mass)
         return ModeShapes(omega / (2 * np.pi), shapes, bodies, mass)
+
+    # -- shock and overload ----------------------------------------------------------------
 
     # -- description -------------------------------------------------------------------
 
@@ -308,7 +281,7 @@ class Model:
 
 
 def _order(tree) -> int:
-    from .topology import transfer_equation_order
+    from ..topology import transfer_equation_order
     return transfer_equation_order(tree)
 
 
