@@ -62,19 +62,25 @@ def _requirement(path: Optional[Path]):
     return RequiredSRS.read(path)
 
 
+def _mm(values) -> str:
+    return "[" + ", ".join(f"{v:.4g}" for v in values) + "]"
+
+
 def _print_mounts(table) -> None:
     """Each mount's peak deflection, margin and verdict, then the first to bottom out."""
     if not table.names:
         return
+    # Rounding noise (1e-18 m on an axis the load does not drive) prints as 0.
+    noise = 1e-12 * max(float(np.max(table.peak_deflection)), 1e-300)
     for k, name in enumerate(table.names):
-        peak = table.peak_deflection[k] * 1e3
-        text = f"{name}: peak deflection x, y, z = {np.array2string(peak, precision=4)} mm"
+        peak = np.where(table.peak_deflection[k] > noise, table.peak_deflection[k], 0.0) * 1e3
+        text = f"{name}: peak deflection x, y, z = {_mm(peak)} mm"
         margin = table.margin(k)
         if margin is None:
             say(text + " (no travel declared)")
             continue
         verdict = "PASS" if table.passed(k) else "FAIL"
-        say(f"{text}, margin {np.array2string(margin * 1e3, precision=4)} mm: {verdict}",
+        say(f"{text}, margin {_mm(margin * 1e3)} mm: {verdict}",
             style="green" if table.passed(k) else "red")
     first = table.first_to_bottom_out
     if first is not None:

@@ -17,9 +17,9 @@ def plot_attitude_time(result, ax=None):
     result : AttitudeTimeResult
     ax : matplotlib Axes, optional
     """
-    import matplotlib.pyplot as plt
+    from . import new_figure  # a Figure, no pyplot state
     if ax is None:
-        _, ax = plt.subplots(figsize=(8, 4.5))
+        _, ax = new_figure(figsize=(8, 4.5))
     t = result.time.seconds
     for i, name in enumerate(result.algorithms):
         rate = np.linalg.norm(result.mean_error_rate[i]) * DEG_PER_H

@@ -18,9 +18,9 @@ def plot_shock_spectrum(result, ax=None, which: Sequence[str] = ("maximax",)):
     ax : matplotlib Axes, optional
     which : sequence of {"maximax", "positive", "negative"}
     """
-    import matplotlib.pyplot as plt
+    from . import new_figure  # a Figure, no pyplot state
     if ax is None:
-        _, ax = plt.subplots(figsize=(8, 5))
+        _, ax = new_figure(figsize=(8, 5))
     f = result.frequency.hz
     styles = {"maximax": "-", "positive": "--", "negative": ":"}
     for i, (name, unit) in enumerate(zip(result.names, result.units)):
@@ -40,7 +40,12 @@ def plot_shock_spectrum(result, ax=None, which: Sequence[str] = ("maximax",)):
                      f"worst margin {verdict.worst_margin_db:.2f} dB at "
                      f"{verdict.worst_frequency_hz:.4g} Hz", fontsize="small")
     ax.set_xlabel("natural frequency [Hz]")
-    ax.set_ylabel(f"SRS, Q = {result.q:g}")
+    ax.set_ylabel(f"maximax absolute acceleration SRS, Q = {result.q:g} [g]")
+    from matplotlib.ticker import LogLocator, ScalarFormatter
+    for axis in (ax.xaxis, ax.yaxis):  # plain numbers (20, 50, 100), not 2x10^1
+        axis.set_major_formatter(ScalarFormatter())
+        axis.set_minor_formatter(ScalarFormatter() if axis is ax.yaxis else "")
+    ax.yaxis.set_minor_locator(LogLocator(subs=(2, 3, 5)))
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small")
     return ax.figure
