@@ -6,6 +6,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ..errors import ModelError
 from ..model.spec import Body
 from .base import Element
 from .kinematics import skew
@@ -42,7 +43,7 @@ class RigidBody(Element):
 
     def __init__(self, body: Body, inputs: Sequence[np.ndarray], output: np.ndarray) -> None:
         if not inputs:
-            raise ValueError("a rigid body element needs at least one input end")
+            raise ModelError("a rigid body element needs at least one input end")
         self.body = body
         self.inputs = [np.asarray(p, dtype=float) for p in inputs]
         self.output = np.asarray(output, dtype=float)

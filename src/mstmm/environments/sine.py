@@ -8,7 +8,7 @@ import re
 
 import numpy as np
 
-from ..errors import MstmmError, ModelError
+from ..errors import ModelError
 from ..frequency import Frequency
 from ..model.spec import DOFS
 from ..units import to_si
@@ -90,12 +90,13 @@ class SineInput:
 
     def __post_init__(self) -> None:
         if self.kind not in ("displacement", "acceleration"):
-            raise MstmmError(f"unknown amplitude kind {self.kind!r}")
+            raise ModelError(f"unknown amplitude kind {self.kind!r}; use 'displacement' or "
+                             "'acceleration'", "amplitude")
         if not (np.isfinite(self.amplitude) and self.amplitude > 0):
             raise ModelError(f"the sine amplitude must be finite and > 0, got {self.amplitude!r}",
                              "amplitude")
         if np.any(self.frequency.hz <= 0):
-            raise MstmmError("sine frequencies must be > 0 Hz")
+            raise ModelError("sine frequencies must be > 0 Hz", "frequency")
 
     @classmethod
     def parse(cls, freq: str, amplitude: str, excite: str = "base.y",

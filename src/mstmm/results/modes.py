@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import SelectionError
 from ..io import write_csv
 from ._base import ResultMixin
 
@@ -44,7 +45,8 @@ class ModeShapes(ResultMixin):
         mass matrix split between the DOFs they couple.
         """
         if self.mass is None:
-            raise ValueError("these mode shapes carry no mass matrices")
+            raise SelectionError("these mode shapes carry no mass matrices; get them from "
+                                 "Model.mode_shapes")
         phi = self.shapes[mode]
         energy = phi * np.einsum("bij,bj->bi", self.mass, phi)
         return energy / energy.sum()
