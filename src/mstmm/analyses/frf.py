@@ -12,13 +12,15 @@ from ..model import ModelSpec
 from ..results.frf import FrequencyResponse
 from ..units import quantity_unit
 from .protocols import SupportsBaseResponse
-from .selection import ResponsePoint, parse_excitation, parse_response
+from .mount_response import mount_deflection, mount_force
+from .selection import MountPoint, ResponsePoint, parse_excitation, parse_response
 
 __all__ = ["PER", "QUANTITIES", "SolverFrf", "frequency_response", "response_units",
            "select_responses"]
 
-#: Response quantity -> power of iΩ applied to the displacement response.
-QUANTITIES = {"displacement": 0, "velocity": 1, "acceleration": 2}
+#: Response quantity -> power of iΩ applied to the displacement response.  ``force``
+#: is for mount responses only (``joints.J.mounts[i].DOF``): dynamic stiffness × deflection.
+QUANTITIES = {"displacement": 0, "velocity": 1, "acceleration": 2, "force": 0}
 
 
 def select_responses(motion: np.ndarray, omega: np.ndarray, bodies: Sequence[str],
@@ -42,6 +44,9 @@ def select_responses(motion: np.ndarray, omega: np.ndarray, bodies: Sequence[str
     """
     if quantity not in QUANTITIES:
         raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(QUANTITIES)}")
+    if quantity == "force":
+        raise SelectionError(f"quantity 'force' is for mount responses "
+                             f"(joints.J.mounts[i].DOF), not {points[0].name!r}")
     index = {name: i for i, name in enumerate(bodies)}
     out = np.stack([motion[:, index[p.body]] @ p.selector for p in points], axis=1)
     return out * ((1j * omega) ** QUANTITIES[quantity])[:, None]
@@ -51,7 +56,7 @@ def select_responses(motion: np.ndarray, omega: np.ndarray, bodies: Sequence[str
 PER = ("displacement", "acceleration")
 
 
-def response_units(point: ResponsePoint, excite: str, quantity: str,
+def response_units(point: ResponsePoint | MountPoint, excite: str, quantity: str,
                    per: str = "displacement") -> str:
     """SI units of one FRF, e.g. ``"(m/s^2)/m"``; ``"1"`` for a transmissibility."""
     rotation_in = parse_excitation(excite) >= 3
@@ -78,8 +83,11 @@ def frequency_response(spec: ModelSpec, solver: SupportsBaseResponse, frequency:
     excite : str
         ``base.x`` ... ``base.rz``.
     responses : sequence of str
-        ``BODY.DOF`` or ``BODY.POINT.DOF``.
-    quantity : {"displacement", "velocity", "acceleration"}
+        ``BODY.DOF``, ``BODY.POINT.DOF``, or a mount deflection
+        ``joints.J.mounts[i].DOF`` (``joints.J.DOF`` for a single spring-damper; see
+        :mod:`mstmm.analyses.mount_response`).
+    quantity : {"displacement", "velocity", "acceleration", "force"}
+        ``force`` (N, or N*m for rotations) is for mount responses only.
     method : str
         Label stored in the result.
     per : {"displacement", "acceleration"}
@@ -94,13 +102,29 @@ def frequency_response(spec: ModelSpec, solver: SupportsBaseResponse, frequency:
     column = parse_excitation(excite)
     if quantity not in QUANTITIES:
         raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(QUANTITIES)}")
-    bodies = list(dict.fromkeys(p.body for p in points))
-    motion = solver.base_response(frequency.omega, bodies=bodies, columns=[column])[..., 0]
     if per not in PER:
         raise SelectionError(f"unknown per {per!r}; use one of {', '.join(PER)}")
-    values = select_responses(motion, frequency.omega, bodies, points, quantity)
+    if quantity == "force":
+        bad = [p.name for p in points if not isinstance(p, MountPoint)]
+        if bad:
+            raise SelectionError(f"quantity 'force' is for mount responses "
+                                 f"(joints.J.mounts[i].DOF), not {bad[0]!r}")
+    bodies = list(dict.fromkeys(b for p in points for b in p.bodies))
+    omega = frequency.omega
+    motion = (solver.base_response(omega, bodies=bodies, columns=[column])[..., 0] if bodies
+              else np.zeros((len(omega), 0, 6), complex))
+    values = np.zeros((len(omega), len(points)), complex)
+    on_bodies = [k for k, p in enumerate(points) if not isinstance(p, MountPoint)]
+    on_mounts = [k for k, p in enumerate(points) if isinstance(p, MountPoint)]
+    if on_bodies:
+        values[:, on_bodies] = select_responses(motion, omega, bodies,
+                                                [points[k] for k in on_bodies], quantity)
+    if on_mounts:
+        mounts = [points[k] for k in on_mounts]
+        delta = mount_deflection(motion, bodies, mounts, column)
+        values[:, on_mounts] = (mount_force(spec, mounts, omega, delta) if quantity == "force"
+                                else delta * ((1j * omega) ** QUANTITIES[quantity])[:, None])
     if per == "acceleration":
-        omega = frequency.omega
         if np.any(omega == 0):
             raise SelectionError("an FRF per unit base acceleration is undefined at 0 Hz; "
                                  "start the frequencies above 0")

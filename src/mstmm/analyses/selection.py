@@ -1,8 +1,11 @@
-"""Names of excitations and responses: ``base.y``, ``platform.y``, ``platform.acc1.rz``."""
+"""Names of excitations and responses: ``base.y``, ``platform.y``, ``platform.acc1.rz``,
+and mount deflections ``joints.J.mounts[i].x`` (``joints.J.x`` for a single spring-damper)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+import re
 
 import numpy as np
 
@@ -10,7 +13,10 @@ from ..elements import point_map
 from ..errors import SelectionError
 from ..model.spec import BASE, DOFS, ModelSpec
 
-__all__ = ["ResponsePoint", "names_rotation", "parse_excitation", "parse_response"]
+__all__ = ["MountPoint", "ResponsePoint", "names_rotation", "parse_excitation",
+           "parse_mount_response", "parse_response"]
+
+_MOUNT = re.compile(r"^joints\.([^.\[\]]+)(?:\.mounts\[(\d+)\])?\.([a-z]+)$")
 
 
 @dataclass(frozen=True)
@@ -29,6 +35,90 @@ class ResponsePoint:
     def is_rotation(self) -> bool:
         return self.dof >= 3
 
+    @property
+    def bodies(self) -> tuple[str, ...]:
+        """The bodies whose motion the response needs."""
+        return (self.body,)
+
+
+@dataclass(frozen=True)
+class MountPoint:
+    """A DOF of the deflection across one mount, in global axes at the mount point.
+
+    The deflection is the motion of the first body of the joint's ``connects``
+    minus that of the second, both taken at the mount point ``at``::
+
+        δ = L(at − c_a)[dof] · x_a − L(at − c_b)[dof] · x_b
+
+    with x the centroid motion and L the :func:`mstmm.elements.point_map`.
+    A ``base`` side moves with ``L(at)[dof]`` of the unit base motion (given
+    at the global origin).  ``signs`` is (+1, −1) for (first, second).
+    """
+
+    name: str
+    joint: str
+    mount: int
+    dof: int
+    sides: tuple[str, str]       # the joint's connects (either may be "base")
+    selectors: np.ndarray        # (2, 6): the point's DOF row of L(at − c) (or L(at) for base)
+
+    @property
+    def is_rotation(self) -> bool:
+        return self.dof >= 3
+
+    @property
+    def bodies(self) -> tuple[str, ...]:
+        """The (non-base) bodies whose motion the deflection needs."""
+        return tuple(b for b in self.sides if b != BASE)
+
+    @property
+    def body(self) -> str:
+        raise SelectionError(f"{self.name} is a mount deflection; it is a response of frf, "
+                             "sine and random only (use BODY.DOF here)")
+
+    @property
+    def selector(self) -> np.ndarray:
+        return self.body  # raises the same SelectionError
+
+
+def parse_mount_response(name: str, spec: ModelSpec) -> MountPoint:
+    """Read ``joints.J.mounts[i].DOF``, or ``joints.J.DOF`` for a one-mount joint.
+
+    >>> import mstmm
+    >>> spec = mstmm.load(mstmm.example_path()).spec
+    >>> j = next(j for j in spec.joints if len(j.mounts) > 1)
+    >>> p = parse_mount_response(f"joints.{j.name}.mounts[1].z", spec)
+    >>> p.mount, p.dof, p.sides == j.connects
+    (1, 2, True)
+    """
+    match = _MOUNT.match(name) if isinstance(name, str) else None
+    if not match:
+        raise SelectionError(f"cannot read mount response {name!r}; write "
+                             f"joints.JOINT.mounts[i].DOF (or joints.JOINT.DOF for a single "
+                             f"spring-damper) with DOF one of {', '.join(DOFS)}")
+    joint_name, index, dof = match.groups()
+    joints = {j.name: j for j in spec.joints}
+    if joint_name not in joints:
+        raise SelectionError(f"unknown joint {joint_name!r} in response {name!r}; joints: "
+                             f"{', '.join(joints)}")
+    joint = joints[joint_name]
+    if index is None and len(joint.mounts) != 1:
+        raise SelectionError(f"joint {joint_name!r} has {len(joint.mounts)} mounts; write "
+                             f"joints.{joint_name}.mounts[i].{dof} with i in "
+                             f"0..{len(joint.mounts) - 1}")
+    mount = 0 if index is None else int(index)
+    if mount >= len(joint.mounts):
+        raise SelectionError(f"joint {joint_name!r} has no mount [{mount}] in response "
+                             f"{name!r}; use 0..{len(joint.mounts) - 1}")
+    if dof not in DOFS:
+        raise SelectionError(f"unknown DOF {dof!r} in response {name!r}; use one of "
+                             f"{', '.join(DOFS)}")
+    k = DOFS.index(dof)
+    at = joint.mounts[mount].at
+    rows = [point_map(at - (np.zeros(3) if side == BASE else spec.bodies[side].centroid))[k]
+            for side in joint.connects]
+    return MountPoint(name, joint_name, mount, k, tuple(joint.connects), np.array(rows))
+
 
 def parse_excitation(name: str) -> int:
     """Index of the base DOF named ``base.DOF``."""
@@ -39,8 +129,11 @@ def parse_excitation(name: str) -> int:
     return DOFS.index(parts[1])
 
 
-def parse_response(name: str, spec: ModelSpec) -> ResponsePoint:
-    """Read ``BODY.DOF`` (at the centroid) or ``BODY.POINT.DOF``."""
+def parse_response(name: str, spec: ModelSpec) -> ResponsePoint | MountPoint:
+    """Read ``BODY.DOF`` (at the centroid) or ``BODY.POINT.DOF``; a name starting with
+    ``joints.`` is a mount deflection (:func:`parse_mount_response`)."""
+    if isinstance(name, str) and name.startswith("joints.") and "joints" not in spec.bodies:
+        return parse_mount_response(name, spec)
     parts = name.split(".")
     if len(parts) not in (2, 3):
         raise SelectionError(f"cannot read response {name!r}; write BODY.DOF or "
