@@ -81,31 +81,41 @@ def _short(value) -> str:
 
 def tune(study: Path = typer.Argument(..., help="Study file with a \\[tune] table.",
                                       show_default=False),
-         output: Path = typer.Option(..., "-o", "--output", help="Tuned model file (TOML)."),
+         output: Path = typer.Option(..., "-o", "--output",
+                                     help="Tuned model file (TOML): the study's model file "
+                                          "with only the tuned values changed."),
          report_path: Optional[Path] = typer.Option(
              None, "--report", help="Markdown report (default: OUTPUT with .report.md)."),
          as_json: bool = JsonOpt) -> None:
-    """Find parameter values that meet the study's targets; write the tuned model."""
+    """Find parameter values that meet the study's \\[tune] targets; write the tuned model.
+
+    The model file is edited, not regenerated: comments, layout and units stay as
+    written.  Exit status 2 when a target is not met within its tolerance.
+    """
     from ..io import atomic_write_text
-    from ..model.writer import model_to_toml
+    from ..model.writer import edit_model_text
     from ..studies import read_study, tune as tune_study
     with user_errors():
         report_path = report_path or output.with_suffix(".report.md")
         check_outputs(output=output, report=report_path)
         spec = read_study(study)
         result = tune_study(spec)
-        header = (f"Tuned by `mstmm tune {study}` from {spec.model.source}.\n"
-                  + "".join(f"{k} = {v:.10g}\n" for k, v in result.parameters.items())
-                  + "Values are SI. The base model's assumptions apply unchanged.")
-        atomic_write_text(output, model_to_toml(result.model, header))
-        atomic_write_text(report_path, result.report())
+        source = spec.model.source
+        text = Path(source).read_text(encoding="utf-8")
+        edited = edit_model_text(text, result.model, result.moved, source)
+        report = (result.report() + f"\nTuned by `mstmm tune {study}`; {output} is {source} "
+                  "with only the tuned values changed.\n")
+        atomic_write_text(output, edited)
+        atomic_write_text(report_path, report)
     if as_json:
         emit_json({"output": str(output), "report": str(report_path),
                    "parameters": result.parameters, "success": result.success,
+                   "message": result.message, "keep": result.keep,
                    "achieved": result.achieved.tolist(),
-                   "targets": [str(t) for t in result.targets]})
+                   "targets": [str(t) for t in result.targets],
+                   "met": [t.met(a) for t, a in zip(result.targets, result.achieved)]})
     else:
-        console.print(result.report(), markup=False, highlight=False)
+        console.print(report, markup=False, highlight=False)
         say(f"wrote {output} and {report_path}")
     if not result.success:
         raise typer.Exit(2)

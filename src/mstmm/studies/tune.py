@@ -5,11 +5,28 @@ The ``[tune]`` table of a study file::
     [tune]
     start = {platform_axial = 0.6, foundation = 1.4}   # default: mid-bounds
     minimize = "mean_attitude_error_rate_deg_per_h"    # optional
+    keep = "damping_ratio"       # or "damping" (the default): see below
 
     [[tune.targets]]
     variable = "natural_frequency_hz"
     select = {mode = 3}          # a position along the variable's extra dims
     equals = 25.0                # or at_most / at_least
+    tolerance = 1e-3             # relative; the default
+
+``keep`` says what a change of stiffness leaves alone.  With ``"damping"``
+the viscous coefficients c stay as they are, so damping ratios drift (a
+stiffness ×4 halves them).  With ``"damping_ratio"`` every c of a mount
+DOF whose stiffness a parameter moves is scaled with the square root of
+that stiffness, c = c₀ √(k/k₀): a single DOF keeps ζ = c/(2√(km)), and a
+body on one isolator group whose stiffnesses scale together keeps the
+damping ratio of every mode (the eigenproblem λ²M + λ√s C + s K scales
+to λ = √s μ).  Such a mount's damping then cannot be a parameter too.
+
+The result is a success only when every target is met within its relative
+``tolerance`` (``equals``: |achieved/value − 1| ≤ tolerance; ``at_most`` /
+``at_least``: exceeded by at most tolerance·|value|), whatever the
+least-squares solver reports; with ``minimize`` the minimisation must also
+have converged.
 
 Every parameter needs ``bounds``.  Without ``minimize`` the targets are met
 by bounded least squares (``equals`` as relative residuals, ``at_most`` /
@@ -27,17 +44,20 @@ from typing import Any, Mapping
 import numpy as np
 import scipy.optimize
 
-from ..errors import ModelError, SolverError
+from ..errors import MstmmError, ModelError, SolverError
 from ..model import ModelSpec
 from ..units import to_si
 from .evaluate import evaluate_points
-from .parameters import apply_values, resolve_leaves
+from .parameters import Parameter, apply_values, resolve_leaves
 from .study import Study
 
-__all__ = ["Target", "TuneResult", "tune"]
+__all__ = ["KEEP", "Target", "TuneResult", "tune"]
 
 _KINDS = ("equals", "at_most", "at_least")
 _STEP = 1e-6  # relative finite-difference step in the normalised parameters
+_TOLERANCE = 1e-3  # default relative tolerance of a target
+#: What a change of stiffness keeps: the viscous damping, or the damping ratio.
+KEEP = ("damping", "damping_ratio")
 
 
 @dataclass(frozen=True)
@@ -48,6 +68,18 @@ class Target:
     kind: str
     value: float
     select: Mapping[str, Any]
+    tolerance: float = _TOLERANCE
+
+    def met(self, achieved: float) -> bool:
+        """Whether ``achieved`` meets the target within its relative tolerance."""
+        if not np.isfinite(achieved):
+            return False
+        slack = self.tolerance * abs(self.value)
+        if self.kind == "equals":
+            return abs(achieved - self.value) <= slack
+        if self.kind == "at_most":
+            return achieved <= self.value + slack
+        return achieved >= self.value - slack
 
     def __str__(self) -> str:
         where = ", ".join(f"{k}={v}" for k, v in self.select.items())
@@ -69,17 +101,23 @@ class TuneResult:
     success: bool
     message: str
     evaluations: int
+    moved: tuple[tuple, ...] = ()
+    keep: str = "damping"
 
     def report(self) -> str:
         """A short Markdown report."""
+        verdict = ("every target met within its tolerance" if self.success
+                   else "NOT every target met")
         lines = ["# Tuning report", "", f"{self.message.rstrip('.')} after {self.evaluations} model "
-                 f"evaluations ({'converged' if self.success else 'NOT converged'}).", "",
+                 f"evaluations: {verdict}; a stiffness change keeps the {self.keep}.", "",
                  "| parameter | start | tuned |", "|---|---|---|"]
         lines += [f"| {k} | {self.start[k]:.6g} | {v:.6g} |" for k, v in self.parameters.items()]
-        lines += ["", "| target | achieved | relative error |", "|---|---|---|"]
+        lines += ["", "| target | achieved | relative error | tolerance | met |",
+                  "|---|---|---|---|---|"]
         for target, value in zip(self.targets, self.achieved):
             rel = (value - target.value) / target.value if target.value else value
-            lines.append(f"| {target} | {value:.6g} | {rel:+.2e} |")
+            lines.append(f"| {target} | {value:.6g} | {rel:+.2e} | {target.tolerance:.1e} | "
+                         f"{'yes' if target.met(value) else 'NO'} |")
         if self.objective is not None:
             lines += ["", f"Minimised objective: {self.objective:.6g}"]
         return "\n".join(lines) + "\n"
@@ -91,35 +129,76 @@ def tune(study: Study) -> TuneResult:
     Raises
     ------
     ModelError
-        For a missing or malformed ``[tune]`` table or unbounded parameters.
+        For a missing or malformed ``[tune]`` table or unbounded parameters;
+        it names the study file.
     SolverError
         If the model cannot be evaluated at a trial point.
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> from mstmm.studies import Study
+    >>> study = Study.from_dict({"model": str(mstmm.example_path()),
+    ...     "parameters": [{"name": "k", "mode": "scale", "bounds": [0.5, 2.0],
+    ...                     "path": "joints.foundation_isolators.mounts[*].stiffness"}],
+    ...     "metrics": [{"kind": "natural_frequencies", "first": 1}],
+    ...     "tune": {"keep": "damping_ratio", "targets": [{
+    ...         "variable": "natural_frequency_hz", "select": {"mode": 1}, "equals": 15.0}]}})
+    >>> result = tune(study)
+    >>> result.success, round(float(result.achieved[0]), 4)
+    (True, 15.0)
     """
-    settings = dict(study.tune)
-    if not settings:
+    try:
+        return _tune(study)
+    except ModelError as exc:
+        if study.source and not exc.source:
+            raise exc.with_source(study.source) from None
+        raise
+    except MstmmError as exc:
+        if study.source and study.source not in str(exc):
+            raise type(exc)(f"{study.source}: {exc}") from None
+        raise
+
+
+def _tune(study: Study) -> TuneResult:
+    settings = study.tune
+    if not isinstance(settings, Mapping) or not settings:
         raise ModelError("the study has no [tune] table; add [[tune.targets]]", "tune")
-    unknown = set(settings) - {"start", "targets", "minimize"}
+    settings = dict(settings)
+    unknown = set(settings) - {"start", "targets", "minimize", "keep"}
     if unknown:
         raise ModelError(f"unknown key {sorted(unknown)[0]!r}; allowed: start, targets, "
-                         "minimize", f"tune.{sorted(unknown)[0]}")
+                         "minimize, keep", f"tune.{sorted(unknown)[0]}")
+    keep = settings.get("keep", "damping")
+    if keep not in KEEP:
+        raise ModelError(f"keep = {keep!r}: use \"damping\" (c unchanged) or "
+                         "\"damping_ratio\" (c scaled with the square root of k)", "tune.keep")
+    start_given = settings.get("start", {})
+    if not isinstance(start_given, Mapping):
+        raise ModelError("start is a table of parameter values, e.g. start = {k = 1.2}",
+                         "tune.start")
     variables = {v.name: v for m in study.metrics for v in m.variables()}
-    targets = tuple(_target(t, i, variables) for i, t in
-                    enumerate(settings.get("targets", [])))
+    given = settings.get("targets", [])
+    if not isinstance(given, list):
+        raise ModelError(f"targets must be an array of tables ([[tune.targets]]), got "
+                         f"{type(given).__name__}", "tune.targets")
+    targets = tuple(_target(t, i, variables) for i, t in enumerate(given))
     minimize = settings.get("minimize")
-    if minimize is not None and minimize not in variables:
+    if minimize is not None and (not isinstance(minimize, str) or minimize not in variables):
         raise ModelError(f"unknown variable {minimize!r}; the metrics give "
                          f"{', '.join(variables)}", "tune.minimize")
     if not targets and minimize is None:
         raise ModelError("give [[tune.targets]] or minimize = VARIABLE", "tune")
     lower, upper = _bounds(study)
-    start = _start(study, settings.get("start", {}), lower, upper)
+    start = _start(study, start_given, lower, upper)
     span = upper - lower
     counter = {"n": 0}
+    parameters, augment = _kept_damping(study, keep)
 
     def evaluate(u: np.ndarray) -> dict[str, np.ndarray]:
         x = lower + np.atleast_2d(u) * span
         counter["n"] += len(x)
-        result = evaluate_points(study.model, study.parameters, x, study.metrics)
+        result = evaluate_points(study.model, parameters, augment(x), study.metrics)
         bad = np.flatnonzero(result.error != "")
         if bad.size:
             raise SolverError(f"cannot evaluate the model at {dict(zip(_names(study), x[bad[0]]))}"
@@ -164,7 +243,7 @@ def tune(study: Study) -> TuneResult:
 
         sol = scipy.optimize.least_squares(fun, u0, jac=jac, bounds=(0, 1), xtol=1e-12,
                                            ftol=1e-12, gtol=1e-12)
-        u, success, message, objective = sol.x, sol.success, sol.message, None
+        u, converged, message, objective = sol.x, sol.success, sol.message, None
     else:
         var = variables[minimize]
 
@@ -185,16 +264,24 @@ def tune(study: Study) -> TuneResult:
             jac=lambda u: with_jacobian(u, objective_of)[1][0], method="SLSQP",
             bounds=[(0, 1)] * len(u0), constraints=constraints,
             options={"ftol": 1e-10, "maxiter": 200})
-        u, success, message = sol.x, sol.success, sol.message
+        u, converged, message = sol.x, sol.success, sol.message
         objective = float(objective_of(evaluate(u))[0, 0])
     x = lower + u * span
     achieved = measured(evaluate(u))[0]
-    leaves = resolve_leaves(study.model, study.parameters, x[None])
+    leaves = resolve_leaves(study.model, parameters, augment(x[None]))
     model = apply_values(study.model, leaves, 0)
     names = _names(study)
+    missed = [f"{t} (achieved {a:.6g})" for t, a in zip(targets, achieved) if not t.met(a)]
+    success = bool(converged or minimize is None) and not missed
+    message = str(message)
+    if missed:
+        message = (f"{message.rstrip('.')}; target not met within its tolerance: "
+                   f"{'; '.join(missed)}")
+    elif minimize is not None and not converged:
+        message = f"{message.rstrip('.')}; the minimisation did not converge"
     return TuneResult(dict(zip(names, x.tolist())), dict(zip(names, start.tolist())), model,
-                      targets, achieved, objective, bool(success), str(message),
-                      counter["n"])
+                      targets, achieved, objective, success, message, counter["n"],
+                      tuple(leaves), keep)
 
 
 def _names(study: Study) -> list[str]:
@@ -207,14 +294,16 @@ def _target(data, i, variables) -> Target:
         raise ModelError("a target is a table with variable = NAME and equals, at_most or "
                          "at_least = VALUE", where)
     kinds = [k for k in _KINDS if k in data]
-    extra = set(data) - {"variable", "select", *_KINDS}
+    extra = set(data) - {"variable", "select", "tolerance", *_KINDS}
     if len(kinds) != 1 or extra:
         raise ModelError("give exactly one of equals, at_most, at_least (and optionally "
-                         "select)", where)
+                         "select, tolerance)", where)
     name = data["variable"]
-    if name not in variables:
+    if not isinstance(name, str) or name not in variables:
         raise ModelError(f"unknown variable {name!r}; the metrics give {', '.join(variables)}",
                          f"{where}.variable")
+    if not isinstance(data.get("select", {}), Mapping):
+        raise ModelError("select is a table, e.g. select = {mode = 3}", f"{where}.select")
     select = dict(data.get("select", {}))
     var = variables[name]
     if set(select) != set(var.dims):
@@ -226,10 +315,60 @@ def _target(data, i, variables) -> Target:
             raise ModelError(f"{dim} = {value!r} is not one of {list(var.coords[dim])}",
                              f"{where}.select.{dim}")
     value = data[kinds[0]]
-    if not isinstance(value, (int, float)) or isinstance(value, bool) or value == 0:
-        raise ModelError(f"{kinds[0]} must be a non-zero number in the variable's units "
-                         f"({var.units})", f"{where}.{kinds[0]}")
-    return Target(name, kinds[0], float(value), select)
+    if not isinstance(value, (int, float)) or isinstance(value, bool) or value == 0 \
+            or not np.isfinite(float(value)):
+        raise ModelError(f"{kinds[0]} must be a finite, non-zero number in the variable's "
+                         f"units ({var.units}), got {value!r}", f"{where}.{kinds[0]}")
+    tolerance = data.get("tolerance", _TOLERANCE)
+    if not isinstance(tolerance, (int, float)) or isinstance(tolerance, bool) \
+            or not 0 < float(tolerance) < 1:
+        raise ModelError(f"tolerance is a relative tolerance between 0 and 1 (e.g. 1e-3), got "
+                         f"{tolerance!r}", f"{where}.tolerance")
+    return Target(name, kinds[0], float(value), select, float(tolerance))
+
+
+def _kept_damping(study: Study, keep: str):
+    """The parameters to evaluate, and a map from tuned samples to their samples.
+
+    With ``keep = "damping_ratio"`` each mount damping coefficient whose stiffness a
+    parameter moves becomes a derived ``value`` parameter, c = c₀ √(k/k₀)."""
+    parameters = list(study.parameters)
+    if keep == "damping":
+        return parameters, lambda x: np.atleast_2d(x)
+    moved = {leaf.key: k for k, p in enumerate(parameters) for leaf in p.leaves}
+    derived, sources = [], []
+    for key in dict.fromkeys(k for k in moved if k[0] == "mount" and k[3] == "stiffness"):
+        _, joint, m, _, i = key
+        damping = ("mount", joint, m, "damping", i)
+        if damping in moved:
+            raise ModelError(f"keep = \"damping_ratio\" sets {_path(damping)} from its stiffness, "
+                             f"and parameters[{moved[damping]}] moves it too; drop one",
+                             "tune.keep")
+        mount = next(j for j in study.model.joints if j.name == joint).mounts[m]
+        k0, c0 = float(mount.stiffness[i]), float(mount.damping[i])
+        if c0 == 0:
+            continue
+        if k0 == 0:
+            raise ModelError(f"keep = \"damping_ratio\" needs a non-zero stiffness at "
+                             f"{_path(key)} to scale its damping from", "tune.keep")
+        parameter = Parameter(f"keep:{_path(damping)}", _path(damping)).resolve(
+            study.model, "tune.keep")
+        derived.append(parameter)
+        sources.append((key, k0, c0))
+    if not derived:
+        return parameters, lambda x: np.atleast_2d(x)
+
+    def augment(x: np.ndarray) -> np.ndarray:
+        x = np.atleast_2d(x)
+        leaves = resolve_leaves(study.model, study.parameters, x)
+        extra = np.column_stack([c0 * np.sqrt(leaves[key] / k0) for key, k0, c0 in sources])
+        return np.hstack([x, extra])
+
+    return parameters + derived, augment
+
+
+def _path(key: tuple) -> str:
+    return f"joints.{key[1]}.mounts[{key[2]}].{key[3]}[{key[4]}]"
 
 
 def _pick(values: np.ndarray, target: Target, var) -> np.ndarray:
