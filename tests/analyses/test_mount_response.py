@@ -19,7 +19,7 @@ FREQ = np.geomspace(2.0, 2000.0, 37)
 
 
 def _reference(spec, excite):
-    """δ of every mount DOF from Newton–Euler: first body minus second = −(B x − B_base w)."""
+    """δ of every mount DOF from Newton–Euler: first body minus second, −(B x − B_base w)."""
     ne = NewtonEulerModel(spec)
     column = DOFS.index(excite.split(".")[1])
     x = ne.base_response(2 * np.pi * FREQ)[..., column].reshape(len(FREQ), -1)
@@ -88,7 +88,8 @@ def _sdof(connects, loss=0.0):
 
 @pytest.mark.parametrize("connects, sign", [(["mass", "base"], 1.0), (["base", "mass"], -1.0)])
 def test_single_dof_closed_form(connects, sign):
-    """A mass on a spring at its centroid: x/w = (k* )/(k* − mΩ²), δ = x − w = mΩ²/(k* − mΩ²)."""
+    """A mass on a spring at its centroid: x/w = k*/(k* − mΩ²), so δ = x − w = mΩ²/(k* − mΩ²)
+    with k* = k(1 + iη) + iΩc."""
     model = _sdof(connects, loss=0.05)
     omega = 2 * np.pi * FREQ
     k = 1e5 * (1 + 0.05j) + 1j * omega * 20.0

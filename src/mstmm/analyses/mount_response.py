@@ -33,9 +33,10 @@ from typing import Sequence
 import numpy as np
 
 from ..model.spec import BASE, DOFS, ModelSpec
-from .selection import MountPoint
+from ..units import quantity_unit
+from .selection import MountPoint, parse_mount_response
 
-__all__ = ["mount_deflection", "mount_force", "mount_names"]
+__all__ = ["mount_deflection", "mount_force", "mount_names", "mount_summary"]
 
 
 def mount_deflection(motion: np.ndarray, bodies: Sequence[str], points: Sequence[MountPoint],
@@ -110,3 +111,64 @@ def mount_names(spec: ModelSpec) -> list[str]:
                 mount.stiffness_table is not None and np.any(mount.stiffness_table.values[:, 3:])))
             out += [f"{stem}.{d}" for d in DOFS[:6 if rotational else 3]]
     return out
+
+
+def mount_summary(spec: ModelSpec, names: Sequence[str], deflection: np.ndarray,
+                  force: np.ndarray, frequency_hz: np.ndarray | None = None,
+                  spread: float | None = None) -> list[dict]:
+    """One row per mount DOF: its largest deflection and force, and the travel used.
+
+    Parameters
+    ----------
+    spec : ModelSpec
+    names : sequence of str
+        Mount responses (:func:`mount_names`).
+    deflection, force : ndarray, shape (nf, n) or (n,)
+        Magnitudes (sine amplitudes, |FRF|) over frequency, or one value each (RMS).
+    frequency_hz : ndarray, shape (nf,), optional
+        With 2-D inputs: the grid; each row gives the grid maximum and its frequency.
+    spread : float, optional
+        For RMS inputs: the factor of the design value (3 for 3σ), stored as
+        ``three_sigma_*`` and used for the share of travel.
+
+    Returns
+    -------
+    list of dict
+        ``name``, ``deflection``, ``deflection_units``, ``force``, ``force_units``,
+        then ``frequency_hz`` (grid inputs) or ``three_sigma_deflection`` and
+        ``three_sigma_force`` (RMS inputs), and ``travel_used`` (design deflection
+        over the mount's travel along that axis; None without travel or for rotations).
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> spec = mstmm.load(mstmm.example_path()).spec
+    >>> rows = mount_summary(spec, ["joints.gyro_x_hinge.x"], np.array([1e-4]),
+    ...                      np.array([2.0]), spread=3.0)
+    >>> round(rows[0]["three_sigma_deflection"], 9), rows[0]["force_units"]
+    (0.0003, 'N')
+    """
+    deflection, force = np.asarray(deflection, dtype=float), np.asarray(force, dtype=float)
+    joints = {j.name: j for j in spec.joints}
+    rows = []
+    for k, name in enumerate(names):
+        p = parse_mount_response(name, spec)
+        travel = joints[p.joint].mounts[p.mount].travel
+        row = {"name": name, "deflection_units": quantity_unit(p.is_rotation, "displacement"),
+               "force_units": quantity_unit(p.is_rotation, "force")}
+        if frequency_hz is not None:
+            i = int(np.argmax(deflection[:, k]))
+            row.update(deflection=float(deflection[i, k]), frequency_hz=float(frequency_hz[i]),
+                       force=float(force[:, k].max()),
+                       force_frequency_hz=float(frequency_hz[int(np.argmax(force[:, k]))]))
+            design = row["deflection"]
+        else:
+            row.update(deflection=float(deflection[k]), force=float(force[k]))
+            design = row["deflection"] * (spread or 1.0)
+            if spread is not None:
+                row.update(three_sigma_deflection=design,
+                           three_sigma_force=float(force[k]) * spread)
+        row["travel_used"] = (design / float(travel[p.dof]) if travel is not None
+                              and not p.is_rotation else None)
+        rows.append(row)
+    return rows

@@ -54,14 +54,16 @@ def _warn_coarse(name: str, peaks) -> None:
 
 def frf(model: Path = ModelArg,
         excite: str = typer.Option("base.y", "--excite", help="Base DOF, e.g. base.y."),
-        response: list[str] = typer.Option(..., "--response",
-                                           help="BODY.DOF or BODY.POINT.DOF; repeatable."),
+        response: list[str] = typer.Option(
+            ..., "--response", help="BODY.DOF, BODY.POINT.DOF, or a mount deflection "
+            "joints.J.mounts[i].DOF (joints.J.DOF for a single spring-damper); repeatable."),
         freq: str = typer.Option("1:1000:1000", "--freq", help=FreqHelp),
         log: bool = typer.Option(False, "--log", help="Log-spaced frequencies."),
         linear: bool = typer.Option(False, "--linear", help="Linearly spaced frequencies."),
         method: str = MethodOpt,
-        quantity: str = typer.Option("displacement", "--quantity",
-                                     help="displacement, velocity or acceleration."),
+        quantity: str = typer.Option(
+            "displacement", "--quantity", help="displacement, velocity, acceleration, or "
+            "force (mount responses only: dynamic stiffness times deflection, N or N*m)."),
         per: Optional[str] = typer.Option(
             None, "--per", help="Per unit base 'displacement' or 'acceleration' (default: "
             "acceleration for --quantity acceleration, i.e. the transmissibility; "
@@ -72,6 +74,10 @@ def frf(model: Path = ModelArg,
             f"the difference (default: only for models of at most {COMPARE_BODIES} bodies)."),
         csv: Optional[Path] = typer.Option(None, "--csv", help="Write the FRF as CSV."),
         plot: Optional[Path] = PlotOpt,
+        mounts: bool = typer.Option(
+            False, "--mounts", help="Add a table of every mount: deflection (first body of "
+            "connects relative to the second, at the mount, global axes) and force; JSON key "
+            "'mounts'."),
         as_json: bool = JsonOpt) -> None:
     """Frequency response per unit base motion (or transmissibility), with its true peaks."""
     with user_errors():
@@ -94,6 +100,7 @@ def frf(model: Path = ModelArg,
         if plot:
             fig = result.plot()
             save_figure(fig, plot)
+        table = _frf_mounts(m, frequency, excite, method, per) if mounts else None
     if as_json:
         out = result.to_dict()
         out["peaks"] = {name: [{"frequency_hz": p.frequency_hz, "magnitude": p.magnitude,
@@ -101,6 +108,8 @@ def frf(model: Path = ModelArg,
                                for p in ps] for name, ps in zip(result.responses, peaks)}
         if compare:
             out["max_relative_difference_vs_newton_euler"] = difference
+        if table is not None:
+            out["mounts"] = table
         emit_json(out)
         return
     for name, unit, ps in zip(result.responses, result.units, peaks):
@@ -114,13 +123,16 @@ def frf(model: Path = ModelArg,
         say(f"{name}: peak |H| = {value} at {top.frequency_hz:.6g} Hz")
     if compare:
         say(f"max relative difference {method} vs newton-euler: {difference:.3g}")
+    if table is not None:
+        _print_mounts(table, "peak |H| (grid maximum, per unit input)")
     wrote([csv, plot])
 
 
 def sine(model: Path = ModelArg,
          excite: list[str] = typer.Option(["base.y"], "--excite", help="Base DOF (one)."),
-         response: list[str] = typer.Option(..., "--response", help="BODY[.POINT].DOF; "
-                                            "repeatable."),
+         response: list[str] = typer.Option(
+            ..., "--response", help="BODY.DOF, BODY.POINT.DOF, or a mount deflection "
+            "joints.J.mounts[i].DOF (joints.J.DOF for a single spring-damper); repeatable."),
          freq: str = typer.Option(..., "--freq", help=FreqHelp),
          log: bool = typer.Option(False, "--log", help="Log-spaced sweep."),
          linear: bool = typer.Option(False, "--linear", help="Linearly spaced sweep."),
@@ -128,9 +140,14 @@ def sine(model: Path = ModelArg,
              "0.2 mm", "--amplitude", help="Input amplitude with its unit: displacement ('0.2 mm') "
              "or acceleration ('5 g'); for a rotational DOF '0.5 deg' or '10 rad/s^2'."),
          quantity: str = typer.Option("acceleration", "--quantity",
-                                      help="Response: displacement, velocity or acceleration "
-                                           "(translational accelerations in g)."),
+                                      help="Response: displacement, velocity, acceleration, "
+                                           "or force (mount responses only: N or N*m); "
+                                           "translational accelerations in g."),
          method: str = MethodOpt, csv: Optional[Path] = CsvOpt, plot: Optional[Path] = PlotOpt,
+         mounts: bool = typer.Option(
+            False, "--mounts", help="Add a table of every mount: deflection (first body of "
+            "connects relative to the second, at the mount, global axes) and force; JSON key "
+            "'mounts'."),
          as_json: bool = JsonOpt) -> None:
     """Steady-state amplitude and phase under sinusoidal base motion."""
     from ..analyses.sine import sine_response
@@ -145,10 +162,13 @@ def sine(model: Path = ModelArg,
             m, SineInput(f, sine_input.amplitude, sine_input.kind, axis), response, quantity,
             method).amplitude)
         write_outputs(result, csv, plot)
+        table = _sine_mounts(m, sine_input, method) if mounts else None
     if as_json:
         out = result.to_dict()
         out["peaks"] = {name: [{"frequency_hz": p.frequency_hz, "amplitude": p.magnitude}
                                for p in ps] for name, ps in zip(result.responses, peaks)}
+        if table is not None:
+            out["mounts"] = table
         emit_json(out)
         return
     for name, unit, ps in zip(result.responses, result.units, peaks):
@@ -156,6 +176,8 @@ def sine(model: Path = ModelArg,
         if ps:
             say(f"{name}: peak {quantity} amplitude {ps[0].magnitude:.6g} {unit} at "
                 f"{ps[0].frequency_hz:.6g} Hz")
+    if table is not None:
+        _print_mounts(table, "amplitude (grid maximum)")
     wrote([csv, plot])
 
 
@@ -182,8 +204,12 @@ def random_(model: Path = ModelArg,
             excite: list[str] = typer.Option(["base.y"], "--excite",
                                              help="Base DOF driven by each --psd (several "
                                                   "inputs are taken as uncorrelated)."),
-            response: list[str] = typer.Option(..., "--response", help="BODY[.POINT].DOF."),
-            quantity: str = typer.Option("acceleration", "--quantity"),
+            response: list[str] = typer.Option(
+            ..., "--response", help="BODY.DOF, BODY.POINT.DOF, or a mount deflection "
+            "joints.J.mounts[i].DOF (joints.J.DOF for a single spring-damper); repeatable."),
+            quantity: str = typer.Option(
+                "acceleration", "--quantity", help="displacement, velocity, acceleration, or "
+                "force (mount responses only: dynamic stiffness times deflection, N or N*m)."),
             limit: Optional[str] = typer.Option(
                 None, "--limit", help="RMS limit of the index, with its unit: '2 g' "
                 "(default for translational accelerations), '1 mm', '10 rad/s^2'."),
@@ -194,7 +220,12 @@ def random_(model: Path = ModelArg,
             points: Optional[int] = typer.Option(None, "--points", help="Expert override: "
                                                  "size of a fixed log integration grid."),
             method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
-            plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
+            plot: Optional[Path] = PlotOpt,
+            mounts: bool = typer.Option(
+            False, "--mounts", help="Add a table of every mount: deflection (first body of "
+            "connects relative to the second, at the mount, global axes) and force; JSON key "
+            "'mounts'."),
+            as_json: bool = JsonOpt) -> None:
     """Output PSD, RMS and 3-sigma under random base vibration, and the index verdict."""
     from ..analyses.psd import DEFAULT_POINTS
     from ..analyses.random import random_response
@@ -203,6 +234,9 @@ def random_(model: Path = ModelArg,
         if points is not None and points < 100:
             raise SelectionError(f"--points {points}: a fixed grid needs at least 100 points "
                                  "(fewer integrates between breakpoints only)")
+        if limit is not None and quantity == "force":
+            raise SelectionError("--limit is not available with --quantity force; judge "
+                                 "deflections with --quantity displacement --limit '1 mm'")
         inputs = _inputs(psd, excite)
         m = load(model)
         result = random_response(m, inputs, response, quantity, method,
@@ -210,11 +244,13 @@ def random_(model: Path = ModelArg,
         verdicts = {}
         for i, name in enumerate(result.responses):
             rotation = names_rotation(name)
-            if limit is None and (quantity != "acceleration" or rotation):
+            if limit is None and (quantity != "acceleration" or rotation
+                                  or name.startswith("joints.")):
                 continue  # the default 2 g limit is for translational accelerations only
             value = parse_limit(limit or "2 g", quantity, rotation, name)
             verdicts[name] = result.check(value, band_start, min_drop, response=i)
         write_outputs(result, csv, plot, verdict=next(iter(verdicts.values()), None))
+        table = _random_mounts(m, inputs, method, points or DEFAULT_POINTS) if mounts else None
     if as_json:
         out = result.to_dict()
         first = out["responses"][result.responses[0]]
@@ -225,6 +261,8 @@ def random_(model: Path = ModelArg,
                    passed=all(v.passed for v in verdicts.values()) if verdicts else None)
         if verdicts:  # the first response's verdict also at top level, as before
             out["index"].update(next(iter(verdicts.values())).to_dict())
+        if table is not None:
+            out["mounts"] = table
         emit_json(out)
         return
     for name, unit, r in zip(result.inputs, result.input_units, result.input_rms):
@@ -237,6 +275,8 @@ def random_(model: Path = ModelArg,
     if not verdicts:
         say("no index verdict: give --limit with a unit matching the quantity, e.g. "
             "--limit '1 mm' for displacement")
+    if table is not None:
+        _print_mounts(table, "RMS")
     wrote([csv, plot])
 
 
@@ -304,3 +344,63 @@ def attitude(model: Path = ModelArg,
                 f"{accelerometer}")
     wrote([csv, plot])
 
+
+
+# -- mount tables (--mounts) --------------------------------------------------------------
+
+def _frf_mounts(m, frequency, excite, method, per) -> list[dict]:
+    """Grid maxima of every mount's deflection and force FRF, per unit base input."""
+    from ..analyses.mount_response import mount_names, mount_summary
+    names = mount_names(m.spec)
+    deflection = m.frequency_response(frequency, excite, names, method, "displacement", per)
+    force = m.frequency_response(frequency, excite, names, method, "force", per)
+    rows = mount_summary(m.spec, names, np.abs(deflection.values), np.abs(force.values),
+                         frequency.hz)
+    for row, du, fu in zip(rows, deflection.units, force.units):
+        row.update(deflection_units=du, force_units=fu, travel_used=None)
+    return rows
+
+
+def _sine_mounts(m, sine_input, method) -> list[dict]:
+    """Largest deflection and force amplitude of every mount over the sweep."""
+    from ..analyses.mount_response import mount_names, mount_summary
+    from ..analyses.sine import sine_response
+    names = mount_names(m.spec)
+    deflection = sine_response(m, sine_input, names, "displacement", method)
+    force = sine_response(m, sine_input, names, "force", method)
+    return mount_summary(m.spec, names, deflection.amplitude, force.amplitude,
+                         sine_input.frequency.hz)
+
+
+def _random_mounts(m, inputs, method, points) -> list[dict]:
+    """RMS and 3σ deflection and force of every mount."""
+    from ..analyses.mount_response import mount_names, mount_summary
+    from ..analyses.random import random_response
+    names = mount_names(m.spec)
+    deflection = random_response(m, inputs, names, "displacement", method, points)
+    force = random_response(m, inputs, names, "force", method, points)
+    return mount_summary(m.spec, names, deflection.rms, force.rms, spread=3.0)
+
+
+def _print_mounts(rows: list[dict], statistic: str) -> None:
+    """The --mounts table as plain aligned text (names printed literally, never cut)."""
+    rms = bool(rows) and "three_sigma_deflection" in rows[0]
+    header = ["mount DOF", "deflection", "force"]
+    header += ["3σ deflection", "3σ force"] if rms else ["at Hz"]
+    header.append("travel used")
+    lines = []
+    for r in rows:
+        du, fu = (("" if u == "1" else f" {u}") for u in (r["deflection_units"],
+                                                           r["force_units"]))
+        cells = [r["name"], f"{r['deflection']:.4g}{du}", f"{r['force']:.4g}{fu}"]
+        if rms:
+            cells += [f"{r['three_sigma_deflection']:.4g}{du}",
+                      f"{r['three_sigma_force']:.4g}{fu}"]
+        else:
+            cells.append(f"{r['frequency_hz']:.5g}")
+        cells.append("-" if r["travel_used"] is None else f"{100 * r['travel_used']:.1f} %")
+        lines.append(cells)
+    widths = [max(len(row[k]) for row in [header, *lines]) for k in range(len(header))]
+    say(f"mounts: {statistic}")
+    for row in [header, *lines]:
+        say("  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip())

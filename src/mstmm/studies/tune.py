@@ -108,8 +108,9 @@ class TuneResult:
         """A short Markdown report."""
         verdict = ("every target met within its tolerance" if self.success
                    else "NOT every target met")
-        lines = ["# Tuning report", "", f"{self.message.rstrip('.')} after {self.evaluations} model "
-                 f"evaluations: {verdict}; a stiffness change keeps the {self.keep}.", "",
+        lines = ["# Tuning report", "",
+                 f"{self.message.rstrip('.')} after {self.evaluations} model evaluations: "
+                 f"{verdict}; a stiffness change keeps the {self.keep}.", "",
                  "| parameter | start | tuned |", "|---|---|---|"]
         lines += [f"| {k} | {self.start[k]:.6g} | {v:.6g} |" for k, v in self.parameters.items()]
         lines += ["", "| target | achieved | relative error | tolerance | met |",
