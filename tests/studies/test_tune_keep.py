@@ -147,6 +147,8 @@ def test_cli_edits_the_users_file_in_place_and_keeps_everything_else(tmp_path):
         f'"{g(v)} N*s/m"' for v in c[:3]) + "]")
     got = out.read_text(encoding="utf-8")
     assert got == expected
+    assert data["notes"] == ["joints.cable: damping_ratio replaced by the tuned damping (the "
+                             "ratio would now give a different damping than the one tuned)"]
     assert (tmp_path / "imu.toml").read_text(encoding="utf-8") == MODEL  # input untouched
     hz, _ = NewtonEulerModel(mstmm.load(out).spec).natural_frequencies()
     assert_allclose(hz[2], 90.0, rtol=1e-3)
@@ -230,3 +232,19 @@ def test_help_keeps_the_tune_table_name():
     result = runner.invoke(app, ["tune", "--help"], env={"COLUMNS": "200"})
     assert result.exit_code == 0
     assert "[tune]" in result.output
+
+
+def test_bundled_demo_keeps_its_lines_and_changes_only_stiffness(tmp_path):
+    """The issue's case: the tuned example used to be regenerated (53 -> 393 lines)."""
+    out = tmp_path / "tuned.toml"
+    result = runner.invoke(app, ["tune", str(mstmm.example_path("lgsimu-tune.toml")), "-o",
+                                 str(out), "--json"])
+    assert result.exit_code == 0, result.output
+    before = mstmm.example_path().read_text(encoding="utf-8").splitlines()
+    after = out.read_text(encoding="utf-8").splitlines()
+    assert len(after) == len(before)
+    changed = [(a, b) for a, b in zip(before, after) if a != b]
+    assert changed and all("stiffness" in a for a, _ in changed)
+    # Outside the stiffness lists each changed line is unchanged, byte for byte.
+    strip = re.compile(r"stiffness = \[[^\]]*\]")
+    assert all(strip.sub("", a) == strip.sub("", b) for a, b in changed)

@@ -102,9 +102,11 @@ def tune(study: Path = typer.Argument(..., help="Study file with a \\[tune] tabl
         result = tune_study(spec)
         source = spec.model.source
         text = Path(source).read_text(encoding="utf-8")
-        edited = edit_model_text(text, result.model, result.moved, source)
+        notes: list[str] = []
+        edited = edit_model_text(text, result.model, result.moved, source, notes)
         report = (result.report() + f"\nTuned by `mstmm tune {study}`; {output} is {source} "
-                  "with only the tuned values changed.\n")
+                  "with only the tuned values changed.\n"
+                  + "".join(f"\n- {note}" for note in notes) + ("\n" if notes else ""))
         atomic_write_text(output, edited)
         atomic_write_text(report_path, report)
     if as_json:
@@ -113,7 +115,8 @@ def tune(study: Path = typer.Argument(..., help="Study file with a \\[tune] tabl
                    "message": result.message, "keep": result.keep,
                    "achieved": result.achieved.tolist(),
                    "targets": [str(t) for t in result.targets],
-                   "met": [t.met(a) for t, a in zip(result.targets, result.achieved)]})
+                   "met": [t.met(a) for t, a in zip(result.targets, result.achieved)],
+                   "notes": notes})
     else:
         console.print(report, markup=False, highlight=False)
         say(f"wrote {output} and {report_path}")

@@ -74,7 +74,8 @@ _NUMBER_AND_UNIT = re.compile(r"^\s*[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)
 _DIGITS = 12  # significant digits written: far below the 1e-9 check after the edit
 
 
-def edit_model_text(text: str, tuned: ModelSpec, keys: Iterable[tuple], source: str = "") -> str:
+def edit_model_text(text: str, tuned: ModelSpec, keys: Iterable[tuple], source: str = "",
+                    notes: list[str] | None = None) -> str:
     """The model file ``text`` with the values at ``keys`` set to those of ``tuned``.
 
     Only those numbers change: comments, layout, key order and every other
@@ -98,6 +99,8 @@ def edit_model_text(text: str, tuned: ModelSpec, keys: Iterable[tuple], source: 
         ``("body", name, "inertia", i, j)``, ``("mount", joint, k, field, i)``.
     source : str
         The file's name, for error messages.
+    notes : list of str, optional
+        Receives one line per ``damping_ratio`` that was replaced by ``damping``.
 
     Returns
     -------
@@ -145,6 +148,11 @@ def edit_model_text(text: str, tuned: ModelSpec, keys: Iterable[tuple], source: 
     if stale:
         for joint, k in stale:
             _explicit_damping(doc, tuned, joint, k, source)
+            if notes is not None:
+                where = f"joints.{joint}" + (
+                    f".mounts[{k}]" if "mounts" in doc["joints"][joint] else "")
+                notes.append(f"{where}: damping_ratio replaced by the tuned damping (the ratio "
+                             "would now give a different damping than the one tuned)")
         out = tomlkit.dumps(doc)
         again = parse_model(load_toml_text(out, source), source=source)
     problem = _difference(again, tuned)
