@@ -106,4 +106,8 @@ def test_tune_writes_a_model_that_loads_and_meets_the_targets(tmp_path):
     assert report["success"] and (tmp_path / "tuned.report.md").exists()
     hz, _ = NewtonEulerModel(mstmm.load(out).spec).natural_frequencies()
     assert np.allclose(hz[[2, 4, 8]], [25, 46, 85], rtol=1e-3)
-    assert out.read_text().startswith("# Tuned by `mstmm tune")
+    # The user's own file, edited in place: its comments and layout survive (issue 10, item 11).
+    original = mstmm.example_path().read_text().splitlines()
+    tuned = out.read_text().splitlines()
+    assert len(tuned) == len(original)
+    assert [l for l in tuned if l.startswith("#")] == [l for l in original if l.startswith("#")]
