@@ -35,8 +35,9 @@ from ..errors import SelectionError
 from ..model.spec import ModelSpec
 from ..solvers import NewtonEulerModel
 from .frf import QUANTITIES
+from .selection import names_rotation
 from .quadrature import DEFAULT_MAX_EVALUATIONS, QuadratureResult, integrate_psd
-from ..units import STANDARD_GRAVITY
+from ..units import STANDARD_GRAVITY, quantity_unit, unit_scale
 from .psd import analysis_grid, input_scale
 from .psd import integrate_psd as simpson_log
 
@@ -183,14 +184,9 @@ def psd_integrand(transfer: Callable[..., np.ndarray], inputs: Mapping[str, Rand
     if quantity not in QUANTITIES:
         raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(QUANTITIES)}")
     scales = np.array([input_scale(e) for e in excites])
-    units, out_scale = [], []
-    for name in names:
-        rotation = name.split(".")[-1].startswith("r")
-        translational_acc = quantity == "acceleration" and not rotation
-        suffix = {"displacement": "", "velocity": "/s", "acceleration": "/s^2"}[quantity]
-        units.append("g" if translational_acc else ("rad" if rotation else "m") + suffix)
-        out_scale.append(STANDARD_GRAVITY if translational_acc else 1.0)
-    out_scale = np.array(out_scale)
+    # One rule for units (g for translational accelerations, N / N*m for forces, SI else).
+    units = [quantity_unit(names_rotation(name), quantity) for name in names]
+    out_scale = np.array([unit_scale(u) for u in units])
     pairs = [(excites.index(a), excites.index(b), func)
              for (a, b), func in (cross_psd or {}).items()]
 

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..elements import point_map
 from ..errors import SelectionError
-from ..model.spec import BASE, DOFS, ModelSpec
+from ..model.spec import BASE, DOFS, ModelSpec, dof_is_rotation
 
 __all__ = ["MountPoint", "ResponsePoint", "names_rotation", "parse_excitation",
            "parse_mount_response", "parse_response"]
@@ -164,8 +164,4 @@ def names_rotation(name: str) -> bool:
     >>> names_rotation("platform.acc1.rz"), names_rotation("platform.y")
     (True, False)
     """
-    dof = name.rsplit(".", 1)[-1]
-    if dof not in DOFS:
-        raise SelectionError(f"cannot read the DOF of {name!r}; end it with one of "
-                             f"{', '.join(DOFS)}")
-    return DOFS.index(dof) >= 3
+    return dof_is_rotation(name)

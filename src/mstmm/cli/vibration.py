@@ -17,6 +17,7 @@ from ..frequency import Frequency
 from ..units import DEG_PER_H
 from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, PlotOpt, one_excitation,
                        parse_interval, parse_limit)
+from ._mounts import frf_mounts, print_mounts, random_mounts, sine_mounts
 from ._output import (check_outputs, emit_json, save_figure, say, user_errors, write_outputs,
                       wrote)
 
@@ -95,7 +96,7 @@ def frf(model: Path = ModelArg,
         if plot:
             fig = result.plot()
             save_figure(fig, plot)
-        table = _frf_mounts(m, frequency, excite, method, per) if mounts else None
+        table = frf_mounts(m, frequency, excite, method, per) if mounts else None
     if as_json:
         out = result.to_dict()
         out["peaks"] = {name: [{"frequency_hz": p.frequency_hz, "magnitude": p.magnitude,
@@ -120,7 +121,7 @@ def frf(model: Path = ModelArg,
     if compare:
         say(f"max relative difference {method} vs newton-euler: {difference:.3g}")
     if table is not None:
-        _print_mounts(table, "peak |H| (grid maximum, per unit input)")
+        print_mounts(table, "peak |H| (grid maximum, per unit input)")
     wrote([csv, plot])
 
 
@@ -158,7 +159,7 @@ def sine(model: Path = ModelArg,
             m, SineInput(f, sine_input.amplitude, sine_input.kind, axis), response, quantity,
             method).amplitude)
         write_outputs(result, csv, plot)
-        table = _sine_mounts(m, sine_input, method) if mounts else None
+        table = sine_mounts(m, sine_input, method) if mounts else None
     if as_json:
         out = result.to_dict()
         out["peaks"] = {name: [{"frequency_hz": p.frequency_hz, "amplitude": p.magnitude}
@@ -173,7 +174,7 @@ def sine(model: Path = ModelArg,
             say(f"{name}: peak {quantity} amplitude {ps[0].magnitude:.6g} {unit} at "
                 f"{ps[0].frequency_hz:.6g} Hz")
     if table is not None:
-        _print_mounts(table, "amplitude (grid maximum)")
+        print_mounts(table, "amplitude (grid maximum)")
     wrote([csv, plot])
 
 
@@ -244,7 +245,7 @@ def random_(model: Path = ModelArg,
             value = parse_limit(limit or "2 g", quantity, rotation, name)
             verdicts[name] = result.check(value, band_start, min_drop, response=i)
         write_outputs(result, csv, plot, verdict=next(iter(verdicts.values()), None))
-        table = _random_mounts(m, inputs, method, points or DEFAULT_POINTS) if mounts else None
+        table = random_mounts(m, inputs, method, points) if mounts else None
     if as_json:
         out = result.to_dict()
         first = out["responses"][result.responses[0]]
@@ -270,7 +271,7 @@ def random_(model: Path = ModelArg,
         say("no index verdict: give --limit with a unit matching the quantity, e.g. "
             "--limit '1 mm' for displacement")
     if table is not None:
-        _print_mounts(table, "RMS")
+        print_mounts(table, "RMS")
     wrote([csv, plot])
 
 
@@ -362,60 +363,3 @@ def attitude(model: Path = ModelArg,
 
 
 # -- mount tables (--mounts) --------------------------------------------------------------
-
-def _frf_mounts(m, frequency, excite, method, per) -> list[dict]:
-    """Grid maxima of every mount's deflection and force FRF, per unit base input."""
-    from ..analyses.mount_response import mount_names, mount_summary
-    names = mount_names(m.spec)
-    deflection = m.frequency_response(frequency, excite, names, method, "displacement", per)
-    force = m.frequency_response(frequency, excite, names, method, "force", per)
-    rows = mount_summary(m.spec, names, np.abs(deflection.values), np.abs(force.values),
-                         frequency.hz)
-    for row, du, fu in zip(rows, deflection.units, force.units):
-        row.update(deflection_units=du, force_units=fu, travel_used=None)
-    return rows
-
-
-def _sine_mounts(m, sine_input, method) -> list[dict]:
-    """Largest deflection and force amplitude of every mount over the sweep."""
-    from ..analyses.mount_response import mount_names, mount_summary
-    from ..analyses.sine import sine_response
-    names = mount_names(m.spec)
-    deflection = sine_response(m, sine_input, names, "displacement", method)
-    force = sine_response(m, sine_input, names, "force", method)
-    return mount_summary(m.spec, names, deflection.amplitude, force.amplitude,
-                         sine_input.frequency.hz)
-
-
-def _random_mounts(m, inputs, method, points) -> list[dict]:
-    """RMS and 3σ deflection and force of every mount."""
-    from ..analyses.mount_response import mount_names, mount_summary
-    from ..analyses.random import random_response
-    names = mount_names(m.spec)
-    deflection = random_response(m, inputs, names, "displacement", method, points)
-    force = random_response(m, inputs, names, "force", method, points)
-    return mount_summary(m.spec, names, deflection.rms, force.rms, spread=3.0)
-
-
-def _print_mounts(rows: list[dict], statistic: str) -> None:
-    """The --mounts table as plain aligned text (names printed literally, never cut)."""
-    rms = bool(rows) and "three_sigma_deflection" in rows[0]
-    header = ["mount DOF", "deflection", "force"]
-    header += ["3σ deflection", "3σ force"] if rms else ["at Hz"]
-    header.append("travel used")
-    lines = []
-    for r in rows:
-        du, fu = (("" if u == "1" else f" {u}") for u in (r["deflection_units"],
-                                                           r["force_units"]))
-        cells = [r["name"], f"{r['deflection']:.4g}{du}", f"{r['force']:.4g}{fu}"]
-        if rms:
-            cells += [f"{r['three_sigma_deflection']:.4g}{du}",
-                      f"{r['three_sigma_force']:.4g}{fu}"]
-        else:
-            cells.append(f"{r['frequency_hz']:.5g}")
-        cells.append("-" if r["travel_used"] is None else f"{100 * r['travel_used']:.1f} %")
-        lines.append(cells)
-    widths = [max(len(row[k]) for row in [header, *lines]) for k in range(len(header))]
-    say(f"mounts: {statistic}")
-    for row in [header, *lines]:
-        say("  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip())

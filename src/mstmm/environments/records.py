@@ -31,7 +31,9 @@ from pathlib import Path
 import numpy as np
 
 from ..time_axis import Time
-from ..units import STANDARD_GRAVITY, unit_registry
+from ..errors import ModelError
+from ..model.spec import DOFS
+from ..units import STANDARD_GRAVITY, to_si
 from .input_errors import InputError
 
 __all__ = ["Record", "RecordChannel", "read_record"]
@@ -128,22 +130,17 @@ class Record:
 
 def _column_scale(name: str, unit: str | None, where: str, source: str) -> tuple[str, float]:
     dof = name
-    rotation = dof.startswith("r")
+    rotation = DOFS.index(dof) >= 3 if dof in DOFS else False
     if unit is None:
         return ("rad/s^2", 1.0) if rotation else ("g", STANDARD_GRAVITY)
-    ureg = unit_registry()
-    text = re.sub(r"(?<![A-Za-z_])g(?![A-Za-z_0-9])", "g_0", unit)
-    try:
-        quantity = ureg.Quantity(1.0, text)
-    except Exception:  # pint raises many unrelated types on bad text
-        quantity = None
-    wanted = "1 / [time] ** 2" if rotation else "[length] / [time] ** 2"
-    if quantity is None or quantity.dimensionality != ureg.get_dimensionality(wanted):
-        example = "rad/s^2 or deg/s^2" if rotation else "g, m/s^2 or mm/s^2"
+    example = "rad/s^2 or deg/s^2" if rotation else "g, m/s^2 or mm/s^2"
+    try:  # the one strict unit parser: no arithmetic evaluated, g read as an acceleration
+        scale = to_si(f"1 {unit}", "angular_acceleration" if rotation else "acceleration")
+    except ModelError:
         raise InputError(f"unit {unit!r} is not an {'angular ' if rotation else ''}"
                          f"acceleration; write e.g. 'base.{dof} [{example.split(' or ')[0]}]' "
-                         f"({example})", where, source)
-    return unit, float(quantity.to_base_units().magnitude)
+                         f"({example})", where, source) from None
+    return unit, scale
 
 
 def read_record(path: str | Path) -> Record:

@@ -30,6 +30,7 @@ from typing import Sequence
 import numpy as np
 
 from ..errors import ModelError
+from ..model.spec import dof_is_rotation
 
 __all__ = ["RandomSpectrum"]
 
@@ -245,7 +246,7 @@ class RandomSpectrum:
 
     def for_excitation(self, excite: str) -> "RandomSpectrum":
         """The same levels, marked rotational when ``excite`` (``base.rx``) is a rotation."""
-        rotational = excite.rsplit(".", 1)[-1].startswith("r")
+        rotational = dof_is_rotation(excite)
         return dataclasses.replace(self, rotational=rotational)
 
     def scaled_to(self, grms: float) -> "RandomSpectrum":

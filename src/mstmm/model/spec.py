@@ -221,3 +221,17 @@ class ModelSpec:
 
     def __reduce__(self):  # mappingproxy does not pickle; rebuild from a dict
         return (ModelSpec, (dict(self.bodies), self.joints, self.title, self.source))
+
+
+def dof_is_rotation(name: str) -> bool:
+    """Whether the DOF that ends a name (``base.rx``, ``BODY[.POINT].DOF``) is a rotation.
+
+    >>> dof_is_rotation("platform.acc1.rz"), dof_is_rotation("base.y")
+    (True, False)
+    """
+    from ..errors import SelectionError
+    dof = name.rsplit(".", 1)[-1]
+    if dof not in DOFS:
+        raise SelectionError(f"cannot read the DOF of {name!r}; end it with one of "
+                             f"{', '.join(DOFS)}")
+    return DOFS.index(dof) >= 3

@@ -10,6 +10,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ..environments.input_errors import InputError
+from ..model.spec import dof_is_rotation
 from ..environments.srs import RequiredSRS, SRSCheck, shock_response_spectrum
 from ..frequency import Frequency
 from ..io import write_csv
@@ -95,7 +96,7 @@ class ShockSpectrum:
         >>> ShockSpectrum.from_record(record, [100.0]).units
         ('g',)
         """
-        units = ["rad/s^2" if name.split(".")[-1].startswith("r") else "g"
+        units = ["rad/s^2" if dof_is_rotation(name) else "g"
                  for name in record.acceleration]
         return cls.compute(record.acceleration, record.time.step, frequency_hz, q=q,
                            units=units, requirement=requirement, **options)

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..io import write_csv
+from ..model.spec import dof_is_rotation
 from ..time_axis import Time
 from ._base import plot_with
 
@@ -196,7 +197,7 @@ class TransientResponse:
         signals, units = {}, []
         for j, name in enumerate(self.inputs):
             signals["input" if j == 0 else name] = np.asarray(self.input_history)[:, j]
-            units.append("rad/s^2" if name.split(".")[-1].startswith("r") else "g")
+            units.append("rad/s^2" if dof_is_rotation(name) else "g")
         for i, (name, unit) in enumerate(zip(self.responses, self.units)):
             signals[name] = self.history[:, i] * (STANDARD_GRAVITY if unit == "g" else 1.0)
             units.append(unit)

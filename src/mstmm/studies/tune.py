@@ -34,6 +34,9 @@ by bounded least squares (``equals`` as relative residuals, ``at_most`` /
 (its norm over extra dims) subject to the targets.  Finite-difference
 Jacobians are evaluated as one design batch: the point and its n
 perturbations are solved together.
+
+It is a little longer than 400 lines because the targets, the kept damping and the
+solver loop share the study's resolved parameters; splitting them would pass that state around.
 """
 
 from __future__ import annotations
