@@ -22,7 +22,7 @@ def _json(args):
 
 
 def test_frf_of_a_mount_deflection_and_force_with_units():
-    data = _json(["frf", EXAMPLE, "--response", MOUNT, "--freq", "10:100:50"])
+    data = _json(["frf", EXAMPLE, "--response", MOUNT, "--freq", "10:100:50", "--compare"])
     model = mstmm.load(EXAMPLE)
     expected = model.frf(np.array(data["frequency_hz"]), "base.y", MOUNT)
     assert_allclose(np.array(data["re"]) + 1j * np.array(data["im"]), expected[:, None]
