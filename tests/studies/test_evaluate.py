@@ -184,3 +184,31 @@ def test_a_programming_error_is_not_turned_into_a_point_failure(monkeypatch):
         "metrics": [{"kind": "natural_frequencies", "first": 2}]})
     with pytest.raises(TypeError, match="a bug"):
         study.run(workers=1)
+
+
+def test_adaptive_random_metric_on_tabulated_joints_equals_the_direct_analysis(tmp_path):
+    model = tmp_path / "rubber.toml"
+    model.write_text("""
+[bodies.box]
+mass = 2.0
+centroid = [0, 0.05, 0]
+inertia = [0.01, 0.012, 0.011]
+[joints.rubber]
+connects = ["box", "base"]
+mounts = [
+  {at = [0.05, 0, 0.05], stiffness = {frequency_hz = [1, 1000], values = [[1e4, 2e4, 1e4], [3e4, 6e4, 3e4]]}, loss_factor = [0.1, 0.1, 0.1]},
+  {at = [-0.05, 0, 0.05], stiffness = [1e4, 2e4, 1e4], loss_factor = [0.1, 0.1, 0.1]},
+  {at = [0, 0, -0.06], stiffness = [1e4, 2e4, 1e4], loss_factor = [0.1, 0.1, 0.1]},
+]
+""")
+    study = Study.from_dict({
+        "model": str(model),
+        "parameters": [{"name": "k", "mode": "scale", "values": [0.5, 1.0],
+                        "path": "joints.rubber.mounts[*].stiffness"}],
+        "metrics": [{"kind": "random", "response": "box.y", "psd": PSD}]})
+    result = study.run(workers=1)
+    psd = mstmm.RandomSpectrum.read(PSD)
+    for point, factor in enumerate([0.5, 1.0]):
+        variant = mstmm.Model(scale_joint(mstmm.load(model).spec, "rubber", stiffness=factor))
+        direct = mstmm.random_response(variant, {"base.y": psd}, "box.y")
+        assert_allclose(result.grms[point], direct.rms[0], rtol=1e-12)

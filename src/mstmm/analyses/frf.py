@@ -155,6 +155,13 @@ class SolverFrf:
         return frequency_response(self.spec, self.solver, frequency, excite, names, quantity,
                                   self.method)
 
+    def natural_frequencies(self, max_hz: float) -> np.ndarray:
+        """Undamped natural frequencies below ``max_hz`` (Hz), as `Model.natural_frequencies`
+        (the adaptive PSD integrals need them for tabulated joints)."""
+        from .mode_search import find_natural_frequencies
+        solver = getattr(self.solver, "riccati_solver", self.solver)
+        return find_natural_frequencies(solver, 2 * np.pi * float(max_hz)) / (2 * np.pi)
+
     def frf(self, freq_hz, excite: str = "base.y", response: str | Sequence[str] = (),
             method: str | None = None, quantity: str = "displacement") -> np.ndarray:
         result = self.frequency_response(freq_hz, excite, response, method, quantity)

@@ -120,6 +120,11 @@ class BatchMember:
         self.spec = batch.solvers[k].spec
         self._known: list[tuple[np.ndarray, list[str], list[int], np.ndarray]] = []
 
+    @property
+    def riccati_solver(self) -> RiccatiSolver:
+        """This variant's own solver (for counts and anything the batch did not sweep)."""
+        return self.batch.solvers[self.k]
+
     def remember(self, omega: np.ndarray, bodies: Sequence[str], columns: Sequence[int],
                  motion: np.ndarray) -> None:
         """Keep this variant's ``motion`` (nf, nbodies, 6, ncolumns) for those inputs."""
