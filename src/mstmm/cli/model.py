@@ -17,11 +17,30 @@ from ._output import check_outputs, console, emit_json, say, user_errors, wrote
 
 __all__ = ["check", "modes"]
 
+#: The tables `modes --shapes` prints, with their titles.
+MODAL_TABLES = (("summary", "dominant motion, decoupling and the largest energy shares"),
+                ("effective_mass", "modal effective mass per base direction, % of the "
+                                   "rigid-body mass or inertia about the origin (cumulative)"),
+                ("kinetic_energy", "kinetic-energy share per body and per global direction"),
+                ("strain_energy", "strain-energy share per mount and isolator group"))
 
-def check(model: Path = ModelArg, as_json: bool = JsonOpt) -> None:
+
+def check(model: Path = ModelArg, as_json: bool = JsonOpt,
+          plot: Optional[Path] = typer.Option(
+              None, "--plot", help="Write the 3D model view: .html (interactive, opens "
+              "offline) or .png.")) -> None:
     """Validate a model and summarise its bodies, joints and deduced trees."""
     with user_errors():
-        summary = load(model).summary()
+        if plot is not None and plot.suffix.lower() not in (".html", ".png"):
+            raise SelectionError(f"--plot {plot}: the model view is written as .html "
+                                 "(interactive) or .png; give one of these extensions")
+        if plot is not None and plot.is_dir():
+            raise SelectionError(f"--plot {plot} is a directory; give a file name")
+        m = load(model)
+        summary = m.summary()
+        if plot is not None:
+            from ..plots.model3d import model_png, write_model_html
+            (write_model_html if plot.suffix.lower() == ".html" else model_png)(m.spec, plot)
     if as_json:
         emit_json(summary)
         return
@@ -43,41 +62,84 @@ def check(model: Path = ModelArg, as_json: bool = JsonOpt) -> None:
         say(f"  boundary ends: free {tree['free_ends'] or '-'}, base {tree['base_ends']}")
         say(f"  overall transfer equation order {tree['transfer_equation_order']} vs "
             f"{tree['newton_euler_dof']} Newton–Euler DOF")
+    wrote([plot])
 
 
 def modes(model: Path = ModelArg,
           max_hz: float = typer.Option(..., "--max-hz", help="Upper frequency limit, Hz "
                                        "(finite, > 0)."),
           method: str = MethodOpt,
-          shapes: bool = typer.Option(False, "--shapes", help="Mode shapes: a table of each "
-                                      "mode's dominant motion (and the shapes in --json/--csv)."),
-          csv: Optional[Path] = CsvOpt,
+          shapes: bool = typer.Option(False, "--shapes", help="Modal tables: dominant DOF, "
+                                      "decoupling, kinetic- and strain-energy shares, effective "
+                                      "masses (and the shapes in --json)."),
+          csv: Optional[Path] = typer.Option(
+              None, "--csv", help="Write the modal tables, one row per mode (units in the "
+              "header)."),
+          html: Optional[Path] = typer.Option(
+              None, "--html", help="Write the animated mode shapes (standalone HTML, offline)."),
+          png_dir: Optional[Path] = typer.Option(
+              None, "--png-dir", help="Write a static PNG of every mode shape into DIR."),
           as_json: bool = JsonOpt) -> None:
-    """Undamped natural frequencies with the base fixed, with multiplicity."""
+    """Undamped natural frequencies with the base fixed, with multiplicity.
+
+    Shapes are the motions of the body centroids in global axes, mass-normalised
+    (φᵀ M φ = 1), largest entry positive.
+    """
+    from ..analyses.modal_tables import modal_tables
     with user_errors():
         if not (np.isfinite(max_hz) and max_hz > 0):
             raise SelectionError(f"--max-hz {max_hz!r}: give a finite upper limit > 0 Hz")
-        check_outputs(csv=csv)
+        if html is not None and html.suffix.lower() not in (".html", ".htm"):
+            raise SelectionError(f"--html {html}: give a file name ending in .html")
+        if png_dir is not None and png_dir.exists() and not png_dir.is_dir():
+            raise SelectionError(f"--png-dir {png_dir} is a file; give a directory")
+        check_outputs(csv=csv, html=html)
         m = load(model)
-        result = m.mode_shapes(max_hz, method=method) if shapes or csv else None
+        wants_shapes = shapes or csv or html or png_dir
+        result = m.mode_shapes(max_hz, method=method) if wants_shapes else None
         frequencies = (result.frequencies_hz if result is not None
                        else m.natural_frequencies(max_hz, method=method))
+        tables = modal_tables(m.spec, result) if wants_shapes and len(frequencies) else None
         if csv:
-            result.to_csv(csv)
+            if tables is None:
+                raise SelectionError(f"--csv: no mode below --max-hz {max_hz:g}; raise it")
+            tables.to_csv(csv)
+        pngs = []
+        if html or png_dir:
+            if tables is None:
+                raise SelectionError(f"no mode below --max-hz {max_hz:g} to draw; raise it")
+            from ..plots.modes3d import mode_shape_pngs, write_modes_html
+            if html:
+                write_modes_html(m.spec, result, html, tables)
+            if png_dir:
+                pngs = mode_shape_pngs(m.spec, result, png_dir, tables)
     if as_json:
         out = {"frequencies_hz": frequencies.tolist(), "count": len(frequencies),
                "max_hz": max_hz, "method": method}
         if shapes:
             out["shapes"] = result.to_dict()["shapes"]
             out["shape_reference"] = result.to_dict()["reference"]
+            described = tables.to_dict() if tables is not None else {"modes": []}
+            out["modes"] = described["modes"]
+            out["shapes_refer_to"] = described.get("shapes_refer_to", "")
+            out["rigid_mass"] = described.get("rigid_mass")
         emit_json(out)
         return
-    columns = ["mode", "frequency [Hz]"] + (["dominant motion"] if shapes else [])
-    table = Table(*columns, title=f"natural frequencies below {max_hz:g} Hz ({method})")
-    for i, f in enumerate(frequencies, 1):
-        row = [str(i), f"{f:.6f}"]
-        if shapes:
-            row.append(Text(result.dominant(i - 1)))
-        table.add_row(*row)
-    console.print(table)
-    wrote([csv])
+    if shapes and tables is not None:
+        for kind, title in MODAL_TABLES:
+            header, rows = tables.to_table(kind)
+            table = Table(*header, title=f"{title} ({method}, below {max_hz:g} Hz)")
+            for row in rows:
+                table.add_row(*(Text(cell) for cell in row))
+            console.print(table)
+        say("Shapes: body centroid motions in global axes, mass-normalised (phi^T M phi = 1); "
+            "decoupling = kinetic-energy share of the dominant body DOF.")
+    else:
+        table = Table("mode", "frequency [Hz]",
+                      title=f"natural frequencies below {max_hz:g} Hz ({method})")
+        for i, f in enumerate(frequencies, 1):
+            table.add_row(str(i), f"{f:.6f}")
+        console.print(table)
+    wrote([csv, html])
+    if png_dir:
+        say(f"wrote {len(pngs)} PNG files in {png_dir}")
