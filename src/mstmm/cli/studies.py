@@ -9,6 +9,7 @@ from typing import Optional
 import numpy as np
 import typer
 from rich.table import Table
+from rich.text import Text
 
 from ..errors import SelectionError
 from ._options import JsonOpt
@@ -28,20 +29,33 @@ def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_defa
               None, "--workers", min=1, help="Local worker processes (default: all cores; 1 "
               "runs in this process)."),
           plot: Optional[Path] = typer.Option(None, "--plot", help="Save a figure (PNG/SVG/PDF)."),
-          variable: Optional[str] = typer.Option(None, "--variable",
-                                                 help="Variable to plot (default: the first)."),
+          variable: Optional[str] = typer.Option(
+              None, "--variable", help="Metric element to plot and rank, NAME or NAME[VALUE], "
+              "e.g. natural_frequency_hz[2] or mean_coning_rate_deg_per_h[z] (default: the "
+              "first)."),
+          sensitivity_plot: Optional[Path] = typer.Option(
+              None, "--sensitivity-plot", help="Random or LHS study: save the parameter "
+              "ranking of --variable (PNG/SVG/PDF)."),
           as_json: bool = JsonOpt) -> None:
-    """Evaluate every point of a design study; results are stored as they finish."""
+    """Evaluate every point of a design study; results are stored as they finish.
+
+    After a random or LHS study the parameters are ranked, per metric element, by Spearman
+    rank correlation and the RBD-FAST first-order index (SALib).
+    """
     from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
                                TimeElapsedColumn)
 
     from ..studies import read_study, run_study, study_summary
+    from ..studies.sensitivity import metric_elements, select_element, sensitivity
     with user_errors():
-        check_outputs(output=output, plot=plot)
+        check_outputs(output=output, plot=plot, sensitivity_plot=sensitivity_plot)
         if scheduler is not None and "://" not in scheduler:
             raise SelectionError(f"--scheduler {scheduler!r}: give a scheduler address such as "
                                  "tcp://127.0.0.1:8786")
         spec = read_study(study)
+        if sensitivity_plot and spec.sampling not in ("random", "lhs"):
+            raise SelectionError(f"--sensitivity-plot needs a random or lhs study; this one "
+                                 f"samples by {spec.sampling!r} (set [sampling] method)")
         started = time.perf_counter()
         with Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(),
                       TextColumn("points"), TimeElapsedColumn(), console=errors,
@@ -51,22 +65,37 @@ def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_defa
                                on_batch=lambda done, total: bar.update(task, completed=done))
         elapsed = time.perf_counter() - started
         names = [n for n in result.data_vars if n != "error"]
+        chosen = variable or metric_elements(result, names[0])[0][0]
+        name, pick = select_element(result, chosen)
+        chosen_label = next(lab for lab, p in metric_elements(result, name) if p == pick)
         if plot:
             from ..plots import plot_study
-            if variable and variable not in names:
-                raise SelectionError(f"unknown variable {variable!r}; the study has "
-                                     f"{', '.join(names)}")
-            save_figure(plot_study(result, variable or names[0]), plot)
+            save_figure(plot_study(result, name, select=pick or None), plot)
         summaries = {n: study_summary(result, n) for n in names}
+        ranked = spec.sampling in ("random", "lhs")
+        if sensitivity_plot:
+            save_figure(sensitivity(result, chosen).plot(), sensitivity_plot)
     failed = int(result.attrs["failed_points"])
     if as_json:
         emit_json({"output": str(output), "points": len(spec), "failed_points": failed,
                    "seconds": elapsed, "summary": summaries})
         return
     table = Table("variable", "units", "min", "mean", "max")
-    for name, s in summaries.items():
-        table.add_row(name, s["units"], *(_short(s[k]) for k in ("min", "mean", "max")))
+    for key, s in summaries.items():
+        table.add_row(Text(key), Text(s["units"]),
+                      *(_short(s[k]) for k in ("min", "mean", "max")))
     console.print(table)
+    if ranked:
+        table = Table("metric element", "parameters, most influential first: S1 (RBD-FAST), "
+                      "Spearman rho", title="which parameter drives each metric")
+        for s in summaries.values():
+            for label, r in s["sensitivity"].items():
+                if variable and label != chosen_label:
+                    continue
+                table.add_row(Text(label), Text("; ".join(
+                    f"{e['parameter']} {_short(e['first_order'])}, {e['spearman']:+.2f}"
+                    for e in r["ranking"])))
+        console.print(table)
     say(f"{len(spec)} points ({failed} failed) in {elapsed:.1f} s; wrote {output}")
     if failed:
         first = next(str(e) for e in result["error"].values if e)

@@ -190,7 +190,7 @@ def plot_study(dataset, variable: str, ax=None, select: dict | None = None):
     if sampling in ("random", "lhs"):
         values = data.values[np.isfinite(data.values)]
         ax.hist(values, bins=max(10, int(np.sqrt(len(values)))), color="C0", alpha=0.8)
-        s = study_summary(dataset.assign({variable: data}), variable)
+        s = study_summary(dataset.assign({variable: data}), variable, sensitivity=False)
         ax.set_xlabel(label)
         ax.set_ylabel("points")
         ax.set_title(f"mean {s['mean']:.4g}, std {s['std']:.3g}, 5-95% "

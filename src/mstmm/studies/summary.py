@@ -1,4 +1,4 @@
-"""Statistics of study results (Monte Carlo tolerances)."""
+"""Statistics of study results (Monte Carlo tolerances) and which parameter drives them."""
 
 from __future__ import annotations
 
@@ -7,9 +7,19 @@ import xarray as xr
 __all__ = ["study_summary"]
 
 
-def study_summary(dataset: xr.Dataset, variable: str) -> dict:
+def study_summary(dataset: xr.Dataset, variable: str, sensitivity: bool = True) -> dict:
     """Mean, standard deviation, extremes and percentiles of a variable over the points
-    that did not fail, per entry of its extra dims.
+    that did not fail, per entry of its extra dims; for a random or LHS study also the
+    parameters ranked by their influence on each element.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        From :func:`mstmm.studies.run_study`.
+    variable : str
+    sensitivity : bool
+        Add ``"sensitivity"``: ``{element: SensitivityRanking.to_dict()}`` (random and
+        lhs studies only; see :mod:`mstmm.studies.sensitivity`).
 
     Examples
     --------
@@ -31,4 +41,7 @@ def study_summary(dataset: xr.Dataset, variable: str) -> dict:
            "min": number(values.min("point")), "max": number(values.max("point"))}
     for q in (5, 50, 95):
         out[f"p{q}"] = number(values.quantile(q / 100, dim="point").drop_vars("quantile"))
+    if sensitivity and dataset.attrs.get("sampling") in ("random", "lhs"):
+        from .sensitivity import sensitivities
+        out["sensitivity"] = {r.variable: r.to_dict() for r in sensitivities(dataset, variable)}
     return out
