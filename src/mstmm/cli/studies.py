@@ -93,7 +93,7 @@ def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_defa
                 if variable and label != chosen_label:
                     continue
                 table.add_row(Text(label), Text("; ".join(
-                    f"{e['parameter']} {_short(e['first_order'])}, {e['spearman']:+.2f}"
+                    f"{e['parameter']} S1 {e['first_order']:.2f}, rho {e['spearman']:+.2f}"
                     for e in r["ranking"])))
         console.print(table)
     say(f"{len(spec)} points ({failed} failed) in {elapsed:.1f} s; wrote {output}")
