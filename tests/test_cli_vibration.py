@@ -93,7 +93,14 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
     result = runner.invoke(app, ["report", "-o", str(output)], catch_exceptions=False)
     assert result.exit_code == 0, result.output
     page = output.read_text()
-    assert page.count("data:image/png;base64,") == 5  # Figs 7-8, 9, 10, 11, 12
+    # Interactive by default: Figs 7-8, 9, 10, 11, 12 as plotly figures, plus the 3D model and
+    # the mode animation; plotly.js embedded once; no PNG.
+    assert page.count('class="plotly-graph-div"') == 7
+    from plotly.offline import get_plotlyjs
+    bundle = get_plotlyjs()
+    assert page.count(bundle) == 1
+    page = page.replace(bundle, "")
+    assert "data:image/png;base64," not in page
     for figure in ("cf. the paper's Figs. 7–8", "cf. the paper's Fig. 9",
                    "cf. the paper's Fig. 10", "cf. the paper's Fig. 11",
                    "cf. the paper's Fig. 12", "Natural frequencies"):
@@ -110,6 +117,20 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
                     "report-fig12-error-vs-damping.csv", "report-modes.csv"]
     difference = float(re.search(r"Newton–Euler: <b>([0-9.e+-]+)</b>", page).group(1))
     assert difference < 1e-9
+
+
+def test_report_static_keeps_the_matplotlib_pngs(tmp_path):
+    output = tmp_path / "static.html"
+    result = runner.invoke(app, ["report", "-o", str(output), "--static"],
+                           catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    page = output.read_text()
+    assert page.count("data:image/png;base64,") == 5  # Figs 7-8, 9, 10, 11, 12
+    assert "Plotly.newPlot" not in page and "plotly.js" not in page
+    for n in range(1, 6):
+        assert f"Fig. {n}:" in page
+    assert not re.search(r"""(src|href)=["'](?!data:)""", page)
+    assert len(list(tmp_path.glob("static-*.csv"))) == 6
 
 
 def test_report_judges_the_response_along_the_excitation(tmp_path):

@@ -28,9 +28,15 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
            interval: str = typer.Option("20 ms", "--interval", help="Attitude update interval."),
            limit: str = typer.Option("2 g", "--limit", help="RMS limit of the index."),
            isolators: Optional[str] = typer.Option(None, "--isolators",
-                                                   help="Joint whose damping Fig. 5 varies.")
+                                                   help="Joint whose damping Fig. 5 varies."),
+           static: bool = typer.Option(False, "--static", help="Matplotlib PNG figures only "
+                                       "(for print), no interactive plotly figures.")
            ) -> None:
-    """Write a standalone HTML report reproducing the paper's Figs. 7-12, with CSVs."""
+    """Write a standalone HTML report reproducing the paper's Figs. 7-12, with CSVs.
+
+    By default the figures are interactive (zoom, hover, log axes), with the 3D model and
+    the animated mode shapes; plotly.js is embedded once, so the file opens offline.
+    """
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from .. import example_path
@@ -52,7 +58,7 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
                                   interval_s=parse_interval(interval), rms_limit=limit,
                                   psd_label=psd or "bundled examples/lgsimu-psd.csv",
                                   notes=tuple(notes))
-        steps = 6
+        steps = 6 if static else 7
         with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(),
                       console=errors, transient=False) as bar:
             task = bar.add_task("report", total=steps)
@@ -61,6 +67,7 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
                 bar.update(task, description=step)
                 if bar.tasks[0].completed < steps:
                     bar.advance(task)
-            written = write_report(m, spectrum, output, settings, progress=advance)
+            written = write_report(m, spectrum, output, settings, progress=advance,
+                                   static=static)
             bar.update(task, completed=steps, description="done")
     say(f"wrote {written[0]} and {len(written) - 1} CSV files next to it")
