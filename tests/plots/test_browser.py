@@ -147,3 +147,32 @@ def test_mode_animation_renders_and_plays(tmp_path, example):
     assert_no_javascript_error(dom, log)
     frame = re.search(r'data-mstmm-frame="m(\d+)p(\d+)"', dom)
     assert frame is not None and frame.group(1) == "2", frame and frame.group(0)
+
+
+def test_interactive_report_of_the_example_renders_every_figure(tmp_path):
+    """Issue 14, item 7: the bundled example's report opens offline, every figure renders
+    (5 curve figures as SVG, the 3D model and the mode animation as WebGL), no JavaScript
+    error is logged."""
+    from typer.testing import CliRunner
+
+    from mstmm.cli import app
+    page = tmp_path / "report.html"
+    result = CliRunner().invoke(app, ["report", "-o", str(page)], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    assert_plotly_embedded_once(page)
+    dom, log = chromium(tmp_path, hooked(page), "--dump-dom", budget_ms=30000)
+    assert_no_javascript_error(dom, log)
+    figures = dom.count('class="plotly-graph-div')
+    assert figures == 7
+    # Every figure has drawn: plotly adds its SVG layers to each div, and a GL container to
+    # each 3D scene; the curve figures each draw their traces as SVG paths.
+    assert dom.count('class="main-svg"') >= 2 * figures
+    assert dom.count("gl-container") >= 2 and dom.count("<canvas") >= 2
+    assert dom.count('class="scatterlayer') >= 6  # 5 curve figures, the FRF with 2 panels
+    assert "Mode 1: 15.79 Hz" in dom and "cf. the paper's Fig. 12" in dom
+    shot = tmp_path / "report.png"
+    chromium(tmp_path, page, f"--screenshot={shot}", "--window-size=1300,6000",
+             budget_ms=30000)
+    from matplotlib.image import imread
+    pixels = imread(shot)[..., :3]
+    assert np.mean(np.any(pixels < 0.9, axis=-1)) > 0.05
