@@ -13,9 +13,10 @@ import numpy as np
 
 from ..units import DEG_PER_H
 
-__all__ = ["new_figure", "plot_attitude_random", "plot_attitude_sine", "plot_frequency_response",
-           "plot_input_spectrum", "plot_metric_vs_parameter", "plot_random_response",
-           "plot_sine_response", "plot_study"]
+__all__ = ["PSD_FLOOR_DECADES", "new_figure", "plot_attitude_random", "plot_attitude_sine",
+           "plot_frequency_response", "plot_input_spectrum", "plot_metric_vs_parameter",
+           "plot_random_response", "plot_sine_response", "plot_study", "readable_log_axis",
+           "wrap_phase"]
 
 
 def new_figure(rows: int = 1, cols: int = 1, figsize=(8, 4.5), **subplot_kw):
@@ -26,20 +27,121 @@ def new_figure(rows: int = 1, cols: int = 1, figsize=(8, 4.5), **subplot_kw):
     return fig, axes
 
 
-def plot_frequency_response(results: Sequence, ax=None, labels: Sequence[str] | None = None):
-    """Overlay FRF magnitude and phase of several :class:`FrequencyResponse` results.
+#: Decades a PSD axis shows below its peak.
+PSD_FLOOR_DECADES = 8.0
+
+
+def _plain(value, _pos=None) -> str:
+    """A log tick label as a plain number where that reads better (0.01 ... 10000)."""
+    if value <= 0:
+        return ""
+    if 1e-3 <= value < 1e5:
+        return f"{value:g}"
+    exponent = int(np.floor(np.log10(value) + 1e-9))
+    mantissa = value / 10.0**exponent
+    head = "" if abs(mantissa - 1) < 1e-9 else f"{mantissa:g}×"
+    return f"${head}10^{{{exponent}}}$"
+
+
+def readable_log_axis(axis, values=None) -> None:
+    """Tick labels of a log axis: every decade as a plain number, and 2 and 5 of each
+    decade on a span shorter than 2.5 decades (matplotlib alone labels nothing there, or
+    labels in exponents)."""
+    from matplotlib import ticker
+    low, high = axis.get_view_interval()
+    if values is not None:
+        positive = np.asarray(values)[np.asarray(values) > 0]
+        if positive.size:
+            low, high = positive.min(), positive.max()
+    axis.set_major_locator(ticker.LogLocator(base=10, numticks=12))
+    axis.set_major_formatter(ticker.FuncFormatter(_plain))
+    short = high > 0 and low > 0 and np.log10(high / low) < 2.5
+    axis.set_minor_locator(ticker.LogLocator(base=10, subs=np.arange(2, 10), numticks=12))
+    axis.set_minor_formatter(ticker.FuncFormatter(
+        lambda v, pos: _plain(v) if short and round(v / 10 ** np.floor(np.log10(v) + 1e-9))
+        in (2, 5) else ""))
+
+
+def _legend(ax) -> None:
+    """A legend that does not cover the curves: outside, below the plot, on a figure with
+    constrained layout (those this module makes); else ``loc="best"`` with a light frame."""
+    handles, labels = ax.get_legend_handles_labels()
+    if not handles:
+        return
+    fig = ax.figure
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
+    if isinstance(fig.get_layout_engine(), ConstrainedLayoutEngine):
+        fig.legend(handles, labels, loc="outside lower center", ncol=min(len(labels), 2),
+                   fontsize="small", frameon=False)
+    else:
+        ax.legend(loc="best", framealpha=0.85, fontsize="small")
+
+
+def _psd_limits(ax, curves) -> None:
+    """A PSD axis from a floor ``PSD_FLOOR_DECADES`` below the peak (or the data's lowest
+    value if higher) to a little above the peak."""
+    values = np.concatenate([np.ravel(c) for c in curves])
+    values = values[np.isfinite(values) & (values > 0)]
+    if values.size:
+        top = values.max()
+        ax.set_ylim(max(values.min(), top * 10**-PSD_FLOOR_DECADES) / 1.5, top * 1.5)
+
+
+def _frequency_axis(ax, f) -> None:
+    ax.set_xlim(np.min(f), np.max(f))
+    if ax.get_xscale() == "log":
+        readable_log_axis(ax.xaxis, f)
+    ax.set_xlabel("frequency [Hz]")
+
+
+def wrap_phase(degrees: np.ndarray) -> np.ndarray:
+    """Phase wrapped to [-180, 180) deg, with NaN where it jumps by a full turn (so a drawn
+    line breaks there instead of crossing the axis).
+
+    Examples
+    --------
+    >>> wrap_phase(np.array([170.0, 190.0, 200.0])).tolist()
+    [170.0, nan, -160.0]
+    """
+    wrapped = (np.asarray(degrees, dtype=float) + 180.0) % 360.0 - 180.0
+    jump = np.abs(np.diff(wrapped)) > 180.0
+    out = wrapped.copy()
+    out[1:][jump] = np.nan
+    return out
+
+
+def plot_frequency_response(results: Sequence, ax=None, labels: Sequence[str] | None = None,
+                            phase: bool = False, db: bool = False):
+    """Overlay the FRF magnitude (and, on request, the phase) of several results.
+
+    Only the results given are drawn: pass a Newton–Euler result to overlay it.
 
     Parameters
     ----------
     results : sequence of FrequencyResponse
-    ax : pair of matplotlib Axes, optional
+    ax : matplotlib Axes, or a pair of them with ``phase=True``, optional
         (magnitude axis, phase axis); new ones are made if omitted.
     labels : sequence of str, optional
         One per result; defaults to the method and response names.
+    phase : bool
+        Also draw the phase, wrapped to ±180° (lines broken at the wrap).
+    db : bool
+        Magnitude in dB (20 log10 |H|) on a linear axis instead of a log axis.
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> model = mstmm.load(mstmm.example_path())
+    >>> frf = model.frequency_response(mstmm.Frequency.from_range(1, 1000, 200, log=True),
+    ...                                "base.y", "platform.y")
+    >>> fig = plot_frequency_response([frf], db=True, phase=True)
+    >>> [a.get_ylabel() for a in fig.axes]
+    ['|H| [dB]', 'phase [deg]']
     """
     if ax is None:
-        fig, ax = new_figure(2, 1, figsize=(8, 6), sharex=True)
-    mag_ax, phase_ax = ax
+        fig, ax = new_figure(2 if phase else 1, 1, figsize=(8, 6 if phase else 4.2),
+                             sharex=True)
+    mag_ax, phase_ax = (ax if phase else (ax, None))
     styles = ["-", "--", ":", "-."]
     for k, result in enumerate(results):
         for i, name in enumerate(result.responses):
@@ -47,28 +149,44 @@ def plot_frequency_response(results: Sequence, ax=None, labels: Sequence[str] | 
             if labels and len(result.responses) > 1:
                 label = f"{label}: {name}"
             style = styles[k % len(styles)]
-            mag_ax.loglog(result.frequency.hz, np.abs(result.values[:, i]), style, label=label)
-            phase_ax.semilogx(result.frequency.hz, np.degrees(np.angle(result.values[:, i])),
-                              style, label=label)
+            f, h = result.frequency.hz, result.values[:, i]
+            if db:
+                with np.errstate(divide="ignore"):
+                    mag_ax.semilogx(f, 20 * np.log10(np.abs(h)), style, label=label)
+            else:
+                mag_ax.loglog(f, np.abs(h), style, label=label)
+            if phase:
+                phase_ax.semilogx(f, wrap_phase(np.degrees(np.angle(h))), style, label=label)
     unit = results[0].units[0]
-    mag_ax.set_ylabel(f"|H| [{unit}]")
-    phase_ax.set_ylabel("phase [deg]")
-    phase_ax.set_xlabel("frequency [Hz]")
+    db_unit = "dB" if unit == "1" else f"dB re 1 {unit}"
+    mag_ax.set_ylabel(f"|H| [{db_unit}]" if db else f"|H| [{unit}]")
+    if not db:
+        readable_log_axis(mag_ax.yaxis, np.abs(results[0].values))
     mag_ax.grid(True, which="both", alpha=0.3)
-    phase_ax.grid(True, which="both", alpha=0.3)
-    mag_ax.legend(fontsize="small")
-    mag_ax.set_title(f"{results[0].quantity} response to {results[0].excite}")
+    last = phase_ax if phase else mag_ax
+    if phase:
+        phase_ax.set_ylabel("phase [deg]")
+        phase_ax.set_ylim(-185, 185)
+        phase_ax.set_yticks([-180, -90, 0, 90, 180])
+        phase_ax.grid(True, which="both", alpha=0.3)
+        mag_ax.set_xlabel("")
+    _frequency_axis(last, results[0].frequency.hz)
+    if phase:
+        mag_ax.set_xlabel("")
+    mag_ax.set_title(f"{results[0].quantity} response to {results[0].excite}", fontsize=10)
+    _legend(mag_ax)
     return mag_ax.figure
 
 
 def _axes(ax, rows=1):
     if ax is None:
-        fig, ax = new_figure(rows, 1, figsize=(8, 3.2 * rows + 0.6), sharex=True)
+        fig, ax = new_figure(rows, 1, figsize=(8, 3.2 * rows + 1.0), sharex=True)
     return ax
 
 
 def plot_random_response(result, ax=None, verdict=None):
-    """Input and output PSDs on log-log axes, with their RMS in the legend."""
+    """Input and output PSDs on log-log axes, with their RMS in the legend; the PSD axis
+    spans the data down to 8 decades below the peak."""
     ax = _axes(ax)
     f = result.frequency.hz
     for i, name in enumerate(result.inputs):
@@ -77,10 +195,11 @@ def plot_random_response(result, ax=None, verdict=None):
     for i, name in enumerate(result.responses):
         unit = result.units[i]
         ax.loglog(f, result.output_psd[:, i], label=f"{name}: {result.rms[i]:.3g} {unit} rms")
-    ax.set_xlabel("frequency [Hz]")
+    _psd_limits(ax, [result.input_psd, result.output_psd])
+    _frequency_axis(ax, f)
     ax.set_ylabel(f"PSD [{result.units[0]}²/Hz]")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize="small")
+    _legend(ax)
     if verdict is not None:
         ax.set_title(str(verdict), fontsize="small")
     return ax.figure
@@ -91,11 +210,13 @@ def plot_input_spectrum(spectrum, ax=None):
     ax = _axes(ax)
     f = np.geomspace(spectrum.frequency_hz[0], spectrum.frequency_hz[-1], 400)
     ax.loglog(f, spectrum(f), label=f"{spectrum.name or 'input'}: {spectrum.grms:.3g} Grms")
-    ax.loglog(spectrum.frequency_hz, spectrum.level, "o", ms=4)
-    ax.set_xlabel("frequency [Hz]")
+    ax.loglog(spectrum.frequency_hz, spectrum.level, "o", ms=4, label="breakpoints")
+    _psd_limits(ax, [spectrum(f)])
+    _frequency_axis(ax, f)
+    readable_log_axis(ax.yaxis, spectrum(f))
     ax.set_ylabel("PSD [g²/Hz]")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize="small")
+    _legend(ax)
     return ax.figure
 
 
@@ -104,10 +225,11 @@ def plot_sine_response(result, ax=None):
     ax = _axes(ax)
     for i, name in enumerate(result.responses):
         ax.loglog(result.frequency.hz, result.amplitude[:, i], label=f"{name} [{result.units[i]}]")
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel(f"{result.quantity} amplitude")
+    _frequency_axis(ax, result.frequency.hz)
+    units = sorted(set(result.units))
+    ax.set_ylabel(f"{result.quantity} amplitude [{', '.join(units)}]")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize="small")
+    _legend(ax)
     return ax.figure
 
 
@@ -119,12 +241,15 @@ def plot_attitude_sine(result, ax=None, natural_frequencies_hz=None):
               label=f"|error rate|, {result.algorithm}, h = {result.interval * 1e3:g} ms")
     ax.loglog(f, np.linalg.norm(result.coning_rate, axis=1) * DEG_PER_H, ":",
               label="|true coning rate|")
+    marked = False
     for fn in natural_frequencies_hz if natural_frequencies_hz is not None else []:
-        ax.axvline(fn, color="grey", lw=0.6, alpha=0.6)
-    ax.set_xlabel("frequency [Hz]")
+        ax.axvline(fn, color="grey", lw=0.6, alpha=0.6,
+                   label=None if marked else "natural frequencies")
+        marked = True
+    _frequency_axis(ax, f)
     ax.set_ylabel("rate [deg/h]")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize="small")
+    _legend(ax)
     return ax.figure
 
 
@@ -136,12 +261,12 @@ def plot_attitude_random(result, ax=None):
         density = result.error_rate_density[:, k] * DEG_PER_H
         ax.semilogx(f, density, label=f"{axis}: mean {result.mean_error_rate[k] * DEG_PER_H:.4g}"
                     " deg/h")
-    ax.set_xlabel("frequency [Hz]")
+    _frequency_axis(ax, f)
     ax.set_ylabel("error-rate density [deg/h/Hz]")
     ax.set_title(f"{result.body}, {result.algorithm}, h = {result.interval * 1e3:g} ms",
                  fontsize="small")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize="small")
+    _legend(ax)
     return ax.figure
 
 
