@@ -93,8 +93,15 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
     result = runner.invoke(app, ["report", "-o", str(output)], catch_exceptions=False)
     assert result.exit_code == 0, result.output
     page = output.read_text()
-    # Figs 7-8, 9, 10, 11, 12 of the paper, then shock (history, SRS, mounts) and overload.
-    assert page.count("data:image/png;base64,") == 9
+    # Interactive by default: Figs 7-8, 9, 10, 11, 12 and the shock and overload sections as
+    # plotly figures, plus the 3D model and
+    # the mode animation; plotly.js embedded once; no PNG.
+    assert page.count('class="plotly-graph-div"') == 11
+    from plotly.offline import get_plotlyjs
+    bundle = get_plotlyjs()
+    assert page.count(bundle) == 1
+    page = page.replace(bundle, "")
+    assert "data:image/png;base64," not in page
     for figure in ("cf. the paper's Figs. 7–8", "cf. the paper's Fig. 9",
                    "cf. the paper's Fig. 10", "cf. the paper's Fig. 11",
                    "cf. the paper's Fig. 12", "Natural frequencies"):
@@ -113,6 +120,20 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
                     "report-shock-mounts.csv", "report-shock-srs.csv"]
     difference = float(re.search(r"Newton–Euler: <b>([0-9.e+-]+)</b>", page).group(1))
     assert difference < 1e-9
+
+
+def test_report_static_keeps_the_matplotlib_pngs(tmp_path):
+    output = tmp_path / "static.html"
+    result = runner.invoke(app, ["report", "-o", str(output), "--static"],
+                           catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    page = output.read_text()
+    assert page.count("data:image/png;base64,") == 9  # Figs 7-8, 9, 10, 11, 12, shock, overload
+    assert "Plotly.newPlot" not in page and "plotly.js" not in page
+    for n in range(1, 6):
+        assert f"Fig. {n}:" in page
+    assert not re.search(r"""(src|href)=["'](?!data:)""", page)
+    assert len(list(tmp_path.glob("static-*.csv"))) == 10
 
 
 def test_report_judges_the_response_along_the_excitation(tmp_path):
