@@ -180,9 +180,18 @@ class Model(EnvironmentAnalyses):
         from ..analyses.modal_tables import modal_tables
         return modal_tables(self.spec, self.mode_shapes(max_hz, method))
 
-    def plot(self):
-        """The 3D model view (plotly): inertia-equivalent boxes, mounts and springs."""
-        from ..plots.model3d import model_figure
+    def plot(self, path: str | Path | None = None):
+        """The 3D model view (plotly): inertia-equivalent boxes, mounts and springs.
+
+        With ``path`` also write it: ``.html`` (standalone, opens offline) or ``.png``
+        (matplotlib).  Returns the plotly figure.
+        """
+        from ..plots.model3d import model_figure, model_png, write_model_html
+        if path is not None:
+            suffix = Path(path).suffix.lower()
+            if suffix not in (".html", ".png"):
+                raise SelectionError(f"{path}: write the model view as .html or .png")
+            (write_model_html if suffix == ".html" else model_png)(self.spec, path)
         return model_figure(self.spec)
 
     # -- modes -----------------------------------------------------------------------

@@ -66,7 +66,9 @@ def frf(model: Path = ModelArg,
             None, "--per", help="Per unit base 'displacement' or 'acceleration' (default: "
             "acceleration for --quantity acceleration, i.e. the transmissibility; "
             "displacement otherwise)."),
-        db: bool = typer.Option(False, "--db", help="Print magnitudes in dB (20 log10 |H|)."),
+        db: bool = typer.Option(False, "--db", help="Magnitudes in dB (20 log10 |H|), printed "
+                                "and plotted."),
+        phase: bool = typer.Option(False, "--phase", help="Also plot the phase (±180°)."),
         compare: bool = typer.Option(
             False, "--compare", help="Also solve by dense Newton–Euler (memory grows as "
             "bodies² x frequencies) and report the largest relative difference."),
@@ -94,7 +96,7 @@ def frf(model: Path = ModelArg,
         if csv:
             result.to_csv(csv)
         if plot:
-            fig = result.plot()
+            fig = result.plot(phase=phase, db=db)
             save_figure(fig, plot)
         table = frf_mounts(m, frequency, excite, method, per) if mounts else None
     if as_json:

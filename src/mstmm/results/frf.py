@@ -78,7 +78,8 @@ class FrequencyResponse(ResultMixin):
                             attrs={"excite": self.excite, "quantity": self.quantity,
                                    "method": self.method})
 
-    def plot(self, ax=None, label: str | None = None):
-        """Magnitude (log) and phase on two stacked axes; returns the figure."""
+    def plot(self, ax=None, label: str | None = None, phase: bool = False, db: bool = False):
+        """Magnitude (log axes, or dB) and, with ``phase``, the phase wrapped to ±180° on a
+        second axis; returns the figure."""
         return plot_with("plot_frequency_response", [self], ax=ax,
-                         labels=[label] if label else None)
+                         labels=[label] if label else None, phase=phase, db=db)

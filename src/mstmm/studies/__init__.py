@@ -18,10 +18,11 @@ from .parameters import MODES, Parameter
 from .runner import SCHEDULER_VARIABLE, run_study
 from .store import ResultsError
 from .study import Study, read_study
+from .sensitivity import SensitivityRanking, sensitivity
 from .summary import study_summary
 from .tune import Target, TuneResult, tune
 
 __all__ = ["BatchResult", "METRICS", "MODES", "Metric", "Parameter", "ResultsError",
-           "SCHEDULER_VARIABLE", "Study", "Target", "TuneResult", "Variable",
-           "evaluate_points", "parse_metric", "read_study", "run_study", "study_summary",
-           "tune"]
+           "SCHEDULER_VARIABLE", "SensitivityRanking", "Study", "Target", "TuneResult",
+           "Variable", "evaluate_points", "parse_metric", "read_study", "run_study",
+           "sensitivity", "study_summary", "tune"]
