@@ -20,8 +20,11 @@ from ..results._base import finite_or_none
 __all__ = ["FIGURE_FORMATS", "check_outputs", "console", "emit_json", "errors", "print_error",
            "save_figure", "say", "user_errors", "write_outputs"]
 
-# markup=False: model titles, body names and messages are printed as written.
-console = Console(highlight=False, markup=False)
+# markup=False: model titles, body names and messages are printed as written.  Piped output
+# (a file, a CI log) gets wide lines rather than rich's 80-column default, which would cut the
+# names in tables ("joints.p…"); a terminal keeps its own width.
+console = Console(highlight=False, markup=False,
+                  width=None if sys.stdout.isatty() else 240)
 errors = Console(stderr=True, highlight=False, markup=False)
 
 #: Figure formats matplotlib's Agg canvas writes.
