@@ -9,7 +9,7 @@ from ..errors import SelectionError
 from ..analyses.limits import parse_limit
 from ..units import to_si
 
-__all__ = ["CsvOpt", "JsonOpt", "MethodOpt", "ModelArg", "PlotOpt", "one_excitation",
+__all__ = ["CsvOpt", "JsonOpt", "MethodOpt", "ModelArg", "MountsOpt", "PlotOpt", "one_excitation",
            "parse_interval", "parse_limit"]
 
 ModelArg = typer.Argument(..., help="Model file (TOML).", show_default=False)
@@ -17,6 +17,9 @@ MethodOpt = typer.Option("mstmm", "--method", help=f"One of: {', '.join(METHODS)
 JsonOpt = typer.Option(False, "--json", help="Print one JSON object on stdout.")
 CsvOpt = typer.Option(None, "--csv", help="Write the curves as CSV (units in the header).")
 PlotOpt = typer.Option(None, "--plot", help="Write a figure (.png, .svg or .pdf).")
+MountsOpt = typer.Option(False, "--mounts", help="Add a table of every mount: deflection "
+                         "(first body of connects relative to the second, at the mount, global "
+                         "axes) and force; JSON key 'mounts'.")
 
 def parse_interval(text: str) -> float:
     """The attitude update interval, s (finite, > 0)."""

@@ -15,7 +15,8 @@ from ..api import load
 from ..errors import SelectionError
 from ..frequency import Frequency
 from ..units import DEG_PER_H
-from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, PlotOpt, one_excitation,
+from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, MountsOpt, PlotOpt,
+                       one_excitation,
                        parse_interval, parse_limit)
 from ._mounts import frf_mounts, print_mounts, random_mounts, sine_mounts
 from ._output import (check_outputs, emit_json, save_figure, say, user_errors, write_outputs,
@@ -74,10 +75,7 @@ def frf(model: Path = ModelArg,
             "bodies² x frequencies) and report the largest relative difference."),
         csv: Optional[Path] = typer.Option(None, "--csv", help="Write the FRF as CSV."),
         plot: Optional[Path] = PlotOpt,
-        mounts: bool = typer.Option(
-            False, "--mounts", help="Add a table of every mount: deflection (first body of "
-            "connects relative to the second, at the mount, global axes) and force; JSON key "
-            "'mounts'."),
+        mounts: bool = MountsOpt,
         as_json: bool = JsonOpt) -> None:
     """Frequency response per unit base motion (or transmissibility), with its true peaks."""
     with user_errors():
@@ -143,10 +141,7 @@ def sine(model: Path = ModelArg,
                                            "or force (mount responses only: N or N*m); "
                                            "translational accelerations in g."),
          method: str = MethodOpt, csv: Optional[Path] = CsvOpt, plot: Optional[Path] = PlotOpt,
-         mounts: bool = typer.Option(
-            False, "--mounts", help="Add a table of every mount: deflection (first body of "
-            "connects relative to the second, at the mount, global axes) and force; JSON key "
-            "'mounts'."),
+         mounts: bool = MountsOpt,
          as_json: bool = JsonOpt) -> None:
     """Steady-state amplitude and phase under sinusoidal base motion."""
     from ..analyses.sine import sine_response
@@ -220,10 +215,7 @@ def random_(model: Path = ModelArg,
                                                  "size of a fixed log integration grid."),
             method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
             plot: Optional[Path] = PlotOpt,
-            mounts: bool = typer.Option(
-            False, "--mounts", help="Add a table of every mount: deflection (first body of "
-            "connects relative to the second, at the mount, global axes) and force; JSON key "
-            "'mounts'."),
+            mounts: bool = MountsOpt,
             as_json: bool = JsonOpt) -> None:
     """Output PSD, RMS and 3-sigma under random base vibration, and the index verdict."""
     from ..analyses.random import random_response
