@@ -72,6 +72,8 @@ __all__ = ["PlanSet", "RiccatiSolver"]
 _TRANSMISSIBILITY_LIMIT = 1e6
 #: Working-memory budget of one frequency chunk, bytes.
 _CHUNK_BYTES = 24 * 2**20
+#: Memory budget of the gains kept on the paths to the wanted bodies, bytes.
+_KEPT_BYTES = 512 * 2**20
 #: Relative frequency shifts at which a doubtful mode count is re-taken.
 _COUNT_SHIFTS = (0.0, 3e-14, -5e-14, 8e-14)
 
@@ -116,7 +118,14 @@ class PlanSet:
         position = {n: i for i, n in enumerate(plan.names)}
         wanted_positions = np.array([position[n] for n in wanted])
         nrhs = len(columns) if loads is None else loads.shape[-1]
-        chunk = _chunk_size(plan, len(plan.kept_positions(wanted_positions)) + 1, nrhs)
+        # The level-wide temporaries set the chunk (_CHUNK_BYTES); the gains kept on the
+        # paths to ``wanted`` are written once per level, so they may take up to
+        # _KEPT_BYTES: on a long path (a re-rooted chain: the response 10^4 hinges from
+        # the root) a chunk of one frequency made each re-solved frequency its own
+        # O(N)-level sweep.
+        nkept = len(plan.kept_positions(wanted_positions)) + 1
+        chunk = min(_chunk_size(plan, 0, nrhs),
+                    max(1, _KEPT_BYTES // (16 * 6 * (6 + max(nrhs, 1)) * 2 * nkept)))
         out = np.zeros((len(omega), len(wanted), 6, nrhs), complex)
         worst = np.zeros(len(omega))
         worst_position = np.zeros(len(omega), dtype=int)
@@ -143,9 +152,9 @@ class PlanSet:
                 "lose digits. Add a little damping or shift the frequencies.",
                 RuntimeWarning, stacklevel=2)
             return out
-        for offending in np.unique(worst_position[bad]):
-            sel = bad[worst_position[bad] == offending]
-            other = self.rooted_at(plan.names[offending])
+        for root, offenders in _reroot_groups(plan, worst_position[bad]):
+            sel = bad[np.isin(worst_position[bad], offenders)]
+            other = self.rooted_at(plan.names[root])
             out[sel] = self._solve_tree(other, omega[sel], wanted, columns,
                                         None if loads is None else loads[sel], damped,
                                         attempts - 1, _part(members, sel))
@@ -343,6 +352,34 @@ def _mechanism_error(spec: ModelSpec, plan: Plan, position: int, pivot: np.ndarr
     """The error for a singular static pivot, describing the free motion."""
     message, path = describe_mechanism(spec, plan.names[position])
     return ModelError(message, path)
+
+
+def _reroot_groups(plan: Plan, offending: np.ndarray) -> list[tuple[int, list[int]]]:
+    """New roots for the frequencies whose worst subtree hangs below ``offending``.
+
+    Rooting the tree at a body R reverses exactly the hinges on the path from
+    the old root to R, so every offending body on that path gets the other
+    side of its hinge as its subtree.  One new root, the deepest offender not
+    yet served, therefore serves all offenders above it: a chain needs one
+    re-rooted plan, whatever the number of offending frequencies, instead of
+    one plan (an O(N) build) per offender.
+    """
+    depth = np.zeros(len(plan.parent), dtype=int)
+    for i in range(len(plan.parent) - 2, -1, -1):  # parents come after their children
+        depth[i] = depth[plan.parent[i]] + 1
+    remaining = {int(p) for p in np.unique(offending)}
+    groups = []
+    for root in sorted(remaining, key=lambda p: (-depth[p], p)):
+        if root not in remaining:
+            continue
+        served, p = [], root
+        while p >= 0:
+            if p in remaining:
+                served.append(p)
+                remaining.discard(p)
+            p = int(plan.parent[p])
+        groups.append((root, served))
+    return groups
 
 
 def _chunk_size(plan: Plan, nkept: int, nrhs: int) -> int:

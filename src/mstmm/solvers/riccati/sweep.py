@@ -144,7 +144,8 @@ def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pi
         if level.is_root:
             return a, g
         hinges = _hinge_constants(level, omega, real, dtype, members)
-        kept_here = bool(keep) and bool(np.isin(level.positions, list(keep)).any())
+        # O(level width), not O(len(keep)) per level: keep is a set of positions.
+        kept_here = bool(keep) and any(int(p) in keep for p in level.positions)
         # The forcing columns' solution is only needed on the paths to the responses.
         y, added_a, added_g, measure, pivot = condense(
             a, np.ascontiguousarray(g), iw, *hinges, plan.scale2, kept_here, want_pivots)

@@ -1,0 +1,117 @@
+"""Benchmark: the whole job on long chains and wide trees, past 100k DOF, in one run.
+
+    python benchmarks/scaling.py                  # 5000, 10,000 and 20,000 bodies
+    python benchmarks/scaling.py --sizes 2500 5000
+
+For each model (a 6-DOF chain and a branched tree, ``benchmarks/models.py``)
+one job is timed as a user runs it: build the model from a dict
+(``Model.from_dict``: parsing, trees, elements, plans), the FRF of the last
+body at 200 frequencies, and a mode count at 2 frequencies.  Each job runs in
+its own process, so its peak RSS is its own; the compiled kernels are loaded
+first (not counted).  At the smallest chain and tree size the FRF is checked
+against sparse Newton–Euler (one sparse LU per frequency), with the relative
+error floored at 1e-4 of the peak as in ``benchmarks/run.py`` (double-precision
+Newton–Euler cannot resolve a long chain's tip at high frequency).
+
+Targets (issue 13): t(20,000) / t(5000) <= 4.8 and peak RSS < 2 GiB at
+20,000 bodies (120k DOF).  This script is not a test: CI never runs it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import subprocess
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from models import branched, chain  # noqa: E402
+
+NF = 200
+FREQUENCIES = np.linspace(2000 / NF, 2000, NF)
+COUNT_AT = [1000.0, 2000.0]
+MAKERS = {"chain": chain, "branched": branched}
+
+
+def warm_up() -> None:
+    import mstmm
+    model = mstmm.Model.from_dict(chain(3))
+    model.frf(FREQUENCIES[:2], "base.y", "b2.y")
+    model.mode_count(COUNT_AT)
+
+
+def job(kind: str, n: int, check: bool) -> dict:
+    """One job in this process; returns its times, peak RSS and warnings."""
+    import mstmm
+    warm_up()
+    data = MAKERS[kind](n)
+    caught = []
+    with warnings.catch_warnings(record=True) as record:
+        warnings.simplefilter("always")
+        t0 = time.perf_counter()
+        model = mstmm.Model.from_dict(data)
+        t1 = time.perf_counter()
+        h = model.frf(FREQUENCIES, "base.y", f"b{n - 1}.y")
+        t2 = time.perf_counter()
+        counts = model.mode_count(COUNT_AT)
+        t3 = time.perf_counter()
+        caught = [str(w.message)[:90] for w in record]
+    out = {"kind": kind, "n": n, "build": t1 - t0, "frf": t2 - t1, "count": t3 - t2,
+           "total": t3 - t0, "counts": [int(c) for c in counts],
+           "rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+           "warnings": caught}
+    if check:
+        ne = mstmm.solvers.NewtonEulerModel(model.spec)
+        t4 = time.perf_counter()
+        h_s = ne.sparse_base_response(2 * np.pi * FREQUENCIES, column=1, dofs=[6 * (n - 1) + 1])
+        out["ne_seconds"] = time.perf_counter() - t4
+        h_s = h_s[:, 0]
+        h = np.asarray(h).reshape(NF, -1)[:, 0]
+        scale = np.maximum(np.abs(h_s), 1e-4 * np.abs(h_s).max())
+        out["error_vs_sparse_ne"] = float(np.max(np.abs(h - h_s) / scale))
+    return out
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--sizes", type=int, nargs="+", default=[5000, 10000, 20000])
+    parser.add_argument("--kinds", nargs="+", default=list(MAKERS))
+    parser.add_argument("--one", nargs=2, metavar=("KIND", "N"), help=argparse.SUPPRESS)
+    parser.add_argument("--check", action="store_true", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.one:
+        print(json.dumps(job(args.one[0], int(args.one[1]), args.check)))
+        return 0
+    print(f"whole job: Model.from_dict, FRF of the last body at {NF} frequencies, "
+          f"mode count at {len(COUNT_AT)}; one process per job\n")
+    print("model | bodies | DOF | build s | FRF s | count s | total s | t/t(smallest) | "
+          "peak RSS MiB | error vs sparse NE | notes")
+    print("---|---|---|---|---|---|---|---|---|---|---")
+    for kind in args.kinds:
+        first = None
+        for n in args.sizes:
+            command = [sys.executable, __file__, "--one", kind, str(n)]
+            if n == min(args.sizes):
+                command.append("--check")
+            done = subprocess.run(command, capture_output=True, text=True, check=False)
+            if done.returncode:
+                print(f"{kind} | {n} | {6 * n} | failed: {done.stderr.strip()[-200:]}")
+                continue
+            r = json.loads(done.stdout.strip().splitlines()[-1])
+            first = first or r["total"]
+            error = f"{r['error_vs_sparse_ne']:.1e}" if "error_vs_sparse_ne" in r else ""
+            notes = "; ".join(r["warnings"])[:120] or "-"
+            print(f"{kind} | {n} | {6 * n} | {r['build']:.2f} | {r['frf']:.2f} | "
+                  f"{r['count']:.2f} | {r['total']:.2f} | {r['total'] / first:.2f} | "
+                  f"{r['rss_mib']:.0f} | {error} | counts {r['counts']}; {notes}", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
