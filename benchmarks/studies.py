@@ -1,7 +1,18 @@
 """Benchmark: design-study throughput on the bundled LGSIMU, all measured in one run.
 
-    python benchmarks/studies.py            # 512-point Monte Carlo
-    python benchmarks/studies.py --quick    # 64 points
+    python benchmarks/studies.py                 # executor table: 2000-point Monte Carlo
+    python benchmarks/studies.py --quick         # executor table: 400 points
+    python benchmarks/studies.py --metric-sets   # the metric-set table below (512 points)
+
+The executor table times an 8-parameter Monte Carlo (first 6 natural
+frequencies + Grms) as ``run_study`` runs it: in this process (``workers=1``),
+on a 2-worker local cluster already started (start-up not counted), with
+``workers=2`` (start-up counted: what ``mstmm sweep --workers 2`` costs), and
+with the automatic choice (start-up counted when it starts one), at the full
+size and at 200 points.  It prints the measured cluster start-up, the figure
+behind ``mstmm.studies.runner.CLUSTER_STARTUP_SECONDS``.
+
+The metric-set table:
 
 Prints points per second for one study (Latin hypercube over isolator
 damping and stiffness) evaluated
@@ -49,6 +60,61 @@ def study(points: int, metrics: list, batch_size: int = 64) -> Study:
         "metrics": metrics})
 
 
+EIGHT = [("platform_damping", "joints.platform_isolators.mounts[*].damping", 0.5, 2.0),
+         ("platform_stiffness", "joints.platform_isolators.mounts[*].stiffness", 0.8, 1.25),
+         ("foundation_damping", "joints.foundation_isolators.mounts[*].damping", 0.5, 2.0),
+         ("foundation_stiffness", "joints.foundation_isolators.mounts[*].stiffness", 0.8, 1.25),
+         ("platform_mass", "bodies.platform.mass", 0.95, 1.05),
+         ("foundation_mass", "bodies.foundation.mass", 0.95, 1.05),
+         ("gyro_x_stiffness", "joints.gyro_x_hinge.stiffness", 0.8, 1.25),
+         ("gyro_y_stiffness", "joints.gyro_y_hinge.stiffness", 0.8, 1.25)]
+
+
+def monte_carlo(points: int) -> Study:
+    """The issue's study: 8 uniform scale factors, first 6 modes + Grms."""
+    return Study.from_dict({
+        "model": str(mstmm.example_path()),
+        "sampling": {"method": "random", "samples": points, "seed": 13},
+        "parameters": [{"name": name, "path": path, "mode": "scale",
+                        "distribution": {"kind": "uniform", "low": low, "high": high}}
+                       for name, path, low, high in EIGHT],
+        "metrics": METRICS["6 modes + Grms"]})
+
+
+def executor_table(points: int) -> None:
+    from dask.distributed import Client, LocalCluster
+    warm_up()
+    started = time.perf_counter()
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                           dashboard_address=":0")
+    with Client(cluster) as client:
+        client.run(warm_up)
+    startup = time.perf_counter() - started
+    print(f"LGSIMU, 8-parameter Monte Carlo (6 modes + Grms), batch size 16, "
+          f"{os.cpu_count()} cores; 2-worker cluster start-up (processes, mstmm imported, "
+          f"kernels loaded): {startup:.1f} s\n")
+    print("points | execution | chosen | seconds | points/s | ratio to in process")
+    print("---|---|---|---|---|---")
+    try:
+        for n in (points, 200):
+            s = monte_carlo(n)
+            runs = [("in process (workers=1)", dict(workers=1)),
+                    ("2-worker cluster, started before (not counted)",
+                     dict(scheduler=cluster.scheduler_address)),
+                    ("workers=2 (start-up counted)", dict(workers=2)),
+                    ("automatic choice (start-up counted)", {})]
+            reference = None
+            for label, options in runs:
+                chosen = []
+                seconds = timed(lambda: run_study(s, on_start=chosen.append, **options))
+                reference = reference or seconds
+                how = f"{chosen[0].where}, {chosen[0].tasks} tasks" if chosen else "-"
+                print(f"{n} | {label} | {how} | {seconds:.1f} | {n / seconds:.3g} | "
+                      f"{reference / seconds:.2f}", flush=True)
+    finally:
+        cluster.close()
+
+
 def warm_up() -> None:
     """Import mstmm and load its compiled kernels in a worker (part of the start-up)."""
     model = mstmm.load(mstmm.example_path())
@@ -65,7 +131,11 @@ def timed(func) -> float:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--metric-sets", action="store_true")
     args = parser.parse_args()
+    if not args.metric_sets:
+        executor_table(400 if args.quick else 2000)
+        return 0
     points = 64 if args.quick else 512
     cores = os.cpu_count() or 1
     from dask.distributed import LocalCluster

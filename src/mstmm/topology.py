@@ -18,7 +18,8 @@ from .elements import IsolatorGroup
 from .errors import ModelError
 from .model.spec import BASE, Joint, ModelSpec
 
-__all__ = ["Tree", "build_forest", "hinge_element", "transfer_equation_order", "with_joints_of"]
+__all__ = ["Tree", "build_forest", "hinge_element", "reroot", "transfer_equation_order",
+           "with_joints_of"]
 
 
 @dataclass(frozen=True)
@@ -223,6 +224,14 @@ def _farthest(start: str, neighbours) -> tuple[str, dict[str, str]]:
 
 
 def _orient(root, neighbours, pair_joints, base_joints) -> Tree:
+    parent, children, preorder = _traverse(root, neighbours)
+    hinge, base = _hinges(parent, preorder, pair_joints, base_joints)
+    return Tree(root=root, order=tuple(reversed(preorder)), parent=MappingProxyType(parent),
+                children=MappingProxyType(children), hinge=hinge, base_hinges=base)
+
+
+def _traverse(root, neighbours):
+    """Depth-first from ``root``, children in name order: parents, children, preorder."""
     parent: dict[str, str] = {}
     children: dict[str, tuple[str, ...]] = {}
     preorder, stack = [], [root]
@@ -234,9 +243,36 @@ def _orient(root, neighbours, pair_joints, base_joints) -> Tree:
         for kid in kids:
             parent[kid] = body
         stack.extend(reversed(kids))
-    hinge, base = _hinges(parent, preorder, pair_joints, base_joints)
+    return parent, children, preorder
+
+
+def reroot(tree: Tree, root: str) -> Tree:
+    """The same tree oriented from another root, reusing its hinge elements.
+
+    Equal to the tree of ``build_forest(spec, root=root)`` holding ``root``,
+    without searching the joint graph or building the elements again: a hinge
+    is the same element whichever of its bodies is the parent.  O(N).
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> model = mstmm.load(mstmm.example_path())
+    >>> tree = reroot(model.forest[0], "gyro_x")
+    >>> tree.root, tree.parent["platform"]
+    ('gyro_x', 'gyro_x')
+    """
+    if root not in tree.children:
+        raise ModelError(f"cannot root the tree at {root!r}: it holds "
+                         f"{', '.join(sorted(tree.order))}", "root")
+    neighbours = {b: set(kids) for b, kids in tree.children.items()}
+    for child, up in tree.parent.items():
+        neighbours[child].add(up)
+    parent, children, preorder = _traverse(root, neighbours)
+    hinge = {child: tree.hinge[child] if tree.parent.get(child) == up else tree.hinge[up]
+             for child, up in parent.items()}
     return Tree(root=root, order=tuple(reversed(preorder)), parent=MappingProxyType(parent),
-                children=MappingProxyType(children), hinge=hinge, base_hinges=base)
+                children=MappingProxyType(children), hinge=MappingProxyType(hinge),
+                base_hinges=tree.base_hinges)
 
 
 def transfer_equation_order(tree: Tree) -> int:

@@ -61,7 +61,7 @@ import numpy as np
 from ...elements import static_stiffness_is_singular
 from ...errors import ModelError
 from ...model.spec import ModelSpec
-from ...topology import Tree, build_forest, with_joints_of
+from ...topology import Tree, build_forest, reroot, with_joints_of
 from ..mechanism import describe_mechanism
 from .plan import Plan
 from .sweep import count_sweep, response_sweep, static_pivots
@@ -252,8 +252,10 @@ class RiccatiSolver:
         return Plan.build(tree, self.spec, self.body_index, self.length_scale)
 
     def _plan_rooted_at(self, body: str) -> Plan:
-        tree = next(t for t in build_forest(self.spec, root=body) if body in t.order)
-        return self._plan(tree)
+        # Re-orient the tree already built (O(N), its hinge elements reused) rather than
+        # search the joint graph and build every element again.
+        tree = next(p.tree for p in self.plans.forest if body in p.tree.children)
+        return self._plan(reroot(tree, body))
 
     def _check_statically_restrained(self, plan: Plan) -> None:
         """Every pivot of the static (Ω = 0) elimination must be positive definite, which is
