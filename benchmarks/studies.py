@@ -70,11 +70,11 @@ EIGHT = [("platform_damping", "joints.platform_isolators.mounts[*].damping", 0.5
          ("gyro_y_stiffness", "joints.gyro_y_hinge.stiffness", 0.8, 1.25)]
 
 
-def monte_carlo(points: int) -> Study:
+def monte_carlo(points: int, seed: int = 13) -> Study:
     """The issue's study: 8 uniform scale factors, first 6 modes + Grms."""
     return Study.from_dict({
         "model": str(mstmm.example_path()),
-        "sampling": {"method": "random", "samples": points, "seed": 13},
+        "sampling": {"method": "random", "samples": points, "seed": seed},
         "parameters": [{"name": name, "path": path, "mode": "scale",
                         "distribution": {"kind": "uniform", "low": low, "high": high}}
                        for name, path, low, high in EIGHT],
@@ -91,26 +91,40 @@ def executor_table(points: int) -> None:
         client.run(warm_up)
     startup = time.perf_counter() - started
     print(f"LGSIMU, 8-parameter Monte Carlo (6 modes + Grms), batch size 16, "
-          f"{os.cpu_count()} cores; 2-worker cluster start-up (processes, mstmm imported, "
-          f"kernels loaded): {startup:.1f} s\n")
-    print("points | execution | chosen | seconds | points/s | ratio to in process")
-    print("---|---|---|---|---|---")
+          f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the start; "
+          f"2-worker cluster start-up (processes, mstmm imported, kernels loaded): "
+          f"{startup:.1f} s\n")
+    # The machine is shared: in process and on the cluster are timed in alternating
+    # blocks of 200 points, so that both see the same load from other processes.
+    blocks = max(1, points // 200)
+    seconds = {"in process (workers=1)": 0.0,
+               "2-worker cluster, started before (not counted)": 0.0}
+    options = [dict(workers=1), dict(scheduler=cluster.scheduler_address)]
+    tasks = {}
     try:
-        for n in (points, 200):
-            s = monte_carlo(n)
-            runs = [("in process (workers=1)", dict(workers=1)),
-                    ("2-worker cluster, started before (not counted)",
-                     dict(scheduler=cluster.scheduler_address)),
-                    ("workers=2 (start-up counted)", dict(workers=2)),
-                    ("automatic choice (start-up counted)", {})]
-            reference = None
-            for label, options in runs:
+        for k in range(blocks):
+            s = monte_carlo(200, seed=k)
+            for j in (range(2) if k % 2 == 0 else range(1, -1, -1)):
+                label = list(seconds)[j]
                 chosen = []
-                seconds = timed(lambda: run_study(s, on_start=chosen.append, **options))
-                reference = reference or seconds
-                how = f"{chosen[0].where}, {chosen[0].tasks} tasks" if chosen else "-"
-                print(f"{n} | {label} | {how} | {seconds:.1f} | {n / seconds:.3g} | "
-                      f"{reference / seconds:.2f}", flush=True)
+                seconds[label] += timed(lambda: run_study(s, on_start=chosen.append,
+                                                          **options[j]))
+                tasks[label] = f"{chosen[0].where}, {chosen[0].tasks} tasks per 200 points"
+        print("points | execution | chosen | seconds | points/s | ratio to in process")
+        print("---|---|---|---|---|---")
+        n = 200 * blocks
+        reference = seconds["in process (workers=1)"]
+        for label, t in seconds.items():
+            print(f"{n} | {label} | {tasks[label]} | {t:.1f} | {n / t:.3g} | "
+                  f"{reference / t:.2f}", flush=True)
+        for n, label in ((points, "automatic choice (start-up counted)"),
+                         (200, "automatic choice")):
+            chosen = []
+            t = timed(lambda: run_study(monte_carlo(n, seed=99), on_start=chosen.append))
+            how = f"{chosen[0].where}, {chosen[0].tasks} tasks"
+            print(f"{n} | {label} | {how} | {t:.1f} | {n / t:.3g} | "
+                  f"{(n / t) / (200 * blocks / reference):.2f}", flush=True)
+        print(f"\nload average {os.getloadavg()[0]:.1f} at the end")
     finally:
         cluster.close()
 

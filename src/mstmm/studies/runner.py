@@ -103,7 +103,7 @@ def choose_workers(seconds_per_point: float, points: int, cores: int,
     :math:`T_w = s + c\,n / (\eta w)` with start-up :math:`s` and efficiency
     :math:`\eta`.  A cluster is chosen when :math:`T_w < g\,T_1` (gain
     :math:`g`), that is when :math:`c\,n > s / (g - 1/(\eta w))`: with the
-    defaults and two cores, about 17 s of in-process work.
+    defaults, about 25 s of in-process work on two cores and 9 s on eight.
 
     Examples
     --------
