@@ -1,7 +1,18 @@
 """Benchmark: design-study throughput on the bundled LGSIMU, all measured in one run.
 
-    python benchmarks/studies.py            # 512-point Monte Carlo
-    python benchmarks/studies.py --quick    # 64 points
+    python benchmarks/studies.py                 # executor table: 2000-point Monte Carlo
+    python benchmarks/studies.py --quick         # executor table: 400 points
+    python benchmarks/studies.py --metric-sets   # the metric-set table below (512 points)
+
+The executor table times an 8-parameter Monte Carlo (first 6 natural
+frequencies + Grms) as ``run_study`` runs it: in this process (``workers=1``),
+on a 2-worker local cluster already started (start-up not counted), with
+``workers=2`` (start-up counted: what ``mstmm sweep --workers 2`` costs), and
+with the automatic choice (start-up counted when it starts one), at the full
+size and at 200 points.  It prints the measured cluster start-up, the figure
+behind ``mstmm.studies.runner.CLUSTER_STARTUP_SECONDS``.
+
+The metric-set table:
 
 Prints points per second for one study (Latin hypercube over isolator
 damping and stiffness) evaluated
@@ -49,6 +60,75 @@ def study(points: int, metrics: list, batch_size: int = 64) -> Study:
         "metrics": metrics})
 
 
+EIGHT = [("platform_damping", "joints.platform_isolators.mounts[*].damping", 0.5, 2.0),
+         ("platform_stiffness", "joints.platform_isolators.mounts[*].stiffness", 0.8, 1.25),
+         ("foundation_damping", "joints.foundation_isolators.mounts[*].damping", 0.5, 2.0),
+         ("foundation_stiffness", "joints.foundation_isolators.mounts[*].stiffness", 0.8, 1.25),
+         ("platform_mass", "bodies.platform.mass", 0.95, 1.05),
+         ("foundation_mass", "bodies.foundation.mass", 0.95, 1.05),
+         ("gyro_x_stiffness", "joints.gyro_x_hinge.stiffness", 0.8, 1.25),
+         ("gyro_y_stiffness", "joints.gyro_y_hinge.stiffness", 0.8, 1.25)]
+
+
+def monte_carlo(points: int, seed: int = 13) -> Study:
+    """The issue's study: 8 uniform scale factors, first 6 modes + Grms."""
+    return Study.from_dict({
+        "model": str(mstmm.example_path()),
+        "sampling": {"method": "random", "samples": points, "seed": seed},
+        "parameters": [{"name": name, "path": path, "mode": "scale",
+                        "distribution": {"kind": "uniform", "low": low, "high": high}}
+                       for name, path, low, high in EIGHT],
+        "metrics": METRICS["6 modes + Grms"]})
+
+
+def executor_table(points: int) -> None:
+    from dask.distributed import Client, LocalCluster
+    warm_up()
+    started = time.perf_counter()
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                           dashboard_address=":0")
+    with Client(cluster) as client:
+        client.run(warm_up)
+    startup = time.perf_counter() - started
+    print(f"LGSIMU, 8-parameter Monte Carlo (6 modes + Grms), batch size 16, "
+          f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the start; "
+          f"2-worker cluster start-up (processes, mstmm imported, kernels loaded): "
+          f"{startup:.1f} s\n")
+    # The machine is shared: in process and on the cluster are timed in alternating
+    # blocks of 200 points, so that both see the same load from other processes.
+    blocks = max(1, points // 200)
+    seconds = {"in process (workers=1)": 0.0,
+               "2-worker cluster, started before (not counted)": 0.0}
+    options = [dict(workers=1), dict(scheduler=cluster.scheduler_address)]
+    tasks = {}
+    try:
+        for k in range(blocks):
+            s = monte_carlo(200, seed=k)
+            for j in (range(2) if k % 2 == 0 else range(1, -1, -1)):
+                label = list(seconds)[j]
+                chosen = []
+                seconds[label] += timed(lambda: run_study(s, on_start=chosen.append,
+                                                          **options[j]))
+                tasks[label] = f"{chosen[0].where}, {chosen[0].tasks} tasks per 200 points"
+        print("points | execution | chosen | seconds | points/s | ratio to in process")
+        print("---|---|---|---|---|---")
+        n = 200 * blocks
+        reference = seconds["in process (workers=1)"]
+        for label, t in seconds.items():
+            print(f"{n} | {label} | {tasks[label]} | {t:.1f} | {n / t:.3g} | "
+                  f"{reference / t:.2f}", flush=True)
+        for n, label in ((points, "automatic choice (start-up counted)"),
+                         (200, "automatic choice")):
+            chosen = []
+            t = timed(lambda: run_study(monte_carlo(n, seed=99), on_start=chosen.append))
+            how = f"{chosen[0].where}, {chosen[0].tasks} tasks"
+            print(f"{n} | {label} | {how} | {t:.1f} | {n / t:.3g} | "
+                  f"{(n / t) / (200 * blocks / reference):.2f}", flush=True)
+        print(f"\nload average {os.getloadavg()[0]:.1f} at the end")
+    finally:
+        cluster.close()
+
+
 def warm_up() -> None:
     """Import mstmm and load its compiled kernels in a worker (part of the start-up)."""
     model = mstmm.load(mstmm.example_path())
@@ -65,7 +145,11 @@ def timed(func) -> float:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--metric-sets", action="store_true")
     args = parser.parse_args()
+    if not args.metric_sets:
+        executor_table(400 if args.quick else 2000)
+        return 0
     points = 64 if args.quick else 512
     cores = os.cpu_count() or 1
     from dask.distributed import LocalCluster
