@@ -26,8 +26,8 @@ def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_defa
               None, "--scheduler", help="dask.distributed scheduler, tcp://HOST:PORT (default: "
               "$DASK_SCHEDULER_ADDRESS, else a local cluster)."),
           workers: Optional[int] = typer.Option(
-              None, "--workers", min=1, help="Local worker processes (default: all cores; 1 "
-              "runs in this process)."),
+              None, "--workers", min=1, help="Local worker processes (default: chosen from "
+              "the measured cost of a point and the study's size; 1 stays in this process)."),
           plot: Optional[Path] = typer.Option(None, "--plot", help="Save a figure (PNG/SVG/PDF)."),
           variable: Optional[str] = typer.Option(
               None, "--variable", help="Metric element to plot and rank, NAME or NAME[VALUE], "

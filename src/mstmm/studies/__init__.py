@@ -15,14 +15,14 @@ True
 from .evaluate import BatchResult, evaluate_points
 from .metrics import METRICS, Metric, Variable, parse_metric
 from .parameters import MODES, Parameter
-from .runner import SCHEDULER_VARIABLE, run_study
+from .runner import SCHEDULER_VARIABLE, Execution, choose_workers, plan_tasks, run_study
 from .store import ResultsError
 from .study import Study, read_study
 from .sensitivity import SensitivityRanking, sensitivity
 from .summary import study_summary
 from .tune import Target, TuneResult, tune
 
-__all__ = ["BatchResult", "METRICS", "MODES", "Metric", "Parameter", "ResultsError",
+__all__ = ["BatchResult", "Execution", "METRICS", "MODES", "Metric", "Parameter", "ResultsError",
            "SCHEDULER_VARIABLE", "SensitivityRanking", "Study", "Target", "TuneResult",
-           "Variable", "evaluate_points", "parse_metric", "read_study", "run_study",
-           "sensitivity", "study_summary", "tune"]
+           "Variable", "choose_workers", "evaluate_points", "parse_metric", "read_study", "run_study",
+           "plan_tasks", "sensitivity", "study_summary", "tune"]
