@@ -8,7 +8,7 @@ deepest offending body serves all offenders above it.  Checked on the grouping i
 import numpy as np
 
 import mstmm
-from mstmm.solvers.riccati.solver import _reroot_groups
+from mstmm.solvers.riccati.planset import _reroot_groups
 from random_models import random_tree
 from reference import exact_base_response
 from test_clamped_resonance import clamped_subtree
