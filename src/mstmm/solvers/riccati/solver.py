@@ -2,8 +2,8 @@
 
 The package: `plan` (frequency-independent data of an oriented tree),
 `sweep` (the elimination in its three forms), `planset` (chunking, re-rooting,
-counting over a set of trees), `solver` (this module:
-chunking, re-rooting, counting), `design_batch` (variants swept together).
+counting over a set of trees), `solver` (this module: the solver of one
+model, its static check and public sweeps), `design_batch` (variants swept together).
 
 Instead of multiplying 12x12 transfer matrices, which mixes growing and
 decaying solutions and loses every digit on deep trees at high frequency,
