@@ -77,7 +77,7 @@ def test_sine_json():
     (["attitude", EXAMPLE, "--interval", "20ms"], "exactly one of --sine"),
     (["attitude", EXAMPLE, "--sine", "10:100:5", "--interval", "20 kg"], "--interval"),
     (["attitude", EXAMPLE, "--sine", "10:100:5", "--algorithm", "magic"], "unknown algorithm"),
-    (["attitude", EXAMPLE, "--sine", "10:100:5", "--body", "plat"], "unknown body"),
+    (["attitude", EXAMPLE, "--sine", "10:100:5", "--body", "plat"], "no such body"),
     (["random", EXAMPLE, "--psd", "nope.csv", "--response", "platform.y"], "neither a PSD"),
     (["sine", EXAMPLE, "--response", "platform.y", "--freq", "10", "--amplitude", "3 kg"],
      "cannot read amplitude"),

@@ -5,12 +5,12 @@ from __future__ import annotations
 import typer
 
 from ..api import METHODS
-from ..errors import SelectionError
+from ..errors import ModelError, SelectionError
 from ..analyses.limits import parse_limit
 from ..units import to_si
 
 __all__ = ["CsvOpt", "JsonOpt", "MethodOpt", "ModelArg", "MountsOpt", "PlotOpt", "one_excitation",
-           "parse_interval", "parse_limit"]
+           "number_in", "parse_interval", "parse_limit"]
 
 ModelArg = typer.Argument(..., help="Model file (TOML).", show_default=False)
 MethodOpt = typer.Option("mstmm", "--method", help=f"One of: {', '.join(METHODS)}.")
@@ -28,6 +28,23 @@ def parse_interval(text: str) -> float:
         raise SelectionError(f"--interval {text!r}: the update interval must be > 0, e.g. "
                              "'20 ms'")
     return value
+
+
+def number_in(text: str, unit: str, dimension: str, option: str) -> float:
+    """An option whose documented default unit is ``unit``: ``"30"`` or ``"30 g"`` (any unit
+    of ``dimension``, e.g. ``"294 m/s^2"``), returned as a number of ``unit``."""
+    text = str(text).strip()
+    try:
+        return float(text)
+    except ValueError:
+        pass
+    try:
+        si = to_si(text, dimension, option)
+        per = to_si(f"1 {unit}", dimension, option)
+    except ModelError as exc:
+        raise SelectionError(f"{option} {text!r}: {exc.message}; write a number of {unit} "
+                             f"(e.g. 30) or a quantity with its unit") from None
+    return si / per
 
 
 def one_excitation(excite: list[str], command: str) -> str:

@@ -12,7 +12,7 @@ import typer
 from ..analyses.selection import names_rotation
 from ..errors import InputError, SelectionError
 from ..time_axis import Time
-from ._options import CsvOpt, JsonOpt, ModelArg, PlotOpt, one_excitation
+from ._options import CsvOpt, JsonOpt, ModelArg, PlotOpt, number_in, one_excitation
 from ._output import check_outputs, emit_json, save_figure, say, user_errors, wrote
 
 __all__ = ["overload", "pulse_input", "pulse_step", "shock", "srs"]
@@ -121,9 +121,11 @@ def shock(model: Path = ModelArg,
           pulse: Optional[str] = typer.Option(
               None, "--pulse", help="half-sine, haversine, terminal-peak-sawtooth, "
               "initial-peak-sawtooth, trapezoid or square."),
-          peak: Optional[float] = typer.Option(None, "--peak", help="Pulse peak, g."),
-          duration_ms: Optional[float] = typer.Option(None, "--duration-ms",
-                                                      help="Pulse duration, ms."),
+          peak: Optional[str] = typer.Option(None, "--peak", help="Pulse peak: a number of g "
+                                             "(30) or a quantity ('30 g', '294 m/s^2')."),
+          duration_ms: Optional[str] = typer.Option(None, "--duration-ms",
+                                                    help="Pulse duration: a number of ms (11) "
+                                                         "or a quantity ('11 ms')."),
           history: Optional[Path] = typer.Option(
               None, "--history", help="Measured record instead of --pulse: CSV with time_s "
               "and one column per base DOF (base.y in g)."),
@@ -169,8 +171,13 @@ def shock(model: Path = ModelArg,
             if peak is None or duration_ms is None:
                 raise SelectionError("--pulse needs --peak (g) and --duration-ms")
             options = {} if compensation is None else {"compensation": compensation}
+            peak_g = number_in(peak, "g", "acceleration", "--peak")
+            duration = number_in(duration_ms, "ms", "time", "--duration-ms")
+            if not (np.isfinite(duration) and duration > 0):
+                raise InputError(f"must be a finite number > 0 ms, got {duration_ms!r}; e.g. 11",
+                                 "--duration-ms")
             try:
-                source = pulse_from_name(pulse, peak, duration_ms * 1e-3, **options)
+                source = pulse_from_name(pulse, peak_g, duration * 1e-3, **options)
             except InputError as exc:
                 flag = {"peak": "--peak", "duration": "--duration-ms"}.get(exc.path,
                                                                            f"--{exc.path}")
@@ -278,14 +285,18 @@ def srs(record_file: Path = typer.Argument(..., help="Record CSV: time_s and bas
 
 
 def overload(model: Path = ModelArg,
-             accel: float = typer.Option(..., "--accel", help="Sustained base acceleration, g "
-                                         "(rad/s^2 for a rotation axis)."),
+             accel: str = typer.Option(..., "--accel", help="Sustained base acceleration: a "
+                                       "number of g (15) or a quantity ('15 g'); rad/s^2 for a "
+                                       "rotation axis."),
              axis: str = typer.Option("y", "--axis", help="Base axis: x, y, z (or rx, ry, rz)."),
              plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
     """Static displacement of every body and every mount's sag under sustained acceleration."""
     from ..api import load
     with user_errors():
         check_outputs(plot=plot)
+        accel = (number_in(accel, "rad/s^2", "angular_acceleration", "--accel")
+                 if axis in ("rx", "ry", "rz")
+                 else number_in(accel, "g", "acceleration", "--accel"))
         if not np.isfinite(accel) or accel == 0:
             raise InputError(f"must be a finite non-zero number of g, got {accel!r}", "--accel")
         m = load(model)

@@ -175,6 +175,15 @@ def sine(model: Path = ModelArg,
     wrote([csv, plot])
 
 
+def _with_body(m, body: str):
+    """The model, if it has the gyro body named by --body (whose default is 'platform')."""
+    if body not in m.spec.bodies:
+        raise SelectionError(f"--body {body!r}: the model has no such body (the default is "
+                             f"'platform'); give the body carrying the gyros, one of "
+                             f"{', '.join(m.spec.bodies)}")
+    return m
+
+
 def _amplitude(text: str, excite: str) -> tuple[float, str]:
     from ..environments.sine import parse_amplitude
     return parse_amplitude(text, names_rotation(excite), "--amplitude")
@@ -306,7 +315,7 @@ def attitude(model: Path = ModelArg,
         h = parse_interval(interval)
         if sine_freq is not None:
             axis = one_excitation(excite, "attitude --sine")
-            m = load(model)
+            m = _with_body(load(model), body)
             sine_input = SineInput(_frequency(sine_freq, log, linear),
                                    *_amplitude(amplitude, axis), axis)
             result = attitude_error_sine(m, sine_input, body, h, algorithm, accelerometer,
@@ -315,7 +324,7 @@ def attitude(model: Path = ModelArg,
             write_outputs(result, csv, plot, natural_frequencies_hz=natural)
         else:
             inputs = _inputs(psd, excite)
-            m = load(model)
+            m = _with_body(load(model), body)
             result = attitude_error_random(m, inputs, body, h, algorithm, accelerometer, method)
             write_outputs(result, csv, plot)
         simulated = None
