@@ -175,6 +175,26 @@ def sine(model: Path = ModelArg,
     wrote([csv, plot])
 
 
+def _cross_spectra(texts: list[str], inputs: dict) -> dict | None:
+    """{(a, b): G_ab} from --cross-psd 'A,B=FILE' options (see `environments.cross_spectrum`)."""
+    from ..environments.cross_spectrum import Coherence, cross_spectrum
+    out = {}
+    for text in texts:
+        pair, _, path = text.partition("=")
+        names = [n.strip() for n in pair.split(",")]
+        if not path or len(names) != 2 or names[0] == names[1]:
+            raise SelectionError(f"--cross-psd {text!r}: write 'base.y,base.z=FILE'")
+        missing = [n for n in names if n not in inputs]
+        if missing:
+            raise SelectionError(f"--cross-psd {text!r}: {missing[0]} has no --psd; give each "
+                                 "correlated input its own --excite and --psd")
+        key = tuple(names)
+        if key in out or key[::-1] in out:
+            raise SelectionError(f"--cross-psd {text!r}: that pair is given twice")
+        out[key] = cross_spectrum(inputs[names[0]], inputs[names[1]], Coherence.read(path))
+    return out or None
+
+
 def _with_body(m, body: str):
     """The model, if it has the gyro body named by --body (whose default is 'platform')."""
     if body not in m.spec.bodies:
@@ -220,6 +240,10 @@ def random_(model: Path = ModelArg,
                                              help="Start of the falling-PSD band, Hz."),
             min_drop: float = typer.Option(6.0, "--min-drop",
                                            help="Required PSD fall above --band-start, dB/oct."),
+            cross_psd: list[str] = typer.Option(
+                [], "--cross-psd", help="Correlate two inputs: 'base.y,base.z=FILE', FILE a CSV "
+                "frequency_hz,coherence,phase_deg (coherence amplitude 0..1, phase of the second "
+                "relative to the first); repeatable. Inputs are uncorrelated otherwise."),
             points: Optional[int] = typer.Option(None, "--points", help="Expert override: "
                                                  "size of a fixed log integration grid."),
             method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
@@ -238,7 +262,8 @@ def random_(model: Path = ModelArg,
                                  "deflections with --quantity displacement --limit '1 mm'")
         inputs = _inputs(psd, excite)
         m = load(model)
-        result = random_response(m, inputs, response, quantity, method, points)
+        result = random_response(m, inputs, response, quantity, method, points,
+                                 _cross_spectra(cross_psd, inputs))
         verdicts = {}
         for i, name in enumerate(result.responses):
             rotation = names_rotation(name)
