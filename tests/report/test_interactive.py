@@ -72,4 +72,4 @@ def test_two_dimensional_columns_are_split_per_header_name():
     fig = section_figure(section)
     for k in range(3):
         assert_array_equal(fig.data[k].y, rates[:, k])
-    assert fig.layout.yaxis.title.text == "value [deg/h]"
+    assert fig.layout.yaxis.title.text == "error [deg/h]"

@@ -25,7 +25,7 @@ __all__ = ["column_label", "model_divs", "section_figure", "report_figures"]
 #: CSV-name unit suffixes and how an axis label writes them, longest first.
 _UNITS = (("_n_s_per_m", "N s/m"), ("_deg_per_h", "deg/h"), ("_g2_per_hz", "g²/Hz"),
           ("_m_per_s22_per_hz", "(m/s²)²/Hz"), ("_m_per_s2", "m/s²"), ("_per_hz", "1/Hz"),
-          ("_hz", "Hz"), ("_deg", "deg"), ("_ratio", "1"), ("_g", "g"), ("_m", "m"),
+          ("_hz", "Hz"), ("_deg", "deg"), ("_ratio", "1"), ("_g", "g"), ("_mm", "mm"), ("_m", "m"),
           ("_s", "s"), ("_rad", "rad"))
 #: Decades shown below the peak of a logarithmic density axis.
 FLOOR_DECADES = 8.0
@@ -126,6 +126,8 @@ def section_figure(section: Section, number: int | None = None, title: bool = Tr
     if xi:
         hover = arrays[0]
     xwords, xunit = column_label(header[xi])
+    categorical = header[xi] == "mount"
+    labels = [f"mount {int(v)}" for v in x] if categorical else None
     for i in levels + phases:
         words, unit = column_label(header[i])
         y = arrays[i]
@@ -135,6 +137,11 @@ def section_figure(section: Section, number: int | None = None, title: bool = Tr
                     + ("<br>scale %{customdata:.3g}" if hover is not None else "")
                     + "<extra></extra>")
         reference = "newton" in header[i]     # the independent method: dashed, on top
+        if categorical:  # one bar per mount: mounts are not points on a continuous axis
+            fig.add_trace(go.Bar(x=labels, y=y, name=_axis(words, unit),
+                                 hovertemplate=f"%{{x}}<br>{words} %{{y:.4g}} {unit}"
+                                 "<extra></extra>"), row=1, col=1)
+            continue
         fig.add_trace(go.Scatter(x=x, y=y, name=_axis(words, unit),
                                  mode="lines+markers" if len(x) < 40 else "lines",
                                  line={"dash": "dash"} if reference else None,
@@ -142,7 +149,10 @@ def section_figure(section: Section, number: int | None = None, title: bool = Tr
                                  legendgroup=words.split(" ")[0]),
                       row=2 if i in phases else 1, col=1)
     density = any(header[i].endswith("_per_hz") for i in levels)
-    _style_axis(fig, [x], "x")
+    if categorical:
+        fig.update_layout(barmode="group")
+    else:
+        _style_axis(fig, [x], "x")
     _style_axis(fig, [arrays[i] for i in levels], "y", density, row=1, col=1)
     units = {column_label(header[i])[1] for i in levels}
     unit = next(iter(units)) if len(units) == 1 else ""
@@ -150,8 +160,14 @@ def section_figure(section: Section, number: int | None = None, title: bool = Tr
         ylabel = _axis(*column_label(header[levels[0]]))
     elif all("_abs_" in header[i] for i in levels):
         ylabel = _axis("|H|", unit)
-    else:
-        ylabel = _axis("PSD" if density else "value", unit)
+    else:  # the words the curves share ("peak deflection" of x, y, z), not "value"
+        names = [column_label(header[i])[0].split() for i in levels]
+        common = []
+        for words in zip(*names):
+            if len(set(words)) > 1:
+                break
+            common.append(words[0])
+        ylabel = _axis("PSD" if density else (" ".join(common) or "response"), unit)
     fig.update_yaxes(title_text=ylabel, row=1, col=1)
     if phases:
         fig.update_yaxes(title_text="phase [deg]", range=[-185, 185], dtick=90, row=2, col=1)
