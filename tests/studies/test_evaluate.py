@@ -60,7 +60,7 @@ def test_every_metric_equals_the_direct_analysis(result, point):
     assert np.isnan(r.band_natural_frequency_hz[len(band):]).all()
     # Defaults on both sides: a study point is the direct analysis with the same settings.
     rms = mstmm.random_response(model, {"base.y": psd}, "platform.y")
-    assert_allclose(r.grms, rms.rms[0], rtol=1e-10)
+    assert float(r.grms) == float(rms.rms[0])  # exact: the same analysis, same defaults
     verdict = rms.check(2.0, 200.0, 6.0)
     assert bool(r.index_pass) == verdict.passed
     assert_allclose(r.index_slope_db_per_octave, verdict.slope_db_per_octave, rtol=1e-9)
@@ -211,4 +211,4 @@ mounts = [
     for point, factor in enumerate([0.5, 1.0]):
         variant = mstmm.Model(scale_joint(mstmm.load(model).spec, "rubber", stiffness=factor))
         direct = mstmm.random_response(variant, {"base.y": psd}, "box.y")
-        assert_allclose(result.grms[point], direct.rms[0], rtol=1e-12)
+        assert float(result.grms[point]) == float(direct.rms[0])  # the same arithmetic: exact
