@@ -33,7 +33,7 @@ def test_frf_shows_only_the_magnitude_unless_phase_is_asked(frf):
     (ax,) = fig.axes
     (line,) = ax.get_lines()                            # no Newton–Euler unless given
     assert_array_equal(line.get_ydata(), np.abs(frf.values[:, 0]))
-    assert ax.get_ylabel() == "|H| [1]" and ax.get_xlabel() == "frequency [Hz]"
+    assert ax.get_ylabel() == "|H| (ratio)" and ax.get_xlabel() == "frequency [Hz]"
     assert ax.get_legend() is None and len(fig.legends) == 1   # the legend is outside
     fig = drawn(plot_frequency_response([frf], phase=True, db=True))
     mag, phase = fig.axes

@@ -94,7 +94,13 @@ def frf(model: Path = ModelArg,
         if csv:
             result.to_csv(csv)
         if plot:
-            fig = result.plot(phase=phase, db=db)
+            if reference is None:
+                fig = result.plot(phase=phase, db=db)
+            else:  # --compare: the independent solution drawn over ours
+                from ..plots import plot_frequency_response
+                fig = plot_frequency_response([result, reference], phase=phase, db=db,
+                                              labels=[result.method, "newton-euler"])
+                fig.suptitle(f"max relative difference {difference:.2e}", fontsize="small")
             save_figure(fig, plot)
         table = frf_mounts(m, frequency, excite, method, per) if mounts else None
     if as_json:
@@ -272,7 +278,7 @@ def random_(model: Path = ModelArg,
                 continue  # the default 2 g limit is for translational accelerations only
             value = parse_limit(limit or "2 g", quantity, rotation, name)
             verdicts[name] = result.check(value, band_start, min_drop, response=i)
-        write_outputs(result, csv, plot, verdict=next(iter(verdicts.values()), None))
+        write_outputs(result, csv, plot, verdict=list(verdicts.values()) or None)
         table = random_mounts(m, inputs, method, points) if mounts else None
     if as_json:
         out = result.to_dict()

@@ -159,7 +159,8 @@ def plot_frequency_response(results: Sequence, ax=None, labels: Sequence[str] | 
                 phase_ax.semilogx(f, wrap_phase(np.degrees(np.angle(h))), style, label=label)
     unit = results[0].units[0]
     db_unit = "dB" if unit == "1" else f"dB re 1 {unit}"
-    mag_ax.set_ylabel(f"|H| [{db_unit}]" if db else f"|H| [{unit}]")
+    plain = "|H| (ratio)" if unit == "1" else f"|H| [{unit}]"
+    mag_ax.set_ylabel(f"|H| [{db_unit}]" if db else plain)
     if not db:
         readable_log_axis(mag_ax.yaxis, np.abs(results[0].values))
     mag_ax.grid(True, which="both", alpha=0.3)
@@ -200,8 +201,9 @@ def plot_random_response(result, ax=None, verdict=None):
     ax.set_ylabel(f"PSD [{result.units[0]}²/Hz]")
     ax.grid(True, which="both", alpha=0.3)
     _legend(ax)
-    if verdict is not None:
-        ax.set_title(str(verdict), fontsize="small")
+    if verdict is not None:  # one verdict, or one per judged response
+        verdicts = verdict if isinstance(verdict, (list, tuple)) else [verdict]
+        ax.set_title("\n".join(str(v) for v in verdicts), fontsize="small")
     return ax.figure
 
 
