@@ -3,6 +3,7 @@
 import csv
 import json
 import os
+from pathlib import Path
 import stat
 
 import numpy as np
@@ -91,19 +92,27 @@ def test_errors_name_the_users_path_not_the_temporary_file(tmp_path):
     assert isinstance(info.value, MstmmError) and isinstance(info.value, OSError)
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root may write anywhere")
 def test_an_unwritable_directory_names_the_users_path(tmp_path):
-    locked = tmp_path / "locked"
-    locked.mkdir()
-    locked.chmod(0o500)
+    # A directory without write permission; root may write anywhere but into sysfs, so the
+    # test uses /sys there (Permission denied for every user) instead of being skipped.
+    if os.geteuid() == 0:
+        locked = Path("/sys")
+        if not locked.is_dir():
+            pytest.fail("root without /sys: no unwritable directory to test with")
+    else:
+        locked = tmp_path / "locked"
+        locked.mkdir()
+        locked.chmod(0o500)
     try:
-        with pytest.raises(OutputError, match=r"locked/out\.csv: cannot create the file "
+        with pytest.raises(OutputError, match=r"out\.csv: cannot create the file "
                                               r"\(Permission denied\); check that the "
-                                              r"directory .*locked is writable") as info:
+                                              r"directory .* is writable") as info:
             atomic_write_text(locked / "out.csv", "x\n")
+        assert str(info.value).startswith(str(locked / "out.csv"))
         assert ".tmp" not in str(info.value)
     finally:
-        locked.chmod(0o700)
+        if locked != Path("/sys"):
+            locked.chmod(0o700)
 
 
 @pytest.mark.parametrize("name", ["imu, rev B", 'say "hi"', "two\nlines"])
