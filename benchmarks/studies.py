@@ -5,12 +5,12 @@
     python benchmarks/studies.py --metric-sets   # the metric-set table below (512 points)
 
 The executor table times an 8-parameter Monte Carlo (first 6 natural
-frequencies + Grms) as ``run_study`` runs it: in this process (``workers=1``),
-on a 2-worker local cluster already started (start-up not counted), with
-``workers=2`` (start-up counted: what ``mstmm sweep --workers 2`` costs), and
-with the automatic choice (start-up counted when it starts one), at the full
-size and at 200 points.  It prints the measured cluster start-up, the figure
-behind ``mstmm.studies.runner.CLUSTER_STARTUP_SECONDS``.
+frequencies + Grms) as ``run_study`` runs it, one whole study each: in this
+process (``workers=1``, no cluster alive), on a 2-worker local cluster already
+started (start-up not counted), and with the automatic choice (start-up
+counted when it starts one), at the full size and at 200 points.  Run it on an
+idle machine: it times the cores themselves.  It prints the measured cluster
+start-up, the figure behind ``mstmm.studies.runner.CLUSTER_STARTUP_SECONDS``.
 
 The metric-set table:
 
@@ -82,51 +82,43 @@ def monte_carlo(points: int, seed: int = 13) -> Study:
 
 
 def executor_table(points: int) -> None:
+    """In process (no cluster alive), then a started 2-worker cluster, then the
+    automatic choice with its start-up counted; one whole study each."""
     from dask.distributed import Client, LocalCluster
     warm_up()
+    print(f"LGSIMU, 8-parameter Monte Carlo (6 modes + Grms), batch size 16, "
+          f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the start\n")
+    print("points | execution | chosen | seconds | points/s | ratio to in process")
+    print("---|---|---|---|---|---")
+    reference = None
+
+    def row(n, label, options):
+        nonlocal reference
+        chosen = []
+        t = timed(lambda: run_study(monte_carlo(n, seed=n), on_start=chosen.append,
+                                    **options))
+        reference = reference or n / t
+        print(f"{n} | {label} | {chosen[0].where}, {chosen[0].tasks} tasks | {t:.1f} | "
+              f"{n / t:.3g} | {(n / t) / reference:.2f}", flush=True)
+
+    # A cluster alive beside an in-process run slows it (its scheduler runs in this
+    # process): the in-process study runs first, alone.
+    row(points, "in process (workers=1)", dict(workers=1))
     started = time.perf_counter()
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                            dashboard_address=":0")
     with Client(cluster) as client:
         client.run(warm_up)
     startup = time.perf_counter() - started
-    print(f"LGSIMU, 8-parameter Monte Carlo (6 modes + Grms), batch size 16, "
-          f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the start; "
-          f"2-worker cluster start-up (processes, mstmm imported, kernels loaded): "
-          f"{startup:.1f} s\n")
-    # The machine is shared: in process and on the cluster are timed in alternating
-    # blocks of 200 points, so that both see the same load from other processes.
-    blocks = max(1, points // 200)
-    seconds = {"in process (workers=1)": 0.0,
-               "2-worker cluster, started before (not counted)": 0.0}
-    options = [dict(workers=1), dict(scheduler=cluster.scheduler_address)]
-    tasks = {}
     try:
-        for k in range(blocks):
-            s = monte_carlo(200, seed=k)
-            for j in (range(2) if k % 2 == 0 else range(1, -1, -1)):
-                label = list(seconds)[j]
-                chosen = []
-                seconds[label] += timed(lambda: run_study(s, on_start=chosen.append,
-                                                          **options[j]))
-                tasks[label] = f"{chosen[0].where}, {chosen[0].tasks} tasks per 200 points"
-        print("points | execution | chosen | seconds | points/s | ratio to in process")
-        print("---|---|---|---|---|---")
-        n = 200 * blocks
-        reference = seconds["in process (workers=1)"]
-        for label, t in seconds.items():
-            print(f"{n} | {label} | {tasks[label]} | {t:.1f} | {n / t:.3g} | "
-                  f"{reference / t:.2f}", flush=True)
-        for n, label in ((points, "automatic choice (start-up counted)"),
-                         (200, "automatic choice")):
-            chosen = []
-            t = timed(lambda: run_study(monte_carlo(n, seed=99), on_start=chosen.append))
-            how = f"{chosen[0].where}, {chosen[0].tasks} tasks"
-            print(f"{n} | {label} | {how} | {t:.1f} | {n / t:.3g} | "
-                  f"{(n / t) / (200 * blocks / reference):.2f}", flush=True)
-        print(f"\nload average {os.getloadavg()[0]:.1f} at the end")
+        row(points, "2-worker cluster, started before (not counted)",
+            dict(scheduler=cluster.scheduler_address))
     finally:
         cluster.close()
+    row(points, "automatic choice (start-up counted)", {})
+    row(200, "automatic choice", {})
+    print(f"\n2-worker cluster start-up (processes, mstmm imported, kernels loaded): "
+          f"{startup:.1f} s; load average {os.getloadavg()[0]:.1f} at the end")
 
 
 def warm_up() -> None:

@@ -1,6 +1,9 @@
 """Executor choice: the measured cost of a point decides in process or a local cluster."""
 
 import math
+import os
+import subprocess
+import sys
 
 import pytest
 
@@ -76,11 +79,14 @@ def test_a_study_above_the_threshold_runs_on_a_real_local_cluster(monkeypatch):
     # The cost model sees a tiny start-up, so 24 points (about 1 s here) pass the
     # threshold; the cluster itself is real: 2 worker processes.
     from dask.distributed import LocalCluster
-    made = []
+    made, spawn_env = [], []
 
     class Recording(LocalCluster):
         def __init__(self, **kwargs):
+            import dask
             made.append(kwargs)
+            # The workers are spawned without Dask's malloc trimming (2x slower points).
+            spawn_env.append(dict(dask.config.get("distributed.nanny.pre-spawn-environ")))
             super().__init__(**kwargs)
 
     monkeypatch.setattr(runner, "CLUSTER_STARTUP_SECONDS", 1e-3)
@@ -93,7 +99,23 @@ def test_a_study_above_the_threshold_runs_on_a_real_local_cluster(monkeypatch):
     assert [(c.where, c.workers) for c in chosen] == [("local cluster", 2)]
     assert made and made[0]["n_workers"] == 2 and made[0]["processes"] is True
     assert made[0]["dashboard_address"] == ":0"
+    assert spawn_env[0].get("MALLOC_TRIM_THRESHOLD_") is None
+    assert spawn_env[0].get("OPENBLAS_NUM_THREADS") == 1  # the rest of Dask's defaults stay
     assert chosen[0].tasks == TASKS_PER_WORKER * 2  # 11 batches left, in 8 tasks
     assert sorted(done) == [2 * k for k in range(13)]
     reference = run_study(study, workers=1)
     assert result.identical(reference)  # bitwise: the same batches, the same arithmetic
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's mallopt: Linux only")
+@pytest.mark.parametrize("trim, changed", [("65536", "True"), (None, "False")])
+def test_a_worker_undoes_dasks_malloc_trimming_where_it_is_set(trim, changed):
+    # A worker of a cluster the user started has MALLOC_TRIM_THRESHOLD_ set by its nanny;
+    # each task raises glibc's thresholds again (benchmarks/studies.py measures why).
+    env = {k: v for k, v in os.environ.items() if k != "MALLOC_TRIM_THRESHOLD_"}
+    if trim:
+        env["MALLOC_TRIM_THRESHOLD_"] = trim
+    done = subprocess.run([sys.executable, "-c", "from mstmm.studies.runner import "
+                           "untrim_malloc; print(untrim_malloc())"],
+                          env=env, capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == changed
