@@ -7,7 +7,8 @@ For each model (a 6-DOF chain and a branched tree, ``benchmarks/models.py``)
 one job is timed as a user runs it: build the model from a dict
 (``Model.from_dict``: parsing, trees, elements, plans), the FRF of the last
 body at 200 frequencies, and a mode count at 2 frequencies.  Each job runs in
-its own process, so its peak RSS is its own; the compiled kernels are loaded
+its own process, so its peak RSS is its own; sizes are run interleaved, 3 times
+by default, and the table gives medians; the compiled kernels are loaded
 first (not counted).  At the smallest chain and tree size the FRF is checked
 against sparse Newton–Euler (one sparse LU per frequency), with the relative
 error floored at 1e-4 of the peak as in ``benchmarks/run.py`` (double-precision
@@ -22,6 +23,7 @@ from __future__ import annotations
 import argparse
 import json
 import resource
+import statistics
 import subprocess
 import sys
 import time
@@ -82,6 +84,8 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--sizes", type=int, nargs="+", default=[5000, 10000, 20000])
     parser.add_argument("--kinds", nargs="+", default=list(MAKERS))
+    parser.add_argument("--repeats", type=int, default=3,
+                        help="interleaved runs per size; the table gives medians")
     parser.add_argument("--one", nargs=2, metavar=("KIND", "N"), help=argparse.SUPPRESS)
     parser.add_argument("--check", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -90,26 +94,39 @@ def main() -> int:
         return 0
     print(f"whole job: Model.from_dict, FRF of the last body at {NF} frequencies, "
           f"mode count at {len(COUNT_AT)}; one process per job\n")
+    print(f"medians of {args.repeats} interleaved runs (the totals in brackets)\n")
     print("model | bodies | DOF | build s | FRF s | count s | total s | t/t(smallest) | "
           "peak RSS MiB | error vs sparse NE | notes")
     print("---|---|---|---|---|---|---|---|---|---|---")
     for kind in args.kinds:
+        # Interleaved repeats, medians: single runs of one size drift by 30-40 % on a
+        # shared 2-core VM (measured: 5.05 s and 6.97 s for the same 5000-body job).
+        runs = {n: [] for n in args.sizes}
+        for _ in range(args.repeats):
+            for n in args.sizes:
+                command = [sys.executable, __file__, "--one", kind, str(n)]
+                if n == min(args.sizes) and not runs[n]:
+                    command.append("--check")
+                done = subprocess.run(command, capture_output=True, text=True, check=False)
+                if done.returncode:
+                    print(f"{kind} | {n} | {6 * n} | failed: {done.stderr.strip()[-200:]}")
+                    continue
+                runs[n].append(json.loads(done.stdout.strip().splitlines()[-1]))
         first = None
         for n in args.sizes:
-            command = [sys.executable, __file__, "--one", kind, str(n)]
-            if n == min(args.sizes):
-                command.append("--check")
-            done = subprocess.run(command, capture_output=True, text=True, check=False)
-            if done.returncode:
-                print(f"{kind} | {n} | {6 * n} | failed: {done.stderr.strip()[-200:]}")
+            if not runs[n]:
                 continue
-            r = json.loads(done.stdout.strip().splitlines()[-1])
-            first = first or r["total"]
+            med = {key: statistics.median(r[key] for r in runs[n])
+                   for key in ("build", "frf", "count", "total", "rss_mib")}
+            r = runs[n][0]
+            first = first or med["total"]
             error = f"{r['error_vs_sparse_ne']:.1e}" if "error_vs_sparse_ne" in r else ""
             notes = "; ".join(r["warnings"])[:120] or "-"
-            print(f"{kind} | {n} | {6 * n} | {r['build']:.2f} | {r['frf']:.2f} | "
-                  f"{r['count']:.2f} | {r['total']:.2f} | {r['total'] / first:.2f} | "
-                  f"{r['rss_mib']:.0f} | {error} | counts {r['counts']}; {notes}", flush=True)
+            spread = ", ".join(f"{x['total']:.1f}" for x in runs[n])
+            print(f"{kind} | {n} | {6 * n} | {med['build']:.2f} | {med['frf']:.2f} | "
+                  f"{med['count']:.2f} | {med['total']:.2f} ({spread}) | "
+                  f"{med['total'] / first:.2f} | {med['rss_mib']:.0f} | {error} | "
+                  f"counts {r['counts']}; {notes}", flush=True)
     return 0
 
 

@@ -131,3 +131,18 @@ def test_modules_stay_small_or_say_why(path):
     assert "longer than" in doc.lower() and "because" in doc.lower(), (
         f"{path.relative_to(ROOT)} has {lines} lines; split it along its seam or say in its "
         "docstring why it is longer than 400 lines, because ...")
+
+
+def test_the_cli_and_facade_load_no_heavy_dependency_until_used():
+    # `mstmm --help` and `import mstmm` stay near a bare numpy/scipy start-up
+    # (benchmarks/startup.py): numba alone costs about 0.45 s to import and 0.5 s
+    # more at its first compiled call.
+    import subprocess
+    import sys
+    heavy = ("numba", "dask", "distributed", "matplotlib", "plotly", "xarray", "pint",
+             "scipy.sparse.linalg", "mstmm.solvers")
+    code = ("import sys, mstmm, mstmm.cli, mstmm.api, mstmm.environments, mstmm.results; "
+            f"print(','.join(m for m in {heavy!r} if m in sys.modules))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True)
+    assert done.stdout.strip() == ""

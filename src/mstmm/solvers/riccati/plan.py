@@ -1,8 +1,12 @@
-"""Frequency-independent data of one oriented tree: typed per-body steps and levels.
+"""Frequency-independent data of one oriented tree, batched over bodies, in levels.
 
 Everything that does not depend on frequency (mass, congruences of each
-hinge's stiffness and damping, base forcing) is built once per root.  Bodies
-of equal height form a level, processed in one batched call.
+hinge's stiffness and damping, base forcing) is built once per root, for
+all bodies at once.  Bodies of equal height form a level, processed in one
+batched call; the per-body arrays are stored in level order, so each
+level's constants are views (contiguous slices) of them, and a chain of
+20,000 bodies builds its plan without a Python step per body beyond the
+tree's own order.
 """
 
 from __future__ import annotations
@@ -13,68 +17,38 @@ from typing import Sequence
 
 import numpy as np
 
-from ...elements import IsolatorGroup, inverse_point_map, point_map
 from ...model.spec import ModelSpec
 from ...topology import Tree
 
-__all__ = ["BodyStep", "Level", "Plan"]
+__all__ = ["Level", "Plan", "point_maps"]
 
-@dataclass(frozen=True)
-class BodyStep:
-    """What one body contributes to the sweep (all 6x6, at its centroid)."""
 
-    index: int                     # position of the body in the model file
-    mass: np.ndarray
-    base_a: np.ndarray             # Σ Lᵀ K̂ L of its joints to the base (complex)
-    base_c: np.ndarray             # Σ Lᵀ C L of the same
-    force_a: np.ndarray            # Σ Lᵀ K̂ L_base: wrench per unit base motion (complex)
-    force_c: np.ndarray
-    tabulated_base: tuple          # (hinge, lever, lever_base) of frequency-dependent ones
-    parent: int | None             # position of the parent in the plan, None at the root
-    hinge: IsolatorGroup | None = None
-    to_point: np.ndarray | None = None   # L_c = point_map(P − C_c)
-    parent_to_point: np.ndarray | None = None  # L_p = point_map(P − C_p)
-    pivot_a: np.ndarray | None = None    # L_cᵀ K̂ L_c
-    pivot_c: np.ndarray | None = None
-    coupling_a: np.ndarray | None = None  # L_cᵀ K̂ L_p
-    coupling_c: np.ndarray | None = None
-    transfer: np.ndarray | None = None   # T_c = L_c⁻¹ L_p
+def point_maps(offsets: np.ndarray) -> np.ndarray:
+    """Stacked :func:`~mstmm.elements.point_map`: (n, 3) offsets to (n, 6, 6) maps.
 
-    @classmethod
-    def build(cls, name: str, tree: Tree, spec: ModelSpec, body_index: dict[str, int],
-              position: dict[str, int]) -> "BodyStep":
-        body = spec.bodies[name]
-        base_a, base_c = np.zeros((6, 6), complex), np.zeros((6, 6))
-        force_a, force_c = np.zeros((6, 6), complex), np.zeros((6, 6))
-        tabulated = []
-        for hinge in tree.base_hinges[name]:
-            lever = point_map(hinge.reference - body.centroid)
-            lever_base = point_map(hinge.reference)
-            if hinge.frequency_dependent:
-                tabulated.append((hinge, lever, lever_base))
-                continue
-            base_a += lever.T @ hinge.complex_stiffness @ lever
-            base_c += lever.T @ hinge.damping @ lever
-            force_a += lever.T @ hinge.complex_stiffness @ lever_base
-            force_c += lever.T @ hinge.damping @ lever_base
-        common = dict(index=body_index[name], mass=body.mass_matrix, base_a=base_a,
-                      base_c=base_c, force_a=force_a, force_c=force_c,
-                      tabulated_base=tuple(tabulated))
-        parent = tree.parent.get(name)
-        if parent is None:
-            return cls(parent=None, **common)
-        hinge = tree.hinge[name]
-        to_point = point_map(hinge.reference - body.centroid)
-        parent_to_point = point_map(hinge.reference - spec.bodies[parent].centroid)
-        return cls(
-            parent=position[parent], hinge=hinge, to_point=to_point,
-            parent_to_point=parent_to_point,
-            pivot_a=to_point.T @ hinge.complex_stiffness @ to_point,
-            pivot_c=to_point.T @ hinge.damping @ to_point,
-            coupling_a=to_point.T @ hinge.complex_stiffness @ parent_to_point,
-            coupling_c=to_point.T @ hinge.damping @ parent_to_point,
-            transfer=inverse_point_map(hinge.reference - body.centroid) @ parent_to_point,
-            **common)
+    ``L = [[I, -skew(offset)], [0, I]]`` for every row.
+
+    Examples
+    --------
+    >>> from mstmm.elements import point_map
+    >>> o = np.array([[0.1, -0.2, 0.3], [1.0, 2.0, -3.0]])
+    >>> bool(np.array_equal(point_maps(o)[1], point_map(o[1])))
+    True
+    """
+    offsets = np.asarray(offsets, dtype=float)
+    out = np.zeros((len(offsets), 6, 6))
+    out[:, range(6), range(6)] = 1.0
+    x, y, z = offsets[:, 0], offsets[:, 1], offsets[:, 2]
+    # -skew(o) = [[0, z, -y], [-z, 0, x], [y, -x, 0]]
+    out[:, 0, 4], out[:, 0, 5] = z, -y
+    out[:, 1, 3], out[:, 1, 5] = -z, x
+    out[:, 2, 3], out[:, 2, 4] = y, -x
+    return out
+
+
+def _congruence(left: np.ndarray, middle: np.ndarray, right: np.ndarray) -> np.ndarray:
+    """``leftᵀ @ middle @ right`` for stacks of 6x6 matrices."""
+    return np.swapaxes(left, -1, -2) @ middle @ right
 
 
 #: Frequency-independent arrays of a level; (nl, 6, 6) each, or (ndesign, nl, 6, 6) stacked.
@@ -84,7 +58,17 @@ _CONSTANTS = ("mass", "base_a", "base_c", "force_a", "force_c", "pivot_a", "pivo
 
 @dataclass(frozen=True)
 class Level:
-    """Bodies of equal height in one oriented tree, with their stacked constants."""
+    """Bodies of equal height in one oriented tree, with their stacked constants.
+
+    Per body (all 6x6, at its centroid): ``mass``; ``base_a``, ``base_c`` =
+    Σ Lᵀ K̂ L and Σ Lᵀ C L of its joints to the base; ``force_a``, ``force_c``
+    = Σ Lᵀ K̂ L_base and Σ Lᵀ C L_base, its wrench per unit base motion; and,
+    off the root, with L_c = point_map(P − C_c), L_p = point_map(P − C_p) at the
+    hinge P to its parent: ``pivot_a`` = L_cᵀ K̂ L_c, ``coupling_a`` = L_cᵀ K̂ L_p
+    (``_c``: the same with C), and ``transfer_t`` = (L_c⁻¹ L_p)ᵀ.
+    Frequency-dependent hinges are listed in ``tabulated`` and
+    ``tabulated_base`` and evaluated per frequency by the sweep.
+    """
 
     positions: np.ndarray
     index: np.ndarray
@@ -108,40 +92,77 @@ class Level:
     destinations: tuple = ()
 
     @classmethod
-    def build(cls, positions: np.ndarray, steps: Sequence[BodyStep]) -> "Level":
-        mine = [steps[p] for p in positions]
-        fields = dict(
-            positions=np.asarray(positions), index=np.array([s.index for s in mine]),
-            mass=np.array([s.mass for s in mine]), base_a=np.array([s.base_a for s in mine]),
-            base_c=np.array([s.base_c for s in mine]),
-            force_a=np.array([s.force_a for s in mine]),
-            force_c=np.array([s.force_c for s in mine]),
-            tabulated_base=tuple((k, h, lb, l0) for k, s in enumerate(mine)
-                                 for h, lb, l0 in s.tabulated_base),
-            is_root=mine[0].parent is None)
-        if fields["is_root"]:
-            return cls(**fields)
-        parents = np.array([s.parent for s in mine])
-        order = np.argsort(parents, kind="stable")
-        sorted_parents = parents[order]
-        starts = np.flatnonzero(np.r_[True, sorted_parents[1:] != sorted_parents[:-1]])
-        return cls(
-            pivot_a=np.array([s.pivot_a for s in mine]),
-            pivot_c=np.array([s.pivot_c for s in mine]),
-            coupling_a=np.array([s.coupling_a for s in mine]),
-            coupling_c=np.array([s.coupling_c for s in mine]),
-            transfer_t=np.array([s.transfer.T for s in mine]),
-            tabulated=tuple((k, s.hinge, s.to_point, s.parent_to_point)
-                            for k, s in enumerate(mine) if s.hinge.frequency_dependent),
-            order=order, starts=starts, parents=sorted_parents[starts], **fields)
-
-    @classmethod
     def stack(cls, levels: Sequence["Level"]) -> "Level":
         """One level of several design variants: their constants on a new leading axis."""
         first = levels[0]
         return dataclasses.replace(first, **{
             name: np.stack([getattr(level, name) for level in levels])
             for name in _CONSTANTS if getattr(first, name) is not None})
+
+
+class _Bodies:
+    """Every body's constants of one oriented tree, in tree order (root last)."""
+
+    def __init__(self, tree: Tree, spec: ModelSpec, order: list[str], parent: np.ndarray
+                 ) -> None:
+        n = len(order)
+        bodies = [spec.bodies[name] for name in order]
+        centroid = np.array([b.centroid for b in bodies], dtype=float).reshape(n, 3)
+        self.mass = np.zeros((n, 6, 6))
+        self.mass[:, range(3), range(3)] = np.array([b.mass for b in bodies])[:, None]
+        self.mass[:, 3:, 3:] = np.array([b.inertia for b in bodies]).reshape(n, 3, 3)
+        self.base_a, self.force_a = np.zeros((n, 6, 6), complex), np.zeros((n, 6, 6), complex)
+        self.base_c, self.force_c = np.zeros((n, 6, 6)), np.zeros((n, 6, 6))
+        self.tabulated_base: dict[int, list] = {}
+        owners, hinges = [], []
+        for i, name in enumerate(order):
+            for hinge in tree.base_hinges[name]:
+                owners.append(i)
+                hinges.append(hinge)
+        if hinges:
+            owners = np.array(owners)
+            reference = np.array([h.reference for h in hinges])
+            lever = point_maps(reference - centroid[owners])
+            lever_base = point_maps(reference)
+            tabulated = np.array([h.frequency_dependent for h in hinges])
+            for k in np.flatnonzero(tabulated):
+                self.tabulated_base.setdefault(int(owners[k]), []).append(
+                    (hinges[k], lever[k], lever_base[k]))
+            fixed = np.flatnonzero(~tabulated)
+            if fixed.size:
+                k_hat = np.array([hinges[k].complex_stiffness for k in fixed])
+                damping = np.array([hinges[k].damping for k in fixed])
+                rows = owners[fixed]
+                # In model order per body, as the sums of a loop over its base hinges.
+                np.add.at(self.base_a, rows, _congruence(lever[fixed], k_hat, lever[fixed]))
+                np.add.at(self.base_c, rows, _congruence(lever[fixed], damping, lever[fixed]))
+                np.add.at(self.force_a, rows,
+                          _congruence(lever[fixed], k_hat, lever_base[fixed]))
+                np.add.at(self.force_c, rows,
+                          _congruence(lever[fixed], damping, lever_base[fixed]))
+        # Hinges to the parents: every body but the root (the last).
+        self.pivot_a = np.zeros((n, 6, 6), complex)
+        self.coupling_a = np.zeros((n, 6, 6), complex)
+        self.pivot_c, self.coupling_c = np.zeros((n, 6, 6)), np.zeros((n, 6, 6))
+        self.transfer_t = np.zeros((n, 6, 6))
+        self.tabulated: dict[int, tuple] = {}
+        child = np.flatnonzero(parent >= 0)
+        if child.size:
+            hinges = [tree.hinge[order[i]] for i in child]
+            reference = np.array([h.reference for h in hinges])
+            to_point = point_maps(reference - centroid[child])
+            parent_to_point = point_maps(reference - centroid[parent[child]])
+            k_hat = np.array([h.complex_stiffness for h in hinges])
+            damping = np.array([h.damping for h in hinges])
+            self.pivot_a[child] = _congruence(to_point, k_hat, to_point)
+            self.pivot_c[child] = _congruence(to_point, damping, to_point)
+            self.coupling_a[child] = _congruence(to_point, k_hat, parent_to_point)
+            self.coupling_c[child] = _congruence(to_point, damping, parent_to_point)
+            inverse = point_maps(centroid[child] - reference)  # L_c⁻¹
+            self.transfer_t[child] = np.swapaxes(inverse @ parent_to_point, -1, -2)
+            for k, hinge in enumerate(hinges):
+                if hinge.frequency_dependent:
+                    self.tabulated[int(child[k])] = (hinge, to_point[k], parent_to_point[k])
 
 
 @dataclass(frozen=True)
@@ -165,28 +186,67 @@ class Plan:
     def build(cls, tree: Tree, spec: ModelSpec, body_index: dict[str, int],
               length_scale: float) -> "Plan":
         order = list(tree.order)
+        n = len(order)
         position = {name: i for i, name in enumerate(order)}
-        parent = np.array([position.get(tree.parent.get(n), -1) for n in order])
-        height = np.zeros(len(order), dtype=int)
-        for i in range(len(order)):  # children come first
-            if parent[i] >= 0:
-                height[parent[i]] = max(height[parent[i]], height[i] + 1)
-        steps = [BodyStep.build(name, tree, spec, body_index, position) for name in order]
-        levels = [Level.build(np.flatnonzero(height == h), steps)
-                  for h in range(height.max() + 1)]
-        slot = np.zeros(len(order), dtype=int)
-        level_of = np.zeros(len(order), dtype=int)
-        for k, level in enumerate(levels):
-            level_of[level.positions] = k
-            slot[level.positions] = np.arange(len(level.positions))
-        for k, level in enumerate(levels[:-1]):
-            dest = level_of[level.parents]
-            levels[k] = dataclasses.replace(level, destinations=tuple(
-                (int(d), np.flatnonzero(dest == d), slot[level.parents[dest == d]])
-                for d in np.unique(dest)))
+        parent_list = [position.get(tree.parent.get(name), -1) for name in order]
+        height = [0] * n
+        for i, p in enumerate(parent_list):  # children come first
+            if p >= 0 and height[p] < height[i] + 1:
+                height[p] = height[i] + 1
+        parent, height = np.array(parent_list, dtype=int), np.array(height, dtype=int)
+        data = _Bodies(tree, spec, order, parent)
+        index = np.array([body_index[name] for name in order])
+        # Level order: by height, then by position (as the sweep expects within a level).
+        by_level = np.argsort(height, kind="stable")
+        bounds = np.searchsorted(height[by_level], np.arange(height.max() + 2))
+        level_of, slot = np.empty(n, dtype=int), np.empty(n, dtype=int)
+        level_of[by_level] = height[by_level]
+        slot[by_level] = np.arange(n) - bounds[height[by_level]]
+        sorted_ = {name: getattr(data, name)[by_level] for name in _CONSTANTS
+                   if name != "transfer_t"}
+        sorted_["transfer_t"] = data.transfer_t[by_level]
+        sorted_index, sorted_parent = index[by_level], parent[by_level]
+        levels = []
+        for h in range(len(bounds) - 1):
+            lo, hi = int(bounds[h]), int(bounds[h + 1])
+            positions = by_level[lo:hi]
+            fields = dict(
+                positions=positions, index=sorted_index[lo:hi],
+                **{name: sorted_[name][lo:hi] for name in ("mass", "base_a", "base_c",
+                                                           "force_a", "force_c")},
+                tabulated_base=tuple((int(slot[p]), *entry) for p in positions
+                                     if int(p) in data.tabulated_base
+                                     for entry in data.tabulated_base[int(p)])
+                if data.tabulated_base else (),
+                is_root=h == len(bounds) - 2)
+            if fields["is_root"]:
+                levels.append(Level(**fields))
+                continue
+            parents = sorted_parent[lo:hi]
+            if hi - lo == 1:
+                order_, starts = np.zeros(1, dtype=int), np.zeros(1, dtype=int)
+                unique_parents = parents
+            else:
+                order_ = np.argsort(parents, kind="stable")
+                sorted_parents = parents[order_]
+                starts = np.flatnonzero(np.r_[True, sorted_parents[1:] != sorted_parents[:-1]])
+                unique_parents = sorted_parents[starts]
+            dest = level_of[unique_parents]
+            if len(unique_parents) == 1:
+                destinations = ((int(dest[0]), np.zeros(1, dtype=int), slot[unique_parents]),)
+            else:
+                destinations = tuple((int(d), np.flatnonzero(dest == d),
+                                      slot[unique_parents[dest == d]]) for d in np.unique(dest))
+            levels.append(Level(
+                **{name: sorted_[name][lo:hi] for name in ("pivot_a", "pivot_c", "coupling_a",
+                                                           "coupling_c", "transfer_t")},
+                tabulated=tuple((int(slot[p]), *data.tabulated[int(p)]) for p in positions
+                                if int(p) in data.tabulated) if data.tabulated else (),
+                order=order_, starts=starts, parents=unique_parents,
+                destinations=destinations, **fields))
         scale = np.r_[np.ones(3), np.full(3, length_scale)]
         return cls(tree, order, parent, tuple(levels), (scale[:, None] / scale[None, :]) ** 2,
-                   max(len(level.positions) for level in levels))
+                   int(np.max(np.diff(bounds))))
 
     @classmethod
     def stack(cls, plans: Sequence["Plan"]) -> "Plan":

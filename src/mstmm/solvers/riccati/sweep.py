@@ -80,6 +80,14 @@ def _solve(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return x.reshape(b.shape), singular.reshape(a.shape[:-2])
 
 
+def _as_slice(columns) -> slice | list:
+    """``columns`` as an equivalent slice where they are consecutive, else unchanged."""
+    columns = [int(c) for c in columns]
+    if columns and columns == list(range(columns[0], columns[0] + len(columns))):
+        return slice(columns[0], columns[0] + len(columns))
+    return columns
+
+
 def _hinge_constants(level: Level, omega, real, dtype, members) -> tuple:
     """The hinge arguments of `condense` for one level, with their row index."""
     def contiguous(m, kind=float):
@@ -116,6 +124,8 @@ def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pi
     iw = 1j * omega if damped else np.zeros(nf, dtype)
     pending_a: dict[int, np.ndarray] = {}
     pending_g: dict[int, np.ndarray] = {}
+    # A slice instead of a column list where it can be: basic indexing, no copy per level.
+    cols = _as_slice(columns) if columns is not None else None
     for k, level in enumerate(plan.levels):
         nl = len(level.positions)
         # Assemble real and imaginary parts separately: fewer complex temporaries.
@@ -126,21 +136,26 @@ def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pi
         elif dtype is complex:
             a.imag = 0.0
         if k in pending_a:
-            a = a + pending_a.pop(k)
-        g = np.zeros((nf, nl, 6, nrhs), dtype)
-        if k in pending_g:
-            g = g + pending_g.pop(k)
+            a += pending_a.pop(k)
         if nrhs and loads is None:
-            g = g + real(pick(level.force_a[..., columns]))
-            if damped:
-                g = g + 1j * w * pick(level.force_c[..., columns])
+            g = np.empty((nf, nl, 6, nrhs), dtype)
+            if damped:  # g = F_a + iΩ F_c
+                g.real = pick(level.force_a[..., cols].real)
+                _affine(pick(level.force_a[..., cols].imag), w,
+                        pick(level.force_c[..., cols]), g.imag)
+            else:
+                g[...] = real(pick(level.force_a[..., cols]))
         elif nrhs:
-            g = g + loads[:, level.index]
+            g = np.array(loads[:, level.index], dtype=dtype)
+        else:
+            g = np.zeros((nf, nl, 6, 0), dtype)
+        if k in pending_g:
+            g += pending_g.pop(k)
         for slot, hinge, lever, lever_base in level.tabulated_base:
             z = real(hinge.impedance(omega))
             a[:, slot] += lever.T @ z @ lever
             if nrhs and loads is None:
-                g[:, slot] += (lever.T @ z @ lever_base)[..., columns]
+                g[:, slot] += (lever.T @ z @ lever_base)[..., cols]
         if level.is_root:
             return a, g
         hinges = _hinge_constants(level, omega, real, dtype, members)
@@ -148,17 +163,20 @@ def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pi
         kept_here = bool(keep) and any(int(p) in keep for p in level.positions)
         # The forcing columns' solution is only needed on the paths to the responses.
         y, added_a, added_g, measure, pivot = condense(
-            a, np.ascontiguousarray(g), iw, *hinges, plan.scale2, kept_here, want_pivots)
+            a, g, iw, *hinges, plan.scale2, kept_here, want_pivots)
         on_level(level, y, pivot, measure)
         if len(level.starts) == 1:  # one parent (a chain, or a star like the LGSIMU)
-            sums_a = added_a.sum(axis=1, keepdims=True)
-            sums_g = added_g.sum(axis=1, keepdims=True)
+            sums_a = added_a.sum(axis=1, keepdims=True) if nl > 1 else added_a
+            sums_g = added_g.sum(axis=1, keepdims=True) if nl > 1 else added_g
         else:
             sums_a = np.add.reduceat(added_a[:, level.order], level.starts, axis=1)
             sums_g = np.add.reduceat(added_g[:, level.order], level.starts, axis=1)
         for dest, rows, slots in level.destinations:
+            width = len(plan.levels[dest].positions)
+            if width == 1 and dest not in pending_a:  # a chain: hand the sums on as they are
+                pending_a[dest], pending_g[dest] = sums_a[:, rows], sums_g[:, rows]
+                continue
             if dest not in pending_a:
-                width = len(plan.levels[dest].positions)
                 pending_a[dest] = np.zeros((nf, width, 6, 6), dtype)
                 pending_g[dest] = np.zeros((nf, width, 6, nrhs), dtype)
             pending_a[dest][:, slots] += sums_a[:, rows]
