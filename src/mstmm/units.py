@@ -133,8 +133,9 @@ def to_si(value: object, dimension: str, path: str = "") -> float:
     number, units = _split(value, path, example)
     if units is None:
         if dimension != "dimensionless":
-            raise ModelError(f"{value!r} has no units; write them, e.g. {example!r}, or give "
-                             "a plain number (SI)", path)
+            raise ModelError(f"{value!r} has no units; write them, e.g. {example!r} (in a "
+                             "model file a bare number, not a string, is read in SI units)",
+                             path)
         return _checked(number, path, example)
     (matched, factor), = _match(value, units, (dimension,), path).items()
     return _checked(number * factor, path, example, value)

@@ -21,13 +21,14 @@ def parse_limit(text: str, quantity: str, rotation: bool, response: str) -> floa
     """A limit on one response, in that response's reported unit (g for translational
     accelerations); its dimension must match the quantity."""
     dimension, example, unit, scale = _LIMIT_DIMENSIONS[(quantity, rotation)]
+    if not any(c.isalpha() for c in str(text)):
+        raise SelectionError(f"--limit {text!r} has no unit; write it like {example!r}")
     try:
         value = to_si(text, dimension, "--limit")
     except ModelError as exc:
-        raise SelectionError(f"--limit {text!r} is not a {quantity} limit for {response}; "
-                             f"write it like {example!r}") from exc
+        article = "an" if quantity[0] in "aeiou" else "a"
+        raise SelectionError(f"--limit {text!r} is not {article} {quantity} limit for "
+                             f"{response}; write it like {example!r}") from exc
     if not (value > 0 and value < float("inf")):
         raise SelectionError(f"--limit {text!r} must be finite and > 0")
-    if not any(c.isalpha() for c in str(text)):
-        raise SelectionError(f"--limit {text!r} has no unit; write it like {example!r}")
     return value / scale

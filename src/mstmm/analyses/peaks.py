@@ -107,7 +107,8 @@ def refine_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndar
         left = values[k - 1] if k > 0 else -np.inf
         right = values[k + 1] if k + 1 < len(grid) else -np.inf
         if values[k] >= left and values[k] >= right:
-            lo.append(grid[k - 1] if k > 0 and grid[k - 1] > 0 else grid[k] * (1 - 1e-3))
+            # Never below the grid: the peak asked for lies in the user's range.
+            lo.append(grid[k - 1] if k > 0 and grid[k - 1] > 0 else grid[k])
             hi.append(grid[k + 1] if k + 1 < len(grid) else grid[k])
     top = grid.max() if grid.size else 0.0
     bottom = grid[positive].min() if positive.any() else 0.0
@@ -121,7 +122,20 @@ def refine_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndar
         return []
     lo, hi = np.array(lo), np.array(hi)
     keep = hi > lo
-    f_peak, h_peak = _golden_max(magnitude, lo[keep], hi[keep], rtol)
+    if not keep.any():  # one grid point: its value is all there is
+        k = int(np.argmax(values))
+        return [Peak(float(grid[k]), float(values[k]), np.nan, np.nan)]
+    lo, hi = lo[keep], hi[keep]
+    f_peak, h_peak = _golden_max(magnitude, lo, hi, rtol)
+    # A maximum on an end of its bracket inside the grid is no peak: the bracket of a
+    # natural frequency that this response does not show (monotonic there) ends on
+    # its edge, fn - step, which is not a resonance.
+    near = 4 * rtol
+    interior_end = (((np.abs(np.log(f_peak / lo)) < near) & (lo > bottom * (1 + near)))
+                    | ((np.abs(np.log(hi / f_peak)) < near) & (hi < top * (1 - near))))
+    # (The global maximum of the samples has a bracket whose maximum is interior or on
+    # the grid's own end, so at least one peak stays.)
+    f_peak, h_peak = f_peak[~interior_end], h_peak[~interior_end]
     # Brackets that found the same peak (to rtol) count once.
     order = np.argsort(f_peak)
     unique = [order[0]]

@@ -42,8 +42,8 @@ def number_in(text: str, unit: str, dimension: str, option: str) -> float:
         si = to_si(text, dimension, option)
         per = to_si(f"1 {unit}", dimension, option)
     except ModelError as exc:
-        raise SelectionError(f"{option} {text!r}: {exc.message}; write a number of {unit} "
-                             f"(e.g. 30) or a quantity with its unit") from None
+        raise SelectionError(f"{option} {text!r}: {exc.message} (or a plain number of {unit}, "
+                             "e.g. 30)") from None
     return si / per
 
 
