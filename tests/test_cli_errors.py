@@ -167,3 +167,21 @@ def test_parallel_three_value_springs_are_a_valid_isolator_set(tmp_path):
     result = run(["frf", str(write(tmp_path, text)), "--response", "platform.y", "--freq",
                   "1:500:20", "--method", "mstmm-plain"])
     assert result.exit_code == 1 and "use method='mstmm'" in result.output
+
+
+@pytest.mark.parametrize("args, expected", [
+    # A new user's cases: the message offered a plain number and then refused it.
+    (["attitude", "--body", "platform", "--psd", "navmat-p9492", "--interval", "0.02"],
+     ["--interval", "'0.02' has no units", "'20 ms'"]),
+    (["random", "--psd", "navmat-p9492", "--response", "platform.y", "--limit", "2"],
+     ["--limit '2' has no unit; write it like '2 g'"]),
+    (["random", "--psd", "navmat-p9492", "--response", "platform.y",
+      "--quantity", "acceleration", "--limit", "2 mm"],
+     ["is not an acceleration limit for platform.y"]),
+])
+def test_option_values_get_one_consistent_message(tmp_path, args, expected):
+    result = run([args[0], str(write(tmp_path, VALID)), *args[1:]])
+    assert result.exit_code != 0
+    assert "Traceback" not in result.output and "plain number (SI)" not in result.output
+    for fragment in expected:
+        assert fragment in " ".join(result.output.split()), (fragment, result.output)

@@ -152,7 +152,11 @@ def test_overload_json_is_m_a_over_k(model):
     assert_allclose(mount["peak_deflection_m"], [0, sag, 0], rtol=1e-12, atol=1e-15)
     assert mount["passed"] is True
     text = run(["overload", model, "--accel", "15", "--axis", "y"]).stdout
-    assert "PASS" in text and "box:" in text
+    assert "PASS" in text and "static deflection" in text
+    # The body's row in mm and mrad, rounding noise as 0.
+    row = next(line.split() for line in text.splitlines() if line.startswith("box "))
+    assert_allclose([float(v) for v in row[1:]], [0, -sag * 1e3, 0, 0, 0, 0], rtol=1e-4)
+    assert row[1] == "0" and row[3:] == ["0"] * 4
 
 
 def test_attitude_time_domain_sine_matches_the_formula():

@@ -66,15 +66,16 @@ def _mm(values) -> str:
     return "[" + ", ".join(f"{v:.4g}" for v in values) + "]"
 
 
-def _print_mounts(table) -> None:
-    """Each mount's peak deflection, margin and verdict, then the first to bottom out."""
+def _print_mounts(table, what: str = "peak deflection") -> None:
+    """Each mount's deflection (peak, or static), margin and verdict, then the first to
+    bottom out."""
     if not table.names:
         return
     # Rounding noise (1e-18 m on an axis the load does not drive) prints as 0.
     noise = 1e-12 * max(float(np.max(table.peak_deflection)), 1e-300)
     for k, name in enumerate(table.names):
         peak = np.where(table.peak_deflection[k] > noise, table.peak_deflection[k], 0.0) * 1e3
-        text = f"{name}: peak deflection x, y, z = {_mm(peak)} mm"
+        text = f"{name}: {what} x, y, z = {_mm(peak)} mm"
         margin = table.margin(k)
         if margin is None:
             say(text + " (no travel declared)")
@@ -310,7 +311,13 @@ def overload(model: Path = ModelArg,
         return
     say(f"base accelerating at {accel:g} {'rad/s^2' if result.axis.startswith('r') else 'g'} "
         f"along +{result.axis}: displacement relative to the base (mm, mrad)")
+    shown = result.displacement * 1e3
+    # Rounding noise (1e-17 mrad on a rotation the load does not drive) prints as 0.
+    shown = np.where(np.abs(shown) > 1e-12 * max(float(np.abs(shown).max()), 1e-300), shown, 0.0)
+    width = max(len(name) for name in result.bodies)
+    say(f"{'':{width}}  " + " ".join(f"{axis:>9}" for axis in
+                                     ("x mm", "y mm", "z mm", "rx mrad", "ry mrad", "rz mrad")))
     for i, name in enumerate(result.bodies):
-        say(f"{name}: {np.array2string(result.displacement[i] * 1e3, precision=4)}")
-    _print_mounts(result.mounts)
+        say(f"{name:{width}}  " + " ".join(f"{v:9.4g}" for v in shown[i]))
+    _print_mounts(result.mounts, "static deflection")
     wrote([plot])

@@ -14,7 +14,7 @@ from rich.text import Text
 from ..errors import SelectionError
 from ._options import JsonOpt
 from ._output import (check_outputs, console, emit_json, errors, save_figure, say,
-                      user_errors)
+                      user_errors, wrote)
 
 __all__ = ["sweep", "tune"]
 
@@ -97,6 +97,7 @@ def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_defa
                     for e in r["ranking"])))
         console.print(table)
     say(f"{len(spec)} points ({failed} failed) in {elapsed:.1f} s; wrote {output}")
+    wrote([plot, sensitivity_plot])
     if failed:
         first = next(str(e) for e in result["error"].values if e)
         say(f"first failure: {first}", style="yellow")
