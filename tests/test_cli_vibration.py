@@ -141,12 +141,16 @@ def test_report_judges_the_response_along_the_excitation(tmp_path):
     output = tmp_path / "z.html"
     result = runner.invoke(app, ["report", "-o", str(output), "--excite", "base.z",
                                  "--limit", "3 g", "--interval", "10 ms", "--amplitude",
-                                 "0.1 mm"], catch_exceptions=False)
+                                 "0.1 mm", "--shock-peak", "20", "--shock-duration", "6 ms",
+                                 "--overload", "10 g"], catch_exceptions=False)
     assert result.exit_code == 0, result.output
     page = output.read_text()
     assert "judged response</th><td>platform.z" in page
     assert "input (every analysis)</th><td>base.z" in page
     assert "limit 3 g" in page and "10 ms" in page and "0.1 mm" in page
+    assert "a 20 g, 6 ms half-sine along base.z" in page and "sustained 10 g along +z" in page
+    assert "shock</th><td>20 g, 6 ms half-sine" in page
+    assert "overload</th><td>10 g sustained" in page
     model = mstmm.load(EXAMPLE)
     psd = mstmm.RandomSpectrum.read(mstmm.example_path("lgsimu-psd.csv"))
     rms = mstmm.random_response(model, {"base.z": psd}, "platform.z").rms[0]

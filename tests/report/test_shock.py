@@ -31,3 +31,21 @@ def test_sections_carry_the_api_results():
     expected = "PASS" if all(static.mounts.passed(k) is not False
                              for k in range(len(static.mounts.names))) else "FAIL"
     assert f"<b>{expected}</b>" in sections[3].caption
+
+
+def test_the_shock_and_overload_are_the_ones_asked_for():
+    # Linear system: half the shock and half the overload give exactly half the
+    # deflections (same steps, same pulse shape), and the titles say what was applied.
+    model = mstmm.load(mstmm.example_path())
+    full = shock_sections(model, "base.y", "platform.y", peak_g=30.0, duration_s=0.011,
+                          overload_g=15.0)
+    half = shock_sections(model, "base.y", "platform.y", peak_g=15.0, duration_s=0.011,
+                          overload_g=7.5)
+    assert_allclose(half[2].columns[1], full[2].columns[1] / 2, rtol=1e-6)
+    assert_allclose(half[3].columns[1], full[3].columns[1] / 2, rtol=1e-12)
+    assert "a 15 g, 11 ms half-sine along base.y" in half[0].title
+    assert "sustained 7.5 g along +y" in half[3].title
+    short = shock_sections(model, "base.y", "platform.y", peak_g=30.0, duration_s=0.006)
+    shock = model.transient(Time(0.006 / 100, 101), {"base.y": HalfSine.from_g(30, 0.006)},
+                            ["platform.y"])
+    assert_allclose(short[0].columns[2], shock.history[:, 0], rtol=1e-12)

@@ -7,7 +7,8 @@ from typing import Optional
 
 import typer
 
-from ._options import parse_interval
+from ._options import number_in, parse_interval
+from ..errors import SelectionError
 from ._output import check_outputs, errors, say, user_errors
 
 __all__ = ["report"]
@@ -29,6 +30,15 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
            limit: str = typer.Option("2 g", "--limit", help="RMS limit of the index."),
            isolators: Optional[str] = typer.Option(None, "--isolators",
                                                    help="Joint whose damping Fig. 5 varies."),
+           shock_peak: str = typer.Option("30 g", "--shock-peak",
+                                          help="Peak of the half-sine shock: '30 g' or a "
+                                               "number of g."),
+           shock_duration: str = typer.Option("11 ms", "--shock-duration",
+                                              help="Duration of the half-sine shock: '11 ms' "
+                                                   "or a number of ms."),
+           overload: str = typer.Option("15 g", "--overload",
+                                        help="Sustained acceleration of the overload check: "
+                                             "'15 g' or a number of g."),
            static: bool = typer.Option(False, "--static", help="Matplotlib PNG figures only "
                                        "(for print), no interactive plotly figures.")
            ) -> None:
@@ -53,7 +63,16 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
         if bundled_psd:
             notes.append("Input PSD (ASSUMED): the paper's Fig. 10 is lost; the NAVMAT P-9492 "
                          "screening shape scaled to the paper's 6.03 Grms is used instead.")
-        settings = ReportSettings(excite=excite, body=body, response=response or "",
+        shock = {"shock_peak_g": number_in(shock_peak, "g", "acceleration", "--shock-peak"),
+                 "shock_duration_s": number_in(shock_duration, "ms", "time",
+                                               "--shock-duration") / 1e3,
+                 "overload_g": number_in(overload, "g", "acceleration", "--overload")}
+        for option, value in zip(("--shock-peak", "--shock-duration", "--overload"),
+                                 shock.values()):
+            if not (0 < value < float("inf")):
+                raise SelectionError(f"{option}: must be finite and > 0, e.g. "
+                                     f"{'11 ms' if option == '--shock-duration' else '30 g'}")
+        settings = ReportSettings(excite=excite, body=body, response=response or "", **shock,
                                   isolator_joint=isolators or "", sine_amplitude=amplitude,
                                   interval_s=parse_interval(interval), rms_limit=limit,
                                   psd_label=psd or "bundled examples/lgsimu-psd.csv",

@@ -53,6 +53,9 @@ class ReportSettings:
     isolator_joint: str = ""            # default: the body's first joint towards the base
     damping_scales: tuple[float, ...] = (0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0)
     modes_max_hz: float = 2000.0
+    shock_peak_g: float = 30.0          # the half-sine shock and the sustained overload
+    shock_duration_s: float = 0.011
+    overload_g: float = 15.0
     psd_label: str = ""
     notes: tuple[str, ...] = field(default_factory=tuple)
 
@@ -211,8 +214,11 @@ def compute_report(model: Model, spectrum: RandomSpectrum, settings: ReportSetti
         ["damping_scale", "largest_mount_damping_n_s_per_m", "mean_error_rate_deg_per_h"],
         [scales, damping, np.asarray(means)],
         f"All mounts of {html.escape(joint)} scaled together; random input of Fig. 3."))
-    progress("Shock and overload: 30 g half-sine, SRS, mount travel, 15 g")
-    sections += shock_sections(model, settings.excite, response, len(sections) + 1)
+    progress(f"Shock and overload: {settings.shock_peak_g:g} g half-sine, SRS, mount travel, "
+             f"{settings.overload_g:g} g")
+    sections += shock_sections(model, settings.excite, response, len(sections) + 1,
+                               settings.shock_peak_g, settings.shock_duration_s,
+                               settings.overload_g)
     return ReportData(model, settings, response, joint, table,
                       ["mode", "frequency_hz", "newton_euler_hz"],
                       [np.arange(1, n + 1), ours, theirs], str(verdict), sections)

@@ -96,7 +96,10 @@ def render_html(data: ReportData, csv_names: list[str], static: bool = False,
               f"{html.escape(settings.sine_amplitude)}</td></tr><tr><th>attitude update "
               f"interval</th><td>{settings.interval_s * 1e3:g} ms ({html.escape(settings.algorithm)}"
               f")</td></tr><tr><th>gyros on</th><td>{html.escape(settings.body)}</td></tr><tr><th>"
-              f"damping study joint</th><td>{html.escape(data.joint)}</td></tr></table>")
+              f"damping study joint</th><td>{html.escape(data.joint)}</td></tr><tr><th>shock"
+              f"</th><td>{settings.shock_peak_g:g} g, {settings.shock_duration_s * 1e3:g} ms "
+              f"half-sine</td></tr><tr><th>overload</th><td>{settings.overload_g:g} g "
+              f"sustained</td></tr></table>")
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>mstmm report: {title}</title>
 <style>body{{font-family:sans-serif;max-width:60em;margin:2em auto;padding:0 1em;color:#222}}

@@ -57,7 +57,9 @@ def _mount_caption(table) -> str:
             f"<b>{html.escape(first)}</b> (the first to bottom out).")
 
 
-def shock_sections(model: Model, excite: str, response: str, first_number: int = 1) -> list:
+def shock_sections(model: Model, excite: str, response: str, first_number: int = 1,
+                   peak_g: float = SHOCK_PEAK_G, duration_s: float = SHOCK_DURATION_S,
+                   overload_g: float = OVERLOAD_G) -> list:
     """The "Shock and overload" sections of the report.
 
     Parameters
@@ -70,6 +72,10 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
         The judged response (its absolute acceleration is drawn).
     first_number : int
         Number of the first figure (the report numbers its figures in order).
+    peak_g, duration_s : float
+        The half-sine shock (default 30 g, 11 ms).
+    overload_g : float
+        The sustained acceleration (default 15 g).
 
     Returns
     -------
@@ -86,12 +92,12 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
     if names_rotation(excite):
         excite = "base.y"
     axis = excite.split(".")[-1]
-    pulse = HalfSine.from_g(SHOCK_PEAK_G, SHOCK_DURATION_S)
-    step = SHOCK_DURATION_S / STEPS_PER_PULSE
+    pulse = HalfSine.from_g(peak_g, duration_s)
+    step = duration_s / STEPS_PER_PULSE
     time = Time(step, STEPS_PER_PULSE + 1)
     shock = model.transient(time, {excite: pulse}, [response], "acceleration")
     name = html.escape(response)
-    load = f"a {SHOCK_PEAK_G:g} g, {SHOCK_DURATION_S * 1e3:g} ms half-sine along {excite}"
+    load = f"a {peak_g:g} g, {duration_s * 1e3:g} ms half-sine along {excite}"
     sections = []
     unit = shock.units[0]
     fig = plot_shock_history(shock)
@@ -120,14 +126,14 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
         f"Fig. {first_number + 2}: peak mount deflections under {load}, against travel",
         plot_mount_deflections(shock.mounts, title=load), "shock-mounts", header, columns,
         _mount_caption(shock.mounts)))
-    static = model.overload(OVERLOAD_G, axis)
+    static = model.overload(overload_g, axis)
     header, columns = _mount_columns(static.mounts)
     moved = np.linalg.norm(static.displacement[:, :3], axis=1)
     worst = int(np.argmax(moved))
     sections.append(Section(
-        f"Fig. {first_number + 3}: static mount deflections under a sustained {OVERLOAD_G:g} g "
+        f"Fig. {first_number + 3}: static mount deflections under a sustained {overload_g:g} g "
         f"along +{axis}", plot_mount_deflections(static.mounts,
-                                                 title=f"{OVERLOAD_G:g} g along +{axis}"),
+                                                 title=f"{overload_g:g} g along +{axis}"),
         "overload-mounts", header, columns,
         f"The bodies lag behind the base (displacement along −{axis}); the largest is "
         f"{html.escape(static.bodies[worst])}, {moved[worst] * 1e3:.3g} mm. "
