@@ -1,10 +1,16 @@
-"""The compiled level kernel against the same algebra done with numpy/LAPACK."""
+"""The level kernels, compiled and their numpy twins, against the same algebra done with
+numpy/LAPACK and against constructed eigenvalues."""
 
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from mstmm.solvers.riccati._kernels import condense, count_pivots
+from mstmm.solvers.riccati import _kernels, _numpy_kernels
+
+
+@pytest.fixture(params=[_kernels, _numpy_kernels], ids=["compiled", "numpy"])
+def kernels(request):
+    return request.param
 
 
 def level(rng, nf=7, nl=3, ng=2, nrow=1, complex_=True):
@@ -33,30 +39,30 @@ def by_numpy(d):
 
 
 @pytest.mark.parametrize("complex_, nrow", [(True, 1), (True, 4), (False, 1), (False, 3)])
-def test_condense_matches_numpy(complex_, nrow):
+def test_condense_matches_numpy(complex_, nrow, kernels):
     d = level(np.random.default_rng(nrow), nrow=nrow, complex_=complex_)
-    y, added_a, added_g, measure, pivots = condense(*d.values(), True, True)
+    y, added_a, added_g, measure, pivots = kernels.condense(*d.values(), True, True)
     ref = by_numpy(d)
     for ours, theirs in zip((y, added_a, added_g, measure, pivots), ref):
         assert ours.dtype == theirs.dtype
         assert_allclose(ours, theirs, rtol=1e-12, atol=1e-12 * np.abs(theirs).max())
-    y_q, _, _, _, none = condense(*d.values(), False, False)
+    y_q, _, _, _, none = kernels.condense(*d.values(), False, False)
     assert y_q.shape == y[..., :6].shape and none.shape[0] == 0
     assert_allclose(y_q, y[..., :6], rtol=1e-12, atol=1e-12 * np.abs(y).max())
 
 
-def test_condense_pivots_like_lapack_on_a_zero_leading_entry():
+def test_condense_pivots_like_lapack_on_a_zero_leading_entry(kernels):
     d = level(np.random.default_rng(9), complex_=False)
     d["pivot_a"][..., 0, 0] = 0.0
     d["a"][..., 0, 0] = 0.0  # Π[0, 0] = 0: elimination without row exchanges would divide by 0
-    y, *_ = condense(*d.values(), True, False)
+    y, *_ = kernels.condense(*d.values(), True, False)
     assert_allclose(y, by_numpy(d)[0], rtol=1e-11, atol=1e-11 * np.abs(y).max())
 
 
-def test_an_exactly_singular_pivot_is_flagged_not_raised():
+def test_an_exactly_singular_pivot_is_flagged_not_raised(kernels):
     d = level(np.random.default_rng(3), nf=4, nl=2, complex_=False)
     d["a"][2, 1] = -d["pivot_a"][0, 1]  # Π = 0 at frequency 2, body 1 (iΩ = 0: real sweep)
-    y, added_a, added_g, measure, _ = condense(*d.values(), True, False)
+    y, added_a, added_g, measure, _ = kernels.condense(*d.values(), True, False)
     assert np.isinf(measure[2, 1]) and np.isnan(y[2, 1]).all() and np.isnan(added_a[2, 1]).all()
     assert np.isnan(added_g[2, 1]).all()
     assert np.isfinite(measure[np.arange(4) != 2]).all() and np.isfinite(measure[2, 0])
@@ -75,7 +81,7 @@ def by_eigvalsh(pivots, check_small, tol):
 
 
 @pytest.mark.parametrize("check_small", [True, False])
-def test_count_pivots_matches_eigvalsh(check_small):
+def test_count_pivots_matches_eigvalsh(check_small, kernels):
     rng = np.random.default_rng(5)
     nf, nl = 300, 3
     q, _ = np.linalg.qr(rng.standard_normal((nf, nl, 6, 6)))
@@ -87,7 +93,7 @@ def test_count_pivots_matches_eigvalsh(check_small):
     pivots[::13, 2] = np.tril(pivots[::13, 2]) + np.triu(rng.standard_normal((6, 6)), 1)
     counts, doubtful = np.zeros(nf, np.int64), np.zeros(nf, bool)
     sign, logdet = np.ones(nf), np.zeros(nf)
-    count_pivots(pivots, check_small, 1e-11, counts, doubtful, sign, logdet)
+    kernels.count_pivots(pivots, check_small, 1e-11, counts, doubtful, sign, logdet)
     ref_counts, ref_doubtful, ref_sign, ref_logdet = by_eigvalsh(pivots, check_small, 1e-11)
     ok = ~ref_doubtful
     assert np.array_equal(doubtful, ref_doubtful) and ref_doubtful.sum() >= (27 if check_small else 1)

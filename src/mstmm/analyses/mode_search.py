@@ -58,7 +58,6 @@ from typing import Callable
 import numpy as np
 
 from ..errors import SearchOptionError, SolverError
-from ..solvers._mode_kernels import sturm_sweep
 from ._search_steps import _append, _empty, _g, _log_linear_root, _monotone, _pieces
 
 __all__ = ["SearchOptionError", "find_natural_frequencies", "search_natural_frequencies"]
@@ -101,8 +100,17 @@ def find_natural_frequencies(solver, omega_max: float, rtol: float = 1e-13) -> n
     >>> len(hz) == len(reference), bool(np.allclose(hz, reference, rtol=1e-9, atol=0))
     (True, True)
     """
-    return search_natural_frequencies(lambda omega: sturm_sweep(solver, omega), omega_max,
-                                      rtol)
+    from ..solvers.riccati.kernels import numpy_kernels_for
+    if numpy_kernels_for(len(solver.spec.bodies)):
+        # The general sweep (numpy kernels): no numba for a small model in a short process.
+        def evaluate(omega):
+            return (solver.mode_count(omega, warn_doubtful=False), *solver.determinant(omega))
+    else:
+        from ..solvers._mode_kernels import sturm_sweep
+
+        def evaluate(omega):
+            return sturm_sweep(solver, omega)
+    return search_natural_frequencies(evaluate, omega_max, rtol)
 
 
 def search_natural_frequencies(evaluate: Callable, omega_max: float, rtol: float = 1e-13

@@ -17,7 +17,6 @@ from typing import Callable
 
 import numpy as np
 import scipy.linalg
-import scipy.optimize
 
 from ..results.modes import ModeShapes
 from ..solvers import PlainSolver, RiccatiSolver
@@ -258,6 +257,7 @@ def scan_natural_frequencies(solver: PlainSolver, omega_max: float, npoints: int
             return s[..., -1] / s[..., 0]
         values = conditioning(grid)
         minima = np.flatnonzero((values[1:-1] < values[:-2]) & (values[1:-1] < values[2:])) + 1
+        import scipy.optimize  # 0.6 s to import: only for the plain method's search
         for i in minima:
             result = scipy.optimize.minimize_scalar(
                 lambda w: conditioning(w)[0], bounds=(grid[i - 1], grid[i + 1]),

@@ -12,7 +12,7 @@ from rich.text import Text
 
 from ..api import load
 from ..errors import SelectionError
-from ._options import CsvOpt, JsonOpt, MethodOpt, ModelArg
+from ._options import CsvOpt, JsonOpt, MethodOpt, ModelArg, small_model_kernels
 from ._output import check_outputs, console, emit_json, say, user_errors, wrote
 
 __all__ = ["check", "modes"]
@@ -30,6 +30,7 @@ def check(model: Path = ModelArg, as_json: bool = JsonOpt,
               None, "--plot", help="Write the 3D model view: .html (interactive, opens "
               "offline) or .png.")) -> None:
     """Validate a model and summarise its bodies, joints and deduced trees."""
+    small_model_kernels()
     with user_errors():
         if plot is not None and plot.suffix.lower() not in (".html", ".png"):
             raise SelectionError(f"--plot {plot}: the model view is written as .html "
@@ -86,6 +87,7 @@ def modes(model: Path = ModelArg,
     (φᵀ M φ = 1), largest entry positive.
     """
     from ..analyses.modal_tables import modal_tables
+    small_model_kernels()
     with user_errors():
         if not (np.isfinite(max_hz) and max_hz > 0):
             raise SelectionError(f"--max-hz {max_hz!r}: give a finite upper limit > 0 Hz")

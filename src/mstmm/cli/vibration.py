@@ -16,8 +16,7 @@ from ..errors import SelectionError
 from ..frequency import Frequency
 from ..units import DEG_PER_H
 from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, MountsOpt, PlotOpt,
-                       one_excitation,
-                       parse_interval, parse_limit)
+                       one_excitation, parse_interval, parse_limit, small_model_kernels)
 from ._mounts import frf_mounts, print_mounts, random_mounts, sine_mounts
 from ._output import (check_outputs, emit_json, save_figure, say, user_errors, write_outputs,
                       wrote)
@@ -78,6 +77,7 @@ def frf(model: Path = ModelArg,
         mounts: bool = MountsOpt,
         as_json: bool = JsonOpt) -> None:
     """Frequency response per unit base motion (or transmissibility), with its true peaks."""
+    small_model_kernels()
     with user_errors():
         check_outputs(csv=csv, plot=plot)
         per = per or ("acceleration" if quantity == "acceleration" else "displacement")
@@ -152,6 +152,7 @@ def sine(model: Path = ModelArg,
     """Steady-state amplitude and phase under sinusoidal base motion."""
     from ..analyses.sine import sine_response
     from ..environments import SineInput
+    small_model_kernels()
     with user_errors():
         check_outputs(csv=csv, plot=plot)
         axis = one_excitation(excite, "sine")
@@ -258,6 +259,7 @@ def random_(model: Path = ModelArg,
             as_json: bool = JsonOpt) -> None:
     """Output PSD, RMS and 3-sigma under random base vibration, and the index verdict."""
     from ..analyses.random import random_response
+    small_model_kernels()
     with user_errors():
         check_outputs(csv=csv, plot=plot)
         if points is not None and points < 100:
@@ -339,6 +341,7 @@ def attitude(model: Path = ModelArg,
     """Savage coning and attitude-algorithm error rates (deg/h) under sine or random vibration."""
     from ..analyses.attitude import attitude_error_random, attitude_error_sine
     from ..environments import SineInput
+    small_model_kernels()
     with user_errors():
         check_outputs(csv=csv, plot=plot)
         if (sine_freq is None) == (not psd):

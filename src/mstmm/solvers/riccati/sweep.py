@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._kernels import condense, count_pivots
+from .kernels import kernels_for
 from .plan import Level, Plan
 
 __all__ = ["CountSweep", "ResponseSweep", "count_sweep", "response_sweep", "static_pivots"]
@@ -124,6 +124,7 @@ def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pi
     iw = 1j * omega if damped else np.zeros(nf, dtype)
     pending_a: dict[int, np.ndarray] = {}
     pending_g: dict[int, np.ndarray] = {}
+    kernels = kernels_for(len(plan.names))
     # A slice instead of a column list where it can be: basic indexing, no copy per level.
     cols = _as_slice(columns) if columns is not None else None
     for k, level in enumerate(plan.levels):
@@ -162,7 +163,7 @@ def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pi
         # O(level width), not O(len(keep)) per level: keep is a set of positions.
         kept_here = bool(keep) and any(int(p) in keep for p in level.positions)
         # The forcing columns' solution is only needed on the paths to the responses.
-        y, added_a, added_g, measure, pivot = condense(
+        y, added_a, added_g, measure, pivot = kernels.condense(
             a, g, iw, *hinges, plan.scale2, kept_here, want_pivots)
         on_level(level, y, pivot, measure)
         if len(level.starts) == 1:  # one parent (a chain, or a star like the LGSIMU)
@@ -225,6 +226,8 @@ def count_sweep(plan: Plan, omega: np.ndarray, members: np.ndarray | None = None
     nf = len(omega)
     out = CountSweep(np.ones(nf), np.zeros(nf), np.zeros(nf, dtype=int),
                      np.zeros(nf, dtype=bool))
+
+    count_pivots = kernels_for(len(plan.names)).count_pivots
 
     def count(pivot, root):
         count_pivots(np.ascontiguousarray(pivot.real), not root, COUNT_PIVOT_TOL, out.counts,
