@@ -34,13 +34,20 @@ _EXPORTS = {
 
 __all__ = sorted([*_EXPORTS, "example_path", "__version__"])
 
-try:
-    __version__ = metadata.version("mstmm")
-except metadata.PackageNotFoundError:  # a source tree that was never installed
-    __version__ = "0+unknown"
+
+
+def _version() -> str:
+    # importlib.metadata scans the installed distributions: 70 ms, so only when asked.
+    try:
+        return metadata.version("mstmm")
+    except metadata.PackageNotFoundError:  # a source tree that was never installed
+        return "0+unknown"
 
 
 def __getattr__(name: str):
+    if name == "__version__":
+        globals()[name] = value = _version()
+        return value
     if name in _EXPORTS:
         value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
         globals()[name] = value

@@ -18,7 +18,7 @@ from ..errors import MstmmError, SelectionError
 from ..results._base import finite_or_none
 
 __all__ = ["FIGURE_FORMATS", "check_outputs", "console", "emit_json", "errors", "print_error",
-           "save_figure", "say", "user_errors", "write_outputs"]
+           "save_figure", "say", "user_errors", "warn_coarse_grid", "write_outputs", "wrote"]
 
 # markup=False: model titles, body names and messages are printed as written.  Piped output
 # (a file, a CI log) gets wide lines rather than rich's 80-column default, which would cut the
@@ -120,3 +120,13 @@ def wrote(paths: Sequence[Optional[Path]]) -> None:
     for path in paths:
         if path:
             say(f"wrote {path}")
+
+
+def warn_coarse_grid(name: str, peaks) -> None:
+    """Say where the user's grid is coarser than a resonance it crosses."""
+    for p in peaks:
+        if p.grid_too_coarse:
+            say(f"warning: {name}: the grid step {p.grid_spacing_hz:.4g} Hz at "
+                f"{p.frequency_hz:.6g} Hz is wider than that resonance's half-power bandwidth "
+                f"{p.half_power_bandwidth_hz:.3g} Hz; the curve between grid points is not "
+                "resolved (the peak below is refined)", style="yellow")

@@ -18,8 +18,8 @@ from ..units import DEG_PER_H
 from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, MountsOpt, PlotOpt,
                        one_excitation, parse_interval, parse_limit, small_model_kernels)
 from ._mounts import frf_mounts, print_mounts, random_mounts, sine_mounts
-from ._output import (check_outputs, emit_json, save_figure, say, user_errors, write_outputs,
-                      wrote)
+from ._output import (check_outputs, emit_json, save_figure, say, user_errors, warn_coarse_grid,
+                      write_outputs, wrote)
 
 __all__ = ["attitude", "frf", "random_", "sine"]
 
@@ -39,15 +39,6 @@ def _peaks(m, frequency, values, evaluate):
     peaks = frf_peaks(lambda f: np.abs(evaluate(Frequency(f))), frequency.hz, np.abs(values),
                       natural)
     return peaks
-
-
-def _warn_coarse(name: str, peaks) -> None:
-    for p in peaks:
-        if p.grid_too_coarse:
-            say(f"warning: {name}: the grid step {p.grid_spacing_hz:.4g} Hz at "
-                f"{p.frequency_hz:.6g} Hz is wider than that resonance's half-power bandwidth "
-                f"{p.half_power_bandwidth_hz:.3g} Hz; the curve between grid points is not "
-                "resolved (the peak below is refined)", style="yellow")
 
 
 def frf(model: Path = ModelArg,
@@ -115,7 +106,7 @@ def frf(model: Path = ModelArg,
         emit_json(out)
         return
     for name, unit, ps in zip(result.responses, result.units, peaks):
-        _warn_coarse(name, ps)
+        warn_coarse_grid(name, ps)
         if not ps:
             say(f"{name}: no peak in the range")
             continue
@@ -173,7 +164,7 @@ def sine(model: Path = ModelArg,
         emit_json(out)
         return
     for name, unit, ps in zip(result.responses, result.units, peaks):
-        _warn_coarse(name, ps)
+        warn_coarse_grid(name, ps)
         if ps:
             say(f"{name}: peak {quantity} amplitude {ps[0].magnitude:.6g} {unit} at "
                 f"{ps[0].frequency_hz:.6g} Hz")

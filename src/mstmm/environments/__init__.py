@@ -1,16 +1,35 @@
 """Vibration and shock environments: random PSD specifications, sine inputs, classical
-shock pulses, sustained acceleration, measured records and shock response spectra."""
+shock pulses, sustained acceleration, measured records and shock response spectra.
 
-from .presets import PRESETS, Preset, spectrum_from
-from .pulses import (PULSES, HalfSine, Haversine, InitialPeakSawtooth, Pulse, Square,
-                     SustainedAcceleration, TerminalPeakSawtooth, Trapezoid, pulse_from_name)
-from .records import Record, RecordChannel, read_record
-from .sine import SineInput, parse_amplitude
-from .spectrum import RandomSpectrum
-from .srs import RequiredSRS, SRSCheck, octave_frequencies, shock_response_spectrum
+Names load their submodule on first use, so that the CLI's help and `import mstmm`
+stay light (tests/test_architecture.py).
+"""
 
-__all__ = ["PRESETS", "PULSES", "HalfSine", "Haversine", "InitialPeakSawtooth", "Preset",
-           "Pulse", "RandomSpectrum", "Record", "RecordChannel", "RequiredSRS", "SRSCheck",
-           "SineInput", "Square", "SustainedAcceleration", "TerminalPeakSawtooth", "Trapezoid",
-           "octave_frequencies", "parse_amplitude", "pulse_from_name", "read_record",
-           "shock_response_spectrum", "spectrum_from"]
+from __future__ import annotations
+
+import importlib
+
+#: Public name -> submodule that defines it.
+_EXPORTS = {
+    "HalfSine": "pulses", "Haversine": "pulses", "InitialPeakSawtooth": "pulses",
+    "PRESETS": "presets", "PULSES": "pulses", "Preset": "presets", "Pulse": "pulses",
+    "RandomSpectrum": "spectrum", "Record": "records", "RecordChannel": "records",
+    "RequiredSRS": "srs", "SRSCheck": "srs", "SineInput": "sine", "Square": "pulses",
+    "SustainedAcceleration": "pulses", "TerminalPeakSawtooth": "pulses", "Trapezoid": "pulses",
+    "octave_frequencies": "srs", "parse_amplitude": "sine", "pulse_from_name": "pulses",
+    "read_record": "records", "shock_response_spectrum": "srs", "spectrum_from": "presets",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -1,17 +1,34 @@
 """Result objects: small frozen dataclasses that carry their axis (frequency or time),
 their labels and units, with thin ``plot()``, ``to_csv()``, ``to_json()`` and
 ``to_xarray()``.  One module per result kind; a result never imports analyses.
+
+Names load their submodule on first use, so that the CLI's help and `import mstmm`
+stay light (tests/test_architecture.py).
 """
 
-from .attitude import AttitudeRandomResult, AttitudeSineResult
-from .attitude_time import AttitudeTimeResult
-from .frf import FrequencyResponse
-from .modes import ModeShapes
-from .random import IndexVerdict, RandomResponse
-from .sine import SineResponse
-from .srs import ShockSpectrum
-from .transient import MountTable, OverloadResult, TransientResponse
+from __future__ import annotations
 
-__all__ = ["AttitudeRandomResult", "AttitudeSineResult", "AttitudeTimeResult",
-           "FrequencyResponse", "IndexVerdict", "ModeShapes", "MountTable", "OverloadResult",
-           "RandomResponse", "ShockSpectrum", "SineResponse", "TransientResponse"]
+import importlib
+
+#: Public name -> submodule that defines it.
+_EXPORTS = {
+    "AttitudeRandomResult": "attitude", "AttitudeSineResult": "attitude",
+    "AttitudeTimeResult": "attitude_time", "FrequencyResponse": "frf",
+    "IndexVerdict": "random", "ModeShapes": "modes", "MountTable": "transient",
+    "OverloadResult": "transient", "RandomResponse": "random", "ShockSpectrum": "srs",
+    "SineResponse": "sine", "TransientResponse": "transient",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
