@@ -11,9 +11,10 @@ kernels, dask, matplotlib, plotly) load only when first used.
 
 from __future__ import annotations
 
-import importlib
 from importlib import metadata, resources
 from pathlib import Path
+
+from ._lazy import lazy_exports
 
 #: Public name -> module that defines it.
 _EXPORTS = {
@@ -35,7 +36,6 @@ _EXPORTS = {
 __all__ = sorted([*_EXPORTS, "example_path", "__version__"])
 
 
-
 def _version() -> str:
     # importlib.metadata scans the installed distributions: 70 ms, so only when asked.
     try:
@@ -44,19 +44,15 @@ def _version() -> str:
         return "0+unknown"
 
 
+_exported, __dir__ = lazy_exports(__name__, _EXPORTS, globals(),
+                                 extra=("example_path", "__version__"))
+
+
 def __getattr__(name: str):
     if name == "__version__":
         globals()[name] = value = _version()
         return value
-    if name in _EXPORTS:
-        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'mstmm' has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+    return _exported(name)
 
 
 def example_path(name: str = "lgsimu.toml") -> Path:
