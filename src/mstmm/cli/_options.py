@@ -16,7 +16,8 @@ ModelArg = typer.Argument(..., help="Model file (TOML).", show_default=False)
 MethodOpt = typer.Option("mstmm", "--method", help=f"One of: {', '.join(METHODS)}.")
 JsonOpt = typer.Option(False, "--json", help="Print one JSON object on stdout.")
 CsvOpt = typer.Option(None, "--csv", help="Write the curves as CSV (units in the header).")
-PlotOpt = typer.Option(None, "--plot", help="Write a figure (.png, .svg or .pdf).")
+PlotOpt = typer.Option(None, "--plot", help="Write a figure (.png, .svg, .pdf, or another "
+                       "matplotlib format: .eps, .jpg, .tif, .webp).")
 MountsOpt = typer.Option(False, "--mounts", help="Add a table of every mount: deflection "
                          "(first body of connects relative to the second, at the mount, global "
                          "axes) and force; JSON key 'mounts'.")

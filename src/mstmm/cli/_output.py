@@ -88,7 +88,7 @@ def check_outputs(**paths: Optional[Path]) -> None:
             if suffix not in FIGURE_FORMATS:
                 raise SelectionError(f"{flag} {path}: unknown figure format "
                                      f"{path.suffix or '(none)'!r}; use one of "
-                                     f"{', '.join('.' + f for f in FIGURE_FORMATS[:4])}")
+                                     f"{', '.join('.' + f for f in FIGURE_FORMATS)}")
         resolved = path.resolve()
         if resolved in seen:
             raise SelectionError(f"{flag} and --{seen[resolved]} both write {path}; give "
