@@ -155,3 +155,26 @@ def test_report_judges_the_response_along_the_excitation(tmp_path):
     psd = mstmm.RandomSpectrum.read(mstmm.example_path("lgsimu-psd.csv"))
     rms = mstmm.random_response(model, {"base.z": psd}, "platform.z").rms[0]
     assert f"RMS {rms:.4g} g" in page
+
+
+def test_a_dof_the_input_does_not_drive_is_said_so_not_given_a_peak(tmp_path):
+    # A centred one-body mount: base.y cannot move the body along x (|H| is exactly 0).
+    model = tmp_path / "one.toml"
+    model.write_text('[bodies.a]\nmass = "1 kg"\ncentroid = [0, 0, 0]\n'
+                     'inertia = [0.01, 0.01, 0.01]\n[joints.k]\nconnects = ["base", "a"]\n'
+                     'at = [0, 0, 0]\nstiffness = ["1e5 N/m", "1e5 N/m", "1e5 N/m", 100, 100, '
+                     '100]\ndamping = [10, 10, 10, 0.01, 0.01, 0.01]\n')
+    result = runner.invoke(app, ["frf", str(model), "--response", "a.x", "--response", "a.y"],
+                           catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    assert "a.x: no response to base.y" in result.output
+    # a.y: the peak of the SDOF base-motion transmissibility |k + i w c| / |k - w^2 m + i w c|,
+    # maximised here independently of mstmm (to 1e-12 in w).
+    from scipy.optimize import minimize_scalar
+    line = next(x for x in result.output.splitlines() if x.startswith("a.y: peak"))
+    k, c, mass = 1e5, 10.0, 1.0
+    h = lambda w: abs(k + 1j * w * c) / abs(k - w**2 * mass + 1j * w * c)  # noqa: E731
+    best = minimize_scalar(lambda w: -h(w), bounds=(200.0, 400.0), method="bounded",
+                           options={"xatol": 1e-12})
+    assert abs(float(line.split()[4]) / h(best.x) - 1) < 2e-6  # printed to 6 digits: 1.6e-6
+    assert abs(float(line.split()[6]) / (best.x / (2 * np.pi)) - 1) < 1e-5

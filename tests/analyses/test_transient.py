@@ -1,6 +1,7 @@
 """Transient analysis: closed form, exact state space, both routes, results and bad input."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -260,3 +261,20 @@ def test_undamped_needs_an_end_time_and_memory_is_refused():
         transient_response(spec, time, {"base.y": np.ones(11)}, ["m.y"])
     with pytest.raises(TransientError, match="MiB"):
         transient_response(spec, time, {"base.y": np.ones(11)}, ["m.y"] * 50, end_s=1e4)
+
+
+def test_an_automatic_end_that_would_take_an_hour_is_refused_with_the_way_out():
+    # A new user's 20-body chain waited 4800 s for a barely damped mode the input does not
+    # excite, and stepped for over 10 minutes without a word.  Here: 1 kHz, zeta 5e-8, decay
+    # sigma = zeta omega = 3.1e-4 1/s, so the automatic end (pulse end + ln(1/tol) / sigma,
+    # default tol 1e-4) is 2.9e4 s: about 1.1e9 body-steps.
+    zeta, omega, m = 5e-8, 2 * np.pi * 1000.0, 1.0
+    spec = _sdof(k=omega**2 * m, m=m, c=2 * zeta * omega * m)
+    time = Time(1e-3, 12)
+    pulse = _half_sine(10 * G, 0.011)
+    end = 0.011 + np.log(1e4) / (zeta * omega)
+    with pytest.raises(TransientError, match=rf"takes {re.escape(f'{end:.4g}')} s to decay.*end_s, --end"):
+        transient_response(spec, time, {"base.y": pulse}, ["m.y"])
+    # Asked for, a short end runs (and the same long end asked for is the user's call).
+    short = transient_response(spec, time, {"base.y": pulse}, ["m.y"], end_s=0.05)
+    assert short.time.duration >= 0.05

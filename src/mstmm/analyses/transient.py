@@ -50,6 +50,10 @@ QUANTITIES = {"displacement": (0, True), "velocity": (1, True), "acceleration": 
 MAX_LEVELS = 6
 #: Memory the histories may use, bytes.
 MEMORY_LIMIT = 2**30
+#: Body-steps (bodies x Newmark steps over the first two levels) an automatic end time may
+#: ask for: 0.2-0.3 us each, so one or two minutes of stepping.  Above it the run is refused
+#: with the end time it would need, instead of running for an hour.
+WORK_LIMIT = 5e8
 #: Largest model (DOFs) whose modes are found by a dense eigensolution for the step choice.
 DENSE_MODES_LIMIT = 600
 
@@ -316,6 +320,9 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray,
             raise SolverError("a mode of the model is undamped, so its response never decays: "
                               "give end_s")
         end_s = source.end + np.log(1 / tolerance) / decay
+        automatic_end = True
+    else:
+        automatic_end = False
     end_s = max(float(end_s), time.duration)
     nout = int(np.ceil(round(end_s / time.step, 9))) + 1
     first = step_s if step_s is not None else 0.5 / omega_max
@@ -329,12 +336,23 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray,
         # sample let the peak search interpolate inside each smooth piece.
         every = max(every, 4)
     nlevels = levels if levels is not None else 2
+    if automatic_end:
+        work = len(spec.bodies) * (nout - 1) * every * 3  # levels h and h/2
+        if work > WORK_LIMIT:
+            raise TransientError(
+                f"the response takes {end_s:.4g} s to decay to the tolerance (its slowest mode "
+                f"decays as exp(-{decay:.3g} t)), about {work:.1e} body-steps of Newmark "
+                f"(minutes to hours); give an end time (end_s, --end on the command line), "
+                "e.g. a few periods of the modes the input excites, or add damping")
     need = 8 * nout * len(responses) * 5 + 8 * len(signals) * 64
     if need > MEMORY_LIMIT:
         raise TransientError(f"the request needs about {need / 2**20:.0f} MiB for {nout} output "
                              f"samples of {len(responses)} histories (limit "
-                             f"{MEMORY_LIMIT / 2**20:.0f} MiB); ask fewer responses or a "
-                             "coarser output step")
+                             f"{MEMORY_LIMIT / 2**20:.0f} MiB); ask fewer responses, a "
+                             "coarser output step" + (
+                                 f" or an earlier end (the automatic end, {end_s:.4g} s, waits "
+                                 "for the slowest mode to decay; end_s, --end on the command "
+                                 "line)" if automatic_end else ""))
     runs = []
     record = np.arange(len(responses))
     refinements = 0

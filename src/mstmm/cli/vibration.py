@@ -45,7 +45,7 @@ def frf(model: Path = ModelArg,
         excite: str = typer.Option("base.y", "--excite", help="Base DOF, e.g. base.y."),
         response: list[str] = typer.Option(
             ..., "--response", help="BODY.DOF, BODY.POINT.DOF, or a mount deflection "
-            "joints.J.mounts[i].DOF (joints.J.DOF for a single spring-damper); repeatable."),
+            "joints.J.mounts\\[i].DOF (joints.J.DOF for a single spring-damper); repeatable."),
         freq: str = typer.Option("1:1000:1000", "--freq", help=FreqHelp),
         log: bool = typer.Option(False, "--log", help="Log-spaced frequencies."),
         linear: bool = typer.Option(False, "--linear", help="Linearly spaced frequencies."),
@@ -111,6 +111,10 @@ def frf(model: Path = ModelArg,
             say(f"{name}: no peak in the range")
             continue
         top = ps[0]
+        if top.magnitude == 0:
+            say(f"{name}: no response to {excite} (|H| = 0 at every frequency: this input "
+                "does not drive this DOF)")
+            continue
         shown = "" if unit == "1" else f" {unit}"   # a transmissibility has no unit
         value = (f"{20 * np.log10(top.magnitude):.4g} dB" + (f" re 1{shown}" if shown else "")
                  if db else f"{top.magnitude:.6g}{shown}")
@@ -126,7 +130,7 @@ def sine(model: Path = ModelArg,
          excite: list[str] = typer.Option(["base.y"], "--excite", help="Base DOF (one)."),
          response: list[str] = typer.Option(
             ..., "--response", help="BODY.DOF, BODY.POINT.DOF, or a mount deflection "
-            "joints.J.mounts[i].DOF (joints.J.DOF for a single spring-damper); repeatable."),
+            "joints.J.mounts\\[i].DOF (joints.J.DOF for a single spring-damper); repeatable."),
          freq: str = typer.Option(..., "--freq", help=FreqHelp),
          log: bool = typer.Option(False, "--log", help="Log-spaced sweep."),
          linear: bool = typer.Option(False, "--linear", help="Linearly spaced sweep."),
@@ -227,7 +231,7 @@ def random_(model: Path = ModelArg,
                                                   "inputs are taken as uncorrelated)."),
             response: list[str] = typer.Option(
             ..., "--response", help="BODY.DOF, BODY.POINT.DOF, or a mount deflection "
-            "joints.J.mounts[i].DOF (joints.J.DOF for a single spring-damper); repeatable."),
+            "joints.J.mounts\\[i].DOF (joints.J.DOF for a single spring-damper); repeatable."),
             quantity: str = typer.Option(
                 "acceleration", "--quantity", help="displacement, velocity, acceleration, or "
                 "force (mount responses only: dynamic stiffness times deflection, N or N*m)."),
