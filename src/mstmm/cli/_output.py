@@ -18,7 +18,8 @@ from ..errors import MstmmError, SelectionError
 from ..results._base import finite_or_none
 
 __all__ = ["FIGURE_FORMATS", "check_outputs", "console", "emit_json", "errors", "print_error",
-           "save_figure", "say", "user_errors", "warn_coarse_grid", "write_outputs", "wrote"]
+           "save_figure", "say", "user_errors", "warn_coarse_grid", "write_outputs", "wrote",
+           "xyz_text"]
 
 # markup=False: model titles, body names and messages are printed as written.  Piped output
 # (a file, a CI log) gets wide lines rather than rich's 80-column default, which would cut the
@@ -130,3 +131,9 @@ def warn_coarse_grid(name: str, peaks) -> None:
                 f"{p.frequency_hz:.6g} Hz is wider than that resonance's half-power bandwidth "
                 f"{p.half_power_bandwidth_hz:.3g} Hz; the curve between grid points is not "
                 "resolved (the peak below is refined)", style="yellow")
+
+
+def xyz_text(values) -> str:
+    """A vector with 6 significant digits each: small components must not print as "-0."."""
+    import numpy as np
+    return "[" + ", ".join(f"{v:.6g}" for v in np.asarray(values, float)) + "]"

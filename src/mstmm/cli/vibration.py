@@ -19,7 +19,7 @@ from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, MountsOpt, PlotOpt,
                        one_excitation, parse_interval, parse_limit, small_model_kernels)
 from ._mounts import frf_mounts, print_mounts, random_mounts, sine_mounts
 from ._output import (check_outputs, emit_json, save_figure, say, user_errors, warn_coarse_grid,
-                      write_outputs, wrote)
+                      write_outputs, wrote, xyz_text)
 
 __all__ = ["attitude", "frf", "random_", "sine"]
 
@@ -380,12 +380,13 @@ def attitude(model: Path = ModelArg,
             say(f"largest |velocity error rate| at {accelerometer} {v[j]:.4g} m/s^2 at "
                 f"{result.frequency.hz[j]:.4g} Hz (sculling)")
     else:
-        say(f"mean coning rate {np.round(result.mean_coning_rate * DEG_PER_H, 4)} deg/h")
-        say(f"mean error rate {np.round(result.mean_error_rate * DEG_PER_H, 4)} deg/h "
+        # Significant digits, not fixed decimals: small rates must not print as "-0.".
+        say(f"mean coning rate {xyz_text(result.mean_coning_rate * DEG_PER_H)} deg/h")
+        say(f"mean error rate {xyz_text(result.mean_error_rate * DEG_PER_H)} deg/h "
             f"({algorithm}, h = {h * 1e3:g} ms)")
         if accelerometer:
-            say(f"mean sculling rate {np.round(result.mean_sculling_rate, 6)} m/s^2, velocity "
-                f"error rate {np.round(result.mean_velocity_error_rate, 6)} m/s^2 at "
+            say(f"mean sculling rate {xyz_text(result.mean_sculling_rate)} m/s^2, velocity "
+                f"error rate {xyz_text(result.mean_velocity_error_rate)} m/s^2 at "
                 f"{accelerometer}")
     if simulated is not None:
         from ._attitude_time import print_time_domain
