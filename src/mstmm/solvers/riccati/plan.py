@@ -199,12 +199,9 @@ class Plan:
         # Level order: by height, then by position (as the sweep expects within a level).
         by_level = np.argsort(height, kind="stable")
         bounds = np.searchsorted(height[by_level], np.arange(height.max() + 2))
-        level_of, slot = np.empty(n, dtype=int), np.empty(n, dtype=int)
-        level_of[by_level] = height[by_level]
+        slot = np.empty(n, dtype=int)  # position within its level (a body's level: its height)
         slot[by_level] = np.arange(n) - bounds[height[by_level]]
-        sorted_ = {name: getattr(data, name)[by_level] for name in _CONSTANTS
-                   if name != "transfer_t"}
-        sorted_["transfer_t"] = data.transfer_t[by_level]
+        sorted_ = {name: getattr(data, name)[by_level] for name in _CONSTANTS}
         sorted_index, sorted_parent = index[by_level], parent[by_level]
         levels = []
         for h in range(len(bounds) - 1):
@@ -231,7 +228,7 @@ class Plan:
                 sorted_parents = parents[order_]
                 starts = np.flatnonzero(np.r_[True, sorted_parents[1:] != sorted_parents[:-1]])
                 unique_parents = sorted_parents[starts]
-            dest = level_of[unique_parents]
+            dest = height[unique_parents]
             if len(unique_parents) == 1:
                 destinations = ((int(dest[0]), np.zeros(1, dtype=int), slot[unique_parents]),)
             else:
