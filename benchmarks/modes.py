@@ -41,8 +41,8 @@ import scipy.sparse.linalg as spla
 
 sys.path.insert(0, str(Path(__file__).parent))
 import mstmm  # noqa: E402
-from mstmm.analyses.mode_search import find_natural_frequencies  # noqa: E402
-from mstmm.analyses.modes import bisect_design_natural_frequencies  # noqa: E402
+from mstmm.analyses.modal.search import find_natural_frequencies  # noqa: E402
+from mstmm.analyses.modal.modes import bisect_design_natural_frequencies  # noqa: E402
 from models import chain  # noqa: E402
 
 EPS = np.finfo(float).eps

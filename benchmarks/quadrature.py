@@ -18,9 +18,9 @@ import time
 import numpy as np
 
 import mstmm
-from mstmm.analyses.attitude_psd import attitude_rates
-from mstmm.analyses.psd_integrals import DEFAULT_RTOL, modal_poles, random_integrand, random_rms
-from mstmm.analyses.quadrature import integrate_psd
+from mstmm.analyses.attitude.rates import attitude_rates
+from mstmm.analyses.random.rms import DEFAULT_RTOL, modal_poles, random_integrand, random_rms
+from mstmm.analyses.random.quadrature import integrate_psd
 from mstmm.environments import RandomSpectrum
 from mstmm.model import scale_joint
 
@@ -44,9 +44,9 @@ def timed(func):
 def design_batch(points: int = 40) -> None:
     """A study's batch: isolator stiffness and damping scaled at random, the old metric
     (1000-point grid, one batched solve) against the batched adaptive integral."""
-    from mstmm.analyses.design_psd import design_random_rms
-    from mstmm.analyses.random import analysis_grid
-    from mstmm.analyses.random import integrate_psd as simpson_log
+    from mstmm.analyses.random.design import design_random_rms
+    from mstmm.analyses.random.response import analysis_grid
+    from mstmm.analyses.random.response import integrate_psd as simpson_log
     from mstmm.solvers import DesignBatch, RiccatiSolver
 
     rng = np.random.default_rng(0)

@@ -14,7 +14,7 @@ import time
 import numpy as np
 
 import mstmm
-from mstmm.analyses.attitude_time import attitude_error_random_time, attitude_error_sine_time
+from mstmm.analyses.attitude.time_domain import attitude_error_random_time, attitude_error_sine_time
 from mstmm.environments.srs import octave_frequencies, shock_response_spectrum
 
 

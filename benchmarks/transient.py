@@ -25,7 +25,7 @@ HERE = Path(__file__).parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent / "tests"))
 import mstmm  # noqa: E402
-from mstmm.analyses.transient import transient_response  # noqa: E402
+from mstmm.analyses.time.transient import transient_response  # noqa: E402
 from mstmm.time_axis import Time  # noqa: E402
 from models import chain  # noqa: E402
 from run import measure_together  # noqa: E402
@@ -87,7 +87,7 @@ def lgsimu(nsteps: int) -> None:
     x, v, acc, *_ = ExactStateSpace(spec, [1]).run(h / sub, half_sine(fine_t)[:, None])
     exact = (acc[::sub, 6 * b + 1] + half_sine(fine_t[::sub])) / G
     k = int(np.argmax(np.abs(exact)))
-    from mstmm.analyses._peaks import refine_peak
+    from mstmm.analyses.time.sample_peaks import refine_peak
     fine = (acc[:, 6 * b + 1] + half_sine(fine_t)) / G
     kf = int(np.argmax(np.abs(fine)))
     exact_peak = refine_peak(fine[kf - 3:kf + 4], 3, np.array([]))[0]

@@ -6,7 +6,7 @@ import scipy.optimize
 from numpy.testing import assert_allclose
 
 import mstmm
-from mstmm.analyses.transient import transient_response
+from mstmm.analyses.time.transient import transient_response
 from mstmm.environments import HalfSine, RecordChannel, shock_response_spectrum
 from mstmm.errors import ModelError, TransientError
 from mstmm.time_axis import Time

@@ -34,7 +34,7 @@ def test_modes_json_tables_agree_with_newton_euler(example):
     assert {"frequencies_hz", "count", "max_hz", "method", "shapes"} <= set(out)
     assert len(out["modes"]) == out["count"] == 30      # 5 bodies x 6: every mode
     # Reference: the tables of the Newton–Euler eigenvectors (scipy.linalg.eigh of K, M).
-    from mstmm.analyses.modal_tables import modal_tables
+    from mstmm.analyses.modal.tables import modal_tables
     ref = modal_tables(example.spec, example.mode_shapes(2000, method="newton-euler"))
     got = np.array([[m["effective_mass_fraction"][d] for d in DOFS] for m in out["modes"]])
     # MSTMM inverse-iteration shapes vs eigh: 1e-7 on shares of order 1 (the shapes are

@@ -7,7 +7,7 @@ from numpy.testing import assert_allclose
 from typer.testing import CliRunner
 
 import mstmm
-from mstmm.analyses.mount_response import mount_names
+from mstmm.analyses.frequency.mount_response import mount_names
 from mstmm.cli import app
 
 runner = CliRunner()

@@ -26,11 +26,11 @@ _EXPORTS = {
     "FrequencyResponse": "results", "SineResponse": "results", "RandomResponse": "results",
     "IndexVerdict": "results", "AttitudeSineResult": "results",
     "AttitudeRandomResult": "results", "ModeShapes": "results",
-    "sine_response": "analyses.sine", "random_response": "analyses.random",
-    "attitude_error_sine": "analyses.attitude", "attitude_error_random": "analyses.attitude",
-    "frequency_response": "analyses.frf", "modal_tables": "analyses.modal_tables",
-    "transient_response": "analyses.transient", "static_overload": "analyses.overload",
-    "random_rms": "analyses.psd_integrals",
+    "sine_response": "analyses.frequency.sine", "random_response": "analyses.random.response",
+    "attitude_error_sine": "analyses.attitude.frequency_domain", "attitude_error_random": "analyses.attitude.frequency_domain",
+    "frequency_response": "analyses.frequency.frf", "modal_tables": "analyses.modal.tables",
+    "transient_response": "analyses.time.transient", "static_overload": "analyses.time.overload",
+    "random_rms": "analyses.random.rms",
 }
 
 __all__ = sorted([*_EXPORTS, "example_path", "__version__"])

@@ -93,11 +93,11 @@ def test_log_ticks_are_plain_numbers_and_label_2_and_5_on_short_spans(frf):
 
 def test_every_axis_has_units_and_a_given_axes_gets_a_framed_best_legend(example):
     sine = mstmm.SineInput.parse("10:1000:50", "0.2 mm", "base.y", log=True)
-    from mstmm.analyses.sine import sine_response
+    from mstmm.analyses.frequency.sine import sine_response
     result = sine_response(example, sine, ["platform.y"])
     fig = drawn(plot_sine_response(result))
     assert fig.axes[0].get_ylabel() == f"{result.quantity} amplitude [{result.units[0]}]"
-    from mstmm.analyses.attitude import attitude_error_sine
+    from mstmm.analyses.attitude.frequency_domain import attitude_error_sine
     attitude = attitude_error_sine(example, sine, "platform", 0.02, "uncompensated")
     from matplotlib.figure import Figure
     ax = Figure().subplots()

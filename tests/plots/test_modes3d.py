@@ -6,8 +6,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 import mstmm
-from mstmm.analyses.modal_tables import modal_tables
-from mstmm.analyses.modes import ModeShapes
+from mstmm.analyses.modal.tables import modal_tables
+from mstmm.analyses.modal.modes import ModeShapes
 from mstmm.plots._geometry import MODE_SCALE_FRACTION, model_geometry
 from mstmm.plots.modes3d import (mode_shape_figure, mode_shape_pngs, modes_figure, modes_html,
                                  write_modes_html)

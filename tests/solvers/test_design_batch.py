@@ -7,7 +7,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 import mstmm
-from mstmm.analyses.modes import bisect_design_natural_frequencies
+from mstmm.analyses.modal.modes import bisect_design_natural_frequencies
 from mstmm.solvers import DesignBatch, NewtonEulerModel, RiccatiSolver
 from random_models import random_tree
 

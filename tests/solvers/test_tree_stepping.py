@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import mstmm
-from mstmm.analyses.transient import mount_signals
+from mstmm.analyses.time.transient import mount_signals
 from mstmm.errors import ModelError
 from mstmm.solvers import NewtonEulerModel
 from mstmm.solvers.transient import SignalSet, TreeStepper

@@ -8,7 +8,7 @@ from scipy.optimize import minimize_scalar
 from numpy.testing import assert_allclose
 
 import mstmm
-from mstmm.analyses.attitude import DEG_PER_H, attitude_error_random, attitude_error_sine
+from mstmm.analyses.attitude.frequency_domain import DEG_PER_H, attitude_error_random, attitude_error_sine
 from mstmm.environments import SineInput
 from mstmm.frequency import Frequency
 from mstmm.model import scale_joint

@@ -168,7 +168,7 @@ class Model(EnvironmentAnalyses):
                            quantity: str = "displacement",
                            per: str = "displacement") -> FrequencyResponse:
         """Same as :meth:`frf`, as a result object with its axis, units and ``plot()``."""
-        from ..analyses.frf import frequency_response
+        from ..analyses.frequency.frf import frequency_response
         names = [response] if isinstance(response, str) else list(response)
         return frequency_response(self.spec, _AllBodies(self.solver(method), self.spec)
                                   if method != "mstmm" else self.riccati,
@@ -176,8 +176,8 @@ class Model(EnvironmentAnalyses):
 
     def modal_tables(self, max_hz: float, method: str = "mstmm"):
         """Energy shares, effective masses and decoupling of the modes below ``max_hz``
-        (:func:`mstmm.analyses.modal_tables.modal_tables`)."""
-        from ..analyses.modal_tables import modal_tables
+        (:func:`mstmm.analyses.modal.tables.modal_tables`)."""
+        from ..analyses.modal.tables import modal_tables
         return modal_tables(self.spec, self.mode_shapes(max_hz, method))
 
     def plot(self, path: str | Path | None = None):
@@ -204,7 +204,7 @@ class Model(EnvironmentAnalyses):
         frequency isolates each root in its own bracket (so none is missed),
         then a safeguarded Brent iteration on det D(Ω²) converges it to 1e-13
         relative; clusters and exact multiplicities stay on bisection
-        (`mstmm.analyses.mode_search`).
+        (`mstmm.analyses.modal.search`).
 
         Examples
         --------
@@ -227,9 +227,9 @@ class Model(EnvironmentAnalyses):
             hz, _ = self.newton_euler.natural_frequencies()
             return hz[hz < max_hz]
         if method == "mstmm-plain":
-            from ..analyses.modes import scan_natural_frequencies
+            from ..analyses.modal.modes import scan_natural_frequencies
             return scan_natural_frequencies(self.plain, omega_max) / (2 * np.pi)
-        from ..analyses.mode_search import find_natural_frequencies
+        from ..analyses.modal.search import find_natural_frequencies
         return find_natural_frequencies(self.riccati, omega_max) / (2 * np.pi)
 
     def mode_count(self, freq_hz: Any) -> np.ndarray:
@@ -253,7 +253,7 @@ class Model(EnvironmentAnalyses):
         if method == "mstmm-plain":
             raise SelectionError("mode shapes need method 'mstmm' or 'newton-euler'")
         omega = 2 * np.pi * self.natural_frequencies(max_hz, method="mstmm")
-        from ..analyses.modes import mode_shapes_by_inverse_iteration
+        from ..analyses.modal.modes import mode_shapes_by_inverse_iteration
         shapes = mode_shapes_by_inverse_iteration(self.riccati, omega, mass)
         return ModeShapes(omega / (2 * np.pi), shapes, bodies, mass)
 

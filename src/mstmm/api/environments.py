@@ -25,20 +25,20 @@ class EnvironmentAnalyses:
     def sine_response(self, sine, responses, quantity: str = "acceleration",
                       method: str = "mstmm"):
         """:func:`mstmm.sine_response` of this model."""
-        from ..analyses.sine import sine_response
+        from ..analyses.frequency.sine import sine_response
         return sine_response(self, sine, responses, quantity, method)
 
     def random_response(self, inputs, responses, quantity: str = "acceleration",
                         method: str = "mstmm", points: int | None = None, cross_psd=None):
         """:func:`mstmm.random_response` of this model."""
-        from ..analyses.random import random_response
+        from ..analyses.random.response import random_response
         return random_response(self, inputs, responses, quantity, method, points, cross_psd)
 
     def attitude_error_sine(self, sine, body: str, interval: float,
                             algorithm: str = "uncompensated", accelerometer: str | None = None,
                             method: str = "mstmm"):
         """:func:`mstmm.attitude_error_sine` of this model."""
-        from ..analyses.attitude import attitude_error_sine
+        from ..analyses.attitude.frequency_domain import attitude_error_sine
         return attitude_error_sine(self, sine, body, interval, algorithm, accelerometer, method)
 
     def attitude_error_random(self, inputs, body: str, interval: float,
@@ -46,7 +46,7 @@ class EnvironmentAnalyses:
                               accelerometer: str | None = None, method: str = "mstmm",
                               points: int | None = None):
         """:func:`mstmm.attitude_error_random` of this model."""
-        from ..analyses.attitude import attitude_error_random
+        from ..analyses.attitude.frequency_domain import attitude_error_random
         return attitude_error_random(self, inputs, body, interval, algorithm, accelerometer,
                                      method, points)
 
@@ -73,7 +73,7 @@ class EnvironmentAnalyses:
             Target relative error of the peaks, 1e-4 by default (down to 1e-7).
         **options
             ``method``, ``step_s``, ``end_s``, ``levels``, ``mounts`` of
-            :func:`~mstmm.analyses.transient.transient_response`.
+            :func:`~mstmm.analyses.time.transient.transient_response`.
 
         Returns
         -------
@@ -93,7 +93,7 @@ class EnvironmentAnalyses:
         >>> result.units, bool(1.0 < result.peak[0] < 2.0)
         (('g',), True)
         """
-        from ..analyses.transient import transient_response
+        from ..analyses.time.transient import transient_response
         si = {name: _acceleration_si(name, value, time_s)
               for name, value in base_acceleration.items()}
         names = [responses] if isinstance(responses, str) else list(responses)
@@ -124,7 +124,7 @@ class EnvironmentAnalyses:
         >>> round(float(model.overload(15, "y").displacement[0, 1]) * 1e3, 6)   # -m a / k, mm
         -2.941995
         """
-        from ..analyses.overload import static_overload
+        from ..analyses.time.overload import static_overload
         from ..analyses.selection import names_rotation
         from ..errors import TransientError
         if isinstance(accel_g, bool) or not isinstance(accel_g, (int, float, np.floating)) \

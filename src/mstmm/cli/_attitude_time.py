@@ -23,12 +23,12 @@ def attitude_sine_time(m, sine_input, body, h, algorithm, result, method) -> dic
 
     Each grid frequency f is moved to the nearest f' with f' h = p/q, q ≤ 1000, so that a
     whole number of motion periods is a whole number of updates and the simulated mean
-    rate is the drift (see :func:`~mstmm.analyses.attitude_time.attitude_error_sine_time`);
+    rate is the drift (see :func:`~mstmm.analyses.attitude.time_domain.attitude_error_sine_time`);
     the formula is evaluated at that same f'.
     """
     from fractions import Fraction
 
-    from ..analyses.attitude_time import attitude_error_sine_time
+    from ..analyses.attitude.time_domain import attitude_error_sine_time
     from ..environments import SineInput
     hz = sine_input.frequency.hz
     if len(hz) <= TIME_DOMAIN_POINTS:
@@ -58,7 +58,7 @@ def attitude_sine_time(m, sine_input, body, h, algorithm, result, method) -> dic
 def attitude_random_time(m, inputs, body, h, algorithm, duration, realisations,
                           method) -> dict:
     """Monte Carlo records through the algorithm, beside the PSD formula, with standard errors."""
-    from ..analyses.attitude_time import attitude_error_random_time
+    from ..analyses.attitude.time_domain import attitude_error_random_time
     if not (np.isfinite(duration) and duration > 0):
         raise SelectionError(f"--duration {duration!r}: the record length must be > 0 s")
     updates = max(1, int(round(duration / h)))

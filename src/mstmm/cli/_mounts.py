@@ -12,7 +12,7 @@ __all__ = ["frf_mounts", "print_mounts", "random_mounts", "sine_mounts"]
 
 def frf_mounts(m, frequency, excite, method, per) -> list[dict]:
     """Grid maxima of every mount's deflection and force FRF, per unit base input."""
-    from ..analyses.mount_response import mount_names, mount_summary
+    from ..analyses.frequency.mount_response import mount_names, mount_summary
     names = mount_names(m.spec)
     deflection = m.frequency_response(frequency, excite, names, method, "displacement", per)
     force = m.frequency_response(frequency, excite, names, method, "force", per)
@@ -25,8 +25,8 @@ def frf_mounts(m, frequency, excite, method, per) -> list[dict]:
 
 def sine_mounts(m, sine_input, method) -> list[dict]:
     """Largest deflection and force amplitude of every mount over the sweep."""
-    from ..analyses.mount_response import mount_names, mount_summary
-    from ..analyses.sine import sine_response
+    from ..analyses.frequency.mount_response import mount_names, mount_summary
+    from ..analyses.frequency.sine import sine_response
     names = mount_names(m.spec)
     deflection = sine_response(m, sine_input, names, "displacement", method)
     force = sine_response(m, sine_input, names, "force", method)
@@ -36,8 +36,8 @@ def sine_mounts(m, sine_input, method) -> list[dict]:
 
 def random_mounts(m, inputs, method, points) -> list[dict]:
     """RMS and 3σ deflection and force of every mount."""
-    from ..analyses.mount_response import mount_names, mount_summary
-    from ..analyses.random import random_response
+    from ..analyses.frequency.mount_response import mount_names, mount_summary
+    from ..analyses.random.response import random_response
     names = mount_names(m.spec)
     deflection = random_response(m, inputs, names, "displacement", method, points)
     force = random_response(m, inputs, names, "force", method, points)

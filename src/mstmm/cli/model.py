@@ -86,7 +86,7 @@ def modes(model: Path = ModelArg,
     Shapes are the motions of the body centroids in global axes, mass-normalised
     (φᵀ M φ = 1), largest entry positive.
     """
-    from ..analyses.modal_tables import modal_tables
+    from ..analyses.modal.tables import modal_tables
     small_model_kernels()
     with user_errors():
         if not (np.isfinite(max_hz) and max_hz > 0):

@@ -8,8 +8,8 @@ from typing import Optional
 import numpy as np
 import typer
 
-from ..analyses.compare import max_relative_difference
-from ..analyses.peaks import frf_peaks, natural_frequencies_for_peaks
+from ..analyses.frequency.compare import max_relative_difference
+from ..analyses.frequency.peaks import frf_peaks, natural_frequencies_for_peaks
 from ..analyses.selection import names_rotation
 from ..api import load
 from ..errors import SelectionError
@@ -145,7 +145,7 @@ def sine(model: Path = ModelArg,
          mounts: bool = MountsOpt,
          as_json: bool = JsonOpt) -> None:
     """Steady-state amplitude and phase under sinusoidal base motion."""
-    from ..analyses.sine import sine_response
+    from ..analyses.frequency.sine import sine_response
     from ..environments import SineInput
     small_model_kernels()
     with user_errors():
@@ -253,7 +253,7 @@ def random_(model: Path = ModelArg,
             mounts: bool = MountsOpt,
             as_json: bool = JsonOpt) -> None:
     """Output PSD, RMS and 3-sigma under random base vibration, and the index verdict."""
-    from ..analyses.random import random_response
+    from ..analyses.random.response import random_response
     small_model_kernels()
     with user_errors():
         check_outputs(csv=csv, plot=plot)
@@ -334,7 +334,7 @@ def attitude(model: Path = ModelArg,
              method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
              plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
     """Savage coning and attitude-algorithm error rates (deg/h) under sine or random vibration."""
-    from ..analyses.attitude import attitude_error_random, attitude_error_sine
+    from ..analyses.attitude.frequency_domain import attitude_error_random, attitude_error_sine
     from ..environments import SineInput
     small_model_kernels()
     with user_errors():

@@ -25,7 +25,7 @@ def plot_effective_mass(tables, ax=None):
     Examples
     --------
     >>> import mstmm
-    >>> from mstmm.analyses.modal_tables import modal_tables
+    >>> from mstmm.analyses.modal.tables import modal_tables
     >>> model = mstmm.load(mstmm.example_path())
     >>> fig = plot_effective_mass(modal_tables(model.spec, model.mode_shapes(100)))
     >>> fig.axes[1].get_ylabel()

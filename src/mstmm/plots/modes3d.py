@@ -13,7 +13,7 @@ the mode (shown at its extreme), *play* loops the chosen mode, *pause*
 stops.  Hovering a body gives its kinetic-energy share, hovering a mount its
 strain-energy share; the title gives the frequency, the dominant DOF, the
 decoupling and the largest effective mass fraction (from
-:func:`mstmm.analyses.modal_tables.modal_tables`).
+:func:`mstmm.analyses.modal.tables.modal_tables`).
 """
 
 from __future__ import annotations
@@ -24,8 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analyses.modal_tables import modal_tables
-from ..analyses.modes import ModeShapes
+from ..analyses.modal.tables import modal_tables
+from ..analyses.modal.modes import ModeShapes
 from ..errors import SelectionError
 from ..io import atomic_write_bytes, atomic_write_text
 from ..model.spec import DOFS, ModelSpec

@@ -12,10 +12,10 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from ..analyses.attitude import DEFAULT_INTERVAL, attitude_error_random, attitude_error_sine
-from ..analyses.compare import max_relative_difference
+from ..analyses.attitude.frequency_domain import DEFAULT_INTERVAL, attitude_error_random, attitude_error_sine
+from ..analyses.frequency.compare import max_relative_difference
 from ..analyses.limits import parse_limit
-from ..analyses.random import random_response
+from ..analyses.random.response import random_response
 from ..analyses.selection import names_rotation, parse_excitation
 from ..api import Model
 from ..environments import RandomSpectrum, SineInput

@@ -195,7 +195,7 @@ def model_divs(data: ReportData) -> tuple[str, str]:
     The modes are those of the report's table (below ``settings.modes_max_hz``);
     their hover gives the frequency, the dominant DOF and the energy shares.
     """
-    from ..analyses.modal_tables import modal_tables
+    from ..analyses.modal.tables import modal_tables
     from ..plots.model3d import model_html
     from ..plots.modes3d import modes_html
     spec = data.model.spec

@@ -1,6 +1,6 @@
 """Modal tables: energy shares, effective masses and decoupling of every mode.
 
-Built by :func:`mstmm.analyses.modal_tables.modal_tables`; this module only
+Built by :func:`mstmm.analyses.modal.tables.modal_tables`; this module only
 stores, derives shares from and writes the arrays.
 """
 

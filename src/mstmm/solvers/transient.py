@@ -23,7 +23,7 @@ The static problem K x = f is the same elimination at s = 0.
 
 Only constant-coefficient joints (viscous damping) have a time-domain model
 here; a loss factor or a stiffness table is frequency dependent (use the FFT
-route of :mod:`mstmm.analyses.transient_fft`).
+route of :mod:`mstmm.analyses.time.transient_fft`).
 """
 
 from __future__ import annotations

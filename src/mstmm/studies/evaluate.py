@@ -13,7 +13,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..analyses.frf import SolverFrf
+from ..analyses.frequency.frf import SolverFrf
 from ..errors import DesignBatchError, MstmmError
 from ..model import ModelSpec
 from ..solvers import BatchMember, DesignBatch, RiccatiSolver

@@ -6,7 +6,7 @@ is solved once, with a leading design axis, for all of them; it then reads
 its numbers with the same analysis functions the single-model API uses,
 with the same defaults, so a study point and a direct analysis of the same
 model agree exactly.  Natural frequencies are found for the whole batch at
-once (:func:`~mstmm.analyses.modes.bisect_design_natural_frequencies`).
+once (:func:`~mstmm.analyses.modal.modes.bisect_design_natural_frequencies`).
 """
 
 from __future__ import annotations

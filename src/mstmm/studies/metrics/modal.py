@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...analyses.modes import bisect_design_natural_frequencies
+from ...analyses.modal.modes import bisect_design_natural_frequencies
 from ...errors import ModelError
 from .base import Metric, Variable
 

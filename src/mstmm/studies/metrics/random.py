@@ -11,11 +11,11 @@ from functools import cached_property
 
 import numpy as np
 
-from ...analyses.attitude import (ALGORITHMS, DEFAULT_INTERVAL, attitude_error_random,
+from ...analyses.attitude.frequency_domain import (ALGORITHMS, DEFAULT_INTERVAL, attitude_error_random,
                                   attitude_error_sine)
 from ...analyses.limits import parse_limit
-from ...analyses.psd import DEFAULT_POINTS, analysis_grid
-from ...analyses.random import random_response
+from ...analyses.random.grid import DEFAULT_POINTS, analysis_grid
+from ...analyses.random.response import random_response
 from ...analyses.selection import names_rotation, parse_excitation, parse_response
 from ...environments import RandomSpectrum, SineInput, spectrum_from
 from ...environments.sine import parse_amplitude

@@ -6,9 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...analyses.peaks import refine_peaks
+from ...analyses.frequency.peaks import refine_peaks
 from ...analyses.selection import names_rotation, parse_excitation, parse_response
-from ...analyses.sine import sine_response
+from ...analyses.frequency.sine import sine_response
 from ...environments import SineInput
 from ...environments.sine import parse_amplitude
 from ...errors import ModelError

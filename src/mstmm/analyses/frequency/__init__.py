@@ -1,0 +1,1 @@
+"""Frequency responses: FRFs, sine, mount deflections and forces, FRF peaks."""

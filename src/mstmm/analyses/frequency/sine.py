@@ -1,0 +1,41 @@
+"""Steady-state response to sinusoidal base motion: amplitude and phase."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from ...environments import SineInput
+from ...results.sine import SineResponse
+from ...units import quantity_unit, unit_scale
+from ..protocols import SupportsFrf
+from ..selection import names_rotation, parse_response
+
+__all__ = ["SineResponse", "sine_response"]
+
+
+def sine_response(model: SupportsFrf, sine: SineInput, responses: str | Sequence[str],
+                  quantity: str = "acceleration", method: str = "mstmm") -> SineResponse:
+    """Amplitude and phase of each response to a sine input (single frequency or sweep).
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> from mstmm.environments import SineInput
+    >>> model = mstmm.load(mstmm.example_path())
+    >>> result = sine_response(model, SineInput.parse("1", "1 mm"), "platform.y", "displacement")
+    >>> round(float(result.amplitude[0, 0]) * 1e3, 2)   # follows the base at 1 Hz
+    1.0
+    """
+    names = [responses] if isinstance(responses, str) else list(responses)
+    omega = sine.frequency.omega
+    h = model.frf(sine.frequency, sine.excite, names, method=method, quantity=quantity)
+    ratio = h if sine.kind == "displacement" else h / (-omega**2)[:, None]
+    amplitude = np.abs(ratio) * sine.amplitude
+    spec = getattr(model, "spec", None)
+    units = [quantity_unit(parse_response(n, spec).is_rotation if spec is not None
+                           else names_rotation(n), quantity) for n in names]
+    amplitude = amplitude / np.array([unit_scale(u) for u in units])
+    return SineResponse(sine, amplitude, np.degrees(np.angle(ratio)), tuple(names), quantity,
+                        tuple(units))

@@ -1,0 +1,1 @@
+"""Natural frequencies (Sturm-count search), mode shapes and modal tables."""

@@ -1,0 +1,1 @@
+"""Random vibration: PSD integrals on grids and adaptive panels, RMS, design batches."""

@@ -1,0 +1,81 @@
+"""Static overload: sustained base acceleration (MIL-STD-810H Method 513).
+
+Notes
+-----
+With the base accelerating at a constant a along an axis, in coordinates
+relative to the base (theory.md §7) the bodies carry the d'Alembert loads
+f_b = −M_b R_b a e_axis and the mounts the static problem K x = f.  It is the
+tree elimination at s = 0 (:meth:`TreeStepper.static`): no global matrix.
+Base accelerating along +y ⇒ the bodies lag, relative displacement along −y.
+Joints with a loss factor or a stiffness table enter with their static
+(reference) stiffness.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...errors import SelectionError
+from ...model.spec import DOFS, ModelSpec
+from ...results.transient import MountTable, OverloadResult
+from ...solvers.transient import TreeStepper
+from .transient import TransientError, mount_signals
+
+__all__ = ["static_overload"]
+
+
+def static_overload(spec: ModelSpec, acceleration_si: float, axis: str) -> OverloadResult:
+    """Static displacement of every body and every mount's deflection under n g.
+
+    Parameters
+    ----------
+    spec : ModelSpec
+    acceleration_si : float
+        Base acceleration, m/s² (rad/s² for a rotation axis); the API and
+        CLI convert from g.
+    axis : str
+        ``x`` ... ``rz`` or ``base.x`` ... ``base.rz``.
+
+    Returns
+    -------
+    OverloadResult
+
+    Raises
+    ------
+    ModelError
+        If the static stiffness leaves a rigid-body mode (a mechanism).
+
+    Examples
+    --------
+    >>> import mstmm
+    >>> spec = mstmm.Model.from_dict({
+    ...     "bodies": {"m": {"mass": 2.0, "centroid": [0, 0, 0], "inertia": [1, 1, 1]}},
+    ...     "joints": {"k": {"connects": ["base", "m"], "at": [0, 0, 0],
+    ...                      "stiffness": [1e5] * 6}}}).spec
+    >>> result = static_overload(spec, 15 * 9.80665, "y")
+    >>> round(float(result.displacement[0, 1]) * 1e3, 6)    # mm: -m a / k
+    -2.941995
+    """
+    name = axis.split(".")[-1]
+    if name not in DOFS or (axis.count(".") and not axis.startswith("base.")):
+        raise SelectionError(f"unknown axis {axis!r}; use one of {', '.join(DOFS)}")
+    if not np.isfinite(acceleration_si):
+        raise TransientError(f"acceleration: expected a finite number, got {acceleration_si!r}")
+    stepper = TreeStepper(spec, static=True)
+    a = np.zeros(6)
+    a[DOFS.index(name)] = acceleration_si
+    d = stepper.data
+    loads = np.empty((len(d.names), 6))
+    loads[d.index] = -np.einsum("bij,bjk,k->bi", d.mass, d.rigid_map, a)
+    x = stepper.static(loads)
+    signals, mounts = mount_signals(spec, stepper)
+    deflection = np.zeros(len(signals))
+    xp = x[d.index]                                  # processing order
+    for s in range(len(signals)):
+        for t in range(2):
+            b = signals.body[s, t]
+            if b >= 0:
+                deflection[s] = deflection[s] + signals.selector[s, t] @ xp[b]
+    table = MountTable(tuple(n for n, _ in mounts), np.abs(deflection).reshape(-1, 3), None,
+                       tuple(getattr(m, "travel", None) for _, m in mounts))
+    return OverloadResult(float(acceleration_si), name, tuple(spec.bodies), x, table)

@@ -1,0 +1,190 @@
+"""Transient response by the frequency-domain route (any joints, e.g. tabulated rubber).
+
+Notes
+-----
+The base acceleration is taken linear between the output samples u_n (the
+ramp-invariant assumption of the stepping route).  Its Fourier transform is
+h sinc²(f h) Ũ(f), Ũ the h-periodic transform of the samples, so the exact
+response sampled at t_m = m h is, with a window of N samples (period T = N h)::
+
+    y_m = IDFT[ H_eff(f_k) DFT(u)_k ],   H_eff(f) = Σ_l H(f + l/h) sinc²(f h + l)
+
+summed over aliases |l| ≤ 2.  H comes from the Riccati solver's load
+response: relative centroid motion per unit base acceleration solves
+(K(Ω) − Ω² M + iΩ C) x = −M R (no H − R cancellation, finite at 0 Hz).  Only
+transforms that decay with f are summed (relative displacement and velocity,
+absolute acceleration); the base's own motion is added or removed in time,
+integrated exactly for piecewise-linear ẅ.
+
+Errors: the periodic response wraps the tail of the response after T onto
+the window's start; its size is estimated by the largest |y| in the last 2 %
+of the window, and the window doubles until that is below the tolerance
+(or stops shrinking: a hysteretic loss factor makes the response non-causal,
+with tails like 1/t, and the reported estimate then exceeds the tolerance).
+The alias sum's truncation is estimated by the size of its outermost terms.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from ...model.spec import ModelSpec
+from ...results.transient import MountTable, TransientResponse
+from ...solvers import RiccatiSolver
+from ...solvers.transient import TreeStepper
+from ...time_axis import Time
+from ...units import STANDARD_GRAVITY
+from .sample_peaks import refine_peak
+from .transient import (MEMORY_LIMIT, Acceleration, BaseInput, TransientError, _join,
+                        model_rates, mount_signals, response_signals)
+
+__all__ = ["fft_transient_response"]
+
+#: Alias terms on each side in the ramp-invariant sum.
+ALIASES = 2
+#: Largest window, samples.
+MAX_WINDOW = 2**22
+
+
+def _signal_frf(solver, stepper, signals, rigid, columns, freq_hz, orders):
+    """(nf, nsignals, ncol) transforms of the signals per unit base acceleration.
+
+    ``orders[s]`` is 0 (relative displacement), 1 (relative velocity) or 2
+    (absolute acceleration, adding ``rigid[s]`` times the base acceleration).
+    """
+    d = stepper.data
+    nb = len(d.names)
+    loads = np.zeros((nb, 6, len(columns)))
+    loads[d.index] = -np.einsum("bij,bjk->bik", d.mass, d.rigid_map[:, :, columns])
+    out = np.empty((len(freq_hz), len(signals), len(columns)), complex)
+    chunk = 4096
+    for start in range(0, len(freq_hz), chunk):
+        f = freq_hz[start:start + chunk]
+        omega = 2 * np.pi * np.abs(f)
+        x = solver.load_response(omega, np.broadcast_to(loads, (len(f),) + loads.shape))
+        x = np.where((f < 0)[:, None, None, None], np.conj(x), x)[:, d.index]  # processing order
+        iw = 2j * np.pi * f
+        for s in range(len(signals)):
+            h = np.zeros((len(f), len(columns)), complex)
+            for t in range(2):
+                b = signals.body[s, t]
+                if b >= 0:
+                    h += np.einsum("i,fik->fk", signals.selector[s, t], x[:, b])
+            if orders[s] == 1:
+                h = h * iw[:, None]
+            elif orders[s] == 2:
+                h = h * (iw**2)[:, None] + rigid[s, columns][None, :]
+            out[start:start + chunk, s] = h
+    return out
+
+
+def fft_transient_response(spec: ModelSpec, time: Time,
+                           base_acceleration: Mapping[str, Acceleration],
+                           responses: Sequence[str], quantity: str = "acceleration",
+                           tolerance: float = 1e-4, end_s: float | None = None,
+                           mounts: bool = True) -> TransientResponse:
+    """Transient response by FFT; the arguments are those of :func:`transient_response`.
+
+    Callables are sampled on the output step and taken linear between
+    samples, so the output step must resolve the input (for a pulse the
+    difference to the stepping route is O(h²)).
+    """
+    source = BaseInput(time, base_acceleration)
+    stepper = TreeStepper(spec, static=True)
+    wanted, units = response_signals(spec, stepper, responses, quantity)
+    deflections, mounts = mount_signals(spec, stepper, mounts)
+    signals = _join(wanted, deflections)
+    nr = len(responses)
+    order = int(wanted.quantity[0]) if nr else 0
+    absolute = not quantity.startswith("relative_")
+    rigid = response_signals(spec, stepper, responses, quantity.removeprefix("relative_"))[0].base
+    rigid = np.concatenate([rigid, np.zeros((len(signals) - nr, 6))])
+    orders = np.r_[np.full(nr, order), np.zeros(len(signals) - nr, int)]
+    solver = RiccatiSolver(spec)
+    h = time.step
+    nin = int(np.ceil(round(source.end / h, 9))) + 1
+    decay = _decay_rate(spec)
+    window = source.end + (np.log(1 / tolerance) / decay if decay > 0 else 3 * source.end)
+    n = first = 1 << int(np.ceil(np.log2(max(window / h, 2 * nin, 2 * time.n, 64))))
+    while True:
+        need = 8 * n * len(signals) * (3 * len(source.columns) + 1)
+        if need > 4 * MEMORY_LIMIT or n > MAX_WINDOW:
+            raise TransientError(f"the FFT window would need {n} samples (about "
+                                 f"{need / 2**20:.0f} MiB) for the response to decay; give a "
+                                 "coarser time step, or use method='step'")
+        u = source.forcing(h, 1)(0, n)[0]
+        spectrum = np.fft.rfft(u, axis=0)                     # (nk, ncol)
+        fk = np.fft.rfftfreq(n, h)
+        total = np.zeros((len(fk), len(signals), len(source.columns)), complex)
+        outer = np.zeros(len(signals))
+        for alias in range(-ALIASES, ALIASES + 1):
+            f = fk + alias / h
+            term = _signal_frf(solver, stepper, signals, rigid, source.columns, f, orders) * (
+                np.sinc(f * h) ** 2)[:, None, None]
+            total += term
+            if abs(alias) == ALIASES:
+                outer += np.abs(np.einsum("ksc,kc->s", term, spectrum)) * 2 / n
+        y = np.fft.irfft(np.einsum("ksc,kc->ks", total, spectrum), n, axis=0)   # (n, ns)
+        peak_index = np.argmax(np.abs(y), axis=0)
+        peak = np.abs(y[peak_index, np.arange(len(signals))])
+        tail = np.abs(y[-max(n // 50, 1):]).max(axis=0)
+        ratio = np.max(tail / np.maximum(peak, 1e-300))
+        if ratio <= tolerance or n >= 16 * first:
+            # Met, or 16x the decay window did not meet it (a hysteretic loss factor is
+            # non-causal: its response decays like 1/t); the estimate says what is left.
+            break
+        n *= 2
+    # Add or remove the base's own motion in time (exact for piecewise-linear ẅ).
+    if nr and (absolute ^ (order == 2)):
+        w, wd = _base_motion(u, h)
+        base_q = {0: w, 1: wd, 2: u}[order]
+        sign = 1.0 if absolute else -1.0
+        y[:, :nr] += sign * base_q @ rigid[:nr, source.columns].T
+    knots = source.knots(1)
+    values, times = [], []
+    for s in range(len(signals)):
+        k = int(np.argmax(np.abs(y[:, s])))
+        sign = 1.0 if y[k, s] >= 0 else -1.0
+        window = np.full(7, np.nan)
+        lo, hi = max(k - 3, 0), min(k + 4, n)
+        window[lo - k + 3:hi - k + 3] = sign * y[lo:hi, s]
+        v, at = refine_peak(window, k, knots)
+        values.append(sign * v)
+        times.append(at * h)
+    values, times = np.array(values), np.array(times)
+    error = tail + outer
+    if end_s is None:
+        above = np.flatnonzero(np.any(np.abs(y[:, :nr]) > tolerance * np.abs(values[:nr]), 1))
+        end_s = max(time.duration, (above.max() if above.size else 0) * h)
+    nout = min(n, int(np.ceil(round(end_s / h, 9))) + 1)
+    scale = np.array([STANDARD_GRAVITY if unit == "g" else 1.0 for unit in units])
+    table = MountTable(tuple(name for name, _ in mounts), np.abs(values[nr:]).reshape(-1, 3),
+                       times[nr:].reshape(-1, 3) + time.start,
+                       tuple(getattr(m, "travel", None) for _, m in mounts))
+    return TransientResponse(Time(h, nout, time.start), tuple(responses), quantity, units,
+                             y[:nout, :nr] / scale, values[:nr] / scale, times[:nr] + time.start,
+                             error[:nr] / scale, source.names, u[:nout], table, "fft", h)
+
+
+def _decay_rate(spec: ModelSpec) -> float:
+    """Slowest modal decay rate (1/s) of the reference stiffness and the viscous damping
+    (loss factors left out), or 0 when the model is too large to solve densely."""
+    from dataclasses import replace
+    joints = tuple(replace(j, mounts=tuple(replace(m, stiffness_table=None,
+                                                   loss_factor_table=None,
+                                                   loss_factor=np.zeros(6))
+                                           for m in j.mounts)) for j in spec.joints)
+    try:
+        return model_rates(replace(spec, joints=joints))[1]
+    except TransientError:
+        return 0.0
+
+
+def _base_motion(u: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
+    """Base velocity and displacement from acceleration samples, exact for linear pieces."""
+    wd = np.concatenate([np.zeros((1, u.shape[1])), np.cumsum(h * (u[1:] + u[:-1]) / 2, 0)])
+    dw = h * wd[:-1] + h * h * (u[:-1] / 3 + u[1:] / 6)
+    w = np.concatenate([np.zeros((1, u.shape[1])), np.cumsum(dw, 0)])
+    return w, wd
