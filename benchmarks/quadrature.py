@@ -20,7 +20,7 @@ import numpy as np
 import mstmm
 from mstmm.analyses.attitude.rates import attitude_rates
 from mstmm.analyses.random.rms import DEFAULT_RTOL, modal_poles, random_integrand, random_rms
-from mstmm.analyses.random.quadrature import integrate_psd
+from mstmm.analyses.random.quadrature import integrate_adaptive
 from mstmm.environments import RandomSpectrum
 from mstmm.model import scale_joint
 
@@ -46,7 +46,7 @@ def design_batch(points: int = 40) -> None:
     (1000-point grid, one batched solve) against the batched adaptive integral."""
     from mstmm.analyses.random.design import design_random_rms
     from mstmm.analyses.random.response import analysis_grid
-    from mstmm.analyses.random.response import integrate_psd as simpson_log
+    from mstmm.analyses.random.response import integrate_adaptive as simpson_log
     from mstmm.solvers import DesignBatch, RiccatiSolver
 
     rng = np.random.default_rng(0)
@@ -62,7 +62,7 @@ def design_batch(points: int = 40) -> None:
         grid = analysis_grid([PSD], 1000)
         h = batch.design_response(grid.omega, ["platform"], [1])[:, :, 0, 1, 0]
         psd = np.abs(h) ** 2 * PSD(grid.hz)  # |x/w|² G: acceleration per acceleration
-        return np.sqrt(simpson_log(grid.hz, psd.T)), points * len(grid)
+        return np.sqrt(integrate_on_grid(grid.hz, psd.T)), points * len(grid)
 
     (grid_rms, grid_evals), t_grid = timed(old)
     new, t_new = timed(lambda: design_random_rms(batch, specs, {"base.y": PSD}, RESPONSE))
@@ -85,7 +85,7 @@ def main() -> None:
         poles = modal_poles(model.spec, 4000.0)
         zeta = poles[1] / (2 * poles[0])
         evaluate, _ = random_integrand(model, {"base.y": PSD}, [RESPONSE])
-        ref = integrate_psd(evaluate, (20.0, 2000.0), *poles, PSD.frequency_hz, rtol=1e-12,
+        ref = integrate_adaptive(evaluate, (20.0, 2000.0), *poles, PSD.frequency_hz, rtol=1e-12,
                             levels=None, max_evaluations=10**6)
         exact = float(np.sqrt(ref.value[0]))
         print(f"{label:<14} (modal damping ratios {zeta.min():.2g} ... {zeta.max():.2g}; "

@@ -13,7 +13,7 @@ from numpy.testing import assert_allclose
 
 import mstmm
 from mstmm.analyses.random.rms import modal_poles, random_rms
-from mstmm.analyses.random.quadrature import QuadratureError, integrate_psd
+from mstmm.analyses.random.quadrature import QuadratureError, integrate_adaptive
 from mstmm.environments import RandomSpectrum
 from mstmm.errors import MstmmError
 
@@ -48,7 +48,7 @@ def test_lorentzian_peaks_meet_the_tolerance_and_the_estimate_bounds_the_error(z
         return lorentzians(centres, halfwidths, weights)(f) + 1e-4  # plus a flat background
 
     exact += 1e-4 * (hi - lo)
-    r = integrate_psd(g, (lo, hi), centres, 2 * halfwidths, rtol=1e-9)
+    r = integrate_adaptive(g, (lo, hi), centres, 2 * halfwidths, rtol=1e-9)
     error = abs(float(r.value) - exact)
     assert error <= float(r.error_estimate) <= 1e-9 * exact
     assert len(calls) == r.rounds and sum(calls) == r.evaluations
@@ -66,14 +66,14 @@ def test_every_channel_meets_its_own_relative_tolerance():
         b = lorentzians(centres, hw, np.array([0.0, 1.0]))(f)
         return np.stack([np.stack([a, 1e-7 * b], -1), np.stack([1e-7 * b, b], -1)], -2)
 
-    r = integrate_psd(g, (10.0, 1000.0), centres, 2 * hw, rtol=1e-8)
+    r = integrate_adaptive(g, (10.0, 1000.0), centres, 2 * hw, rtol=1e-8)
     assert r.value.shape == (2, 2)
     ea = lorentz_area(centres[:1], hw[:1], np.ones(1), 10, 1000)
     eb = lorentz_area(centres[1:], hw[1:], np.ones(1), 10, 1000)
     exact = np.array([[ea, 1e-7 * eb], [1e-7 * eb, eb]])
     err = np.abs(r.value - exact)
     assert np.all(err <= r.error_estimate) and np.all(r.error_estimate <= 1e-8 * exact)
-    grouped = integrate_psd(g, (10.0, 1000.0), centres, 2 * hw, rtol=1e-8,
+    grouped = integrate_adaptive(g, (10.0, 1000.0), centres, 2 * hw, rtol=1e-8,
                             groups=[0, 1, 1, 1])
     assert_allclose(grouped.scale.ravel()[1:], grouped.scale.ravel()[3], rtol=0)
     assert grouped.evaluations <= r.evaluations
@@ -84,8 +84,8 @@ def test_a_missing_pole_is_still_found_when_a_node_sees_it():
     peak wide enough for the octave panels' nodes to see."""
     c, hw = np.array([70.0]), np.array([0.7])
     exact = lorentz_area(c, hw, np.ones(1), 10, 1000)
-    blind = integrate_psd(lorentzians(c, hw, np.ones(1)), (10.0, 1000.0), rtol=1e-8)
-    told = integrate_psd(lorentzians(c, hw, np.ones(1)), (10.0, 1000.0), c, 2 * hw, rtol=1e-8)
+    blind = integrate_adaptive(lorentzians(c, hw, np.ones(1)), (10.0, 1000.0), rtol=1e-8)
+    told = integrate_adaptive(lorentzians(c, hw, np.ones(1)), (10.0, 1000.0), c, 2 * hw, rtol=1e-8)
     for r in (blind, told):
         assert abs(float(r.value) - exact) <= float(r.error_estimate) <= 1e-8 * exact
     assert told.evaluations < blind.evaluations
@@ -95,7 +95,7 @@ def test_levels_lay_out_the_grading_in_advance_with_the_same_answer():
     c, hw = np.array([100.0]), np.array([0.01])
     exact = lorentz_area(c, hw, np.ones(1), 10, 1000)
     for levels in (0, 3, None):
-        r = integrate_psd(lorentzians(c, hw, np.ones(1)), (10.0, 1000.0), c, 2 * hw,
+        r = integrate_adaptive(lorentzians(c, hw, np.ones(1)), (10.0, 1000.0), c, 2 * hw,
                           rtol=1e-10, levels=levels)
         assert abs(float(r.value) - exact) <= float(r.error_estimate) <= 1e-10 * exact
 
@@ -117,23 +117,23 @@ def test_bad_arguments_raise_a_named_error(kwargs, match):
     args = dict(band_hz=(1.0, 10.0))
     args.update(kwargs)
     with pytest.raises(MstmmError, match=match):
-        integrate_psd(lambda f: np.ones_like(f), **args)
+        integrate_adaptive(lambda f: np.ones_like(f), **args)
 
 
 def test_budget_and_bad_integrands_raise():
     c, hw = np.array([100.0]), np.array([1e-4])
     with pytest.raises(QuadratureError, match="max_evaluations=300"):
-        integrate_psd(lorentzians(c, hw, np.ones(1)), (10.0, 1000.0), c, 2 * hw,
+        integrate_adaptive(lorentzians(c, hw, np.ones(1)), (10.0, 1000.0), c, 2 * hw,
                       max_evaluations=300)
     with pytest.raises(MstmmError, match="axis 0"):
-        integrate_psd(lambda f: np.ones(3), (1.0, 10.0))
+        integrate_adaptive(lambda f: np.ones(3), (1.0, 10.0))
     with pytest.raises(QuadratureError, match="not finite"):
-        integrate_psd(lambda f: np.where(f == f[7], np.inf, 1.0), (1.0, 10.0))
+        integrate_adaptive(lambda f: np.where(f == f[7], np.inf, 1.0), (1.0, 10.0))
     with pytest.raises(QuadratureError, match="roundoff"):  # not integrable at π
-        integrate_psd(lambda f: 1 / np.abs(f - np.pi), (1.0, 10.0))
+        integrate_adaptive(lambda f: 1 / np.abs(f - np.pi), (1.0, 10.0))
     with pytest.raises(QuadratureError, match="max_evaluations"):  # noise above rtol
         rng = np.random.default_rng(1)
-        integrate_psd(lambda f: 1 + 1e-3 * rng.standard_normal(f.size), (1.0, 10.0),
+        integrate_adaptive(lambda f: 1 + 1e-3 * rng.standard_normal(f.size), (1.0, 10.0),
                       max_evaluations=5000)
     assert issubclass(QuadratureError, ArithmeticError)
 
@@ -245,7 +245,7 @@ def test_rms_of_small_models_against_mpmath(zeta, masses, stiffness, response):
 
 
 def test_a_batch_refines_each_member_as_if_it_were_alone():
-    from mstmm.analyses.random.quadrature import integrate_psd_batch
+    from mstmm.analyses.random.quadrature import integrate_adaptive_batch
     centres = np.array([[30.0, 300.0], [31.0, 700.0], [500.0, 501.0]])
     zetas = np.array([1e-4, 1e-2, 3e-3])
     calls = []
@@ -255,12 +255,12 @@ def test_a_batch_refines_each_member_as_if_it_were_alone():
         c, hw = centres[members], (zetas[members] * centres[members].T).T
         return np.sum(hw / ((f[:, None] - c) ** 2 + hw**2), axis=1)[:, None] * [1.0, 2.0]
 
-    batch = integrate_psd_batch(g, (10.0, 1000.0), list(centres),
+    batch = integrate_adaptive_batch(g, (10.0, 1000.0), list(centres),
                                 list(2 * zetas[:, None] * centres), rtol=1e-8)
     assert len(calls) == max(r.rounds for r in batch)
     assert sum(calls) == sum(r.evaluations for r in batch)
     for k, r in enumerate(batch):
-        alone = integrate_psd(lambda f: g(f, np.full(f.size, k)), (10.0, 1000.0), centres[k],
+        alone = integrate_adaptive(lambda f: g(f, np.full(f.size, k)), (10.0, 1000.0), centres[k],
                               2 * zetas[k] * centres[k], rtol=1e-8)
         assert r.evaluations == alone.evaluations
         assert_allclose(r.value, alone.value, rtol=1e-14)

@@ -50,7 +50,7 @@ from ..protocols import SupportsFrf
 from .rates import attitude_rates
 from .savage import (ALGORITHMS, check_algorithm, coning_error_factor, coning_vector,
                      sculling_error_factor, sculling_vector)
-from ..random.grid import DEFAULT_POINTS, analysis_grid, input_scale, integrate_psd
+from ..random.grid import DEFAULT_POINTS, analysis_grid, input_scale, integrate_on_grid
 from ..random.rms import DEFAULT_RTOL
 from ..random.response import ADAPTIVE_DOF_LIMIT
 
@@ -140,12 +140,12 @@ def attitude_error_random(model: SupportsFrf, inputs: Mapping[str, RandomSpectru
     extra = {}
     if accelerometer:
         extra = dict(accelerometer=accelerometer,
-                     mean_sculling_rate=integrate_psd(f, 2 * 0.5 * r_density),
-                     mean_velocity_error_rate=integrate_psd(
+                     mean_sculling_rate=integrate_on_grid(f, 2 * 0.5 * r_density),
+                     mean_velocity_error_rate=integrate_on_grid(
                          f, 2 * sculling_error_factor(omega, interval, algorithm)[:, None]
                          * r_density))
-    means = dict(mean_coning_rate=integrate_psd(f, coning_density),
-                 mean_error_rate=integrate_psd(f, error_density), **extra)
+    means = dict(mean_coning_rate=integrate_on_grid(f, coning_density),
+                 mean_error_rate=integrate_on_grid(f, error_density), **extra)
     spec = getattr(model, "spec", None)
     if points is None and spec is not None and 6 * len(spec.bodies) <= ADAPTIVE_DOF_LIMIT:
         rates = attitude_rates(model, inputs, body, interval, algorithm, accelerometer, method,

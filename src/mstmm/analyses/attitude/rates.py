@@ -17,9 +17,9 @@ from ...environments import RandomSpectrum
 from ...errors import SelectionError
 from .savage import coning_error_factor, coning_vector, sculling_error_factor, sculling_vector
 from ..random.rms import DEFAULT_RTOL, kinks_hz, model_poles, spectra_band
-from ..random.quadrature import DEFAULT_MAX_EVALUATIONS, integrate_psd
+from ..random.quadrature import DEFAULT_MAX_EVALUATIONS, integrate_adaptive
 from ..random.grid import analysis_grid, input_scale
-from ..random.grid import integrate_psd as simpson_log
+from ..random.grid import integrate_on_grid
 
 __all__ = ["AttitudeRates", "attitude_integrand", "attitude_rates", "rates_result"]
 
@@ -87,13 +87,13 @@ def attitude_rates(model, inputs: Mapping[str, RandomSpectrum], body: str, inter
     spectra = list(inputs.values())
     if points is not None:
         f = analysis_grid(spectra, int(points)).hz
-        value = simpson_log(f, evaluate(f))
+        value = integrate_on_grid(f, evaluate(f))
         error, evaluations = np.full(value.shape, np.nan), f.size
     else:
         band, breakpoints = spectra_band(spectra)
         pole_hz, width_hz = model_poles(model, band, poles)
         breakpoints = np.r_[breakpoints, kinks_hz(model.spec)]
-        q = integrate_psd(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
+        q = integrate_adaptive(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
                           groups=groups, max_evaluations=max_evaluations)
         value, error, evaluations, f = q.value, q.error_estimate, q.evaluations, q.frequency_hz
     return rates_result(value, error, evaluations, f, body, algorithm, interval, accelerometer)

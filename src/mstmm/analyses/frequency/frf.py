@@ -15,12 +15,12 @@ from ..protocols import SupportsBaseResponse
 from .mount_response import mount_deflection, mount_force
 from ..selection import MountPoint, ResponsePoint, parse_excitation, parse_response
 
-__all__ = ["PER", "QUANTITIES", "SolverFrf", "frequency_response", "response_units",
+__all__ = ["PER", "FRF_QUANTITIES", "SolverFrf", "frequency_response", "response_units",
            "select_responses"]
 
 #: Response quantity -> power of iΩ applied to the displacement response.  ``force``
 #: is for mount responses only (``joints.J.mounts[i].DOF``): dynamic stiffness × deflection.
-QUANTITIES = {"displacement": 0, "velocity": 1, "acceleration": 2, "force": 0}
+FRF_QUANTITIES = {"displacement": 0, "velocity": 1, "acceleration": 2, "force": 0}
 
 
 def select_responses(motion: np.ndarray, omega: np.ndarray, bodies: Sequence[str],
@@ -42,14 +42,14 @@ def select_responses(motion: np.ndarray, omega: np.ndarray, bodies: Sequence[str
     -------
     ndarray, shape (nf, npoints), complex
     """
-    if quantity not in QUANTITIES:
-        raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(QUANTITIES)}")
+    if quantity not in FRF_QUANTITIES:
+        raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(FRF_QUANTITIES)}")
     if quantity == "force":
         raise SelectionError(f"quantity 'force' is for mount responses "
                              f"(joints.J.mounts[i].DOF), not {points[0].name!r}")
     index = {name: i for i, name in enumerate(bodies)}
     out = np.stack([motion[:, index[p.body]] @ p.selector for p in points], axis=1)
-    return out * ((1j * omega) ** QUANTITIES[quantity])[:, None]
+    return out * ((1j * omega) ** FRF_QUANTITIES[quantity])[:, None]
 
 
 #: What an FRF is per: unit base displacement (or rotation) or unit base acceleration.
@@ -100,8 +100,8 @@ def frequency_response(spec: ModelSpec, solver: SupportsBaseResponse, frequency:
         raise SelectionError("give at least one response, e.g. response='platform.y'")
     points = [parse_response(name, spec) for name in names]
     column = parse_excitation(excite)
-    if quantity not in QUANTITIES:
-        raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(QUANTITIES)}")
+    if quantity not in FRF_QUANTITIES:
+        raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(FRF_QUANTITIES)}")
     if per not in PER:
         raise SelectionError(f"unknown per {per!r}; use one of {', '.join(PER)}")
     if quantity == "force":
@@ -123,7 +123,7 @@ def frequency_response(spec: ModelSpec, solver: SupportsBaseResponse, frequency:
         mounts = [points[k] for k in on_mounts]
         delta = mount_deflection(motion, bodies, mounts, column)
         values[:, on_mounts] = (mount_force(spec, mounts, omega, delta) if quantity == "force"
-                                else delta * ((1j * omega) ** QUANTITIES[quantity])[:, None])
+                                else delta * ((1j * omega) ** FRF_QUANTITIES[quantity])[:, None])
     if per == "acceleration":
         if np.any(omega == 0):
             raise SelectionError("an FRF per unit base acceleration is undefined at 0 Hz; "

@@ -1,7 +1,7 @@
 """True peaks of frequency responses, not grid points.
 
 A response's peak lies between grid points; on a coarse grid the largest
-sample can miss a lightly damped resonance altogether.  `refine_peaks`
+sample can miss a lightly damped resonance altogether.  `refine_frf_peaks`
 seeds one bracket at every local maximum of the sampled magnitude and at
 every natural frequency in range, then runs a golden-section search on
 log f in all brackets at once (one vectorised evaluation of the response
@@ -17,7 +17,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["Peak", "refine_peaks"]
+__all__ = ["Peak", "refine_frf_peaks"]
 
 _GOLDEN = (np.sqrt(5.0) - 1) / 2
 
@@ -71,7 +71,7 @@ def _crossing(f, inside, outside, level, iterations=32):
     return np.exp(0.5 * (lo + hi))
 
 
-def refine_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndarray,
+def refine_frf_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndarray,
                  sampled: np.ndarray, natural_hz: np.ndarray = np.array([]),
                  rtol: float = 1e-6) -> list[Peak]:
     """Every local maximum of one response magnitude, refined, highest first.
@@ -92,7 +92,7 @@ def refine_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndar
     >>> f0, zeta = 51.0, 0.01
     >>> h = lambda f: 1 / np.abs(1 - (f / f0) ** 2 + 2j * zeta * f / f0)
     >>> grid = np.linspace(0, 2000, 100)
-    >>> peak = refine_peaks(h, grid, h(grid), np.array([f0]))[0]
+    >>> peak = refine_frf_peaks(h, grid, h(grid), np.array([f0]))[0]
     >>> exact = f0 * np.sqrt(1 - 2 * zeta**2), 1 / (2 * zeta * np.sqrt(1 - zeta**2))
     >>> bool(abs(peak.frequency_hz / exact[0] - 1) < 1e-6), peak.grid_too_coarse
     (True, True)
@@ -164,13 +164,13 @@ def refine_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndar
 def frf_peaks(magnitude_of: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndarray,
               sampled: np.ndarray, natural_hz: np.ndarray, rtol: float = 1e-6
               ) -> list[list[Peak]]:
-    """`refine_peaks` for each column of ``sampled`` (nf, nresp).
+    """`refine_frf_peaks` for each column of ``sampled`` (nf, nresp).
 
     ``magnitude_of(f_hz)`` returns |H| of every response, shape (n, nresp).
     """
     out = []
     for i in range(sampled.shape[1]):
-        out.append(refine_peaks(lambda f, i=i: magnitude_of(f)[:, i], grid_hz, sampled[:, i],
+        out.append(refine_frf_peaks(lambda f, i=i: magnitude_of(f)[:, i], grid_hz, sampled[:, i],
                                 natural_hz, rtol))
     return out
 

@@ -16,11 +16,11 @@ import numpy as np
 
 from ...environments import RandomSpectrum
 from ...model.spec import ModelSpec
-from ..frequency.frf import QUANTITIES
+from ..frequency.frf import FRF_QUANTITIES
 from ..attitude.rates import AttitudeRates, attitude_integrand, rates_result
 from .rms import (DEFAULT_RTOL, POLE_MARGIN, RmsResult, kinks_hz, modal_poles,
                             psd_integrand, spectra_band)
-from .quadrature import DEFAULT_MAX_EVALUATIONS, integrate_psd_batch
+from .quadrature import DEFAULT_MAX_EVALUATIONS, integrate_adaptive_batch
 from ..selection import parse_excitation, parse_response
 
 __all__ = ["design_attitude_rates", "design_modal_poles", "design_random_rms"]
@@ -86,7 +86,7 @@ def design_random_rms(batch, specs: Sequence[ModelSpec], inputs: Mapping[str, Ra
     bodies = list(dict.fromkeys(p.body for p in points[0]))
     where = np.array([bodies.index(p.body) for p in points[0]])
     selectors = np.array([[p.selector for p in row] for row in points])  # (npoint, nresp, 6)
-    power = QUANTITIES.get(quantity, 0)
+    power = FRF_QUANTITIES.get(quantity, 0)
 
     def transfer(f_hz: np.ndarray, members: np.ndarray) -> np.ndarray:
         omega = 2 * np.pi * f_hz
@@ -99,7 +99,7 @@ def design_random_rms(batch, specs: Sequence[ModelSpec], inputs: Mapping[str, Ra
     pole_hz, width_hz = poles if poles is not None else design_modal_poles(
         specs, POLE_MARGIN * band[1])
     breakpoints = np.r_[breakpoints, kinks_hz(specs[0])]  # the batch has constant joints
-    results = integrate_psd_batch(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
+    results = integrate_adaptive_batch(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
                                   max_evaluations=max_evaluations)
     return [RmsResult(tuple(names), units, quantity, q.value, q.error_estimate, q.evaluations,
                       q.frequency_hz, q.integrand, rtol, q) for q in results]
@@ -153,7 +153,7 @@ def design_attitude_rates(batch, specs: Sequence[ModelSpec],
     pole_hz, width_hz = poles if poles is not None else design_modal_poles(
         specs, POLE_MARGIN * band[1])
     breakpoints = np.r_[breakpoints, kinks_hz(specs[0])]
-    results = integrate_psd_batch(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
+    results = integrate_adaptive_batch(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
                                   groups=groups, max_evaluations=max_evaluations)
     return [rates_result(q.value, q.error_estimate, q.evaluations, q.frequency_hz, body,
                          algorithm, interval, accelerometer) for q in results]

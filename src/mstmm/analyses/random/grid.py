@@ -12,7 +12,7 @@ from ...frequency import Frequency
 from ...units import STANDARD_GRAVITY
 from ..selection import parse_excitation
 
-__all__ = ["DEFAULT_POINTS", "analysis_grid", "input_scale", "input_unit", "integrate_psd"]
+__all__ = ["DEFAULT_POINTS", "analysis_grid", "input_scale", "input_unit", "integrate_on_grid"]
 
 #: Size of the log integration grid of every random analysis (random, attitude, report,
 #: study metrics): one default, so a study point equals the direct analysis.
@@ -37,7 +37,7 @@ def input_unit(excite: str) -> str:
     return "g" if parse_excitation(excite) < 3 else "rad/s^2"
 
 
-def integrate_psd(frequency_hz: np.ndarray, psd: np.ndarray) -> np.ndarray:
+def integrate_on_grid(frequency_hz: np.ndarray, psd: np.ndarray) -> np.ndarray:
     """∫ psd df along axis 0 by Simpson's rule in ln f."""
     return scipy.integrate.simpson(psd * frequency_hz.reshape((-1,) + (1,) * (psd.ndim - 1)),
                                    x=np.log(frequency_hz), axis=0)

@@ -52,9 +52,9 @@ from ...errors import MstmmError, SelectionError
 from .panels import check_band, gauss_kronrod_15, initial_knots
 
 __all__ = ["DEFAULT_MAX_EVALUATIONS", "QuadratureError", "QuadratureResult",
-           "gauss_kronrod_15", "initial_knots", "integrate_psd", "integrate_psd_batch"]
+           "gauss_kronrod_15", "initial_knots", "integrate_adaptive", "integrate_adaptive_batch"]
 
-#: Budget of integrand evaluations before :func:`integrate_psd` gives up.
+#: Budget of integrand evaluations before :func:`integrate_adaptive` gives up.
 DEFAULT_MAX_EVALUATIONS = 200_000
 
 
@@ -100,7 +100,7 @@ class QuadratureResult:
     panels_hz: np.ndarray
 
 
-def integrate_psd(evaluate: Callable[[np.ndarray], np.ndarray], band_hz: tuple[float, float],
+def integrate_adaptive(evaluate: Callable[[np.ndarray], np.ndarray], band_hz: tuple[float, float],
                   poles_hz=(), half_power_bandwidth_hz=(), breakpoints_hz=(),
                   rtol: float = 1e-6, atol: float = 0.0, groups=None,
                   max_evaluations: int = DEFAULT_MAX_EVALUATIONS,
@@ -156,22 +156,22 @@ def integrate_psd(evaluate: Callable[[np.ndarray], np.ndarray], band_hz: tuple[f
     >>> import numpy as np
     >>> f0, g = 100.0, 0.1
     >>> lorentz = lambda f: g / ((f - f0) ** 2 + g**2)
-    >>> r = integrate_psd(lorentz, (10.0, 1000.0), [f0], [2 * g], rtol=1e-9)
+    >>> r = integrate_adaptive(lorentz, (10.0, 1000.0), [f0], [2 * g], rtol=1e-9)
     >>> exact = np.arctan((1000 - f0) / g) - np.arctan((10 - f0) / g)
     >>> bool(abs(r.value - exact) <= r.error_estimate <= 1e-9 * exact)
     True
     """
-    return integrate_psd_batch(lambda f, members: evaluate(f), band_hz, [poles_hz],
+    return integrate_adaptive_batch(lambda f, members: evaluate(f), band_hz, [poles_hz],
                                [half_power_bandwidth_hz], breakpoints_hz, rtol, atol, groups,
                                max_evaluations, levels)[0]
 
 
-def integrate_psd_batch(evaluate: Callable[[np.ndarray, np.ndarray], np.ndarray],
+def integrate_adaptive_batch(evaluate: Callable[[np.ndarray, np.ndarray], np.ndarray],
                         band_hz: tuple[float, float], poles_hz: Sequence, half_power_bandwidth_hz:
                         Sequence, breakpoints_hz=(), rtol: float = 1e-6, atol: float = 0.0,
                         groups=None, max_evaluations: int = DEFAULT_MAX_EVALUATIONS,
                         levels: int | None = 1) -> list[QuadratureResult]:
-    """:func:`integrate_psd` for several integrands at once (design points of a study).
+    """:func:`integrate_adaptive` for several integrands at once (design points of a study).
 
     Member m has its own poles ``poles_hz[m]`` and panels; every round's new
     frequencies of all members go to ``evaluate(f_hz, members)`` in one call,
@@ -185,7 +185,7 @@ def integrate_psd_batch(evaluate: Callable[[np.ndarray, np.ndarray], np.ndarray]
     >>> import numpy as np
     >>> peaks = np.array([50.0, 80.0])
     >>> g = lambda f, m: 0.1 / ((f - peaks[m]) ** 2 + 0.01)
-    >>> a, b = integrate_psd_batch(g, (10.0, 100.0), [[50.0], [80.0]], [[0.2], [0.2]])
+    >>> a, b = integrate_adaptive_batch(g, (10.0, 100.0), [[50.0], [80.0]], [[0.2], [0.2]])
     >>> exact = [np.arctan((100 - p) / 0.1) - np.arctan((10 - p) / 0.1) for p in peaks]
     >>> bool(abs(a.value - exact[0]) <= a.error_estimate and a.rounds == b.rounds)
     True

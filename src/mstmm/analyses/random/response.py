@@ -21,9 +21,9 @@ from ...environments import RandomSpectrum
 from ...errors import SelectionError
 from ...results.random import IndexVerdict, RandomResponse
 from ...units import STANDARD_GRAVITY, quantity_unit, unit_scale
-from ..frequency.frf import QUANTITIES
+from ..frequency.frf import FRF_QUANTITIES
 from ..protocols import SupportsFrf
-from .grid import DEFAULT_POINTS, analysis_grid, input_scale, input_unit, integrate_psd
+from .grid import DEFAULT_POINTS, analysis_grid, input_scale, input_unit, integrate_on_grid
 from .rms import DEFAULT_RTOL, random_rms
 
 #: Largest model (DOF) whose random RMS is integrated adaptively by default: the panels
@@ -74,8 +74,8 @@ def random_response(model: SupportsFrf, inputs: Mapping[str, RandomSpectrum],
     spectra = [inputs[e] for e in excites]
     if not spectra:
         raise SelectionError("give at least one input spectrum")
-    if quantity not in QUANTITIES:
-        raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(QUANTITIES)}")
+    if quantity not in FRF_QUANTITIES:
+        raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(FRF_QUANTITIES)}")
     frequency = analysis_grid(spectra, DEFAULT_POINTS if points is None else int(points))
     f, omega = frequency.hz, frequency.omega
     scales = np.array([input_scale(e) for e in excites])
@@ -111,4 +111,4 @@ def _rms(model, inputs, names, quantity, method, points, cross_psd, rtol, f, g_o
         result = random_rms(model, inputs, names, quantity, method, rtol=rtol,
                             cross_psd=cross_psd)
         return result.rms, result.rms_error_estimate
-    return np.sqrt(integrate_psd(f, g_out)), np.full(len(names), np.nan)
+    return np.sqrt(integrate_on_grid(f, g_out)), np.full(len(names), np.nan)

@@ -34,12 +34,12 @@ from ...environments import RandomSpectrum
 from ...errors import SelectionError
 from ...model.spec import ModelSpec
 from ...solvers import NewtonEulerModel
-from ..frequency.frf import QUANTITIES
+from ..frequency.frf import FRF_QUANTITIES
 from ..selection import names_rotation
-from .quadrature import DEFAULT_MAX_EVALUATIONS, QuadratureResult, integrate_psd
+from .quadrature import DEFAULT_MAX_EVALUATIONS, QuadratureResult, integrate_adaptive
 from ...units import STANDARD_GRAVITY, quantity_unit, unit_scale
 from .grid import analysis_grid, input_scale
-from .grid import integrate_psd as simpson_log
+from .grid import integrate_on_grid
 
 __all__ = ["DEFAULT_RTOL", "POLE_MARGIN", "RmsResult", "kinks_hz", "modal_poles", "model_poles",
            "psd_integrand", "random_integrand", "random_rms", "spectra_band"]
@@ -181,8 +181,8 @@ def psd_integrand(transfer: Callable[..., np.ndarray], inputs: Mapping[str, Rand
     excites = list(inputs)
     if not excites:
         raise SelectionError("give at least one input spectrum")
-    if quantity not in QUANTITIES:
-        raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(QUANTITIES)}")
+    if quantity not in FRF_QUANTITIES:
+        raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(FRF_QUANTITIES)}")
     scales = np.array([input_scale(e) for e in excites])
     # One rule for units (g for translational accelerations, N / N*m for forces, SI else).
     units = [quantity_unit(names_rotation(name), quantity) for name in names]
@@ -273,7 +273,7 @@ def random_rms(model, inputs: Mapping[str, RandomSpectrum], responses: str | Seq
     """RMS of responses to random base accelerations, to a guaranteed relative error.
 
     The same quantity as ``random_response(...).rms``; the integral is adaptive
-    (:func:`~mstmm.analyses.random.quadrature.integrate_psd`) unless ``points`` is given.
+    (:func:`~mstmm.analyses.random.quadrature.integrate_adaptive`) unless ``points`` is given.
 
     Parameters
     ----------
@@ -320,12 +320,12 @@ def random_rms(model, inputs: Mapping[str, RandomSpectrum], responses: str | Seq
     if points is not None:
         f = analysis_grid(spectra, int(points)).hz
         psd = evaluate(f)
-        return RmsResult(tuple(names), units, quantity, simpson_log(f, psd),
+        return RmsResult(tuple(names), units, quantity, integrate_on_grid(f, psd),
                          np.full(len(names), np.nan), f.size, f, psd, None)
     band, breakpoints = spectra_band(spectra)
     pole_hz, width_hz = model_poles(model, band, poles)
     breakpoints = np.r_[breakpoints, kinks_hz(model.spec)]
-    q = integrate_psd(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
+    q = integrate_adaptive(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
                       max_evaluations=max_evaluations)
     return RmsResult(tuple(names), units, quantity, q.value, q.error_estimate, q.evaluations,
                      q.frequency_hz, q.integrand, rtol, q)

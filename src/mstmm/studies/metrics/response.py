@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...analyses.frequency.peaks import refine_peaks
+from ...analyses.frequency.peaks import refine_frf_peaks
 from ...analyses.selection import names_rotation, parse_excitation, parse_response
 from ...analyses.frequency.sine import sine_response
 from ...environments import SineInput
@@ -60,7 +60,7 @@ class PeakTransmissibility(Metric):
     def evaluate(self, model):
         freq = self._frequency()
         h = np.abs(model.frf(freq, self.excite, self.response))
-        peaks = refine_peaks(lambda f: np.abs(model.frf(f, self.excite, self.response)),
+        peaks = refine_frf_peaks(lambda f: np.abs(model.frf(f, self.excite, self.response)),
                              freq.hz, h)
         top = peaks[0]
         return {self._prefixed("peak_transmissibility"): top.magnitude,
