@@ -25,12 +25,13 @@ _EXPORTS = {
     "PRESETS": "environments", "RandomSpectrum": "environments", "SineInput": "environments",
     "FrequencyResponse": "results", "SineResponse": "results", "RandomResponse": "results",
     "IndexVerdict": "results", "AttitudeSineResult": "results",
-    "AttitudeRandomResult": "results", "ModeShapes": "results",
-    "sine_response": "analyses.frequency.sine", "random_response": "analyses.random.response",
-    "attitude_error_sine": "analyses.attitude.frequency_domain", "attitude_error_random": "analyses.attitude.frequency_domain",
-    "frequency_response": "analyses.frequency.frf", "modal_tables": "analyses.modal.tables",
-    "transient_response": "analyses.time.transient", "static_overload": "analyses.time.overload",
-    "random_rms": "analyses.random.rms",
+    "AttitudeRandomResult": "results", "ModeShapes": "results", "RmsResult": "results",
+    "TransientResponse": "results", "OverloadResult": "results", "ShockSpectrum": "results",
+    "ModalTables": "results",
+    **{name: "api.functions" for name in (
+        "attitude_error_random", "attitude_error_sine", "frequency_response", "frf",
+        "modal_tables", "mode_count", "mode_shapes", "natural_frequencies", "random_response",
+        "random_rms", "sine_response", "static_overload", "transient_response")},
 }
 
 __all__ = sorted([*_EXPORTS, "example_path", "__version__"])

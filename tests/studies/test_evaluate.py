@@ -85,7 +85,7 @@ def test_every_metric_equals_the_direct_analysis(result, point):
     assert_allclose(r.peak_transmissibility, -best.fun, rtol=1e-9)
     assert_allclose(r.peak_frequency_hz, best.x, rtol=2e-6)
     a = np.abs(model.frf([25.0, 150.0], "base.y", "gyro_x.y", method="newton-euler",
-                         quantity="acceleration")) * 2 / (2 * np.pi * np.array(
+                         quantity="acceleration", per="displacement")) * 2 / (2 * np.pi * np.array(
                              [25.0, 150.0])) ** 2  # 2 g in, g out
     assert_allclose(r.sine_amplitude, a, rtol=1e-9)
 

@@ -22,4 +22,5 @@ class SupportsFrf(Protocol):
     """Anything with the `Model.frf` signature."""
 
     def frf(self, freq_hz, excite: str, response, method: str = ...,
-            quantity: str = ...) -> np.ndarray: ...
+            quantity: str = ..., per: str | None = ...) -> np.ndarray:
+        """Complex FRFs, (nf,) for a string response, (nf, nresp) for a sequence."""

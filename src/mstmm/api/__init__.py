@@ -12,6 +12,7 @@ from ..frequency import Frequency
 from ..model import BASE, ModelSpec, parse_model, read_model_file
 from ..results import FrequencyResponse, ModeShapes
 from .environments import EnvironmentAnalyses
+from ..analyses.conventions import default_per, squeeze_responses
 
 if TYPE_CHECKING:  # the solvers (numba kernels) load on first use, not with the facade
     from ..solvers import NewtonEulerModel, PlainSolver, RiccatiSolver
@@ -40,6 +41,21 @@ def load(path: str | Path, root: str | None = None) -> "Model":
 
 class Model(EnvironmentAnalyses):
     """A tree of rigid bodies and elastic joints on a moving base.
+
+    Its methods are mstmm's API; each is also a free function of the same name
+    taking the model first (``mstmm.frequency_response(model, ...)`` is
+    ``model.frequency_response(...)``).
+
+    Conventions shared by every analysis:
+
+    - **Units.** Frequencies in Hz; base accelerations given as numbers or arrays
+      are in g for translations and rad/s² for rotations (:meth:`transient_response`,
+      :meth:`static_overload`); mstmm's input objects (`RandomSpectrum`,
+      `SineInput`, pulses, records) carry their own units; everything else is SI.
+    - **Responses.** ``response`` (or ``responses``) is a string or a sequence of
+      strings.  Result objects always keep a response axis, in the order given
+      (a string is a one-element list).  Only the array conveniences (:meth:`frf`)
+      drop it, for a string, unless ``squeeze`` says otherwise.
 
     Parameters
     ----------
@@ -126,8 +142,8 @@ class Model(EnvironmentAnalyses):
 
     def frf(self, freq_hz: Any, excite: str = "base.y", response: str | Sequence[str] = "",
             method: str = "mstmm", quantity: str = "displacement",
-            per: str = "displacement") -> np.ndarray:
-        """Frequency response functions per unit base motion.
+            per: str | None = None, squeeze: bool | None = None) -> np.ndarray:
+        """Frequency response functions per unit base motion, as an array.
 
         Parameters
         ----------
@@ -137,18 +153,26 @@ class Model(EnvironmentAnalyses):
             Base DOF: ``base.x`` ... ``base.rz`` (motion given at the global origin).
         response : str or sequence of str
             ``BODY.DOF`` (at the centroid) or ``BODY.POINT.DOF``; DOF one of
-            x, y, z, rx, ry, rz.
+            x, y, z, rx, ry, rz.  Mount responses ``joints.J.mounts[i].DOF``.
         method : {"mstmm", "mstmm-plain", "newton-euler"}
-        quantity : {"displacement", "velocity", "acceleration"}
+        quantity : {"displacement", "velocity", "acceleration", "force"}
             Response quantity.
-        per : {"displacement", "acceleration"}
+        per : {"displacement", "acceleration"}, optional
             Per unit base displacement (or rotation), or per unit base
-            acceleration (with ``quantity="acceleration"``: the transmissibility).
+            acceleration.  By default acceleration per acceleration (the
+            transmissibility, dimensionless, as ``mstmm frf --quantity
+            acceleration``) when ``quantity="acceleration"``, per unit base
+            displacement otherwise.
+        squeeze : bool, optional
+            The response rule of every analysis (see :class:`Model`): by default
+            a single response named by a string gives shape (nf,), a sequence
+            gives (nf, nresp).  ``True`` drops the response axis when it has
+            length one; ``False`` always keeps it.
 
         Returns
         -------
         ndarray
-            Complex, shape (nf,) for one response, (nf, nresp) for a list.
+            Complex, shape (nf,) or (nf, nresp) (see ``squeeze``).
 
         Examples
         --------
@@ -159,20 +183,32 @@ class Model(EnvironmentAnalyses):
         (2,)
         >>> bool(abs(abs(model.frf([1e-3], "base.y", "platform.y")[0]) - 1) < 1e-6)
         True
+        >>> t = model.frf([1e-3], "base.y", "platform.y", quantity="acceleration")
+        >>> bool(abs(abs(t[0]) - 1) < 1e-6)            # g/g: the transmissibility
+        True
         """
         result = self.frequency_response(freq_hz, excite, response, method, quantity, per)
-        return result.values[:, 0] if isinstance(response, str) else result.values
+        return squeeze_responses(result.values, response, squeeze)
 
     def frequency_response(self, freq_hz: Any, excite: str = "base.y",
                            response: str | Sequence[str] = "", method: str = "mstmm",
                            quantity: str = "displacement",
-                           per: str = "displacement") -> FrequencyResponse:
-        """Same as :meth:`frf`, as a result object with its axis, units and ``plot()``."""
+                           per: str | None = None) -> FrequencyResponse:
+        """Same as :meth:`frf`, as a result object with its axis, units, ``peaks()`` and
+        ``plot()``; ``per`` has the same default."""
         from ..analyses.frequency.frf import frequency_response
+        from ..analyses.frequency.peaks import attach_peak_finder
         names = [response] if isinstance(response, str) else list(response)
-        return frequency_response(self.spec, _AllBodies(self.solver(method), self.spec)
-                                  if method != "mstmm" else self.riccati,
-                                  _frequency(freq_hz), excite, names, quantity, method, per)
+        per = default_per(quantity, per)
+        solver = (_AllBodies(self.solver(method), self.spec) if method != "mstmm"
+                  else self.riccati)
+
+        def evaluate(frequency: Frequency) -> FrequencyResponse:
+            return frequency_response(self.spec, solver, frequency, excite, names, quantity,
+                                      method, per)
+
+        return attach_peak_finder(evaluate(_frequency(freq_hz)), self,
+                                  lambda f: evaluate(Frequency(f)).values)
 
     def modal_tables(self, max_hz: float, method: str = "mstmm"):
         """Energy shares, effective masses and decoupling of the modes below ``max_hz``

@@ -50,7 +50,16 @@ class EnvironmentAnalyses:
         return attitude_error_random(self, inputs, body, interval, algorithm, accelerometer,
                                      method, points)
 
-    def transient(self, time_s: Any, base_acceleration: Mapping[str, Any],
+    def random_rms(self, inputs, responses, quantity: str = "acceleration",
+                   method: str = "mstmm", rtol: float | None = None, points: int | None = None,
+                   cross_psd=None):
+        """:func:`mstmm.random_rms` of this model: RMS only, to a guaranteed relative error
+        (adaptive quadrature), without the output PSDs of :meth:`random_response`."""
+        from ..analyses.random.rms import DEFAULT_RTOL, random_rms
+        return random_rms(self, inputs, responses, quantity, method,
+                          DEFAULT_RTOL if rtol is None else rtol, points, cross_psd)
+
+    def transient_response(self, time_s: Any, base_acceleration: Mapping[str, Any],
                   responses: str | Sequence[str], quantity: str = "acceleration",
                   tolerance: float = 1e-4, **options) -> TransientResponse:
         """Response histories to base acceleration, starting from rest.
@@ -89,7 +98,7 @@ class EnvironmentAnalyses:
         ...                      "stiffness": [4e4] * 6, "damping": [20] * 6}}})
         >>> t = np.arange(0, 0.02, 1e-4)
         >>> a = np.where(t < 0.01, np.sin(np.pi * t / 0.01), 0.0)     # 1 g half-sine
-        >>> result = model.transient(t, {"base.y": a}, "m.y", end_s=0.1)
+        >>> result = model.transient_response(t, {"base.y": a}, "m.y", end_s=0.1)
         >>> result.units, bool(1.0 < result.peak[0] < 2.0)
         (('g',), True)
         """
@@ -99,7 +108,7 @@ class EnvironmentAnalyses:
         names = [responses] if isinstance(responses, str) else list(responses)
         return transient_response(self.spec, time_s, si, names, quantity, tolerance, **options)
 
-    def overload(self, accel_g: float, axis: str = "y") -> OverloadResult:
+    def static_overload(self, accel_g: float, axis: str = "y") -> OverloadResult:
         """Static displacement of every body and deflection of every mount under n g.
 
         Parameters
@@ -121,7 +130,7 @@ class EnvironmentAnalyses:
         ...     "bodies": {"m": {"mass": 2.0, "centroid": [0, 0, 0], "inertia": [1, 1, 1]}},
         ...     "joints": {"k": {"connects": ["base", "m"], "at": [0, 0, 0],
         ...                      "stiffness": [1e5] * 6}}})
-        >>> round(float(model.overload(15, "y").displacement[0, 1]) * 1e3, 6)   # -m a / k, mm
+        >>> round(float(model.static_overload(15, "y").displacement[0, 1]) * 1e3, 6)   # -m a / k, mm
         -2.941995
         """
         from ..analyses.time.overload import static_overload
@@ -132,6 +141,10 @@ class EnvironmentAnalyses:
             raise TransientError(f"accel: expected a finite number of g, got {accel_g!r}")
         scale = 1.0 if names_rotation(f"base.{axis.split('.')[-1]}") else STANDARD_GRAVITY
         return static_overload(self.spec, float(accel_g) * scale, axis)
+
+    #: The same methods under the short names of mstmm 0.1's examples.
+    transient = transient_response
+    overload = static_overload
 
 
 def _acceleration_si(name: str, value: Any, time_s: Any):
@@ -156,3 +169,4 @@ def _acceleration_si(name: str, value: Any, time_s: Any):
             scaled.breakpoints = value.breakpoints
         return scaled
     return scale * np.asarray(value, dtype=float)
+

@@ -9,7 +9,6 @@ import numpy as np
 import typer
 
 from ..analyses.frequency.compare import max_relative_difference
-from ..analyses.frequency.peaks import frf_peaks, natural_frequencies_for_peaks
 from ..analyses.selection import names_rotation
 from ..api import load
 from ..errors import SelectionError
@@ -31,14 +30,6 @@ def _frequency(freq: str, log: bool, linear: bool) -> Frequency:
     if log and linear:
         raise SelectionError("give at most one of --log and --linear")
     return Frequency.parse(freq, log=True if log else (False if linear else None))
-
-
-def _peaks(m, frequency, values, evaluate):
-    """Refined peaks of |values| (nf, nresp) and warnings for grids that miss resonances."""
-    natural = natural_frequencies_for_peaks(m, float(frequency.hz.max()))
-    peaks = frf_peaks(lambda f: np.abs(evaluate(Frequency(f))), frequency.hz, np.abs(values),
-                      natural)
-    return peaks
 
 
 def frf(model: Path = ModelArg,
@@ -71,7 +62,6 @@ def frf(model: Path = ModelArg,
     small_model_kernels()
     with user_errors():
         check_outputs(csv=csv, plot=plot)
-        per = per or ("acceleration" if quantity == "acceleration" else "displacement")
         m = load(model)
         frequency = _frequency(freq, log, linear)
         result = m.frequency_response(frequency, excite, response, method, quantity, per)
@@ -80,8 +70,7 @@ def frf(model: Path = ModelArg,
             reference = m.frequency_response(frequency, excite, response, "newton-euler",
                                              quantity, per)
             difference = max_relative_difference(result.values, reference.values)
-        peaks = _peaks(m, frequency, result.values, lambda f: m.frequency_response(
-            f, excite, response, method, quantity, per).values)
+        peaks = result.peaks()
         if csv:
             result.to_csv(csv)
         if plot:
@@ -93,7 +82,7 @@ def frf(model: Path = ModelArg,
                                               labels=[result.method, "newton-euler"])
                 fig.suptitle(f"max relative difference {difference:.2e}", fontsize="small")
             save_figure(fig, plot)
-        table = frf_mounts(m, frequency, excite, method, per) if mounts else None
+        table = frf_mounts(m, frequency, excite, method, result.per) if mounts else None
     if as_json:
         out = result.to_dict()
         out["peaks"] = {name: [{"frequency_hz": p.frequency_hz, "magnitude": p.magnitude,

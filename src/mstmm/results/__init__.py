@@ -16,7 +16,8 @@ _EXPORTS = {
     "AttitudeTimeResult": "attitude_time", "FrequencyResponse": "frf",
     "IndexVerdict": "random", "ModeShapes": "modes", "MountTable": "transient",
     "OverloadResult": "transient", "RandomResponse": "random", "ShockSpectrum": "srs",
-    "SineResponse": "sine", "TransientResponse": "transient",
+    "SineResponse": "sine", "TransientResponse": "transient", "ModalTables": "modal",
+    "RmsResult": "rms",
 }
 
 __all__ = sorted(_EXPORTS)

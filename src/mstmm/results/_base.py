@@ -1,4 +1,15 @@
-"""What every result shares: JSON without bare NaN, CSV headers with units."""
+"""What every result shares: the contract of `Result`.
+
+Every result class of :mod:`mstmm.results` subclasses `Result` and has
+
+- ``to_dict()``: JSON-ready, plain Python types;
+- ``to_json()``: one strict JSON object (non-finite numbers become null: JSON has no NaN);
+- ``to_csv(path)``: written atomically, a unit in every numeric column's header;
+- ``plot(ax=None)``: draws itself (matplotlib) and returns the figure;
+- ``to_xarray()`` where it has a frequency or time axis (labelled, units in coordinates/attrs).
+
+``tests/results/test_contract.py`` checks all of it for every name in ``mstmm.results.__all__``.
+"""
 
 from __future__ import annotations
 
@@ -8,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["ResultMixin", "finite_or_none", "plot_with"]
+__all__ = ["Result", "dataset", "finite_or_none", "plot_with"]
 
 
 def plot_with(function: str, *args, **kwargs):
@@ -42,12 +53,31 @@ def finite_or_none(value: Any) -> Any:
     return value
 
 
-class ResultMixin:
-    """``to_json`` from ``to_dict``: strict JSON (non-finite numbers become null)."""
+class Result:
+    """Base of every result: ``to_json`` from ``to_dict``, strict (non-finite numbers become
+    null); subclasses define ``to_dict``, ``to_csv`` and ``plot``."""
 
     def to_dict(self) -> dict:  # pragma: no cover - every result defines it
-        raise NotImplementedError
+        raise NotImplementedError(f"{type(self).__name__} must define to_dict")
 
     def to_json(self) -> str:
         """The result as one strict JSON object (see ``to_dict`` for the keys)."""
         return json.dumps(finite_or_none(self.to_dict()), allow_nan=False)
+
+    def to_csv(self, path: Any) -> None:  # pragma: no cover - every result defines it
+        raise NotImplementedError(f"{type(self).__name__} must define to_csv")
+
+    def plot(self, ax: Any = None) -> Any:  # pragma: no cover - every result defines it
+        raise NotImplementedError(f"{type(self).__name__} must define plot")
+
+
+
+def dataset(variables: dict[str, tuple[tuple[str, ...], Any, str]], coords: dict[str, Any],
+            attrs: dict[str, Any] | None = None):
+    """An ``xarray.Dataset`` of ``{name: (dims, values, unit)}`` with a ``units`` attribute on
+    every variable (xarray loads only here: it is an optional dependency of the results)."""
+    import xarray as xr
+    data = {name: xr.Variable(dims, np.asarray(values), attrs={"units": unit})
+            for name, (dims, values, unit) in variables.items()}
+    return xr.Dataset(data, coords=coords, attrs={k: v for k, v in (attrs or {}).items()
+                                                  if v is not None})

@@ -9,7 +9,7 @@ import numpy as np
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import DEG_PER_H
-from ._base import ResultMixin, plot_with
+from ._base import Result, dataset, plot_with
 
 __all__ = ["AttitudeRandomResult", "AttitudeSineResult"]
 
@@ -17,7 +17,7 @@ _CONVENTION = "error = computed minus true drift, body = global axes"
 
 
 @dataclass(frozen=True)
-class AttitudeSineResult(ResultMixin):
+class AttitudeSineResult(Result):
     """Coning and attitude error rates at each sine frequency (rad/s, (nf, 3)).
 
     ``sculling_rate`` / ``velocity_error_rate`` (m/s², (nf, 3)) are present
@@ -62,13 +62,27 @@ class AttitudeSineResult(ResultMixin):
             header += [f"velocity_error_{a}_m_per_s2" for a in "xyz"]
         write_csv(path, header, cols)
 
+    def to_xarray(self):
+        """Rates per frequency and axis (deg/h; sculling and velocity error in m/s²)."""
+        dims = ("frequency_hz", "axis")
+        variables = {"coning_rate": (dims, self.coning_rate * DEG_PER_H, "deg/h"),
+                     "error_rate": (dims, self.error_rate * DEG_PER_H, "deg/h")}
+        if self.sculling_rate is not None:
+            variables.update(sculling_rate=(dims, self.sculling_rate, "m/s^2"),
+                             velocity_error_rate=(dims, self.velocity_error_rate, "m/s^2"))
+        return dataset(variables, {"frequency_hz": self.frequency.hz, "axis": list("xyz")},
+                       {"body": self.body, "algorithm": self.algorithm,
+                        "interval_s": self.interval, "accelerometer": self.accelerometer,
+                        "convention": _CONVENTION})
+
     def plot(self, ax=None, natural_frequencies_hz=None):
-        return plot_with("plot_attitude_sine", self, ax=ax, 
+        """Coning and error rates against frequency; returns the figure."""
+        return plot_with("plot_attitude_sine", self, ax=ax,
                          natural_frequencies_hz=natural_frequencies_hz)
 
 
 @dataclass(frozen=True)
-class AttitudeRandomResult(ResultMixin):
+class AttitudeRandomResult(Result):
     """Mean coning and error rates under random vibration (rad/s, (3,)), with the error
     rate's spectral density per Hz on ``frequency`` for plotting."""
 
@@ -104,5 +118,18 @@ class AttitudeRandomResult(ResultMixin):
         header = ["frequency_hz"] + [f"error_density_{a}_deg_per_h_per_hz" for a in "xyz"]
         write_csv(path, header, [self.frequency.hz, self.error_rate_density * DEG_PER_H])
 
+    def to_xarray(self):
+        """The error rate's spectral density per frequency and axis (deg/h per Hz); the mean
+        rates (deg/h) as variables along ``axis``."""
+        variables = {"error_rate_density": (("frequency_hz", "axis"),
+                                            self.error_rate_density * DEG_PER_H, "deg/h/Hz"),
+                     "mean_coning_rate": (("axis",), self.mean_coning_rate * DEG_PER_H, "deg/h"),
+                     "mean_error_rate": (("axis",), self.mean_error_rate * DEG_PER_H, "deg/h")}
+        return dataset(variables, {"frequency_hz": self.frequency.hz, "axis": list("xyz")},
+                       {"body": self.body, "algorithm": self.algorithm,
+                        "interval_s": self.interval, "accelerometer": self.accelerometer,
+                        "convention": _CONVENTION})
+
     def plot(self, ax=None):
+        """The error rate's spectral density against frequency; returns the figure."""
         return plot_with("plot_attitude_random", self, ax=ax)

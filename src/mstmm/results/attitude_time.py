@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -11,13 +10,13 @@ import numpy as np
 from ..io import write_csv
 from ..time_axis import Time
 from ..units import DEG_PER_H
-from ._base import plot_with
+from ._base import Result, dataset, plot_with
 
 __all__ = ["AttitudeTimeResult"]
 
 
 @dataclass(frozen=True)
-class AttitudeTimeResult:
+class AttitudeTimeResult(Result):
     """Attitude error histories of strapdown algorithms (computed minus true), in time.
 
     Attributes
@@ -79,15 +78,25 @@ class AttitudeTimeResult:
                                                else self.formula_rotation_rms.tolist())
         return out
 
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict())
-
     def to_csv(self, path: str | Path) -> None:
         """time_s, then the error (deg) about x, y, z of each algorithm."""
         header = ["time_s"] + [f"{name}.error_{axis}_deg" for name in self.algorithms
                                for axis in "xyz"]
         columns = [self.time.seconds] + [np.degrees(e) for e in self.error]
         write_csv(path, header, columns)
+
+    def to_xarray(self):
+        """Error histories (deg) per algorithm, time and axis; mean rates (deg/h)."""
+        variables = {"error": (("algorithm", "time_s", "axis"), np.degrees(self.error), "deg"),
+                     "mean_error_rate": (("algorithm", "axis"),
+                                         self.mean_error_rate * DEG_PER_H, "deg/h")}
+        if self.formula_error_rate is not None:
+            variables["formula_error_rate"] = (("algorithm", "axis"),
+                                               self.formula_error_rate * DEG_PER_H, "deg/h")
+        return dataset(variables, {"algorithm": list(self.algorithms),
+                                   "time_s": self.time.seconds, "axis": list("xyz")},
+                       {"body": self.body, "interval_s": self.interval,
+                        "realisations": self.realisations})
 
     def plot(self, ax=None):
         """Error histories with the formula's drift as dashed lines; returns the figure."""

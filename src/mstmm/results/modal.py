@@ -6,7 +6,6 @@ stores, derives shares from and writes the arrays.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -15,7 +14,7 @@ import numpy as np
 from ..errors import SelectionError
 from ..io import write_csv
 from ..model.spec import DOFS
-from ._base import plot_with
+from ._base import Result, plot_with
 
 __all__ = ["ModalTables"]
 
@@ -23,7 +22,7 @@ _ROTATION = np.array([False, False, False, True, True, True])
 
 
 @dataclass(frozen=True)
-class ModalTables:
+class ModalTables(Result):
     """Where each undamped mode keeps its energy, and how much mass a base input excites.
 
     Shapes are the centroid motions of the bodies in global axes, mass
@@ -160,9 +159,6 @@ class ModalTables:
                 "rigid_mass": {"mass_kg": float(self.rigid_mass[0, 0]),
                                "inertia_about_origin_kg_m2": self.rigid_mass[3:, 3:].tolist()},
                 "modes": modes}
-
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict())
 
     def to_csv(self, path: str | Path) -> None:
         """One row per mode; units in brackets in every header.

@@ -8,7 +8,7 @@ import numpy as np
 
 from ..errors import SelectionError
 from ..io import write_csv
-from ._base import ResultMixin
+from ._base import Result, plot_with
 
 __all__ = ["ModeShapes"]
 
@@ -16,7 +16,7 @@ _DOFS = ("x", "y", "z", "rx", "ry", "rz")
 
 
 @dataclass(frozen=True)
-class ModeShapes(ResultMixin):
+class ModeShapes(Result):
     """Undamped modes of a model, base fixed.
 
     Attributes
@@ -72,3 +72,7 @@ class ModeShapes(ResultMixin):
         n = len(self.frequencies_hz)
         write_csv(path, header, [np.arange(1, n + 1), self.frequencies_hz,
                                  self.shapes.reshape(n, -1)])
+
+    def plot(self, ax=None):
+        """Kinetic-energy share of each body in each mode (stacked bars); the figure."""
+        return plot_with("summary.plot_mode_energy", self, ax=ax)

@@ -10,13 +10,13 @@ from ..errors import SelectionError
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import unit_suffix
-from ._base import ResultMixin, plot_with
+from ._base import Result, plot_with
 
 __all__ = ["IndexVerdict", "RandomResponse"]
 
 
 @dataclass(frozen=True)
-class IndexVerdict(ResultMixin):
+class IndexVerdict(Result):
     """Pass/fail of a vibration-reduction index, with the numbers."""
 
     passed: bool
@@ -31,6 +31,21 @@ class IndexVerdict(ResultMixin):
     def to_dict(self) -> dict:
         return dict(self.__dict__)
 
+    def to_csv(self, path) -> None:
+        """One row: the RMS and its limit in ``units``, the slope and the required slope
+        (dB/octave), the band start (Hz) and the verdict (1 pass, 0 fail)."""
+        u = unit_suffix(self.units)
+        required = (np.nan if self.required_slope_db_per_octave is None
+                    else self.required_slope_db_per_octave)
+        write_csv(path, [f"rms_{u}", f"rms_limit_{u}", "slope_db_per_octave",
+                         "required_slope_db_per_octave", "band_start_hz", "passed"],
+                  [[self.rms], [self.rms_limit], [self.slope_db_per_octave], [required],
+                   [self.band_start_hz], [float(self.passed)]])
+
+    def plot(self, ax=None):
+        """The RMS against its limit, verdict in the title; returns the figure."""
+        return plot_with("summary.plot_index_verdict", self, ax=ax)
+
     def __str__(self) -> str:
         lines = [f"RMS {self.rms:.4g} {self.units} {'<' if self.rms < self.rms_limit else '>='} "
                  f"limit {self.rms_limit:g} {self.units}"]
@@ -43,7 +58,7 @@ class IndexVerdict(ResultMixin):
 
 
 @dataclass(frozen=True)
-class RandomResponse(ResultMixin):
+class RandomResponse(Result):
     """Output PSDs and RMS of responses to random base vibration.
 
     Attributes

@@ -10,13 +10,13 @@ from ..environments import SineInput
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import unit_suffix
-from ._base import ResultMixin, plot_with
+from ._base import Result, plot_with
 
 __all__ = ["SineResponse"]
 
 
 @dataclass(frozen=True)
-class SineResponse(ResultMixin):
+class SineResponse(Result):
     """Response amplitudes and phases to a sine input.
 
     For w(t) = W sin(Ωt + α) the response is y(t) = Y sin(Ωt + α + φ).

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping, Sequence
@@ -15,7 +14,7 @@ from ..environments.srs import RequiredSRS, SRSCheck, shock_response_spectrum
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import STANDARD_GRAVITY
-from ._base import plot_with
+from ._base import Result, dataset, plot_with
 
 __all__ = ["ShockSpectrum"]
 
@@ -23,7 +22,7 @@ _SCALE = {"g": STANDARD_GRAVITY, "m/s^2": 1.0, "rad/s^2": 1.0}
 
 
 @dataclass(frozen=True)
-class ShockSpectrum:
+class ShockSpectrum(Result):
     """Absolute-acceleration SRS of named signals at natural frequencies ``frequency``.
 
     Attributes
@@ -129,8 +128,15 @@ class ShockSpectrum:
                 "check": self.check(0).to_dict()}
         return out
 
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict())
+    def to_xarray(self):
+        """Positive, negative and maximax SRS (frequency_hz x signal), units per signal."""
+        dims = ("frequency_hz", "signal")
+        unit = ", ".join(sorted(set(self.units)))
+        return dataset({"positive": (dims, self.positive, unit),
+                        "negative": (dims, self.negative, unit),
+                        "maximax": (dims, self.maximax, unit)},
+                       {"frequency_hz": self.frequency.hz, "signal": list(self.names),
+                        "units": ("signal", list(self.units))}, {"q": self.q})
 
     def to_csv(self, path: str | Path) -> None:
         """frequency_hz, then positive, negative and maximax of each signal."""

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -11,13 +10,13 @@ import numpy as np
 from ..io import write_csv
 from ..model.spec import dof_is_rotation
 from ..time_axis import Time
-from ._base import plot_with
+from ._base import Result, dataset, plot_with
 
 __all__ = ["MountTable", "OverloadResult", "TransientResponse"]
 
 
 @dataclass(frozen=True)
-class MountTable:
+class MountTable(Result):
     """Peak deflection of every mount against its travel (sway space).
 
     Attributes
@@ -54,6 +53,23 @@ class MountTable:
                   zip(self.travel, self.peak_deflection, self.names) if t is not None]
         return min(ratios)[1] if ratios else None
 
+    def to_csv(self, path: str | Path) -> None:
+        """One row per mount (numbered as ``mount``): peak deflection, travel and margin per
+        axis in mm (NaN where no travel is declared), and when each peak occurs."""
+        header = ["mount"] + [f"peak_deflection_{a}_mm" for a in "xyz"] + [
+            f"travel_{a}_mm" for a in "xyz"] + [f"margin_{a}_mm" for a in "xyz"]
+        travel = np.array([np.full(3, np.nan) if t is None else t for t in self.travel])
+        columns = [np.arange(len(self.names)), 1e3 * self.peak_deflection, 1e3 * travel,
+                   1e3 * (travel - self.peak_deflection)]
+        if self.peak_time_s is not None:
+            header += [f"peak_time_{a}_s" for a in "xyz"]
+            columns.append(self.peak_time_s)
+        write_csv(path, header, columns)
+
+    def plot(self, ax=None):
+        """Peak deflection of every mount per axis against its travel; returns the figure."""
+        return plot_with("summary.plot_mount_table", self, ax=ax)
+
     def to_dict(self) -> dict:
         out = {}
         for k, name in enumerate(self.names):
@@ -69,7 +85,7 @@ class MountTable:
 
 
 @dataclass(frozen=True)
-class TransientResponse:
+class TransientResponse(Result):
     """Time histories of responses to base acceleration, with peaks and mount deflections.
 
     Attributes
@@ -126,8 +142,19 @@ class TransientResponse:
                 "mounts": self.mounts.to_dict(),
                 "first_to_bottom_out": self.mounts.first_to_bottom_out}
 
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict())
+    def to_xarray(self):
+        """Histories (time_s x response, units per response) and the base input
+        (time_s x input, SI), peaks and error estimates as per-response variables."""
+        return dataset(
+            {"history": (("time_s", "response"), self.history, ", ".join(sorted(set(self.units)))),
+             "input_history": (("time_s", "input"), np.asarray(self.input_history), "SI"),
+             "peak": (("response",), self.peak, ", ".join(sorted(set(self.units)))),
+             "peak_time_s": (("response",), self.peak_time_s, "s"),
+             "error_estimate": (("response",), self.error_estimate,
+                                ", ".join(sorted(set(self.units))))},
+            {"time_s": self.time.seconds, "response": list(self.responses),
+             "units": ("response", list(self.units)), "input": list(self.inputs)},
+            {"quantity": self.quantity, "method": self.method, "step_s": self.step_s})
 
     def to_csv(self, path: str | Path) -> None:
         """Time, then each response, units in every header (``platform.y_acceleration_g``)."""
@@ -206,7 +233,7 @@ class TransientResponse:
 
 
 @dataclass(frozen=True)
-class OverloadResult:
+class OverloadResult(Result):
     """Static response to a sustained base acceleration.
 
     Attributes
@@ -233,8 +260,15 @@ class OverloadResult:
                 "mounts": self.mounts.to_dict(),
                 "first_to_bottom_out": self.mounts.first_to_bottom_out}
 
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict())
+    def to_csv(self, path: str | Path) -> None:
+        """One row per body: centroid displacement relative to the base (mm, mrad)."""
+        header = ["body"] + [f"{d}_{'mrad' if k >= 3 else 'mm'}"
+                             for k, d in enumerate(("x", "y", "z", "rx", "ry", "rz"))]
+        write_csv(path, header, [np.arange(len(self.bodies)), 1e3 * self.displacement])
+
+    def plot(self, ax=None):
+        """Static deflection of every mount per axis against its travel; the figure."""
+        return self.mounts.plot(ax=ax)
 
 
 def unit_suffix(unit: str) -> str:

@@ -100,7 +100,7 @@ def test_random_vibration_by_random_phase_synthesis():
     rng = np.random.default_rng(7)
     rot = model.frf(f, "base.y", ["platform.rx", "platform.ry", "platform.rz"])
     acc = model.frf(f, "base.y", [f"platform.accelerometer_x.{d}" for d in "xyz"],
-                    quantity="acceleration")
+                    quantity="acceleration", per="displacement")
     weights = np.full(len(f), df)
     weights[[0, -1]] = df / 2  # trapezoid ends, as the band edges cut the PSD
     measured_att, measured_vel = [], []

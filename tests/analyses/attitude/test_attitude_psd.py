@@ -31,7 +31,7 @@ def test_attitude_rates_against_the_reference_and_the_old_grid(damping, algorith
             u = spectrum(f) * (9.80665**2) / omega**4
             theta = light.frf(f, excite, ["platform.rx", "platform.ry", "platform.rz"])
             acc = light.frf(f, excite, [f"platform.accelerometer_x.{a}" for a in "xyz"],
-                            quantity="acceleration")
+                            quantity="acceleration", per="displacement")
             s += coning_vector(theta) * u[:, None]
             r += sculling_vector(theta, acc) * u[:, None]
         return np.stack([-omega[:, None] * s,

@@ -68,7 +68,7 @@ def _rotations(model, freq, excite, body, method):
 
 def _accelerations(model, freq, excite, point, method):
     return model.frf(freq, excite, [f"{point}.x", f"{point}.y", f"{point}.z"], method=method,
-                     quantity="acceleration")
+                     quantity="acceleration", per="displacement")
 
 
 def attitude_error_sine(model: SupportsFrf, sine: SineInput, body: str, interval: float,

@@ -78,7 +78,8 @@ def attitude_rates(model, inputs: Mapping[str, RandomSpectrum], body: str, inter
 
     def motion(f_hz: np.ndarray, excite: str):
         theta = model.frf(f_hz, excite, rotations, method=method)
-        accel = (model.frf(f_hz, excite, point, method=method, quantity="acceleration")
+        accel = (model.frf(f_hz, excite, point, method=method, quantity="acceleration",
+                           per="displacement")
                  if accelerometer else None)
         return theta, accel
 

@@ -11,6 +11,7 @@ from ...frequency import Frequency
 from ...model import ModelSpec
 from ...results.frf import FrequencyResponse
 from ...units import quantity_unit
+from ..conventions import default_per, squeeze_responses
 from ..protocols import SupportsBaseResponse
 from .mount_response import mount_deflection, mount_force
 from ..selection import MountPoint, ResponsePoint, parse_excitation, parse_response
@@ -147,13 +148,14 @@ class SolverFrf:
 
     def frequency_response(self, freq_hz, excite: str = "base.y",
                            response: str | Sequence[str] = (), method: str | None = None,
-                           quantity: str = "displacement") -> FrequencyResponse:
+                           quantity: str = "displacement",
+                           per: str | None = None) -> FrequencyResponse:
         if method not in (None, self.method):
             raise SelectionError(f"this model answers with method {self.method!r} only")
         frequency = freq_hz if isinstance(freq_hz, Frequency) else Frequency(freq_hz)
         names = [response] if isinstance(response, str) else list(response)
         return frequency_response(self.spec, self.solver, frequency, excite, names, quantity,
-                                  self.method)
+                                  self.method, default_per(quantity, per))
 
     def natural_frequencies(self, max_hz: float) -> np.ndarray:
         """Undamped natural frequencies below ``max_hz`` (Hz), as `Model.natural_frequencies`
@@ -163,6 +165,7 @@ class SolverFrf:
         return find_natural_frequencies(solver, 2 * np.pi * float(max_hz)) / (2 * np.pi)
 
     def frf(self, freq_hz, excite: str = "base.y", response: str | Sequence[str] = (),
-            method: str | None = None, quantity: str = "displacement") -> np.ndarray:
-        result = self.frequency_response(freq_hz, excite, response, method, quantity)
-        return result.values[:, 0] if isinstance(response, str) else result.values
+            method: str | None = None, quantity: str = "displacement",
+            per: str | None = None, squeeze: bool | None = None) -> np.ndarray:
+        result = self.frequency_response(freq_hz, excite, response, method, quantity, per)
+        return squeeze_responses(result.values, response, squeeze)

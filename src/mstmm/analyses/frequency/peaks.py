@@ -12,29 +12,18 @@ coarser than a resonance.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import replace
 from typing import Callable
 
 import numpy as np
 
-__all__ = ["Peak", "refine_frf_peaks"]
+from ...results.frf import FrequencyResponse
+from ...results.peaks import Peak
+
+__all__ = ["Peak", "attach_peak_finder", "frf_peaks", "natural_frequencies_for_peaks",
+           "refine_frf_peaks"]
 
 _GOLDEN = (np.sqrt(5.0) - 1) / 2
-
-
-@dataclass(frozen=True)
-class Peak:
-    """A local maximum of |H|: where, how high, and how wide (half-power band)."""
-
-    frequency_hz: float
-    magnitude: float
-    half_power_bandwidth_hz: float   # NaN when the half-power points are not within ±50 %
-    grid_spacing_hz: float           # spacing of the user's grid around the peak
-
-    @property
-    def grid_too_coarse(self) -> bool:
-        return bool(np.isfinite(self.half_power_bandwidth_hz)
-                    and self.grid_spacing_hz > self.half_power_bandwidth_hz)
 
 
 def _golden_max(f: Callable[[np.ndarray], np.ndarray], lo: np.ndarray, hi: np.ndarray,
@@ -181,3 +170,15 @@ def natural_frequencies_for_peaks(model, top_hz: float, limit: int = 400) -> np.
     if top_hz <= 0 or model.mode_count([top_hz])[0] > limit:
         return np.array([])
     return model.natural_frequencies(top_hz)
+
+
+def attach_peak_finder(result: FrequencyResponse, model, evaluate: Callable[[np.ndarray], np.ndarray],
+                       rtol: float = 1e-6) -> FrequencyResponse:
+    """``result`` with its ``peaks()`` bound to ``model`` (natural frequencies as seeds)
+    and ``evaluate(f_hz) -> (n, nresp)`` complex FRFs at any frequencies."""
+    def find() -> list[list[Peak]]:
+        grid = result.frequency.hz
+        natural = natural_frequencies_for_peaks(model, float(grid.max()))
+        return frf_peaks(lambda f: np.abs(evaluate(f)), grid, np.abs(result.values), natural,
+                         rtol)
+    return replace(result, peak_finder=find)

@@ -30,7 +30,8 @@ def sine_response(model: SupportsFrf, sine: SineInput, responses: str | Sequence
     """
     names = [responses] if isinstance(responses, str) else list(responses)
     omega = sine.frequency.omega
-    h = model.frf(sine.frequency, sine.excite, names, method=method, quantity=quantity)
+    h = model.frf(sine.frequency, sine.excite, names, method=method, quantity=quantity,
+                  per="displacement")
     ratio = h if sine.kind == "displacement" else h / (-omega**2)[:, None]
     amplitude = np.abs(ratio) * sine.amplitude
     spec = getattr(model, "spec", None)

@@ -88,7 +88,8 @@ def random_response(model: SupportsFrf, inputs: Mapping[str, RandomSpectrum],
         g_in[:, j, i] = np.conj(g_in[:, i, j])
     g_in = g_in * scales[:, None] * scales[None, :]  # to SI
     # Transfer from base acceleration to the response quantity.
-    transfer = np.stack([model.frf(frequency, e, names, method=method, quantity=quantity)
+    transfer = np.stack([model.frf(frequency, e, names, method=method, quantity=quantity,
+                                   per="displacement")
                          for e in excites], axis=-1) / (-omega**2)[:, None, None]
     g_out = np.einsum("fri,fij,frj->fr", transfer, g_in, transfer.conj()).real
     spec = getattr(model, "spec", None)

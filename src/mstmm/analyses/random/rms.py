@@ -24,7 +24,6 @@ accuracy does not rest on these values, only its cost.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
@@ -40,6 +39,7 @@ from .quadrature import DEFAULT_MAX_EVALUATIONS, QuadratureResult, integrate_ada
 from ...units import STANDARD_GRAVITY, quantity_unit, unit_scale
 from .grid import analysis_grid, input_scale
 from .grid import integrate_on_grid
+from ...results.rms import RmsResult
 
 __all__ = ["DEFAULT_RTOL", "POLE_MARGIN", "RmsResult", "kinks_hz", "modal_poles", "model_poles",
            "psd_integrand", "random_integrand", "random_rms", "spectra_band"]
@@ -147,7 +147,8 @@ def random_integrand(model, inputs: Mapping[str, RandomSpectrum], responses: Seq
 
     def transfer(f_hz: np.ndarray) -> np.ndarray:
         return np.stack([np.asarray(model.frf(f_hz, e, names, method=method,
-                                              quantity=quantity)).reshape(f_hz.size, -1)
+                                              quantity=quantity, per="displacement")
+                                    ).reshape(f_hz.size, -1)
                          for e in inputs], axis=-1)
 
     return psd_integrand(transfer, inputs, names, quantity, cross_psd)
@@ -205,63 +206,6 @@ def psd_integrand(transfer: Callable[..., np.ndarray], inputs: Mapping[str, Rand
         return g_out / out_scale**2
 
     return evaluate, tuple(units)
-
-
-@dataclass(frozen=True)
-class RmsResult:
-    """RMS of responses to random base vibration, with the integral's error bound.
-
-    Attributes
-    ----------
-    responses, units : tuple of str
-        Response names and the unit of each RMS (g for translational accelerations).
-    quantity : str
-    mean_square, mean_square_error_estimate : ndarray, shape (nresp,)
-        ∫ G_y df and the quadrature's bound on its error (NaN on a fixed grid).
-    evaluations : int
-        Frequencies at which the FRFs were evaluated.
-    frequency_hz : ndarray, shape (nf,)
-        Ascending nodes (adaptive) or the fixed grid.
-    output_psd : ndarray, shape (nf, nresp)
-        G_y at ``frequency_hz``.  Adaptive nodes cluster at the peaks: fit slopes
-        or plot on a log grid instead.
-    rtol : float or None
-        Tolerance met (None on a fixed grid).
-    quadrature : QuadratureResult or None
-        The adaptive integral (None on a fixed grid).
-    """
-
-    responses: tuple[str, ...]
-    units: tuple[str, ...]
-    quantity: str
-    mean_square: np.ndarray
-    mean_square_error_estimate: np.ndarray
-    evaluations: int
-    frequency_hz: np.ndarray
-    output_psd: np.ndarray
-    rtol: float | None
-    quadrature: QuadratureResult | None = None
-
-    @property
-    def rms(self) -> np.ndarray:
-        return np.sqrt(self.mean_square)
-
-    @property
-    def three_sigma(self) -> np.ndarray:
-        return 3 * self.rms
-
-    @property
-    def rms_error_estimate(self) -> np.ndarray:
-        """Bound on the RMS error: √I − √(I − E) ≥ |√(I ± E) − √I|, about E / (2 RMS)."""
-        low = np.maximum(self.mean_square - self.mean_square_error_estimate, 0.0)
-        return self.rms - np.sqrt(low)
-
-    def to_dict(self) -> dict:
-        return {"quantity": self.quantity, "evaluations": self.evaluations, "rtol": self.rtol,
-                "responses": {n: {"units": u, "rms": float(r), "three_sigma": 3 * float(r),
-                                  "rms_error_estimate": _json_float(e)}
-                              for n, u, r, e in zip(self.responses, self.units, self.rms,
-                                                    self.rms_error_estimate)}}
 
 
 def random_rms(model, inputs: Mapping[str, RandomSpectrum], responses: str | Sequence[str],
@@ -373,7 +317,3 @@ def model_poles(model, band: tuple[float, float], poles=None) -> tuple[np.ndarra
 
 def _tabulated(spec: ModelSpec) -> bool:
     return any(m.frequency_dependent for j in spec.joints for m in j.mounts)
-
-
-def _json_float(value: float) -> float | None:
-    return float(value) if np.isfinite(value) else None
