@@ -16,15 +16,3 @@ settings.register_profile("default", max_examples=20, deadline=None, derandomize
 settings.register_profile("thorough", max_examples=400, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
-
-import pytest  # noqa: E402
-
-
-@pytest.fixture(autouse=True)
-def _compiled_kernels_by_default():
-    """The CLI's single-analysis commands let small models sweep with numpy kernels for the
-    rest of their process (mstmm.solvers.riccati.kernels); in this test process that choice
-    must not leak from a CLI test into the next test."""
-    yield
-    from mstmm.solvers.riccati.kernels import use_numpy_kernels
-    use_numpy_kernels(0)

@@ -1,5 +1,6 @@
-"""Small models in a short CLI process sweep with the numpy kernels: the same answers as
-the compiled ones, and numba is never imported."""
+"""The kernel choice is the solver's (``kernels=`` of `Model`), never process state: small
+models in a CLI process sweep with the numpy kernels (``"auto"``), with the compiled
+answers, and numba is never imported."""
 
 import subprocess
 import sys
@@ -9,7 +10,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 import mstmm
-from mstmm.solvers.riccati.kernels import kernels_for, numpy_kernels_for, use_numpy_kernels
+from mstmm.errors import SelectionError
+from mstmm.solvers.riccati.kernels import kernel_module, resolve_kernels
 from random_models import random_tree
 
 
@@ -21,18 +23,26 @@ def _answers(model):
     return h, hz, counts
 
 
-def test_the_choice_is_by_model_size_and_off_by_default():
-    assert not numpy_kernels_for(1)
-    use_numpy_kernels(12)
-    assert numpy_kernels_for(12) and not numpy_kernels_for(13)
-    assert kernels_for(5).__name__.endswith("_numpy_kernels")
-    assert kernels_for(13).__name__.endswith("._kernels")
+def test_the_choice_is_explicit_by_model_size_only_for_auto_and_compiled_by_default():
+    assert resolve_kernels("auto", 12) == "numpy" and resolve_kernels("auto", 13) == "compiled"
+    assert resolve_kernels("compiled", 1) == "compiled"
+    assert kernel_module("numpy").__name__.endswith("_numpy_kernels")
+    assert kernel_module("compiled").__name__.endswith("._kernels")
+    model = mstmm.load(mstmm.example_path())
+    assert model.riccati.kernels == "compiled"
+    assert all(plan.kernels == "compiled" for plan in model.riccati.forest)
+    small = mstmm.load(mstmm.example_path(), kernels="auto")
+    assert small.riccati.kernels == "numpy"
+    # one model's choice does not touch another's (there is no process-wide switch)
+    assert mstmm.load(mstmm.example_path()).riccati.kernels == "compiled"
+    assert small.riccati.variant(small.spec).kernels == "numpy"
+    with pytest.raises(SelectionError, match="kernels: expected one of"):
+        mstmm.load(mstmm.example_path(), kernels="fast")
 
 
 def test_numpy_kernels_give_the_compiled_answers_on_the_example():
     compiled = _answers(mstmm.load(mstmm.example_path()))
-    use_numpy_kernels(12)
-    twin = _answers(mstmm.load(mstmm.example_path()))
+    twin = _answers(mstmm.load(mstmm.example_path(), kernels="numpy"))
     assert_allclose(twin[0], compiled[0], rtol=1e-11, atol=1e-13 * np.abs(compiled[0]).max())
     assert len(twin[1]) == len(compiled[1])
     assert_allclose(twin[1], compiled[1], rtol=1e-11)
@@ -65,8 +75,7 @@ def test_numpy_kernels_give_the_compiled_answers_on_random_trees(seed):
     f = np.geomspace(0.5, 3000.0, 200)
     omega = 2 * np.pi * np.array([5.0, 50.0, 500.0, 3000.0])
     compiled = (np.asarray(model.frf(f, "base.y", f"{last}.rz")), model.riccati.mode_count(omega))
-    use_numpy_kernels(12)
-    model = mstmm.Model.from_dict(data)
+    model = mstmm.Model.from_dict(data, kernels="numpy")
     h = np.asarray(model.frf(f, "base.y", f"{last}.rz"))
     assert_allclose(h, compiled[0], rtol=1e-9, atol=1e-12 * np.abs(compiled[0]).max())
     assert np.array_equal(model.riccati.mode_count(omega), compiled[1])

@@ -26,8 +26,8 @@ METHODS = ("mstmm", "mstmm-plain", "newton-euler")
 MAX_MODES = 100_000
 
 
-def load(path: str | Path, root: str | None = None) -> "Model":
-    """Read a TOML model file.
+def load(path: str | Path, root: str | None = None, kernels: str = "compiled") -> "Model":
+    """Read a TOML model file (``root`` and ``kernels`` as in `Model`).
 
     Examples
     --------
@@ -36,7 +36,7 @@ def load(path: str | Path, root: str | None = None) -> "Model":
     >>> sorted(model.spec.bodies)[:2]
     ['foundation', 'gyro_x']
     """
-    return Model(read_model_file(path), root=root)
+    return Model(read_model_file(path), root=root, kernels=kernels)
 
 
 class Model(EnvironmentAnalyses):
@@ -64,6 +64,11 @@ class Model(EnvironmentAnalyses):
     root : str, optional
         Root body of the transfer; by default the centre of each tree.
         Results do not depend on it.
+    kernels : {"compiled", "numpy", "auto"}
+        The Riccati sweep's level kernels: compiled (numba, the default), their numpy
+        twins, or ``"auto"``: numpy for models of at most 12 bodies, so that a short
+        process never imports numba (what the CLI uses;
+        `mstmm.solvers.riccati.kernels`).  The numbers agree to rounding.
 
     Raises
     ------
@@ -71,9 +76,11 @@ class Model(EnvironmentAnalyses):
         For loops, bodies with no path to the base and singular joints.
     """
 
-    def __init__(self, spec: ModelSpec, root: str | None = None) -> None:
+    def __init__(self, spec: ModelSpec, root: str | None = None,
+                 kernels: str = "compiled") -> None:
         self.spec = spec
         self.root = root
+        self.kernels = kernels
         self._solvers: dict[str, Any] = {}
         try:
             self.riccati  # validates the topology now, not at the first analysis
@@ -83,9 +90,9 @@ class Model(EnvironmentAnalyses):
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "",
-                  root: str | None = None) -> "Model":
+                  root: str | None = None, kernels: str = "compiled") -> "Model":
         """Build a model from a dictionary with the TOML file's structure."""
-        return cls(parse_model(data, source=source), root=root)
+        return cls(parse_model(data, source=source), root=root, kernels=kernels)
 
     def __repr__(self) -> str:
         title = f" {self.spec.title!r}" if self.spec.title else ""
@@ -103,7 +110,8 @@ class Model(EnvironmentAnalyses):
         method = _check_method(method)
         if method not in self._solvers:
             from ..solvers import NewtonEulerModel, PlainSolver, RiccatiSolver
-            build = {"mstmm": lambda: RiccatiSolver(self.spec, self.root),
+            build = {"mstmm": lambda: RiccatiSolver(self.spec, self.root,
+                                                    kernels=self.kernels),
                      "mstmm-plain": lambda: PlainSolver(self.spec, self.root),
                      "newton-euler": lambda: NewtonEulerModel(self.spec)}[method]
             self._solvers[method] = build()

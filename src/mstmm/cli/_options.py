@@ -22,18 +22,6 @@ MountsOpt = typer.Option(False, "--mounts", help="Add a table of every mount: de
                          "(first body of connects relative to the second, at the mount, global "
                          "axes) and force; JSON key 'mounts'.")
 
-#: The single-analysis commands (check, modes, frf, sine, random, attitude) sweep models of
-#: at most this many bodies with numpy kernels: numba's import and first compiled call
-#: (about 0.95 s) would be most of such a run (`mstmm.solvers.riccati.kernels`).
-SMALL_MODEL_BODIES = 12
-
-
-def small_model_kernels() -> None:
-    """Let this process sweep small models without numba (see `SMALL_MODEL_BODIES`)."""
-    from ..solvers.riccati.kernels import use_numpy_kernels
-    use_numpy_kernels(SMALL_MODEL_BODIES)
-
-
 def parse_interval(text: str) -> float:
     """The attitude update interval, s (finite, > 0)."""
     value = to_si(text, "time", "--interval")

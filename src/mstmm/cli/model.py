@@ -12,7 +12,7 @@ from rich.text import Text
 
 from ..api import load
 from ..errors import SelectionError
-from ._options import CsvOpt, JsonOpt, MethodOpt, ModelArg, small_model_kernels
+from ._options import CsvOpt, JsonOpt, MethodOpt, ModelArg
 from ._output import check_outputs, console, emit_json, say, user_errors, wrote
 
 __all__ = ["check", "modes"]
@@ -30,14 +30,13 @@ def check(model: Path = ModelArg, as_json: bool = JsonOpt,
               None, "--plot", help="Write the 3D model view: .html (interactive, opens "
               "offline) or .png.")) -> None:
     """Validate a model and summarise its bodies, joints and deduced trees."""
-    small_model_kernels()
     with user_errors():
         if plot is not None and plot.suffix.lower() not in (".html", ".png"):
             raise SelectionError(f"--plot {plot}: the model view is written as .html "
                                  "(interactive) or .png; give one of these extensions")
         if plot is not None and plot.is_dir():
             raise SelectionError(f"--plot {plot} is a directory; give a file name")
-        m = load(model)
+        m = load(model, kernels="auto")
         summary = m.summary()
         if plot is not None:
             from ..plots.model3d import model_png, write_model_html
@@ -87,7 +86,6 @@ def modes(model: Path = ModelArg,
     (φᵀ M φ = 1), largest entry positive.
     """
     from ..analyses.modal.tables import modal_tables
-    small_model_kernels()
     with user_errors():
         if not (np.isfinite(max_hz) and max_hz > 0):
             raise SelectionError(f"--max-hz {max_hz!r}: give a finite upper limit > 0 Hz")
@@ -96,7 +94,7 @@ def modes(model: Path = ModelArg,
         if png_dir is not None and png_dir.exists() and not png_dir.is_dir():
             raise SelectionError(f"--png-dir {png_dir} is a file; give a directory")
         check_outputs(csv=csv, html=html)
-        m = load(model)
+        m = load(model, kernels="auto")
         wants_shapes = shapes or csv or html or png_dir
         result = m.mode_shapes(max_hz, method=method) if wants_shapes else None
         frequencies = (result.frequencies_hz if result is not None

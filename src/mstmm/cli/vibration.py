@@ -15,7 +15,7 @@ from ..errors import SelectionError
 from ..frequency import Frequency
 from ..units import DEG_PER_H
 from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, MountsOpt, PlotOpt,
-                       one_excitation, parse_interval, parse_limit, small_model_kernels)
+                       one_excitation, parse_interval, parse_limit)
 from ._mounts import frf_mounts, print_mounts, random_mounts, sine_mounts
 from ._output import (check_outputs, emit_json, save_figure, say, user_errors, warn_coarse_grid,
                       write_outputs, wrote, xyz_text)
@@ -59,10 +59,9 @@ def frf(model: Path = ModelArg,
         mounts: bool = MountsOpt,
         as_json: bool = JsonOpt) -> None:
     """Frequency response per unit base motion (or transmissibility), with its true peaks."""
-    small_model_kernels()
     with user_errors():
         check_outputs(csv=csv, plot=plot)
-        m = load(model)
+        m = load(model, kernels="auto")
         frequency = _frequency(freq, log, linear)
         result = m.frequency_response(frequency, excite, response, method, quantity, per)
         reference = difference = None
@@ -136,11 +135,10 @@ def sine(model: Path = ModelArg,
     """Steady-state amplitude and phase under sinusoidal base motion."""
     from ..analyses.frequency.sine import sine_response
     from ..environments import SineInput
-    small_model_kernels()
     with user_errors():
         check_outputs(csv=csv, plot=plot)
         axis = one_excitation(excite, "sine")
-        m = load(model)
+        m = load(model, kernels="auto")
         sine_input = SineInput(_frequency(freq, log, linear), *_amplitude(amplitude, axis), axis)
         result = sine_response(m, sine_input, response, quantity, method)
         peaks = _peaks(m, sine_input.frequency, result.amplitude, lambda f: sine_response(
@@ -243,7 +241,6 @@ def random_(model: Path = ModelArg,
             as_json: bool = JsonOpt) -> None:
     """Output PSD, RMS and 3-sigma under random base vibration, and the index verdict."""
     from ..analyses.random.response import random_response
-    small_model_kernels()
     with user_errors():
         check_outputs(csv=csv, plot=plot)
         if points is not None and points < 100:
@@ -253,7 +250,7 @@ def random_(model: Path = ModelArg,
             raise SelectionError("--limit is not available with --quantity force; judge "
                                  "deflections with --quantity displacement --limit '1 mm'")
         inputs = _inputs(psd, excite)
-        m = load(model)
+        m = load(model, kernels="auto")
         result = random_response(m, inputs, response, quantity, method, points,
                                  _cross_spectra(cross_psd, inputs))
         verdicts = {}
@@ -325,7 +322,6 @@ def attitude(model: Path = ModelArg,
     """Savage coning and attitude-algorithm error rates (deg/h) under sine or random vibration."""
     from ..analyses.attitude.frequency_domain import attitude_error_random, attitude_error_sine
     from ..environments import SineInput
-    small_model_kernels()
     with user_errors():
         check_outputs(csv=csv, plot=plot)
         if (sine_freq is None) == (not psd):
@@ -333,7 +329,7 @@ def attitude(model: Path = ModelArg,
         h = parse_interval(interval)
         if sine_freq is not None:
             axis = one_excitation(excite, "attitude --sine")
-            m = _with_body(load(model), body)
+            m = _with_body(load(model, kernels="auto"), body)
             sine_input = SineInput(_frequency(sine_freq, log, linear),
                                    *_amplitude(amplitude, axis), axis)
             result = attitude_error_sine(m, sine_input, body, h, algorithm, accelerometer,
@@ -342,7 +338,7 @@ def attitude(model: Path = ModelArg,
             write_outputs(result, csv, plot, natural_frequencies_hz=natural)
         else:
             inputs = _inputs(psd, excite)
-            m = _with_body(load(model), body)
+            m = _with_body(load(model, kernels="auto"), body)
             result = attitude_error_random(m, inputs, body, h, algorithm, accelerometer, method)
             write_outputs(result, csv, plot)
         simulated = None

@@ -100,8 +100,7 @@ def find_natural_frequencies(solver, omega_max: float, rtol: float = 1e-13) -> n
     >>> len(hz) == len(reference), bool(np.allclose(hz, reference, rtol=1e-9, atol=0))
     (True, True)
     """
-    from ...solvers.riccati.kernels import numpy_kernels_for
-    if numpy_kernels_for(len(solver.spec.bodies)):
+    if getattr(solver, "kernels", "compiled") == "numpy":
         # The general sweep (numpy kernels): no numba for a small model in a short process.
         def evaluate(omega):
             return (solver.mode_count(omega, warn_doubtful=False), *solver.determinant(omega))

@@ -181,10 +181,13 @@ class Plan:
     scale2: np.ndarray             # (6, 6) scaling of the transmissibility measure
     max_width: int
     stacked: bool = False
+    #: Which level kernels sweep this plan: ``"compiled"`` (numba) or ``"numpy"``
+    #: (`mstmm.solvers.riccati.kernels`).
+    kernels: str = "compiled"
 
     @classmethod
     def build(cls, tree: Tree, spec: ModelSpec, body_index: dict[str, int],
-              length_scale: float) -> "Plan":
+              length_scale: float, kernels: str = "compiled") -> "Plan":
         order = list(tree.order)
         n = len(order)
         position = {name: i for i, name in enumerate(order)}
@@ -243,7 +246,7 @@ class Plan:
                 destinations=destinations, **fields))
         scale = np.r_[np.ones(3), np.full(3, length_scale)]
         return cls(tree, order, parent, tuple(levels), (scale[:, None] / scale[None, :]) ** 2,
-                   int(np.max(np.diff(bounds))))
+                   int(np.max(np.diff(bounds))), kernels=kernels)
 
     @classmethod
     def stack(cls, plans: Sequence["Plan"]) -> "Plan":

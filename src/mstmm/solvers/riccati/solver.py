@@ -64,6 +64,7 @@ from ...model.spec import ModelSpec
 from ...topology import Tree, build_forest, reroot, with_joints_of
 from ..mechanism import describe_mechanism
 from .plan import Plan
+from .kernels import resolve_kernels
 from .planset import PlanSet
 from .sweep import response_sweep, static_pivots
 
@@ -93,9 +94,11 @@ class RiccatiSolver:
     """
 
     def __init__(self, spec: ModelSpec, root: str | None = None,
-                 forest: Sequence[Tree] | None = None) -> None:
+                 forest: Sequence[Tree] | None = None, kernels: str = "compiled") -> None:
         self.spec = spec
         self.root = root
+        #: ``"compiled"`` or ``"numpy"`` (``"auto"`` resolved by the model's size).
+        self.kernels = resolve_kernels(kernels, len(spec.bodies))
         self.body_index = {name: i for i, name in enumerate(spec.bodies)}
         points = [b.centroid for b in spec.bodies.values()]
         points += [j.reference for j in spec.joints]
@@ -114,10 +117,11 @@ class RiccatiSolver:
         """A solver for a design variant of this model (same topology, other values),
         reusing this one's tree orientation instead of searching the joint graph again."""
         return RiccatiSolver(spec, self.root,
-                             tuple(with_joints_of(plan.tree, spec) for plan in self.forest))
+                             tuple(with_joints_of(plan.tree, spec) for plan in self.forest),
+                             self.kernels)
 
     def _plan(self, tree: Tree) -> Plan:
-        return Plan.build(tree, self.spec, self.body_index, self.length_scale)
+        return Plan.build(tree, self.spec, self.body_index, self.length_scale, self.kernels)
 
     def _plan_rooted_at(self, body: str) -> Plan:
         # Re-orient the tree already built (O(N), its hinge elements reused) rather than

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kernels import kernels_for
+from .kernels import kernel_module
 from .plan import Level, Plan
 
 __all__ = ["CountSweep", "ResponseSweep", "count_sweep", "response_sweep", "static_pivots"]
@@ -124,7 +124,7 @@ def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pi
     iw = 1j * omega if damped else np.zeros(nf, dtype)
     pending_a: dict[int, np.ndarray] = {}
     pending_g: dict[int, np.ndarray] = {}
-    kernels = kernels_for(len(plan.names))
+    kernels = kernel_module(plan.kernels)
     # A slice instead of a column list where it can be: basic indexing, no copy per level.
     cols = _as_slice(columns) if columns is not None else None
     for k, level in enumerate(plan.levels):
@@ -227,7 +227,7 @@ def count_sweep(plan: Plan, omega: np.ndarray, members: np.ndarray | None = None
     out = CountSweep(np.ones(nf), np.zeros(nf), np.zeros(nf, dtype=int),
                      np.zeros(nf, dtype=bool))
 
-    count_pivots = kernels_for(len(plan.names)).count_pivots
+    count_pivots = kernel_module(plan.kernels).count_pivots
 
     def count(pivot, root):
         count_pivots(np.ascontiguousarray(pivot.real), not root, COUNT_PIVOT_TOL, out.counts,
