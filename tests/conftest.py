@@ -7,6 +7,12 @@ matplotlib.use("Agg")
 sys.path.insert(0, str(Path(__file__).parent))
 
 import os  # noqa: E402
+import tempfile  # noqa: E402
+
+# The tests never read or write the user's real unit cache (mstmm.units.pint_cache): one
+# fresh cache file for this run, inherited by the CLI subprocesses the tests start.
+os.environ["MSTMM_UNIT_CACHE"] = str(Path(tempfile.mkdtemp(prefix="mstmm-units-"))
+                                     / "units.json")
 
 from hypothesis import settings  # noqa: E402
 

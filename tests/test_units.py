@@ -184,3 +184,60 @@ def test_an_angular_frequency_is_not_a_frequency_in_hz(text):
 def test_malformed_unit_expressions_are_model_errors(text):
     with pytest.raises(ModelError, match=r"bodies\.b\.mass: cannot read"):
         to_si(text, "mass", "bodies.b.mass")
+
+
+def _fresh_cache(monkeypatch, value):
+    from mstmm.units import pint_cache
+    monkeypatch.setenv(pint_cache.CACHE_ENV, value)
+    pint_cache._disk_cache.cache_clear()
+    pint_cache.unit_answer.cache_clear()
+    return pint_cache
+
+
+def test_the_unit_cache_is_where_the_environment_says_and_holds_the_answers(monkeypatch,
+                                                                             tmp_path):
+    import json
+    target = tmp_path / "sub" / "units.json"
+    cache = _fresh_cache(monkeypatch, str(target))
+    assert cache.cache_path() == target
+    assert to_si("3 N*s/mm", "damping") == pytest.approx(3000.0, rel=1e-15)
+    stored = json.loads(target.read_text())
+    factor, dimensionality, radians = stored["N * s / mm"]
+    assert (factor, radians) == (1000.0, 0.0) and "[mass]" in dimensionality
+    # a second process-like start reads the answer from disk, without pint's registry
+    cache._disk_cache.cache_clear()
+    cache.unit_answer.cache_clear()
+    cache.unit_registry.cache_clear()
+    assert to_si("3 N*s/mm", "damping") == pytest.approx(3000.0, rel=1e-15)
+    assert cache.unit_registry.cache_info().currsize == 0
+
+
+@pytest.mark.parametrize("off", ["off", "0", ""])
+def test_the_unit_cache_can_be_turned_off(monkeypatch, tmp_path, off):
+    cache = _fresh_cache(monkeypatch, off)
+    assert cache.cache_path() is None
+    assert to_si("2 mm", "length") == pytest.approx(2e-3, rel=1e-15)
+    assert not list(tmp_path.iterdir())
+
+
+def test_a_corrupt_or_foreign_unit_cache_is_ignored(monkeypatch, tmp_path):
+    target = tmp_path / "units.json"
+    target.write_text('{"millimeter": [5.0, "[length]", 0.0], "x": "junk"')   # truncated
+    cache = _fresh_cache(monkeypatch, str(target))
+    assert to_si("2 mm", "length") == pytest.approx(2e-3, rel=1e-15)
+
+
+def test_the_default_unit_cache_is_keyed_by_pint_its_definitions_and_the_code(monkeypatch):
+    monkeypatch.delenv("MSTMM_UNIT_CACHE")
+    from mstmm.units import pint_cache
+    key = pint_cache._cache_key()
+    assert pint_cache.cache_path().name == f"units-{key}.json"
+    import hashlib
+    import importlib.metadata
+    import importlib.util
+    from pathlib import Path
+    digest = hashlib.sha256(importlib.metadata.version("pint").encode())
+    digest.update((Path(importlib.util.find_spec("pint").origin).parent
+                   / "default_en.txt").read_bytes())
+    digest.update(Path(pint_cache.__file__).read_bytes())
+    assert key == digest.hexdigest()[:16]

@@ -1,21 +1,11 @@
-"""Unit parsing: the only module that talks to pint.
-
-Model files hold SI numbers or strings with units (``"250 N/mm"``).
-:func:`to_si` turns either into a float in SI units after checking the
-dimension, so that nothing past the model layer ever sees pint.
+"""The strict grammar of quantity strings: one number, then a bounded unit expression.
 
 Strings are read by meaning, never evaluated as arithmetic: a string is one
 decimal number followed by a unit expression made of unit names, ``*``,
 ``/``, whitespace, parentheses and small integer powers (``^2``, ``**-1``).
-Only that unit expression reaches pint, so a data file cannot make pint
-evaluate ``10**10**10``.
-
-The symbol ``g`` is resolved by the dimension that is expected: it is the
-gram where a mass (or a unit containing a mass, such as ``g*cm^2``) is
-expected and standard gravity where an acceleration is expected.
-
-It is a little longer than 400 lines because the strict unit grammar (no arithmetic is
-evaluated) and the dimension checks must stay together to keep pint behind one door.
+Only that unit expression reaches pint (through `.pint_cache`), so a data file
+cannot make pint evaluate ``10**10**10``.  The symbol ``g`` is resolved by the
+dimension that is expected (`.constants.G_RULE`).
 """
 
 from __future__ import annotations
@@ -23,62 +13,29 @@ from __future__ import annotations
 import math
 import numbers
 import re
-from functools import lru_cache
 from typing import Sequence
 
+from ..errors import ModelError
+from .constants import DIMENSIONS, G_RULE, MAX_MAGNITUDE
+from .pint_cache import target_dimensionality as _target
+from .pint_cache import unit_answer as _unit
 
-from .errors import ModelError, SelectionError
-
-__all__ = ["DEG_PER_H", "DIMENSIONS", "G_RULE", "MAX_MAGNITUDE", "STANDARD_GRAVITY",
-           "parse_quantity", "quantity_unit", "to_si", "unit_registry", "unit_suffix"]
-
-#: Standard gravity, m/s² (the "g" of accelerations; CGPM 1901).
-STANDARD_GRAVITY = 9.80665
-#: Degrees per hour in one rad/s (attitude error rates are reported in °/h).
-DEG_PER_H = 180.0 / 3.141592653589793 * 3600.0
-#: Largest magnitude accepted for any value, in SI units.  It is physically generous (a 1e15 kg
-#: body, a 1e15 N/m spring) and keeps every product the solvers form far from overflow.
-MAX_MAGNITUDE = 1e15
-#: How a lone ``g`` is read; quoted in the messages where it cannot be resolved.
-G_RULE = ("a lone 'g' is the gram where a mass (or a unit containing a mass, such as "
-          "'g*cm^2') is expected and standard gravity (9.80665 m/s^2) where an acceleration is "
-          "expected; write 'gram' or 'g0' (or '9.81 m/s^2') to say which")
-
-# Dimension name -> (pint dimensionality expression, example for messages).
-# Radians are dimensionless in pint, so rotational quantities are checked
-# as their SI equivalents (N*m/rad == N*m); an "angle" must name an angle unit
-# (rad, deg, mrad, ...) and a "frequency" must not (see _fits).
-DIMENSIONS: dict[str, tuple[str, str]] = {
-    "mass": ("[mass]", "12 kg"),
-    "length": ("[length]", "25 mm"),
-    "inertia": ("[mass] * [length] ** 2", "12 kg*cm^2"),
-    "stiffness": ("[mass] / [time] ** 2", "250 N/mm"),
-    "rotational_stiffness": ("[mass] * [length] ** 2 / [time] ** 2", "40 N*m/rad"),
-    "damping": ("[mass] / [time]", "30 N*s/m"),
-    "rotational_damping": ("[mass] * [length] ** 2 / [time]", "0.1 N*m*s/rad"),
-    "frequency": ("1 / [time]", "200 Hz"),
-    "time": ("[time]", "20 ms"),
-    "acceleration": ("[length] / [time] ** 2", "5 g"),
-    "velocity": ("[length] / [time]", "0.1 m/s"),
-    "angular_velocity": ("1 / [time]", "0.1 rad/s"),
-    "angle": ("[]", "0.01 rad"),
-    "angular_acceleration": ("1 / [time] ** 2", "50 rad/s^2"),
-    "dimensionless": ("[]", "0.1"),
-}
+__all__ = ["parse_quantity", "to_si"]
 
 _MAX_TEXT = 100          # characters in one quantity string
+
+
 _MAX_POWER = 9           # |n| in unit^n
+
+
 _MAX_DEPTH = 3           # nested parentheses in a unit expression
+
+
 _NUMBER = re.compile(r"\s*([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)")
+
+
 _TOKEN = re.compile(r"\s*(?:(?P<name>[^\W\d]\w*|°)|(?P<pow>\*\*|\^)|(?P<op>[*/])"
                     r"|(?P<paren>[()])|(?P<int>-?\d+)|(?P<percent>%)|(?P<dot>·))")
-
-
-@lru_cache(maxsize=1)
-def unit_registry() -> "pint.UnitRegistry":  # noqa: F821 - pint loads on first use
-    """Return the shared pint registry (pint's own definitions: ``g`` is the gram there)."""
-    import pint  # imported here: a command that reads no units (``--help``) never pays for it
-    return pint.UnitRegistry()
 
 
 def to_si(value: object, dimension: str, path: str = "") -> float:
@@ -190,48 +147,6 @@ def parse_quantity(text: str, dimensions: Sequence[str], option: str) -> tuple[f
     return value, dimension
 
 
-#: Power of d/dt applied to a displacement for each response quantity.
-_QUANTITY_SUFFIX = {"displacement": "", "velocity": "/s", "acceleration": "/s^2"}
-
-
-def quantity_unit(is_rotation: bool, quantity: str, si: bool = False) -> str:
-    """Unit of a response quantity as mstmm reports it.
-
-    Translational accelerations are in g (as random and sine inputs are)
-    unless ``si``; everything else is SI (m, m/s, rad, rad/s, rad/s^2).
-
-    >>> quantity_unit(False, "acceleration"), quantity_unit(True, "velocity")
-    ('g', 'rad/s')
-    """
-    if quantity == "force":
-        return "N*m" if is_rotation else "N"
-    if quantity not in _QUANTITY_SUFFIX:
-        raise SelectionError(f"unknown quantity {quantity!r}; use one of "
-                             f"{', '.join(_QUANTITY_SUFFIX)}, force")
-    if quantity == "acceleration" and not is_rotation and not si:
-        return "g"
-    return ("rad" if is_rotation else "m") + _QUANTITY_SUFFIX[quantity]
-
-
-def unit_scale(unit: str) -> float:
-    """SI value of one ``unit`` as returned by :func:`quantity_unit` (g -> 9.80665)."""
-    return STANDARD_GRAVITY if unit == "g" else 1.0
-
-
-def unit_suffix(unit: str) -> str:
-    """A unit as a CSV-header suffix: ``m/s^2`` -> ``m_per_s2``, ``g`` -> ``g``.
-
-    >>> unit_suffix("m/s^2"), unit_suffix("(m/s^2)/m"), unit_suffix("g^2/Hz"), unit_suffix("1")
-    ('m_per_s2', 'm_per_s2_per_m', 'g2_per_hz', 'ratio')
-    """
-    if unit == "1":
-        return "ratio"
-    text = re.sub(r"[\s()]", "", unit).replace("**", "").replace("^", "").replace("²", "2")
-    return re.sub(r"\bHz\b", "hz", text).replace("/", "_per_").replace("*", "_")
-
-
-# -- parsing ------------------------------------------------------------------
-
 def _as_float(value: numbers.Real, path: str) -> float:
     try:
         return float(value)
@@ -338,76 +253,6 @@ def _expression(tokens, g_means: str) -> str:
     return " ".join(out)
 
 
-@lru_cache(maxsize=4096)
-def _unit(expression: str) -> tuple[float, str, float]:
-    """SI factor, dimensionality string and power of radian of a unit expression (pint sees
-    the units only).
-
-    Answers are also kept in a small JSON file in the user's cache directory
-    (keyed by pint's version), because building pint's registry costs about
-    0.4 s per process, more than the rest of ``mstmm modes`` on a small model.
-    """
-    cache = _disk_cache()
-    if expression in cache:
-        factor, dimensionality, radians = cache[expression]
-        return float(factor), str(dimensionality), float(radians)
-    answer = _unit_from_pint(expression)
-    cache[expression] = list(answer)
-    _save_disk_cache(cache)
-    return answer
-
-
-def _cache_path():
-    import importlib.metadata
-    from pathlib import Path
-
-    import platformdirs
-    version = importlib.metadata.version("pint")
-    return Path(platformdirs.user_cache_dir("mstmm")) / f"units-pint-{version}-v1.json"
-
-
-@lru_cache(maxsize=1)
-def _disk_cache() -> dict:
-    import json
-    try:
-        data = json.loads(_cache_path().read_text(encoding="utf-8"))
-        return {k: v for k, v in data.items()
-                if isinstance(v, list) and len(v) == 3 and isinstance(v[1], str)}
-    except (OSError, ValueError):
-        return {}
-
-
-def _save_disk_cache(cache: dict) -> None:
-    import json
-    import os
-    import tempfile
-    try:
-        path = _cache_path()
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            json.dump(cache, handle)
-        os.replace(tmp, path)
-    except OSError:  # a read-only home: the cache is an optimisation only
-        pass
-
-
-def _unit_from_pint(expression: str) -> tuple[float, str, float]:
-    import pint
-    try:
-        return _pint_unit(expression)
-    except pint.PintError as exc:  # pint's own errors, as the ValueError the caller reports
-        raise ValueError(str(exc)) from None
-
-
-def _pint_unit(expression: str) -> tuple[float, str, float]:
-    ureg = unit_registry()
-    unit = ureg.parse_units(expression)
-    base = ureg.Quantity(1.0, unit).to_base_units()
-    radians = float(dict(base.unit_items()).get("radian", 0))
-    return float(base.magnitude), str(base.dimensionality), radians
-
-
 def _fits(dimension: str, dimensionality: str, radians: float) -> bool:
     """Whether a unit of this dimensionality (and power of radian) is a ``dimension``.
 
@@ -421,18 +266,6 @@ def _fits(dimension: str, dimensionality: str, radians: float) -> bool:
     if dimension == "frequency":
         return radians == 0
     return True
-
-
-@lru_cache(maxsize=64)
-def _target(dimension: str) -> str:
-    """pint's dimensionality string of a ``DIMENSIONS`` entry (kept in the disk cache too)."""
-    key = f"dimension:{DIMENSIONS[dimension][0]}"
-    cache = _disk_cache()
-    if key not in cache:
-        cache[key] = [1.0, str(unit_registry().get_dimensionality(DIMENSIONS[dimension][0])),
-                      0.0]
-        _save_disk_cache(cache)
-    return cache[key][1]
 
 
 def _match(text: str, tokens, dimensions: tuple[str, ...], path: str) -> dict[str, float]:
