@@ -3,8 +3,9 @@
 Every module of ``src/mstmm`` is parsed (not imported) and each import,
 including those inside functions, is checked against the declared layer
 order: a module may import its own layer or lower ones, never a higher one.
-Module-level imports must not form a cycle.  Modules stay under about 400
-lines unless their first docstring says why.
+No imports form a cycle, those inside functions included (issue 17: a cycle
+hidden behind a function-level import is still a cycle).  Modules stay under
+about 400 lines unless their first docstring says why, and never pass 450.
 """
 
 import ast
@@ -30,6 +31,7 @@ LAYERS = {
     "cli": 11,
 }
 MAX_LINES = 400
+HARD_MAX_LINES = 450
 
 
 def _modules():
@@ -87,7 +89,7 @@ def test_no_import_points_upward():
     assert not upward, "\n".join(upward)
 
 
-def test_no_import_cycle_at_module_level():
+def test_no_import_cycle_function_level_imports_included():
     modules = {parts: path for path, parts in _modules()}
 
     def resolve(target):
@@ -99,7 +101,7 @@ def test_no_import_cycle_at_module_level():
                 return key + ("__init__",)
         return None
 
-    graph = {parts: {resolve(t) for t, _, top in _imports(path, parts) if top} - {None, parts}
+    graph = {parts: {resolve(t) for t, _, _ in _imports(path, parts)} - {None, parts}
              for parts, path in modules.items()}
     # A package __init__ re-exporting its own submodules is not a cycle with them.
     for parts in graph:
@@ -125,6 +127,7 @@ def test_no_import_cycle_at_module_level():
 @pytest.mark.parametrize("path", [p for p, _ in _modules()], ids=lambda p: p.name)
 def test_modules_stay_small_or_say_why(path):
     lines = path.read_text(encoding="utf-8").count("\n")
+    assert lines <= HARD_MAX_LINES, f"{path.relative_to(ROOT)} has {lines} lines: split it"
     if lines <= MAX_LINES:
         return
     doc = ast.get_docstring(ast.parse(path.read_text(encoding="utf-8"))) or ""

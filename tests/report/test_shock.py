@@ -30,7 +30,7 @@ def test_sections_carry_the_api_results():
     assert np.all(np.isnan(travel[:3])) and np.allclose(travel[3:], 4.0)
     expected = "PASS" if all(static.mounts.passed(k) is not False
                              for k in range(len(static.mounts.names))) else "FAIL"
-    assert f"<b>{expected}</b>" in sections[3].caption
+    assert f"**{expected}**" in sections[3].caption   # plain text; bold in the HTML
 
 
 def test_the_shock_and_overload_are_the_ones_asked_for():

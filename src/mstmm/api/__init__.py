@@ -215,8 +215,9 @@ class Model(EnvironmentAnalyses):
             return frequency_response(self.spec, solver, frequency, excite, names, quantity,
                                       method, per)
 
-        return attach_peak_finder(evaluate(_frequency(freq_hz)), self,
-                                  lambda f: evaluate(Frequency(f)).values)
+        result = evaluate(_frequency(freq_hz))
+        return attach_peak_finder(result, self, lambda f: np.abs(evaluate(Frequency(f)).values),
+                                  result.values)
 
     def modal_tables(self, max_hz: float, method: str = "mstmm"):
         """Energy shares, effective masses and decoupling of the modes below ``max_hz``

@@ -12,7 +12,7 @@ from rich.text import Text
 
 from ..api import load
 from ..errors import SelectionError
-from ._options import CsvOpt, JsonOpt, MethodOpt, ModelArg
+from ._options import JsonOpt, MethodOpt, ModelArg
 from ._output import check_outputs, console, emit_json, say, user_errors, wrote
 
 __all__ = ["check", "modes"]

@@ -141,9 +141,7 @@ def sine(model: Path = ModelArg,
         m = load(model, kernels="auto")
         sine_input = SineInput(_frequency(freq, log, linear), *_amplitude(amplitude, axis), axis)
         result = sine_response(m, sine_input, response, quantity, method)
-        peaks = _peaks(m, sine_input.frequency, result.amplitude, lambda f: sine_response(
-            m, SineInput(f, sine_input.amplitude, sine_input.kind, axis), response, quantity,
-            method).amplitude)
+        peaks = result.peaks()
         write_outputs(result, csv, plot)
         table = sine_mounts(m, sine_input, method) if mounts else None
     if as_json:

@@ -1,5 +1,5 @@
 """Figures of the results that have no frequency or time axis to draw against: RMS
-integrals, verdicts, mount tables and the energy shares of mode shapes."""
+integrals, verdicts and the energy shares of mode shapes (mount tables: `.mounts`)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import numpy as np
 
 from . import _legend, new_figure, readable_log_axis
 
-__all__ = ["plot_index_verdict", "plot_mode_energy", "plot_mount_table", "plot_rms"]
+__all__ = ["plot_index_verdict", "plot_mode_energy", "plot_rms"]
 
 
 def _axes(ax, figsize=(8, 4.5)):
@@ -41,23 +41,6 @@ def plot_index_verdict(verdict, ax=None):
     ax.axhline(verdict.rms_limit, ls="--", color="k", label=f"limit {verdict.rms_limit:g}")
     ax.set_ylabel(f"RMS [{verdict.units}]")
     ax.set_title(str(verdict), fontsize="small", wrap=True)
-    _legend(ax)
-    return ax.figure
-
-
-def plot_mount_table(table, ax=None):
-    """Peak deflection per mount and axis (mm) as grouped bars, travel as markers."""
-    ax = _axes(ax, figsize=(max(6.0, 0.9 * len(table.names) + 2), 4.5))
-    x = np.arange(len(table.names))
-    for k, axis in enumerate("xyz"):
-        ax.bar(x + (k - 1) * 0.27, 1e3 * table.peak_deflection[:, k], 0.27, label=axis)
-        travel = [np.nan if t is None else 1e3 * t[k] for t in table.travel]
-        ax.plot(x + (k - 1) * 0.27, travel, "k_", ms=12, mew=2,
-                label="travel" if k == 0 and np.isfinite(travel).any() else None)
-    ax.set_xticks(x, [n.replace("joints.", "") for n in table.names], rotation=30,
-                  ha="right", fontsize="small")
-    ax.set_ylabel("peak deflection [mm]")
-    ax.grid(True, axis="y", alpha=0.3)
     _legend(ax)
     return ax.figure
 

@@ -3,7 +3,8 @@
 `compute` runs the analyses and studies; `html` lays the results out.
 """
 
-from .compute import ReportData, ReportSettings, Section, compute_report, default_isolator_joint
+from .compute import ReportData, ReportSettings, compute_report, default_isolator_joint
+from .sections import Section
 from .html import model_notes, render_html, write_report
 
 __all__ = ["ReportData", "ReportSettings", "Section", "compute_report", "default_isolator_joint",

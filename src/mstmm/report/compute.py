@@ -1,8 +1,8 @@
 """What the report computes: analyses and studies only, no HTML and no global state.
 
-Each figure of the report is a `Section`: a title, a matplotlib `Figure`
-(made without pyplot), the CSV table of its curves and a caption.  The
-HTML layer (`report.html`) only lays them out.
+Each figure of the report is a `Section` (`report.sections`): a title, a
+matplotlib `Figure` (made without pyplot), the CSV table of its curves and a
+plain-text caption.  The HTML layer (`report.html`) lays them out and escapes.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from ..analyses.attitude.frequency_domain import DEFAULT_INTERVAL, attitude_error_random, attitude_error_sine
+from ..analyses.attitude.frequency_domain import DEFAULT_INTERVAL, attitude_error_sine
 from ..analyses.frequency.compare import max_relative_difference
 from ..analyses.limits import parse_limit
 from ..analyses.random.response import random_response
@@ -28,7 +28,8 @@ from ..plots import (plot_attitude_sine, plot_frequency_response, plot_input_spe
 from ..studies import Parameter, evaluate_points
 from ..studies.metrics import AttitudeRandom
 from ..topology import build_forest
-from ..units import DEG_PER_H
+from ..units import DEG_PER_H, unit_suffix
+from .sections import Section, emphasis
 from .shock import shock_sections
 
 __all__ = ["ReportData", "ReportSettings", "Section", "compute_report",
@@ -67,18 +68,6 @@ class ReportSettings:
 
 
 @dataclass(frozen=True)
-class Section:
-    """One figure of the report with the data behind it."""
-
-    title: str
-    figure: object                     # matplotlib Figure
-    csv_name: str
-    header: Sequence[str]
-    columns: Sequence[np.ndarray]
-    caption: str = ""                  # HTML (already escaped where it holds user text)
-
-
-@dataclass(frozen=True)
 class ReportData:
     """Everything the HTML layer lays out."""
 
@@ -110,33 +99,57 @@ def default_isolator_joint(model: Model, body: str) -> str:
 def compute_report(model: Model, spectrum: RandomSpectrum, settings: ReportSettings,
                    progress: Callable[[str], None] = lambda step: None) -> ReportData:
     """Run the paper's analysis of ``model`` (Figs. 7–12) and return its sections."""
-    import html
+    body, response, joint = _judged(model, settings)
+    limit = parse_limit(settings.rms_limit, "acceleration", names_rotation(response), response)
+    progress("natural frequencies and mode shapes")
+    modes = model.mode_shapes(settings.modes_max_hz)
+    table, ours, theirs = _modes_table(model, modes, settings.modes_max_hz)
+    progress("Fig. 7-8: frequency response, MSTMM and Newton–Euler")
+    sections = [_frf_section(model, settings, response)]
+    progress("Fig. 9: attitude error rate under sine vibration")
+    sections.append(_attitude_sine_section(model, settings, body, modes.frequencies_hz))
+    progress("Fig. 10-11: random response and vibration-reduction index")
+    random_sections, verdict = _random_sections(model, settings, spectrum, response, limit)
+    sections += random_sections
+    progress("Fig. 12: mean attitude error rate vs isolator damping")
+    sections.append(_damping_section(model, settings, spectrum, body, joint))
+    progress(f"Shock and overload: {settings.shock_peak_g:g} g half-sine, SRS, mount travel, "
+             f"{settings.overload_g:g} g")
+    sections += shock_sections(model, settings.excite, response, len(sections) + 1,
+                               settings.shock_peak_g, settings.shock_duration_s,
+                               settings.overload_g)
+    return ReportData(model, settings, response, joint, table,
+                      ["mode", "frequency_hz", "newton_euler_hz"],
+                      [np.arange(1, len(ours) + 1), ours, theirs], str(verdict), sections)
 
+
+def _judged(model: Model, settings: ReportSettings) -> tuple[str, str, str]:
+    """The gyros' body, the judged response and the isolator joint of the damping study."""
     body = settings.body
     if body not in model.spec.bodies:
         raise SelectionError(f"no body {body!r} carries the gyros in this model; pass --body "
                              f"with one of {', '.join(model.spec.bodies)}")
-    response = settings.response_for(model.spec)
     joint = settings.isolator_joint or default_isolator_joint(model, body)
     if joint not in {j.name for j in model.spec.joints}:
         raise SelectionError(f"--isolators {joint!r}: no such joint; joints: "
                              f"{', '.join(j.name for j in model.spec.joints)}")
-    limit = parse_limit(settings.rms_limit, "acceleration", names_rotation(response), response)
-    sections: list[Section] = []
+    return body, settings.response_for(model.spec), joint
 
-    progress("natural frequencies and mode shapes")
-    modes = model.mode_shapes(settings.modes_max_hz)
-    reference_hz = model.natural_frequencies(settings.modes_max_hz, method="newton-euler")
+
+def _modes_table(model: Model, modes, max_hz: float):
+    """MSTMM beside Newton–Euler natural frequencies; a missing mode shows as a gap."""
+    reference_hz = model.natural_frequencies(max_hz, method="newton-euler")
     n = max(len(modes.frequencies_hz), len(reference_hz))
-    ours = np.full(n, np.nan)
+    ours, theirs = np.full(n, np.nan), np.full(n, np.nan)
     ours[:len(modes.frequencies_hz)] = modes.frequencies_hz
-    theirs = np.full(n, np.nan)
-    theirs[:len(reference_hz)] = reference_hz   # a missing mode shows as a gap, not dropped
+    theirs[:len(reference_hz)] = reference_hz
     table = [(i + 1, float(ours[i]), float(theirs[i]),
               modes.dominant(i) if i < len(modes.frequencies_hz) else "")
              for i in range(n)]
+    return table, ours, theirs
 
-    progress("Fig. 7-8: frequency response, MSTMM and Newton–Euler")
+
+def _frf_section(model: Model, settings: ReportSettings, response: str) -> Section:
     freq = Frequency.from_range(*settings.frf_range_hz, log=True)
     frf = model.frequency_response(freq, settings.excite, response)
     reference = model.frequency_response(freq, settings.excite, response, method="newton-euler")
@@ -144,24 +157,27 @@ def compute_report(model: Model, spectrum: RandomSpectrum, settings: ReportSetti
     fig = plot_frequency_response([frf, reference], labels=["MSTMM", "Newton–Euler"])
     fig.suptitle(f"max relative difference {difference:.2e}", fontsize="small")
     h, r = frf.values[:, 0], reference.values[:, 0]
-    sections.append(Section(
+    return Section(
         f"Fig. 1: FRF of {response} per unit {settings.excite}, MSTMM and Newton–Euler "
         "(cf. the paper's Figs. 7–8)", fig, "fig07-08-frf",
         ["frequency_hz", f"mstmm_abs_{_suffix(frf.units[0])}", "mstmm_phase_deg",
          f"newton_euler_abs_{_suffix(frf.units[0])}", "newton_euler_phase_deg"],
         [freq.hz, np.abs(h), np.degrees(np.angle(h)), np.abs(r), np.degrees(np.angle(r))],
-        f"Maximum relative difference MSTMM vs Newton–Euler: <b>{difference:.2e}</b>."))
+        f"Maximum relative difference MSTMM vs Newton–Euler: {emphasis(f'{difference:.2e}')}.")
 
-    progress("Fig. 9: attitude error rate under sine vibration")
+
+def _attitude_sine_section(model: Model, settings: ReportSettings, body: str,
+                           natural_hz: np.ndarray) -> Section:
     lo, hi, npts = settings.sine_range_hz
     sine = SineInput.parse(f"{lo}:{hi}:{npts}", settings.sine_amplitude, settings.excite,
                            log=True)
     attitude = attitude_error_sine(model, sine, body, settings.interval_s, settings.algorithm)
-    in_band = modes.frequencies_hz[(modes.frequencies_hz >= lo) & (modes.frequencies_hz <= hi)]
-    fig = plot_attitude_sine(attitude, natural_frequencies_hz=in_band)
+    fig = plot_attitude_sine(attitude,
+                             natural_frequencies_hz=natural_hz[(natural_hz >= lo)
+                                                               & (natural_hz <= hi)])
     magnitude = np.linalg.norm(attitude.error_rate, axis=1) * DEG_PER_H
     peak = int(np.argmax(magnitude))
-    sections.append(Section(
+    return Section(
         f"Fig. 2: attitude error rate of {body} under a {settings.sine_amplitude} sine along "
         f"{settings.excite}, h = {settings.interval_s * 1e3:g} ms, {settings.algorithm} "
         "(cf. the paper's Fig. 9)", fig, "fig09-attitude-sine",
@@ -169,29 +185,35 @@ def compute_report(model: Model, spectrum: RandomSpectrum, settings: ReportSetti
          "error_magnitude_deg_per_h"],
         [sine.frequency.hz, attitude.error_rate * DEG_PER_H, magnitude],
         f"Grey lines: natural frequencies. Largest error {magnitude[peak]:.4g} deg/h at the "
-        f"grid point {sine.frequency.hz[peak]:.4g} Hz."))
+        f"grid point {sine.frequency.hz[peak]:.4g} Hz.")
 
-    progress("Fig. 10-11: random response and vibration-reduction index")
-    fig = plot_input_spectrum(spectrum)
+
+def _random_sections(model: Model, settings: ReportSettings, spectrum: RandomSpectrum,
+                     response: str, limit: float):
+    """The input PSD and the output PSD with the vibration-reduction index verdict."""
     f10 = np.geomspace(spectrum.frequency_hz[0], spectrum.frequency_hz[-1], 400)
-    sections.append(Section(
+    sections = [Section(
         f"Fig. 3: input PSD along {settings.excite}, {spectrum.grms:.3f} Grms "
-        "(cf. the paper's Fig. 10)", fig, "fig10-input-psd", ["frequency_hz", "g2_per_hz"],
-        [f10, spectrum(f10)],
-        "Log-log interpolation between breakpoints; Grms from the exact segment areas."))
+        "(cf. the paper's Fig. 10)", plot_input_spectrum(spectrum), "fig10-input-psd",
+        ["frequency_hz", "g2_per_hz"], [f10, spectrum(f10)],
+        "Log-log interpolation between breakpoints; Grms from the exact segment areas.")]
     rand = random_response(model, {settings.excite: spectrum}, response)
     verdict = rand.check(limit, settings.band_start_hz, settings.min_drop_db_per_octave)
-    fig = plot_random_response(rand, verdict=verdict)
     unit = rand.units[0]
     sections.append(Section(
         f"Fig. 4: output PSD of {response} acceleration, {rand.rms[0]:.3f} {unit} rms "
-        "(cf. the paper's Fig. 11)", fig, "fig11-output-psd",
+        "(cf. the paper's Fig. 11)", plot_random_response(rand, verdict=verdict),
+        "fig11-output-psd",
         ["frequency_hz", "input_g2_per_hz", f"output_{_suffix(unit)}2_per_hz"],
         [rand.frequency.hz, rand.input_psd[:, 0], rand.output_psd[:, 0]],
-        f"Vibration-reduction index on <b>{html.escape(response)}</b> under "
-        f"{html.escape(settings.excite)}: <b>{html.escape(str(verdict))}</b>"))
+        f"Vibration-reduction index on {emphasis(response)} under {settings.excite}: "
+        f"{emphasis(str(verdict))}"))
+    return sections, verdict
 
-    progress("Fig. 12: mean attitude error rate vs isolator damping")
+
+def _damping_section(model: Model, settings: ReportSettings, spectrum: RandomSpectrum,
+                     body: str, joint: str) -> Section:
+    """Mean attitude error rate against a common scale of the joint's mount damping (a study)."""
     scales = np.array(settings.damping_scales, dtype=float)
     parameter = Parameter("damping", f"joints.{joint}.mounts[*].damping", "scale").resolve(
         model.spec, "report")
@@ -208,22 +230,13 @@ def compute_report(model: Model, spectrum: RandomSpectrum, settings: ReportSetti
     damping = axial * scales
     fig = plot_metric_vs_parameter(damping, means, f"largest mount damping of {joint} [N s/m]",
                                    "|mean attitude error rate| [deg/h]")
-    sections.append(Section(
+    return Section(
         f"Fig. 5: mean attitude error rate of {body} vs damping of {joint} "
         "(cf. the paper's Fig. 12)", fig, "fig12-error-vs-damping",
         ["damping_scale", "largest_mount_damping_n_s_per_m", "mean_error_rate_deg_per_h"],
         [scales, damping, np.asarray(means)],
-        f"All mounts of {html.escape(joint)} scaled together; random input of Fig. 3."))
-    progress(f"Shock and overload: {settings.shock_peak_g:g} g half-sine, SRS, mount travel, "
-             f"{settings.overload_g:g} g")
-    sections += shock_sections(model, settings.excite, response, len(sections) + 1,
-                               settings.shock_peak_g, settings.shock_duration_s,
-                               settings.overload_g)
-    return ReportData(model, settings, response, joint, table,
-                      ["mode", "frequency_hz", "newton_euler_hz"],
-                      [np.arange(1, n + 1), ours, theirs], str(verdict), sections)
+        f"All mounts of {joint} scaled together; random input of Fig. 3.")
 
 
 def _suffix(unit: str) -> str:
-    from ..units import unit_suffix
     return unit_suffix(unit)

@@ -21,6 +21,7 @@ from ..api import Model
 from ..environments import RandomSpectrum
 from ..io import atomic_write_text, write_csv
 from .compute import ReportData, ReportSettings, compute_report
+from .sections import caption_html
 
 __all__ = ["model_notes", "render_html", "write_report"]
 
@@ -56,7 +57,7 @@ def render_html(data: ReportData, csv_names: list[str], static: bool = False,
     for section, name in zip(data.sections, csv_names[1:]):
         sections.append(f"<h2>{html.escape(section.title, quote=False)}</h2>"
                         f"{_figure_html(section, interactive)}<p "
-                        f"class='caption'>{section.caption} Data: <code>{html.escape(name)}"
+                        f"class='caption'>{caption_html(section.caption)} Data: <code>{html.escape(name)}"
                         "</code></p>")
     model_view, modes_view = views if interactive else ("", "")
     shown = []

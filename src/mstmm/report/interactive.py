@@ -18,7 +18,8 @@ from typing import Sequence
 
 import numpy as np
 
-from .compute import ReportData, Section
+from .compute import ReportData
+from .sections import Section
 
 __all__ = ["column_label", "model_divs", "section_figure", "report_figures"]
 
@@ -104,7 +105,7 @@ def section_figure(section: Section, number: int | None = None, title: bool = Tr
 
     Examples
     --------
-    >>> from mstmm.report.compute import Section
+    >>> from mstmm.report.sections import Section
     >>> s = Section("Fig. 1: a PSD", None, "psd", ["frequency_hz", "g2_per_hz"],
     ...             [np.geomspace(10, 1000, 50), np.geomspace(1e-3, 1e-1, 50)])
     >>> fig = section_figure(s)

@@ -10,8 +10,6 @@ static deflections under 15 g along the same axis.  Numbers come from
 
 from __future__ import annotations
 
-import html
-
 import numpy as np
 
 from ..analyses.selection import names_rotation
@@ -21,6 +19,7 @@ from ..plots.mounts import plot_mount_deflections
 from ..plots.shock import plot_shock_history
 from ..time_axis import Time
 from ..units import STANDARD_GRAVITY
+from .sections import Section, emphasis
 
 __all__ = ["OVERLOAD_G", "SHOCK_DURATION_S", "SHOCK_PEAK_G", "shock_sections"]
 
@@ -43,7 +42,7 @@ def _mount_columns(table) -> tuple[list[str], list[np.ndarray]]:
 
 
 def _mount_caption(table) -> str:
-    names = ", ".join(f"{k + 1}: {html.escape(n)}" for k, n in enumerate(table.names))
+    names = ", ".join(f"{k + 1}: {n}" for k, n in enumerate(table.names))
     first = table.first_to_bottom_out
     if first is None:
         return f"Mounts ({names}). No mount declares a travel, so none is judged."
@@ -52,9 +51,9 @@ def _mount_caption(table) -> str:
     worst = table.names.index(first)
     margin = table.margin(worst)
     return (f"Mounts ({names}). Travel as declared in the model file. "
-            f"<b>{'PASS' if all(judged) else 'FAIL'}</b>: {sum(judged)} of {len(judged)} mounts "
+            f"{emphasis('PASS' if all(judged) else 'FAIL')}: {sum(judged)} of {len(judged)} mounts "
             f"within travel; smallest margin {np.min(margin) * 1e3:.3g} mm at "
-            f"<b>{html.escape(first)}</b> (the first to bottom out).")
+            f"{emphasis(first)} (the first to bottom out).")
 
 
 def shock_sections(model: Model, excite: str, response: str, first_number: int = 1,
@@ -88,7 +87,6 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
     >>> [s.csv_name for s in sections]   # doctest: +NORMALIZE_WHITESPACE
     ['shock-history', 'shock-srs', 'shock-mounts', 'overload-mounts']
     """
-    from .compute import Section
     if names_rotation(excite):
         excite = "base.y"
     axis = excite.split(".")[-1]
@@ -96,7 +94,7 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
     step = duration_s / STEPS_PER_PULSE
     time = Time(step, STEPS_PER_PULSE + 1)
     shock = model.transient(time, {excite: pulse}, [response], "acceleration")
-    name = html.escape(response)
+    name = response
     load = f"a {peak_g:g} g, {duration_s * 1e3:g} ms half-sine along {excite}"
     sections = []
     unit = shock.units[0]
@@ -107,7 +105,7 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
         "shock-history", ["time_s", "input_g", f"{response}_acceleration_{unit}"],
         [shock.time.seconds, np.asarray(shock.input_history)[:, 0] / STANDARD_GRAVITY,
          shock.history[:, 0]],
-        f"Peak <b>{shock.peak[0]:.4g} {unit}</b> at {shock.peak_time_s[0] * 1e3:.4g} ms "
+        f"Peak {emphasis(f'{shock.peak[0]:.4g} {unit}')} at {shock.peak_time_s[0] * 1e3:.4g} ms "
         f"(estimated error {shock.error_estimate[0]:.2g} {unit}; Newmark on the tree, "
         f"Richardson-extrapolated, finest step {shock.step_s:.2g} s). Dashed: the pulse."))
     spectrum = shock.srs(octave_frequencies(10.0, min(10_000.0, 0.5 / step), 12))
@@ -136,6 +134,6 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
                                                  title=f"{overload_g:g} g along +{axis}"),
         "overload-mounts", header, columns,
         f"The bodies lag behind the base (displacement along −{axis}); the largest is "
-        f"{html.escape(static.bodies[worst])}, {moved[worst] * 1e3:.3g} mm. "
+        f"{static.bodies[worst]}, {moved[worst] * 1e3:.3g} mm. "
         + _mount_caption(static.mounts)))
     return sections

@@ -8,18 +8,17 @@ from typing import Callable
 
 import numpy as np
 
-from ..errors import SelectionError
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import unit_suffix
 from ._base import Result, plot_with
-from .peaks import Peak
+from .peaks import Peak, RefinablePeaks
 
 __all__ = ["FrequencyResponse"]
 
 
 @dataclass(frozen=True)
-class FrequencyResponse(Result):
+class FrequencyResponse(RefinablePeaks, Result):
     """Complex FRFs of several responses to one base excitation.
 
     Attributes
@@ -45,22 +44,6 @@ class FrequencyResponse(Result):
     peak_finder: Callable[[], list[list[Peak]]] | None = field(default=None, repr=False,
                                                                compare=False)
 
-    def peaks(self) -> list[list[Peak]]:
-        """True peaks of |H| of each response, largest first, refined between grid points to
-        1e-6 relative in frequency on the model that computed this result, seeded from the
-        grid and the natural frequencies, with half-power bandwidths
-        (:func:`mstmm.analyses.frequency.peaks.frf_peaks`).
-
-        Raises
-        ------
-        SelectionError
-            For a result built by hand, which has no model to refine its peaks on.
-        """
-        if self.peak_finder is None:
-            raise SelectionError("this FrequencyResponse was not computed from a model, so its "
-                                 "peaks cannot be refined between grid points; compute it with "
-                                 "Model.frequency_response")
-        return self.peak_finder()
 
     def to_dict(self) -> dict:
         """JSON-ready dictionary; the first response also fills ``re``/``im`` at top level."""

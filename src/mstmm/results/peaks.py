@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
-__all__ = ["Peak"]
+from ..errors import SelectionError
+
+__all__ = ["Peak", "RefinablePeaks"]
 
 
 @dataclass(frozen=True)
@@ -29,3 +32,26 @@ class Peak:
         return {"frequency_hz": self.frequency_hz, "magnitude": self.magnitude,
                 "half_power_bandwidth_hz": bandwidth if np.isfinite(bandwidth) else None,
                 "grid_spacing_hz": self.grid_spacing_hz}
+
+
+class RefinablePeaks:
+    """``peaks()`` of a result whose analysis bound a ``peak_finder`` to its model."""
+
+    peak_finder: Any
+
+    def peaks(self) -> list[list[Peak]]:
+        """True peaks of each response's magnitude, largest first, refined between grid
+        points to 1e-6 relative in frequency on the model that computed this result, seeded
+        from the grid and the natural frequencies, with half-power bandwidths
+        (:func:`mstmm.analyses.frequency.peaks.frf_peaks`).
+
+        Raises
+        ------
+        SelectionError
+            For a result built by hand, which has no model to refine its peaks on.
+        """
+        if self.peak_finder is None:
+            raise SelectionError(f"this {type(self).__name__} was not computed from a model, "
+                                 "so its peaks cannot be refined between grid points; compute "
+                                 "it with the Model's method")
+        return self.peak_finder()

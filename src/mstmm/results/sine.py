@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 
@@ -11,12 +12,13 @@ from ..frequency import Frequency
 from ..io import write_csv
 from ..units import unit_suffix
 from ._base import Result, plot_with
+from .peaks import Peak, RefinablePeaks
 
 __all__ = ["SineResponse"]
 
 
 @dataclass(frozen=True)
-class SineResponse(Result):
+class SineResponse(RefinablePeaks, Result):
     """Response amplitudes and phases to a sine input.
 
     For w(t) = W sin(Ωt + α) the response is y(t) = Y sin(Ωt + α + φ).
@@ -31,6 +33,9 @@ class SineResponse(Result):
     responses: tuple[str, ...]
     quantity: str
     units: tuple[str, ...]
+    #: Set by the analysis that computed the result: refines the peaks on the model.
+    peak_finder: Callable[[], list[list[Peak]]] | None = field(default=None, repr=False,
+                                                               compare=False)
 
     @property
     def frequency(self) -> Frequency:

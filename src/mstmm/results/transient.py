@@ -68,7 +68,7 @@ class MountTable(Result):
 
     def plot(self, ax=None):
         """Peak deflection of every mount per axis against its travel; returns the figure."""
-        return plot_with("summary.plot_mount_table", self, ax=ax)
+        return plot_with("mounts.plot_mount_deflections", self, ax=ax)
 
     def to_dict(self) -> dict:
         out = {}

@@ -17,7 +17,6 @@ from typing import Callable
 
 import numpy as np
 
-from ...results.frf import FrequencyResponse
 from ...results.peaks import Peak
 
 __all__ = ["Peak", "attach_peak_finder", "frf_peaks", "natural_frequencies_for_peaks",
@@ -172,13 +171,13 @@ def natural_frequencies_for_peaks(model, top_hz: float, limit: int = 400) -> np.
     return model.natural_frequencies(top_hz)
 
 
-def attach_peak_finder(result: FrequencyResponse, model, evaluate: Callable[[np.ndarray], np.ndarray],
-                       rtol: float = 1e-6) -> FrequencyResponse:
-    """``result`` with its ``peaks()`` bound to ``model`` (natural frequencies as seeds)
-    and ``evaluate(f_hz) -> (n, nresp)`` complex FRFs at any frequencies."""
+def attach_peak_finder(result, model, magnitude: Callable[[np.ndarray], np.ndarray],
+                       sampled: np.ndarray, rtol: float = 1e-6):
+    """``result`` (a frozen result with a ``peak_finder`` field and a ``frequency`` axis)
+    with its ``peaks()`` bound to ``model`` (its natural frequencies seed the search) and
+    ``magnitude(f_hz) -> (n, nresp)``, the magnitudes on the grid being ``sampled``."""
     def find() -> list[list[Peak]]:
         grid = result.frequency.hz
         natural = natural_frequencies_for_peaks(model, float(grid.max()))
-        return frf_peaks(lambda f: np.abs(evaluate(f)), grid, np.abs(result.values), natural,
-                         rtol)
+        return frf_peaks(magnitude, grid, np.abs(sampled), natural, rtol)
     return replace(result, peak_finder=find)

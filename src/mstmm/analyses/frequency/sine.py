@@ -7,9 +7,11 @@ from typing import Sequence
 import numpy as np
 
 from ...environments import SineInput
+from ...frequency import Frequency
 from ...results.sine import SineResponse
 from ...units import quantity_unit, unit_scale
 from ..protocols import SupportsFrf
+from .peaks import attach_peak_finder
 from ..selection import names_rotation, parse_response
 
 __all__ = ["SineResponse", "sine_response"]
@@ -29,14 +31,22 @@ def sine_response(model: SupportsFrf, sine: SineInput, responses: str | Sequence
     1.0
     """
     names = [responses] if isinstance(responses, str) else list(responses)
-    omega = sine.frequency.omega
-    h = model.frf(sine.frequency, sine.excite, names, method=method, quantity=quantity,
-                  per="displacement")
-    ratio = h if sine.kind == "displacement" else h / (-omega**2)[:, None]
-    amplitude = np.abs(ratio) * sine.amplitude
     spec = getattr(model, "spec", None)
     units = [quantity_unit(parse_response(n, spec).is_rotation if spec is not None
                            else names_rotation(n), quantity) for n in names]
-    amplitude = amplitude / np.array([unit_scale(u) for u in units])
-    return SineResponse(sine, amplitude, np.degrees(np.angle(ratio)), tuple(names), quantity,
-                        tuple(units))
+    scale = np.array([unit_scale(u) for u in units])
+
+    def ratio_at(frequency: Frequency) -> np.ndarray:
+        h = model.frf(frequency, sine.excite, names, method=method, quantity=quantity,
+                      per="displacement", squeeze=False)
+        return h if sine.kind == "displacement" else h / (-frequency.omega**2)[:, None]
+
+    ratio = ratio_at(sine.frequency)
+    amplitude = np.abs(ratio) * sine.amplitude / scale
+    result = SineResponse(sine, amplitude, np.degrees(np.angle(ratio)), tuple(names), quantity,
+                          tuple(units))
+    if not hasattr(model, "mode_count"):
+        return result
+    return attach_peak_finder(
+        result, model, lambda f: np.abs(ratio_at(Frequency(f))) * sine.amplitude / scale,
+        amplitude)
