@@ -280,6 +280,8 @@ def random_(model: Path = ModelArg,
     for i, name in enumerate(result.responses):
         say(f"{name}: {result.rms[i]:.4g} {result.units[i]} rms, "
             f"3σ {result.three_sigma[i]:.4g} {result.units[i]}")
+    if result.rms_method and "dense Newton–Euler" not in result.rms_method:
+        say(f"RMS by {result.rms_method}")   # the method changed with the model's size
     for verdict in verdicts.values():
         say(str(verdict), style="green" if verdict.passed else "red")
     if not verdicts:

@@ -77,6 +77,9 @@ class RandomResponse(Result):
         Exact (closed-form) RMS of each input spectrum.
     rms : ndarray, shape (nresp,)
         RMS of each response (the integral of its PSD, by the analysis).
+    rms_method : str
+        How the RMS was integrated (the adaptive quadrature and how its panels were
+        placed, or the fixed grid given by ``points``).
     rms_error_estimate : ndarray, shape (nresp,), optional
         Estimated absolute error of ``rms`` when the integrator provides one.
     """
@@ -92,6 +95,7 @@ class RandomResponse(Result):
     rms: np.ndarray
     rms_error_estimate: np.ndarray | None = None
     input_units: tuple[str, ...] = ()
+    rms_method: str = ""
 
     @property
     def three_sigma(self) -> np.ndarray:
@@ -129,6 +133,7 @@ class RandomResponse(Result):
                                     "output_psd": self.output_psd[:, i].tolist()}
                              for i, (name, unit, r) in enumerate(zip(self.responses, self.units,
                                                                      self.rms))}}
+        out["rms_method"] = self.rms_method
         if self.rms_error_estimate is not None:
             for name, e in zip(self.responses, self.rms_error_estimate):
                 out["responses"][name]["rms_error_estimate"] = float(e)

@@ -35,6 +35,8 @@ class RmsResult(Result):
         or plot on a log grid instead.
     rtol : float or None
         Tolerance met (None on a fixed grid).
+    method : str
+        How the integral was computed (quadrature and how its panels were placed).
     quadrature : QuadratureResult or None
         The adaptive integral (`mstmm.analyses.random.quadrature.QuadratureResult`;
         None on a fixed grid).
@@ -50,6 +52,7 @@ class RmsResult(Result):
     output_psd: np.ndarray
     rtol: float | None
     quadrature: Any = None
+    method: str = ""
 
     @property
     def rms(self) -> np.ndarray:
@@ -68,6 +71,7 @@ class RmsResult(Result):
     def to_dict(self) -> dict:
         """Quantity, evaluations, tolerance and each response's RMS, 3σ and error bound."""
         return {"quantity": self.quantity, "evaluations": self.evaluations, "rtol": self.rtol,
+                "method": self.method,
                 "responses": {n: {"units": u, "rms": float(r), "three_sigma": 3 * float(r),
                                   "rms_error_estimate": float(e)}
                               for n, u, r, e in zip(self.responses, self.units, self.rms,

@@ -115,10 +115,13 @@ class NewtonEulerModel:
     def damping(self) -> np.ndarray:
         return self.sparse_damping.toarray()
 
-    def _coefficients(self, omega: np.ndarray, damped: bool) -> np.ndarray:
-        """(nf, 6 * nmounts) complex mount coefficients k(Ω)(1 + iη(Ω)) + iΩc."""
+    def mount_coefficients(self, omega: np.ndarray, damped: bool = True) -> np.ndarray:
+        """(nf, 6 * nmounts) complex mount coefficients k(Ω)(1 + iη(Ω)) + iΩc, in the rows
+        of `incidence` (the elastic forces are Bᵀ diag(coefficients) B x)."""
         out = np.concatenate([m.dynamic_stiffness(omega) for m in self.mounts], axis=1)
         return out if damped else out.real
+
+    _coefficients = mount_coefficients
 
     def base_response(self, omega: np.ndarray, damped: bool = True,
                       refine: int = 2) -> np.ndarray:

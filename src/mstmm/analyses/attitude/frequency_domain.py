@@ -52,7 +52,6 @@ from .savage import (ALGORITHMS, check_algorithm, coning_error_factor, coning_ve
                      sculling_error_factor, sculling_vector)
 from ..random.grid import DEFAULT_POINTS, analysis_grid, input_scale, integrate_on_grid
 from ..random.rms import DEFAULT_RTOL
-from ..random.response import ADAPTIVE_DOF_LIMIT
 
 __all__ = ["ALGORITHMS", "AttitudeRandomResult", "AttitudeSineResult", "DEG_PER_H",
            "coning_error_factor", "coning_vector", "sculling_error_factor",
@@ -146,8 +145,7 @@ def attitude_error_random(model: SupportsFrf, inputs: Mapping[str, RandomSpectru
                          * r_density))
     means = dict(mean_coning_rate=integrate_on_grid(f, coning_density),
                  mean_error_rate=integrate_on_grid(f, error_density), **extra)
-    spec = getattr(model, "spec", None)
-    if points is None and spec is not None and 6 * len(spec.bodies) <= ADAPTIVE_DOF_LIMIT:
+    if points is None and getattr(model, "spec", None) is not None:
         rates = attitude_rates(model, inputs, body, interval, algorithm, accelerometer, method,
                                rtol=rtol)
         means.update(mean_coning_rate=rates.mean_coning_rate,

@@ -16,7 +16,6 @@ from __future__ import annotations
 from typing import Callable
 
 import numpy as np
-import scipy.linalg
 
 from ...results.modes import ModeShapes
 from ...solvers import PlainSolver, RiccatiSolver
@@ -202,12 +201,32 @@ def mode_shapes_by_inverse_iteration(solver: RiccatiSolver, omega: np.ndarray,
     nbodies = mass.shape[0]
     shapes = np.zeros((len(omega), nbodies, 6))
     rng = np.random.default_rng(20130854583)  # fixed: the result must not vary run to run
-    start = 0
+    clusters, start = [], 0
     while start < len(omega):
         stop = start + 1
         while stop < len(omega) and omega[stop] - omega[stop - 1] <= cluster_rtol * omega[stop]:
             stop += 1
+        clusters.append((start, stop))
+        start = stop
+    # Isolated roots: every one iterated at once, one sweep per iteration over all their
+    # shifts (a frequency axis of shifts), not one sweep per mode.
+    single = np.array([a for a, b in clusters if b - a == 1], dtype=int)
+    if single.size:
+        sigma = omega[single] * (1 + 1e-8)
+        vectors = rng.standard_normal((single.size, nbodies, 6))
+        for _ in range(iterations + 1):
+            vectors = _m_normalised(vectors, mass)
+            loads = np.einsum("bij,nbj->nbi", mass, vectors)[..., None]
+            vectors = solver.load_response(sigma, loads, damped=False,
+                                           reroot=False)[..., 0].real
+        vectors = _m_normalised(vectors, mass)
+        flat = vectors.reshape(single.size, -1)
+        signs = np.sign(flat[np.arange(single.size), np.argmax(np.abs(flat), axis=1)])
+        shapes[single] = vectors * signs[:, None, None]
+    for start, stop in clusters:
         k = stop - start
+        if k == 1:
+            continue
         sigma = omega[start:stop].mean() * (1 + 1e-8)
         basis = rng.standard_normal((nbodies, 6, k))
         for _ in range(iterations):
@@ -222,7 +241,6 @@ def mode_shapes_by_inverse_iteration(solver: RiccatiSolver, omega: np.ndarray,
         for j, vector in enumerate(vectors):
             flat = vector.ravel()
             shapes[start + j] = vector * np.sign(flat[np.argmax(np.abs(flat))])
-        start = stop
     return shapes
 
 
@@ -231,11 +249,16 @@ def _apply_inverse(solver, sigma, mass, basis):
     return solver.load_response(np.array([sigma]), loads, damped=False, reroot=False)[0].real
 
 
+def _m_normalised(vectors: np.ndarray, mass: np.ndarray) -> np.ndarray:
+    """(n, nbodies, 6) vectors scaled to φᵀMφ = 1 each (M block-diagonal by body)."""
+    norms = np.sqrt(np.einsum("nbi,bij,nbj->n", vectors, mass, vectors))
+    return vectors / norms[:, None, None]
+
+
 def _m_orthonormal(basis, mass):
-    flat = basis.reshape(-1, basis.shape[-1])
-    m_flat = scipy.linalg.block_diag(*mass)
-    gram = flat.T @ m_flat @ flat
+    gram = np.einsum("bik,bij,bjl->kl", basis, mass, basis)
     factor = np.linalg.cholesky(0.5 * (gram + gram.T))
+    flat = basis.reshape(-1, basis.shape[-1])
     return np.linalg.solve(factor, flat.T).T.reshape(basis.shape)
 
 

@@ -26,9 +26,6 @@ from ..protocols import SupportsFrf
 from .grid import DEFAULT_POINTS, analysis_grid, input_scale, input_unit, integrate_on_grid
 from .rms import DEFAULT_RTOL, random_rms
 
-#: Largest model (DOF) whose random RMS is integrated adaptively by default: the panels
-#: need its damped poles from a dense eigenproblem of twice this order.
-ADAPTIVE_DOF_LIMIT = 600
 from ..selection import names_rotation, parse_response
 
 __all__ = ["IndexVerdict", "RandomResponse", "STANDARD_GRAVITY", "SupportsFrf",
@@ -97,19 +94,20 @@ def random_response(model: SupportsFrf, inputs: Mapping[str, RandomSpectrum],
                 else names_rotation(n) for n in names]
     units = [quantity_unit(r, quantity) for r in rotation]
     g_out = g_out / np.array([unit_scale(u) for u in units]) ** 2
+    rms, error, how = _rms(model, inputs, names, quantity, method, points, cross_psd, rtol,
+                           f, g_out)
     return RandomResponse(frequency, np.column_stack([s(f) for s in spectra]), g_out,
                           tuple(excites), tuple(names), quantity, tuple(units),
-                          np.array([s.grms for s in spectra]), *_rms(
-                              model, inputs, names, quantity, method, points, cross_psd, rtol,
-                              f, g_out), input_units=tuple(input_unit(e) for e in excites))
+                          np.array([s.grms for s in spectra]), rms, error,
+                          input_units=tuple(input_unit(e) for e in excites), rms_method=how)
 
 
 def _rms(model, inputs, names, quantity, method, points, cross_psd, rtol, f, g_out):
-    """(rms, error estimate): adaptive unless ``points`` is given or the model is too large
-    for the dense pole computation the adaptive panels need (then the fixed grid, NaN)."""
-    spec = getattr(model, "spec", None)
-    if points is None and spec is not None and 6 * len(spec.bodies) <= ADAPTIVE_DOF_LIMIT:
+    """(rms, error estimate, method): adaptive at any size unless ``points`` is given (then
+    Simpson on the output grid, no estimate) or the model has no ``spec`` to place panels."""
+    if points is None and getattr(model, "spec", None) is not None:
         result = random_rms(model, inputs, names, quantity, method, rtol=rtol,
                             cross_psd=cross_psd)
-        return result.rms, result.rms_error_estimate
-    return np.sqrt(integrate_on_grid(f, g_out)), np.full(len(names), np.nan)
+        return result.rms, result.rms_error_estimate, result.method
+    return (np.sqrt(integrate_on_grid(f, g_out)), np.full(len(names), np.nan),
+            f"Simpson's rule in ln f on the output grid of {f.size} points (no error estimate)")

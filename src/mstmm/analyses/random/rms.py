@@ -36,12 +36,13 @@ from ...solvers import NewtonEulerModel
 from ..frequency.frf import FRF_QUANTITIES
 from ..selection import names_rotation
 from .quadrature import DEFAULT_MAX_EVALUATIONS, integrate_adaptive
-from ...units import STANDARD_GRAVITY, quantity_unit, unit_scale
+from ...units import quantity_unit, unit_scale
 from .grid import analysis_grid, input_scale
 from .grid import integrate_on_grid
 from ...results.rms import RmsResult
 
-__all__ = ["DEFAULT_RTOL", "POLE_MARGIN", "RmsResult", "kinks_hz", "modal_poles", "model_poles",
+__all__ = ["DEFAULT_RTOL", "DENSE_POLE_DOF", "POLE_MARGIN", "POLE_METHODS", "RmsResult",
+           "kinks_hz", "modal_poles", "model_poles", "pole_method", "sturm_poles",
            "psd_integrand", "random_integrand", "random_rms", "spectra_band"]
 
 #: Relative tolerance on every mean-square integral (the RMS is then good to rtol / 2).
@@ -265,14 +266,21 @@ def random_rms(model, inputs: Mapping[str, RandomSpectrum], responses: str | Seq
         f = analysis_grid(spectra, int(points)).hz
         psd = evaluate(f)
         return RmsResult(tuple(names), units, quantity, integrate_on_grid(f, psd),
-                         np.full(len(names), np.nan), f.size, f, psd, None)
+                         np.full(len(names), np.nan), f.size, f, psd, None,
+                         method=f"Simpson's rule in ln f on a fixed grid of {f.size} points "
+                                "(points given: no error estimate)")
     band, breakpoints = spectra_band(spectra)
     pole_hz, width_hz = model_poles(model, band, poles)
+    route = "given" if poles is not None else pole_method(model)
+    if route == "sturm" and pole_hz.size == 0:
+        route = "blind"
     breakpoints = np.r_[breakpoints, kinks_hz(model.spec)]
     q = integrate_adaptive(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
-                      max_evaluations=max_evaluations)
+                           max_evaluations=max_evaluations)
     return RmsResult(tuple(names), units, quantity, q.value, q.error_estimate, q.evaluations,
-                     q.frequency_hz, q.integrand, rtol, q)
+                     q.frequency_hz, q.integrand, rtol, q,
+                     method=f"adaptive Gauss–Kronrod to rtol {rtol:g}; "
+                            + POLE_METHODS.get(route, "panels placed at the poles given"))
 
 
 def kinks_hz(spec: ModelSpec) -> np.ndarray:
@@ -300,8 +308,9 @@ def spectra_band(spectra: Sequence[RandomSpectrum]) -> tuple[tuple[float, float]
 
 
 def model_poles(model, band: tuple[float, float], poles=None) -> tuple[np.ndarray, np.ndarray]:
-    """``poles`` if given, else :func:`modal_poles` of ``model.spec`` up to
-    POLE_MARGIN × the band's top (with ``model.natural_frequencies`` for tabulated joints).
+    """``poles`` if given, else the modes up to POLE_MARGIN × the band's top, by
+    :func:`pole_method`: the dense damped pencil (:func:`modal_poles`) up to
+    `DENSE_POLE_DOF` DOF, else the O(N) route of :func:`sturm_poles`.
 
     >>> import mstmm
     >>> f, width = model_poles(mstmm.load(mstmm.example_path()), (20.0, 2000.0))
@@ -311,8 +320,51 @@ def model_poles(model, band: tuple[float, float], poles=None) -> tuple[np.ndarra
     if poles is not None:
         return np.asarray(poles[0], float), np.asarray(poles[1], float)
     top = POLE_MARGIN * band[1]
+    if pole_method(model) == "sturm":
+        return sturm_poles(model, top)
     natural = model.natural_frequencies(top) if _tabulated(model.spec) else None
     return modal_poles(model.spec, top, natural)
+
+
+#: Largest model (DOF) whose panels are placed from the dense damped pencil's exact poles
+#: (an eigenproblem of twice this order); larger models use :func:`sturm_poles`.
+DENSE_POLE_DOF = 600
+#: More modes than this below the pole margin are not resolved one by one: the panels are
+#: then placed blind (the adaptive error control still holds, with more evaluations).
+MAX_SEED_MODES = 3000
+
+#: What each pole route is, for results and the CLI.
+POLE_METHODS = {
+    "dense": "panels placed at the damped poles of the dense Newton–Euler pencil",
+    "sturm": "panels placed at the Sturm-count natural frequencies with Rayleigh-quotient "
+             f"half-power bandwidths (the model has more than {DENSE_POLE_DOF} DOF)",
+    "blind": f"panels placed blind (more than {MAX_SEED_MODES} modes below the pole margin)",
+}
+
+
+def pole_method(model) -> str:
+    """``"dense"`` or ``"sturm"``: how :func:`model_poles` finds ``model``'s poles."""
+    large = 6 * len(model.spec.bodies) > DENSE_POLE_DOF
+    return "sturm" if large and getattr(model, "riccati", None) is not None else "dense"
+
+
+def sturm_poles(model, max_hz: float) -> tuple[np.ndarray, np.ndarray]:
+    """Natural frequencies below ``max_hz`` and their half-power bandwidths, Hz, at O(N)
+    per sweep: the Sturm-count search, inverse iteration for the shapes, and the Rayleigh
+    quotient of the dissipation (:func:`mstmm.analyses.modal.damping.half_power_bandwidths`).
+
+    With more than `MAX_SEED_MODES` modes below ``max_hz`` it returns none (blind panels).
+    """
+    from ..modal.damping import half_power_bandwidths
+    from ..modal.modes import mode_shapes_by_inverse_iteration
+    solver = model.riccati
+    if int(solver.mode_count(np.array([2 * np.pi * max_hz]))[0]) > MAX_SEED_MODES:
+        return np.zeros(0), np.zeros(0)
+    hz = model.natural_frequencies(max_hz)
+    omega = 2 * np.pi * hz[hz > 0]
+    mass = np.array([b.mass_matrix for b in model.spec.bodies.values()])
+    shapes = mode_shapes_by_inverse_iteration(solver, omega, mass)
+    return omega / (2 * np.pi), half_power_bandwidths(model.spec, omega, shapes)
 
 
 def _tabulated(spec: ModelSpec) -> bool:
