@@ -73,7 +73,7 @@ class RmsResult(Result):
         return {"quantity": self.quantity, "evaluations": self.evaluations, "rtol": self.rtol,
                 "method": self.method,
                 "responses": {n: {"units": u, "rms": float(r), "three_sigma": 3 * float(r),
-                                  "rms_error_estimate": float(e)}
+                                  "rms_error_estimate": float(e) if np.isfinite(e) else None}
                               for n, u, r, e in zip(self.responses, self.units, self.rms,
                                                     self.rms_error_estimate)}}
 
