@@ -140,15 +140,11 @@ def test_cli_edits_the_users_file_in_place_and_keeps_everything_else(tmp_path):
         assert old in expected
         expected = expected.replace(old, new)
     # The cable's ratio is converted with the load share of every joint between imu and
-    # base, so with stiffer corners it would now give a different c than the one the
-    # tuning evaluated (its c is unchanged): the file gets that c explicitly instead.
-    c = read_study(study).model.joints[1].mounts[0].damping
-    expected = expected.replace("damping_ratio = 0.05", "damping = [" + ", ".join(
-        f'"{g(v)} N*s/m"' for v in c[:3]) + "]")
+    # base: with keep = "damping_ratio" the tuning converted it again at every trial
+    # stiffness, so the file keeps "damping_ratio = 0.05" as written (issue 18 §3).
     got = out.read_text(encoding="utf-8")
     assert got == expected
-    assert data["notes"] == ["joints.cable: damping_ratio replaced by the tuned damping (the "
-                             "ratio would now give a different damping than the one tuned)"]
+    assert data["notes"] == []
     assert (tmp_path / "imu.toml").read_text(encoding="utf-8") == MODEL  # input untouched
     hz, _ = NewtonEulerModel(mstmm.load(out).spec).natural_frequencies()
     assert_allclose(hz[2], 90.0, rtol=1e-3)

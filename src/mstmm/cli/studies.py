@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import time
 from pathlib import Path
 from typing import Optional
@@ -16,7 +17,7 @@ from ._options import JsonOpt
 from ._output import (check_outputs, console, emit_json, errors, save_figure, say,
                       user_errors, wrote)
 
-__all__ = ["sweep", "tune"]
+__all__ = ["refuse_inputs", "sweep", "tune"]
 
 
 def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_default=False),
@@ -53,6 +54,8 @@ def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_defa
             raise SelectionError(f"--scheduler {scheduler!r}: give a scheduler address such as "
                                  "tcp://127.0.0.1:8786")
         spec = read_study(study)
+        refuse_inputs({"study file": study, "model file": Path(spec.model.source)},
+                      output=output, plot=plot, sensitivity_plot=sensitivity_plot)
         if sensitivity_plot and spec.sampling not in ("random", "lhs"):
             raise SelectionError(f"--sensitivity-plot needs a random or lhs study; this one "
                                  f"samples by {spec.sampling!r} (set [sampling] method)")
@@ -103,6 +106,26 @@ def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_defa
         say(f"first failure: {first}", style="yellow")
 
 
+def refuse_inputs(inputs: dict[str, Path], **outputs: Optional[Path]) -> None:
+    """Refuse, before anything is written, an output that is one of the inputs (the same
+    path, or a link to it)."""
+    for option, path in outputs.items():
+        for what, source in inputs.items():
+            if path is not None and source and _same_file(path, source):
+                raise SelectionError(f"--{option.replace('_', '-')} {path} is the {what} "
+                                     f"{source}; writing it would overwrite an input: give "
+                                     "another file")
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    if a.resolve() == b.resolve():
+        return True
+    try:
+        return a.exists() and b.exists() and os.path.samefile(a, b)
+    except OSError:
+        return False
+
+
 def _short(value) -> str:
     values = np.atleast_1d(value)
     text = ", ".join(f"{v:.4g}" for v in values[:4])
@@ -128,7 +151,9 @@ def tune(study: Path = typer.Argument(..., help="Study file with a \\[tune] tabl
     with user_errors():
         report_path = report_path or output.with_suffix(".report.md")
         check_outputs(output=output, report=report_path)
-        spec = read_study(study)
+        spec = read_study(study, for_tune=True)
+        refuse_inputs({"study file": study, "model file": Path(spec.model.source)},
+                      output=output, report=report_path)
         result = tune_study(spec)
         source = spec.model.source
         text = Path(source).read_text(encoding="utf-8")

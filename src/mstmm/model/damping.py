@@ -28,12 +28,19 @@ not equal to, ζ.  The stiffness used is ``Mount.stiffness`` (the first row
 of a stiffness table).  A carried set that reaches the base by another path as
 well (two joints to the base from different bodies of one tree) has no single
 load share: such a joint must give ``damping`` in N*s/m instead.
+
+The rule is split into its structure (:class:`RatioPlan`: which mounts share a
+load, which bodies each group carries), found once per topology, and its
+arithmetic (:meth:`RatioPlan.damping`), vectorised over a leading axis of
+design points, so that a study re-derives the damping of every point in one
+batch when it varies a stiffness, a mass, an inertia, a position or a ratio.
 """
 
 from __future__ import annotations
 
 import dataclasses
 from collections import defaultdict
+from dataclasses import dataclass
 from typing import Mapping
 
 import numpy as np
@@ -41,7 +48,127 @@ import numpy as np
 from ..errors import ModelError
 from .spec import BASE, Body, Joint
 
-__all__ = ["damping_from_ratio"]
+__all__ = ["RatioPlan", "damping_from_ratio"]
+
+
+@dataclass(frozen=True)
+class RatioPlan:
+    """The structure of the conversion: groups of parallel mounts and the loads they carry.
+
+    Attributes
+    ----------
+    bodies : tuple of str
+        Body order of the ``mass``, ``centroid`` and ``inertia`` arrays.
+    mounts : tuple of (int, int)
+        (joint index, mount index) of every mount of every group, group by group.
+    starts : ndarray of int
+        First position in ``mounts`` of each group (a group is every mount between
+        one pair of bodies, in every joint between them).
+    ratio : ndarray of bool
+        Whether each mount of ``mounts`` gives a damping ratio.
+    parent : ndarray of int, optional
+        When every joint pair forms one tree through the base: each body's parent
+        (-1 for the base), and ``order`` lists bodies from the base outwards.
+    order : ndarray of int, optional
+    roots : ndarray of int, optional
+        With ``parent``: the body whose subtree each group carries.
+    sets : tuple of ndarray, optional
+        Otherwise: the bodies each group carries.
+    """
+
+    bodies: tuple[str, ...]
+    mounts: tuple[tuple[int, int], ...]
+    starts: np.ndarray
+    ratio: np.ndarray
+    parent: np.ndarray | None = None
+    order: np.ndarray | None = None
+    roots: np.ndarray | None = None
+    sets: tuple[np.ndarray, ...] | None = None
+
+    @classmethod
+    def of(cls, bodies: Mapping[str, Body], joints: tuple[Joint, ...]) -> "RatioPlan | None":
+        """The plan of a model, or None when no mount gives a damping ratio.
+
+        Raises
+        ------
+        ModelError
+            If a joint with a damping ratio has no unique carried side.
+        """
+        pairs: dict[frozenset[str], list[int]] = defaultdict(list)
+        for i, joint in enumerate(joints):
+            pairs[frozenset(joint.connects)].append(i)
+        wanted = [pair for pair, idx in pairs.items()
+                  if any(m.damping_ratio is not None for i in idx for m in joints[i].mounts)]
+        if not wanted:
+            return None
+        names = tuple(bodies)
+        index = {name: k for k, name in enumerate(names)}
+        mounts = [(i, k) for pair in wanted for i in pairs[pair]
+                  for k in range(len(joints[i].mounts))]
+        sizes = [sum(len(joints[i].mounts) for i in pairs[pair]) for pair in wanted]
+        starts = np.r_[0, np.cumsum(sizes)[:-1]].astype(int)
+        ratio = np.array([joints[i].mounts[k].damping_ratio is not None for i, k in mounts])
+        carried = _carried(pairs, wanted, index, joints)
+        if isinstance(carried, tuple):
+            parent, order, roots = carried
+            return cls(names, tuple(mounts), starts, ratio, parent, order, roots)
+        return cls(names, tuple(mounts), starts, ratio, sets=tuple(carried))
+
+    def groups_carrying(self, body: int) -> list[int]:
+        """Groups whose carried load includes body ``body`` (an index into ``bodies``)."""
+        if self.sets is not None:
+            return [g for g, s in enumerate(self.sets) if body in s]
+        chain = set()
+        while body >= 0:
+            chain.add(body)
+            body = int(self.parent[body])
+        return [g for g, root in enumerate(self.roots) if int(root) in chain]
+
+    def group_of(self) -> np.ndarray:
+        """The group of each mount of ``mounts``."""
+        return np.repeat(np.arange(len(self.starts)), np.diff(np.r_[self.starts,
+                                                                     len(self.mounts)]))
+
+    def damping(self, mass: np.ndarray, centroid: np.ndarray, inertia: np.ndarray,
+                at: np.ndarray, stiffness: np.ndarray, ratio: np.ndarray) -> np.ndarray:
+        """Viscous damping of every mount of ``mounts`` at every design point (module rule).
+
+        Parameters
+        ----------
+        mass : ndarray, shape (npoints, nbodies)
+        centroid : ndarray, shape (npoints, nbodies, 3)
+        inertia : ndarray, shape (npoints, nbodies, 3, 3)
+            About the centroids.
+        at, stiffness, ratio : ndarray, shape (npoints, nmounts, 3 | 6 | 6)
+            Of the mounts in ``mounts`` order (``ratio`` is read where ``self.ratio``).
+
+        Returns
+        -------
+        ndarray, shape (npoints, nmounts, 6)
+            2 ζ k √(load / Σ k) per mount; zero where a mount gives no ratio.
+        """
+        npoints = mass.shape[0]
+        # Per body: m, m c, m c c^T, J, so that subsets add.
+        moments = np.concatenate([
+            mass[..., None], mass[..., None] * centroid,
+            (mass[..., None, None] * centroid[..., :, None] * centroid[..., None, :]
+             ).reshape(npoints, -1, 9), inertia.reshape(npoints, -1, 9)], axis=2)
+        if self.sets is None:  # subtree sums, from the tips inwards: O(N)
+            sums = moments.copy()
+            for node in self.order[::-1]:
+                if self.parent[node] >= 0:
+                    sums[:, self.parent[node]] += sums[:, node]
+            carried = sums[:, self.roots]
+        else:
+            carried = np.stack([moments[:, s].sum(axis=1) for s in self.sets], axis=1)
+        counts = np.diff(np.r_[self.starts, at.shape[1]])
+        p = np.add.reduceat(at, self.starts, axis=1) / counts[None, :, None]
+        total = np.add.reduceat(stiffness, self.starts, axis=1)
+        load = _load(carried, p)
+        scale = np.sqrt(np.divide(load, total, out=np.zeros_like(total), where=total > 0))
+        group = self.group_of()
+        out = 2.0 * ratio * stiffness * scale[:, group]
+        return np.where(self.ratio[None, :, None], out, 0.0)
 
 
 def damping_from_ratio(bodies: Mapping[str, Body],
@@ -74,50 +201,43 @@ def damping_from_ratio(bodies: Mapping[str, Body],
     >>> float(spec.joints[0].mounts[0].damping[0])  # 2 * 0.05 * sqrt(1e4 * 4)
     20.0
     """
-    pairs: dict[frozenset[str], list[int]] = defaultdict(list)
-    for i, joint in enumerate(joints):
-        pairs[frozenset(joint.connects)].append(i)
-    wanted = [pair for pair, idx in pairs.items()
-              if any(m.damping_ratio is not None for i in idx for m in joints[i].mounts)]
-    if not wanted:
+    plan = RatioPlan.of(bodies, joints)
+    if plan is None:
         return joints
-    names = list(bodies)
-    index = {name: k for k, name in enumerate(names)}
-    mass = np.array([bodies[n].mass for n in names])
-    centroid = np.array([bodies[n].centroid for n in names]).reshape(-1, 3)
-    # Per body: m, m c, m c c^T, J, so that subsets add.
-    moments = np.concatenate([mass[:, None], mass[:, None] * centroid,
-                              (mass[:, None, None] * centroid[:, :, None]
-                               * centroid[:, None, :]).reshape(-1, 9),
-                              np.array([bodies[n].inertia for n in names]).reshape(-1, 9)],
-                             axis=1)
-    carried = _carried_moments(pairs, wanted, index, moments, joints)
-    out = list(joints)
-    for pair in wanted:
-        mounts = [m for i in pairs[pair] for m in joints[i].mounts]
-        p = np.mean([m.at for m in mounts], axis=0)
-        load = _load(carried[pair], p)
-        total = np.sum([m.stiffness for m in mounts], axis=0)
-        scale = np.sqrt(np.divide(load, total, out=np.zeros(6), where=total > 0))
-        for i in pairs[pair]:
-            out[i] = dataclasses.replace(out[i], mounts=tuple(
-                m if m.damping_ratio is None else dataclasses.replace(
-                    m, damping=2.0 * m.damping_ratio * m.stiffness * scale)
-                for m in out[i].mounts))
-    return tuple(out)
+    mounts = [joints[i].mounts[k] for i, k in plan.mounts]
+    values = [bodies[n] for n in plan.bodies]
+    damping = plan.damping(
+        np.array([[b.mass for b in values]]), np.array([[b.centroid for b in values]]),
+        np.array([[b.inertia for b in values]]), np.array([[m.at for m in mounts]]),
+        np.array([[m.stiffness for m in mounts]]),
+        np.array([[np.zeros(6) if m.damping_ratio is None else m.damping_ratio
+                   for m in mounts]]))[0]
+    out = [list(j.mounts) for j in joints]
+    for f, (i, k) in enumerate(plan.mounts):
+        if plan.ratio[f]:
+            out[i][k] = dataclasses.replace(out[i][k], damping=damping[f])
+    return tuple(dataclasses.replace(j, mounts=tuple(m)) if any(
+        a is not b for a, b in zip(m, j.mounts)) else j for j, m in zip(joints, out))
 
 
 def _load(moments: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """Carried mass (3 times) and moments of inertia about axes through p: shape (6,)."""
-    m, s1 = moments[0], moments[1:4]
-    s2, inertia = moments[4:13].reshape(3, 3), moments[13:22].reshape(3, 3)
-    spread = s2 - np.outer(s1, p) - np.outer(p, s1) + m * np.outer(p, p)  # Σ m r r^T
-    about_p = inertia + np.trace(spread) * np.eye(3) - spread
-    return np.concatenate([np.full(3, m), np.diag(about_p)])
+    """Carried mass (3 times) and moments of inertia about axes through p.
+
+    ``moments`` (..., 22) and ``p`` (..., 3) give (..., 6)."""
+    m, s1 = moments[..., 0], moments[..., 1:4]
+    s2 = moments[..., 4:13].reshape(*moments.shape[:-1], 3, 3)
+    inertia = moments[..., 13:22].reshape(*moments.shape[:-1], 3, 3)
+    sp = s1[..., :, None] * p[..., None, :]
+    spread = s2 - sp - np.swapaxes(sp, -1, -2) + m[..., None, None] * (
+        p[..., :, None] * p[..., None, :])  # Σ m r r^T
+    diagonal = np.diagonal(spread, axis1=-2, axis2=-1)
+    about_p = np.diagonal(inertia, axis1=-2, axis2=-1) + diagonal.sum(-1)[..., None] - diagonal
+    return np.concatenate([np.repeat(m[..., None], 3, axis=-1), about_p], axis=-1)
 
 
-def _carried_moments(pairs, wanted, index, moments, joints) -> dict:
-    """Summed body moments of the carried side of each wanted pair."""
+def _carried(pairs, wanted, index, joints):
+    """(parent, order, roots) when the pairs form one tree through the base, else the
+    carried body set of each wanted pair."""
     nodes = [BASE, *index]
     neighbours: dict[str, list[str]] = {n: [] for n in nodes}
     for pair in pairs:
@@ -132,17 +252,14 @@ def _carried_moments(pairs, wanted, index, moments, joints) -> dict:
                 parent[other] = node
                 order.append(other)
     if len(pairs) == len(index) and len(order) == len(nodes):
-        sums = {n: moments[index[n]].copy() for n in index}
-        for node in reversed(order[1:]):
-            if parent[node] != BASE:
-                sums[parent[node]] += sums[node]
-        return {pair: sums[next(n for n in pair if n != BASE and parent[n] in pair)]
-                for pair in wanted}
-    return {pair: _carried_by_search(pair, neighbours, index, moments, joints)
-            for pair in wanted}
+        parents = np.array([-1 if parent[n] == BASE else index[parent[n]] for n in index])
+        roots = np.array([index[next(n for n in pair if n != BASE and parent[n] in pair)]
+                          for pair in wanted])
+        return parents, np.array([index[n] for n in order[1:]]), roots
+    return [_carried_by_search(pair, neighbours, index, joints) for pair in wanted]
 
 
-def _carried_by_search(pair, neighbours, index, moments, joints) -> np.ndarray:
+def _carried_by_search(pair, neighbours, index, joints) -> np.ndarray:
     """The side of ``pair`` that loses the base when its joints are removed (O(N))."""
     sides = []
     for start in sorted(pair - {BASE}):
@@ -163,4 +280,4 @@ def _carried_by_search(pair, neighbours, index, moments, joints) -> np.ndarray:
         raise ModelError(f"damping_ratio needs the load this joint carries, but the bodies on "
                          f"both of its sides {what}, so no single mass share exists; give "
                          "damping in N*s/m (N*m*s/rad) instead", f"joints.{names[0]}")
-    return np.sum(moments[[index[n] for n in free[0]]], axis=0)
+    return np.array(sorted(index[n] for n in free[0]))

@@ -167,7 +167,7 @@ def _dimension(field: str, index: int) -> str:
         return "length"
     if field in ("mass", "inertia"):
         return field
-    if field == "loss_factor":
+    if field in ("loss_factor", "damping_ratio"):
         return "dimensionless"
     return field if index < 3 else f"rotational_{field}"
 
@@ -236,6 +236,9 @@ def _write_leaf(doc: Any, tuned: ModelSpec, key: tuple, source: str) -> None:
         raise ModelError(f"the file has no {field} here to write the tuned value into",
                          where, source)
     values = table[field]
+    if field == "damping_ratio" and not isinstance(values, list):
+        _write_one_ratio(table, mount, where, source)
+        return
     if tabulated is not None and isinstance(values, Mapping):
         for r, row in enumerate(values["values"]):
             if i < len(row):
@@ -248,6 +251,20 @@ def _write_leaf(doc: Any, tuned: ModelSpec, key: tuple, source: str) -> None:
         raise ModelError(f"the file gives {len(values)} values; the tuned entry [{i}] needs "
                          "all 6", where, source)
     _set(values, i, float(getattr(mount, field)[i]), dimension, f"{where}[{i}]", source)
+
+
+def _write_one_ratio(table: Any, mount: Mount, where: str, source: str) -> None:
+    """``damping_ratio = 0.05`` (one for every DOF): one number while the tuned ratios
+    stay equal, else one per stiffness value."""
+    stiffness = table["stiffness"]
+    n = len(stiffness["values"][0]) if isinstance(stiffness, Mapping) else len(stiffness)
+    ratios = [float(r) for r in mount.damping_ratio[:n]]
+    if all(r == ratios[0] for r in ratios):
+        _set(table, "damping_ratio", ratios[0], "dimensionless", where, source)
+        return
+    old = table["damping_ratio"]
+    table["damping_ratio"] = [_formatted(old, r, "dimensionless", f"{where}[{d}]", source)
+                              for d, r in enumerate(ratios)]
 
 
 def _explicit_damping(doc: Any, tuned: ModelSpec, joint: str, k: int, source: str) -> None:

@@ -3,7 +3,9 @@
 The points' variants share one topology, so their frequency responses come
 from one :class:`~mstmm.solvers.DesignBatch` sweep over (point, frequency)
 pairs.  A point that cannot be built or solved (say a joint that becomes
-statically singular) is recorded with its reason and the rest go on.
+statically singular) is recorded with its reason and the rest go on.  The
+damping of mounts declared with ``damping_ratio`` is derived again for the
+batch (:mod:`mstmm.studies.derived`), as reading the edited file would.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from ..analyses.frf import SolverFrf
 from ..errors import DesignBatchError, MstmmError
 from ..model import ModelSpec
 from ..solvers import BatchMember, DesignBatch, RiccatiSolver
+from .derived import ratio_damping
 from .metrics import Metric
 from .parameters import Parameter, apply_values, resolve_leaves
 
@@ -65,7 +68,7 @@ class _OneByOne:
 
 
 def evaluate_points(spec: ModelSpec, parameters: Sequence[Parameter], samples: np.ndarray,
-                    metrics: Sequence[Metric]) -> BatchResult:
+                    metrics: Sequence[Metric], derive_damping: bool = True) -> BatchResult:
     """Every metric at every design point (rows of ``samples``), batched.
 
     Parameters
@@ -76,6 +79,10 @@ def evaluate_points(spec: ModelSpec, parameters: Sequence[Parameter], samples: n
         Resolved against ``spec``.
     samples : ndarray, shape (npoints, nparameters)
     metrics : sequence of Metric
+    derive_damping : bool
+        Convert ``damping_ratio`` again at every point (the default: a point equals the
+        model file with its values written in).  False keeps every damping as loaded
+        (``tune`` with ``keep = "damping"``).
 
     Returns
     -------
@@ -86,11 +93,12 @@ def evaluate_points(spec: ModelSpec, parameters: Sequence[Parameter], samples: n
     values = {v.name: np.full((n, *v.shape), np.nan) for m in metrics for v in m.variables()}
     error = np.full(n, "", dtype=object)
     leaves = resolve_leaves(spec, parameters, samples)
+    derived = ratio_damping(spec, leaves) if derive_damping else {}
     base = RiccatiSolver(spec)
     specs, solvers = {}, {}
     for p in range(n):
         try:
-            specs[p] = apply_values(spec, leaves, p)
+            specs[p] = apply_values(spec, leaves, p, derived)
             solvers[p] = base.variant(specs[p])
         except MstmmError as exc:
             error[p] = str(exc)

@@ -9,6 +9,7 @@ A path names model values the way the TOML file does::
     joints.platform_isolators.mounts[*].damping[1]
     joints.platform_isolators.mounts[0,3].stiffness[0,2]
     joints.foundation_isolators.mounts[2].at[0]
+    joints.cable.damping_ratio[2]                  (a mount declared with damping_ratio)
 
 ``[*]`` selects every entry, ``[0,3]`` a list.  One parameter moves every
 value it selects together: to an absolute value (``mode = "value"``), by a
@@ -16,6 +17,11 @@ factor (``"scale"``) or by a shift (``"offset"``, e.g. a mount position).
 
 Values are resolved for all design points at once, as arrays over points,
 so that a million-point tolerance study is checked before anything runs.
+
+A mount declared with ``damping_ratio`` has no damping of its own to vary:
+its damping is derived at every point from the moved values
+(:mod:`mstmm.studies.derived`), and its ``damping_ratio`` is the parameter
+(the damping is proportional to it).
 """
 
 from __future__ import annotations
@@ -30,13 +36,14 @@ import numpy as np
 from ..errors import ModelError
 from ..model import ModelSpec
 from ..model.schema import inertia_problems
+from .derived import check_damping_kind
 
 __all__ = ["MODES", "Leaf", "Parameter", "apply_values", "resolve_leaves"]
 
 #: How a sampled number changes the values a parameter selects.
 MODES = ("value", "scale", "offset")
 
-_MOUNT_FIELDS = ("stiffness", "damping", "loss_factor", "at")
+_MOUNT_FIELDS = ("stiffness", "damping", "damping_ratio", "loss_factor", "at")
 _BODY_FIELDS = ("mass", "centroid", "inertia")
 _SEGMENT = re.compile(r"^([A-Za-z0-9_\-]+)((?:\[[^\]]*\])*)$")
 
@@ -55,7 +62,7 @@ class Leaf:
             return "length"
         if field in ("mass", "inertia"):
             return field
-        if field == "loss_factor":
+        if field in ("loss_factor", "damping_ratio"):
             return "dimensionless"
         return field if index < 3 else f"rotational_{field}"
 
@@ -107,6 +114,7 @@ class Parameter:
             raise ModelError(f"unknown mode {self.mode!r}; use one of {', '.join(MODES)}",
                              f"{where}.mode")
         leaves = tuple(_leaves(spec, self.path, f"{where}.path"))
+        check_damping_kind(spec, self.path, leaves, f"{where}.path")
         dims = {leaf.dimension for leaf in leaves}
         if self.mode != "scale" and len(dims) > 1:
             raise ModelError(f"{self.path!r} selects values of different dimensions "
@@ -168,8 +176,23 @@ def resolve_leaves(spec: ModelSpec, parameters: Sequence[Parameter], samples: np
     return values
 
 
-def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int) -> ModelSpec:
-    """The model at one design point (``values`` from :func:`resolve_leaves`)."""
+def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int,
+                 derived: Mapping[tuple[str, int], np.ndarray] | None = None) -> ModelSpec:
+    """The model at one design point.
+
+    Parameters
+    ----------
+    spec : ModelSpec
+    values : mapping
+        From :func:`resolve_leaves`.
+    point : int
+    derived : mapping, optional
+        (joint, mount) -> damping (npoints, 6) of ``damping_ratio`` mounts, from
+        :func:`mstmm.studies.derived.ratio_damping`; those mounts keep their ratios.
+        A ``damping_ratio`` mount whose stiffness moves without a derived damping keeps
+        its damping and loses its ratio (which no longer describes it).
+    """
+    derived = derived or {}
     bodies = dict(spec.bodies)
     body_changes: dict[str, dict] = {}
     mount_changes: dict[tuple[str, int], dict] = {}
@@ -180,6 +203,8 @@ def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int
         else:
             mount_changes.setdefault((key[1], key[2]), {}).setdefault(key[3], []).append(
                 (key[4], column[point]))
+    for key in derived:
+        mount_changes.setdefault(key, {})
     for name, fields in body_changes.items():
         body = bodies[name]
         update = {}
@@ -210,7 +235,9 @@ def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int
                 factor = np.divide(array, old, out=np.ones(6), where=old != 0)
                 update["stiffness_table"] = dataclasses.replace(table,
                                                                 values=table.values * factor)
-        if mounts[m].damping_ratio is not None and {"damping", "stiffness"} & set(update):
+        if (name, m) in derived:
+            update["damping"] = np.array(derived[name, m][point])
+        elif mounts[m].damping_ratio is not None and {"damping", "stiffness"} & set(update):
             update["damping_ratio"] = None  # the file's ratio no longer describes this mount
         mounts[m] = dataclasses.replace(mounts[m], **update)
         reference = np.mean([mount.at for mount in mounts], axis=0)
@@ -333,7 +360,12 @@ def _check_domain(spec, values, parameters, where) -> None:
     for key, column in values.items():
         field = key[2] if key[0] == "body" else key[3]
         positive = field == "mass"
-        if field in ("mass", "stiffness", "damping", "loss_factor"):
+        if not np.isfinite(column).all():
+            i = int(np.flatnonzero(~np.isfinite(column))[0])
+            raise ModelError(f"makes {Leaf(key).path()} {column[i]:g} at point {i}; every "
+                             "model value must be finite: narrow the values or set bounds",
+                             owner(key))
+        if field in ("mass", "stiffness", "damping", "damping_ratio", "loss_factor"):
             bad = ~(column > 0) if positive else ~(column >= 0)
             if bad.any():
                 i = int(np.flatnonzero(bad)[0])

@@ -33,10 +33,10 @@ import xarray as xr
 
 from .evaluate import BatchResult, evaluate_points
 from .store import PartStore, ResultsError, assemble, write_dataset
-from .study import Study
+from .protocol import StudyLike
 
 __all__ = ["CLUSTER_GAIN", "CLUSTER_STARTUP_SECONDS", "PROBE_SECONDS", "SCHEDULER_VARIABLE",
-           "TASK_SECONDS", "Execution", "choose_workers", "evaluate_batch",
+           "TASK_SECONDS", "Execution", "check_address", "choose_workers", "evaluate_batch",
            "evaluate_batches", "plan_tasks", "run_study", "untrim_malloc"]
 
 #: Environment variable naming an existing dask.distributed scheduler.
@@ -68,13 +68,13 @@ class Execution:
     tasks: int
 
 
-def evaluate_batch(study: Study, index: int) -> BatchResult:
+def evaluate_batch(study: StudyLike, index: int) -> BatchResult:
     """Evaluate batch ``index`` of ``study``."""
     rows = study.batches()[index]
     return evaluate_points(study.model, study.parameters, study.design[rows], study.metrics)
 
 
-def evaluate_batches(study: Study, indices: Sequence[int]) -> list[tuple[int, BatchResult]]:
+def evaluate_batches(study: StudyLike, indices: Sequence[int]) -> list[tuple[int, BatchResult]]:
     """Evaluate several batches of ``study`` (the task each worker runs)."""
     untrim_malloc()
     return [(i, evaluate_batch(study, i)) for i in indices]
@@ -176,7 +176,7 @@ def plan_tasks(pending: Sequence[int], seconds_per_batch: float, workers: int
     return tasks
 
 
-def run_study(study: Study, output: str | Path | None = None, scheduler: str | None = None,
+def run_study(study: StudyLike, output: str | Path | None = None, scheduler: str | None = None,
               workers: int | None = None,
               on_batch: Callable[[int, int], None] | None = None,
               on_start: Callable[[Execution], None] | None = None) -> xr.Dataset:
@@ -185,6 +185,7 @@ def run_study(study: Study, output: str | Path | None = None, scheduler: str | N
     Parameters
     ----------
     study : Study
+        (any :class:`~mstmm.studies.protocol.StudyLike`).
     output : path, optional
         netCDF file for the result.  Finished batches are kept in
         ``OUTPUT.parts/`` until the end, so running again resumes.
@@ -212,6 +213,7 @@ def run_study(study: Study, output: str | Path | None = None, scheduler: str | N
     Examples
     --------
     >>> import mstmm
+    >>> from mstmm.studies import Study
     >>> study = Study.from_dict({
     ...     "model": str(mstmm.example_path()),
     ...     "parameters": [{"path": "bodies.platform.mass", "mode": "scale",
@@ -251,8 +253,10 @@ def run_study(study: Study, output: str | Path | None = None, scheduler: str | N
                 break
         return per_point
 
-    report()
     address = scheduler or os.environ.get(SCHEDULER_VARIABLE)
+    if address:
+        check_address(address, "--scheduler" if scheduler else SCHEDULER_VARIABLE)
+    report()
     if pending and address:
         _run_on_dask(study, pending, finished, address, 0, probe, on_start)
     elif pending:
@@ -275,12 +279,39 @@ def run_study(study: Study, output: str | Path | None = None, scheduler: str | N
     return dataset
 
 
+def check_address(address: str, origin: str = "scheduler") -> None:
+    """Refuse a scheduler address that cannot name one, before any work.
+
+    Examples
+    --------
+    >>> check_address("tcp://127.0.0.1:8786")
+    >>> check_address("garbage", SCHEDULER_VARIABLE)
+    Traceback (most recent call last):
+    ...
+    mstmm.errors.ResultsError: DASK_SCHEDULER_ADDRESS = 'garbage' is not a scheduler address; \
+give tcp://HOST:PORT (e.g. tcp://127.0.0.1:8786), or unset DASK_SCHEDULER_ADDRESS to run here
+    """
+    from distributed.comm import parse_address, parse_host_port
+    try:
+        scheme, location = parse_address(address)
+        if scheme in ("tcp", "tls", "ws", "wss"):
+            host, port = parse_host_port(location)
+            if not host or not 0 < int(port) < 65536:
+                raise ValueError(address)
+    except (ValueError, TypeError):
+        shown = repr(address) if len(address) <= 60 else repr(address[:57] + "...")
+        unset = f", or unset {SCHEDULER_VARIABLE} to run here" if origin == SCHEDULER_VARIABLE \
+            else ""
+        raise ResultsError(f"{origin} = {shown} is not a scheduler address; give "
+                           f"tcp://HOST:PORT (e.g. tcp://127.0.0.1:8786){unset}") from None
+
+
 def _started(on_start, execution: Execution) -> None:
     if on_start:
         on_start(execution)
 
 
-def _finished(study: Study, output: Path, on_batch) -> xr.Dataset:
+def _finished(study: StudyLike, output: Path, on_batch) -> xr.Dataset:
     """A complete earlier run of the same study; any other file is left untouched."""
     try:
         dataset = xr.load_dataset(output, engine="h5netcdf")
@@ -309,7 +340,7 @@ def _run_on_dask(study, pending, finished, address, workers, probe, on_start) ->
     try:
         try:
             client = Client(cluster or address)
-        except (OSError, TimeoutError) as exc:
+        except (OSError, TimeoutError, ValueError) as exc:
             raise ResultsError(f"cannot reach the Dask scheduler at {address} ({exc}); start "
                                "one (`dask scheduler`, then `dask worker ADDRESS` on each "
                                "machine, with mstmm installed) or run without --scheduler and "

@@ -23,7 +23,7 @@ import xarray as xr
 from ..errors import ResultsError
 from ..io import atomic_write_bytes, atomic_write_text
 from .evaluate import BatchResult
-from .study import Study
+from .protocol import StudyLike
 
 __all__ = ["PartStore", "ResultsError", "assemble", "write_dataset"]
 
@@ -31,7 +31,7 @@ __all__ = ["PartStore", "ResultsError", "assemble", "write_dataset"]
 class PartStore:
     """Finished batches of one study, kept until the study completes."""
 
-    def __init__(self, output: str | Path, study: Study) -> None:
+    def __init__(self, output: str | Path, study: StudyLike) -> None:
         self.output = Path(output)
         self.directory = self.output.with_name(self.output.name + ".parts")
         self.study = study
@@ -71,7 +71,7 @@ class PartStore:
         shutil.rmtree(self.directory, ignore_errors=True)
 
 
-def assemble(study: Study, results: Mapping[int, BatchResult]) -> xr.Dataset:
+def assemble(study: StudyLike, results: Mapping[int, BatchResult]) -> xr.Dataset:
     """The labelled result of every point, in point order."""
     ordered = [results[i] for i in range(len(study.batches()))]
     coords: dict = {"point": np.arange(len(study))}

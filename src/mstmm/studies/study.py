@@ -22,6 +22,16 @@ Random and Latin-hypercube sampling take ``samples`` and ``seed`` and a
 ``distribution = {kind = "normal", mean = .., std = ..}`` (or ``uniform``
 with ``low``/``high``) per parameter.  Values may be numbers (SI, or
 factors for ``scale``) or strings with units (``"2 mm"``).
+
+A mount declared with ``damping_ratio`` keeps that ratio at every point: its
+damping is derived again from the point's stiffness, masses and positions,
+as reading the model file with the point's values written in would, and
+``path = "joints.J.mounts[*].damping_ratio"`` varies the ratio itself.  A
+``[tune]`` table (see :mod:`mstmm.studies.tune`) makes it a tuning study.
+
+Limits: a study file of at most :data:`MAX_STUDY_BYTES`, at most
+:data:`~mstmm.studies.sampling.MAX_POINTS` points, batches of at most
+:data:`MAX_BATCH` points.
 """
 
 from __future__ import annotations
@@ -29,6 +39,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -42,10 +53,16 @@ from ..solvers import RiccatiSolver
 from ..units import to_si
 from .metrics import Metric, parse_metric
 from .parameters import Parameter, resolve_leaves
-from .sampling import (DISTRIBUTIONS, METHODS, Distribution, full_grid, list_of_cases,
-                       random_design)
+from .runner import run_study
+from .sampling import (DISTRIBUTIONS, MAX_POINTS, METHODS, Distribution, full_grid,
+                       list_of_cases, random_design)
 
-__all__ = ["SI_UNITS", "Study", "read_study"]
+__all__ = ["MAX_BATCH", "MAX_STUDY_BYTES", "SI_UNITS", "Study", "read_study"]
+
+#: Largest study file read, bytes (a list of a million cases fits in it).
+MAX_STUDY_BYTES = 64 * 2**20
+#: Largest ``batch_size``: the points of a batch are solved together, in memory.
+MAX_BATCH = 1024
 
 #: SI unit label of each parameter dimension, stored with the results.
 SI_UNITS = {"mass": "kg", "length": "m", "inertia": "kg*m^2", "stiffness": "N/m",
@@ -135,32 +152,98 @@ class Study:
             "parameters": [[p.name, p.path, p.mode, p.units, p.bounds]
                            for p in self.parameters],
             "design": self.design.tolist(), "batch_size": self.batch_size,
-            "metrics": [[m.kind, m.settings] for m in self.metrics]}, sort_keys=True)
+            "metrics": [[m.kind, m.settings] for m in self.metrics],
+            # results of damping_ratio mounts made before their damping was derived per
+            # point (it was held as loaded) are not resumed into
+            **({"damping_ratio": "derived at every point"} if any(
+                m.damping_ratio is not None for j in self.model.joints for m in j.mounts)
+               else {})}, sort_keys=True)
         return hashlib.sha256(payload.encode()).hexdigest()[:16]
 
     def run(self, output: str | Path | None = None, **options):
         """Evaluate every point; see :func:`mstmm.studies.run_study`."""
-        from .runner import run_study
         return run_study(self, output, **options)
 
 
-def read_study(path: str | Path) -> Study:
-    """Read a TOML study file (paths inside it are relative to it)."""
+def read_study(path: str | Path, for_tune: bool = False) -> Study:
+    """Read a TOML study file (paths inside it are relative to it).
+
+    Parameters
+    ----------
+    path : path
+    for_tune : bool
+        The study is read to be tuned: without a ``[tune]`` table that is the error.
+
+    Raises
+    ------
+    ModelError
+        Naming the file and the key for anything it cannot use.
+    """
     path = Path(path)
+    text = _read_text(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ModelError("no such file; check the path", source=str(path)) from None
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ModelError(f"TOML syntax error: {exc}", source=str(path)) from None
+    except RecursionError:
+        raise ModelError("arrays or tables are nested too deeply to read; a study file needs "
+                         "at most a few levels", source=str(path)) from None
+    except ValueError:  # an integer of more than 4300 digits
+        long = re.search(r"\d{4300,}", text)
+        line = f" on line {text.count(chr(10), 0, long.start()) + 1}" if long else ""
+        raise ModelError(f"a number{line} has more digits than any value needs (over 4300); "
+                         "fix it", source=str(path)) from None
+    if for_tune and "tune" not in data:
+        raise ModelError(_NO_TUNE, "tune", str(path))
     return Study.from_dict(data, path.parent, str(path))
+
+
+#: What ``tune`` says about a study without a ``[tune]`` table.
+_NO_TUNE = ("the study has no [tune] table to tune by; add one, e.g. [tune] then "
+            "[[tune.targets]] with variable = \"natural_frequency_hz\", select = {mode = 1}, "
+            "equals = 25.0, and give every parameter bounds = [LOW, HIGH]")
+
+
+def _read_text(path: Path) -> str:
+    """The text of a regular, bounded UTF-8 file; devices, FIFOs and huge files are
+    refused before they are read (a FIFO would block, /dev/zero never ends)."""
+    source, what = str(path), "give a study file (TOML)"
+    if not path.exists():
+        raise ModelError("no such file; check the path", source=source)
+    if not path.is_file():
+        raise ModelError(f"not a regular file (a directory, device or FIFO); {what}",
+                         source=source)
+    try:
+        with path.open("rb") as handle:
+            raw = handle.read(MAX_STUDY_BYTES + 1)
+    except OSError as exc:
+        raise ModelError(f"cannot read the file ({exc.strerror or exc})", source=source) from None
+    if len(raw) > MAX_STUDY_BYTES:
+        raise ModelError(f"the file is larger than {MAX_STUDY_BYTES // 2**20} MiB; {what}",
+                         source=source)
+    try:
+        return raw.decode("utf-8-sig")  # a byte-order mark is allowed
+    except UnicodeDecodeError as exc:
+        raise ModelError(f"not a UTF-8 text file (byte {exc.start}); {what}",
+                         source=source) from None
 
 
 # -- parsing ------------------------------------------------------------------------------
 
 def _parse(data: Mapping[str, Any], base_dir: Path, source: str) -> Study:
     _keys(data, "", _STUDY_KEYS, required=("model", "parameters", "metrics"))
-    model_path = base_dir / str(data["model"])
+    if not isinstance(data["model"], str) or not data["model"]:
+        raise ModelError(f"model is the model file's path, a string such as \"imu.toml\"; got "
+                         f"{_describe(data['model'])}", "model")
+    for key, example in (("sampling", '[sampling] then method = "grid" under it'),
+                         ("tune", "[tune] then [[tune.targets]] tables under it")):
+        if key in data and not isinstance(data[key], Mapping):
+            raise ModelError(f"{key} must be a table, written {example}; got "
+                             f"{_describe(data[key])}", key)
+    model_path = base_dir / data["model"]
+    if model_path.exists() and not model_path.is_file():
+        raise ModelError(f"{model_path} is not a regular file (a directory, device or FIFO); "
+                         "give the model file (TOML)", "model")
     spec = read_model_file(model_path)
     try:
         RiccatiSolver(spec)  # validates the topology and static restraint now
@@ -216,9 +299,9 @@ def _parse(data: Mapping[str, Any], base_dir: Path, source: str) -> Study:
             raise ModelError(f"the parameter name {parameter.name!r} is also a result variable "
                              "or dimension; choose another name", f"parameters[{i}].name")
     batch_size = data.get("batch_size", 16)
-    if not (isinstance(batch_size, int) and batch_size > 0):
-        raise ModelError(f"batch_size must be a positive integer, got {batch_size!r}",
-                         "batch_size")
+    if not (isinstance(batch_size, int) and 0 < batch_size <= MAX_BATCH):
+        raise ModelError(f"batch_size must be a positive integer, at most {MAX_BATCH}; got "
+                         f"{_describe(batch_size)}", "batch_size")
     return Study(spec, tuple(parameters), design, tuple(metrics), method,
                  str(data.get("title", "")), batch_size, shape, dict(data.get("tune", {})),
                  source)
@@ -249,6 +332,9 @@ def _column(item, method, dim, where):
         if spacing not in ("linear", "log") or not (isinstance(r["num"], int) and r["num"] > 0):
             raise ModelError("range needs num >= 1 and spacing 'linear' or 'log'",
                              f"{where}.range")
+        if r["num"] > MAX_POINTS:  # checked before anything is allocated
+            raise ModelError(f"num = {r['num']:.3g} is more than the {MAX_POINTS:,} points a "
+                             "study may have; use fewer", f"{where}.range.num")
         if spacing == "log" and not (start > 0 and stop > 0):
             raise ModelError("a log range needs start and stop > 0", f"{where}.range")
         return (np.geomspace if spacing == "log" else np.linspace)(start, stop, r["num"])
@@ -272,9 +358,10 @@ def _design(method, columns, sampling):
                              "parameters")
         return list_of_cases(columns), ()
     samples, seed = sampling.get("samples"), sampling.get("seed")
-    if not (isinstance(samples, int) and samples > 0) or not isinstance(seed, int):
-        raise ModelError(f"{method} sampling needs samples = N (> 0) and seed = an integer, "
-                         "so that runs are reproducible", "sampling")
+    if not (isinstance(samples, int) and samples > 0) or not isinstance(seed, int) \
+            or isinstance(seed, bool) or seed < 0:
+        raise ModelError(f"{method} sampling needs samples = N (> 0) and seed = an integer "
+                         ">= 0, so that runs are reproducible", "sampling")
     return random_design(columns, samples, seed, latin_hypercube=method == "lhs"), ()
 
 
@@ -286,6 +373,11 @@ def _list(value, where) -> Sequence:
     if not isinstance(value, list):
         raise ModelError(f"expected a list, got {type(value).__name__}", where)
     return value
+
+
+def _describe(value: Any) -> str:
+    text = repr(value)
+    return f"{type(value).__name__} {text if len(text) <= 40 else text[:37] + '...'}"
 
 
 def _keys(data, where, allowed, required=()) -> None:

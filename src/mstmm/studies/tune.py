@@ -3,7 +3,7 @@
 The ``[tune]`` table of a study file::
 
     [tune]
-    start = {platform_axial = 0.6, foundation = 1.4}   # default: mid-bounds
+    start = {platform_axial = 0.6, foundation = 1.4}   # default: the model as written
     minimize = "mean_attitude_error_rate_deg_per_h"    # optional
     keep = "damping_ratio"       # or "damping" (the default): see below
 
@@ -13,14 +13,27 @@ The ``[tune]`` table of a study file::
     equals = 25.0                # or at_most / at_least
     tolerance = 1e-3             # relative; the default
 
+    [[tune.targets]]
+    variable = "natural_frequency_hz"
+    mode = "sensor.z"            # the mode with the largest kinetic-energy share in
+    equals = 40.0                # sensor's z translation, chosen at every evaluation
+
+The search starts from the model as written (a ``scale`` at 1, an ``offset``
+at 0, a ``value`` at the file's value; clipped to the bounds) unless
+``start`` gives a value.  Targets are described in :mod:`mstmm.studies.targets`.
+
 ``keep`` says what a change of stiffness leaves alone.  With ``"damping"``
 the viscous coefficients c stay as they are, so damping ratios drift (a
-stiffness ×4 halves them).  With ``"damping_ratio"`` every c of a mount
-DOF whose stiffness a parameter moves is scaled with the square root of
-that stiffness, c = c₀ √(k/k₀): a single DOF keeps ζ = c/(2√(km)), and a
-body on one isolator group whose stiffnesses scale together keeps the
-damping ratio of every mode (the eigenproblem λ²M + λ√s C + s K scales
-to λ = √s μ).  Such a mount's damping then cannot be a parameter too.
+stiffness ×4 halves them); a mount declared with ``damping_ratio`` then gets
+the damping it was loaded with written in its place.  With ``"damping_ratio"``
+a mount declared with ``damping_ratio`` keeps its ratio: its c is derived
+again at every evaluation from the trial stiffness and load, and the tuned
+file keeps ``damping_ratio`` as written.  Every c of a mount given in N*s/m
+whose stiffness a parameter moves is scaled with the square root of that
+stiffness, c = c₀ √(k/k₀): a single DOF keeps ζ = c/(2√(km)), and a body on
+one isolator group whose stiffnesses scale together keeps the damping ratio
+of every mode (the eigenproblem λ²M + λ√s C + s K scales to λ = √s μ).  Such
+a mount's damping then cannot be a parameter too.
 
 The result is a success only when every target is met within its relative
 ``tolerance`` (``equals``: |achieved/value − 1| ≤ tolerance; ``at_most`` /
@@ -34,9 +47,6 @@ by bounded least squares (``equals`` as relative residuals, ``at_most`` /
 (its norm over extra dims) subject to the targets.  Finite-difference
 Jacobians are evaluated as one design batch: the point and its n
 perturbations are solved together.
-
-It is a little longer than 400 lines because the targets, the kept damping and the
-solver loop share the study's resolved parameters; splitting them would pass that state around.
 """
 
 from __future__ import annotations
@@ -50,45 +60,17 @@ import scipy.optimize
 from ..errors import MstmmError, ModelError, SolverError
 from ..model import ModelSpec
 from ..units import to_si
+from .derived import ratio_damping
 from .evaluate import evaluate_points
 from .parameters import Parameter, apply_values, resolve_leaves
 from .study import Study
+from .targets import Target, dominant_modes, parse_target, pick
 
 __all__ = ["KEEP", "Target", "TuneResult", "tune"]
 
-_KINDS = ("equals", "at_most", "at_least")
 _STEP = 1e-6  # relative finite-difference step in the normalised parameters
-_TOLERANCE = 1e-3  # default relative tolerance of a target
 #: What a change of stiffness keeps: the viscous damping, or the damping ratio.
 KEEP = ("damping", "damping_ratio")
-
-
-@dataclass(frozen=True)
-class Target:
-    """``variable[select] (equals | at_most | at_least) value``."""
-
-    variable: str
-    kind: str
-    value: float
-    select: Mapping[str, Any]
-    tolerance: float = _TOLERANCE
-
-    def met(self, achieved: float) -> bool:
-        """Whether ``achieved`` meets the target within its relative tolerance."""
-        if not np.isfinite(achieved):
-            return False
-        slack = self.tolerance * abs(self.value)
-        if self.kind == "equals":
-            return abs(achieved - self.value) <= slack
-        if self.kind == "at_most":
-            return achieved <= self.value + slack
-        return achieved >= self.value - slack
-
-    def __str__(self) -> str:
-        where = ", ".join(f"{k}={v}" for k, v in self.select.items())
-        sign = {"equals": "=", "at_most": "<=", "at_least": ">="}[self.kind]
-        return f"{self.variable}[{where}] {sign} {self.value:g}" if where else \
-            f"{self.variable} {sign} {self.value:g}"
 
 
 @dataclass(frozen=True)
@@ -106,6 +88,7 @@ class TuneResult:
     evaluations: int
     moved: tuple[tuple, ...] = ()
     keep: str = "damping"
+    modes: tuple[int | None, ...] = ()
 
     def report(self) -> str:
         """A short Markdown report."""
@@ -118,9 +101,11 @@ class TuneResult:
         lines += [f"| {k} | {self.start[k]:.6g} | {v:.6g} |" for k, v in self.parameters.items()]
         lines += ["", "| target | achieved | relative error | tolerance | met |",
                   "|---|---|---|---|---|"]
-        for target, value in zip(self.targets, self.achieved):
+        modes = self.modes or (None,) * len(self.targets)
+        for target, value, mode in zip(self.targets, self.achieved, modes):
             rel = (value - target.value) / target.value if target.value else value
-            lines.append(f"| {target} | {value:.6g} | {rel:+.2e} | {target.tolerance:.1e} | "
+            label = f"{target} (mode {mode})" if mode is not None else str(target)
+            lines.append(f"| {label} | {value:.6g} | {rel:+.2e} | {target.tolerance:.1e} | "
                          f"{'yes' if target.met(value) else 'NO'} |")
         if self.objective is not None:
             lines += ["", f"Minimised objective: {self.objective:.6g}"]
@@ -167,7 +152,9 @@ def tune(study: Study) -> TuneResult:
 def _tune(study: Study) -> TuneResult:
     settings = study.tune
     if not isinstance(settings, Mapping) or not settings:
-        raise ModelError("the study has no [tune] table; add [[tune.targets]]", "tune")
+        raise ModelError("the study has no [tune] table to tune by; add one, e.g. [tune] then "
+                         "[[tune.targets]] with variable = \"natural_frequency_hz\", select = "
+                         "{mode = 1}, equals = 25.0", "tune")
     settings = dict(settings)
     unknown = set(settings) - {"start", "targets", "minimize", "keep"}
     if unknown:
@@ -182,11 +169,14 @@ def _tune(study: Study) -> TuneResult:
         raise ModelError("start is a table of parameter values, e.g. start = {k = 1.2}",
                          "tune.start")
     variables = {v.name: v for m in study.metrics for v in m.variables()}
+    modal = {v.name for m in study.metrics if m.kind == "natural_frequencies"
+             for v in m.variables() if v.dims}
     given = settings.get("targets", [])
     if not isinstance(given, list):
         raise ModelError(f"targets must be an array of tables ([[tune.targets]]), got "
                          f"{type(given).__name__}", "tune.targets")
-    targets = tuple(_target(t, i, variables) for i, t in enumerate(given))
+    targets = tuple(parse_target(t, i, variables, modal, study.model)
+                    for i, t in enumerate(given))
     minimize = settings.get("minimize")
     if minimize is not None and (not isinstance(minimize, str) or minimize not in variables):
         raise ModelError(f"unknown variable {minimize!r}; the metrics give "
@@ -198,19 +188,34 @@ def _tune(study: Study) -> TuneResult:
     span = upper - lower
     counter = {"n": 0}
     parameters, augment = _kept_damping(study, keep)
+    derive = keep == "damping_ratio"  # damping_ratio mounts: c derived at every point
+    wanted = {t.variable: [] for t in targets if t.dominant}
+    for t in targets:
+        if t.dominant:
+            wanted[t.variable].append(t.dominant[1:])
 
-    def evaluate(u: np.ndarray) -> dict[str, np.ndarray]:
+    def evaluate(u: np.ndarray) -> dict:
         x = lower + np.atleast_2d(u) * span
         counter["n"] += len(x)
-        result = evaluate_points(study.model, parameters, augment(x), study.metrics)
+        samples = augment(x)
+        result = evaluate_points(study.model, parameters, samples, study.metrics, derive)
         bad = np.flatnonzero(result.error != "")
         if bad.size:
             raise SolverError(f"cannot evaluate the model at {dict(zip(_names(study), x[bad[0]]))}"
                               f": {result.error[bad[0]]}")
-        return result.values
+        values: dict = dict(result.values)
+        for name, dofs in wanted.items():  # modes chosen by their dominant DOF, chosen again
+            chosen = dominant_modes(study.model, parameters, samples, values[name], dofs,
+                                    derive)
+            values.update({(name, *key): index for key, index in chosen.items()})
+        return values
+
+    def chosen(values, t: Target):
+        return values[(t.variable, *t.dominant[1:])] if t.dominant else None
 
     def measured(values) -> np.ndarray:  # (npoints, ntargets)
-        return np.column_stack([_pick(values[t.variable], t, variables[t.variable])
+        return np.column_stack([pick(values[t.variable], t, variables[t.variable],
+                                     chosen(values, t))
                                 for t in targets]) if targets else np.zeros((1, 0))
 
     def margins(values) -> np.ndarray:
@@ -271,9 +276,12 @@ def _tune(study: Study) -> TuneResult:
         u, converged, message = sol.x, sol.success, sol.message
         objective = float(objective_of(evaluate(u))[0, 0])
     x = lower + u * span
-    achieved = measured(evaluate(u))[0]
+    final = evaluate(u)
+    achieved = measured(final)[0]
+    modes = tuple(None if not t.dominant else int(chosen(final, t)[0]) + 1 for t in targets)
     leaves = resolve_leaves(study.model, parameters, augment(x[None]))
-    model = apply_values(study.model, leaves, 0)
+    derived = ratio_damping(study.model, leaves) if derive else {}
+    model = apply_values(study.model, leaves, 0, derived)
     names = _names(study)
     missed = [f"{t} (achieved {a:.6g})" for t, a in zip(targets, achieved) if not t.met(a)]
     success = bool(converged or minimize is None) and not missed
@@ -285,59 +293,28 @@ def _tune(study: Study) -> TuneResult:
         message = f"{message.rstrip('.')}; the minimisation did not converge"
     return TuneResult(dict(zip(names, x.tolist())), dict(zip(names, start.tolist())), model,
                       targets, achieved, objective, success, message, counter["n"],
-                      tuple(leaves), keep)
+                      tuple(leaves), keep, modes)
 
 
 def _names(study: Study) -> list[str]:
     return [p.name for p in study.parameters]
 
 
-def _target(data, i, variables) -> Target:
-    where = f"tune.targets[{i}]"
-    if not isinstance(data, Mapping) or "variable" not in data:
-        raise ModelError("a target is a table with variable = NAME and equals, at_most or "
-                         "at_least = VALUE", where)
-    kinds = [k for k in _KINDS if k in data]
-    extra = set(data) - {"variable", "select", "tolerance", *_KINDS}
-    if len(kinds) != 1 or extra:
-        raise ModelError("give exactly one of equals, at_most, at_least (and optionally "
-                         "select, tolerance)", where)
-    name = data["variable"]
-    if not isinstance(name, str) or name not in variables:
-        raise ModelError(f"unknown variable {name!r}; the metrics give {', '.join(variables)}",
-                         f"{where}.variable")
-    if not isinstance(data.get("select", {}), Mapping):
-        raise ModelError("select is a table, e.g. select = {mode = 3}", f"{where}.select")
-    select = dict(data.get("select", {}))
-    var = variables[name]
-    if set(select) != set(var.dims):
-        raise ModelError(f"{name} has dims {list(var.dims) or 'none'}; select = "
-                         f"{{{', '.join(f'{d} = ..' for d in var.dims)}}} picks one value",
-                         f"{where}.select")
-    for dim, value in select.items():
-        if value not in list(var.coords[dim]):
-            raise ModelError(f"{dim} = {value!r} is not one of {list(var.coords[dim])}",
-                             f"{where}.select.{dim}")
-    value = data[kinds[0]]
-    if not isinstance(value, (int, float)) or isinstance(value, bool) or value == 0 \
-            or not np.isfinite(float(value)):
-        raise ModelError(f"{kinds[0]} must be a finite, non-zero number in the variable's "
-                         f"units ({var.units}), got {value!r}", f"{where}.{kinds[0]}")
-    tolerance = data.get("tolerance", _TOLERANCE)
-    if not isinstance(tolerance, (int, float)) or isinstance(tolerance, bool) \
-            or not 0 < float(tolerance) < 1:
-        raise ModelError(f"tolerance is a relative tolerance between 0 and 1 (e.g. 1e-3), got "
-                         f"{tolerance!r}", f"{where}.tolerance")
-    return Target(name, kinds[0], float(value), select, float(tolerance))
-
-
 def _kept_damping(study: Study, keep: str):
     """The parameters to evaluate, and a map from tuned samples to their samples.
 
-    With ``keep = "damping_ratio"`` each mount damping coefficient whose stiffness a
-    parameter moves becomes a derived ``value`` parameter, c = c₀ √(k/k₀)."""
+    With ``keep = "damping_ratio"`` each damping coefficient (given in N*s/m) of a mount
+    DOF whose stiffness a parameter moves becomes a derived ``value`` parameter,
+    c = c₀ √(k/k₀); mounts declared with ``damping_ratio`` are converted again instead
+    (:mod:`mstmm.studies.derived`)."""
     parameters = list(study.parameters)
     if keep == "damping":
+        for k, p in enumerate(parameters):
+            if any(leaf.key[0] == "mount" and leaf.key[3] == "damping_ratio"
+                   for leaf in p.leaves):
+                raise ModelError(f"parameters[{k}] moves a damping_ratio, but keep = "
+                                 "\"damping\" holds every damping as loaded; set keep = "
+                                 "\"damping_ratio\" in [tune]", "tune.keep")
         return parameters, lambda x: np.atleast_2d(x)
     moved = {leaf.key: k for k, p in enumerate(parameters) for leaf in p.leaves}
     derived, sources = [], []
@@ -350,7 +327,7 @@ def _kept_damping(study: Study, keep: str):
                              "tune.keep")
         mount = next(j for j in study.model.joints if j.name == joint).mounts[m]
         k0, c0 = float(mount.stiffness[i]), float(mount.damping[i])
-        if c0 == 0:
+        if c0 == 0 or mount.damping_ratio is not None:
             continue
         if k0 == 0:
             raise ModelError(f"keep = \"damping_ratio\" needs a non-zero stiffness at "
@@ -375,15 +352,10 @@ def _path(key: tuple) -> str:
     return f"joints.{key[1]}.mounts[{key[2]}].{key[3]}[{key[4]}]"
 
 
-def _pick(values: np.ndarray, target: Target, var) -> np.ndarray:
-    index = tuple(list(var.coords[d]).index(target.select[d]) for d in var.dims)
-    return values[(slice(None), *index)]
-
-
 def _bounds(study: Study) -> tuple[np.ndarray, np.ndarray]:
     for i, p in enumerate(study.parameters):
-        if p.bounds is None or not p.bounds[0] < p.bounds[1]:
-            raise ModelError("tuning needs bounds = [LOW, HIGH] (LOW < HIGH) on every "
+        if p.bounds is None or not (np.isfinite(p.bounds).all() and p.bounds[0] < p.bounds[1]):
+            raise ModelError("tuning needs bounds = [LOW, HIGH] (finite, LOW < HIGH) on every "
                              "parameter", f"parameters[{i}].bounds")
     return (np.array([p.bounds[0] for p in study.parameters]),
             np.array([p.bounds[1] for p in study.parameters]))
@@ -396,10 +368,17 @@ def _start(study, given, lower, upper) -> np.ndarray:
         raise ModelError(f"unknown parameter {sorted(unknown)[0]!r}; parameters: "
                          f"{', '.join(names)}", "tune.start")
     start = np.array([to_si(given[p.name], p.dimension, f"tune.start.{p.name}")
-                      if p.name in given else 0.5 * (lo + hi)
+                      if p.name in given else np.clip(_as_written(study, p), lo, hi)
                       for p, lo, hi in zip(study.parameters, lower, upper)])
-    outside = (start < lower) | (start > upper)
+    outside = ~((start >= lower) & (start <= upper))
     if outside.any():
         raise ModelError(f"start of {names[int(np.flatnonzero(outside)[0])]} is outside its "
                          "bounds", "tune.start")
     return start
+
+
+def _as_written(study: Study, parameter: Parameter) -> float:
+    """The parameter's value in the model as written: a scale 1, an offset 0, or the
+    file's value (of the first value it moves)."""
+    base = {"scale": 1.0, "offset": 0.0}.get(parameter.mode)
+    return parameter.leaves[0].base_value(study.model) if base is None else base

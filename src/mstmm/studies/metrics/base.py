@@ -8,12 +8,25 @@ from typing import Any, ClassVar, Mapping, Sequence
 
 import numpy as np
 
+from ...errors import ModelError
 from ...frequency import Frequency
 
-__all__ = ["REQUIRED", "Metric", "Variable"]
+__all__ = ["MAX_METRIC_POINTS", "REQUIRED", "Metric", "Variable", "check_points"]
 
 #: Marks a setting the study file must give.
 REQUIRED: Any = dataclasses.MISSING
+#: Most frequency points of a metric: a batch of points is solved on them together.
+MAX_METRIC_POINTS = 100_000
+
+
+def check_points(value: Any, least: int) -> int:
+    """``points`` of a metric: an integer from ``least`` to :data:`MAX_METRIC_POINTS`."""
+    if not (isinstance(value, int) and not isinstance(value, bool)
+            and least <= value <= MAX_METRIC_POINTS):
+        shown = f"{value:.6g}" if isinstance(value, (int, float)) else repr(value)[:40]
+        raise ModelError(f"points must be an integer from {least} to {MAX_METRIC_POINTS:,} "
+                         f"(the points of a batch are solved together), got {shown}", "points")
+    return value
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...analyses.modes import bisect_design_natural_frequencies
-from ...errors import ModelError
+from ...errors import ModelError, SolverError
 from .base import Metric, Variable
 
 __all__ = ["NaturalFrequencies"]
@@ -15,7 +15,13 @@ __all__ = ["NaturalFrequencies"]
 
 @dataclass(frozen=True, kw_only=True)
 class NaturalFrequencies(Metric):
-    """The first ``first`` undamped natural frequencies, or those in ``band_hz``."""
+    """The first ``first`` undamped natural frequencies, or those in ``band_hz``.
+
+    ``first`` is at most the model's 6N degrees of freedom, ``max_modes`` (the
+    frequencies kept from a band) at most 6N or 12.  A band reaching above every
+    mode counts all 6N modes: its top is taken down to where the Sturm count
+    reaches 6N, so that no frequency is evaluated where ω² overflows.
+    """
 
     kind = "natural_frequencies"
     first: int | None = None
@@ -37,6 +43,14 @@ class NaturalFrequencies(Metric):
         if not (isinstance(self.max_modes, int) and self.max_modes > 0):
             raise ModelError(f"max_modes must be a positive integer, got {self.max_modes!r}",
                              "max_modes")
+        dof = 6 * len(spec.bodies)
+        if first is not None and first > dof:
+            raise ModelError(f"first = {first:.6g} asks for more modes than the model has "
+                             f"({len(spec.bodies)} bodies, {dof} degrees of freedom); give at "
+                             f"most {dof}", "first")
+        if self.max_modes > max(dof, 12):
+            raise ModelError(f"max_modes = {self.max_modes:.6g} is more than the model's "
+                             f"{dof} modes; give at most {max(dof, 12)}", "max_modes")
 
     @property
     def _size(self) -> int:
@@ -56,15 +70,21 @@ class NaturalFrequencies(Metric):
         n = len(models)
         first, band = self.first, self.band_hz
         owners = np.arange(n)
+        # Widen until every design has `first` modes (or all of them) below the limit.
+        wanted = first or 6 * len(models[0].spec.bodies)
+        top = np.full(n, 2 * np.pi * 100.0)
+        for _ in range(40):
+            short = batch.mode_count(top, owners) < wanted
+            if band is not None:
+                short &= top < 2 * np.pi * band[1]
+            if not short.any():
+                break
+            top[short] *= 4
+        else:
+            raise SolverError(f"the Sturm count found fewer than {wanted} modes below "
+                              f"{top.max() / (2 * np.pi):.3g} Hz; please report this model")
         if band is not None:
-            top = np.full(n, 2 * np.pi * band[1])
-        else:  # widen until every design has `first` modes below the limit
-            top = np.full(n, 2 * np.pi * 100.0)
-            for _ in range(40):
-                short = batch.mode_count(top, owners) < first
-                if not short.any():
-                    break
-                top[short] *= 4
+            top = np.minimum(top, 2 * np.pi * band[1])
         roots, owner = bisect_design_natural_frequencies(
             batch.mode_count, top, determinant=batch.determinant, first=first)
         hz = roots / (2 * np.pi)

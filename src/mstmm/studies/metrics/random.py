@@ -22,7 +22,7 @@ from ...environments.sine import parse_amplitude
 from ...errors import ModelError, MstmmError
 from ...frequency import Frequency
 from ...units import DEG_PER_H, quantity_unit, to_si
-from .base import REQUIRED, Metric, Variable
+from .base import REQUIRED, Metric, Variable, check_points
 from .response import check_response
 
 __all__ = ["AttitudeRandom", "RandomRms", "ReductionIndex", "SineAttitude"]
@@ -65,10 +65,7 @@ class _RandomMetric(Metric):
         """The fixed-grid override, or None for the analyses' adaptive default."""
         if self.points is None:
             return None
-        if not (isinstance(self.points, int) and not isinstance(self.points, bool)
-                and self.points >= 100):
-            raise ModelError(f"points must be an integer >= 100, got {self.points!r}", "points")
-        return self.points
+        return check_points(self.points, 100)
 
     def _bodies(self) -> list[str]:
         return []
@@ -211,7 +208,7 @@ class SineAttitude(Metric):
     def _input(self) -> SineInput:
         value, kind = parse_amplitude(self.amplitude, names_rotation(self.excite), "amplitude")
         lo, hi = self.band_hz
-        return SineInput(Frequency.from_range(lo, hi, int(self.points), log=True), value, kind,
+        return SineInput(Frequency.from_range(lo, hi, check_points(self.points, 2), log=True), value, kind,
                          self.excite)
 
     def check(self, spec):

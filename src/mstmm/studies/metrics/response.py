@@ -14,7 +14,7 @@ from ...environments.sine import parse_amplitude
 from ...errors import ModelError
 from ...frequency import Frequency
 from ...units import quantity_unit
-from .base import REQUIRED, Metric, Variable
+from .base import REQUIRED, Metric, Variable, check_points
 
 __all__ = ["PeakTransmissibility", "SineAmplitude", "check_response"]
 
@@ -46,7 +46,7 @@ class PeakTransmissibility(Metric):
 
     def _frequency(self) -> Frequency:
         lo, hi = self.band_hz
-        return Frequency.from_range(lo, hi, int(self.points), log=True)
+        return Frequency.from_range(lo, hi, check_points(self.points, 2), log=True)
 
     def grids(self):
         return [(self._frequency(), parse_excitation(self.excite), [self.response.split(".")[0]])]
