@@ -307,8 +307,14 @@ def _joint_leaves(spec, names, indices, path, where):
         raise ModelError(f"{path!r}: a mount parameter is one of "
                          f"{', '.join(_MOUNT_FIELDS)} with at most one index", where)
     size = 3 if field == "at" else 6
+    every = not idx or idx[0].strip() == "*"
+
+    def given(m: int, i: int) -> bool:  # [*] of a ratio: the DOFs the file gives it for
+        mount = joint.mounts[m]
+        return not (every and field == "damping_ratio" and i >= 3
+                    and not mount.stiffness[3:].any() and mount.stiffness_table is None)
     return [Leaf(("mount", names[1], m, field, i)) for m in mounts
-            for i in _select(idx[0] if idx else "*", size, path, where)]
+            for i in _select(idx[0] if idx else "*", size, path, where) if given(m, i)]
 
 
 def _select(text: str, size: int, path: str, where: str) -> list[int]:

@@ -189,13 +189,23 @@ def read_study(path: str | Path, for_tune: bool = False) -> Study:
         raise ModelError("arrays or tables are nested too deeply to read; a study file needs "
                          "at most a few levels", source=str(path)) from None
     except ValueError:  # an integer of more than 4300 digits
-        long = re.search(r"\d{4300,}", text)
-        line = f" on line {text.count(chr(10), 0, long.start()) + 1}" if long else ""
-        raise ModelError(f"a number{line} has more digits than any value needs (over 4300); "
-                         "fix it", source=str(path)) from None
+        raise ModelError(_too_long(text), source=str(path)) from None
     if for_tune and "tune" not in data:
         raise ModelError(_NO_TUNE, "tune", str(path))
     return Study.from_dict(data, path.parent, str(path))
+
+
+def _too_long(text: str) -> str:
+    """Where an integer of more than 4300 digits is (Python refuses to convert it)."""
+    long = re.search(r"\d{4300,}", text)
+    if long is None:
+        return "a number has more digits than any value needs (over 4300); shorten it"
+    number = text.count("\n", 0, long.start()) + 1
+    line = text.splitlines()[number - 1]
+    key = line.split("=", 1)[0].strip() if "=" in line else ""
+    where = f"{key[:40]} (line {number})" if key and key[0] not in "[{" else f"line {number}"
+    return (f"{where}: a number of {len(long.group())} digits is longer than any value needs "
+            "(Python reads at most 4300); shorten it")
 
 
 #: What ``tune`` says about a study without a ``[tune]`` table.
@@ -214,7 +224,10 @@ def _read_text(path: Path) -> str:
         raise ModelError(f"not a regular file (a directory, device or FIFO); {what}",
                          source=source)
     try:
-        with path.open("rb") as handle:
+        if path.stat().st_size > MAX_STUDY_BYTES:
+            raise ModelError(f"the file is larger than {MAX_STUDY_BYTES // 2**20} MiB; {what}",
+                             source=source)
+        with path.open("rb") as handle:  # bounded: the file may grow meanwhile
             raw = handle.read(MAX_STUDY_BYTES + 1)
     except OSError as exc:
         raise ModelError(f"cannot read the file ({exc.strerror or exc})", source=source) from None
@@ -274,10 +287,12 @@ def _parse(data: Mapping[str, Any], base_dir: Path, source: str) -> Study:
         parameter = dataclasses.replace(parameter, units=SI_UNITS[dim], bounds=bounds)
         parameters.append(parameter)
         if "tune" in data and not {"values", "range", "distribution"} & set(item):
-            # A tuning-only parameter: the sweep evaluates the base model.
+            # A tuning-only parameter: the sweep evaluates the base model (within the
+            # bounds, where tune starts).
             base = {"scale": 1.0, "offset": 0.0}.get(parameter.mode)
-            columns.append(np.array([parameter.leaves[0].base_value(spec) if base is None
-                                     else base]))
+            base = parameter.leaves[0].base_value(spec) if base is None else base
+            columns.append(np.array([base if bounds is None else min(max(base, bounds[0]),
+                                                                     bounds[1])]))
             continue
         columns.append(_column(item, method, dim, where))
     design, shape = _design(method, columns, sampling)
