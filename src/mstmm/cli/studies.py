@@ -46,13 +46,17 @@ def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_defa
     from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
                                TimeElapsedColumn)
 
-    from ..studies import read_study, run_study, study_summary
+    from ..studies import SCHEDULER_VARIABLE, read_study, run_study, study_summary
+    from ..studies.runner import check_address
     from ..studies.sensitivity import metric_elements, select_element, sensitivity
     with user_errors():
         check_outputs(output=output, plot=plot, sensitivity_plot=sensitivity_plot)
         if scheduler is not None and "://" not in scheduler:
             raise SelectionError(f"--scheduler {scheduler!r}: give a scheduler address such as "
                                  "tcp://127.0.0.1:8786")
+        address = scheduler or os.environ.get(SCHEDULER_VARIABLE)
+        if address:  # before any work (run_study checks it too)
+            check_address(address, "--scheduler" if scheduler else SCHEDULER_VARIABLE)
         spec = read_study(study)
         refuse_inputs({"study file": study, "model file": Path(spec.model.source)},
                       output=output, plot=plot, sensitivity_plot=sensitivity_plot)
@@ -171,6 +175,9 @@ def tune(study: Path = typer.Argument(..., help="Study file with a \\[tune] tabl
                    "achieved": result.achieved.tolist(),
                    "targets": [str(t) for t in result.targets],
                    "met": [t.met(a) for t, a in zip(result.targets, result.achieved)],
+                   "start": result.start, "evaluations": result.evaluations,
+                   "modes": [None if m is None else {"mode": m[0], "share": m[1]}
+                             for m in (result.modes or (None,) * len(result.targets))],
                    "notes": notes})
     else:
         console.print(report, markup=False, highlight=False)

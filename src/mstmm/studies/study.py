@@ -29,7 +29,7 @@ as reading the model file with the point's values written in would, and
 ``path = "joints.J.mounts[*].damping_ratio"`` varies the ratio itself.  A
 ``[tune]`` table (see :mod:`mstmm.studies.tune`) makes it a tuning study.
 
-Limits: a study file of at most :data:`MAX_STUDY_BYTES`, at most
+Limits: a study file of at most :data:`~mstmm.studies.files.MAX_STUDY_BYTES`, at most
 :data:`~mstmm.studies.sampling.MAX_POINTS` points, batches of at most
 :data:`MAX_BATCH` points.
 """
@@ -39,7 +39,6 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -53,14 +52,13 @@ from ..solvers import RiccatiSolver
 from ..units import to_si
 from .metrics import Metric, parse_metric
 from .parameters import Parameter, resolve_leaves
+from .files import read_text, too_long
 from .runner import run_study
 from .sampling import (DISTRIBUTIONS, MAX_POINTS, METHODS, Distribution, full_grid,
                        list_of_cases, random_design)
 
-__all__ = ["MAX_BATCH", "MAX_STUDY_BYTES", "SI_UNITS", "Study", "read_study"]
+__all__ = ["MAX_BATCH", "SI_UNITS", "Study", "read_study"]
 
-#: Largest study file read, bytes (a list of a million cases fits in it).
-MAX_STUDY_BYTES = 64 * 2**20
 #: Largest ``batch_size``: the points of a batch are solved together, in memory.
 MAX_BATCH = 1024
 
@@ -180,7 +178,7 @@ def read_study(path: str | Path, for_tune: bool = False) -> Study:
         Naming the file and the key for anything it cannot use.
     """
     path = Path(path)
-    text = _read_text(path)
+    text = read_text(path)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -189,56 +187,16 @@ def read_study(path: str | Path, for_tune: bool = False) -> Study:
         raise ModelError("arrays or tables are nested too deeply to read; a study file needs "
                          "at most a few levels", source=str(path)) from None
     except ValueError:  # an integer of more than 4300 digits
-        raise ModelError(_too_long(text), source=str(path)) from None
+        raise ModelError(too_long(text), source=str(path)) from None
     if for_tune and "tune" not in data:
         raise ModelError(_NO_TUNE, "tune", str(path))
     return Study.from_dict(data, path.parent, str(path))
-
-
-def _too_long(text: str) -> str:
-    """Where an integer of more than 4300 digits is (Python refuses to convert it)."""
-    long = re.search(r"\d{4300,}", text)
-    if long is None:
-        return "a number has more digits than any value needs (over 4300); shorten it"
-    number = text.count("\n", 0, long.start()) + 1
-    line = text.splitlines()[number - 1]
-    key = line.split("=", 1)[0].strip() if "=" in line else ""
-    where = f"{key[:40]} (line {number})" if key and key[0] not in "[{" else f"line {number}"
-    return (f"{where}: a number of {len(long.group())} digits is longer than any value needs "
-            "(Python reads at most 4300); shorten it")
 
 
 #: What ``tune`` says about a study without a ``[tune]`` table.
 _NO_TUNE = ("the study has no [tune] table to tune by; add one, e.g. [tune] then "
             "[[tune.targets]] with variable = \"natural_frequency_hz\", select = {mode = 1}, "
             "equals = 25.0, and give every parameter bounds = [LOW, HIGH]")
-
-
-def _read_text(path: Path) -> str:
-    """The text of a regular, bounded UTF-8 file; devices, FIFOs and huge files are
-    refused before they are read (a FIFO would block, /dev/zero never ends)."""
-    source, what = str(path), "give a study file (TOML)"
-    if not path.exists():
-        raise ModelError("no such file; check the path", source=source)
-    if not path.is_file():
-        raise ModelError(f"not a regular file (a directory, device or FIFO); {what}",
-                         source=source)
-    try:
-        if path.stat().st_size > MAX_STUDY_BYTES:
-            raise ModelError(f"the file is larger than {MAX_STUDY_BYTES // 2**20} MiB; {what}",
-                             source=source)
-        with path.open("rb") as handle:  # bounded: the file may grow meanwhile
-            raw = handle.read(MAX_STUDY_BYTES + 1)
-    except OSError as exc:
-        raise ModelError(f"cannot read the file ({exc.strerror or exc})", source=source) from None
-    if len(raw) > MAX_STUDY_BYTES:
-        raise ModelError(f"the file is larger than {MAX_STUDY_BYTES // 2**20} MiB; {what}",
-                         source=source)
-    try:
-        return raw.decode("utf-8-sig")  # a byte-order mark is allowed
-    except UnicodeDecodeError as exc:
-        raise ModelError(f"not a UTF-8 text file (byte {exc.start}); {what}",
-                         source=source) from None
 
 
 # -- parsing ------------------------------------------------------------------------------

@@ -178,13 +178,14 @@ def dominant_modes(spec: ModelSpec, parameters: Sequence[Parameter], samples: np
     Returns
     -------
     dict
-        (body, DOF index) -> ndarray of int (npoints,).
+        (body, DOF index) -> (index, share): ndarray of int (npoints,), the mode, and
+        ndarray (npoints,), the share of its kinetic energy in that DOF.
     """
     leaves = resolve_leaves(spec, parameters, samples)
     derived = ratio_damping(spec, leaves) if derive_damping else {}
     base = RiccatiSolver(spec)
     names = list(spec.bodies)
-    out = {key: np.zeros(len(hz), dtype=int) for key in wanted}
+    out = {key: (np.zeros(len(hz), dtype=int), np.zeros(len(hz))) for key in wanted}
     for p in range(len(hz)):
         model = apply_values(spec, leaves, p, derived)
         mass = np.array([b.mass_matrix for b in model.bodies.values()])
@@ -196,5 +197,6 @@ def dominant_modes(spec: ModelSpec, parameters: Sequence[Parameter], samples: np
         for body, dof in wanted:
             share = np.full(hz.shape[1], -np.inf)
             share[found] = energy[:, names.index(body), dof]
-            out[body, dof][p] = int(np.argmax(share))
+            out[body, dof][0][p] = int(np.argmax(share))
+            out[body, dof][1][p] = share.max()
     return out

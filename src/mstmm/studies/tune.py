@@ -75,7 +75,12 @@ KEEP = ("damping", "damping_ratio")
 
 @dataclass(frozen=True)
 class TuneResult:
-    """Tuned parameters, the tuned model and the achieved target values."""
+    """Tuned parameters, the tuned model and the achieved target values.
+
+    ``start`` holds where the search began; ``modes`` gives, for each target on a mode
+    chosen by its dominant DOF, (mode number, share of its kinetic energy in that DOF) at
+    the result, and None for the other targets.
+    """
 
     parameters: dict[str, float]
     start: dict[str, float]
@@ -88,7 +93,7 @@ class TuneResult:
     evaluations: int
     moved: tuple[tuple, ...] = ()
     keep: str = "damping"
-    modes: tuple[int | None, ...] = ()
+    modes: tuple[tuple[int, float] | None, ...] = ()
 
     def report(self) -> str:
         """A short Markdown report."""
@@ -104,7 +109,8 @@ class TuneResult:
         modes = self.modes or (None,) * len(self.targets)
         for target, value, mode in zip(self.targets, self.achieved, modes):
             rel = (value - target.value) / target.value if target.value else value
-            label = f"{target} (mode {mode})" if mode is not None else str(target)
+            label = str(target) if mode is None else (
+                f"{target} (mode {mode[0]}, {100 * mode[1]:.0f}% of its kinetic energy there)")
             lines.append(f"| {label} | {value:.6g} | {rel:+.2e} | {target.tolerance:.1e} | "
                          f"{'yes' if target.met(value) else 'NO'} |")
         if self.objective is not None:
@@ -207,11 +213,11 @@ def _tune(study: Study) -> TuneResult:
         for name, dofs in wanted.items():  # modes chosen by their dominant DOF, chosen again
             chosen = dominant_modes(study.model, parameters, samples, values[name], dofs,
                                     derive)
-            values.update({(name, *key): index for key, index in chosen.items()})
+            values.update({(name, *key): found for key, found in chosen.items()})
         return values
 
     def chosen(values, t: Target):
-        return values[(t.variable, *t.dominant[1:])] if t.dominant else None
+        return values[(t.variable, *t.dominant[1:])][0] if t.dominant else None
 
     def measured(values) -> np.ndarray:  # (npoints, ntargets)
         return np.column_stack([pick(values[t.variable], t, variables[t.variable],
@@ -278,7 +284,10 @@ def _tune(study: Study) -> TuneResult:
     x = lower + u * span
     final = evaluate(u)
     achieved = measured(final)[0]
-    modes = tuple(None if not t.dominant else int(chosen(final, t)[0]) + 1 for t in targets)
+    def found(t: Target) -> tuple[int, float]:  # mode number, share, at the result
+        index, share = final[(t.variable, *t.dominant[1:])]
+        return int(index[0]) + 1, float(share[0])
+    modes = tuple(found(t) if t.dominant else None for t in targets)
     leaves = resolve_leaves(study.model, parameters, augment(x[None]))
     derived = ratio_damping(study.model, leaves) if derive else {}
     model = apply_values(study.model, leaves, 0, derived)
