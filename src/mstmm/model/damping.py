@@ -40,7 +40,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections import defaultdict
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Mapping
 
 import numpy as np
@@ -66,24 +66,24 @@ class RatioPlan:
         one pair of bodies, in every joint between them).
     ratio : ndarray of bool
         Whether each mount of ``mounts`` gives a damping ratio.
-    parent : ndarray of int, optional
+    parent : ndarray of int
         When every joint pair forms one tree through the base: each body's parent
         (-1 for the base), and ``order`` lists bodies from the base outwards.
-    order : ndarray of int, optional
-    roots : ndarray of int, optional
+    order : ndarray of int
+    roots : ndarray of int
         With ``parent``: the body whose subtree each group carries.
-    sets : tuple of ndarray, optional
-        Otherwise: the bodies each group carries.
+    sets : tuple of ndarray
+        Otherwise (``parent`` empty): the bodies each group carries.
     """
 
     bodies: tuple[str, ...]
     mounts: tuple[tuple[int, int], ...]
     starts: np.ndarray
     ratio: np.ndarray
-    parent: np.ndarray | None = None
-    order: np.ndarray | None = None
-    roots: np.ndarray | None = None
-    sets: tuple[np.ndarray, ...] | None = None
+    parent: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    order: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    roots: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    sets: tuple[np.ndarray, ...] = ()
 
     @classmethod
     def of(cls, bodies: Mapping[str, Body], joints: tuple[Joint, ...]) -> "RatioPlan | None":
@@ -116,7 +116,7 @@ class RatioPlan:
 
     def groups_carrying(self, body: int) -> list[int]:
         """Groups whose carried load includes body ``body`` (an index into ``bodies``)."""
-        if self.sets is not None:
+        if self.sets:
             return [g for g, s in enumerate(self.sets) if body in s]
         chain = set()
         while body >= 0:
@@ -153,7 +153,7 @@ class RatioPlan:
             mass[..., None], mass[..., None] * centroid,
             (mass[..., None, None] * centroid[..., :, None] * centroid[..., None, :]
              ).reshape(npoints, -1, 9), inertia.reshape(npoints, -1, 9)], axis=2)
-        if self.sets is None:  # subtree sums, from the tips inwards: O(N)
+        if not self.sets:  # subtree sums, from the tips inwards: O(N)
             sums = moments.copy()
             for node in self.order[::-1]:
                 if self.parent[node] >= 0:

@@ -16,18 +16,38 @@ __all__ = ["StudyLike"]
 
 
 class StudyLike(Protocol):
-    """The attributes of :class:`mstmm.studies.Study` the runner and the store use."""
+    """The attributes of :class:`mstmm.studies.Study` the runner and the store use
+    (read-only: a study is frozen)."""
 
-    model: ModelSpec
-    parameters: tuple[Parameter, ...]
-    design: np.ndarray
-    metrics: tuple[Metric, ...]
-    sampling: str
-    title: str
-    batch_size: int
-    grid_shape: tuple[int, ...]
-    tune: Mapping[str, Any]
-    source: str
+    @property
+    def model(self) -> ModelSpec: ...
+
+    @property
+    def parameters(self) -> tuple[Parameter, ...]: ...
+
+    @property
+    def design(self) -> np.ndarray: ...
+
+    @property
+    def metrics(self) -> tuple[Metric, ...]: ...
+
+    @property
+    def sampling(self) -> str: ...
+
+    @property
+    def title(self) -> str: ...
+
+    @property
+    def batch_size(self) -> int: ...
+
+    @property
+    def grid_shape(self) -> tuple[int, ...]: ...
+
+    @property
+    def tune(self) -> Mapping[str, Any]: ...
+
+    @property
+    def source(self) -> str: ...
 
     def __len__(self) -> int: ...
 

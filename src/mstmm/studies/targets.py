@@ -146,7 +146,7 @@ def pick(values: np.ndarray, target: Target, var, chosen: np.ndarray | None = No
 
     ``chosen`` gives, for a mode chosen by its dominant DOF, the index of that mode at
     every point (from :func:`dominant_modes`)."""
-    index = []
+    index: list[Any] = []
     for d in var.dims:
         if isinstance(target.select[d], str):
             index.append(chosen)
@@ -159,7 +159,8 @@ def pick(values: np.ndarray, target: Target, var, chosen: np.ndarray | None = No
 
 def dominant_modes(spec: ModelSpec, parameters: Sequence[Parameter], samples: np.ndarray,
                    hz: np.ndarray, wanted: Sequence[tuple[str, int]],
-                   derive_damping: bool = True) -> dict[tuple[str, int], np.ndarray]:
+                   derive_damping: bool = True
+                   ) -> dict[tuple[str, int], tuple[np.ndarray, np.ndarray]]:
     """Index of the mode with the largest kinetic-energy share in each wanted DOF.
 
     Parameters

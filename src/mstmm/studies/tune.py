@@ -52,7 +52,7 @@ perturbations are solved together.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Mapping
 
 import numpy as np
 import scipy.optimize
@@ -195,10 +195,10 @@ def _tune(study: Study) -> TuneResult:
     counter = {"n": 0}
     parameters, augment = _kept_damping(study, keep)
     derive = keep == "damping_ratio"  # damping_ratio mounts: c derived at every point
-    wanted = {t.variable: [] for t in targets if t.dominant}
+    wanted: dict[str, list[tuple[str, int]]] = {}
     for t in targets:
-        if t.dominant:
-            wanted[t.variable].append(t.dominant[1:])
+        if t.dominant is not None:
+            wanted.setdefault(t.variable, []).append(t.dominant[1:])
 
     def evaluate(u: np.ndarray) -> dict:
         x = lower + np.atleast_2d(u) * span
@@ -217,7 +217,7 @@ def _tune(study: Study) -> TuneResult:
         return values
 
     def chosen(values, t: Target):
-        return values[(t.variable, *t.dominant[1:])][0] if t.dominant else None
+        return None if t.dominant is None else values[(t.variable, *t.dominant[1:])][0]
 
     def measured(values) -> np.ndarray:  # (npoints, ntargets)
         return np.column_stack([pick(values[t.variable], t, variables[t.variable],
@@ -284,10 +284,12 @@ def _tune(study: Study) -> TuneResult:
     x = lower + u * span
     final = evaluate(u)
     achieved = measured(final)[0]
-    def found(t: Target) -> tuple[int, float]:  # mode number, share, at the result
+    def found(t: Target) -> tuple[int, float] | None:  # mode number, share, at the result
+        if t.dominant is None:
+            return None
         index, share = final[(t.variable, *t.dominant[1:])]
         return int(index[0]) + 1, float(share[0])
-    modes = tuple(found(t) if t.dominant else None for t in targets)
+    modes = tuple(found(t) for t in targets)
     leaves = resolve_leaves(study.model, parameters, augment(x[None]))
     derived = ratio_damping(study.model, leaves) if derive else {}
     model = apply_values(study.model, leaves, 0, derived)

@@ -67,6 +67,11 @@ class _RandomMetric(Metric):
             return None
         return check_points(self.points, 100)
 
+    def _check_inputs(self) -> None:
+        """Read the PSD and check ``points`` now, not at the first design point (each
+        raises on a bad setting)."""
+        _ = (self.spectrum, self._points)
+
     def _bodies(self) -> list[str]:
         return []
 
@@ -84,7 +89,7 @@ class RandomRms(_RandomMetric):
 
     def check(self, spec):
         check_response(spec, self.excite, self.response)
-        self.spectrum, self._points
+        self._check_inputs()
 
     def _bodies(self):
         return [self.response.split(".")[0]]
@@ -155,7 +160,7 @@ class AttitudeRandom(_RandomMetric):
         parse_response(f"{self.body}.rx", spec)
         if self.accelerometer:
             parse_response(f"{self.accelerometer}.x", spec)
-        self.spectrum, self._points
+        self._check_inputs()
         _interval(self.interval)
         _check_algorithm(self.algorithm)
 
