@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from mstmm.environments.input_errors import InputError
+from mstmm.errors import InputError
 from mstmm.environments.pulses import (PULSES, HalfSine, Haversine, InitialPeakSawtooth, Square,
                                        SustainedAcceleration, TerminalPeakSawtooth, Trapezoid,
                                        pulse_from_name)

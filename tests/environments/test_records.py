@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from mstmm.environments.input_errors import InputError
+from mstmm.errors import InputError
 from mstmm.environments.records import read_record
 from mstmm.errors import MstmmError
 

@@ -6,7 +6,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from mstmm.environments import RandomSpectrum
-from mstmm.environments.input_errors import InputError
+from mstmm.errors import InputError
 from mstmm.environments.synthesis import random_lines, record_from_lines
 
 PSD = RandomSpectrum([20, 80, 350, 2000], [0.01, 0.04, 0.04, 0.007])

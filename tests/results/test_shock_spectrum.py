@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from mstmm.environments.input_errors import InputError
+from mstmm.errors import InputError
 from mstmm.environments.pulses import HalfSine
 from mstmm.environments.srs import RequiredSRS, octave_frequencies, shock_response_spectrum
 from mstmm.results.srs import ShockSpectrum

@@ -65,7 +65,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..units import STANDARD_GRAVITY
-from .input_errors import InputError
+from ..errors import InputError
 
 __all__ = ["HalfSine", "Haversine", "InitialPeakSawtooth", "PULSES", "Pulse", "Square",
            "SustainedAcceleration", "TerminalPeakSawtooth", "Trapezoid", "pulse_from_name"]

@@ -34,7 +34,7 @@ from ..time_axis import Time
 from ..errors import ModelError
 from ..model.spec import DOFS
 from ..units import STANDARD_GRAVITY, to_si
-from .input_errors import InputError
+from ..errors import InputError
 
 __all__ = ["Record", "RecordChannel", "read_record"]
 

@@ -54,7 +54,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .input_errors import InputError
+from ..errors import InputError
 
 __all__ = ["RequiredSRS", "SRSCheck", "octave_frequencies", "shock_response_spectrum",
            "smallwood_coefficients"]

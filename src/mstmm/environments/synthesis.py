@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .input_errors import InputError
+from ..errors import InputError
 from .spectrum import RandomSpectrum
 
 __all__ = ["random_lines", "record_from_lines"]

@@ -9,7 +9,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from ..environments.input_errors import InputError
+from ..errors import InputError
 from ..model.spec import dof_is_rotation
 from ..environments.srs import RequiredSRS, SRSCheck, shock_response_spectrum
 from ..frequency import Frequency

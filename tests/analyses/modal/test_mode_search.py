@@ -11,10 +11,9 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
 import mstmm
-from mstmm.analyses.modal.search import (SearchOptionError, find_natural_frequencies,
-                                        search_natural_frequencies)
+from mstmm.analyses.modal.search import find_natural_frequencies, search_natural_frequencies
 from mstmm.analyses.modal.modes import bisect_design_natural_frequencies
-from mstmm.errors import MstmmError
+from mstmm.errors import MstmmError, SearchOptionError
 from random_models import random_tree
 
 OMEGA_MAX = 2 * np.pi * 5000

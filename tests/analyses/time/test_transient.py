@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 import mstmm
-from mstmm.analyses.time.transient import TransientError, transient_response
+from mstmm.analyses.time.transient import transient_response
 from mstmm.analyses.time.sample_peaks import refine_peak
 from mstmm.elements import point_map
-from mstmm.errors import ModelError, SelectionError, SolverError
+from mstmm.errors import ModelError, SelectionError, SolverError, TransientError
 from mstmm.results.transient import MountTable
 from mstmm.time_axis import Time, TimeError
 from random_models import random_tree

@@ -60,7 +60,7 @@ import numpy as np
 from ...errors import SearchOptionError, SolverError
 from ._search_steps import _append, _empty, _g, _log_linear_root, _monotone, _pieces
 
-__all__ = ["SearchOptionError", "find_natural_frequencies", "search_natural_frequencies"]
+__all__ = ["find_natural_frequencies", "search_natural_frequencies"]
 
 #: Evaluations of one trial vector before the search gives up (a safeguard; never reached
 #: in tests: Brent halves every bracket at least every few steps).

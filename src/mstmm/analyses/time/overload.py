@@ -15,11 +15,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...errors import SelectionError
+from ...errors import SelectionError, TransientError
 from ...model.spec import DOFS, ModelSpec
 from ...results.transient import MountTable, OverloadResult
 from ...solvers.transient import TreeStepper
-from .transient import TransientError, mount_signals
+from .transient import mount_signals
 
 __all__ = ["static_overload"]
 

@@ -29,7 +29,7 @@ import numpy as np
 import scipy.linalg
 
 from ...elements import point_map
-from ...errors import SolverError, TransientError  # TransientError re-exported
+from ...errors import SolverError, TransientError
 from ...model.spec import BASE, DOFS, ModelSpec
 from ...results.transient import MountTable, TransientResponse
 from ...solvers import NewtonEulerModel
@@ -39,8 +39,7 @@ from ...units import STANDARD_GRAVITY
 from .sample_peaks import refine_peaks, richardson
 from ..selection import parse_excitation, parse_response
 
-__all__ = ["QUANTITIES", "TransientError", "mount_signals", "response_signals",
-           "transient_response"]
+__all__ = ["QUANTITIES", "mount_signals", "response_signals", "transient_response"]
 
 #: Quantity -> (order of the time derivative, absolute?)
 QUANTITIES = {"displacement": (0, True), "velocity": (1, True), "acceleration": (2, True),

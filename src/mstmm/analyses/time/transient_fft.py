@@ -30,6 +30,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from ...errors import TransientError
 from ...model.spec import ModelSpec
 from ...results.transient import MountTable, TransientResponse
 from ...solvers import RiccatiSolver
@@ -37,8 +38,8 @@ from ...solvers.transient import TreeStepper
 from ...time_axis import Time
 from ...units import STANDARD_GRAVITY
 from .sample_peaks import refine_peak
-from .transient import (MEMORY_LIMIT, Acceleration, BaseInput, TransientError, _join,
-                        model_rates, mount_signals, response_signals)
+from .transient import (MEMORY_LIMIT, Acceleration, BaseInput, _join, model_rates, mount_signals,
+                        response_signals)
 
 __all__ = ["fft_transient_response"]
 
