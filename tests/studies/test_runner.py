@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 import pytest
-import tomli_w
+import tomlkit
 import xarray as xr
 
 import mstmm
@@ -91,7 +91,7 @@ def test_killing_a_worker_mid_study_loses_and_repeats_nothing(cluster, local_res
 
 def test_an_interrupted_process_resumes_to_the_same_result(local_result, tmp_path):
     study_file = tmp_path / "study.toml"
-    study_file.write_text(tomli_w.dumps(_study_data()))
+    study_file.write_text(tomlkit.dumps(_study_data()))
     out = tmp_path / "out.nc"
     parts = tmp_path / "out.nc.parts"
     command = [sys.executable, "-m", "mstmm.cli", "sweep", str(study_file), "-o", str(out),

@@ -10,7 +10,6 @@ import re
 from typing import Any, Iterable, Mapping
 
 import numpy as np
-import tomli_w
 import tomlkit
 
 from ..errors import ModelError
@@ -49,7 +48,7 @@ def model_to_dict(spec: ModelSpec) -> dict[str, Any]:
 def model_to_toml(spec: ModelSpec, header: str = "") -> str:
     """TOML text of :func:`model_to_dict`, after ``header`` written as comments."""
     comments = "".join(f"# {line}\n" if line else "#\n" for line in header.splitlines())
-    return comments + tomli_w.dumps(model_to_dict(spec))
+    return comments + tomlkit.dumps(model_to_dict(spec))
 
 
 def _mount(mount: Mount) -> dict[str, Any]:
