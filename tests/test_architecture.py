@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[1] / "src" / "mstmm"
 
 #: Layer of each top-level part of the package, bottom-up (see the README's architecture).
 LAYERS = {
-    "units": 0, "errors": 0, "io": 0, "frequency": 0, "time_axis": 0, "_lazy": 0,
+    "units": 0, "errors": 0, "io": 0, "frequency": 0, "time_axis": 0, "_lazy": 0, "_optional": 0,
     "model": 1,
     "elements": 2,
     "topology": 3,

@@ -7,9 +7,9 @@ and each message names where the problem is, what is wrong and how to fix it.
 
 from __future__ import annotations
 
-__all__ = ["DesignBatchError", "FrequencyError", "InputError", "MstmmError", "ModelError",
-           "OutputError", "ResultsError", "SelectionError", "SolverError", "TimeError",
-           "TransientError"]
+__all__ = ["DesignBatchError", "FrequencyError", "InputError", "MissingExtraError", "MstmmError",
+           "ModelError", "OutputError", "ResultsError", "SearchOptionError", "SelectionError",
+           "SolverError", "TimeError", "TransientError"]
 
 
 class MstmmError(Exception):
@@ -93,3 +93,11 @@ class OutputError(MstmmError, OSError):
 
 class SearchOptionError(MstmmError, ValueError):
     """An option of the natural-frequency search is out of range."""
+
+
+class MissingExtraError(MstmmError, ImportError):
+    """A feature needs an optional dependency that is not installed.
+
+    The message names the extra that brings it and the pip command, e.g.
+    ``mstmm sweep needs the studies extra: pip install 'mstmm[studies]'``.
+    """

@@ -14,12 +14,13 @@ import typer
 from rich.console import Console
 from rich.text import Text
 
+from .._optional import require
 from ..errors import MstmmError, SelectionError
 from ..results._base import finite_or_none
 
-__all__ = ["FIGURE_FORMATS", "check_outputs", "console", "emit_json", "errors", "print_error",
-           "save_figure", "say", "user_errors", "warn_coarse_grid", "write_outputs", "wrote",
-           "xyz_text"]
+__all__ = ["FIGURE_FORMATS", "check_outputs", "console", "emit_json", "errors", "needs_plots",
+           "print_error", "save_figure", "say", "user_errors", "warn_coarse_grid", "write_outputs",
+           "wrote", "xyz_text"]
 
 # markup=False: model titles, body names and messages are printed as written.  Piped output
 # (a file, a CI log) gets wide lines rather than rich's 80-column default, which would cut the
@@ -79,6 +80,8 @@ def check_outputs(**paths: Optional[Path]) -> None:
     figure needs a known extension; two options may not name the same file,
     nor a directory.  (Missing parent directories are created when writing.)
     """
+    needs_plots(**{option: path for option, path in paths.items()
+                   if option in ("plot", "html") or option.endswith("_plot")})
     seen: dict[Path, str] = {}
     for option, path in paths.items():
         if path is None:
@@ -97,6 +100,13 @@ def check_outputs(**paths: Optional[Path]) -> None:
         seen[resolved] = option.replace("_", "-")
         if resolved.is_dir():
             raise SelectionError(f"{flag} {path} is a directory; give a file name")
+
+
+def needs_plots(**options: object) -> None:
+    """Before any work: a figure option given without the plots extra is one clear error."""
+    for option, value in options.items():
+        if value is not None:
+            require("plots", feature="--" + option.replace("_", "-"))
 
 
 def save_figure(fig, path: Path) -> None:

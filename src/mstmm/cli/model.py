@@ -13,7 +13,7 @@ from rich.text import Text
 from ..api import load
 from ..errors import SelectionError
 from ._options import CsvOpt, JsonOpt, MethodOpt, ModelArg, small_model_kernels
-from ._output import check_outputs, console, emit_json, say, user_errors, wrote
+from ._output import check_outputs, console, emit_json, needs_plots, say, user_errors, wrote
 
 __all__ = ["check", "modes"]
 
@@ -32,6 +32,7 @@ def check(model: Path = ModelArg, as_json: bool = JsonOpt,
     """Validate a model and summarise its bodies, joints and deduced trees."""
     small_model_kernels()
     with user_errors():
+        needs_plots(plot=plot)
         if plot is not None and plot.suffix.lower() not in (".html", ".png"):
             raise SelectionError(f"--plot {plot}: the model view is written as .html "
                                  "(interactive) or .png; give one of these extensions")
@@ -95,6 +96,7 @@ def modes(model: Path = ModelArg,
             raise SelectionError(f"--html {html}: give a file name ending in .html")
         if png_dir is not None and png_dir.exists() and not png_dir.is_dir():
             raise SelectionError(f"--png-dir {png_dir} is a file; give a directory")
+        needs_plots(png_dir=png_dir)
         check_outputs(csv=csv, html=html)
         m = load(model)
         wants_shapes = shapes or csv or html or png_dir

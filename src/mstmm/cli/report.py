@@ -8,6 +8,7 @@ from typing import Optional
 import typer
 
 from ._options import number_in, parse_interval
+from .._optional import require
 from ..errors import SelectionError
 from ._output import check_outputs, errors, say, user_errors
 
@@ -47,6 +48,8 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
     By default the figures are interactive (zoom, hover, log axes), with the 3D model and
     the animated mode shapes; plotly.js is embedded once, so the file opens offline.
     """
+    with user_errors():  # before the imports: a missing extra is one line
+        require("plots", "studies", feature="mstmm report")
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from .. import example_path

@@ -212,7 +212,8 @@ def shock(model: Path = ModelArg,
         if with_srs:
             spectrum = result.srs(_frequencies(octave, result.time.step, 10.0, None), q=q,
                                   requirement=requirement)
-        from ..plots.shock import plot_shock_history
+        if plot:  # the plots extra only when a figure is asked for
+            from ..plots.shock import plot_shock_history
         figures = {path: make() for path, make in ((plot, lambda: plot_shock_history(result)),
                                                     (srs_plot, lambda: spectrum.plot())) if path}
         if csv:                                 # every figure is drawn before any file is written

@@ -11,6 +11,7 @@ import typer
 from rich.table import Table
 from rich.text import Text
 
+from .._optional import require
 from ..errors import SelectionError
 from ._options import JsonOpt
 from ._output import (check_outputs, console, emit_json, errors, save_figure, say,
@@ -42,6 +43,8 @@ def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_defa
     After a random or LHS study the parameters are ranked, per metric element, by Spearman
     rank correlation and the RBD-FAST first-order index (SALib).
     """
+    with user_errors():  # before the imports: a missing extra is one line
+        require("studies", feature="mstmm sweep")
     from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
                                TimeElapsedColumn)
 
@@ -122,6 +125,8 @@ def tune(study: Path = typer.Argument(..., help="Study file with a \\[tune] tabl
     The model file is edited, not regenerated: comments, layout and units stay as
     written.  Exit status 2 when a target is not met within its tolerance.
     """
+    with user_errors():  # before the imports: a missing extra is one line
+        require("studies", feature="mstmm tune")
     from ..io import atomic_write_text
     from ..model.writer import edit_model_text
     from ..studies import read_study, tune as tune_study

@@ -11,7 +11,12 @@ from typing import Sequence
 
 import numpy as np
 
+from .._optional import require
 from ..units import DEG_PER_H
+
+# Every figure, and so every result's plot(), comes through this package: one clear
+# error, naming the extra, when matplotlib or plotly is missing.
+require("plots", feature="figures (mstmm.plots)")
 
 __all__ = ["PSD_FLOOR_DECADES", "new_figure", "plot_attitude_random", "plot_attitude_sine",
            "plot_frequency_response", "plot_input_spectrum", "plot_metric_vs_parameter",

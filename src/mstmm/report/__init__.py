@@ -3,6 +3,12 @@
 `compute` runs the analyses and studies; `html` lays the results out.
 """
 
+from .._optional import require
+
+# Before the imports below (ruff's E402 is off for this file): a missing extra is one
+# clear error, not a traceback.
+require("plots", "studies", feature="the report (mstmm.report)")
+
 from .compute import ReportData, ReportSettings, Section, compute_report, default_isolator_joint
 from .html import model_notes, render_html, write_report
 

@@ -10,6 +10,7 @@ import numpy as np
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import unit_suffix
+from .._optional import optional_import
 from ._base import ResultMixin, plot_with
 
 __all__ = ["FrequencyResponse"]
@@ -70,7 +71,7 @@ class FrequencyResponse(ResultMixin):
 
     def to_xarray(self):
         """The FRFs as an ``xarray.DataArray`` (frequency_hz x response), units in attrs."""
-        import xarray as xr
+        xr = optional_import("xarray", "studies", feature="to_xarray()")
         return xr.DataArray(self.values, dims=("frequency_hz", "response"),
                             coords={"frequency_hz": self.frequency.hz,
                                     "response": list(self.responses),

@@ -10,6 +10,7 @@ from ..errors import SelectionError
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import unit_suffix
+from .._optional import optional_import
 from ._base import ResultMixin, plot_with
 
 __all__ = ["IndexVerdict", "RandomResponse"]
@@ -129,7 +130,7 @@ class RandomResponse(ResultMixin):
 
     def to_xarray(self):
         """Output PSDs and RMS as an ``xarray.Dataset``."""
-        import xarray as xr
+        xr = optional_import("xarray", "studies", feature="to_xarray()")
         return xr.Dataset(
             {"output_psd": (("frequency_hz", "response"), self.output_psd),
              "input_psd": (("frequency_hz", "input"), self.input_psd),

@@ -10,6 +10,7 @@ from ..environments import SineInput
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import unit_suffix
+from .._optional import optional_import
 from ._base import ResultMixin, plot_with
 
 __all__ = ["SineResponse"]
@@ -59,7 +60,7 @@ class SineResponse(ResultMixin):
 
     def to_xarray(self):
         """Amplitude and phase as an ``xarray.Dataset`` (frequency_hz x response)."""
-        import xarray as xr
+        xr = optional_import("xarray", "studies", feature="to_xarray()")
         coords = {"frequency_hz": self.frequency.hz, "response": list(self.responses)}
         return xr.Dataset(
             {"amplitude": (("frequency_hz", "response"), self.amplitude),

@@ -12,6 +12,12 @@
 True
 """
 
+from .._optional import require
+
+# Before the imports below (ruff's E402 is off for this file): a missing extra is one
+# clear error, not a traceback.
+require("studies", feature="design studies (mstmm.studies)")
+
 from .evaluate import BatchResult, evaluate_points
 from .metrics import METRICS, Metric, Variable, parse_metric
 from .parameters import MODES, Parameter
