@@ -45,8 +45,7 @@ def design_batch(points: int = 40) -> None:
     """A study's batch: isolator stiffness and damping scaled at random, the old metric
     (1000-point grid, one batched solve) against the batched adaptive integral."""
     from mstmm.analyses.random.design import design_random_rms
-    from mstmm.analyses.random.response import analysis_grid
-    from mstmm.analyses.random.response import integrate_adaptive as simpson_log
+    from mstmm.analyses.random.grid import analysis_grid, integrate_on_grid
     from mstmm.solvers import DesignBatch, RiccatiSolver
 
     rng = np.random.default_rng(0)

@@ -206,8 +206,8 @@ def case_c(large):
         reference = hz[hz < 2000]
         case = f"(c) chain N={n} modes < 2 kHz"
         same = len(found) == len(by_eigsh) == len(reference)
-        error = (lambda x: float(np.max(np.abs(x - reference) / reference)) if same
-                 else float("nan"))
+        def error(x):
+            return float(np.max(np.abs(x - reference) / reference)) if same else float("nan")
         row(case, f"mstmm ({len(found)} modes)", t_m, mem_m, t_m, error(found),
             f"count {'equals' if same else 'differs from'} eigsh's ({len(by_eigsh)}); "
             "error vs square-root NE")

@@ -34,7 +34,7 @@ def main() -> None:
 
     def pint_quantity():
         for s, _ in pairs:
-            ureg.Quantity(s).to_base_units().magnitude
+            _ = ureg.Quantity(s).to_base_units().magnitude
 
     ours(), pint_quantity()  # warm both caches
     times = {}

@@ -72,7 +72,7 @@ def _piece_response(piece, frequency_hz, q, state, tau):
     p0 = -(c0 + 2 * zeta * om * p1) / om**2
     amp = -k / (om**2 - w**2 + 2j * zeta * om * w) if k else 0j
     rot = np.exp(1j * (w * tau + phi))
-    zs, vs, acs = np.imag(amp * rot), np.imag(1j * w * amp * rot), np.imag(-w**2 * amp * rot)
+    zs, vs = np.imag(amp * rot), np.imag(1j * w * amp * rot)
     h0 = state[0] - p0 - np.imag(amp * np.exp(1j * phi))
     h1 = state[1] - p1 - np.imag(1j * w * amp * np.exp(1j * phi))
     c1h, c2h = h0, (h1 + sigma * h0) / wd

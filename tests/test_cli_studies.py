@@ -110,4 +110,5 @@ def test_tune_writes_a_model_that_loads_and_meets_the_targets(tmp_path):
     original = mstmm.example_path().read_text().splitlines()
     tuned = out.read_text().splitlines()
     assert len(tuned) == len(original)
-    assert [l for l in tuned if l.startswith("#")] == [l for l in original if l.startswith("#")]
+    assert ([line for line in tuned if line.startswith("#")]
+            == [line for line in original if line.startswith("#")])

@@ -64,7 +64,7 @@ def test_velocity_and_displacement_are_the_integrals(name, compensation):
     for t in np.r_[np.linspace(0, pulse.end, 7)[1:], pulse.end * 1.3]:
         inside = points[points < t]
         v = quad(lambda s: pulse(np.array(s)), 0, t, inside, A * T)
-        d = quad(lambda s: (t - s) * pulse(np.array(s)), 0, t, inside, A * T * t)
+        d = quad(lambda s, t=t: (t - s) * pulse(np.array(s)), 0, t, inside, A * T * t)
         assert pulse.velocity(np.array([t]))[0] == pytest.approx(v, rel=1e-10, abs=1e-13 * A * T)
         assert pulse.displacement(np.array([t]))[0] == pytest.approx(
             d, rel=1e-10, abs=1e-13 * A * T * pulse.end)

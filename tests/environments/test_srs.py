@@ -132,7 +132,8 @@ def test_against_pyyeti():
     b, a = smallwood_coefficients(f, 1 / sr, 10.0)
     for i in (0, len(f) - 1):
         yb, ya = pyyeti_srs.absacce(10.0, 1 / sr, 2 * np.pi * f[i])
-        assert_allclose(b[i], yb, rtol=1e-14) and assert_allclose(a[i], ya, rtol=1e-14)
+        assert_allclose(b[i], yb, rtol=1e-14)
+        assert_allclose(a[i], ya, rtol=1e-14)
 
 
 def test_one_and_several_signals_agree():
@@ -196,7 +197,8 @@ def test_required_srs_files(tmp_path):
     assert toml.tolerance_db == (1.5, 3.0) and toml.name == "516 crash"
     (tmp_path / "req.csv").write_text("frequency_hz,g\n100,10\n1000,100\n")
     csv = RequiredSRS.read(tmp_path / "req.csv")
-    assert_allclose(csv.level, [10, 100]) and csv.tolerance_db == (3.0, 3.0)
+    assert_allclose(csv.level, [10, 100])
+    assert csv.tolerance_db == (3.0, 3.0)
     assert RequiredSRS.from_rows([(100, 10), (1000, 100)]).frequency_hz.tolist() == [100, 1000]
     (tmp_path / "bad.csv").write_text("frequency_hz,g\n100,10\n1000,x\n")
     with pytest.raises(InputError, match="bad.csv: row 3: expected two numbers"):

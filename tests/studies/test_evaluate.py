@@ -136,8 +136,8 @@ mounts = [
         grid = Frequency.from_range(1, 2000, 200, log=True)
         h = np.abs(variant.frf(grid, "base.y", "box.y", method="newton-euler"))
         k = int(np.argmax(h))
-        best = minimize_scalar(lambda f: -abs(variant.frf([f], "base.y", "box.y",
-                                                          method="newton-euler")[0]),
+        best = minimize_scalar(lambda f, variant=variant: -abs(variant.frf(
+                                   [f], "base.y", "box.y", method="newton-euler")[0]),
                                bounds=(grid.hz[k - 1], grid.hz[k + 1]), method="bounded",
                                options={"xatol": 1e-9})
         assert_allclose(result.peak_transmissibility[point], -best.fun, rtol=1e-9)

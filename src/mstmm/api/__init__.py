@@ -60,7 +60,7 @@ class Model(EnvironmentAnalyses):
         self.root = root
         self._solvers: dict[str, Any] = {}
         try:
-            self.riccati  # validates the topology now, not at the first analysis
+            _ = self.riccati  # validates the topology now, not at the first analysis
         except ModelError as exc:
             raise (exc.with_source(spec.source) if spec.source and not exc.source
                    else exc) from None

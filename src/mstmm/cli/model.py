@@ -12,7 +12,7 @@ from rich.text import Text
 
 from ..api import load
 from ..errors import SelectionError
-from ._options import CsvOpt, JsonOpt, MethodOpt, ModelArg, small_model_kernels
+from ._options import JsonOpt, MethodOpt, ModelArg, small_model_kernels
 from ._output import check_outputs, console, emit_json, needs_plots, say, user_errors, wrote
 
 __all__ = ["check", "modes"]

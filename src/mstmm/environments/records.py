@@ -38,7 +38,6 @@ from ..errors import InputError
 
 __all__ = ["Record", "RecordChannel", "read_record"]
 
-DOFS = ("x", "y", "z", "rx", "ry", "rz")
 _COLUMN = re.compile(r"^\s*base\.(x|y|z|rx|ry|rz)\s*(?:\[\s*([^\]]+?)\s*\])?\s*$")
 _UNIFORM_RTOL = 1e-6
 

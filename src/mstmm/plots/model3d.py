@@ -248,7 +248,7 @@ def model_axes(geometry: Geometry, ax, corners: np.ndarray | None = None,
         named = (np.array([p for _, _, p in geometry.points]) if points is None
                  else points) * factor
         ax.scatter(*named.T, s=6, color="#000000", depthshade=False, zorder=4)
-        for (body, point, _), at in zip(geometry.points, named):
+        for (_body, point, _), at in zip(geometry.points, named):
             ax.text(*at, f" {point}", fontsize=6, zorder=4)
     cloud = np.vstack([corners.reshape(-1, 3), geometry.plate * factor])
     lo, hi = cloud.min(axis=0), cloud.max(axis=0)

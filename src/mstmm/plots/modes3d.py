@@ -294,8 +294,8 @@ def mode_shape_figure(spec: ModelSpec, modes: ModeShapes, index: int,
     order = np.argsort(-body)[:3]
     note.text(0.0, 1.0, f"{sub}\nkinetic energy: "
              + ", ".join(f"{geometry.bodies[b]} {100 * body[b]:.0f}%" for b in order)
-             + f"\ndisplacements scaled so the largest is 10% of the model size "
-             f"(dashed: undeformed)", fontsize=7, va="top", transform=note.transAxes)
+             + "\ndisplacements scaled so the largest is 10% of the model size "
+             "(dashed: undeformed)", fontsize=7, va="top", transform=note.transAxes)
     return fig
 
 

@@ -12,7 +12,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from ..analyses.attitude.frequency_domain import DEFAULT_INTERVAL, attitude_error_random, attitude_error_sine
+from ..analyses.attitude.frequency_domain import DEFAULT_INTERVAL, attitude_error_sine
 from ..analyses.frequency.compare import max_relative_difference
 from ..analyses.limits import parse_limit
 from ..analyses.random.response import random_response

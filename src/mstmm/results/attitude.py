@@ -63,7 +63,7 @@ class AttitudeSineResult(ResultMixin):
         write_csv(path, header, cols)
 
     def plot(self, ax=None, natural_frequencies_hz=None):
-        return plot_with("plot_attitude_sine", self, ax=ax, 
+        return plot_with("plot_attitude_sine", self, ax=ax,
                          natural_frequencies_hz=natural_frequencies_hz)
 
 

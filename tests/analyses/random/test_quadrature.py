@@ -131,8 +131,8 @@ def test_budget_and_bad_integrands_raise():
         integrate_adaptive(lambda f: np.where(f == f[7], np.inf, 1.0), (1.0, 10.0))
     with pytest.raises(QuadratureError, match="roundoff"):  # not integrable at π
         integrate_adaptive(lambda f: 1 / np.abs(f - np.pi), (1.0, 10.0))
+    rng = np.random.default_rng(1)
     with pytest.raises(QuadratureError, match="max_evaluations"):  # noise above rtol
-        rng = np.random.default_rng(1)
         integrate_adaptive(lambda f: 1 + 1e-3 * rng.standard_normal(f.size), (1.0, 10.0),
                       max_evaluations=5000)
     assert issubclass(QuadratureError, ArithmeticError)
@@ -148,7 +148,6 @@ def chain(masses, stiffness, zeta):
     decouples, so H_y is the tridiagonal chain's.  Damping is stiffness-proportional,
     c = β k, with β giving the first mode the ratio ``zeta``."""
     masses, stiffness = np.asarray(masses, float), np.asarray(stiffness, float)
-    n = len(masses)
     k = np.diag(stiffness + np.r_[stiffness[1:], 0]) - np.diag(stiffness[1:], 1) - np.diag(
         stiffness[1:], -1)
     w1 = np.sqrt(np.min(np.linalg.eigvalsh(k / np.sqrt(np.outer(masses, masses)))))
@@ -260,8 +259,8 @@ def test_a_batch_refines_each_member_as_if_it_were_alone():
     assert len(calls) == max(r.rounds for r in batch)
     assert sum(calls) == sum(r.evaluations for r in batch)
     for k, r in enumerate(batch):
-        alone = integrate_adaptive(lambda f: g(f, np.full(f.size, k)), (10.0, 1000.0), centres[k],
-                              2 * zetas[k] * centres[k], rtol=1e-8)
+        alone = integrate_adaptive(lambda f, k=k: g(f, np.full(f.size, k)), (10.0, 1000.0),
+                                   centres[k], 2 * zetas[k] * centres[k], rtol=1e-8)
         assert r.evaluations == alone.evaluations
         assert_allclose(r.value, alone.value, rtol=1e-14)
         exact = lorentz_area(centres[k], zetas[k] * centres[k], np.ones(2), 10, 1000)

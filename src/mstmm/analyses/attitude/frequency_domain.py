@@ -48,7 +48,7 @@ from ...results.attitude import AttitudeRandomResult, AttitudeSineResult
 from ...units import DEG_PER_H
 from ..protocols import SupportsFrf
 from .rates import attitude_rates
-from .savage import (ALGORITHMS, check_algorithm, coning_error_factor, coning_vector,
+from .savage import (ALGORITHMS, coning_error_factor, coning_vector,
                      sculling_error_factor, sculling_vector)
 from ..random.grid import DEFAULT_POINTS, analysis_grid, input_scale, integrate_on_grid
 from ..random.rms import DEFAULT_RTOL

@@ -64,7 +64,8 @@ def response_units(point: ResponsePoint | MountPoint, excite: str, quantity: str
     base = quantity_unit(rotation_in, per, si=True)
     if unit == base:
         return "1"
-    wrap = (lambda u: f"({u})" if "/" in u else u)
+    def wrap(u: str) -> str:
+        return f"({u})" if "/" in u else u
     return f"{wrap(unit)}/{wrap(base)}"
 
 

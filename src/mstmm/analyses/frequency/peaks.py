@@ -13,7 +13,7 @@ coarser than a resonance.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -72,8 +72,8 @@ def _crossing(f, inside, outside, level, iterations=32):
 
 
 def refine_frf_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndarray,
-                 sampled: np.ndarray, natural_hz: np.ndarray = np.array([]),
-                 rtol: float = 1e-6) -> list[Peak]:
+                     sampled: np.ndarray, natural_hz: Sequence[float] | np.ndarray = (),
+                     rtol: float = 1e-6) -> list[Peak]:
     """Every local maximum of one response magnitude, refined, highest first.
 
     Parameters

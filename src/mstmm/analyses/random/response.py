@@ -24,12 +24,12 @@ from ...units import STANDARD_GRAVITY, quantity_unit, unit_scale
 from ..frequency.frf import FRF_QUANTITIES
 from ..protocols import SupportsFrf
 from .grid import DEFAULT_POINTS, analysis_grid, input_scale, input_unit, integrate_on_grid
+from ..selection import names_rotation, parse_response
 from .rms import DEFAULT_RTOL, random_rms
 
 #: Largest model (DOF) whose random RMS is integrated adaptively by default: the panels
 #: need its damped poles from a dense eigenproblem of twice this order.
 ADAPTIVE_DOF_LIMIT = 600
-from ..selection import names_rotation, parse_response
 
 __all__ = ["IndexVerdict", "RandomResponse", "STANDARD_GRAVITY", "SupportsFrf",
            "analysis_grid", "random_response"]

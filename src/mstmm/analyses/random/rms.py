@@ -37,7 +37,7 @@ from ...solvers import NewtonEulerModel
 from ..frequency.frf import FRF_QUANTITIES
 from ..selection import names_rotation
 from .quadrature import DEFAULT_MAX_EVALUATIONS, QuadratureResult, integrate_adaptive
-from ...units import STANDARD_GRAVITY, quantity_unit, unit_scale
+from ...units import quantity_unit, unit_scale
 from .grid import analysis_grid, input_scale
 from .grid import integrate_on_grid
 

@@ -87,7 +87,7 @@ class RandomRms(_RandomMetric):
 
     def check(self, spec):
         check_response(spec, self.excite, self.response)
-        self.spectrum, self._points
+        _ = self.spectrum, self._points  # read (and so checked) now
 
     def _bodies(self):
         return [self.response.split(".")[0]]
@@ -158,7 +158,7 @@ class AttitudeRandom(_RandomMetric):
         parse_response(f"{self.body}.rx", spec)
         if self.accelerometer:
             parse_response(f"{self.accelerometer}.x", spec)
-        self.spectrum, self._points
+        _ = self.spectrum, self._points  # read (and so checked) now
         _interval(self.interval)
         _check_algorithm(self.algorithm)
 
