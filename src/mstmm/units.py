@@ -24,10 +24,13 @@ import math
 import numbers
 import re
 from functools import lru_cache
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence, cast
 
 
 from .errors import ModelError, SelectionError
+
+if TYPE_CHECKING:
+    import pint
 
 __all__ = ["DEG_PER_H", "DIMENSIONS", "G_RULE", "MAX_MAGNITUDE", "STANDARD_GRAVITY",
            "parse_quantity", "quantity_unit", "to_si", "unit_registry", "unit_suffix"]
@@ -75,7 +78,7 @@ _TOKEN = re.compile(r"\s*(?:(?P<name>[^\W\d]\w*|°)|(?P<pow>\*\*|\^)|(?P<op>[*/]
 
 
 @lru_cache(maxsize=1)
-def unit_registry() -> "pint.UnitRegistry":  # noqa: F821 - pint loads on first use
+def unit_registry() -> pint.UnitRegistry:
     """Return the shared pint registry (pint's own definitions: ``g`` is the gram there)."""
     import pint  # imported here: a command that reads no units (``--help``) never pays for it
     return pint.UnitRegistry()
@@ -274,7 +277,9 @@ def _split(text: str, path: str, example: str) -> tuple[float, tuple[tuple[str, 
             raise ModelError(f"cannot read {text!r} as a quantity: unexpected "
                              f"{rest[position:].strip()[:10]!r} (a number, then units made of "
                              f"names, '*', '/', '^' and parentheses); {hint}", path)
-        tokens.append((token.lastgroup, token.group(token.lastgroup)))
+        kind = token.lastgroup
+        assert kind is not None  # every alternative of _TOKEN is a named group
+        tokens.append((kind, token.group(kind)))
         position = token.end()
     if not tokens:
         return number, None
@@ -404,7 +409,8 @@ def _pint_unit(expression: str) -> tuple[float, str, float]:
     ureg = unit_registry()
     unit = ureg.parse_units(expression)
     base = ureg.Quantity(1.0, unit).to_base_units()
-    radians = float(dict(base.unit_items()).get("radian", 0))
+    # pint types a unit's exponent as any number; those of a parsed unit are real.
+    radians = float(cast(float, dict(base.unit_items()).get("radian", 0)))
     return float(base.magnitude), str(base.dimensionality), radians
 
 

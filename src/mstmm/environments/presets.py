@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from ..errors import ModelError
 from .spectrum import RandomSpectrum
 
@@ -20,7 +22,7 @@ class Preset:
 
 def _preset(name, points, grms, reference) -> Preset:
     f, p = zip(*points)
-    return Preset(RandomSpectrum(f, p, name), grms, reference)
+    return Preset(RandomSpectrum(np.array(f, float), np.array(p, float), name), grms, reference)
 
 
 PRESETS: dict[str, Preset] = {p.spectrum.name: p for p in (

@@ -50,7 +50,7 @@ import io
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Sequence, cast
 
 import numpy as np
 
@@ -258,7 +258,7 @@ class RequiredSRS:
         if not np.all(np.isfinite(p) & (p > 0)):
             raise InputError(f"levels must be positive (log-log interpolation), got "
                              f"{p.tolist()}", where)
-        tol = self.tolerance_db
+        tol: Any = self.tolerance_db  # as given: checked here
         tol = (tol, tol) if isinstance(tol, (int, float)) and not isinstance(tol, bool) else tol
         try:
             lower, upper = (float(v) for v in tol)
@@ -285,8 +285,8 @@ class RequiredSRS:
     def band(self, frequency_hz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper edges of the tolerance band at ``frequency_hz``."""
         required = self(frequency_hz)
-        return (required * 10 ** (-self.tolerance_db[0] / 20),
-                required * 10 ** (self.tolerance_db[1] / 20))
+        below, above = cast(tuple[float, float], self.tolerance_db)  # a pair once built
+        return required * 10 ** (-below / 20), required * 10 ** (above / 20)
 
     def check(self, srs, values: np.ndarray | None = None, signal: int = 0) -> SRSCheck:
         """Check an SRS against the band at the frequencies inside the breakpoint range.

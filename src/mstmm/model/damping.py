@@ -125,7 +125,8 @@ def _carried_moments(pairs, wanted, index, moments, joints) -> dict:
         neighbours[a].append(b)
         neighbours[b].append(a)
     # A tree through the base (one path from every body to it): subtree sums, O(N).
-    parent, order = {BASE: None}, [BASE]
+    parent: dict[str, str | None] = {BASE: None}
+    order = [BASE]
     for node in order:
         for other in neighbours[node]:
             if other not in parent:

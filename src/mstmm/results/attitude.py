@@ -46,7 +46,7 @@ class AttitudeSineResult(ResultMixin):
                "error_rate_deg_per_h": (self.error_rate * DEG_PER_H).tolist(),
                "error_rate_magnitude_deg_per_h":
                    (np.linalg.norm(self.error_rate, axis=1) * DEG_PER_H).tolist()}
-        if self.sculling_rate is not None:
+        if self.sculling_rate is not None and self.velocity_error_rate is not None:
             out.update(accelerometer=self.accelerometer,
                        sculling_rate_m_per_s2=self.sculling_rate.tolist(),
                        velocity_error_rate_m_per_s2=self.velocity_error_rate.tolist())
@@ -94,7 +94,7 @@ class AttitudeRandomResult(ResultMixin):
                "mean_error_rate_deg_per_h": (self.mean_error_rate * DEG_PER_H).tolist(),
                "mean_error_rate_magnitude_deg_per_h":
                    float(np.linalg.norm(self.mean_error_rate) * DEG_PER_H)}
-        if self.mean_sculling_rate is not None:
+        if self.mean_sculling_rate is not None and self.mean_velocity_error_rate is not None:
             out.update(accelerometer=self.accelerometer,
                        mean_sculling_rate_m_per_s2=self.mean_sculling_rate.tolist(),
                        mean_velocity_error_rate_m_per_s2=self.mean_velocity_error_rate.tolist())

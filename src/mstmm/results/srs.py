@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import Mapping, Sequence, cast
 
 import numpy as np
 
@@ -123,7 +123,8 @@ class ShockSpectrum:
                 "name": self.requirement.name,
                 "breakpoints": np.c_[self.requirement.frequency_hz,
                                      self.requirement.level].tolist(),
-                "tolerance_db": list(self.requirement.tolerance_db),
+                "tolerance_db": list(cast(tuple[float, float],  # a pair once built
+                                          self.requirement.tolerance_db)),
                 "lower": [None if np.isnan(v) else v for v in lower.tolist()],
                 "upper": [None if np.isnan(v) else v for v in upper.tolist()],
                 "check": self.check(0).to_dict()}

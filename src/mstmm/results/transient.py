@@ -57,10 +57,9 @@ class MountTable:
     def to_dict(self) -> dict:
         out = {}
         for k, name in enumerate(self.names):
-            margin = self.margin(k)
+            margin, travel = self.margin(k), self.travel[k]
             out[name] = {"peak_deflection_m": self.peak_deflection[k].tolist(),
-                         "travel_m": None if self.travel[k] is None else
-                         self.travel[k].tolist(),
+                         "travel_m": None if travel is None else travel.tolist(),
                          "margin": None if margin is None else margin.tolist(),
                          "passed": self.passed(k)}
             if self.peak_time_s is not None:

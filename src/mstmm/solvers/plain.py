@@ -106,7 +106,8 @@ class PlainSolver:
         nf = len(omega)
         w = omega if damped else np.zeros_like(omega)
         # Unknown slots: 6 per free tip, 6 per base end, 6 for the root's free end.
-        layout, nunknown = {}, 0
+        layout: dict[tuple[str, str] | tuple[str, str, int] | str, int] = {}
+        nunknown = 0
         for name in tree.order:
             if not _inputs(tree, name):
                 layout[("free", name)] = nunknown
@@ -117,7 +118,9 @@ class PlainSolver:
         layout["root"] = nunknown
         nunknown += 6
         ncol = nunknown + 6
-        outputs, main_inputs, equations = {}, {}, []
+        outputs: dict[str, np.ndarray] = {}          # output state of each body below
+        main_inputs: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        equations: list[np.ndarray] = []
         for name in tree.order:
             body = self.spec.bodies[name]
             ends = []      # (point, Φ of the input end state)

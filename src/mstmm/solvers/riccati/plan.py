@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -95,9 +95,10 @@ class Level:
     def stack(cls, levels: Sequence["Level"]) -> "Level":
         """One level of several design variants: their constants on a new leading axis."""
         first = levels[0]
-        return dataclasses.replace(first, **{
+        stacked: dict[str, Any] = {
             name: np.stack([getattr(level, name) for level in levels])
-            for name in _CONSTANTS if getattr(first, name) is not None})
+            for name in _CONSTANTS if getattr(first, name) is not None}
+        return dataclasses.replace(first, **stacked)
 
 
 class _Bodies:
@@ -114,18 +115,18 @@ class _Bodies:
         self.base_a, self.force_a = np.zeros((n, 6, 6), complex), np.zeros((n, 6, 6), complex)
         self.base_c, self.force_c = np.zeros((n, 6, 6)), np.zeros((n, 6, 6))
         self.tabulated_base: dict[int, list] = {}
-        owners, hinges = [], []
+        owner_list, hinges = [], []
         for i, name in enumerate(order):
             for hinge in tree.base_hinges[name]:
-                owners.append(i)
+                owner_list.append(i)
                 hinges.append(hinge)
         if hinges:
-            owners = np.array(owners)
+            owners = np.array(owner_list)
             reference = np.array([h.reference for h in hinges])
             lever = point_maps(reference - centroid[owners])
             lever_base = point_maps(reference)
             tabulated = np.array([h.frequency_dependent for h in hinges])
-            for k in np.flatnonzero(tabulated):
+            for k in np.flatnonzero(tabulated).tolist():
                 self.tabulated_base.setdefault(int(owners[k]), []).append(
                     (hinges[k], lever[k], lever_base[k]))
             fixed = np.flatnonzero(~tabulated)
@@ -188,12 +189,13 @@ class Plan:
         order = list(tree.order)
         n = len(order)
         position = {name: i for i, name in enumerate(order)}
-        parent_list = [position.get(tree.parent.get(name), -1) for name in order]
-        height = [0] * n
+        parent_list = [position[tree.parent[name]] if name in tree.parent else -1
+                       for name in order]
+        heights = [0] * n
         for i, p in enumerate(parent_list):  # children come first
-            if p >= 0 and height[p] < height[i] + 1:
-                height[p] = height[i] + 1
-        parent, height = np.array(parent_list, dtype=int), np.array(height, dtype=int)
+            if p >= 0 and heights[p] < heights[i] + 1:
+                heights[p] = heights[i] + 1
+        parent, height = np.array(parent_list, dtype=int), np.array(heights, dtype=int)
         data = _Bodies(tree, spec, order, parent)
         index = np.array([body_index[name] for name in order])
         # Level order: by height, then by position (as the sweep expects within a level).
@@ -229,6 +231,7 @@ class Plan:
                 starts = np.flatnonzero(np.r_[True, sorted_parents[1:] != sorted_parents[:-1]])
                 unique_parents = sorted_parents[starts]
             dest = height[unique_parents]
+            destinations: tuple[tuple[int, np.ndarray, np.ndarray], ...]
             if len(unique_parents) == 1:
                 destinations = ((int(dest[0]), np.zeros(1, dtype=int), slot[unique_parents]),)
             else:

@@ -8,7 +8,7 @@ to a `PlanSet`.
 from __future__ import annotations
 
 import warnings
-from typing import Sequence
+from typing import Iterable, Sequence
 
 import numpy as np
 
@@ -35,7 +35,7 @@ class PlanSet:
     `DesignBatch` both delegate their sweeps to one of these.
     """
 
-    def __init__(self, body_names: Sequence[str], forest: Sequence[Plan], rooted_at) -> None:
+    def __init__(self, body_names: Iterable[str], forest: Sequence[Plan], rooted_at) -> None:
         self.body_names = list(body_names)
         self.forest = tuple(forest)
         self._rooted_at = rooted_at

@@ -166,6 +166,7 @@ def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pi
         y, added_a, added_g, measure, pivot = kernels.condense(
             a, g, iw, *hinges, plan.scale2, kept_here, want_pivots)
         on_level(level, y, pivot, measure)
+        assert level.starts is not None  # set on every level but the root's
         if len(level.starts) == 1:  # one parent (a chain, or a star like the LGSIMU)
             sums_a = added_a.sum(axis=1, keepdims=True) if nl > 1 else added_a
             sums_g = added_g.sum(axis=1, keepdims=True) if nl > 1 else added_g
