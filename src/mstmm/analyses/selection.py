@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import re
+from typing import NoReturn
 
 import numpy as np
 
@@ -71,14 +72,17 @@ class MountPoint:
         """The (non-base) bodies whose motion the deflection needs."""
         return tuple(b for b in self.sides if b != BASE)
 
-    @property
-    def body(self) -> str:
+    def _not_a_body(self) -> NoReturn:
         raise SelectionError(f"{self.name} is a mount deflection; it is a response of frf, "
                              "sine and random only (use BODY.DOF here)")
 
     @property
+    def body(self) -> str:
+        self._not_a_body()
+
+    @property
     def selector(self) -> np.ndarray:
-        return self.body  # raises the same SelectionError
+        self._not_a_body()
 
 
 def parse_mount_response(name: str, spec: ModelSpec) -> MountPoint:
@@ -117,7 +121,7 @@ def parse_mount_response(name: str, spec: ModelSpec) -> MountPoint:
     at = joint.mounts[mount].at
     rows = [point_map(at - (np.zeros(3) if side == BASE else spec.bodies[side].centroid))[k]
             for side in joint.connects]
-    return MountPoint(name, joint_name, mount, k, tuple(joint.connects), np.array(rows))
+    return MountPoint(name, joint_name, mount, k, joint.connects, np.array(rows))
 
 
 def parse_excitation(name: str) -> int:

@@ -38,7 +38,7 @@ E[ε̇_z] = ∫ 2 e(Ω) Im G_{θy θx}(f) df, which for one input is
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -137,14 +137,14 @@ def attitude_error_random(model: SupportsFrf, inputs: Mapping[str, RandomSpectru
             r_density += sculling_vector(theta, accel) * displacement_psd[:, None]
     coning_density = 2 * (-0.5 * omega)[:, None] * s_density
     error_density = 2 * coning_error_factor(omega, interval, algorithm)[:, None] * s_density
-    extra = {}
+    extra: dict[str, Any] = {}
     if accelerometer:
         extra = dict(accelerometer=accelerometer,
                      mean_sculling_rate=integrate_on_grid(f, 2 * 0.5 * r_density),
                      mean_velocity_error_rate=integrate_on_grid(
                          f, 2 * sculling_error_factor(omega, interval, algorithm)[:, None]
                          * r_density))
-    means = dict(mean_coning_rate=integrate_on_grid(f, coning_density),
+    means: dict[str, Any] = dict(mean_coning_rate=integrate_on_grid(f, coning_density),
                  mean_error_rate=integrate_on_grid(f, error_density), **extra)
     spec = getattr(model, "spec", None)
     if points is None and spec is not None and 6 * len(spec.bodies) <= ADAPTIVE_DOF_LIMIT:

@@ -14,8 +14,8 @@ quadrature nodes inside each update interval).  Three histories:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Protocol
+from dataclasses import dataclass, field
+from typing import Any, Protocol
 
 import numpy as np
 import scipy.interpolate
@@ -158,6 +158,7 @@ class SampledRotation:
 
     time: Time
     angle: np.ndarray
+    _spline: Any = field(init=False, repr=False, compare=False)  # set from the samples
 
     def __post_init__(self) -> None:
         angle = np.asarray(self.angle, float)

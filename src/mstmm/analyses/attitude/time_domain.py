@@ -261,9 +261,9 @@ def attitude_error_sine_time(amplitude: np.ndarray, frequency_hz: float, interva
     omega = np.array([2 * np.pi * float(frequency_hz)])
     formula = np.stack([coning_error_factor(omega, interval, a)[0] * coning_vector(theta)
                         for a in algorithms])
-    return simulate_attitude_error(SinusoidalRotation([frequency_hz], theta[None]), interval,
-                                   updates, algorithms=algorithms, nodes=nodes, body=body,
-                                   formula_error_rate=formula)
+    motion = SinusoidalRotation(np.array([float(frequency_hz)]), theta[None])
+    return simulate_attitude_error(motion, interval, updates, algorithms=algorithms,
+                                   nodes=nodes, body=body, formula_error_rate=formula)
 
 
 def attitude_error_random_time(model: SupportsFrf, inputs: Mapping[str, RandomSpectrum],
@@ -329,7 +329,9 @@ def attitude_error_random_time(model: SupportsFrf, inputs: Mapping[str, RandomSp
     transfer = {e: model.frf(f, e, names, method=method) * (input_scale(e) / -omega**2)[:, None]
                 for e in inputs}
     rng = np.random.default_rng(seed)
-    rates, mean_squares, result = [], [], None
+    rate_list: list[np.ndarray] = []
+    square_list: list[np.ndarray] = []
+    result = None
     for _ in range(int(realisations)):
         lines = np.zeros((k_max + 1, 3), complex)
         for excite, spectrum in inputs.items():
@@ -337,9 +339,10 @@ def attitude_error_random_time(model: SupportsFrf, inputs: Mapping[str, RandomSp
             lines[1:] += transfer[excite] * c[1:k_max + 1, None]
         result = simulate_attitude_error(PeriodicRotation(duration, lines), interval, updates,
                                          algorithms=algorithms, body=body)
-        rates.append(result.mean_error_rate)
-        mean_squares.append(np.sum(np.abs(lines) ** 2, axis=0) / 2)
-    rates, mean_squares = np.array(rates), np.array(mean_squares)
+        rate_list.append(result.mean_error_rate)
+        square_list.append(np.sum(np.abs(lines) ** 2, axis=0) / 2)
+    assert result is not None  # at least 2 realisations (checked above)
+    rates, mean_squares = np.array(rate_list), np.array(square_list)
     formula = np.stack([attitude_error_random(model, inputs, body, interval, a, method=method,
                                               points=points).mean_error_rate
                         for a in algorithms])

@@ -118,10 +118,10 @@ def frequency_response(spec: ModelSpec, solver: SupportsBaseResponse, frequency:
     on_bodies = [k for k, p in enumerate(points) if not isinstance(p, MountPoint)]
     on_mounts = [k for k, p in enumerate(points) if isinstance(p, MountPoint)]
     if on_bodies:
-        values[:, on_bodies] = select_responses(motion, omega, bodies,
-                                                [points[k] for k in on_bodies], quantity)
+        values[:, on_bodies] = select_responses(
+            motion, omega, bodies, [p for p in points if not isinstance(p, MountPoint)], quantity)
     if on_mounts:
-        mounts = [points[k] for k in on_mounts]
+        mounts = [p for p in points if isinstance(p, MountPoint)]
         delta = mount_deflection(motion, bodies, mounts, column)
         values[:, on_mounts] = (mount_force(spec, mounts, omega, delta) if quantity == "force"
                                 else delta * ((1j * omega) ** FRF_QUANTITIES[quantity])[:, None])

@@ -28,7 +28,7 @@ times the deflection, F_d = (k_d(Ω)(1 + iη_d(Ω)) + iΩ c_d) δ_d
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -154,8 +154,9 @@ def mount_summary(spec: ModelSpec, names: Sequence[str], deflection: np.ndarray,
     for k, name in enumerate(names):
         p = parse_mount_response(name, spec)
         travel = joints[p.joint].mounts[p.mount].travel
-        row = {"name": name, "deflection_units": quantity_unit(p.is_rotation, "displacement"),
-               "force_units": quantity_unit(p.is_rotation, "force")}
+        row: dict[str, Any] = {
+            "name": name, "deflection_units": quantity_unit(p.is_rotation, "displacement"),
+            "force_units": quantity_unit(p.is_rotation, "force")}
         if frequency_hz is not None:
             i = int(np.argmax(deflection[:, k]))
             row.update(deflection=float(deflection[i, k]), frequency_hz=float(frequency_hz[i]),

@@ -101,26 +101,27 @@ def refine_frf_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.
     """
     grid = np.asarray(grid_hz, float)
     values = np.asarray(sampled, float)
-    lo, hi = [], []
+    lows: list[float] = []
+    highs: list[float] = []
     positive = grid > 0
-    for k in np.flatnonzero(positive):
+    for k in np.flatnonzero(positive).tolist():
         left = values[k - 1] if k > 0 else -np.inf
         right = values[k + 1] if k + 1 < len(grid) else -np.inf
         if values[k] >= left and values[k] >= right:
             # Never below the grid: the peak asked for lies in the user's range.
-            lo.append(grid[k - 1] if k > 0 and grid[k - 1] > 0 else grid[k])
-            hi.append(grid[k + 1] if k + 1 < len(grid) else grid[k])
+            lows.append(grid[k - 1] if k > 0 and grid[k - 1] > 0 else grid[k])
+            highs.append(grid[k + 1] if k + 1 < len(grid) else grid[k])
     top = grid.max() if grid.size else 0.0
     bottom = grid[positive].min() if positive.any() else 0.0
     for fn in np.asarray(natural_hz, float):
         if bottom < fn < top:
-            k = np.searchsorted(grid, fn)
+            k = int(np.searchsorted(grid, fn))
             step = max(grid[min(k, len(grid) - 1)] - grid[max(k - 1, 0)], 0.05 * fn)
-            lo.append(max(fn - step, bottom))
-            hi.append(min(fn + step, top))
-    if not lo:
+            lows.append(max(fn - step, bottom))
+            highs.append(min(fn + step, top))
+    if not lows:
         return []
-    lo, hi = np.array(lo), np.array(hi)
+    lo, hi = np.array(lows), np.array(highs)
     keep = hi > lo
     if not keep.any():  # one grid point: its value is all there is
         k = int(np.argmax(values))
@@ -168,11 +169,10 @@ def frf_peaks(magnitude_of: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndar
 
     ``magnitude_of(f_hz)`` returns |H| of every response, shape (n, nresp).
     """
-    out = []
-    for i in range(sampled.shape[1]):
-        out.append(refine_frf_peaks(lambda f, i=i: magnitude_of(f)[:, i], grid_hz, sampled[:, i],
-                                natural_hz, rtol))
-    return out
+    def column(i: int) -> Callable[[np.ndarray], np.ndarray]:
+        return lambda f: magnitude_of(f)[:, i]
+    return [refine_frf_peaks(column(i), grid_hz, sampled[:, i], natural_hz, rtol)
+            for i in range(sampled.shape[1])]
 
 
 def natural_frequencies_for_peaks(model, top_hz: float, limit: int = 400) -> np.ndarray:

@@ -132,7 +132,8 @@ def design_attitude_rates(batch, specs: Sequence[ModelSpec],
     columns = {e: parse_excitation(e) for e in inputs}
     rows = [[parse_response(f"{accelerometer}.{a}", spec) for a in "xyz"] for spec in specs
             ] if accelerometer else None
-    bodies = [body] + ([rows[0][0].body] if accelerometer and rows[0][0].body != body else [])
+    accel_body = rows[0][0].body if rows else body
+    bodies = [body] + ([accel_body] if accel_body != body else [])
     selectors = np.array([[p.selector for p in row] for row in rows]) if rows else None
     order = list(columns.values())
 
@@ -143,7 +144,7 @@ def design_attitude_rates(batch, specs: Sequence[ModelSpec],
         theta = solved[:, 0, 3:, column]
         if selectors is None:
             return theta, None
-        point = solved[:, bodies.index(rows[0][0].body), :, column]
+        point = solved[:, bodies.index(accel_body), :, column]
         accel = np.einsum("fi,fai->fa", point, selectors[members]) * (-omega**2)[:, None]
         return theta, accel
 

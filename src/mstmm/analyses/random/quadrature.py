@@ -307,7 +307,7 @@ def _group_scale(scale: np.ndarray, groups) -> np.ndarray:
                              f"{groups.size} labels")
     labels, inverse = np.unique(groups, return_inverse=True)
     largest = np.zeros((scale.shape[0], labels.size))
-    np.maximum.at(largest, (slice(None), inverse), scale)
+    np.maximum.at(largest.T, inverse, scale.T)  # per channel, into its group's column
     return largest[:, inverse]
 
 

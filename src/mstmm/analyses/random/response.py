@@ -96,14 +96,16 @@ def random_response(model: SupportsFrf, inputs: Mapping[str, RandomSpectrum],
                 else names_rotation(n) for n in names]
     units = [quantity_unit(r, quantity) for r in rotation]
     g_out = g_out / np.array([unit_scale(u) for u in units]) ** 2
+    rms, rms_error = _rms(model, inputs, names, quantity, method, points, cross_psd, rtol, f,
+                          g_out)
     return RandomResponse(frequency, np.column_stack([s(f) for s in spectra]), g_out,
                           tuple(excites), tuple(names), quantity, tuple(units),
-                          np.array([s.grms for s in spectra]), *_rms(
-                              model, inputs, names, quantity, method, points, cross_psd, rtol,
-                              f, g_out), input_units=tuple(input_unit(e) for e in excites))
+                          np.array([s.grms for s in spectra]), rms, rms_error,
+                          input_units=tuple(input_unit(e) for e in excites))
 
 
-def _rms(model, inputs, names, quantity, method, points, cross_psd, rtol, f, g_out):
+def _rms(model, inputs, names, quantity, method, points, cross_psd, rtol, f, g_out
+         ) -> tuple[np.ndarray, np.ndarray]:
     """(rms, error estimate): adaptive unless ``points`` is given or the model is too large
     for the dense pole computation the adaptive panels need (then the fixed grid, NaN)."""
     spec = getattr(model, "spec", None)

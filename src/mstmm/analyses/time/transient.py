@@ -33,7 +33,7 @@ from ...errors import SolverError, TransientError
 from ...model.spec import BASE, DOFS, ModelSpec
 from ...results.transient import MountTable, TransientResponse
 from ...solvers import NewtonEulerModel
-from ...solvers.transient import SignalSet, TreeStepper
+from ...solvers.transient import SignalSet, StepRun, TreeStepper
 from ...time_axis import Time
 from ...units import STANDARD_GRAVITY
 from .sample_peaks import refine_peaks, richardson
@@ -143,12 +143,12 @@ class BaseInput:
         self.names = tuple(sorted(base_acceleration, key=parse_excitation))
         self.columns = [parse_excitation(n) for n in self.names]
         self.items = [base_acceleration[n] for n in self.names]
-        knots: list[float] = []
+        breakpoints: list[float] = []
         self.end = 0.0
         for name, item in zip(self.names, self.items):
             if callable(item):
                 points = np.asarray(getattr(item, "breakpoints", ()), dtype=float)
-                knots += list(points - time.start)
+                breakpoints += list(points - time.start)
                 self.end = max(self.end, float(points.max() - time.start) if points.size
                                else time.duration)
                 continue
@@ -162,7 +162,7 @@ class BaseInput:
                                      f"{time.seconds[bad]:.6g} s) is not finite; remove NaN/inf")
             self.end = max(self.end, time.duration)
         self.sampled = any(not callable(i) for i in self.items)
-        knots = np.unique(np.round(np.asarray(knots, dtype=float) / time.step, 6))
+        knots = np.unique(np.round(np.asarray(breakpoints, dtype=float) / time.step, 6))
         off = np.abs(knots - np.round(knots)) > 1e-6
         if np.any(off):
             raise TransientError(
@@ -310,7 +310,7 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray,
     source = BaseInput(time, base_acceleration)
     stepper = TreeStepper(spec)
     wanted, units = response_signals(spec, stepper, responses, quantity)
-    deflections, mounts = mount_signals(spec, stepper, mounts)
+    deflections, mount_list = mount_signals(spec, stepper, mounts)
     signals = tracked = _join(wanted, deflections)   # the stepper tracks y and −y
     if step_s is None or end_s is None:
         omega_max, decay = model_rates(spec)
@@ -352,7 +352,7 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray,
                                  f" or an earlier end (the automatic end, {end_s:.4g} s, waits "
                                  "for the slowest mode to decay; end_s, --end on the command "
                                  "line)" if automatic_end else ""))
-    runs = []
+    runs: list[StepRun] = []
     record = np.arange(len(responses))
     refinements = 0
     while True:
@@ -378,10 +378,10 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray,
             every *= 2
     history, _ = richardson(np.array([r.history for r in runs]))
     scale = np.array([STANDARD_GRAVITY if u == "g" else 1.0 for u in units])
-    table = MountTable(tuple(name for name, _ in mounts),
+    table = MountTable(tuple(name for name, _ in mount_list),
                        np.abs(value[len(responses):]).reshape(-1, 3),
                        peak_time[len(responses):].reshape(-1, 3) + time.start,
-                       tuple(getattr(mount, "travel", None) for _, mount in mounts))
+                       tuple(getattr(mount, "travel", None) for _, mount in mount_list))
     out_time = Time(time.step, nout, time.start)
     inputs = source.forcing(time.step, 1)(0, nout)[0]
     return TransientResponse(out_time, tuple(responses), quantity, units, history / scale,

@@ -95,7 +95,7 @@ def fft_transient_response(spec: ModelSpec, time: Time,
     source = BaseInput(time, base_acceleration)
     stepper = TreeStepper(spec, static=True)
     wanted, units = response_signals(spec, stepper, responses, quantity)
-    deflections, mounts = mount_signals(spec, stepper, mounts)
+    deflections, mount_list = mount_signals(spec, stepper, mounts)
     signals = _join(wanted, deflections)
     nr = len(responses)
     order = int(wanted.quantity[0]) if nr else 0
@@ -107,8 +107,8 @@ def fft_transient_response(spec: ModelSpec, time: Time,
     h = time.step
     nin = int(np.ceil(round(source.end / h, 9))) + 1
     decay = _decay_rate(spec)
-    window = source.end + (np.log(1 / tolerance) / decay if decay > 0 else 3 * source.end)
-    n = first = 1 << int(np.ceil(np.log2(max(window / h, 2 * nin, 2 * time.n, 64))))
+    span = source.end + (np.log(1 / tolerance) / decay if decay > 0 else 3 * source.end)
+    n = first = 1 << int(np.ceil(np.log2(max(span / h, 2 * nin, 2 * time.n, 64))))
     while True:
         need = 8 * n * len(signals) * (3 * len(source.columns) + 1)
         if need > 4 * MEMORY_LIMIT or n > MAX_WINDOW:
@@ -144,7 +144,8 @@ def fft_transient_response(spec: ModelSpec, time: Time,
         sign = 1.0 if absolute else -1.0
         y[:, :nr] += sign * base_q @ rigid[:nr, source.columns].T
     knots = source.knots(1)
-    values, times = [], []
+    peak_values: list[float] = []
+    peak_times: list[float] = []
     for s in range(len(signals)):
         k = int(np.argmax(np.abs(y[:, s])))
         sign = 1.0 if y[k, s] >= 0 else -1.0
@@ -152,18 +153,18 @@ def fft_transient_response(spec: ModelSpec, time: Time,
         lo, hi = max(k - 3, 0), min(k + 4, n)
         window[lo - k + 3:hi - k + 3] = sign * y[lo:hi, s]
         v, at = refine_peak(window, k, knots)
-        values.append(sign * v)
-        times.append(at * h)
-    values, times = np.array(values), np.array(times)
+        peak_values.append(sign * v)
+        peak_times.append(at * h)
+    values, times = np.array(peak_values), np.array(peak_times)
     error = tail + outer
     if end_s is None:
         above = np.flatnonzero(np.any(np.abs(y[:, :nr]) > tolerance * np.abs(values[:nr]), 1))
         end_s = max(time.duration, (above.max() if above.size else 0) * h)
     nout = min(n, int(np.ceil(round(end_s / h, 9))) + 1)
     scale = np.array([STANDARD_GRAVITY if unit == "g" else 1.0 for unit in units])
-    table = MountTable(tuple(name for name, _ in mounts), np.abs(values[nr:]).reshape(-1, 3),
+    table = MountTable(tuple(name for name, _ in mount_list), np.abs(values[nr:]).reshape(-1, 3),
                        times[nr:].reshape(-1, 3) + time.start,
-                       tuple(getattr(m, "travel", None) for _, m in mounts))
+                       tuple(getattr(m, "travel", None) for _, m in mount_list))
     return TransientResponse(Time(h, nout, time.start), tuple(responses), quantity, units,
                              y[:nout, :nr] / scale, values[:nr] / scale, times[:nr] + time.start,
                              error[:nr] / scale, source.names, u[:nout], table, "fft", h)
