@@ -109,7 +109,7 @@ def evaluate_points(spec: ModelSpec, parameters: Sequence[Parameter], samples: n
             _evaluate_batch(ok, specs, solvers, metrics, values, error)
         except (MstmmError, np.linalg.LinAlgError) as exc:  # recorded; the study goes on
             error[ok[0]] = f"{type(exc).__name__}: {exc}"
-    for p in np.flatnonzero(error != ""):
+    for p in np.flatnonzero(error != "").tolist():
         for array in values.values():
             array[p] = np.nan
     return BatchResult(values, error)
@@ -117,6 +117,7 @@ def evaluate_points(spec: ModelSpec, parameters: Sequence[Parameter], samples: n
 
 def _evaluate_batch(ok, specs, solvers, metrics, values, error) -> None:
     """Fill ``values`` (and per-point metric errors) for the points ``ok`` in one batch."""
+    batch: DesignBatch | _OneByOne
     try:
         batch = DesignBatch([solvers[p] for p in ok])
     except DesignBatchError:  # tabulated joints: same results, solved point by point

@@ -50,11 +50,11 @@ class Leaf:
 
     @property
     def dimension(self) -> str:
-        field, index = (self.key[2], None) if self.key[0] == "body" else (self.key[3], self.key[4])
-        if field in ("centroid", "at"):
+        if self.key[0] == "body":  # mass, inertia or centroid
+            return "length" if self.key[2] == "centroid" else self.key[2]
+        field, index = self.key[3], self.key[4]
+        if field == "at":
             return "length"
-        if field in ("mass", "inertia"):
-            return field
         if field == "loss_factor":
             return "dimensionless"
         return field if index < 3 else f"rotational_{field}"
@@ -222,8 +222,9 @@ def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int
 
 def _leaves(spec: ModelSpec, path: str, where: str) -> Iterable[Leaf]:
     parts = path.split(".") if isinstance(path, str) else []
-    parsed = [_SEGMENT.match(p) for p in parts]
-    if len(parts) < 3 or not all(parsed) or parts[0] not in ("bodies", "joints"):
+    matched = [_SEGMENT.match(p) for p in parts]
+    parsed = [m for m in matched if m is not None]
+    if len(parts) < 3 or len(parsed) < len(parts) or parts[0] not in ("bodies", "joints"):
         raise ModelError(f"cannot read the path {path!r}; write it like "
                          "'bodies.platform.mass' or "
                          "'joints.platform_isolators.mounts[*].damping[1]'", where)

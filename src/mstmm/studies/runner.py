@@ -269,8 +269,8 @@ def run_study(study: Study, output: str | Path | None = None, scheduler: str | N
             for index in pending:
                 finished(index, evaluate_batch(study, index))
     dataset = assemble(study, results)
-    if output is not None:
-        write_dataset(dataset, output)
+    if store is not None:
+        write_dataset(dataset, store.output)
         store.remove()
     return dataset
 

@@ -117,7 +117,7 @@ def select_element(dataset: xr.Dataset, text: str) -> tuple[str, dict]:
     ('f', {'mode': 2})
     """
     match = re.fullmatch(r"\s*([A-Za-z_][\w.]*)\s*(?:\[(.*)\])?\s*", text)
-    names = [n for n in dataset.data_vars if n != "error"]
+    names = [str(n) for n in dataset.data_vars if n != "error"]
     if match is None or match.group(1) not in names:
         raise SelectionError(f"--variable {text!r}: unknown variable; the study has "
                              f"{', '.join(names)} (pick an element as NAME[VALUE])")

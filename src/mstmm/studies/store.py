@@ -15,7 +15,7 @@ import io
 import json
 import shutil
 from pathlib import Path
-from typing import Mapping
+from typing import Any, Mapping
 
 import numpy as np
 import xarray as xr
@@ -63,8 +63,8 @@ class PartStore:
 
     def write(self, index: int, result: BatchResult) -> None:
         buffer = io.BytesIO()
-        np.savez(buffer, error=result.error.astype(str),
-                 **{f"v:{k}": v for k, v in result.values.items()})
+        arrays: dict[str, Any] = {f"v:{k}": v for k, v in result.values.items()}
+        np.savez(buffer, error=result.error.astype(str), **arrays)
         atomic_write_bytes(self._part(index), buffer.getvalue())
 
     def remove(self) -> None:
@@ -79,7 +79,7 @@ def assemble(study: Study, results: Mapping[int, BatchResult]) -> xr.Dataset:
         coords[parameter.name] = ("point", study.design[:, k],
                                   {"units": parameter.units, "path": parameter.path,
                                    "mode": parameter.mode})
-    data_vars = {}
+    data_vars: dict[str, Any] = {}
     for metric in study.metrics:
         for var in metric.variables():
             for dim in var.dims:
@@ -100,4 +100,4 @@ def assemble(study: Study, results: Mapping[int, BatchResult]) -> xr.Dataset:
 
 def write_dataset(dataset: xr.Dataset, path: str | Path) -> None:
     """Write a result as netCDF, atomically."""
-    atomic_write_bytes(path, dataset.to_netcdf(engine="h5netcdf"))
+    atomic_write_bytes(path, bytes(dataset.to_netcdf(engine="h5netcdf")))

@@ -185,9 +185,10 @@ def _parse(data: Mapping[str, Any], base_dir: Path, source: str) -> Study:
         dim = parameter.dimension
         bounds = None
         if "bounds" in item:
-            bounds = tuple(_numbers(item["bounds"], dim, f"{where}.bounds"))
-            if len(bounds) != 2 or not bounds[0] <= bounds[1]:
+            given = tuple(_numbers(item["bounds"], dim, f"{where}.bounds"))
+            if len(given) != 2 or not given[0] <= given[1]:
                 raise ModelError("bounds must be [LOW, HIGH] with LOW <= HIGH", f"{where}.bounds")
+            bounds = (given[0], given[1])
         parameter = dataclasses.replace(parameter, units=SI_UNITS[dim], bounds=bounds)
         parameters.append(parameter)
         if "tune" in data and not {"values", "range", "distribution"} & set(item):

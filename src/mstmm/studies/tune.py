@@ -235,14 +235,14 @@ def _tune(study: Study) -> TuneResult:
 
     u0 = (start - lower) / span
     if minimize is None:
-        cache = {}
+        cache: dict[str, Any] = {}
 
         def fun(u):
             cache["u"], (cache["f"], cache["j"]) = u.copy(), with_jacobian(u, residuals)
             return cache["f"]
 
         def jac(u):
-            return cache["j"] if np.array_equal(cache.get("u"), u) else with_jacobian(
+            return cache["j"] if "u" in cache and np.array_equal(cache["u"], u) else with_jacobian(
                 u, residuals)[1]
 
         sol = scipy.optimize.least_squares(fun, u0, jac=jac, bounds=(0, 1), xtol=1e-12,
@@ -376,17 +376,19 @@ def _path(key: tuple) -> str:
 
 
 def _pick(values: np.ndarray, target: Target, var) -> np.ndarray:
-    index = tuple(list(var.coords[d]).index(target.select[d]) for d in var.dims)
-    return values[(slice(None), *index)]
+    key: tuple[Any, ...] = (slice(None), *(list(var.coords[d]).index(target.select[d])
+                                           for d in var.dims))
+    return values[key]
 
 
 def _bounds(study: Study) -> tuple[np.ndarray, np.ndarray]:
+    bounds = []
     for i, p in enumerate(study.parameters):
         if p.bounds is None or not p.bounds[0] < p.bounds[1]:
             raise ModelError("tuning needs bounds = [LOW, HIGH] (LOW < HIGH) on every "
                              "parameter", f"parameters[{i}].bounds")
-    return (np.array([p.bounds[0] for p in study.parameters]),
-            np.array([p.bounds[1] for p in study.parameters]))
+        bounds.append(p.bounds)
+    return np.array([b[0] for b in bounds]), np.array([b[1] for b in bounds])
 
 
 def _start(study, given, lower, upper) -> np.ndarray:

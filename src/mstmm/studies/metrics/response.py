@@ -86,7 +86,8 @@ class SineAmplitude(Metric):
 
     def _input(self) -> SineInput:
         value, kind = parse_amplitude(self.amplitude, names_rotation(self.excite), "amplitude")
-        return SineInput(Frequency(self.frequencies_hz), value, kind, self.excite)
+        return SineInput(Frequency(np.asarray(self.frequencies_hz, float)), value, kind,
+                         self.excite)
 
     def grids(self):
         return [(self._input().frequency, parse_excitation(self.excite),
