@@ -7,18 +7,27 @@ accelerations in g for translations, rad/s² for rotations.
 
 from __future__ import annotations
 
-from typing import Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
 
 from ..results import OverloadResult, TransientResponse
 from ..units import STANDARD_GRAVITY
 
+if TYPE_CHECKING:
+    from ..model.spec import ModelSpec
+
 __all__ = ["EnvironmentAnalyses"]
 
 
 class EnvironmentAnalyses:
     """Mixin of `Model`: needs ``self.spec`` and the solver accessors of `Model`."""
+
+    if TYPE_CHECKING:  # what `Model` provides
+        spec: ModelSpec
+
+        def frf(self, freq_hz: Any, excite: str = ..., response: str | Sequence[str] = ...,
+                method: str = ..., quantity: str = ..., per: str = ...) -> np.ndarray: ...
 
     # -- vibration environments (each also a free function of the same name) ----------
 
@@ -153,6 +162,6 @@ def _acceleration_si(name: str, value: Any, time_s: Any):
         def scaled(t):
             return scale * np.asarray(value(t), dtype=float)
         if hasattr(value, "breakpoints"):
-            scaled.breakpoints = value.breakpoints
+            scaled.breakpoints = value.breakpoints  # type: ignore[attr-defined]  # the kinks
         return scaled
     return scale * np.asarray(value, dtype=float)

@@ -41,10 +41,12 @@ def attitude_sine_time(m, sine_input, body, h, algorithm, result, method) -> dic
         if f <= 0:
             raise SelectionError(f"--time-domain: {hz[k]:g} Hz is below one cycle per 1000 "
                                  "updates; use a longer --interval or a higher frequency")
-        one = SineInput(Frequency([f]), sine_input.amplitude, sine_input.kind, sine_input.excite)
+        one = SineInput(Frequency(np.array([f])), sine_input.amplitude, sine_input.kind,
+                        sine_input.excite)
         theta = m.frf([f], one.excite, [f"{body}.rx", f"{body}.ry", f"{body}.rz"],
                       method=method)[0] * one.displacement[0]
         run = attitude_error_sine_time(theta, f, h, algorithms=(algorithm,), body=body)
+        assert run.formula_error_rate is not None  # a sine run has its formula
         sim, formula = run.mean_error_rate[0], run.formula_error_rate[0]
         scale = max(float(np.linalg.norm(formula)), 1e-300)
         rows.append({"grid_frequency_hz": float(hz[k]), "frequency_hz": f,
@@ -64,6 +66,10 @@ def attitude_random_time(m, inputs, body, h, algorithm, duration, realisations,
     updates = max(1, int(round(duration / h)))
     run = attitude_error_random_time(m, inputs, body, h, updates * h, realisations=realisations,
                                      algorithms=(algorithm,), method=method)
+    # A random run sets every estimate and its formula.
+    assert run.standard_error is not None and run.formula_error_rate is not None
+    assert run.rotation_rms is not None and run.rotation_rms_standard_error is not None
+    assert run.formula_rotation_rms is not None
     return {"algorithm": algorithm, "interval_s": h, "duration_s": updates * h,
             "realisations": run.realisations,
             "simulated_mean_error_rate_deg_per_h": (run.mean_error_rate[0] * DEG_PER_H).tolist(),

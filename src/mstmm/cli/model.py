@@ -103,14 +103,14 @@ def modes(model: Path = ModelArg,
         result = m.mode_shapes(max_hz, method=method) if wants_shapes else None
         frequencies = (result.frequencies_hz if result is not None
                        else m.natural_frequencies(max_hz, method=method))
-        tables = modal_tables(m.spec, result) if wants_shapes and len(frequencies) else None
+        tables = modal_tables(m.spec, result) if result is not None and len(frequencies) else None
         if csv:
             if tables is None:
                 raise SelectionError(f"--csv: no mode below --max-hz {max_hz:g}; raise it")
             tables.to_csv(csv)
         pngs = []
         if html or png_dir:
-            if tables is None:
+            if tables is None or result is None:
                 raise SelectionError(f"no mode below --max-hz {max_hz:g} to draw; raise it")
             from ..plots.modes3d import mode_shape_pngs, write_modes_html
             if html:
@@ -120,7 +120,7 @@ def modes(model: Path = ModelArg,
     if as_json:
         out = {"frequencies_hz": frequencies.tolist(), "count": len(frequencies),
                "max_hz": max_hz, "method": method}
-        if shapes:
+        if shapes and result is not None:
             out["shapes"] = result.to_dict()["shapes"]
             out["shape_reference"] = result.to_dict()["reference"]
             described = tables.to_dict() if tables is not None else {"modes": []}

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
+from typing import Any, Optional
 
 import typer
 
@@ -66,10 +66,10 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
         if bundled_psd:
             notes.append("Input PSD (ASSUMED): the paper's Fig. 10 is lost; the NAVMAT P-9492 "
                          "screening shape scaled to the paper's 6.03 Grms is used instead.")
-        shock = {"shock_peak_g": number_in(shock_peak, "g", "acceleration", "--shock-peak"),
-                 "shock_duration_s": number_in(shock_duration, "ms", "time",
-                                               "--shock-duration") / 1e3,
-                 "overload_g": number_in(overload, "g", "acceleration", "--overload")}
+        shock: dict[str, Any] = {
+            "shock_peak_g": number_in(shock_peak, "g", "acceleration", "--shock-peak"),
+            "shock_duration_s": number_in(shock_duration, "ms", "time", "--shock-duration") / 1e3,
+            "overload_g": number_in(overload, "g", "acceleration", "--overload")}
         for option, value in zip(("--shock-peak", "--shock-duration", "--overload"),
                                  shock.values()):
             if not (0 < value < float("inf")):

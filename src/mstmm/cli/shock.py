@@ -212,13 +212,15 @@ def shock(model: Path = ModelArg,
         if with_srs:
             spectrum = result.srs(_frequencies(octave, result.time.step, 10.0, None), q=q,
                                   requirement=requirement)
+        figures = {}                            # every figure is drawn before any file is written
         if plot:  # the plots extra only when a figure is asked for
             from ..plots.shock import plot_shock_history
-        figures = {path: make() for path, make in ((plot, lambda: plot_shock_history(result)),
-                                                    (srs_plot, lambda: spectrum.plot())) if path}
-        if csv:                                 # every figure is drawn before any file is written
+            figures[plot] = plot_shock_history(result)
+        if srs_plot and spectrum is not None:   # --srs-plot needs --srs (checked above)
+            figures[srs_plot] = spectrum.plot()
+        if csv:
             result.to_csv(csv)
-        if srs_csv:
+        if srs_csv and spectrum is not None:
             spectrum.to_csv(srs_csv)
         for path, figure in figures.items():
             save_figure(figure, path)
@@ -296,21 +298,22 @@ def overload(model: Path = ModelArg,
     from ..api import load
     with user_errors():
         check_outputs(plot=plot)
-        accel = (number_in(accel, "rad/s^2", "angular_acceleration", "--accel")
+        value = (number_in(accel, "rad/s^2", "angular_acceleration", "--accel")
                  if axis in ("rx", "ry", "rz")
                  else number_in(accel, "g", "acceleration", "--accel"))
-        if not np.isfinite(accel) or accel == 0:
-            raise InputError(f"must be a finite non-zero number of g, got {accel!r}", "--accel")
+        if not np.isfinite(value) or value == 0:
+            raise InputError(f"must be a finite non-zero number of g, got {value!r}", "--accel")
         m = load(model)
-        result = m.overload(accel, axis)
+        result = m.overload(value, axis)
         if plot:
             from ..plots.mounts import plot_mount_deflections
-            save_figure(plot_mount_deflections(result.mounts,
-                                               title=f"{accel:g} {'rad/s^2' if result.axis.startswith('r') else 'g'} along +{result.axis}"), plot)
+            unit = "rad/s^2" if result.axis.startswith("r") else "g"
+            save_figure(plot_mount_deflections(
+                result.mounts, title=f"{value:g} {unit} along +{result.axis}"), plot)
     if as_json:
         emit_json(result.to_dict())
         return
-    say(f"base accelerating at {accel:g} {'rad/s^2' if result.axis.startswith('r') else 'g'} "
+    say(f"base accelerating at {value:g} {'rad/s^2' if result.axis.startswith('r') else 'g'} "
         f"along +{result.axis}: displacement relative to the base (mm, mrad)")
     shown = result.displacement * 1e3
     # Rounding noise (1e-17 mrad on a rotation the load does not drive) prints as 0.

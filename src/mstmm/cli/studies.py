@@ -67,7 +67,7 @@ def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_defa
             result = run_study(spec, output, scheduler=scheduler, workers=workers,
                                on_batch=lambda done, total: bar.update(task, completed=done))
         elapsed = time.perf_counter() - started
-        names = [n for n in result.data_vars if n != "error"]
+        names = [str(n) for n in result.data_vars if n != "error"]
         chosen = variable or metric_elements(result, names[0])[0][0]
         name, pick = select_element(result, chosen)
         chosen_label = next(lab for lab, p in metric_elements(result, name) if p == pick)

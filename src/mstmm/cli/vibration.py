@@ -336,6 +336,8 @@ def attitude(model: Path = ModelArg,
     """Savage coning and attitude-algorithm error rates (deg/h) under sine or random vibration."""
     from ..analyses.attitude.frequency_domain import attitude_error_random, attitude_error_sine
     from ..environments import SineInput
+    from ..results.attitude import AttitudeRandomResult, AttitudeSineResult
+    result: AttitudeSineResult | AttitudeRandomResult
     small_model_kernels()
     with user_errors():
         check_outputs(csv=csv, plot=plot)
@@ -369,12 +371,12 @@ def attitude(model: Path = ModelArg,
             out["time_domain"] = simulated
         emit_json(out)
         return
-    if sine_freq is not None:
+    if isinstance(result, AttitudeSineResult):
         magnitude = np.linalg.norm(result.error_rate, axis=1) * DEG_PER_H
         k = int(np.argmax(magnitude))
         say(f"largest |error rate| {magnitude[k]:.4g} deg/h at {result.frequency.hz[k]:.4g} Hz "
             f"(grid point; {algorithm}, h = {h * 1e3:g} ms)")
-        if accelerometer:
+        if result.velocity_error_rate is not None:  # with --accelerometer
             v = np.linalg.norm(result.velocity_error_rate, axis=1)
             j = int(np.argmax(v))
             say(f"largest |velocity error rate| at {accelerometer} {v[j]:.4g} m/s^2 at "

@@ -61,7 +61,7 @@ def readable_log_axis(axis, values=None) -> None:
     axis.set_major_locator(ticker.LogLocator(base=10, numticks=12))
     axis.set_major_formatter(ticker.FuncFormatter(_plain))
     short = high > 0 and low > 0 and np.log10(high / low) < 2.5
-    axis.set_minor_locator(ticker.LogLocator(base=10, subs=np.arange(2, 10), numticks=12))
+    axis.set_minor_locator(ticker.LogLocator(base=10, subs=range(2, 10), numticks=12))
     axis.set_minor_formatter(ticker.FuncFormatter(
         lambda v, pos: _plain(v) if short and round(v / 10 ** np.floor(np.log10(v) + 1e-9))
         in (2, 5) else ""))
@@ -160,7 +160,7 @@ def plot_frequency_response(results: Sequence, ax=None, labels: Sequence[str] | 
                     mag_ax.semilogx(f, 20 * np.log10(np.abs(h)), style, label=label)
             else:
                 mag_ax.loglog(f, np.abs(h), style, label=label)
-            if phase:
+            if phase_ax is not None:
                 phase_ax.semilogx(f, wrap_phase(np.degrees(np.angle(h))), style, label=label)
     unit = results[0].units[0]
     db_unit = "dB" if unit == "1" else f"dB re 1 {unit}"
@@ -169,8 +169,8 @@ def plot_frequency_response(results: Sequence, ax=None, labels: Sequence[str] | 
     if not db:
         readable_log_axis(mag_ax.yaxis, np.abs(results[0].values))
     mag_ax.grid(True, which="both", alpha=0.3)
-    last = phase_ax if phase else mag_ax
-    if phase:
+    last = phase_ax if phase_ax is not None else mag_ax
+    if phase_ax is not None:
         phase_ax.set_ylabel("phase [deg]")
         phase_ax.set_ylim(-185, 185)
         phase_ax.set_yticks([-180, -90, 0, 90, 180])

@@ -147,8 +147,8 @@ def model_geometry(spec: ModelSpec) -> Geometry:
         for j in spec.joints for i, m in enumerate(j.mounts))
     points = tuple((name, point, np.asarray(at, float))
                    for name, body in spec.bodies.items() for point, at in body.points.items())
-    cloud = np.vstack([corners.reshape(-1, 3), [m.at for m in mounts]]
-                      + [[p for _, _, p in points]] * bool(points))
+    cloud = np.vstack([corners.reshape(-1, 3), np.reshape([m.at for m in mounts], (-1, 3)),
+                       np.reshape([p for _, _, p in points], (-1, 3))])
     size = float(np.linalg.norm(cloud.max(axis=0) - cloud.min(axis=0)))
     base_points = np.array([m.at for m in mounts if BASE in m.connects])
     plate, normal = _base_plate(base_points, cloud, size)

@@ -97,7 +97,7 @@ def default_isolator_joint(model: Model, body: str) -> str:
     """The joint joining ``body`` to its neighbour on the path to the base."""
     tree = next(t for t in build_forest(model.spec, root=body) if body in t.order)
     # Rooted at the body, the branch that contains a base joint leads to the base.
-    reaches = {}
+    reaches: dict[str, bool] = {}
     for b in tree.order:  # children first
         reaches[b] = bool(tree.base_hinges[b]) or any(reaches[c] for c in tree.children[b])
     for child in tree.children[body]:

@@ -163,19 +163,20 @@ def section_figure(section: Section, number: int | None = None, title: bool = Tr
     else:  # the words the curves share ("peak deflection" of x, y, z), not "value"
         names = [column_label(header[i])[0].split() for i in levels]
         common = []
-        for words in zip(*names):
-            if len(set(words)) > 1:
+        for shared in zip(*names):
+            if len(set(shared)) > 1:
                 break
-            common.append(words[0])
+            common.append(shared[0])
         ylabel = _axis("PSD" if density else (" ".join(common) or "response"), unit)
     fig.update_yaxes(title_text=ylabel, row=1, col=1)
     if phases:
         fig.update_yaxes(title_text="phase [deg]", range=[-185, 185], dtick=90, row=2, col=1)
     fig.update_xaxes(title_text=_axis(xwords, xunit), row=rows, col=1)
+    heading = ""
     if title:
-        title = section.title if number is None else re.sub(r"^Fig\. \d+", f"Fig. {number}",
-                                                             section.title)
-    fig.update_layout(title={"text": title if title else "", "font": {"size": 14}},
+        heading = section.title if number is None else re.sub(r"^Fig\. \d+", f"Fig. {number}",
+                                                               section.title)
+    fig.update_layout(title={"text": heading, "font": {"size": 14}},
                       template="plotly_white",
                       height=560 if phases else 430, hovermode="x unified",
                       legend={"orientation": "h", "yanchor": "top", "y": -0.18 if not phases
