@@ -223,7 +223,7 @@ def test_the_unit_cache_can_be_turned_off(monkeypatch, tmp_path, off):
 def test_a_corrupt_or_foreign_unit_cache_is_ignored(monkeypatch, tmp_path):
     target = tmp_path / "units.json"
     target.write_text('{"millimeter": [5.0, "[length]", 0.0], "x": "junk"')   # truncated
-    cache = _fresh_cache(monkeypatch, str(target))
+    _fresh_cache(monkeypatch, str(target))
     assert to_si("2 mm", "length") == pytest.approx(2e-3, rel=1e-15)
 
 

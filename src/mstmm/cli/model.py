@@ -13,7 +13,7 @@ from rich.text import Text
 from ..api import load
 from ..errors import SelectionError
 from ._options import JsonOpt, MethodOpt, ModelArg
-from ._output import check_outputs, console, emit_json, say, user_errors, wrote
+from ._output import check_outputs, console, emit_json, needs_plots, say, user_errors, wrote
 
 __all__ = ["check", "modes"]
 
@@ -31,6 +31,7 @@ def check(model: Path = ModelArg, as_json: bool = JsonOpt,
               "offline) or .png.")) -> None:
     """Validate a model and summarise its bodies, joints and deduced trees."""
     with user_errors():
+        needs_plots(plot=plot)
         if plot is not None and plot.suffix.lower() not in (".html", ".png"):
             raise SelectionError(f"--plot {plot}: the model view is written as .html "
                                  "(interactive) or .png; give one of these extensions")
@@ -93,20 +94,21 @@ def modes(model: Path = ModelArg,
             raise SelectionError(f"--html {html}: give a file name ending in .html")
         if png_dir is not None and png_dir.exists() and not png_dir.is_dir():
             raise SelectionError(f"--png-dir {png_dir} is a file; give a directory")
+        needs_plots(png_dir=png_dir)
         check_outputs(csv=csv, html=html)
         m = load(model, kernels="auto")
         wants_shapes = shapes or csv or html or png_dir
         result = m.mode_shapes(max_hz, method=method) if wants_shapes else None
         frequencies = (result.frequencies_hz if result is not None
                        else m.natural_frequencies(max_hz, method=method))
-        tables = modal_tables(m.spec, result) if wants_shapes and len(frequencies) else None
+        tables = modal_tables(m.spec, result) if result is not None and len(frequencies) else None
         if csv:
             if tables is None:
                 raise SelectionError(f"--csv: no mode below --max-hz {max_hz:g}; raise it")
             tables.to_csv(csv)
         pngs = []
         if html or png_dir:
-            if tables is None:
+            if tables is None or result is None:
                 raise SelectionError(f"no mode below --max-hz {max_hz:g} to draw; raise it")
             from ..plots.modes3d import mode_shape_pngs, write_modes_html
             if html:
@@ -116,7 +118,7 @@ def modes(model: Path = ModelArg,
     if as_json:
         out = {"frequencies_hz": frequencies.tolist(), "count": len(frequencies),
                "max_hz": max_hz, "method": method}
-        if shapes:
+        if shapes and result is not None:
             out["shapes"] = result.to_dict()["shapes"]
             out["shape_reference"] = result.to_dict()["reference"]
             described = tables.to_dict() if tables is not None else {"modes": []}

@@ -34,11 +34,10 @@ from ..time_axis import Time
 from ..errors import ModelError
 from ..model.spec import DOFS
 from ..units import STANDARD_GRAVITY, to_si
-from .input_errors import InputError
+from ..errors import InputError
 
 __all__ = ["Record", "RecordChannel", "read_record"]
 
-DOFS = ("x", "y", "z", "rx", "ry", "rz")
 _COLUMN = re.compile(r"^\s*base\.(x|y|z|rx|ry|rz)\s*(?:\[\s*([^\]]+?)\s*\])?\s*$")
 _UNIFORM_RTOL = 1e-6
 

@@ -245,7 +245,8 @@ def _carried(pairs, wanted, index, joints):
         neighbours[a].append(b)
         neighbours[b].append(a)
     # A tree through the base (one path from every body to it): subtree sums, O(N).
-    parent, order = {BASE: None}, [BASE]
+    parent: dict[str, str | None] = {BASE: None}
+    order = [BASE]
     for node in order:
         for other in neighbours[node]:
             if other not in parent:

@@ -11,6 +11,7 @@ import numpy as np
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import unit_suffix
+from .._optional import optional_import
 from ._base import Result, plot_with
 from .peaks import Peak, RefinablePeaks
 
@@ -76,7 +77,7 @@ class FrequencyResponse(RefinablePeaks, Result):
 
     def to_xarray(self):
         """The FRFs as an ``xarray.DataArray`` (frequency_hz x response), units in attrs."""
-        import xarray as xr
+        xr = optional_import("xarray", "studies", feature="to_xarray()")
         return xr.DataArray(self.values, dims=("frequency_hz", "response"),
                             coords={"frequency_hz": self.frequency.hz,
                                     "response": list(self.responses),

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import Mapping, Sequence, cast
 
 import numpy as np
 
-from ..environments.input_errors import InputError
+from ..errors import InputError
 from ..model.spec import dof_is_rotation
 from ..environments.srs import RequiredSRS, SRSCheck, shock_response_spectrum
 from ..frequency import Frequency
@@ -122,7 +122,8 @@ class ShockSpectrum(Result):
                 "name": self.requirement.name,
                 "breakpoints": np.c_[self.requirement.frequency_hz,
                                      self.requirement.level].tolist(),
-                "tolerance_db": list(self.requirement.tolerance_db),
+                "tolerance_db": list(cast(tuple[float, float],  # a pair once built
+                                          self.requirement.tolerance_db)),
                 "lower": [None if np.isnan(v) else v for v in lower.tolist()],
                 "upper": [None if np.isnan(v) else v for v in upper.tolist()],
                 "check": self.check(0).to_dict()}

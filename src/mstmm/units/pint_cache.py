@@ -18,8 +18,12 @@ import json
 import os
 from functools import lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 from .constants import DIMENSIONS
+
+if TYPE_CHECKING:
+    import pint
 
 __all__ = ["CACHE_ENV", "cache_path", "target_dimensionality", "unit_answer", "unit_registry"]
 
@@ -28,7 +32,7 @@ CACHE_ENV = "MSTMM_UNIT_CACHE"
 _OFF = ("", "0", "off", "false", "no")
 
 @lru_cache(maxsize=1)
-def unit_registry() -> "pint.UnitRegistry":  # noqa: F821 - pint loads on first use
+def unit_registry() -> pint.UnitRegistry:
     """Return the shared pint registry (pint's own definitions: ``g`` is the gram there)."""
     import pint  # imported here: a command that reads no units (``--help``) never pays for it
     return pint.UnitRegistry()
@@ -115,7 +119,8 @@ def _pint_unit(expression: str) -> tuple[float, str, float]:
     ureg = unit_registry()
     unit = ureg.parse_units(expression)
     base = ureg.Quantity(1.0, unit).to_base_units()
-    radians = float(dict(base.unit_items()).get("radian", 0))
+    # pint types a unit's exponent as any number; those of a parsed unit are real.
+    radians = float(cast(float, dict(base.unit_items()).get("radian", 0)))
     return float(base.magnitude), str(base.dimensionality), radians
 
 

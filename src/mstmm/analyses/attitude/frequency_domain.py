@@ -38,7 +38,7 @@ E[ε̇_z] = ∫ 2 e(Ω) Im G_{θy θx}(f) df, which for one input is
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -48,7 +48,7 @@ from ...results.attitude import AttitudeRandomResult, AttitudeSineResult
 from ...units import DEG_PER_H
 from ..protocols import SupportsFrf
 from .rates import attitude_rates
-from .savage import (ALGORITHMS, check_algorithm, coning_error_factor, coning_vector,
+from .savage import (ALGORITHMS, coning_error_factor, coning_vector,
                      sculling_error_factor, sculling_vector)
 from ..random.grid import DEFAULT_POINTS, analysis_grid, input_scale, integrate_on_grid
 from ..random.rms import DEFAULT_RTOL
@@ -136,14 +136,14 @@ def attitude_error_random(model: SupportsFrf, inputs: Mapping[str, RandomSpectru
             r_density += sculling_vector(theta, accel) * displacement_psd[:, None]
     coning_density = 2 * (-0.5 * omega)[:, None] * s_density
     error_density = 2 * coning_error_factor(omega, interval, algorithm)[:, None] * s_density
-    extra = {}
+    extra: dict[str, Any] = {}
     if accelerometer:
         extra = dict(accelerometer=accelerometer,
                      mean_sculling_rate=integrate_on_grid(f, 2 * 0.5 * r_density),
                      mean_velocity_error_rate=integrate_on_grid(
                          f, 2 * sculling_error_factor(omega, interval, algorithm)[:, None]
                          * r_density))
-    means = dict(mean_coning_rate=integrate_on_grid(f, coning_density),
+    means: dict[str, Any] = dict(mean_coning_rate=integrate_on_grid(f, coning_density),
                  mean_error_rate=integrate_on_grid(f, error_density), **extra)
     if points is None and getattr(model, "spec", None) is not None:
         rates = attitude_rates(model, inputs, body, interval, algorithm, accelerometer, method,

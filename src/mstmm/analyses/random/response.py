@@ -24,9 +24,8 @@ from ...units import STANDARD_GRAVITY, quantity_unit, unit_scale
 from ..frequency.frf import FRF_QUANTITIES
 from ..protocols import SupportsFrf
 from .grid import DEFAULT_POINTS, analysis_grid, input_scale, input_unit, integrate_on_grid
-from .rms import DEFAULT_RTOL, random_rms
-
 from ..selection import names_rotation, parse_response
+from .rms import DEFAULT_RTOL, random_rms
 
 __all__ = ["IndexVerdict", "RandomResponse", "STANDARD_GRAVITY", "SupportsFrf",
            "analysis_grid", "random_response"]
