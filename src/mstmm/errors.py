@@ -7,8 +7,8 @@ and each message names where the problem is, what is wrong and how to fix it.
 
 from __future__ import annotations
 
-__all__ = ["DesignBatchError", "FrequencyError", "InputError", "MstmmError", "ModelError",
-           "OutputError", "ResultsError", "SelectionError", "SolverError", "TimeError",
+__all__ = ["DesignBatchError", "FrequencyError", "InputError", "MstmmError", "MstmmWarning",
+           "ModelError", "OutputError", "ResultsError", "SelectionError", "SolverError", "TimeError",
            "TransientError"]
 
 
@@ -93,3 +93,8 @@ class OutputError(MstmmError, OSError):
 
 class SearchOptionError(MstmmError, ValueError):
     """An option of the natural-frequency search is out of range."""
+
+
+class MstmmWarning(UserWarning):
+    """Base class of the warnings mstmm gives: a result is computed, but part of it may not
+    mean what it seems (e.g. an SRS above the band a record holds)."""

@@ -1,94 +1,122 @@
-"""SRS: Smallwood's filter against exact SDOF responses (tests/reference_sdof.py), the
-low-frequency asymptote, pyyeti.srs, octave spacing and required SRS checks."""
+"""SRS: the exact maximax against closed-form SDOF responses (tests/reference_sdof.py), the
+low-frequency asymptote, pyyeti.srs on densely sampled input, octave spacing, the record-band
+warning and required SRS checks."""
+
+import warnings
 
 import numpy as np
 import pytest
+import scipy.optimize
 from numpy.testing import assert_allclose
 
 from mstmm.environments.input_errors import InputError
 from mstmm.environments.pulses import PULSES
-from mstmm.environments.srs import (RequiredSRS, octave_frequencies, shock_response_spectrum,
-                                    smallwood_coefficients)
+from mstmm.environments.records import RecordChannel
+from mstmm.environments.srs import (RequiredSRS, octave_frequencies, sample_with_breakpoints,
+                                    shock_response_spectrum, shock_response_spectrum_of,
+                                    smallwood_coefficients, warn_above_record_band)
+from mstmm.errors import MstmmWarning
+from mstmm.time_axis import Time
 from reference_sdof import SHAPES, sdof_response
 
 A, T = 100.0, 0.01
 
 
-def exact_at_filter_samples(pieces, f, q, dt, n, ppc=20, residual_periods=1.5):
-    """max/−min of the closed-form response at the instants where the filter is evaluated:
-    t = −dt + (j + 1) h, h = dt/m (the response is zero before 0)."""
-    m = max(1, int(np.ceil(ppc * f * dt))) if ppc else 1
-    h = dt / m
-    nres = int(np.ceil(residual_periods / (f * np.sqrt(1 - 1 / (4 * q * q)) * h)))
-    total = m * (n + 1 + (nres + m - 1) // m)
-    t = -dt + (np.arange(total) + 1) * h
-    y = np.where(t >= 0, sdof_response(pieces, f, q, np.maximum(t, 0))[2], 0.0)
-    return y.max(), -y.min()
+def exact_extremes(pieces, f, q, end):
+    """max and −min of the closed-form absolute acceleration over all t ≥ 0, from rest: a
+    dense grid (400 points per cycle and at least 400 per piece), then a bounded scalar
+    search on the closed form around the best samples, breakpoints included."""
+    stop = end + 2.0 / f
+    edges = np.unique(np.r_[[p[0] for p in pieces], [p[1] for p in pieces], stop])
+    grid = np.unique(np.concatenate([np.linspace(a, b, max(400, int((b - a) * f * 400)) + 1)
+                                     for a, b in zip(edges[:-1], edges[1:])]))
+    y = sdof_response(pieces, f, q, grid)[2]
+    out = []
+    for sign in (1.0, -1.0):
+        k = int(np.argmax(sign * y))
+        best = sign * y[k]
+        lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+        found = scipy.optimize.minimize_scalar(
+            lambda t: -sign * sdof_response(pieces, f, q, np.array([t]))[2][0],
+            bounds=(lo, hi), method="bounded", options={"xatol": 1e-15})
+        out.append(max(best, -found.fun, 0.0))
+    return tuple(out)
 
 
-def true_srs(pieces, f, q, end):
-    """max/−min of the closed-form response on a very fine grid (4000 points per cycle)."""
-    t = np.linspace(0, end + 2 / f, int((end + 2 / f) * f * 4000) + 2)
-    y = sdof_response(pieces, f, q, t)[2]
-    return y.max(), -y.min()
+def record_pieces(values, dt):
+    """A sampled record as closed-form pieces: linear between samples, from rest."""
+    return [(k * dt, (k + 1) * dt, values[k], (values[k + 1] - values[k]) / dt, 0.0, 0.0, 0.0)
+            for k in range(len(values) - 1)]
 
 
-FREQUENCIES = np.array([7.0, 33.0, 100.0, 260.0, 1500.0])
+FREQUENCIES = np.array([7.0, 33.0, 100.0, 260.0, 604.0, 1500.0])
 
 
 @pytest.mark.parametrize("q", [10.0, 4.0, 30.0])
-def test_exact_for_piecewise_linear_input(q):
-    # The trapezoid's corners fall on samples, so the input is linear between samples and the
-    # ramp-invariant filter is exact at every evaluation instant.
-    dt = T / 200
-    t = np.arange(201) * dt
-    pulse = PULSES["trapezoid"](A, T)
-    pos, neg, maximax = shock_response_spectrum(pulse(t), dt, FREQUENCIES, q=q)
+def test_exact_maximax_for_a_record(q):
+    """A record is linear between samples and zero outside (it jumps at both ends): its SRS
+    is the exact maximax of the closed-form response, to rounding."""
+    rng = np.random.default_rng(int(q))
+    dt = 2e-4
+    values = np.r_[rng.standard_normal(120) * 30, 12.0]    # ends away from zero: a jump
+    pos, neg, maximax = shock_response_spectrum(values, dt, FREQUENCIES, q=q)
+    pieces = record_pieces(values, dt)
     for i, f in enumerate(FREQUENCIES):
-        hi, lo = exact_at_filter_samples(SHAPES["trapezoid"](A, T), f, q, dt, len(t))
-        assert pos[i] == pytest.approx(hi, rel=1e-10)
-        assert neg[i] == pytest.approx(lo, rel=1e-10)
+        hi, lo = exact_extremes(pieces, f, q, len(values) * dt)
+        assert pos[i] == pytest.approx(hi, rel=1e-10, abs=1e-12 * hi)
+        assert neg[i] == pytest.approx(lo, rel=1e-10, abs=1e-12 * lo)
         assert maximax[i] == max(pos[i], neg[i])
 
 
-@pytest.mark.parametrize("name", ["half-sine", "haversine"])
-def test_smooth_pulses_converge_to_the_exact_srs(name):
-    """Linear interpolation of a smooth pulse errs by O(dt²) at the filter's instants: the
-    error (relative to each frequency's maximax) drops 4x per halving, to 3e-6 at T/dt = 1000.
-    Against the continuous-time extremes the peak sampling adds at most 1 − cos(π/p)."""
+@pytest.mark.parametrize("name", sorted(PULSES))
+def test_every_pulse_within_1e_4_of_the_exact_maximax(name):
+    """The issue's requirement, measured far below it: linear pulses (jumps included) to
+    1e-11, the sines to 1e-7 (their chords are within 1e-8 of the curve)."""
     pieces = SHAPES[name](A, T)
-    errors = []
-    for n in (250, 500, 1000):
-        dt = T / n
-        t = np.arange(n + 1) * dt
-        pos, neg, maximax = shock_response_spectrum(PULSES[name](A, T)(t), dt, FREQUENCIES)
-        exact = np.array([exact_at_filter_samples(pieces, f, 10, dt, len(t))
-                          for f in FREQUENCIES])
-        errors.append(np.max(np.abs(np.c_[pos, neg] - exact) / maximax[:, None]))
-    assert errors[-1] < 3e-6
-    assert 3.8 < errors[0] / errors[1] < 4.2 and 3.8 < errors[1] / errors[2] < 4.2
-    p = 400
-    pos, neg, maximax = shock_response_spectrum(PULSES[name](A, T)(t), dt, FREQUENCIES,
-                                                points_per_cycle=p)
-    exact = np.array([true_srs(pieces, f, 10, T) for f in FREQUENCIES])
-    assert np.all(np.abs(np.c_[pos, neg] - exact) / maximax[:, None]
-                  < 1 - np.cos(np.pi / p) + 3e-6)
+    pos, neg, maximax = shock_response_spectrum_of(PULSES[name](A, T), FREQUENCIES, q=10.0)
+    tight = 1e-7 if name in ("half-sine", "haversine") else 1e-11
+    for i, f in enumerate(FREQUENCIES):
+        hi, lo = exact_extremes(pieces, f, 10.0, T)
+        assert abs(pos[i] - hi) <= tight * maximax[i], (f, pos[i], hi)
+        assert abs(neg[i] - lo) <= tight * maximax[i], (f, neg[i], lo)
 
 
 @pytest.mark.parametrize("name", ["terminal-peak-sawtooth", "initial-peak-sawtooth", "square"])
-def test_pulses_with_jumps_converge_to_the_exact_srs(name):
-    """A jump becomes a ramp over one step: O(dt), halving per halving, 2e-3 at T/dt = 2000."""
-    pieces = SHAPES[name](A, T)
-    errors = []
-    for n in (500, 1000, 2000):
-        dt = T / n
-        t = np.arange(n + 1) * dt
-        pos, neg, _ = shock_response_spectrum(PULSES[name](A, T)(t), dt, FREQUENCIES[:4], q=10,
-                                              points_per_cycle=400)
-        exact = np.array([true_srs(pieces, f, 10, T) for f in FREQUENCIES[:4]])
-        errors.append(np.max(np.abs(np.c_[pos, neg] - exact) / exact.max(axis=1)[:, None]))
-    assert errors[-1] < 2e-3
-    assert 1.6 < errors[0] / errors[1] < 2.4 and 1.6 < errors[1] / errors[2] < 2.4
+def test_jumps_on_samples_are_exact_with_left_limits(name):
+    """A pulse sampled on a grid that holds its jumps, with the left limits given, is the
+    same piecewise-linear input: exact."""
+    pulse = PULSES[name](A, T)
+    dt = T / 50
+    t = np.arange(81) * dt               # past the pulse's end
+    left, right = pulse.limits(t)
+    _, _, exact = shock_response_spectrum_of(pulse, FREQUENCIES)
+    _, _, sampled = shock_response_spectrum(right, dt, FREQUENCIES, left=left)
+    assert_allclose(sampled, exact, rtol=1e-12)
+    # Without the left limits a jump after the first sample is a ramp over one step:
+    # measurably wrong.  (The initial-peak sawtooth jumps at the first sample, from rest,
+    # which samples alone express.)
+    _, _, ramp = shock_response_spectrum(pulse(t), dt, FREQUENCIES)
+    if name == "initial-peak-sawtooth":
+        assert_allclose(ramp, exact, rtol=1e-12)
+    else:
+        assert np.max(np.abs(ramp / exact - 1)) > 1e-3
+
+
+def test_sampling_of_a_callable_keeps_breakpoints_and_limits():
+    pulse = PULSES["trapezoid"](A, T)
+    t, right, left = sample_with_breakpoints(pulse)
+    assert set(np.round(pulse.breakpoints, 12)) <= set(np.round(t, 12))
+    assert len(t) == 4                   # linear pieces need no more samples
+    square = PULSES["square"](A, T)
+    t, right, left = sample_with_breakpoints(square, 0.0, 2 * T)
+    assert t.tolist() == [0.0, T, 2 * T]
+    assert right.tolist() == [A, 0.0, 0.0] and left.tolist()[1:] == [A, 0.0]
+    sine = PULSES["haversine"](A, T)     # meets its chord at the mid-points when n = 2
+    t, right, _ = sample_with_breakpoints(sine)
+    mid = 0.5 * (t[1:] + t[:-1])
+    assert np.max(np.abs(sine(mid) - 0.5 * (right[1:] + right[:-1]))) <= 1e-8 * A
+    with pytest.raises(InputError, match="end_s"):
+        sample_with_breakpoints(lambda t: t)
 
 
 def test_low_frequency_asymptote():
@@ -114,25 +142,76 @@ def test_low_frequency_asymptote():
     assert_allclose(maximax, impulse_peak * pulse.velocity_change, rtol=1e-5)
 
 
-def test_against_pyyeti():
+def _pyyeti():
     saved = np.get_printoptions()
-    pyyeti_srs = pytest.importorskip("pyyeti.srs")
+    module = pytest.importorskip("pyyeti.srs")
     np.set_printoptions(**saved)      # pyyeti sets legacy="1.13" printing on import
+    return module
+
+
+@pytest.mark.parametrize("name", ["half-sine", "haversine", "trapezoid"])
+def test_against_pyyeti_on_the_pulse_sampled_at_2_mhz(name):
+    """The issue's measurement: pyyeti.srs on the analytic pulse at 2 MHz (its peaks are read
+    at samples, at most 1 − cos(π f / 1 MHz) low: 1.6e-10 at 3 kHz)."""
+    pyyeti_srs = _pyyeti()
+    sr, pulse = 2e6, PULSES[name](A, T)
+    t = np.arange(int(round((T + 0.2) * sr)) + 1) / sr
+    f = octave_frequencies(10, 3000, 3)
+    theirs = pyyeti_srs.srs(pulse(t), sr, f, 10.0, peak="abs", time="total", rolloff=None,
+                            parallel="no")
+    _, _, ours = shock_response_spectrum_of(pulse, f)
+    assert_allclose(ours, theirs, rtol=1e-6)
+
+
+def test_against_pyyeti_on_a_record_upsampled():
+    """pyyeti's ramp-invariant filter is exact at its samples; on the record linearly
+    upsampled 8x (the same input) its sampled peaks lie below the exact maximax, and close
+    (measured within 7.5e-4 at 8x).  Finer upsampling costs pyyeti
+    digits: its coefficients cancel as ε/(ωh)², 1e-7 at 64x and 25 Hz.  The exact values
+    themselves are checked against the closed form above."""
+    pyyeti_srs = _pyyeti()
     rng = np.random.default_rng(12)
-    sr = 20000.0
-    signals = rng.standard_normal((3000, 2)) * np.array([1.0, 30.0])
-    signals[-200:] *= np.linspace(1, 0, 200)[:, None]
+    sr, up = 20000.0, 8
+    signals = rng.standard_normal((600, 2)) * np.array([1.0, 30.0])
+    signals[[0, -1]] = 0.0               # pyyeti starts from rest and ramps at the ends
+    fine = np.arange((len(signals) - 1) * up + 1) / up
+    dense = np.stack([np.interp(fine, np.arange(len(signals)), signals[:, j])
+                      for j in range(2)], axis=1)
     f = octave_frequencies(20, 2000, 6)
     for q in (10.0, 25.0, 3.0):
-        ours = shock_response_spectrum(signals, 1 / sr, f, q=q, points_per_cycle=0)
+        ours = shock_response_spectrum(signals, 1 / sr, f, q=q)
         for peak, mine in (("pos", ours[0]), ("neg", ours[1]), ("abs", ours[2])):
-            theirs = pyyeti_srs.srs(signals, sr, f, q, peak=peak, time="total", rolloff=None,
-                                    parallel="no")
-            assert_allclose(mine, theirs, rtol=1e-11)
-    b, a = smallwood_coefficients(f, 1 / sr, 10.0)
+            theirs = pyyeti_srs.srs(dense, up * sr, f, q, peak=peak, time="total",
+                                    rolloff=None, parallel="no")
+            assert np.all(mine >= theirs * (1 - 1e-9))
+            assert np.all(mine <= theirs * (1 + 1e-3))
+
+
+def test_smallwood_coefficients_are_pyyeti_s():
+    pyyeti_srs = _pyyeti()
+    f = octave_frequencies(20, 2000, 6)
+    b, a = smallwood_coefficients(f, 1 / 20000.0, 10.0)
     for i in (0, len(f) - 1):
-        yb, ya = pyyeti_srs.absacce(10.0, 1 / sr, 2 * np.pi * f[i])
-        assert_allclose(b[i], yb, rtol=1e-14) and assert_allclose(a[i], ya, rtol=1e-14)
+        yb, ya = pyyeti_srs.absacce(10.0, 1 / 20000.0, 2 * np.pi * f[i])
+        assert_allclose(b[i], yb, rtol=1e-14)
+        assert_allclose(a[i], ya, rtol=1e-14)
+
+
+def test_a_record_warns_above_a_tenth_of_its_sample_rate():
+    with pytest.warns(MstmmWarning, match=r"above a tenth of the sample rate.*1000 Hz"):
+        warn_above_record_band(np.array([500.0, 1200.0]), 1e-4)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        warn_above_record_band(np.array([500.0, 1000.0]), 1e-4)
+
+
+def test_a_record_channel_is_taken_on_its_own_samples():
+    values = np.r_[0.0, 3.0, -2.0, 5.0]
+    channel = RecordChannel(Time(1e-3, 4), values)
+    assert_allclose(shock_response_spectrum_of(channel, FREQUENCIES)[2],
+                    shock_response_spectrum(values, 1e-3, FREQUENCIES)[2], rtol=1e-14)
+    left, right = channel.limits(np.array([0.0, 1e-3, 3e-3]))
+    assert left.tolist() == [0.0, 3.0, 5.0] and right.tolist() == [0.0, 3.0, 0.0]
 
 
 def test_one_and_several_signals_agree():
@@ -140,7 +219,8 @@ def test_one_and_several_signals_agree():
     x = PULSES["half-sine"](A, T)(np.arange(200) * dt)
     one = shock_response_spectrum(x, dt, FREQUENCIES)
     both = shock_response_spectrum(np.c_[x, -2 * x], dt, FREQUENCIES)
-    assert one[0].shape == (5,) and both[0].shape == (5, 2)
+    assert one[0].shape == (len(FREQUENCIES),)
+    assert both[0].shape == (len(FREQUENCIES), 2)
     assert_allclose(both[0][:, 0], one[0], rtol=0)
     assert_allclose(both[0][:, 1], 2 * one[1], rtol=1e-15)
     assert_allclose(both[1][:, 1], 2 * one[0], rtol=1e-15)
@@ -156,6 +236,13 @@ def test_octave_frequencies():
         octave_frequencies(10, 100, 0)
     with pytest.raises(InputError, match="need 0 < start <= stop"):
         octave_frequencies(100, 10)
+    # Bounded: `srs --octave 1e7` and `shock --srs --octave 100000` asked for millions.
+    with pytest.raises(InputError, match="octave: at most 100 frequencies per octave"):
+        octave_frequencies(10, 100, 100000)
+    with pytest.raises(InputError, match="octave: at most 100 frequencies per octave"):
+        octave_frequencies(10, 100, 1e7)
+    with pytest.raises(InputError, match="at most 10000: narrow the range"):
+        octave_frequencies(1e-30, 1e4, 100)
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -196,7 +283,8 @@ def test_required_srs_files(tmp_path):
     assert toml.tolerance_db == (1.5, 3.0) and toml.name == "516 crash"
     (tmp_path / "req.csv").write_text("frequency_hz,g\n100,10\n1000,100\n")
     csv = RequiredSRS.read(tmp_path / "req.csv")
-    assert_allclose(csv.level, [10, 100]) and csv.tolerance_db == (3.0, 3.0)
+    assert_allclose(csv.level, [10, 100])
+    assert csv.tolerance_db == (3.0, 3.0)
     assert RequiredSRS.from_rows([(100, 10), (1000, 100)]).frequency_hz.tolist() == [100, 1000]
     (tmp_path / "bad.csv").write_text("frequency_hz,g\n100,10\n1000,x\n")
     with pytest.raises(InputError, match="bad.csv: row 3: expected two numbers"):

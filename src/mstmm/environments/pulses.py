@@ -18,7 +18,9 @@ Shapes, on 0 ≤ s ≤ T after the main pulse starts (A = peak, T = duration)::
     square                  A
 
 At a jump (the ideal sawtooth edges, the square) the pulse takes its
-larger-magnitude value, so the sawtooth reaches its peak.
+larger-magnitude value, so the sawtooth reaches its peak; :meth:`Pulse.limits`
+gives the exact left and right limits there, which a time-stepping solver
+uses on either side of the jump.
 
 Notes
 -----
@@ -190,6 +192,29 @@ class Pulse:
                           0.0)
         pick = np.argmax(np.abs(values), axis=0)
         return np.take_along_axis(values, pick[None], axis=0)[0]
+
+    def limits(self, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Left and right limits of the acceleration at times ``t_s``, m/s².
+
+        They differ only at a jump (the sawtooth edges, the square's ends):
+        there the left limit belongs to the piece ending at t, the right limit
+        to the piece starting at t (zero outside the support).
+
+        Examples
+        --------
+        >>> left, right = TerminalPeakSawtooth(10.0, 0.002).limits(np.array([0.0, 0.002]))
+        >>> left.tolist(), right.tolist()
+        ([0.0, 10.0], [0.0, 0.0])
+        """
+        t = np.asarray(t_s, dtype=float)
+        start, end, c0, c1, k, w, phase = (c.reshape((-1,) + (1,) * t.ndim)
+                                           for c in self._pieces.T)
+        tau = t - start
+        value = c0 + c1 * tau + k * np.sin(w * tau + phase)
+        # Pieces meet only at their ends: at most one is open on each side of t.
+        left = np.where((t > start) & (t <= end), value, 0.0).sum(axis=0)
+        right = np.where((t >= start) & (t < end), value, 0.0).sum(axis=0)
+        return left, right
 
     def velocity(self, t_s: np.ndarray) -> np.ndarray:
         """Exact base velocity ∫₀ᵗ a, m/s, from rest at t = 0."""
@@ -403,6 +428,11 @@ class SustainedAcceleration:
         out = np.zeros(6)
         out[_AXES.index(self.axis)] = self.acceleration
         return out
+
+    def limits(self, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Left and right limits at ``t_s`` (they differ at t = 0, the step), m/s²."""
+        t = np.asarray(t_s, dtype=float)
+        return np.where(t > 0, self.acceleration, 0.0), np.where(t >= 0, self.acceleration, 0.0)
 
     def __call__(self, t_s: np.ndarray) -> np.ndarray:
         """``acceleration`` at every t ≥ 0, zero before, m/s²."""

@@ -64,6 +64,14 @@ class RecordChannel:
         return np.interp(np.asarray(t_s, float), self.time.seconds, self.values, left=0.0,
                          right=0.0)
 
+    def limits(self, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Left and right limits at ``t_s``, SI: they differ at the first sample (zero
+        before it) and at the last (zero after it)."""
+        t = np.asarray(t_s, float)
+        value = self(t)
+        return (np.where(t <= self.time.start, 0.0, value),
+                np.where(t >= self.end, 0.0, value))
+
     @property
     def breakpoints(self) -> np.ndarray:
         """The sample times (the slope may change at each), s."""

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping, Sequence
@@ -11,11 +10,12 @@ import numpy as np
 
 from ..environments.input_errors import InputError
 from ..model.spec import dof_is_rotation
-from ..environments.srs import RequiredSRS, SRSCheck, shock_response_spectrum
+from ..environments.srs import (RequiredSRS, SRSCheck, shock_response_spectrum,
+                                shock_response_spectrum_of, warn_above_record_band)
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import STANDARD_GRAVITY
-from ._base import plot_with
+from ._base import ResultMixin, plot_with
 
 __all__ = ["ShockSpectrum"]
 
@@ -23,7 +23,7 @@ _SCALE = {"g": STANDARD_GRAVITY, "m/s^2": 1.0, "rad/s^2": 1.0}
 
 
 @dataclass(frozen=True)
-class ShockSpectrum:
+class ShockSpectrum(ResultMixin):
     """Absolute-acceleration SRS of named signals at natural frequencies ``frequency``.
 
     Attributes
@@ -63,12 +63,16 @@ class ShockSpectrum:
     @classmethod
     def compute(cls, signals: Mapping[str, np.ndarray], step_s: float, frequency_hz,
                 q: float = 10.0, units: str | Sequence[str] = "g",
-                requirement: RequiredSRS | None = None, **options) -> "ShockSpectrum":
-        """SRS of signals given in SI (m/s², rad/s²) on one uniform time step.
+                requirement: RequiredSRS | None = None, span_s: tuple[float, float] | None = None,
+                **options) -> "ShockSpectrum":
+        """Exact SRS of signals given in SI (m/s², rad/s²): samples on one uniform time
+        step, or callables (a pulse, a record channel).
 
         ``units`` (one for all or one per signal) is the unit of the result:
-        ``"g"`` divides by standard gravity.  ``options`` go to
-        :func:`~mstmm.environments.srs.shock_response_spectrum`.
+        ``"g"`` divides by standard gravity.  A callable is taken over ``span_s``
+        (start, end) when given, else over its breakpoints
+        (:func:`~mstmm.environments.srs.shock_response_spectrum_of`).  ``options``
+        go to :func:`~mstmm.environments.srs.shock_response_spectrum`.
         """
         names = tuple(signals)
         units = (units,) * len(names) if isinstance(units, str) else tuple(units)
@@ -76,17 +80,31 @@ class ShockSpectrum:
             if unit not in _SCALE:
                 raise InputError(f"unknown SRS unit {unit!r}; use one of {', '.join(_SCALE)}",
                                  "units")
-        scale = np.array([_SCALE[u] for u in units])
-        data = np.column_stack([np.asarray(signals[n], float) for n in names]) / scale
         frequency = Frequency(np.asarray(frequency_hz, float))
-        pos, neg, mm = shock_response_spectrum(data, step_s, frequency.hz, q=q, **options)
-        return cls(frequency, float(q), names, pos, neg, mm, units, requirement)
+        shape = (len(frequency.hz), len(names))
+        pos, neg = np.empty(shape), np.empty(shape)
+        sampled = [i for i, n in enumerate(names) if not callable(signals[n])]
+        if sampled:
+            scale = np.array([_SCALE[units[i]] for i in sampled])
+            data = np.column_stack([np.asarray(signals[names[i]], float) for i in sampled])
+            pos[:, sampled], neg[:, sampled], _ = shock_response_spectrum(
+                data / scale, step_s, frequency.hz, q=q, **options)
+        for i, name in enumerate(names):
+            if callable(signals[name]):
+                start, end = span_s if span_s is not None else (0.0, None)
+                p, n, _ = shock_response_spectrum_of(
+                    signals[name], frequency.hz, q=q, start_s=start, end_s=end,
+                    residual_periods=options.get("residual_periods", 1.5))
+                pos[:, i], neg[:, i] = p / _SCALE[units[i]], n / _SCALE[units[i]]
+        return cls(frequency, float(q), names, pos, neg, np.maximum(pos, neg), units,
+                   requirement)
 
     @classmethod
     def from_record(cls, record, frequency_hz, q: float = 10.0,
                     requirement: RequiredSRS | None = None, **options) -> "ShockSpectrum":
         """SRS of every column of a measured :class:`~mstmm.environments.records.Record`
-        (translations in g, rotations in rad/s²).
+        (translations in g, rotations in rad/s²).  Warns (MstmmWarning) for frequencies
+        above a tenth of the record's sample rate, where it holds no information.
 
         Examples
         --------
@@ -98,6 +116,7 @@ class ShockSpectrum:
         """
         units = ["rad/s^2" if dof_is_rotation(name) else "g"
                  for name in record.acceleration]
+        warn_above_record_band(frequency_hz, record.time.step, record.source or "the record")
         return cls.compute(record.acceleration, record.time.step, frequency_hz, q=q,
                            units=units, requirement=requirement, **options)
 
@@ -128,9 +147,6 @@ class ShockSpectrum:
                 "upper": [None if np.isnan(v) else v for v in upper.tolist()],
                 "check": self.check(0).to_dict()}
         return out
-
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict())
 
     def to_csv(self, path: str | Path) -> None:
         """frequency_hz, then positive, negative and maximax of each signal."""
