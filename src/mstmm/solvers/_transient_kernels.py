@@ -205,8 +205,8 @@ def _jump_peak(n, state, base, sig_body, sig_sel, sig_qty, sig_base,
 
 
 @numba.njit(cache=True)
-def step_chunk(n0, h, parent, pinv, gain, mass, force_map, rigid_map, c_diag, c_coupling,
-               accel, jumps, state, base,
+def step_chunk(n0, h, parent, pinv, gain, force_map, rigid_map, c_diag, c_coupling,
+               k_diag, k_coupling, accel, jumps, state, base,
                sig_body, sig_sel, sig_qty, sig_base, record, every, out0, hist,
                best, best_index, window, ring, pending, jump_best, jump_value, jump_index):
     """Newmark average acceleration from global step n0 to n0 + len(accel).
@@ -218,9 +218,16 @@ def step_chunk(n0, h, parent, pinv, gain, mass, force_map, rigid_map, c_diag, c_
 
     Notes
     -----
-    With s0 = 4/h², s1 = 2/h the step solves
-    (s0 M + s1 C + K) x₊ = F₊ + M (s0 x + 2 s1 v + a) + C (s1 x + v),
-    F = −M R ẅ, then v₊ = s1 (x₊ − x) − v, a₊ = s0 (x₊ − x) − 2 s1 v − a.
+    The step is solved for the new acceleration (the acceleration form of
+    Newmark, β = ¼, γ = ½)::
+
+        (M + h/2 C + h²/4 K) a₊ = F₊ − C (v + h/2 a) − K (x + h v + h²/4 a)
+        v₊ = v + h/2 (a + a₊),   x₊ = x + h v + h²/4 (a + a₊)
+
+    F = −M R ẅ.  The matrix is h²/4 times s0 M + s1 C + K (s0 = 4/h²,
+    s1 = 2/h), whose factors are given.  Solving for x₊ instead and
+    recovering a₊ = s0 (x₊ − x) − 2 s1 v − a would lose digits as 4ε/(ωh)²
+    (1e-9 of the peak at ωh = 5e-4); here a₊ is as accurate as the forces.
     A jump Δẅ of the base acceleration changes a by −R Δẅ (M a = F − C v − K x
     with x, v continuous).  The base motion is integrated exactly for ẅ linear
     over the step.
@@ -230,25 +237,25 @@ def step_chunk(n0, h, parent, pinv, gain, mass, force_map, rigid_map, c_diag, c_
     w, wd, wdd = base[0], base[1], base[2]
     ncol = w.shape[0]
     s0 = 4.0 / (h * h)
-    s1 = 2.0 / h
-    u = np.empty((nb, 6))
+    hh = 0.25 * h * h
+    u = np.empty((nb, 6))          # v + h/2 a
+    z = np.empty((nb, 6))          # x + h v + h²/4 a
     load = np.empty((nb, 6))
-    xn = np.empty((nb, 6))
+    an = np.empty((nb, 6))
     left = np.empty(ncol)
     for i in range(accel.shape[0]):
         n = n0 + 1 + i
         for j in range(ncol):
             left[j] = accel[i, j] - jumps[i, j]
-        # Damping history: C (s1 x + v), assembled from the hinge blocks.
         for b in range(nb):
             for k in range(6):
-                u[b, k] = s1 * x[b, k] + v[b, k]
+                u[b, k] = v[b, k] + 0.5 * h * a[b, k]
+                z[b, k] = x[b, k] + h * v[b, k] + hh * a[b, k]
         for b in range(nb):
             for k in range(6):
                 t = 0.0
                 for j in range(6):
-                    t += c_diag[b, k, j] * u[b, j]
-                    t += mass[b, k, j] * (s0 * x[b, j] + 2.0 * s1 * v[b, j] + a[b, j])
+                    t -= c_diag[b, k, j] * u[b, j] + k_diag[b, k, j] * z[b, j]
                 for j in range(ncol):
                     t -= force_map[b, k, j] * left[j]
                 load[b, k] = t
@@ -260,18 +267,17 @@ def step_chunk(n0, h, parent, pinv, gain, mass, force_map, rigid_map, c_diag, c_
                 t1 = 0.0
                 t2 = 0.0
                 for j in range(6):
-                    t1 += c_coupling[c, k, j] * u[p, j]
-                    t2 += c_coupling[c, j, k] * u[c, j]
-                load[c, k] -= t1
-                load[p, k] -= t2
-        _solve_tree(parent, pinv, gain, load, xn)
+                    t1 += c_coupling[c, k, j] * u[p, j] + k_coupling[c, k, j] * z[p, j]
+                    t2 += c_coupling[c, j, k] * u[c, j] + k_coupling[c, j, k] * z[c, j]
+                load[c, k] += t1
+                load[p, k] += t2
+        _solve_tree(parent, pinv, gain, load, an)
         for b in range(nb):
             for k in range(6):
-                dx = xn[b, k] - x[b, k]
-                vn = s1 * dx - v[b, k]
-                a[b, k] = s0 * dx - 2.0 * s1 * v[b, k] - a[b, k]
-                v[b, k] = vn
-                x[b, k] = xn[b, k]
+                anew = s0 * an[b, k]
+                x[b, k] += h * v[b, k] + hh * (a[b, k] + anew)
+                v[b, k] += 0.5 * h * (a[b, k] + anew)
+                a[b, k] = anew
         for j in range(ncol):
             w[j] += h * wd[j] + h * h * (wdd[j] / 3.0 + left[j] / 6.0)
             wd[j] += 0.5 * h * (wdd[j] + left[j])

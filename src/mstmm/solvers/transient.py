@@ -8,7 +8,8 @@ x_b the 6-vector centroid motion of body b::
     M ẍ + C ẋ + K x = −M R ẅ,      R_b = point_map(c_b)
 
 Newmark average acceleration (β = ¼, γ = ½) with a fixed step h needs, at
-every step, a solve with K + (2/h) C + (4/h²) M.  That is the frequency sweep
+every step, a solve with K + (2/h) C + (4/h²) M (for the new acceleration,
+:func:`._transient_kernels.step_chunk`).  That is the frequency sweep
 of :mod:`.riccati` with s² → 4/h², s → 2/h: every impedance real and
 positive definite.  It is factored once per step size in tree order: per
 body c with hinge at P to its parent p, L_c = point_map(P − c_c),
@@ -63,6 +64,7 @@ class TreeData:
     c_coupling: np.ndarray
     transfer: np.ndarray
     c_diag: np.ndarray         # diagonal blocks of the global C (as seen by each body)
+    k_diag: np.ndarray         # diagonal blocks of the global K
 
     @classmethod
     def from_spec(cls, spec: ModelSpec, static: bool = False) -> "TreeData":
@@ -105,13 +107,17 @@ class TreeData:
             k_piv[k], c_piv[k] = lc.T @ hinge.stiffness @ lc, lc.T @ hinge.damping @ lc
             k_cpl[k], c_cpl[k] = lc.T @ hinge.stiffness @ lp, lc.T @ hinge.damping @ lp
             transfer[k] = inverse_point_map(hinge.reference - body.centroid) @ lp
-        c_diag = c_base + c_piv
+        # Diagonal blocks of the global C and K: a hinge adds L_pᵀ X L_p = Tᵀ (L_cᵀ X L_c) T
+        # to its parent (T = L_c⁻¹ L_p); its off-diagonal block is −(L_cᵀ X L_p).
+        c_diag, k_diag = c_base + c_piv, k_base + k_piv
         for k, p in enumerate(parent):
             if p >= 0:
                 c_diag[p] += transfer[k].T @ c_piv[k] @ transfer[k]
+                k_diag[p] += transfer[k].T @ k_piv[k] @ transfer[k]
         order = {n: i for i, n in enumerate(spec.bodies)}
         return cls(tuple(names), np.array([order[n] for n in names]), np.array(parent),
-                   mass, rigid, k_base, c_base, k_piv, c_piv, k_cpl, c_cpl, transfer, c_diag)
+                   mass, rigid, k_base, c_base, k_piv, c_piv, k_cpl, c_cpl, transfer, c_diag,
+                   k_diag)
 
     def factor(self, s0: float, s1: float) -> tuple[np.ndarray, np.ndarray]:
         """Inverse pivots and gains of s0 M + K + s1 C; ModelError at a singular pivot."""
@@ -284,8 +290,8 @@ class TreeStepper:
         for start in range(1, nsteps + 1, chunk):
             stop = min(start + chunk, nsteps + 1)
             accel, jumps = forcing(start, stop)
-            kernels.step_chunk(start - 1, h, d.parent, pinv, gain, d.mass, force_map,
-                               rigid_map, d.c_diag, d.c_coupling,
+            kernels.step_chunk(start - 1, h, d.parent, pinv, gain, force_map,
+                               rigid_map, d.c_diag, d.c_coupling, d.k_diag, d.k_coupling,
                                np.ascontiguousarray(accel, float),
                                np.ascontiguousarray(jumps, float), state, motion,
                                *sig, record, every, 0, hist, best, best_index, window, ring,
