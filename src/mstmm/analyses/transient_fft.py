@@ -30,6 +30,8 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from ..environments import RecordChannel
+from ..errors import SolverError, TransientError
 from ..model.spec import ModelSpec
 from ..results.transient import MountTable, TransientResponse
 from ..solvers import RiccatiSolver
@@ -37,8 +39,9 @@ from ..solvers.transient import TreeStepper
 from ..time_axis import Time
 from ..units import STANDARD_GRAVITY
 from ._peaks import refine_peak
-from .transient import (MEMORY_LIMIT, Acceleration, BaseInput, TransientError, _join,
-                        model_rates, mount_signals, response_signals)
+from .transient_input import Acceleration, BaseInput
+from .transient_plan import MEMORY_LIMIT, modal_rates
+from .transient_signals import join_signals, mount_signals, response_signals
 
 __all__ = ["fft_transient_response"]
 
@@ -84,8 +87,10 @@ def fft_transient_response(spec: ModelSpec, time: Time,
                            base_acceleration: Mapping[str, Acceleration],
                            responses: Sequence[str], quantity: str = "acceleration",
                            tolerance: float = 1e-4, end_s: float | None = None,
-                           mounts: bool = True) -> TransientResponse:
-    """Transient response by FFT; the arguments are those of :func:`transient_response`.
+                           mounts: bool = True, note: str = "") -> TransientResponse:
+    """Transient response by FFT; the arguments are those of :func:`transient_response`
+    (``end_s`` None: until the response is below the tolerance; ``note`` is passed on to
+    the result).
 
     Callables are sampled on the output step and taken linear between
     samples, so the output step must resolve the input (for a pulse the
@@ -95,7 +100,7 @@ def fft_transient_response(spec: ModelSpec, time: Time,
     stepper = TreeStepper(spec, static=True)
     wanted, units = response_signals(spec, stepper, responses, quantity)
     deflections, mounts = mount_signals(spec, stepper, mounts)
-    signals = _join(wanted, deflections)
+    signals = join_signals(wanted, deflections)
     nr = len(responses)
     order = int(wanted.quantity[0]) if nr else 0
     absolute = not quantity.startswith("relative_")
@@ -105,9 +110,10 @@ def fft_transient_response(spec: ModelSpec, time: Time,
     solver = RiccatiSolver(spec)
     h = time.step
     nin = int(np.ceil(round(source.end / h, 9))) + 1
-    decay = _decay_rate(spec)
+    decay = _decay_rate(spec, np.pi / h)
     window = source.end + (np.log(1 / tolerance) / decay if decay > 0 else 3 * source.end)
-    n = first = 1 << int(np.ceil(np.log2(max(window / h, 2 * nin, 2 * time.n, 64))))
+    asked = 2 * (end_s / h + 1) if end_s is not None else 0   # the end asked for, wrap-free
+    n = first = 1 << int(np.ceil(np.log2(max(window / h, 2 * nin, 2 * time.n, asked, 64))))
     while True:
         need = 8 * n * len(signals) * (3 * len(source.columns) + 1)
         if need > 4 * MEMORY_LIMIT or n > MAX_WINDOW:
@@ -143,8 +149,32 @@ def fft_transient_response(spec: ModelSpec, time: Time,
         sign = 1.0 if absolute else -1.0
         y[:, :nr] += sign * base_q @ rigid[:nr, source.columns].T
     knots = source.knots(1)
+    if end_s is None:
+        values, _ = _refined_peaks(y, knots)
+        above = np.flatnonzero(np.any(np.abs(y[:, :nr]) > tolerance * np.abs(values[:nr]), 1))
+        end_s = max(time.duration, (above.max() if above.size else 0) * h)
+    nout = min(n, int(np.ceil(round(end_s / h, 9))) + 1)
+    values, times = _refined_peaks(y[:nout], knots)      # the peaks on the output axis
+    times = times * h
+    error = tail + outer
+    scale = np.array([STANDARD_GRAVITY if unit == "g" else 1.0 for unit in units])
+    table = MountTable(tuple(name for name, _ in mounts), np.abs(values[nr:]).reshape(-1, 3),
+                       times[nr:].reshape(-1, 3) + time.start,
+                       tuple(getattr(m, "travel", None) for _, m in mounts))
+    functions = tuple(item if callable(item) else RecordChannel(time, np.asarray(item, float))
+                      for item in source.items)
+    return TransientResponse(Time(h, nout, time.start), tuple(responses), quantity, units,
+                             y[:nout, :nr] / scale, values[:nr] / scale, times[:nr] + time.start,
+                             error[:nr] / scale, source.names, u[:nout], table, "fft", h, note,
+                             functions)
+
+
+def _refined_peaks(y: np.ndarray, knots: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Signed largest-magnitude value of every column of y, refined between samples, and
+    its position in samples."""
+    n = len(y)
     values, times = [], []
-    for s in range(len(signals)):
+    for s in range(y.shape[1]):
         k = int(np.argmax(np.abs(y[:, s])))
         sign = 1.0 if y[k, s] >= 0 else -1.0
         window = np.full(7, np.nan)
@@ -152,33 +182,21 @@ def fft_transient_response(spec: ModelSpec, time: Time,
         window[lo - k + 3:hi - k + 3] = sign * y[lo:hi, s]
         v, at = refine_peak(window, k, knots)
         values.append(sign * v)
-        times.append(at * h)
-    values, times = np.array(values), np.array(times)
-    error = tail + outer
-    if end_s is None:
-        above = np.flatnonzero(np.any(np.abs(y[:, :nr]) > tolerance * np.abs(values[:nr]), 1))
-        end_s = max(time.duration, (above.max() if above.size else 0) * h)
-    nout = min(n, int(np.ceil(round(end_s / h, 9))) + 1)
-    scale = np.array([STANDARD_GRAVITY if unit == "g" else 1.0 for unit in units])
-    table = MountTable(tuple(name for name, _ in mounts), np.abs(values[nr:]).reshape(-1, 3),
-                       times[nr:].reshape(-1, 3) + time.start,
-                       tuple(getattr(m, "travel", None) for _, m in mounts))
-    return TransientResponse(Time(h, nout, time.start), tuple(responses), quantity, units,
-                             y[:nout, :nr] / scale, values[:nr] / scale, times[:nr] + time.start,
-                             error[:nr] / scale, source.names, u[:nout], table, "fft", h)
+        times.append(at)
+    return np.array(values), np.array(times)
 
 
-def _decay_rate(spec: ModelSpec) -> float:
-    """Slowest modal decay rate (1/s) of the reference stiffness and the viscous damping
-    (loss factors left out), or 0 when the model is too large to solve densely."""
+def _decay_rate(spec: ModelSpec, band: float) -> float:
+    """Slowest decay rate (1/s) of the modes below ``band`` (rad/s) with the reference
+    stiffness and the viscous damping (loss factors left out); 0 if it cannot be formed."""
     from dataclasses import replace
     joints = tuple(replace(j, mounts=tuple(replace(m, stiffness_table=None,
                                                    loss_factor_table=None,
                                                    loss_factor=np.zeros(6))
                                            for m in j.mounts)) for j in spec.joints)
     try:
-        return model_rates(replace(spec, joints=joints))[1]
-    except TransientError:
+        return modal_rates(replace(spec, joints=joints), band).slowest_decay
+    except (SolverError, TransientError):
         return 0.0
 
 

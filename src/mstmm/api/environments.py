@@ -57,8 +57,11 @@ class EnvironmentAnalyses:
 
         Parameters
         ----------
-        time_s : Time or array_like
-            Uniform output axis, s.  Sampled inputs are given on it.
+        time_s : Time, array_like or None
+            Uniform output axis, s; the result has exactly this axis (unless
+            ``end_s`` is given).  Sampled inputs are given on it.  None: the
+            analysis fits the axis to the pulses and chooses the end, as
+            ``mstmm shock`` does.
         base_acceleration : mapping
             ``{"base.y": a}``.  ``a`` is an array on ``time_s`` or a callable of
             time in s: translations in g, rotations in rad/s².  A pulse, record
@@ -72,7 +75,8 @@ class EnvironmentAnalyses:
         tolerance : float
             Target relative error of the peaks, 1e-4 by default (down to 1e-7).
         **options
-            ``method``, ``step_s``, ``end_s``, ``levels``, ``mounts`` of
+            ``method``, ``step_s``, ``end_s`` (a time, or ``"auto"``: until the
+            response has decayed), ``levels``, ``mounts`` of
             :func:`~mstmm.analyses.transient.transient_response`.
 
         Returns
@@ -154,5 +158,9 @@ def _acceleration_si(name: str, value: Any, time_s: Any):
             return scale * np.asarray(value(t), dtype=float)
         if hasattr(value, "breakpoints"):
             scaled.breakpoints = value.breakpoints
+        if hasattr(value, "limits"):
+            def limits(t):
+                return tuple(scale * np.asarray(v, dtype=float) for v in value.limits(t))
+            scaled.limits = limits
         return scaled
     return scale * np.asarray(value, dtype=float)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -11,7 +10,7 @@ import numpy as np
 from ..io import write_csv
 from ..model.spec import dof_is_rotation
 from ..time_axis import Time
-from ._base import plot_with
+from ._base import ResultMixin, plot_with
 
 __all__ = ["MountTable", "OverloadResult", "TransientResponse"]
 
@@ -69,7 +68,7 @@ class MountTable:
 
 
 @dataclass(frozen=True)
-class TransientResponse:
+class TransientResponse(ResultMixin):
     """Time histories of responses to base acceleration, with peaks and mount deflections.
 
     Attributes
@@ -97,6 +96,12 @@ class TransientResponse:
         ``step`` (Newmark on the tree, Richardson-extrapolated) or ``fft``.
     step_s : float
         Finest solver step (``step``) or sample step (``fft``).
+    note : str
+        What the analysis did that the user should know ("" when nothing), e.g. a
+        pulse sampled because no output step fits its times.
+    input_functions : tuple
+        Per input, the callable it was given as (a pulse, a record channel), or None
+        for samples; :meth:`srs` takes the input's SRS from it, exactly.
     """
 
     time: Time
@@ -112,11 +117,14 @@ class TransientResponse:
     mounts: MountTable
     method: str
     step_s: float
+    note: str = ""
+    input_functions: tuple = ()
 
     def to_dict(self) -> dict:
-        """JSON-ready dictionary with ``time_s``, ``responses`` and ``mounts``."""
+        """JSON-ready dictionary with ``time_s``, ``responses`` and ``mounts``; an error
+        estimate that could not be formed (one level) is None."""
         return {"time_s": self.time.seconds.tolist(), "quantity": self.quantity,
-                "method": self.method, "step_s": self.step_s,
+                "method": self.method, "step_s": self.step_s, "note": self.note,
                 "responses": {name: {"units": unit, "peak": float(self.peak[i]),
                                      "peak_time_s": float(self.peak_time_s[i]),
                                      "error_estimate": float(self.error_estimate[i]),
@@ -125,9 +133,6 @@ class TransientResponse:
                                                                    self.units))},
                 "mounts": self.mounts.to_dict(),
                 "first_to_bottom_out": self.mounts.first_to_bottom_out}
-
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict())
 
     def to_csv(self, path: str | Path) -> None:
         """Time, then each response, units in every header (``platform.y_acceleration_g``)."""
@@ -139,14 +144,30 @@ class TransientResponse:
         """Response histories with the base acceleration overlaid; returns the figure."""
         return plot_with("transient.plot_transient_response", self, ax=ax)
 
+    def srs_frequencies(self, per_octave: int = 12) -> np.ndarray:
+        """The default SRS frequencies: ``per_octave`` per octave from 10 Hz up to the
+        Nyquist frequency of the output step (at most 10 kHz), and for a record input
+        up to a tenth of its sample rate (the band it holds)."""
+        from ..environments.srs import RECORD_BAND_FRACTION, octave_frequencies
+        from ..errors import TransientError
+        top = min(10_000.0, 0.5 / self.time.step)
+        for function in self.input_functions:
+            record_time = getattr(function, "time", None)
+            if record_time is not None:
+                top = min(top, RECORD_BAND_FRACTION / record_time.step)
+        if top <= 10.0:
+            raise TransientError(f"srs: the output step {self.time.step:.6g} s (or the "
+                                 "record's) resolves nothing above 10 Hz; give frequency_hz "
+                                 "or a finer step")
+        return octave_frequencies(10.0, top, per_octave)
+
     def srs(self, frequency_hz=None, q: float = 10.0, requirement=None, **options):
         """Maximax absolute-acceleration SRS of the input(s) and of every response.
 
         Parameters
         ----------
         frequency_hz : array_like, optional
-            Natural frequencies, Hz; by default 1/12 octave from 10 Hz up to the
-            Nyquist frequency of the output step (at most 10 kHz).
+            Natural frequencies, Hz; by default :meth:`srs_frequencies`.
         q : float
             Quality factor (10 by default).
         requirement : RequiredSRS, optional
@@ -162,10 +183,13 @@ class TransientResponse:
 
         Notes
         -----
-        The signals are the histories on the output axis, taken as linear
-        between samples (the filter's assumption); the input is the base
-        acceleration sampled there, so a coarse output step clips a short pulse.
-        Only an absolute acceleration has an SRS: other quantities raise.
+        An input given as a callable (a pulse, a record channel) has the exact
+        SRS of that callable over the output axis, jumps included; a sampled
+        input and the responses are taken as linear between their samples on
+        the output axis, which is exact for a record and, for a response, as
+        good as its output step.  A record warns (MstmmWarning) for frequencies
+        above a tenth of its sample rate.  Only an absolute acceleration has an
+        SRS: other quantities raise.
 
         Examples
         --------
@@ -181,32 +205,34 @@ class TransientResponse:
         >>> spectrum.names, spectrum.units
         (('input', 'm.y'), ('g', 'g'))
         """
+        from ..environments.srs import warn_above_record_band
         from ..errors import TransientError
+        from ..units import STANDARD_GRAVITY
         from .srs import ShockSpectrum
         if self.quantity != "acceleration":
             raise TransientError(f"srs: the SRS is of absolute acceleration, this result holds "
                                  f"{self.quantity!r}; compute it with quantity='acceleration'")
         if frequency_hz is None:
-            from ..environments.srs import octave_frequencies
-            top = min(10_000.0, 0.5 / self.time.step)
-            if top <= 10.0:
-                raise TransientError(f"srs: the output step {self.time.step:.6g} s resolves "
-                                     "nothing above 10 Hz; give frequency_hz or a finer step")
-            frequency_hz = octave_frequencies(10.0, top, 12)
-        from ..units import STANDARD_GRAVITY
+            frequency_hz = self.srs_frequencies()
         signals, units = {}, []
-        for j, name in enumerate(self.inputs):
-            signals["input" if j == 0 else name] = np.asarray(self.input_history)[:, j]
+        functions = self.input_functions or (None,) * len(self.inputs)
+        for j, (name, function) in enumerate(zip(self.inputs, functions)):
+            signals["input" if j == 0 else name] = (
+                function if function is not None else np.asarray(self.input_history)[:, j])
             units.append("rad/s^2" if dof_is_rotation(name) else "g")
+            if getattr(function, "time", None) is not None:
+                warn_above_record_band(frequency_hz, function.time.step, f"the {name} record")
         for i, (name, unit) in enumerate(zip(self.responses, self.units)):
             signals[name] = self.history[:, i] * (STANDARD_GRAVITY if unit == "g" else 1.0)
             units.append(unit)
+        end = self.time.start + self.time.duration
         return ShockSpectrum.compute(signals, self.time.step, frequency_hz, q=q, units=units,
-                                     requirement=requirement, **options)
+                                     requirement=requirement, span_s=(self.time.start, end),
+                                     **options)
 
 
 @dataclass(frozen=True)
-class OverloadResult:
+class OverloadResult(ResultMixin):
     """Static response to a sustained base acceleration.
 
     Attributes
@@ -232,9 +258,6 @@ class OverloadResult:
                            for i, name in enumerate(self.bodies)},
                 "mounts": self.mounts.to_dict(),
                 "first_to_bottom_out": self.mounts.first_to_bottom_out}
-
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict())
 
 
 def unit_suffix(unit: str) -> str:

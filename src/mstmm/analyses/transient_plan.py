@@ -1,0 +1,211 @@
+"""The transient's own choices: the solver step and the end time, in O(N) per sweep.
+
+Notes
+-----
+**Which modes matter.**  The input's bandwidth Ω_in is what it holds:
+the Nyquist frequency π/Δ of a sampled record (Δ its sample step), or
+2π · ``BANDWIDTH_CYCLES`` / L for a pulse (L its shortest part between
+breakpoints; a half-sine's spectrum is down by 400 at 10 cycles per
+duration).  Modes above it respond quasi-statically, and Newmark, which is
+unconditionally stable, follows a quasi-static response at any ω h.  The
+modes below Ω_in are found with the Sturm-count search of
+:mod:`.mode_search` (exact count, O(N) per sweep); the lowest mode is always
+kept, so a model whose every mode lies above the input still has one.
+
+**Step.**  ω_top h ≤ ``OMEGA_STEP`` for the highest of those modes ω_top, at
+least ``STEPS_PER_PART`` steps per part of a pulse and per record sample;
+the step is then a divisor of the output step.
+
+**End time.**  The decay rate of mode i is σ_i = φᵢᵀ C φᵢ / (2 φᵢᵀ M φᵢ)
+(the Rayleigh quotient of C on its undamped shape, exact for proportional
+damping and first-order accurate otherwise), with φᵢ from one batched inverse
+iteration of MSTMM load solves at a shift next to ωᵢ.  The response left
+after the input ends decays at least as the slowest mode, so the end is the
+input's end plus ln(1/tol)/σ_min.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import SolverError, TransientError
+from ..model.spec import ModelSpec
+from ..solvers.transient import TreeData
+from .mode_search import find_natural_frequencies
+
+__all__ = ["BANDWIDTH_CYCLES", "MEMORY_LIMIT", "ModalRates", "OMEGA_STEP", "STEPS_PER_PART",
+           "StepPlan", "WORK_LIMIT", "check_cost", "input_bandwidth", "modal_rates",
+           "plan_step"]
+
+#: Cycles per shortest pulse part that the input's bandwidth holds.
+BANDWIDTH_CYCLES = 10.0
+#: ω h for the highest mode below the input's bandwidth.
+OMEGA_STEP = 0.5
+#: Solver steps per pulse part and per record sample, at least.
+STEPS_PER_PART = 4
+#: Memory the histories may use, bytes.
+MEMORY_LIMIT = 2**30
+#: Body-steps (bodies x Newmark steps over the first two levels) an automatic end time may
+#: ask for: 0.2-0.3 us each, so one or two minutes of stepping.  Above it the run is refused
+#: with the end time it would need, instead of running for an hour.
+WORK_LIMIT = 5e8
+#: Inverse iterations per mode shape.
+ITERATIONS = 3
+
+
+@dataclass(frozen=True)
+class ModalRates:
+    """The modes a transient must resolve.
+
+    Attributes
+    ----------
+    band : float
+        The input's bandwidth, rad/s.
+    omega : ndarray
+        Undamped natural frequencies below ``band`` (at least the lowest), rad/s.
+    decay : ndarray
+        Their decay rates σ = ζ ω, 1/s.
+    """
+
+    band: float
+    omega: np.ndarray
+    decay: np.ndarray
+
+    @property
+    def omega_top(self) -> float:
+        return float(self.omega.max()) if self.omega.size else 0.0
+
+    @property
+    def slowest_decay(self) -> float:
+        return float(self.decay.min()) if self.decay.size else np.inf
+
+
+def input_bandwidth(sample_step: float | None, shortest_part: float | None,
+                    output_step: float) -> float:
+    """The input's bandwidth, rad/s (see the module notes)."""
+    bands = []
+    if sample_step is not None:
+        bands.append(np.pi / sample_step)
+    if shortest_part is not None:
+        bands.append(2 * np.pi * BANDWIDTH_CYCLES / shortest_part)
+    return max(bands) if bands else np.pi / output_step
+
+
+def modal_rates(spec: ModelSpec, band: float, solver=None) -> ModalRates:
+    """Natural frequencies below ``band`` (rad/s; at least the lowest) and their decay rates.
+
+    O(N) per sweep: Sturm-count search, then one batched inverse iteration.
+
+    Examples
+    --------
+    >>> import numpy as np, mstmm
+    >>> spec = mstmm.Model.from_dict({
+    ...     "bodies": {"m": {"mass": 1.0, "centroid": [0, 0, 0], "inertia": [1, 1, 1]}},
+    ...     "joints": {"k": {"connects": ["base", "m"], "at": [0, 0, 0],
+    ...                      "stiffness": [4e4] * 6, "damping": [20] * 6}}}).spec
+    >>> rates = modal_rates(spec, 1e3)
+    >>> rates.omega.round(6).tolist(), rates.decay.round(9).tolist()   # sqrt(k/m), c/(2m)
+    ([200.0, 200.0, 200.0, 200.0, 200.0, 200.0], [10.0, 10.0, 10.0, 10.0, 10.0, 10.0])
+    """
+    if solver is None:
+        from ..solvers import RiccatiSolver
+        solver = RiccatiSolver(spec)
+    top = float(band)
+    omega = find_natural_frequencies(solver, top)
+    while omega.size == 0:                 # every mode above the input: keep the lowest
+        top *= 4.0
+        if not np.isfinite(top) or top > 1e12:
+            raise SolverError("the model has no natural frequency below 1e12 rad/s; check "
+                              "its masses and stiffnesses")
+        omega = find_natural_frequencies(solver, top)[:1]
+    shapes = _shapes(solver, omega, spec)
+    data = TreeData.from_spec(spec, static=True)
+    return ModalRates(float(band), omega, _rayleigh_decay(data, shapes))
+
+
+def _shapes(solver, omega: np.ndarray, spec: ModelSpec) -> np.ndarray:
+    """(nmodes, nbodies, 6) undamped shapes in file order, by batched inverse iteration."""
+    mass = np.array([b.mass_matrix for b in spec.bodies.values()])
+    rng = np.random.default_rng(20130854583)    # fixed: the result must not vary run to run
+    x = rng.standard_normal((len(omega), mass.shape[0], 6, 1))
+    shift = omega * (1 + 1e-7)
+    for _ in range(ITERATIONS):
+        x /= np.sqrt(np.einsum("fbik,bij,fbjk->f", x, mass, x))[:, None, None, None]
+        loads = np.einsum("bij,fbjk->fbik", mass, x)
+        x = solver.load_response(shift, loads, damped=False, reroot=False).real
+    return x[..., 0]
+
+
+def _rayleigh_decay(data: TreeData, shapes: np.ndarray) -> np.ndarray:
+    """φᵀ C φ / (2 φᵀ M φ) per shape, C assembled from the hinge blocks (processing order)."""
+    phi = shapes[:, data.index]                                     # (nm, nb, 6)
+    c = np.einsum("fbi,bij,fbj->f", phi, data.c_diag, phi)
+    child = np.flatnonzero(data.parent >= 0)
+    if child.size:
+        c -= 2 * np.einsum("fbi,bij,fbj->f", phi[:, child], data.c_coupling[child],
+                           phi[:, data.parent[child]])
+    m = np.einsum("fbi,bij,fbj->f", phi, data.mass, phi)
+    return np.maximum(c, 0.0) / (2 * m)
+
+
+@dataclass(frozen=True)
+class StepPlan:
+    """Solver steps per output step, output samples, end time and whether it was chosen."""
+
+    every: int
+    nout: int
+    end_s: float
+    automatic_end: bool
+
+
+def plan_step(rates: ModalRates | None, output_step: float, duration: float,
+              input_end: float, shortest_part: float | None, sampled: bool,
+              tolerance: float, step_s: float | None, end_s: float | None) -> StepPlan:
+    """Solver steps per output step and the end, from the modes and the input.
+
+    ``end_s`` None means the end is chosen (``rates`` needed); ``step_s`` None
+    likewise for the step.  ``duration`` is the output axis' own length.
+    """
+    if end_s is None:
+        decay = rates.slowest_decay
+        if decay <= 1e-12 * max(rates.omega_top, 1.0):
+            raise SolverError("a mode of the model is undamped, so its response never decays: "
+                              "give end_s (--end on the command line)")
+        end_s = max(duration, input_end + np.log(1 / tolerance) / decay)
+        automatic = True
+    else:
+        automatic = False
+    nout = int(np.ceil(round(end_s / output_step, 9))) + 1
+    first = step_s if step_s is not None else OMEGA_STEP / max(rates.omega_top, 1e-300)
+    if shortest_part is not None:
+        first = min(first, shortest_part / STEPS_PER_PART)
+    every = max(1, int(np.ceil(output_step / first - 1e-9)))
+    if sampled and step_s is None:
+        # A record is linear between samples: every sample is a kink of ẅ.  Four steps per
+        # sample let the peak search interpolate inside each smooth piece.
+        every = max(every, STEPS_PER_PART)
+    return StepPlan(every, nout, float(end_s), automatic)
+
+
+def check_cost(plan: StepPlan, nbodies: int, nhistories: int, nsignals: int,
+               slowest_decay: float) -> None:
+    """Refuse an automatic end that would step for hours, and histories beyond memory."""
+    if plan.automatic_end:
+        work = nbodies * (plan.nout - 1) * plan.every * 3  # levels h and h/2
+        if work > WORK_LIMIT:
+            raise TransientError(
+                f"the response takes {plan.end_s:.4g} s to decay to the tolerance (its slowest "
+                f"mode decays as exp(-{slowest_decay:.3g} t)), about {work:.1e} body-steps of "
+                "Newmark (minutes to hours); give an end time (end_s, --end on the command "
+                "line), e.g. a few periods of the modes the input excites, or add damping")
+    need = 8 * plan.nout * nhistories * 5 + 8 * nsignals * 64
+    if need > MEMORY_LIMIT:
+        raise TransientError(
+            f"the request needs about {need / 2**20:.0f} MiB for {plan.nout} output samples of "
+            f"{nhistories} histories (limit {MEMORY_LIMIT / 2**20:.0f} MiB); ask fewer "
+            "responses, a coarser output step" + (
+                f" or an earlier end (the automatic end, {plan.end_s:.4g} s, waits for the "
+                "slowest mode to decay; end_s, --end on the command line)"
+                if plan.automatic_end else " or an earlier end"))
