@@ -11,16 +11,16 @@ is carried across every breakpoint (x and ẋ are continuous; the input may
 jump there).
 
 The peak of a signal is searched on a dense grid of exact values in each
-interval, then refined by a bounded scalar search on the exact solution
-around the best sample; interval ends are candidates too (the left and
-right limits of a quantity that jumps).
+interval, then on a 1000x finer grid of exact values around the best sample
+(the vertex of the parabola through the best three: an error of order
+(ω δ)⁴ for a grid step δ, below 1e-15 of the peak here); interval ends are
+candidates too (the left and right limits of a quantity that jumps).
 """
 
 from __future__ import annotations
 
 import numpy as np
 import scipy.linalg
-import scipy.optimize
 
 from mstmm.solvers import NewtonEulerModel
 
@@ -169,18 +169,29 @@ class PiecewiseExact:
         states = np.empty((len(taus), self.size))
         g = self.generators[k]
         state, last = self.starts[k], 0.0
+        cache = {}
         for idx in order:
             step = taus[idx] - last
             if step > 0:
-                state = scipy.linalg.expm(g * step) @ state
+                key = round(step, 15)         # uniform samples: one exponential
+                if key not in cache:
+                    cache[key] = scipy.linalg.expm(g * step)
+                state = cache[key] @ state
                 last = taus[idx]
             states[idx] = state
         return states
 
     def peak(self, quantity: str, row: np.ndarray, per_interval: int = 2000) -> tuple[float, float]:
         """Signed extreme of one signal and its time, to the accuracy of the optimiser."""
-        row = np.asarray(row, dtype=float)[None]
-        best = (0.0, 0.0)
+        values, times = self.peaks(quantity, np.asarray(row, dtype=float)[None], per_interval)
+        return float(values[0]), float(times[0])
+
+    def peaks(self, quantity: str, rows: np.ndarray, per_interval: int = 2000
+              ) -> tuple[np.ndarray, np.ndarray]:
+        """Signed extremes of several signals (rows) and their times."""
+        rows = np.atleast_2d(np.asarray(rows, dtype=float))
+        best = np.zeros(len(rows))
+        when = np.zeros(len(rows))
         for k, (a, b) in enumerate(zip(self.knots[:-1], self.knots[1:])):
             tau = np.linspace(0.0, b - a, per_interval + 1)
             step = scipy.linalg.expm(self.generators[k] * tau[1])
@@ -188,19 +199,29 @@ class PiecewiseExact:
             states[0] = self.starts[k]
             for i in range(1, len(tau)):
                 states[i] = step @ states[i - 1]
-            y = self.signals(states, quantity, row)[:, 0]
-            i = int(np.argmax(np.abs(y)))
-            sign = np.sign(y[i]) or 1.0
-            candidate = (y[i], a + tau[i])
-            if 0 < i < len(tau) - 1:
-                def f(s, k=k, sign=sign):
-                    state = scipy.linalg.expm(self.generators[k] * s) @ self.starts[k]
-                    return -sign * self.signals(state[None], quantity, row)[0, 0]
-                found = scipy.optimize.minimize_scalar(
-                    f, bounds=(tau[i - 1], tau[i + 1]), method="bounded",
-                    options={"xatol": 1e-14 * (b - a + 1), "maxiter": 500})
-                if -found.fun > abs(y[i]):
-                    candidate = (sign * -found.fun, a + found.x)
-            if abs(candidate[0]) > abs(best[0]):
-                best = candidate
-        return float(best[0]), float(best[1])
+            y = self.signals(states, quantity, rows)
+            for r in range(len(rows)):
+                i = int(np.argmax(np.abs(y[:, r])))
+                sign = np.sign(y[i, r]) or 1.0
+                value, at = y[i, r], a + tau[i]
+                if 0 < i < len(tau) - 1:
+                    # Zoom: exact states on a 1000x finer grid around the best sample, then
+                    # the vertex of the parabola through the best three.
+                    n = 2000
+                    fine = scipy.linalg.expm(self.generators[k] * (tau[i + 1] - tau[i - 1]) / n)
+                    zoom = np.empty((n + 1, self.size))
+                    zoom[0] = states[i - 1]
+                    for j in range(1, n + 1):
+                        zoom[j] = fine @ zoom[j - 1]
+                    z = sign * self.signals(zoom, quantity, rows[r:r + 1])[:, 0]
+                    j = int(np.clip(np.argmax(z), 1, n - 1))
+                    y0, y1, y2 = z[j - 1], z[j], z[j + 1]
+                    curve = y0 - 2 * y1 + y2
+                    shift = 0.5 * (y0 - y2) / curve if curve < 0 else 0.0
+                    top = y1 - 0.25 * (y0 - y2) * shift
+                    if top > abs(value):
+                        value = sign * top
+                        at = a + tau[i - 1] + (j + shift) * (tau[i + 1] - tau[i - 1]) / n
+                if abs(value) > abs(best[r]):
+                    best[r], when[r] = value, at
+        return best, when

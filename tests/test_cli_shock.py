@@ -244,3 +244,95 @@ def test_a_compensated_sawtooth_is_sampled_and_says_so(model):
 def test_a_pulse_on_a_rotation_is_refused(model):
     result = run(["shock", model, *SHOCK, "--excite", "base.rx", "--response", "box.rx"], code=1)
     assert "translational" in result.stderr
+
+
+@pytest.mark.parametrize("end, message", [("nan", "--end: must be a finite time > 0 s"),
+                                          ("0", "--end: must be a finite time > 0 s"),
+                                          ("-1", "--end: must be a finite time > 0 s"),
+                                          ("inf", "--end: must be a finite time > 0 s"),
+                                          ("soon", "--end 'soon'")])
+def test_shock_refuses_an_end_that_is_not_a_time_after_the_start(model, end, message):
+    """`--end nan` ended in a traceback, `--end 0` and `-1` were cut at the pulse's end
+    (1.84 g instead of 4.05 g)."""
+    result = run(["shock", model, *SHOCK, "--response", "box.y", "--end", end], code=1)
+    assert message in result.stderr and result.stderr.count("\n") == 1
+    assert "Traceback" not in result.output
+
+
+def test_shock_step_option_takes_units_and_is_the_api_s_step_s(model):
+    out = run_json(["shock", model, *SHOCK, "--response", "box.y", "--end", "60 ms",
+                    "--step", "20us"])
+    api = mstmm.load(model).transient(None, {"base.y": HalfSine.from_g(30, 0.011)}, "box.y",
+                                      step_s=2e-5, end_s=0.06)
+    assert out["step_s"] == api.step_s and out["step_s"] <= 2e-5
+    assert out["time_s"][-1] == pytest.approx(0.06, abs=0.011 / 100)
+    assert_allclose(out["responses"]["box.y"]["peak"], api.peak[0], rtol=1e-12)
+    for bad in ("0us", "-3", "nan", "1 kg"):
+        result = run(["shock", model, *SHOCK, "--response", "box.y", "--step", bad], code=1)
+        assert "--step" in result.stderr and result.stderr.count("\n") == 1
+
+
+@pytest.mark.parametrize("command", ["shock", "srs"])
+def test_octave_is_bounded(model, tmp_path, command):
+    record = tmp_path / "rec.csv"
+    record.write_text("time_s,base.y\n0,0\n0.001,1\n0.002,0\n")
+    args = (["shock", model, *SHOCK, "--response", "box.y", "--srs"] if command == "shock"
+            else ["srs", str(record)])
+    for octave in ("100000", "10000000"):
+        result = run([*args, "--octave", octave], code=1)
+        assert "--octave: at most 100 frequencies per octave" in result.stderr
+        assert result.stderr.count("\n") == 1
+
+
+def test_least_margin_when_nothing_bottoms_out(model, tmp_path):
+    roomy = tmp_path / "roomy.toml"
+    roomy.write_text(MODEL.replace('travel = "3 mm"', 'travel = "30 mm"'))
+    text = run(["shock", str(roomy), *SHOCK, "--response", "box.y", "--end", "0.1"]).stdout
+    assert "least margin: joints.mount.mounts[0]; travel PASS (1/1 mounts pass)" in text
+    assert "bottom out" not in text
+    tight = run(["shock", model, *SHOCK, "--response", "box.y", "--end", "0.1"]).stdout
+    assert "first to bottom out: joints.mount.mounts[0]; travel FAIL (0/1" in tight
+
+
+def test_a_record_with_a_gap_is_refused_not_resampled_to_a_billion_samples(model, tmp_path):
+    t = np.r_[np.arange(50) * 1e-6, 1000.0 + np.arange(50) * 1e-6]
+    record = tmp_path / "gap.csv"
+    record.write_text("time_s,base.y\n" + "".join(f"{float(v)!r},0.5\n" for v in t))
+    for args in (["srs", str(record)],
+                 ["shock", model, "--history", str(record), "--response", "box.y"]):
+        result = run(args, code=1)
+        assert "would take 1e+09 samples for the 100 rows" in result.stderr
+        assert "a gap of 1000 s" in result.stderr and "split the record" in result.stderr
+        assert result.stderr.count("\n") == 1
+
+
+def test_srs_of_a_record_warns_above_a_tenth_of_its_sample_rate(tmp_path):
+    t = np.arange(201) * 1e-4                                 # 10 kHz: information to 1 kHz
+    record = tmp_path / "rec.csv"
+    record.write_text("time_s,base.y\n" + "".join(
+        f"{float(v)!r},{float(np.sin(np.pi * v / 0.02))!r}\n" for v in t))
+    out = run_json(["srs", str(record)])                         # default: up to 1 kHz, silent
+    assert out["frequency_hz"][-1] <= 1000.0
+    with pytest.warns(mstmm.errors.MstmmWarning, match="above a tenth of the sample rate"):
+        run(["srs", str(record), "--max-hz", "4000"])
+
+
+def test_shock_runs_on_a_1200_dof_chain(tmp_path):
+    """Above 600 DOF the CLI could not run a shock (the automatic step solved the modes
+    densely and there was no --step); a 200-body chain now chooses its step in O(N) and
+    reports a finite estimate.  (Its automatic end would be refused with the way out: one
+    of its modes barely decays, exp(-8.4e-9 t); hence --end.)"""
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).parent.parent / "benchmarks"))
+    from models import chain
+    import tomlkit
+    path = tmp_path / "chain.toml"
+    path.write_text(tomlkit.dumps(chain(200)))
+    out = run_json(["shock", str(path), "--pulse", "half-sine", "--peak", "30",
+                    "--duration-ms", "11", "--response", "b0.y", "--response", "b20.y",
+                    "--end", "0.03"])
+    for name in ("b0.y", "b20.y"):
+        entry = out["responses"][name]
+        assert np.isfinite(entry["error_estimate"])
+        assert entry["error_estimate"] <= 1e-4 * abs(entry["peak"])

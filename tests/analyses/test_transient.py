@@ -258,7 +258,7 @@ def test_undamped_needs_an_end_time_and_memory_is_refused():
     spec = _sdof(c=0.0)
     time = Time(1e-4, 11)
     with pytest.raises(SolverError, match="end_s"):
-        transient_response(spec, time, {"base.y": np.ones(11)}, ["m.y"])
+        transient_response(spec, time, {"base.y": np.ones(11)}, ["m.y"], end_s="auto")
     with pytest.raises(TransientError, match="MiB"):
         transient_response(spec, time, {"base.y": np.ones(11)}, ["m.y"] * 50, end_s=1e4)
 
@@ -274,7 +274,7 @@ def test_an_automatic_end_that_would_take_an_hour_is_refused_with_the_way_out():
     pulse = _half_sine(10 * G, 0.011)
     end = 0.011 + np.log(1e4) / (zeta * omega)
     with pytest.raises(TransientError, match=rf"takes {re.escape(f'{end:.4g}')} s to decay.*end_s, --end"):
-        transient_response(spec, time, {"base.y": pulse}, ["m.y"])
+        transient_response(spec, time, {"base.y": pulse}, ["m.y"], end_s="auto")
     # Asked for, a short end runs (and the same long end asked for is the user's call).
     short = transient_response(spec, time, {"base.y": pulse}, ["m.y"], end_s=0.05)
     assert short.time.duration >= 0.05

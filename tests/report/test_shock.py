@@ -6,7 +6,6 @@ from numpy.testing import assert_allclose
 import mstmm
 from mstmm.environments import HalfSine
 from mstmm.report.shock import shock_sections
-from mstmm.time_axis import Time
 
 
 def test_sections_carry_the_api_results():
@@ -18,8 +17,9 @@ def test_sections_carry_the_api_results():
     for section in sections:          # every CSV is rectangular with its header
         rows = np.column_stack(section.columns)
         assert rows.shape[1] == len(section.header)
-    shock = model.transient(Time(0.011 / 100, 101), {"base.y": HalfSine.from_g(30, 0.011)},
-                            ["platform.y"])
+    # The analysis' own output axis, step and end: what `mstmm shock` and Python users get.
+    shock = model.transient(None, {"base.y": HalfSine.from_g(30, 0.011)}, ["platform.y"])
+    assert shock.time.step == 0.011 / 100
     history = sections[0].columns[2]
     assert_allclose(history, shock.history[:, 0], rtol=1e-12)
     assert f"{shock.peak[0]:.4g} g" in sections[0].caption
@@ -46,6 +46,5 @@ def test_the_shock_and_overload_are_the_ones_asked_for():
     assert "a 15 g, 11 ms half-sine along base.y" in half[0].title
     assert "sustained 7.5 g along +y" in half[3].title
     short = shock_sections(model, "base.y", "platform.y", peak_g=30.0, duration_s=0.006)
-    shock = model.transient(Time(0.006 / 100, 101), {"base.y": HalfSine.from_g(30, 0.006)},
-                            ["platform.y"])
+    shock = model.transient(None, {"base.y": HalfSine.from_g(30, 0.006)}, ["platform.y"])
     assert_allclose(short[0].columns[2], shock.history[:, 0], rtol=1e-12)

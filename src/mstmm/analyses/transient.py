@@ -64,11 +64,12 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray | None,
     Parameters
     ----------
     spec : ModelSpec
-    time_s : Time, array_like or None
+    time_s : Time, array_like, float or None
         Uniform output axis; arrays in ``base_acceleration`` are sampled on
         it.  The result has exactly this axis unless ``end_s`` is given.
         None: the analysis fits the axis to the pulses given (callables with
-        breakpoints) and chooses the end.
+        breakpoints) and chooses the end; a number: the output step of that
+        axis, from 0 to the pulses' end (the end is chosen too).
     base_acceleration : mapping
         ``{"base.y": a}`` with ``a`` an array (m/s², rad/s² for rotations; the
         API converts g) or a callable of time in seconds (see :class:`BaseInput`).
@@ -115,7 +116,7 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray | None,
     """
     _check_options(tolerance, method, step_s, levels)
     time, base_acceleration, note = _output_axis(time_s, base_acceleration)
-    end = _end_request(end_s, time, automatic=time_s is None)
+    end = _end_request(end_s, time, automatic=time_s is None or np.isscalar(time_s))
     frequency_dependent = any(m.frequency_dependent or np.any(m.loss_factor)
                               for j in spec.joints for m in j.mounts)
     if method == "fft" or (method == "auto" and frequency_dependent):
@@ -155,8 +156,8 @@ def _check_options(tolerance, method, step_s, levels) -> None:
 
 def _output_axis(time_s, base_acceleration) -> tuple[Time, Mapping, str]:
     """The output axis given, or the one fitted to the pulses, with the inputs and a note."""
-    if time_s is None:
-        return pulse_time_axis(base_acceleration)
+    if time_s is None or np.isscalar(time_s):
+        return pulse_time_axis(base_acceleration, time_s)
     return time_axis_of(time_s), base_acceleration, ""
 
 

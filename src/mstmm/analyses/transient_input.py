@@ -232,8 +232,10 @@ def pulse_time_axis(base_acceleration: Mapping[str, Acceleration],
     end = float(knots.max())
     duration = min(durations)
     if step_s is not None:
-        if isinstance(step_s, bool) or not (np.isfinite(step_s) and step_s > 0):
-            raise TransientError(f"step: expected a finite output step > 0 s, got {step_s!r}")
+        if isinstance(step_s, bool) or not (isinstance(step_s, (int, float, np.floating))
+                                            and np.isfinite(step_s) and step_s > 0):
+            raise TransientError(f"time_s: expected a finite output step > 0 s, got "
+                                 f"{step_s!r}")
         return Time(float(step_s), int(np.ceil(round(end / step_s, 9))) + 1), \
             dict(base_acceleration), ""
     steps = duration / np.arange(*STEPS_PER_PULSE)

@@ -52,7 +52,7 @@ MEMORY_LIMIT = 2**30
 #: with the end time it would need, instead of running for an hour.
 WORK_LIMIT = 5e8
 #: Inverse iterations per mode shape.
-ITERATIONS = 3
+ITERATIONS = 2
 
 
 @dataclass(frozen=True)

@@ -1,5 +1,10 @@
 """``mstmm shock``, ``srs`` and ``overload``: classical pulses and records, shock response
-spectra and sustained acceleration, with every mount's deflection against its travel."""
+spectra and sustained acceleration, with every mount's deflection against its travel.
+
+No numerics here: the output axis of a pulse, the solver step, the end time and the SRS
+frequencies are the analyses' own choices (:mod:`mstmm.analyses.transient`,
+:meth:`TransientResponse.srs_frequencies`, :func:`~mstmm.environments.srs.record_frequencies`).
+"""
 
 from __future__ import annotations
 
@@ -11,48 +16,10 @@ import typer
 
 from ..analyses.selection import names_rotation
 from ..errors import InputError, SelectionError
-from ..time_axis import Time
 from ._options import CsvOpt, JsonOpt, ModelArg, PlotOpt, number_in, one_excitation
 from ._output import check_outputs, emit_json, save_figure, say, user_errors, wrote
 
-__all__ = ["overload", "pulse_input", "pulse_step", "shock", "srs"]
-
-#: Smallest and largest number of output steps per pulse duration tried for the default --dt.
-STEPS_PER_PULSE = (100, 4000)
-
-
-#: Output steps per pulse duration when a pulse must be sampled (no step fits its times).
-SAMPLED_STEPS_PER_PULSE = 2000
-
-
-def pulse_step(pulse, dt: Optional[float]) -> Optional[float]:
-    """The output step: ``dt`` as given, else the coarsest T/N (N ≥ 100) on which every
-    breakpoint of the pulse (compensation included) falls on a sample; None if there is
-    none (a compensated sawtooth's pre-pulse lasts an irrational multiple of T)."""
-    if dt is not None:
-        if not (np.isfinite(dt) and dt > 0):
-            raise InputError(f"must be a finite time step > 0 s, got {dt!r}", "--dt")
-        return float(dt)
-    n = np.arange(*STEPS_PER_PULSE)
-    steps = pulse.duration / n
-    ratio = pulse.breakpoints[None, :] / steps[:, None]
-    on_grid = np.all(np.abs(ratio - np.round(ratio)) < 1e-6, axis=1)
-    return float(steps[np.argmax(on_grid)]) if np.any(on_grid) else None
-
-
-def pulse_input(pulse, dt: Optional[float]) -> tuple[Time, object, str]:
-    """Output axis, input and a note: the exact pulse on a step that fits its times, or,
-    when no step does, its samples at T/2000, linear between them (said in the note)."""
-    from ..environments import RecordChannel
-    step = pulse_step(pulse, dt)
-    if step is not None:
-        return Time(step, int(round(pulse.end / step)) + 1), pulse, ""
-    step = pulse.duration / SAMPLED_STEPS_PER_PULSE
-    time = Time(step, int(np.ceil(pulse.end / step)) + 2)
-    note = (f"no output step fits all of the pulse's times {pulse.breakpoints.round(9)} s, so "
-            f"it is sampled at T/{SAMPLED_STEPS_PER_PULSE} = {step:.3g} s and taken as linear "
-            "between samples (an error of about one step's share of the pulse at each jump)")
-    return time, RecordChannel(time, pulse(time.seconds)), note
+__all__ = ["overload", "shock", "srs"]
 
 
 def _requirement(path: Optional[Path]):
@@ -67,8 +34,8 @@ def _mm(values) -> str:
 
 
 def _print_mounts(table, what: str = "peak deflection") -> None:
-    """Each mount's deflection (peak, or static), margin and verdict, then the first to
-    bottom out."""
+    """Each mount's deflection (peak, or static), margin and verdict, then the mount with
+    the least margin: the first to bottom out when one does."""
     if not table.names:
         return
     # Rounding noise (1e-18 m on an axis the load does not drive) prints as 0.
@@ -87,9 +54,10 @@ def _print_mounts(table, what: str = "peak deflection") -> None:
     if first is not None:
         verdicts = [table.passed(k) for k in range(len(table.names))]
         judged = [v for v in verdicts if v is not None]
-        say(f"first to bottom out: {first}; travel "
-            f"{'PASS' if all(judged) else 'FAIL'} ({sum(judged)}/{len(judged)} mounts pass)",
-            style="green" if all(judged) else "red")
+        passed = all(judged)
+        label = "least margin" if passed else "first to bottom out"
+        say(f"{label}: {first}; travel {'PASS' if passed else 'FAIL'} "
+            f"({sum(judged)}/{len(judged)} mounts pass)", style="green" if passed else "red")
 
 
 def _srs_json(spectrum) -> dict:
@@ -112,10 +80,84 @@ def _print_requirement(spectrum) -> None:
         f"at {check.worst_frequency_hz:.4g} Hz", style="green" if check.all_passed else "red")
 
 
-def _frequencies(octave: int, step: float, min_hz: float, max_hz: Optional[float]):
+def _time_option(text: Optional[str], option: str) -> Optional[float]:
+    """A time option ("0.3", "300 ms", "20us") as seconds, finite and > 0, or None."""
+    if text is None:
+        return None
+    value = number_in(text, "s", "time", option)
+    if not (np.isfinite(value) and value > 0):
+        raise InputError(f"must be a finite time > 0 s, got {text!r}; e.g. 0.3 or '300 ms'",
+                         option)
+    return value
+
+
+def _octave(octave: int, option: str = "--octave"):
+    """The analyses bound the frequencies per octave; name the option when they refuse."""
     from ..environments import octave_frequencies
-    top = max_hz if max_hz is not None else min(10_000.0, 0.5 / step)
-    return octave_frequencies(min_hz, top, octave)
+    try:
+        octave_frequencies(10.0, 20.0, octave)
+    except InputError as exc:
+        raise InputError(exc.message, option) from None
+    return octave
+
+
+def _pulse_source(pulse, peak, duration_ms, compensation, excite):
+    """The pulse asked for, on its base DOF."""
+    from ..environments import pulse_from_name
+    if peak is None or duration_ms is None:
+        raise SelectionError("--pulse needs --peak (g) and --duration-ms")
+    options = {} if compensation is None else {"compensation": compensation}
+    peak_g = number_in(peak, "g", "acceleration", "--peak")
+    duration = number_in(duration_ms, "ms", "time", "--duration-ms")
+    if not (np.isfinite(duration) and duration > 0):
+        raise InputError(f"must be a finite number > 0 ms, got {duration_ms!r}; e.g. 11",
+                         "--duration-ms")
+    try:
+        source = pulse_from_name(pulse, peak_g, duration * 1e-3, **options)
+    except InputError as exc:
+        flag = {"peak": "--peak", "duration": "--duration-ms"}.get(exc.path, f"--{exc.path}")
+        raise InputError(exc.message, flag) from None
+    axis = one_excitation(excite, "shock --pulse")
+    if names_rotation(axis):
+        raise SelectionError(f"--excite {axis}: the pulses are translational, their --peak is "
+                             "in g; give a rotation as a --history record (rad/s^2)")
+    return {axis: source}
+
+
+def _shock_inputs(pulse, peak, duration_ms, compensation, history, excite, dt):
+    """(time_s for Model.transient, inputs, the record's note): a pulse on the analysis'
+    own output axis (or --dt), or a record on its own."""
+    from ..environments import read_record
+    if (pulse is None) == (history is None):
+        raise SelectionError("give exactly one of --pulse NAME (with --peak and "
+                             "--duration-ms) or --history FILE.csv")
+    if pulse is not None:
+        return dt, _pulse_source(pulse, peak, duration_ms, compensation, excite), ""
+    if any(v is not None for v in (peak, duration_ms, compensation)):
+        raise SelectionError("--peak, --duration-ms and --compensation go with --pulse, not "
+                             "--history")
+    if dt is not None:
+        raise SelectionError("--dt goes with --pulse; a record is computed on its own time "
+                             "step")
+    record = read_record(history)
+    return record.time, {e: record[e] for e in (excite or record.excites)}, record.note
+
+
+def _print_shock(result, spectrum, quantity: str, q: float) -> None:
+    say(f"{result.method} solution to {result.time.duration:.6g} s, finest step "
+        f"{result.step_s:.3g} s, output step {result.time.step:.3g} s")
+    for i, (name, unit) in enumerate(zip(result.responses, result.units)):
+        estimate = result.error_estimate[i]
+        said = f"{estimate:.2g} {unit}" if np.isfinite(estimate) else "none (one level)"
+        say(f"{name}: peak {quantity} {result.peak[i]:.6g} {unit} at "
+            f"{result.peak_time_s[i]:.6g} s (error estimate {said})")
+    _print_mounts(result.mounts)
+    if spectrum is not None:
+        for i, name in enumerate(spectrum.names):
+            k = int(np.argmax(spectrum.maximax[:, i]))
+            say(f"SRS {name} (Q = {q:g}): largest {spectrum.maximax[k, i]:.4g} "
+                f"{spectrum.units[i]} at {spectrum.frequency.hz[k]:.4g} Hz")
+        _print_requirement(spectrum)
 
 
 def shock(model: Path = ModelArg,
@@ -140,11 +182,17 @@ def shock(model: Path = ModelArg,
           with_srs: bool = typer.Option(False, "--srs", help="Also the SRS of input and "
                                         "responses."),
           q: float = typer.Option(10.0, "--q", help="SRS quality factor."),
-          octave: int = typer.Option(12, "--octave", help="SRS frequencies per octave."),
-          dt: Optional[float] = typer.Option(None, "--dt", help="Output step, s (default: a "
-                                             "divisor of the pulse's times, >= 100 per pulse)."),
-          end: Optional[float] = typer.Option(None, "--end", help="End time, s (default: until "
-                                              "the response has decayed below the tolerance)."),
+          octave: int = typer.Option(12, "--octave", help="SRS frequencies per octave (at "
+                                     "most 100)."),
+          dt: Optional[str] = typer.Option(None, "--dt", help="Output step: a number of s or a "
+                                           "quantity ('50 us'); default: a divisor of the "
+                                           "pulse's times, >= 100 per pulse."),
+          step: Optional[str] = typer.Option(None, "--step", help="First integration step: a "
+                                             "number of s or a quantity ('20us'); default: "
+                                             "from the modes below the input's bandwidth."),
+          end: Optional[str] = typer.Option(None, "--end", help="End time, s after the start "
+                                            "(or '300 ms'; default: until the response has "
+                                            "decayed below the tolerance)."),
           tolerance: float = typer.Option(1e-4, "--tolerance",
                                           help="Relative accuracy of the peaks (1e-4 to 1e-7)."),
           compensation: Optional[float] = typer.Option(
@@ -160,58 +208,26 @@ def shock(model: Path = ModelArg,
           as_json: bool = JsonOpt) -> None:
     """Response histories to a classical shock pulse or a measured record, with mount travel."""
     from ..api import load
-    from ..environments import pulse_from_name, read_record
     with user_errors():
         check_outputs(csv=csv, plot=plot, srs_csv=srs_csv, srs_plot=srs_plot)
         if (srs_csv or srs_plot or required_srs) and not with_srs:
             raise SelectionError("--srs-csv, --srs-plot and --required-srs need --srs")
-        if (pulse is None) == (history is None):
-            raise SelectionError("give exactly one of --pulse NAME (with --peak and "
-                                 "--duration-ms) or --history FILE.csv")
-        if pulse is not None:
-            if peak is None or duration_ms is None:
-                raise SelectionError("--pulse needs --peak (g) and --duration-ms")
-            options = {} if compensation is None else {"compensation": compensation}
-            peak_g = number_in(peak, "g", "acceleration", "--peak")
-            duration = number_in(duration_ms, "ms", "time", "--duration-ms")
-            if not (np.isfinite(duration) and duration > 0):
-                raise InputError(f"must be a finite number > 0 ms, got {duration_ms!r}; e.g. 11",
-                                 "--duration-ms")
-            try:
-                source = pulse_from_name(pulse, peak_g, duration * 1e-3, **options)
-            except InputError as exc:
-                flag = {"peak": "--peak", "duration": "--duration-ms"}.get(exc.path,
-                                                                           f"--{exc.path}")
-                raise InputError(exc.message, flag) from None
-            axis = one_excitation(excite, "shock --pulse")
-            if names_rotation(axis):
-                raise SelectionError(f"--excite {axis}: the pulses are translational, their "
-                                     "--peak is in g; give a rotation as a --history record "
-                                     "(rad/s^2)")
-            time, source, note = pulse_input(source, dt)
-            if note and not as_json:
-                say(f"note: {note}", style="yellow")
-            inputs = {axis: source}
-        else:
-            if any(v is not None for v in (peak, duration_ms, compensation)):
-                raise SelectionError("--peak, --duration-ms and --compensation go with "
-                                     "--pulse, not --history")
-            record = read_record(history)
-            note = record.note
-            if note and not as_json:
-                say(f"note: {note}", style="yellow")
-            if dt is not None:
-                raise SelectionError("--dt goes with --pulse; a record is computed on its own "
-                                     "time step")
-            inputs = {e: record[e] for e in (excite or record.excites)}
-            time = record.time
-        requirement = _requirement(required_srs) if with_srs else None
-        m = load(model)
-        result = m.transient(time, inputs, response, quantity, tolerance, end_s=end)
-        spectrum = None
         if with_srs:
-            spectrum = result.srs(_frequencies(octave, result.time.step, 10.0, None), q=q,
-                                  requirement=requirement)
+            _octave(octave)
+        times = {name: _time_option(text, name) for name, text in
+                 (("--dt", dt), ("--step", step), ("--end", end))}
+        time_s, inputs, note = _shock_inputs(pulse, peak, duration_ms, compensation, history,
+                                             excite, times["--dt"])
+        if note and not as_json:
+            say(f"note: {note}", style="yellow")
+        requirement = _requirement(required_srs) if with_srs else None
+        result = load(model).transient(time_s, inputs, response, quantity, tolerance,
+                                       step_s=times["--step"],
+                                       end_s=times["--end"] or "auto")
+        if result.note and not as_json:
+            say(f"note: {result.note}", style="yellow")
+        spectrum = (result.srs(result.srs_frequencies(octave), q=q, requirement=requirement)
+                    if with_srs else None)
         from ..plots.shock import plot_shock_history
         figures = {path: make() for path, make in ((plot, lambda: plot_shock_history(result)),
                                                     (srs_plot, lambda: spectrum.plot())) if path}
@@ -223,47 +239,39 @@ def shock(model: Path = ModelArg,
             save_figure(figure, path)
     if as_json:
         out = result.to_dict()
-        out["note"] = note
+        out["note"] = "; ".join(n for n in (note, result.note) if n)
         if spectrum is not None:
             out["srs"] = _srs_json(spectrum)
         emit_json(out)
         return
-    say(f"{result.method} solution to {result.time.duration:.6g} s, finest step "
-        f"{result.step_s:.3g} s, output step {result.time.step:.3g} s")
-    for i, (name, unit) in enumerate(zip(result.responses, result.units)):
-        say(f"{name}: peak {quantity} {result.peak[i]:.6g} {unit} at "
-            f"{result.peak_time_s[i]:.6g} s (error estimate {result.error_estimate[i]:.2g} "
-            f"{unit})")
-    _print_mounts(result.mounts)
-    if spectrum is not None:
-        for i, name in enumerate(spectrum.names):
-            k = int(np.argmax(spectrum.maximax[:, i]))
-            say(f"SRS {name} (Q = {q:g}): largest {spectrum.maximax[k, i]:.4g} "
-                f"{spectrum.units[i]} at {spectrum.frequency.hz[k]:.4g} Hz")
-        _print_requirement(spectrum)
+    _print_shock(result, spectrum, quantity, q)
     wrote([csv, plot, srs_csv, srs_plot])
 
 
 def srs(record_file: Path = typer.Argument(..., help="Record CSV: time_s and base.DOF "
                                            "columns (translations in g).", show_default=False),
         q: float = typer.Option(10.0, "--q", help="Quality factor Q = 1/(2 zeta)."),
-        octave: int = typer.Option(12, "--octave", help="Natural frequencies per octave."),
+        octave: int = typer.Option(12, "--octave", help="Natural frequencies per octave (at "
+                                   "most 100)."),
         min_hz: float = typer.Option(10.0, "--min-hz", help="Lowest natural frequency, Hz."),
         max_hz: Optional[float] = typer.Option(
-            None, "--max-hz", help="Highest natural frequency, Hz (default: the record's "
-            "Nyquist frequency, at most 10 kHz)."),
+            None, "--max-hz", help="Highest natural frequency, Hz (default: a tenth of the "
+            "record's sample rate, the band it holds, at most 10 kHz)."),
         required_srs: Optional[Path] = typer.Option(
             None, "--required-srs", help="Required SRS checked against the first column."),
         csv: Optional[Path] = CsvOpt, plot: Optional[Path] = PlotOpt,
         as_json: bool = JsonOpt) -> None:
-    """Shock response spectrum (maximax absolute acceleration) of a measured record."""
+    """Shock response spectrum (maximax absolute acceleration) of a measured record, exact
+    for the record linear between its samples."""
     from ..environments import read_record
+    from ..environments.srs import record_frequencies
     from ..results import ShockSpectrum
     with user_errors():
         check_outputs(csv=csv, plot=plot)
+        _octave(octave)
         record = read_record(record_file)
         requirement = _requirement(required_srs)
-        frequency = _frequencies(octave, record.time.step, min_hz, max_hz)
+        frequency = record_frequencies(record.time.step, octave, min_hz, max_hz)
         spectrum = ShockSpectrum.from_record(record, frequency, q=q, requirement=requirement)
         if csv:
             spectrum.to_csv(csv)

@@ -17,7 +17,9 @@ File format: a header line, then one row per sample::
 
 A non-uniform time step (relative spread above 1e-6) is resampled linearly onto a
 uniform grid with the median step, from the first sample to the last whole step
-before the last one; the record then says so (``resampled`` and ``note``).
+before the last one; the record then says so (``resampled`` and ``note``).  A
+record whose resampling would take more than 100 times its rows (at least 10⁶
+samples: a gap) is refused with the count and the gap.
 """
 
 from __future__ import annotations
@@ -41,6 +43,10 @@ __all__ = ["Record", "RecordChannel", "read_record"]
 DOFS = ("x", "y", "z", "rx", "ry", "rz")
 _COLUMN = re.compile(r"^\s*base\.(x|y|z|rx|ry|rz)\s*(?:\[\s*([^\]]+?)\s*\])?\s*$")
 _UNIFORM_RTOL = 1e-6
+#: A non-uniform record is resampled onto at most this many times its rows (and at least
+#: this floor): more means gaps, which resampling would fill with a straight line.
+MAX_RESAMPLE_FACTOR = 100
+MAX_RESAMPLE_FLOOR = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -246,6 +252,13 @@ def read_record(path: str | Path) -> Record:
     note = ""
     if resampled:
         n = int(np.floor((t[-1] - t[0]) / step * (1 + 1e-12))) + 1
+        if n > max(MAX_RESAMPLE_FACTOR * len(t), MAX_RESAMPLE_FLOOR):
+            gap = int(np.argmax(steps))
+            raise InputError(
+                f"the time step is not uniform, and resampling at the median step {step:.6g} s "
+                f"would take {n:.3g} samples for the {len(t)} rows (a gap of {steps[gap]:.6g} s "
+                f"after {t[gap]:.9g} s, row {rows[gap + 1][0]}); split the record at its gaps "
+                "or resample it onto a uniform step yourself", source=source)
         grid = t[0] + step * np.arange(n)
         signals = {e: np.interp(grid, t, v) for e, v in signals.items()}
         note = (f"time step not uniform ({steps.min():.6g} to {steps.max():.6g} s): resampled "

@@ -66,7 +66,8 @@ from ..errors import MstmmWarning
 from .input_errors import InputError
 
 __all__ = ["RECORD_BAND_FRACTION", "RequiredSRS", "SRSCheck", "octave_frequencies",
-           "sample_with_breakpoints", "shock_response_spectrum", "shock_response_spectrum_of",
+           "record_frequencies", "sample_with_breakpoints", "shock_response_spectrum",
+           "shock_response_spectrum_of",
            "smallwood_coefficients", "warn_above_record_band"]
 
 #: Fraction of a record's sample rate above which its SRS holds no information.
@@ -253,6 +254,21 @@ def _limits(function, t: np.ndarray):
     eps = 1e-10 * max(float(np.max(np.abs(t))), 1e-300)
     return (np.asarray(function(t - eps), dtype=float),
             np.asarray(function(t + eps), dtype=float))
+
+
+def record_frequencies(step_s: float, per_octave: int = 12, min_hz: float = 10.0,
+                       max_hz: float | None = None) -> np.ndarray:
+    """SRS frequencies for a record sampled every ``step_s``: ``per_octave`` per octave from
+    ``min_hz`` to ``max_hz`` (default: a tenth of the sample rate, the band the record
+    holds, at most 10 kHz).
+
+    Examples
+    --------
+    >>> record_frequencies(1e-4, 1).tolist()     # 10 kHz sampling: up to 1 kHz
+    [10.0, 20.0, 40.0, 80.0, 160.0, 320.0, 640.0]
+    """
+    top = max_hz if max_hz is not None else min(10_000.0, RECORD_BAND_FRACTION / step_s)
+    return octave_frequencies(min_hz, top, per_octave)
 
 
 def warn_above_record_band(frequency_hz: np.ndarray, step_s: float, what: str = "the record"

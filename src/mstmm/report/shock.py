@@ -4,8 +4,8 @@ The isolated IMU under a 30 g, 11 ms half-sine along the report's excitation
 axis (history of the judged response with the pulse, SRS of the input and of
 the response, every mount's peak deflection against its travel), then the
 static deflections under 15 g along the same axis.  Numbers come from
-:meth:`Model.transient` and :meth:`Model.overload`; this module only builds
-`Section` objects.
+:meth:`Model.transient` (with its own output axis, step and end, as ``mstmm
+shock``) and :meth:`Model.overload`; this module only builds `Section` objects.
 """
 
 from __future__ import annotations
@@ -16,10 +16,9 @@ import numpy as np
 
 from ..analyses.selection import names_rotation
 from ..api import Model
-from ..environments import HalfSine, octave_frequencies
+from ..environments import HalfSine
 from ..plots.mounts import plot_mount_deflections
 from ..plots.shock import plot_shock_history
-from ..time_axis import Time
 from ..units import STANDARD_GRAVITY
 
 __all__ = ["OVERLOAD_G", "SHOCK_DURATION_S", "SHOCK_PEAK_G", "shock_sections"]
@@ -29,8 +28,6 @@ SHOCK_PEAK_G = 30.0
 SHOCK_DURATION_S = 0.011
 #: The sustained acceleration of the report (Method 513).
 OVERLOAD_G = 15.0
-#: Output steps per pulse duration.
-STEPS_PER_PULSE = 100
 
 
 def _mount_columns(table) -> tuple[list[str], list[np.ndarray]]:
@@ -51,10 +48,12 @@ def _mount_caption(table) -> str:
     judged = [v for v in verdicts if v is not None]
     worst = table.names.index(first)
     margin = table.margin(worst)
+    passed = all(judged)
     return (f"Mounts ({names}). Travel as declared in the model file. "
-            f"<b>{'PASS' if all(judged) else 'FAIL'}</b>: {sum(judged)} of {len(judged)} mounts "
+            f"<b>{'PASS' if passed else 'FAIL'}</b>: {sum(judged)} of {len(judged)} mounts "
             f"within travel; smallest margin {np.min(margin) * 1e3:.3g} mm at "
-            f"<b>{html.escape(first)}</b> (the first to bottom out).")
+            f"<b>{html.escape(first)}</b>"
+            + (" (the least margin)." if passed else " (the first to bottom out)."))
 
 
 def shock_sections(model: Model, excite: str, response: str, first_number: int = 1,
@@ -93,9 +92,7 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
         excite = "base.y"
     axis = excite.split(".")[-1]
     pulse = HalfSine.from_g(peak_g, duration_s)
-    step = duration_s / STEPS_PER_PULSE
-    time = Time(step, STEPS_PER_PULSE + 1)
-    shock = model.transient(time, {excite: pulse}, [response], "acceleration")
+    shock = model.transient(None, {excite: pulse}, [response], "acceleration")
     name = html.escape(response)
     load = f"a {peak_g:g} g, {duration_s * 1e3:g} ms half-sine along {excite}"
     sections = []
@@ -110,7 +107,7 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
         f"Peak <b>{shock.peak[0]:.4g} {unit}</b> at {shock.peak_time_s[0] * 1e3:.4g} ms "
         f"(estimated error {shock.error_estimate[0]:.2g} {unit}; Newmark on the tree, "
         f"Richardson-extrapolated, finest step {shock.step_s:.2g} s). Dashed: the pulse."))
-    spectrum = shock.srs(octave_frequencies(10.0, min(10_000.0, 0.5 / step), 12))
+    spectrum = shock.srs(shock.srs_frequencies(12))
     fig = spectrum.plot()
     k = int(np.argmax(spectrum.maximax[:, 1]))
     sections.append(Section(
