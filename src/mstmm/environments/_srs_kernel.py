@@ -60,9 +60,11 @@ def _root(a, b, fa, s, d1, d2, sigma, wd):
 
 
 @numba.njit(cache=True, nogil=True)
-def _interior(a, b, fa, fb, u0, s, p, q, d1, d2, sigma, wd, extremes):
+def _interior(a, b, fa, fb, u0, s, p, q, d1, d2, sigma, wd, extremes, need_max, need_min):
     """The extreme of y in (a, b) where ẏ changes sign, into ``extremes`` (max, min)."""
     if fa == 0.0 or fb == 0.0 or (fa > 0.0) == (fb > 0.0):
+        return
+    if not (need_max if fa > 0.0 else need_min):     # + to −: a maximum; − to +: a minimum
         return
     tau = _root(a, b, fa, s, d1, d2, sigma, wd)
     y = _value(tau, u0, s, p, q, sigma, wd)
@@ -86,19 +88,32 @@ def _advance(y0, v0, u0, s, h, sigma, wd, e, c, sn, extremes):
         extremes[0] = y1
     if y1 < extremes[1]:
         extremes[1] = y1
+    # y'' = y_h'' and |y_h''| ≤ ω_n² √(P² + Q²), so y lies within ω_n² √(P² + Q²) h²/8 of
+    # its chord: skip the search where no new extreme can lie (most steps), and where ẏ,
+    # of the same sign at both ends, cannot reach zero (|ẏ''| ≤ ω_n² R likewise).
+    wn2 = sigma * sigma + wd * wd
+    bend = wn2 * np.sqrt(p * p + q * q) * h * h / 8.0
+    need_max = max(y0, y1) + bend > extremes[0]
+    need_min = min(y0, y1) - bend < extremes[1]
+    if not (need_max or need_min):
+        return y1, v1
     # ẏ = s + R e^{−στ} cos(ω_d τ − φ) can leave its sign and return inside the sub-step only
     # if R ≥ |s|; then split at the extremum of ẏ (one at most when ω_d h ≤ π/2).
-    if (v0 > 0.0) == (v1 > 0.0) and np.hypot(d1, d2) >= abs(s):
+    radius = np.sqrt(d1 * d1 + d2 * d2)
+    if (v0 > 0.0) == (v1 > 0.0) and radius >= abs(s) and \
+            min(abs(v0), abs(v1)) <= wn2 * radius * h * h / 8.0:
         theta = np.arctan2(-sigma * d1 + wd * d2, sigma * d2 + wd * d1)
         if theta < 0.0:
             theta += np.pi
         cut = theta / wd
         if 0.0 < cut < h:
             fc = _slope(cut, s, d1, d2, sigma, wd)[0]
-            _interior(0.0, cut, v0, fc, u0, s, p, q, d1, d2, sigma, wd, extremes)
-            _interior(cut, h, fc, v1, u0, s, p, q, d1, d2, sigma, wd, extremes)
+            _interior(0.0, cut, v0, fc, u0, s, p, q, d1, d2, sigma, wd, extremes, need_max,
+                      need_min)
+            _interior(cut, h, fc, v1, u0, s, p, q, d1, d2, sigma, wd, extremes, need_max,
+                      need_min)
             return y1, v1
-    _interior(0.0, h, v0, v1, u0, s, p, q, d1, d2, sigma, wd, extremes)
+    _interior(0.0, h, v0, v1, u0, s, p, q, d1, d2, sigma, wd, extremes, need_max, need_min)
     return y1, v1
 
 
