@@ -14,10 +14,11 @@ _EXPORTS = {
     "HalfSine": "pulses", "Haversine": "pulses", "InitialPeakSawtooth": "pulses",
     "PRESETS": "presets", "PULSES": "pulses", "Preset": "presets", "Pulse": "pulses",
     "RandomSpectrum": "spectrum", "Record": "records", "RecordChannel": "records",
-    "RequiredSRS": "srs", "SRSCheck": "srs", "SineInput": "sine", "Square": "pulses",
-    "SustainedAcceleration": "pulses", "TerminalPeakSawtooth": "pulses", "Trapezoid": "pulses",
-    "octave_frequencies": "srs", "parse_amplitude": "sine", "pulse_from_name": "pulses",
-    "read_record": "records", "shock_response_spectrum": "srs", "spectrum_from": "presets",
+    "RequiredSRS": "srs_required", "SRSCheck": "srs_required", "SineInput": "sine",
+    "Square": "pulses", "SustainedAcceleration": "pulses", "TerminalPeakSawtooth": "pulses",
+    "Trapezoid": "pulses", "octave_frequencies": "srs", "parse_amplitude": "sine",
+    "pulse_from_name": "pulses", "read_record": "records", "shock_response_spectrum": "srs",
+    "shock_response_spectrum_of": "srs", "spectrum_from": "presets",
 }
 
 __all__ = sorted(_EXPORTS)
