@@ -50,6 +50,20 @@ def exact(frequency_hz, q, t, pieces):
     return reference_sdof.sdof_response(pieces, frequency_hz, q, t)
 
 
+def exact_peak(frequency_hz, q, pieces, end):
+    """Signed extreme of the closed-form absolute acceleration: dense samples, then the vertex
+    of the parabola through the best three of a 1000x finer grid around the best."""
+    t = np.linspace(0, end, 600_001)
+    y = exact(frequency_hz, q, t, pieces)[2]
+    k = int(np.argmax(np.abs(y)))
+    fine = np.linspace(t[max(k - 1, 0)], t[min(k + 1, len(t) - 1)], 2001)
+    z = np.sign(y[k]) * exact(frequency_hz, q, fine, pieces)[2]
+    j = int(np.clip(np.argmax(z), 1, len(z) - 2))
+    a, b, c = z[j - 1:j + 2]
+    shift = 0.5 * (a - c) / (a - 2 * b + c) if a - 2 * b + c < 0 else 0.0
+    return np.sign(y[k]) * (b - 0.25 * (a - c) * shift)
+
+
 FN, Q = np.sqrt(K / MASS) / (2 * np.pi), np.sqrt(K * MASS) / C
 SHOCK = ["--pulse", "half-sine", "--peak", "30", "--duration-ms", "11"]
 
@@ -218,17 +232,19 @@ def test_bad_records_and_a_mechanism(model, tmp_path):
     assert "--accel" in run(["overload", model, "--accel", "0"], code=1).stderr
 
 
-def test_a_compensated_sawtooth_is_sampled_and_says_so(model):
-    """Its pre-pulse lasts an irrational multiple of T: no step fits, so the CLI samples it at
-    T/2000.  Against the exact response the linear interpolation across the jump costs about
-    1.5e-4 of the peak (hence rtol 5e-4, looser than the solver's own estimate)."""
+def test_a_compensated_sawtooth_is_aligned_on_its_jump_and_says_so(model):
+    """Its pre-pulse lasts an irrational multiple of T: no step from t = 0 fits.  The axis
+    starts just before 0 so that the jump is a sample; the kinks at the pre-pulse's start and
+    the post-pulse's end fall between samples.  (It was sampled at T/2000, 1.5e-4 of the peak
+    off, beyond its estimate; now within 1e-4 of the tolerance and within its estimate.)"""
     from mstmm.environments import pulse_from_name
     args = ["shock", model, "--pulse", "terminal-peak-sawtooth", "--peak", "20",
             "--duration-ms", "6", "--compensation", "0.3", "--response", "box.y",
             "--end", "0.06"]
-    assert "note: no output step fits" in run(args).stdout
+    assert "note: no output step from t = 0 fits" in run(args).stdout
     out = run_json(args)
-    assert out["note"].startswith("no output step fits")
+    assert out["note"].startswith("no output step from t = 0 fits")
+    assert -0.006 / 100 < out["time_s"][0] < 0
     pulse = pulse_from_name("terminal-peak-sawtooth", 20, 0.006, compensation=0.3)
     pieces = reference_sdof.terminal_peak_sawtooth(20 * G, 0.006)
     t1 = pulse.main_start
@@ -236,9 +252,10 @@ def test_a_compensated_sawtooth_is_sampled_and_says_so(model):
     pieces = ([(0.0, t1, 0.0, 0.0, -6 * G, np.pi / t1, 0.0)]
               + [(a + t1, b + t1, *rest) for a, b, *rest in pieces]
               + [(t1 + 0.006, pulse.end, 0.0, 0.0, -6 * G, np.pi / t2, 0.0)])
-    accel = exact(FN, Q, np.linspace(0, 0.06, 600_001), pieces)[2]
-    assert_allclose(out["responses"]["box.y"]["peak"] * G, accel[np.argmax(np.abs(accel))],
-                    rtol=5e-4)
+    peak = exact_peak(FN, Q, pieces, 0.06)
+    entry = out["responses"]["box.y"]
+    assert abs(entry["peak"] * G - peak) <= 1e-4 * abs(peak)
+    assert entry["error_estimate"] * G >= abs(entry["peak"] * G - peak)
 
 
 def test_a_pulse_on_a_rotation_is_refused(model):

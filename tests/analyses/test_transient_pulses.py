@@ -101,6 +101,34 @@ def test_every_pulse_on_the_lgsimu_within_its_estimate(name, tolerance):
                                    atol=tolerance * abs(peak))
 
 
+@pytest.mark.parametrize("compensation", [0.05, 0.3, 0.77])
+@pytest.mark.parametrize("name", ["terminal-peak-sawtooth", "initial-peak-sawtooth", "square",
+                                  "trapezoid", "half-sine"])
+def test_compensated_pulses_within_their_estimate(name, compensation):
+    """Pre- and post-pulses whose durations are irrational multiples of T: the axis is
+    aligned on the jumps and starts before 0, the kinks left between samples are integrated
+    across, and the estimate (which then also bounds the spread of the finest runs) holds."""
+    model = mstmm.load(mstmm.example_path())
+    pulse = pulse_from_name(name, 20, 0.006, compensation=compensation)
+    t1 = pulse.main_start
+    t2 = pulse.end - t1 - 0.006
+    amplitude = -compensation * 20 * G
+    pieces = ([(0.0, t1, 0.0, 0.0, amplitude, np.pi / t1, 0.0)]
+              + [(a + t1, b + t1, *rest) for a, b, *rest in pulse_pieces(name, 20 * G, 0.006)]
+              + [(t1 + 0.006, pulse.end, 0.0, 0.0, amplitude, np.pi / t2, 0.0)])
+    end = pulse.end + 0.05
+    exact = PiecewiseExact(model.spec, {1: pieces}, end)
+    peak = exact.peak("acceleration", _rows(model.spec, ["platform.y"])[0],
+                      per_interval=4000)[0] / G
+    for tolerance in (1e-4, 1e-7):
+        result = model.transient(None, {"base.y": pulse}, "platform.y", tolerance=tolerance,
+                                 end_s=end)
+        assert result.time.start <= 0
+        error = abs(result.peak[0] - peak)
+        assert error <= tolerance * abs(peak)
+        assert result.error_estimate[0] >= error
+
+
 def test_a_relative_acceleration_jumps_with_the_pulse():
     """The square's edges make the relative acceleration jump by ∓A: its peak is a limit at a
     jump, and both sides of each jump are steps of the history."""

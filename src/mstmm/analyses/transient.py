@@ -11,7 +11,7 @@ limit (:mod:`.transient_input`).  Runs at h, h/2 (then h/4) sharing the
 output samples are combined by Romberg extrapolation (O(h⁴), then O(h⁶));
 the difference to the value one order lower is the reported error estimate
 (conservative: it is about the error of the lower-order value), at least the
-rounding of the finest run (4ε per step).  Peaks are
+rounding of the finest run (16ε per step, and 2e-10).  Peaks are
 refined between samples on each run (:mod:`._peaks`) and extrapolated the
 same way.  While the estimate exceeds the tolerance, a level is added: h/4,
 then h/8 with h dropped, and so on (at most three runs are kept).
@@ -48,9 +48,11 @@ __all__ = ["QUANTITIES", "TransientError", "mount_signals", "response_signals",
 
 #: Largest number of Richardson levels tried (h ... h/2^(n-1)).
 MAX_LEVELS = 6
-#: Rounding per Newmark step, relative (a floor of the error estimate: the extrapolation
-#: cannot see errors below the rounding of its runs).
-ROUNDING = 4 * np.finfo(float).eps
+#: Rounding per Newmark step, relative, and the smallest relative error an estimate claims:
+#: floors of the estimate, which cannot see errors below the rounding of its runs (measured:
+#: 1e-11 to 1e-10 of the peak over 1e4-1e5 steps, where the extrapolation stops shrinking).
+ROUNDING = 16 * np.finfo(float).eps
+RESOLUTION = 2e-10
 
 
 def transient_response(spec: ModelSpec, time_s: Time | np.ndarray | None,
@@ -203,7 +205,14 @@ def _extrapolate(stepper: TreeStepper, source: BaseInput, signals: SignalSet, nr
         peaks = np.array([_peaks_of(run, source.knots(run.every)) for run in runs])
         value, error = richardson(peaks[..., 0])
         # Rounding: the finest run's values carry about one unit of rounding per step.
-        error = np.maximum(error, ROUNDING * runs[-1].nsteps * np.abs(value))
+        error = np.maximum(error, max(ROUNDING * runs[-1].nsteps, RESOLUTION) * np.abs(value))
+        if source.kinks_between_samples and len(runs) > 1:
+            # A kink inside a step adds an O(h²) error whose factor varies with where it falls,
+            # level by level: extrapolation does not remove it.  Twice the spread of the two
+            # finest runs and of the extrapolated value bounds it (measured: 1.1x suffices).
+            raw = peaks[-2:, :, 0]
+            error = np.maximum(error, 2 * np.maximum(np.abs(value - raw[1]),
+                                                     np.abs(raw[1] - raw[0])))
         value, error, peak_time = signed_peaks(value, error, peaks[-1, :, 1] * runs[-1].step_s,
                                                len(signals))
         scale = np.r_[np.abs(value[:nresp]), np.full(len(value) - nresp, np.abs(

@@ -15,8 +15,13 @@ breakpoint.
 **Output axis of a pulse** (:func:`pulse_time_axis`).  The coarsest step
 T/N, N = 100 ... 3999, on which every breakpoint falls on a sample (T the
 main pulse's duration).  When none does (a compensated sawtooth's pre-pulse
-lasts an irrational multiple of T), the pulse is sampled at T/2000 and
-taken as linear between samples, which the result's ``note`` says.
+lasts an irrational multiple of T), the axis is aligned on the jumps instead:
+it starts just before 0 so that every jump is a sample, and the kinks left
+between samples (the pre-pulse's start, the post-pulse's end, where the
+input is continuous) are integrated across; their O(h²) error varies with
+where they fall in a step, so the error estimate then also covers the spread
+of the finest runs (:mod:`.transient`).  Only when no step holds the jumps is
+the pulse sampled at T/2000.  The result's ``note`` says which.
 """
 
 from __future__ import annotations
@@ -81,6 +86,10 @@ class BaseInput:
                                      f"{time.seconds[bad]:.6g} s) is not finite; remove NaN/inf")
             self.end = max(self.end, time.duration)
         self.sampled = any(not callable(i) for i in self.items)
+        #: Kinks between samples (a pulse on an axis shifted to its jumps): the error is then
+        #: not a clean series in h², and the estimate is taken against the finest run itself.
+        self.kinks_between_samples = any(isinstance(i, _OnAxis) and i.hidden
+                                         for i in self.items)
         knots = np.unique(np.round(np.asarray(knots, dtype=float) / time.step, 6))
         off = np.abs(knots - np.round(knots)) > 1e-6
         if np.any(off):
@@ -244,11 +253,65 @@ def pulse_time_axis(base_acceleration: Mapping[str, Acceleration],
     if np.any(on_grid):
         step = float(steps[np.argmax(on_grid)])
         return Time(step, int(round(end / step)) + 1), dict(base_acceleration), ""
+    shifted = _axis_on_the_jumps(base_acceleration, knots, duration, end)
+    if shifted is not None:
+        return shifted
     step = duration / SAMPLED_STEPS_PER_PULSE
     time = Time(step, int(np.ceil(end / step)) + 2)
-    note = (f"no output step fits all of the input's times {knots.round(9)} s, so it is "
+    note = (f"no output step fits all of the input's jumps {knots.round(9)} s, so it is "
             f"sampled at T/{SAMPLED_STEPS_PER_PULSE} = {step:.3g} s and taken as linear "
             "between samples (an error of about one step's share of the pulse at each jump)")
     sampled = {name: _finite(item(time.seconds), time.seconds, name)
                for name, item in base_acceleration.items()}
     return time, sampled, note
+
+
+def _axis_on_the_jumps(base_acceleration, knots, duration, end):
+    """An axis whose samples hold every jump, its start shifted below 0, when no axis from
+    t = 0 holds every breakpoint (a compensated pulse whose pre-pulse lasts an irrational
+    multiple of T).  The breakpoints left between samples are kinks (the input continuous
+    there), which the solver integrates across; None if no step holds the jumps."""
+    jumps = []
+    for name, item in base_acceleration.items():
+        points = np.asarray(item.breakpoints, dtype=float)
+        left, right = _limits(item, points, _finite(item(points), points, name), duration, name)
+        jumps += list(points[np.abs(right - left) > JUMP_RTOL * max(
+            float(np.max(np.abs(np.r_[left, right]))), 1e-300)])
+    starts = [float(getattr(item, "main_start", 0.0)) for item in base_acceleration.values()]
+    anchor = min(jumps) if jumps else min(starts)
+    jumps = np.asarray(jumps, dtype=float)
+    for n in range(*STEPS_PER_PULSE):
+        step = duration / n
+        ratio = (jumps - anchor) / step
+        if np.all(np.abs(ratio - np.round(ratio)) < 1e-6):
+            break
+    else:
+        return None
+    start = anchor - np.ceil(anchor / step - 1e-9) * step
+    time = Time(step, int(np.ceil(round((end - start) / step, 9))) + 1, start)
+    offset = (knots - start) / step
+    on = np.abs(offset - np.round(offset)) < 1e-6
+    kept = {name: _OnAxis(item, np.asarray(item.breakpoints, float)[np.isin(
+        item.breakpoints, knots[on])]) for name, item in base_acceleration.items()}
+    note = (f"no output step from t = 0 fits all of the input's times, so the axis starts at "
+            f"{start:.6g} s, where every jump falls on a sample; its kinks at "
+            f"{knots[~on].round(9)} s lie between samples and are integrated across")
+    return time, kept, note
+
+
+class _OnAxis:
+    """A pulse that shows only the breakpoints on the output axis (its kinks between
+    samples are left to the solver's steps)."""
+
+    def __init__(self, pulse, breakpoints: np.ndarray) -> None:
+        self.pulse = pulse
+        self.breakpoints = breakpoints
+        self.duration = getattr(pulse, "duration", None)
+        self.hidden = len(breakpoints) < len(np.asarray(pulse.breakpoints))
+
+    def __call__(self, t):
+        return self.pulse(t)
+
+    def limits(self, t):
+        return _limits(self.pulse, np.asarray(t, float), self.pulse(np.asarray(t, float)),
+                       1.0, "input")
