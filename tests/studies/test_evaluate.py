@@ -8,7 +8,7 @@ from scipy.optimize import minimize_scalar
 from numpy.testing import assert_allclose
 
 import mstmm
-from mstmm.analyses.attitude import DEG_PER_H, attitude_error_random, attitude_error_sine
+from mstmm.analyses.attitude.frequency_domain import DEG_PER_H, attitude_error_random, attitude_error_sine
 from mstmm.environments import SineInput
 from mstmm.frequency import Frequency
 from mstmm.model import scale_joint
@@ -85,7 +85,7 @@ def test_every_metric_equals_the_direct_analysis(result, point):
     assert_allclose(r.peak_transmissibility, -best.fun, rtol=1e-9)
     assert_allclose(r.peak_frequency_hz, best.x, rtol=2e-6)
     a = np.abs(model.frf([25.0, 150.0], "base.y", "gyro_x.y", method="newton-euler",
-                         quantity="acceleration")) * 2 / (2 * np.pi * np.array(
+                         quantity="acceleration", per="displacement")) * 2 / (2 * np.pi * np.array(
                              [25.0, 150.0])) ** 2  # 2 g in, g out
     assert_allclose(r.sine_amplitude, a, rtol=1e-9)
 

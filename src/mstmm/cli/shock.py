@@ -2,7 +2,7 @@
 spectra and sustained acceleration, with every mount's deflection against its travel.
 
 No numerics here: the output axis of a pulse, the solver step, the end time and the SRS
-frequencies are the analyses' own choices (:mod:`mstmm.analyses.transient`,
+frequencies are the analyses' own choices (:mod:`mstmm.analyses.time.transient`,
 :meth:`TransientResponse.srs_frequencies`, :func:`~mstmm.environments.srs.record_frequencies`).
 """
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import time
 from pathlib import Path
 from typing import Optional
@@ -16,7 +17,7 @@ from ._options import JsonOpt
 from ._output import (check_outputs, console, emit_json, errors, save_figure, say,
                       user_errors, wrote)
 
-__all__ = ["sweep", "tune"]
+__all__ = ["refuse_inputs", "sweep", "tune"]
 
 
 def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_default=False),
@@ -45,14 +46,20 @@ def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_defa
     from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
                                TimeElapsedColumn)
 
-    from ..studies import read_study, run_study, study_summary
+    from ..studies import SCHEDULER_VARIABLE, read_study, run_study, study_summary
+    from ..studies.runner import check_address
     from ..studies.sensitivity import metric_elements, select_element, sensitivity
     with user_errors():
         check_outputs(output=output, plot=plot, sensitivity_plot=sensitivity_plot)
         if scheduler is not None and "://" not in scheduler:
             raise SelectionError(f"--scheduler {scheduler!r}: give a scheduler address such as "
                                  "tcp://127.0.0.1:8786")
+        address = scheduler or os.environ.get(SCHEDULER_VARIABLE)
+        if address:  # before any work (run_study checks it too)
+            check_address(address, "--scheduler" if scheduler else SCHEDULER_VARIABLE)
         spec = read_study(study)
+        refuse_inputs({"study file": study, "model file": Path(spec.model.source)},
+                      output=output, plot=plot, sensitivity_plot=sensitivity_plot)
         if sensitivity_plot and spec.sampling not in ("random", "lhs"):
             raise SelectionError(f"--sensitivity-plot needs a random or lhs study; this one "
                                  f"samples by {spec.sampling!r} (set [sampling] method)")
@@ -103,6 +110,26 @@ def sweep(study: Path = typer.Argument(..., help="Study file (TOML).", show_defa
         say(f"first failure: {first}", style="yellow")
 
 
+def refuse_inputs(inputs: dict[str, Path], **outputs: Optional[Path]) -> None:
+    """Refuse, before anything is written, an output that is one of the inputs (the same
+    path, or a link to it)."""
+    for option, path in outputs.items():
+        for what, source in inputs.items():
+            if path is not None and source and _same_file(path, source):
+                raise SelectionError(f"--{option.replace('_', '-')} {path} is the {what} "
+                                     f"{source}; writing it would overwrite an input: give "
+                                     "another file")
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    if a.resolve() == b.resolve():
+        return True
+    try:
+        return a.exists() and b.exists() and os.path.samefile(a, b)
+    except OSError:
+        return False
+
+
 def _short(value) -> str:
     values = np.atleast_1d(value)
     text = ", ".join(f"{v:.4g}" for v in values[:4])
@@ -128,7 +155,9 @@ def tune(study: Path = typer.Argument(..., help="Study file with a \\[tune] tabl
     with user_errors():
         report_path = report_path or output.with_suffix(".report.md")
         check_outputs(output=output, report=report_path)
-        spec = read_study(study)
+        spec = read_study(study, for_tune=True)
+        refuse_inputs({"study file": study, "model file": Path(spec.model.source)},
+                      output=output, report=report_path)
         result = tune_study(spec)
         source = spec.model.source
         text = Path(source).read_text(encoding="utf-8")
@@ -146,6 +175,9 @@ def tune(study: Path = typer.Argument(..., help="Study file with a \\[tune] tabl
                    "achieved": result.achieved.tolist(),
                    "targets": [str(t) for t in result.targets],
                    "met": [t.met(a) for t, a in zip(result.targets, result.achieved)],
+                   "start": result.start, "evaluations": result.evaluations,
+                   "modes": [None if m is None else {"mode": m[0], "share": m[1]}
+                             for m in (result.modes or (None,) * len(result.targets))],
                    "notes": notes})
     else:
         console.print(report, markup=False, highlight=False)

@@ -8,15 +8,14 @@ from typing import Optional
 import numpy as np
 import typer
 
-from ..analyses.compare import max_relative_difference
-from ..analyses.peaks import frf_peaks, natural_frequencies_for_peaks
+from ..analyses.frequency.compare import max_relative_difference
 from ..analyses.selection import names_rotation
 from ..api import load
 from ..errors import SelectionError
 from ..frequency import Frequency
 from ..units import DEG_PER_H
 from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, MountsOpt, PlotOpt,
-                       one_excitation, parse_interval, parse_limit, small_model_kernels)
+                       one_excitation, parse_interval, parse_limit)
 from ._mounts import frf_mounts, print_mounts, random_mounts, sine_mounts
 from ._output import (check_outputs, emit_json, save_figure, say, user_errors, warn_coarse_grid,
                       write_outputs, wrote, xyz_text)
@@ -31,14 +30,6 @@ def _frequency(freq: str, log: bool, linear: bool) -> Frequency:
     if log and linear:
         raise SelectionError("give at most one of --log and --linear")
     return Frequency.parse(freq, log=True if log else (False if linear else None))
-
-
-def _peaks(m, frequency, values, evaluate):
-    """Refined peaks of |values| (nf, nresp) and warnings for grids that miss resonances."""
-    natural = natural_frequencies_for_peaks(m, float(frequency.hz.max()))
-    peaks = frf_peaks(lambda f: np.abs(evaluate(Frequency(f))), frequency.hz, np.abs(values),
-                      natural)
-    return peaks
 
 
 def frf(model: Path = ModelArg,
@@ -68,11 +59,9 @@ def frf(model: Path = ModelArg,
         mounts: bool = MountsOpt,
         as_json: bool = JsonOpt) -> None:
     """Frequency response per unit base motion (or transmissibility), with its true peaks."""
-    small_model_kernels()
     with user_errors():
         check_outputs(csv=csv, plot=plot)
-        per = per or ("acceleration" if quantity == "acceleration" else "displacement")
-        m = load(model)
+        m = load(model, kernels="auto")
         frequency = _frequency(freq, log, linear)
         result = m.frequency_response(frequency, excite, response, method, quantity, per)
         reference = difference = None
@@ -80,8 +69,7 @@ def frf(model: Path = ModelArg,
             reference = m.frequency_response(frequency, excite, response, "newton-euler",
                                              quantity, per)
             difference = max_relative_difference(result.values, reference.values)
-        peaks = _peaks(m, frequency, result.values, lambda f: m.frequency_response(
-            f, excite, response, method, quantity, per).values)
+        peaks = result.peaks()
         if csv:
             result.to_csv(csv)
         if plot:
@@ -93,7 +81,7 @@ def frf(model: Path = ModelArg,
                                               labels=[result.method, "newton-euler"])
                 fig.suptitle(f"max relative difference {difference:.2e}", fontsize="small")
             save_figure(fig, plot)
-        table = frf_mounts(m, frequency, excite, method, per) if mounts else None
+        table = frf_mounts(m, frequency, excite, method, result.per) if mounts else None
     if as_json:
         out = result.to_dict()
         out["peaks"] = {name: [{"frequency_hz": p.frequency_hz, "magnitude": p.magnitude,
@@ -145,18 +133,15 @@ def sine(model: Path = ModelArg,
          mounts: bool = MountsOpt,
          as_json: bool = JsonOpt) -> None:
     """Steady-state amplitude and phase under sinusoidal base motion."""
-    from ..analyses.sine import sine_response
+    from ..analyses.frequency.sine import sine_response
     from ..environments import SineInput
-    small_model_kernels()
     with user_errors():
         check_outputs(csv=csv, plot=plot)
         axis = one_excitation(excite, "sine")
-        m = load(model)
+        m = load(model, kernels="auto")
         sine_input = SineInput(_frequency(freq, log, linear), *_amplitude(amplitude, axis), axis)
         result = sine_response(m, sine_input, response, quantity, method)
-        peaks = _peaks(m, sine_input.frequency, result.amplitude, lambda f: sine_response(
-            m, SineInput(f, sine_input.amplitude, sine_input.kind, axis), response, quantity,
-            method).amplitude)
+        peaks = result.peaks()
         write_outputs(result, csv, plot)
         table = sine_mounts(m, sine_input, method) if mounts else None
     if as_json:
@@ -253,8 +238,7 @@ def random_(model: Path = ModelArg,
             mounts: bool = MountsOpt,
             as_json: bool = JsonOpt) -> None:
     """Output PSD, RMS and 3-sigma under random base vibration, and the index verdict."""
-    from ..analyses.random import random_response
-    small_model_kernels()
+    from ..analyses.random.response import random_response
     with user_errors():
         check_outputs(csv=csv, plot=plot)
         if points is not None and points < 100:
@@ -264,7 +248,7 @@ def random_(model: Path = ModelArg,
             raise SelectionError("--limit is not available with --quantity force; judge "
                                  "deflections with --quantity displacement --limit '1 mm'")
         inputs = _inputs(psd, excite)
-        m = load(model)
+        m = load(model, kernels="auto")
         result = random_response(m, inputs, response, quantity, method, points,
                                  _cross_spectra(cross_psd, inputs))
         verdicts = {}
@@ -296,6 +280,8 @@ def random_(model: Path = ModelArg,
     for i, name in enumerate(result.responses):
         say(f"{name}: {result.rms[i]:.4g} {result.units[i]} rms, "
             f"3σ {result.three_sigma[i]:.4g} {result.units[i]}")
+    if result.rms_method and "dense Newton–Euler" not in result.rms_method:
+        say(f"RMS by {result.rms_method}")   # the method changed with the model's size
     for verdict in verdicts.values():
         say(str(verdict), style="green" if verdict.passed else "red")
     if not verdicts:
@@ -334,9 +320,8 @@ def attitude(model: Path = ModelArg,
              method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
              plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
     """Savage coning and attitude-algorithm error rates (deg/h) under sine or random vibration."""
-    from ..analyses.attitude import attitude_error_random, attitude_error_sine
+    from ..analyses.attitude.frequency_domain import attitude_error_random, attitude_error_sine
     from ..environments import SineInput
-    small_model_kernels()
     with user_errors():
         check_outputs(csv=csv, plot=plot)
         if (sine_freq is None) == (not psd):
@@ -344,7 +329,7 @@ def attitude(model: Path = ModelArg,
         h = parse_interval(interval)
         if sine_freq is not None:
             axis = one_excitation(excite, "attitude --sine")
-            m = _with_body(load(model), body)
+            m = _with_body(load(model, kernels="auto"), body)
             sine_input = SineInput(_frequency(sine_freq, log, linear),
                                    *_amplitude(amplitude, axis), axis)
             result = attitude_error_sine(m, sine_input, body, h, algorithm, accelerometer,
@@ -353,7 +338,7 @@ def attitude(model: Path = ModelArg,
             write_outputs(result, csv, plot, natural_frequencies_hz=natural)
         else:
             inputs = _inputs(psd, excite)
-            m = _with_body(load(model), body)
+            m = _with_body(load(model, kernels="auto"), body)
             result = attitude_error_random(m, inputs, body, h, algorithm, accelerometer, method)
             write_outputs(result, csv, plot)
         simulated = None

@@ -18,7 +18,8 @@ from typing import Sequence
 
 import numpy as np
 
-from .compute import ReportData, Section
+from .compute import ReportData
+from .sections import Section
 
 __all__ = ["column_label", "model_divs", "section_figure", "report_figures"]
 
@@ -104,7 +105,7 @@ def section_figure(section: Section, number: int | None = None, title: bool = Tr
 
     Examples
     --------
-    >>> from mstmm.report.compute import Section
+    >>> from mstmm.report.sections import Section
     >>> s = Section("Fig. 1: a PSD", None, "psd", ["frequency_hz", "g2_per_hz"],
     ...             [np.geomspace(10, 1000, 50), np.geomspace(1e-3, 1e-1, 50)])
     >>> fig = section_figure(s)
@@ -195,7 +196,7 @@ def model_divs(data: ReportData) -> tuple[str, str]:
     The modes are those of the report's table (below ``settings.modes_max_hz``);
     their hover gives the frequency, the dominant DOF and the energy shares.
     """
-    from ..analyses.modal_tables import modal_tables
+    from ..analyses.modal.tables import modal_tables
     from ..plots.model3d import model_html
     from ..plots.modes3d import modes_html
     spec = data.model.spec

@@ -2,21 +2,23 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import unit_suffix
-from ._base import ResultMixin, plot_with
+from ._base import Result, plot_with
+from .peaks import Peak, RefinablePeaks
 
 __all__ = ["FrequencyResponse"]
 
 
 @dataclass(frozen=True)
-class FrequencyResponse(ResultMixin):
+class FrequencyResponse(RefinablePeaks, Result):
     """Complex FRFs of several responses to one base excitation.
 
     Attributes
@@ -38,6 +40,10 @@ class FrequencyResponse(ResultMixin):
     units: tuple[str, ...]
     method: str
     per: str = "displacement"
+    #: Set by the analysis that computed the result: refines the peaks on the model.
+    peak_finder: Callable[[], list[list[Peak]]] | None = field(default=None, repr=False,
+                                                               compare=False)
+
 
     def to_dict(self) -> dict:
         """JSON-ready dictionary; the first response also fills ``re``/``im`` at top level."""

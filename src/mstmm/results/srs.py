@@ -15,7 +15,7 @@ from ..environments.srs import (RequiredSRS, SRSCheck, shock_response_spectrum,
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import STANDARD_GRAVITY
-from ._base import ResultMixin, plot_with
+from ._base import Result, dataset, plot_with
 
 __all__ = ["ShockSpectrum"]
 
@@ -23,7 +23,7 @@ _SCALE = {"g": STANDARD_GRAVITY, "m/s^2": 1.0, "rad/s^2": 1.0}
 
 
 @dataclass(frozen=True)
-class ShockSpectrum(ResultMixin):
+class ShockSpectrum(Result):
     """Absolute-acceleration SRS of named signals at natural frequencies ``frequency``.
 
     Attributes
@@ -147,6 +147,16 @@ class ShockSpectrum(ResultMixin):
                 "upper": [None if np.isnan(v) else v for v in upper.tolist()],
                 "check": self.check(0).to_dict()}
         return out
+
+    def to_xarray(self):
+        """Positive, negative and maximax SRS (frequency_hz x signal), units per signal."""
+        dims = ("frequency_hz", "signal")
+        unit = ", ".join(sorted(set(self.units)))
+        return dataset({"positive": (dims, self.positive, unit),
+                        "negative": (dims, self.negative, unit),
+                        "maximax": (dims, self.maximax, unit)},
+                       {"frequency_hz": self.frequency.hz, "signal": list(self.names),
+                        "units": ("signal", list(self.units))}, {"q": self.q})
 
     def to_csv(self, path: str | Path) -> None:
         """frequency_hz, then positive, negative and maximax of each signal."""

@@ -11,18 +11,18 @@ from functools import cached_property
 
 import numpy as np
 
-from ...analyses.attitude import (ALGORITHMS, DEFAULT_INTERVAL, attitude_error_random,
+from ...analyses.attitude.frequency_domain import (ALGORITHMS, DEFAULT_INTERVAL, attitude_error_random,
                                   attitude_error_sine)
 from ...analyses.limits import parse_limit
-from ...analyses.psd import DEFAULT_POINTS, analysis_grid
-from ...analyses.random import random_response
+from ...analyses.random.grid import DEFAULT_POINTS, analysis_grid
+from ...analyses.random.response import random_response
 from ...analyses.selection import names_rotation, parse_excitation, parse_response
 from ...environments import RandomSpectrum, SineInput, spectrum_from
 from ...environments.sine import parse_amplitude
 from ...errors import ModelError, MstmmError
 from ...frequency import Frequency
 from ...units import DEG_PER_H, quantity_unit, to_si
-from .base import REQUIRED, Metric, Variable
+from .base import REQUIRED, Metric, Variable, check_points
 from .response import check_response
 
 __all__ = ["AttitudeRandom", "RandomRms", "ReductionIndex", "SineAttitude"]
@@ -65,10 +65,12 @@ class _RandomMetric(Metric):
         """The fixed-grid override, or None for the analyses' adaptive default."""
         if self.points is None:
             return None
-        if not (isinstance(self.points, int) and not isinstance(self.points, bool)
-                and self.points >= 100):
-            raise ModelError(f"points must be an integer >= 100, got {self.points!r}", "points")
-        return self.points
+        return check_points(self.points, 100)
+
+    def _check_inputs(self) -> None:
+        """Read the PSD and check ``points`` now, not at the first design point (each
+        raises on a bad setting)."""
+        _ = (self.spectrum, self._points)
 
     def _bodies(self) -> list[str]:
         return []
@@ -87,7 +89,7 @@ class RandomRms(_RandomMetric):
 
     def check(self, spec):
         check_response(spec, self.excite, self.response)
-        self.spectrum, self._points
+        self._check_inputs()
 
     def _bodies(self):
         return [self.response.split(".")[0]]
@@ -158,7 +160,7 @@ class AttitudeRandom(_RandomMetric):
         parse_response(f"{self.body}.rx", spec)
         if self.accelerometer:
             parse_response(f"{self.accelerometer}.x", spec)
-        self.spectrum, self._points
+        self._check_inputs()
         _interval(self.interval)
         _check_algorithm(self.algorithm)
 
@@ -211,7 +213,7 @@ class SineAttitude(Metric):
     def _input(self) -> SineInput:
         value, kind = parse_amplitude(self.amplitude, names_rotation(self.excite), "amplitude")
         lo, hi = self.band_hz
-        return SineInput(Frequency.from_range(lo, hi, int(self.points), log=True), value, kind,
+        return SineInput(Frequency.from_range(lo, hi, check_points(self.points, 2), log=True), value, kind,
                          self.excite)
 
     def check(self, spec):

@@ -6,15 +6,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...analyses.peaks import refine_peaks
+from ...analyses.frequency.peaks import refine_frf_peaks
 from ...analyses.selection import names_rotation, parse_excitation, parse_response
-from ...analyses.sine import sine_response
+from ...analyses.frequency.sine import sine_response
 from ...environments import SineInput
 from ...environments.sine import parse_amplitude
 from ...errors import ModelError
 from ...frequency import Frequency
 from ...units import quantity_unit
-from .base import REQUIRED, Metric, Variable
+from .base import REQUIRED, Metric, Variable, check_points
 
 __all__ = ["PeakTransmissibility", "SineAmplitude", "check_response"]
 
@@ -46,7 +46,7 @@ class PeakTransmissibility(Metric):
 
     def _frequency(self) -> Frequency:
         lo, hi = self.band_hz
-        return Frequency.from_range(lo, hi, int(self.points), log=True)
+        return Frequency.from_range(lo, hi, check_points(self.points, 2), log=True)
 
     def grids(self):
         return [(self._frequency(), parse_excitation(self.excite), [self.response.split(".")[0]])]
@@ -60,7 +60,7 @@ class PeakTransmissibility(Metric):
     def evaluate(self, model):
         freq = self._frequency()
         h = np.abs(model.frf(freq, self.excite, self.response))
-        peaks = refine_peaks(lambda f: np.abs(model.frf(f, self.excite, self.response)),
+        peaks = refine_frf_peaks(lambda f: np.abs(model.frf(f, self.excite, self.response)),
                              freq.hz, h)
         top = peaks[0]
         return {self._prefixed("peak_transmissibility"): top.magnitude,
