@@ -37,7 +37,7 @@ def exact_extremes(pieces, f, q, end):
         best = sign * y[k]
         lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
         found = scipy.optimize.minimize_scalar(
-            lambda t: -sign * sdof_response(pieces, f, q, np.array([t]))[2][0],
+            lambda t, sign=sign: -sign * sdof_response(pieces, f, q, np.array([t]))[2][0],
             bounds=(lo, hi), method="bounded", options={"xatol": 1e-15})
         out.append(max(best, -found.fun, 0.0))
     return tuple(out)

@@ -34,7 +34,6 @@ import numpy as np
 
 from ..time_axis import Time
 from ..errors import ModelError
-from ..model.spec import DOFS
 from ..units import STANDARD_GRAVITY, to_si
 from .input_errors import InputError
 

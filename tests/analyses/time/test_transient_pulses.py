@@ -14,7 +14,6 @@ from mstmm.analyses.time.transient import TransientError, transient_response
 from mstmm.analyses.time.transient_plan import modal_rates
 from mstmm.environments import pulse_from_name
 from mstmm.solvers import NewtonEulerModel
-from mstmm.time_axis import Time
 from exact_piecewise import PiecewiseExact, pulse_pieces
 from random_models import random_tree
 
@@ -238,12 +237,17 @@ def test_the_step_and_end_need_no_dense_solve(monkeypatch):
     """Above 600 DOF the old choice refused ("give step_s and end_s"); now nothing dense
     runs: a 120-body chain (720 DOF) chooses its step and end with every dense
     eigensolver disabled."""
-    def dense(*args, **kwargs):
-        raise AssertionError("a dense eigensolution was called")
+    def guarded(original):
+        def solve(a, *args, **kwargs):
+            # The Rayleigh–Ritz of a cluster of near-equal roots is k x k; a model is not.
+            if np.shape(a)[0] > 12:
+                raise AssertionError(f"a dense {np.shape(a)} eigensolution was called")
+            return original(a, *args, **kwargs)
+        return solve
     for module, name in ((np.linalg, "eig"), (np.linalg, "eigvals"), (np.linalg, "eigh"),
                          (scipy.linalg, "eig"), (scipy.linalg, "eigh"),
                          (scipy.linalg, "eigvals"), (scipy.linalg, "eigvalsh")):
-        monkeypatch.setattr(module, name, dense)
+        monkeypatch.setattr(module, name, guarded(getattr(module, name)))
     spec = mstmm.Model.from_dict(random_tree(5, nbodies=120, chain=True, undamped=False)).spec
     pulse = pulse_from_name("half-sine", 10, 0.005)
     result = transient_response(spec, None, {"base.y": pulse}, [f"{list(spec.bodies)[-1]}.y"],
