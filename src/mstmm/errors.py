@@ -8,8 +8,8 @@ and each message names where the problem is, what is wrong and how to fix it.
 from __future__ import annotations
 
 __all__ = ["DesignBatchError", "FrequencyError", "InputError", "MissingExtraError", "MstmmError",
-           "ModelError", "OutputError", "ResultsError", "SearchOptionError", "SelectionError",
-           "SolverError", "TimeError", "TransientError"]
+           "MstmmWarning", "ModelError", "OutputError", "ResultsError", "SearchOptionError",
+           "SelectionError", "SolverError", "TimeError", "TransientError"]
 
 
 class MstmmError(Exception):
@@ -101,3 +101,8 @@ class MissingExtraError(MstmmError, ImportError):
     The message names the extra that brings it and the pip command, e.g.
     ``mstmm sweep needs the studies extra: pip install 'mstmm[studies]'``.
     """
+
+
+class MstmmWarning(UserWarning):
+    """Base class of the warnings mstmm gives: a result is computed, but part of it may not
+    mean what it seems (e.g. an SRS above the band a record holds)."""
