@@ -119,7 +119,9 @@ def parse_mount_response(name: str, spec: ModelSpec) -> MountPoint:
                              f"{', '.join(DOFS)}")
     k = DOFS.index(dof)
     at = joint.mounts[mount].at
-    rows = [point_map(at - (np.zeros(3) if side == BASE else spec.bodies[side].centroid))[k]
+    local = joint.mounts[mount].local_map  # an oriented mount's DOFs are its own axes
+    rows = [(local @ point_map(at - (np.zeros(3) if side == BASE
+                                     else spec.bodies[side].centroid)))[k]
             for side in joint.connects]
     return MountPoint(name, joint_name, mount, k, joint.connects, np.array(rows))
 

@@ -27,10 +27,14 @@ class IsolatorGroup(Element):
     Notes
     -----
     Mount i at offset ρ_i = at_i − P sees the relative motion
-    δ_i = L(ρ_i) (u_out − u_in) with ``L = point_map``.  Its wrench reduced to
-    P is L(ρ_i)ᵀ K̂_i δ_i, so the equivalent dynamic stiffness is
+    δ_i = R_i L(ρ_i) (u_out − u_in) in its own axes, with ``L = point_map`` and
+    R_i = blockdiag(A_i, A_i) (:attr:`Mount.local_map`, the identity for a mount
+    along global axes).  Its wrench reduced to P is (R_i L(ρ_i))ᵀ K̂_i δ_i, so the
+    equivalent dynamic stiffness is
 
-        K_eq(Ω) = Σ_i L(ρ_i)ᵀ (K_i + iΩ C_i) L(ρ_i)
+        K_eq(Ω) = Σ_i (R_i L(ρ_i))ᵀ (K_i + iΩ C_i) (R_i L(ρ_i))
+
+    with K_i, C_i diagonal in the mount's axes.
 
     in the DOF order (x, y, z, rx, ry, rz) → (force, moment).  With
     F = K_eq⁻¹ the transfer matrix is identity except for the blocks
@@ -55,7 +59,8 @@ class IsolatorGroup(Element):
         levers = np.zeros((len(self.mounts), 6, 6))
         levers[:, range(6), range(6)] = 1.0
         levers[:, :3, 3:] = -skew(offsets)  # point_map of every mount at once
-        self._levers = levers
+        # Into each mount's own axes, so its coefficients stay diagonal.
+        self._levers = np.array([m.local_map for m in self.mounts]) @ levers
         k = np.array([m.stiffness for m in self.mounts])
         c = np.array([m.damping for m in self.mounts])
         eta_k = k * np.array([m.loss_factor for m in self.mounts])

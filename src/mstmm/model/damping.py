@@ -24,7 +24,12 @@ an isolator group has exactly ζ in each translation mode that is uncoupled.
 Rocking modes of a group of 3-value mounts are damped by the same translational
 dampers: with isotropic mounts C = 2ζ√(M/Σk) K, so a mode at ω has ζ ω/ω_t
 (ω_t = √(Σk/M)).  Coupled modes and modes of deeper trees get damping near,
-not equal to, ζ.  The stiffness used is ``Mount.stiffness`` (the first row
+not equal to, ζ.  An oriented mount (``axes``/``axis``) applies the rule along its
+own axes: along its local axis a the load is the carried mass (or aᵀ I_p a) and
+the group's stiffness aᵀ (Σ_j A_jᵀ diag(k_j) A_j) a, which for mounts along the
+global axes is the rule above; so a body on one oriented 6-value spring at its
+centroid still has exactly ζ in the modes along the spring's axes.
+The stiffness used is ``Mount.stiffness`` (the first row
 of a stiffness table).  A carried set that reaches the base by another path as
 well (two joints to the base from different bodies of one tree) has no single
 load share: such a joint must give ``damping`` in N*s/m instead.
@@ -130,7 +135,8 @@ class RatioPlan:
                                                                      len(self.mounts)]))
 
     def damping(self, mass: np.ndarray, centroid: np.ndarray, inertia: np.ndarray,
-                at: np.ndarray, stiffness: np.ndarray, ratio: np.ndarray) -> np.ndarray:
+                at: np.ndarray, stiffness: np.ndarray, ratio: np.ndarray,
+                axes: np.ndarray | None = None) -> np.ndarray:
         """Viscous damping of every mount of ``mounts`` at every design point (module rule).
 
         Parameters
@@ -141,6 +147,10 @@ class RatioPlan:
             About the centroids.
         at, stiffness, ratio : ndarray, shape (npoints, nmounts, 3 | 6 | 6)
             Of the mounts in ``mounts`` order (``ratio`` is read where ``self.ratio``).
+        axes : ndarray, shape (npoints, nmounts, 3, 3), optional
+            Each mount's local axes (rows; the identity for a mount along global axes),
+            when any mount is oriented: the rule is then applied along each mount's own
+            axes (module notes).
 
         Returns
         -------
@@ -164,10 +174,14 @@ class RatioPlan:
         counts = np.diff(np.r_[self.starts, at.shape[1]])
         p = np.add.reduceat(at, self.starts, axis=1) / counts[None, :, None]
         total = np.add.reduceat(stiffness, self.starts, axis=1)
-        load = _load(carried, p)
-        scale = np.sqrt(np.divide(load, total, out=np.zeros_like(total), where=total > 0))
         group = self.group_of()
-        out = 2.0 * ratio * stiffness * scale[:, group]
+        if axes is None:
+            load = _load(carried, p)
+            scale = np.sqrt(np.divide(load, total, out=np.zeros_like(total), where=total > 0))
+            scale = scale[:, group]
+        else:
+            scale = _oriented_scale(carried, p, stiffness, axes, self.starts, group)
+        out = 2.0 * ratio * stiffness * scale
         return np.where(self.ratio[None, :, None], out, 0.0)
 
 
@@ -211,13 +225,50 @@ def damping_from_ratio(bodies: Mapping[str, Body],
         np.array([[b.inertia for b in values]]), np.array([[m.at for m in mounts]]),
         np.array([[m.stiffness for m in mounts]]),
         np.array([[np.zeros(6) if m.damping_ratio is None else m.damping_ratio
-                   for m in mounts]]))[0]
+                   for m in mounts]]),
+        np.array([[m.local_map[:3, :3] for m in mounts]]) if any(
+            m.oriented for m in mounts) else None)[0]
     out = [list(j.mounts) for j in joints]
     for f, (i, k) in enumerate(plan.mounts):
         if plan.ratio[f]:
             out[i][k] = dataclasses.replace(out[i][k], damping=damping[f])
     return tuple(dataclasses.replace(j, mounts=tuple(m)) if any(
         a is not b for a, b in zip(m, j.mounts)) else j for j, m in zip(joints, out))
+
+
+def _oriented_scale(carried: np.ndarray, p: np.ndarray, stiffness: np.ndarray,
+                    axes: np.ndarray, starts: np.ndarray, group: np.ndarray) -> np.ndarray:
+    """√(load / Σ k) along each oriented mount's own axes, shape (npoints, nmounts, 6).
+
+    Along the unit local axis a of a mount, the group's stiffness is aᵀ (Σ_j A_jᵀ
+    diag(k_j) A_j) a (translations, and rotations apart) and its load is the carried
+    mass, or aᵀ I_p a.  For a = e_d both reduce to the module rule."""
+    scale = np.zeros(stiffness.shape)
+    mass, inertia = _load_tensor(carried, p)
+    for part in (slice(0, 3), slice(3, 6)):
+        k = stiffness[..., part]
+        tensor = np.einsum("pmki,pmk,pmkj->pmij", axes, k, axes)
+        total = np.add.reduceat(tensor, starts, axis=1)[:, group]
+        along = np.einsum("pmik,pmkl,pmil->pmi", axes, total, axes)
+        if part.start == 0:
+            load = np.repeat(mass[:, group, None], 3, axis=-1)
+        else:
+            load = np.einsum("pmik,pmkl,pmil->pmi", axes, inertia[:, group], axes)
+        scale[..., part] = np.sqrt(np.divide(load, along, out=np.zeros_like(along),
+                                             where=along > 0))
+    return scale
+
+
+def _load_tensor(moments: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Carried mass (...) and inertia tensor about p (..., 3, 3) from ``moments``."""
+    m, s1 = moments[..., 0], moments[..., 1:4]
+    s2 = moments[..., 4:13].reshape(*moments.shape[:-1], 3, 3)
+    inertia = moments[..., 13:22].reshape(*moments.shape[:-1], 3, 3)
+    sp = s1[..., :, None] * p[..., None, :]
+    spread = s2 - sp - np.swapaxes(sp, -1, -2) + m[..., None, None] * (
+        p[..., :, None] * p[..., None, :])  # Σ m r rᵀ
+    trace = np.trace(spread, axis1=-2, axis2=-1)[..., None, None]
+    return m, inertia + trace * np.eye(3) - spread
 
 
 def _load(moments: np.ndarray, p: np.ndarray) -> np.ndarray:

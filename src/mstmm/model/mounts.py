@@ -8,6 +8,13 @@ Keys of a mount::
     damping_ratio = 0.03                          # or one per stiffness value; not with damping
     loss_factor = [...]                           # hysteretic, or a table like stiffness
     travel = "4 mm"                               # or ["4 mm", "3 mm", "4 mm"] along x, y, z
+    axes = [[...], [...], [...]]                  # optional: local x, y, z rows (global axes)
+    axis = [ax, ay, az]                           # or: local z of an axisymmetric mount, with
+    stiffness = {axial = ..., radial = ...}       #   this form for any coefficient or travel
+
+With ``axes`` or ``axis`` every coefficient, table and ``travel`` acts along the
+mount's local axes (:mod:`mstmm.model.orientation`); without them, along the
+global axes.
 
 ``damping_ratio`` is stored on the mount and converted to ``damping`` once
 the whole model is known (:func:`mstmm.model.damping.damping_from_ratio`).
@@ -23,17 +30,40 @@ import numpy as np
 from ..errors import ModelError
 from ..units import to_si
 from ._checks import check_keys, describe, vector
+from .orientation import (axisymmetric_form, check_axisymmetric, parse_axes, parse_axis)
 from .spec import Mount, Table
 
 __all__ = ["MOUNT_KEYS", "parse_mount"]
 
 #: Keys of a mount; a single spring-damper joint adds ``connects``.
-MOUNT_KEYS = {"at", "stiffness", "damping", "damping_ratio", "loss_factor", "travel"}
+MOUNT_KEYS = {"at", "stiffness", "damping", "damping_ratio", "loss_factor", "travel", "axes",
+              "axis"}
+_AXIAL_FORM_KEYS = ("stiffness", "damping", "damping_ratio", "loss_factor", "travel")
 _TABLE_KEYS = {"frequency_hz", "values"}
 
 
 def parse_mount(data: Mapping[str, Any], path: str) -> Mount:
     """A mount from its table (keys :data:`MOUNT_KEYS`); errors name ``path``."""
+    if "axes" in data and "axis" in data:
+        raise ModelError("give either axes = [[...], [...], [...]] (local x, y, z) or axis = "
+                         "[...] (an axisymmetric mount's local z), not both", f"{path}.axis")
+    axes = (parse_axes(data["axes"], f"{path}.axes") if "axes" in data else
+            parse_axis(data["axis"], f"{path}.axis") if "axis" in data else None)
+    data = {key: axisymmetric_form(value, f"{path}.{key}", "axis" in data)
+            if key in _AXIAL_FORM_KEYS else value for key, value in data.items()}
+    mount = _parse_mount(data, path, axes)
+    if "axis" in data:
+        for key, values in (("stiffness", mount.stiffness), ("damping", mount.damping),
+                            ("loss_factor", mount.loss_factor),
+                            ("damping_ratio", mount.damping_ratio), ("travel", mount.travel),
+                            ("stiffness", getattr(mount.stiffness_table, "values", None)),
+                            ("loss_factor", getattr(mount.loss_factor_table, "values", None))):
+            if values is not None:
+                check_axisymmetric(values, f"{path}.{key}", key)
+    return mount
+
+
+def _parse_mount(data: Mapping[str, Any], path: str, axes: np.ndarray | None) -> Mount:
     at = vector(data["at"], f"{path}.at", "length")
     stiffness, stiffness_table, n = _maybe_table(data["stiffness"], f"{path}.stiffness",
                                                  ("stiffness", "rotational_stiffness"))
@@ -61,7 +91,7 @@ def parse_mount(data: Mapping[str, Any], path: str) -> Mount:
     return Mount(at=at, stiffness=stiffness, damping=coefficients["damping"],
                  loss_factor=coefficients["loss_factor"], stiffness_table=stiffness_table,
                  loss_factor_table=tables.get("loss_factor"), travel=travel,
-                 damping_ratio=ratio)
+                 damping_ratio=ratio, axes=axes)
 
 
 def _maybe_table(value: Any, path: str, dimensions: tuple[str, str]):

@@ -143,10 +143,22 @@ class Mount:
     stiffness_table, loss_factor_table : Table, optional
         Frequency-dependent values replacing ``stiffness`` / ``loss_factor``.
     travel : ndarray, shape (3,), optional
-        Free travel (sway space) along global x, y, z, m, positive; None if not given.
+        Free travel (sway space) along the mount's x, y, z, m, positive; None if not given.
     damping_ratio : ndarray, shape (6,), optional
         The damping ratios ``damping`` was converted from (see
         :func:`mstmm.model.damping.damping_from_ratio`); None when ``damping`` was given.
+    axes : ndarray, shape (3, 3), optional
+        An oriented mount's local x, y, z (the rows, orthonormal and right-handed) in
+        global axes; None for a mount along the global axes.  Every coefficient, table
+        and ``travel`` then acts along the local axes: with A = ``axes`` the global
+        stiffness of the translations is Aᵀ diag(k[:3]) A, and of the rotations
+        Aᵀ diag(k[3:]) A (theory notes §8).
+
+    Notes
+    -----
+    The mount's local deflection is ``local_map @ δ`` for a global relative motion δ
+    (6-vector), so its global dynamic stiffness is ``local_mapᵀ diag(k̂) local_map``:
+    the coefficients stay diagonal in local axes.
     """
 
     at: np.ndarray
@@ -157,17 +169,32 @@ class Mount:
     loss_factor_table: Table | None = None
     travel: np.ndarray | None = None
     damping_ratio: np.ndarray | None = None
+    axes: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         for name in ("at", "stiffness", "damping", "loss_factor"):
             object.__setattr__(self, name, _frozen(getattr(self, name)))
-        for name in ("travel", "damping_ratio"):
+        for name in ("travel", "damping_ratio", "axes"):
             if getattr(self, name) is not None:
                 object.__setattr__(self, name, _frozen(getattr(self, name)))
 
     @property
     def frequency_dependent(self) -> bool:
         return self.stiffness_table is not None or self.loss_factor_table is not None
+
+    @property
+    def oriented(self) -> bool:
+        """Whether the mount has its own axes (``axes`` given)."""
+        return self.axes is not None
+
+    @property
+    def local_map(self) -> np.ndarray:
+        """6x6 map of a global relative motion [δr; δΘ] to the mount's local axes:
+        blockdiag(A, A) with A = ``axes`` (the identity for a mount along global axes)."""
+        out = np.eye(6)
+        if self.axes is not None:
+            out[:3, :3] = out[3:, 3:] = self.axes
+        return out
 
     def dynamic_stiffness(self, omega: np.ndarray) -> np.ndarray:
         """Complex coefficients k(Ω)(1 + iη(Ω)) + iΩc, shape (nf, 6)."""

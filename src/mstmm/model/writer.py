@@ -64,6 +64,8 @@ def _mount(mount: Mount) -> dict[str, Any]:
         out["loss_factor"] = mount.loss_factor.tolist()
     if mount.travel is not None:
         out["travel"] = mount.travel.tolist()
+    if mount.axes is not None:
+        out["axes"] = mount.axes.tolist()
     return out
 
 
@@ -226,6 +228,10 @@ def _write_leaf(doc: Any, tuned: ModelSpec, key: tuple, source: str) -> None:
     table = _mount_table(doc, joint, k)
     where = f"joints.{joint}" + (f".mounts[{k}]" if "mounts" in doc["joints"][joint] else "")
     where += f".{field}"
+    if field == "tilt":  # a turned mount: its axes, whole (replacing an axis)
+        table.pop("axis", None)
+        table["axes"] = [[float(v) for v in row] for row in mount.local_map[:3, :3]]
+        return
     dimension = _dimension(field, i)
     tabulated = {"stiffness": mount.stiffness_table,
                  "loss_factor": mount.loss_factor_table}.get(field)
@@ -293,6 +299,8 @@ def _difference(a: ModelSpec, b: ModelSpec) -> str:
             for field in ("at", "stiffness", "damping", "loss_factor"):
                 if not _close(getattr(ma, field), getattr(mb, field)):
                     return f"joints.{ja.name}.mounts[{k}].{field}"
+            if not np.allclose(ma.local_map, mb.local_map, rtol=0, atol=1e-9):
+                return f"joints.{ja.name}.mounts[{k}].axes"
             for field in ("stiffness_table", "loss_factor_table"):
                 ta, tb = getattr(ma, field), getattr(mb, field)
                 if (ta is None) != (tb is None) or (ta is not None and not _close(

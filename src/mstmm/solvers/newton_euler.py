@@ -9,6 +9,8 @@ Notes
 Body b has DOFs x_b = [r_C; Θ].  A zero-length mount at p between bodies a
 and b has relative motion δ = L_b(p) x_b − L_a(p) x_a with
 L(p) = [[I, −skew(p − c)], [0, I]]; it adds Lᵀ K L to K and Lᵀ C L to C.
+An oriented mount's incidence rows carry its axes, R L(p) with
+R = blockdiag(A, A), so that its K and C stay diagonal in its own axes.
 The base is a rigid body whose motion w is prescribed at the global origin;
 its columns go to the right-hand side::
 
@@ -77,11 +79,12 @@ class NewtonEulerModel:
         row = 0
         for joint in spec.joints:
             for mount in joint.mounts:
+                local = mount.local_map
                 for sign, name in zip((-1.0, 1.0), joint.connects):
                     if name == BASE:
-                        base[row:row + 6] = -sign * _lever(mount.at, np.zeros(3))
+                        base[row:row + 6] = -sign * local @ _lever(mount.at, np.zeros(3))
                         continue
-                    block = sign * _lever(mount.at, spec.bodies[name].centroid)
+                    block = sign * local @ _lever(mount.at, spec.bodies[name].centroid)
                     r, c = np.nonzero(block)
                     rows.append(row + r)
                     cols.append(6 * index[name] + c)

@@ -18,11 +18,12 @@ import numpy as np
 from ..errors import ModelError
 from ..model import ModelSpec
 from ..model.damping import RatioPlan
+from ..model.orientation import rotate_axes
 
 __all__ = ["check_damping_kind", "ratio_damping"]
 
 #: Mount fields the conversion reads.
-_MOUNT_INPUTS = ("at", "stiffness", "damping_ratio")
+_MOUNT_INPUTS = ("at", "stiffness", "damping_ratio", "tilt")
 
 
 def ratio_damping(spec: ModelSpec, values: Mapping[tuple, np.ndarray]
@@ -83,7 +84,12 @@ def ratio_damping(spec: ModelSpec, values: Mapping[tuple, np.ndarray]
               "stiffness": repeat([m.stiffness for m in mounts]),
               "damping_ratio": repeat([np.zeros(6) if m.damping_ratio is None
                                        else m.damping_ratio for m in mounts])}
+    angles = np.zeros((npoints, len(mounts), 3))
     for key, column in values.items():
+        if key[0] == "mount" and key[3] == "tilt":
+            if (key[1], key[2]) in flat:
+                angles[:, flat[key[1], key[2]], key[4]] = column
+            continue
         if key[0] == "body":
             b = names[key[1]]
             if key[2] == "mass":
@@ -94,8 +100,12 @@ def ratio_damping(spec: ModelSpec, values: Mapping[tuple, np.ndarray]
                 inertia[:, b, key[3], key[4]] = inertia[:, b, key[4], key[3]] = column
         elif key[3] in _MOUNT_INPUTS and (key[1], key[2]) in flat:
             arrays[key[3]][:, flat[key[1], key[2]], key[4]] = column
+    axes = None
+    if any(m.oriented for m in mounts) or angles.any():
+        axes = np.stack([rotate_axes(m.axes, angles[:, f]) for f, m in enumerate(mounts)],
+                        axis=1)
     damping = plan.damping(mass, centroid, inertia, arrays["at"], arrays["stiffness"],
-                           arrays["damping_ratio"])
+                           arrays["damping_ratio"], axes)
     return {(spec.joints[i].name, k): damping[:, f] for f, (i, k) in enumerate(plan.mounts)
             if plan.ratio[f] and int(group[f]) in touched}
 

@@ -10,6 +10,15 @@ A path names model values the way the TOML file does::
     joints.platform_isolators.mounts[0,3].stiffness[0,2]
     joints.foundation_isolators.mounts[2].at[0]
     joints.cable.damping_ratio[2]                  (a mount declared with damping_ratio)
+    joints.platform_isolators.mounts[*].tilt[0]    (an angle: turn each mount about its x)
+
+``tilt[i]`` turns a mount rigidly about its own local axis i (the file's
+``axes``, or the global axes for a mount without them) through its point, by
+an angle (``"5 deg"``; SI radians) from its orientation in the file: its
+``axes`` become Rᵀ A with R = Rx(θx) Ry(θy) Rz(θz)
+(:func:`mstmm.model.orientation.rotate_axes`).  Its coefficients and travel turn
+with it.  ``value`` and ``offset`` both measure from the file's orientation;
+``scale`` is refused (the file's tilt is zero).
 
 ``[*]`` selects every entry, ``[0,3]`` a list.  One parameter moves every
 value it selects together: to an absolute value (``mode = "value"``), by a
@@ -35,6 +44,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model import ModelSpec
+from ..model.orientation import rotate_axes
 from ..model.schema import inertia_problems
 from .derived import check_damping_kind
 
@@ -43,7 +53,7 @@ __all__ = ["MODES", "Leaf", "Parameter", "apply_values", "resolve_leaves"]
 #: How a sampled number changes the values a parameter selects.
 MODES = ("value", "scale", "offset")
 
-_MOUNT_FIELDS = ("stiffness", "damping", "damping_ratio", "loss_factor", "at")
+_MOUNT_FIELDS = ("stiffness", "damping", "damping_ratio", "loss_factor", "at", "tilt")
 _BODY_FIELDS = ("mass", "centroid", "inertia")
 _SEGMENT = re.compile(r"^([A-Za-z0-9_\-]+)((?:\[[^\]]*\])*)$")
 
@@ -62,6 +72,8 @@ class Leaf:
         field, index = self.key[3], self.key[4]
         if field == "at":
             return "length"
+        if field == "tilt":
+            return "angle"
         if field in ("mass", "inertia"):
             return field
         if field in ("loss_factor", "damping_ratio"):
@@ -80,6 +92,8 @@ class Leaf:
         if k[0] == "body":
             value = getattr(spec.bodies[k[1]], k[2])
             return float(value if k[2] == "mass" else value[k[3:]])
+        if k[3] == "tilt":  # measured from the file's orientation
+            return 0.0
         mount = _joint(spec, k[1]).mounts[k[2]]
         return float(getattr(mount, k[3])[k[4]])
 
@@ -123,6 +137,10 @@ class Parameter:
                              f"({', '.join(sorted(dims))}); select translational [0,1,2] or "
                              "rotational [3,4,5] entries, or use mode = 'scale'",
                              f"{where}.path")
+        if self.mode == "scale" and any(leaf.key[-2:-1] == ("tilt",) for leaf in leaves):
+            raise ModelError(f"{self.path!r} is an angle from the file's orientation (zero "
+                             "there), so it cannot be scaled; use mode = 'value' or 'offset' "
+                             "with angles such as \"5 deg\"", f"{where}.mode")
         if self.mode != "scale" and any(_tabulated(spec, leaf) for leaf in leaves):
             raise ModelError(f"{self.path!r} has a frequency table; only mode = 'scale' can "
                              "change it", f"{where}.mode")
@@ -227,6 +245,12 @@ def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int
         mounts = list(joints[j].mounts)
         update = {}
         for field, items in fields.items():
+            if field == "tilt":
+                angles = np.zeros(3)
+                for index, value in items:
+                    angles[index] = value
+                update["axes"] = rotate_axes(mounts[m].axes, angles)
+                continue
             array = np.array(getattr(mounts[m], field))
             old = array.copy()
             for index, value in items:
@@ -309,7 +333,7 @@ def _joint_leaves(spec, names, indices, path, where):
     if field not in _MOUNT_FIELDS or len(idx) > 1:
         raise ModelError(f"{path!r}: a mount parameter is one of "
                          f"{', '.join(_MOUNT_FIELDS)} with at most one index", where)
-    size = 3 if field == "at" else 6
+    size = 3 if field in ("at", "tilt") else 6
     every = not idx or idx[0].strip() == "*"
 
     def given(m: int, i: int) -> bool:  # [*] of a ratio: the DOFs the file gives it for

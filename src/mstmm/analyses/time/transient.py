@@ -100,7 +100,8 @@ def mount_signals(spec: ModelSpec, stepper: TreeStepper, wanted: bool = True
                 for t, (sign, name) in enumerate(zip((1.0, -1.0), joint.connects)):
                     if name != BASE:
                         b[t] = stepper.position(name)
-                        s[t] = sign * point_map(mount.at - spec.bodies[name].centroid)[axis]
+                        s[t] = sign * (mount.local_map @ point_map(
+                            mount.at - spec.bodies[name].centroid))[axis]
                 body.append(b)
                 selector.append(s)
     n = len(names)
