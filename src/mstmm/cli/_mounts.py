@@ -54,7 +54,8 @@ def print_mounts(rows: list[dict], statistic: str) -> None:
     for r in rows:
         du, fu = (("" if u == "1" else f" {u}") for u in (r["deflection_units"],
                                                            r["force_units"]))
-        cells = [r["name"], f"{r['deflection']:.4g}{du}", f"{r['force']:.4g}{fu}"]
+        local = "*" if r.get("axes") == "local" else ""
+        cells = [r["name"] + local, f"{r['deflection']:.4g}{du}", f"{r['force']:.4g}{fu}"]
         if rms:
             cells += [f"{r['three_sigma_deflection']:.4g}{du}",
                       f"{r['three_sigma_force']:.4g}{fu}"]
@@ -66,3 +67,5 @@ def print_mounts(rows: list[dict], statistic: str) -> None:
     say(f"mounts: {statistic}")
     for row in [header, *lines]:
         say("  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip())
+    if any(r.get("axes") == "local" for r in rows):
+        say("* oriented mount: x, y, z (and its travel) are the mount's own local axes")

@@ -75,7 +75,8 @@ def _print_mounts(table, what: str = "peak deflection") -> None:
     noise = 1e-12 * max(float(np.max(table.peak_deflection)), 1e-300)
     for k, name in enumerate(table.names):
         peak = np.where(table.peak_deflection[k] > noise, table.peak_deflection[k], 0.0) * 1e3
-        text = f"{name}: {what} x, y, z = {_mm(peak)} mm"
+        axes = "local x, y, z" if table.oriented and table.oriented[k] else "x, y, z"
+        text = f"{name}: {what} {axes} = {_mm(peak)} mm"
         margin = table.margin(k)
         if margin is None:
             say(text + " (no travel declared)")

@@ -24,18 +24,24 @@ class MountTable(Result):
     names : tuple of str
         ``joints.J.mounts[i]``.
     peak_deflection : ndarray, shape (nmounts, 3)
-        Peak |deflection| per global axis x, y, z, m (first body of the joint's
-        ``connects`` relative to the second, at the mount point).
+        Peak |deflection| per axis x, y, z, m (first body of the joint's
+        ``connects`` relative to the second, at the mount point): global axes, or the
+        mount's own axes for an oriented mount (``oriented``).
     peak_time_s : ndarray, shape (nmounts, 3) or None
         When each peak occurs (None for a static load).
     travel : tuple of (ndarray (3,) or None)
         Free travel per axis, m, where the model declares it.
+    oriented : tuple of bool
+        Per mount, whether its x, y, z are its own local axes (a mount with ``axes`` or
+        ``axis``: deflections, travel and margins along them) rather than global;
+        ``to_dict`` says so as ``"axes": "local"`` or ``"global"``.  Empty: all global.
     """
 
     names: tuple[str, ...]
     peak_deflection: np.ndarray
     peak_time_s: np.ndarray | None
     travel: tuple[np.ndarray | None, ...]
+    oriented: tuple[bool, ...] = ()
 
     def margin(self, k: int) -> np.ndarray | None:
         """Travel minus peak deflection per axis (m) of mount ``k``; None without travel."""
@@ -77,7 +83,8 @@ class MountTable(Result):
             out[name] = {"peak_deflection_m": self.peak_deflection[k].tolist(),
                          "travel_m": None if travel is None else travel.tolist(),
                          "margin": None if margin is None else margin.tolist(),
-                         "passed": self.passed(k)}
+                         "passed": self.passed(k),
+                         "axes": "local" if self.oriented and self.oriented[k] else "global"}
             if self.peak_time_s is not None:
                 out[name]["peak_time_s"] = self.peak_time_s[k].tolist()
         return out

@@ -2,7 +2,10 @@
 
 The deflection of a mount is the motion of the first body of its joint's
 ``connects`` minus that of the second, both at the mount point, in global
-axes (the convention of :func:`mstmm.analyses.time.transient.mount_signals`)::
+axes, or in the mount's own axes for an oriented mount (one with ``axes`` or
+``axis``: ``joints.J.mounts[i].x`` is then its local x, and its travel and force
+act along the same axes); the convention of
+:func:`mstmm.analyses.time.transient.mount_signals`::
 
          first body a                 second body b (or base)
             c_a  o----------+ at +----------o  c_b
@@ -17,7 +20,10 @@ motion w is prescribed at the global origin, so a base side moves the point
 by L(at) w; per unit motion of base DOF j that is column j of L(at).  Hence,
 per unit base motion,
 
-    δ_d = L(at − c_a)[d] · x_a − L(at − c_b)[d] · x_b.
+    δ_d = (R L(at − c_a))[d] · x_a − (R L(at − c_b))[d] · x_b,
+
+with R = blockdiag(A, A) the mount's :attr:`~mstmm.model.spec.Mount.local_map`
+(the identity for a mount along global axes).
 
 The mount's force (moment) along DOF d is the complex dynamic stiffness
 times the deflection, F_d = (k_d(Ω)(1 + iη_d(Ω)) + iΩ c_d) δ_d
@@ -137,7 +143,8 @@ def mount_summary(spec: ModelSpec, names: Sequence[str], deflection: np.ndarray,
         ``name``, ``deflection``, ``deflection_units``, ``force``, ``force_units``,
         then ``frequency_hz`` (grid inputs) or ``three_sigma_deflection`` and
         ``three_sigma_force`` (RMS inputs), and ``travel_used`` (design deflection
-        over the mount's travel along that axis; None without travel or for rotations).
+        over the mount's travel along that axis; None without travel or for rotations),
+        and ``axes``: ``"local"`` for an oriented mount (its own x, y, z), else ``"global"``.
 
     Examples
     --------
@@ -153,10 +160,12 @@ def mount_summary(spec: ModelSpec, names: Sequence[str], deflection: np.ndarray,
     rows = []
     for k, name in enumerate(names):
         p = parse_mount_response(name, spec)
-        travel = joints[p.joint].mounts[p.mount].travel
+        mount = joints[p.joint].mounts[p.mount]
+        travel = mount.travel
         row: dict[str, Any] = {
             "name": name, "deflection_units": quantity_unit(p.is_rotation, "displacement"),
-            "force_units": quantity_unit(p.is_rotation, "force")}
+            "force_units": quantity_unit(p.is_rotation, "force"),
+            "axes": "local" if mount.oriented else "global"}
         if frequency_hz is not None:
             i = int(np.argmax(deflection[:, k]))
             row.update(deflection=float(deflection[i, k]), frequency_hz=float(frequency_hz[i]),

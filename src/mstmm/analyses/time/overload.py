@@ -77,5 +77,6 @@ def static_overload(spec: ModelSpec, acceleration_si: float, axis: str) -> Overl
             if b >= 0:
                 deflection[s] = deflection[s] + signals.selector[s, t] @ xp[b]
     table = MountTable(tuple(n for n, _ in mounts), np.abs(deflection).reshape(-1, 3), None,
-                       tuple(getattr(m, "travel", None) for _, m in mounts))
+                       tuple(getattr(m, "travel", None) for _, m in mounts),
+                       tuple(bool(getattr(m, "oriented", False)) for _, m in mounts))
     return OverloadResult(float(acceleration_si), name, tuple(spec.bodies), x, table)

@@ -382,7 +382,8 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray,
     table = MountTable(tuple(name for name, _ in mount_list),
                        np.abs(value[len(responses):]).reshape(-1, 3),
                        peak_time[len(responses):].reshape(-1, 3) + time.start,
-                       tuple(getattr(mount, "travel", None) for _, mount in mount_list))
+                       tuple(getattr(mount, "travel", None) for _, mount in mount_list),
+                       tuple(bool(getattr(mount, "oriented", False)) for _, mount in mount_list))
     out_time = Time(time.step, nout, time.start)
     inputs = source.forcing(time.step, 1)(0, nout)[0]
     return TransientResponse(out_time, tuple(responses), quantity, units, history / scale,

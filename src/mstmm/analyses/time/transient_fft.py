@@ -164,7 +164,8 @@ def fft_transient_response(spec: ModelSpec, time: Time,
     scale = np.array([STANDARD_GRAVITY if unit == "g" else 1.0 for unit in units])
     table = MountTable(tuple(name for name, _ in mount_list), np.abs(values[nr:]).reshape(-1, 3),
                        times[nr:].reshape(-1, 3) + time.start,
-                       tuple(getattr(m, "travel", None) for _, m in mount_list))
+                       tuple(getattr(m, "travel", None) for _, m in mount_list),
+                       tuple(bool(getattr(m, "oriented", False)) for _, m in mount_list))
     return TransientResponse(Time(h, nout, time.start), tuple(responses), quantity, units,
                              y[:nout, :nr] / scale, values[:nr] / scale, times[:nr] + time.start,
                              error[:nr] / scale, source.names, u[:nout], table, "fft", h)
