@@ -12,13 +12,9 @@ A path names model values the way the TOML file does::
     joints.cable.damping_ratio[2]                  (a mount declared with damping_ratio)
     joints.platform_isolators.mounts[*].tilt[0]    (an angle: turn each mount about its x)
 
-``tilt[i]`` turns a mount rigidly about its own local axis i (the file's
-``axes``, or the global axes for a mount without them) through its point, by
-an angle (``"5 deg"``; SI radians) from its orientation in the file: its
-``axes`` become Rᵀ A with R = Rx(θx) Ry(θy) Rz(θz)
-(:func:`mstmm.model.orientation.rotate_axes`).  Its coefficients and travel turn
-with it.  ``value`` and ``offset`` both measure from the file's orientation;
-``scale`` is refused (the file's tilt is zero).
+``tilt[i]`` (an angle, ``"5 deg"``) turns a mount with its coefficients and travel
+about its own axis i from the file's orientation (``value`` and ``offset`` alike;
+:func:`mstmm.model.orientation.rotate_axes`).
 
 ``[*]`` selects every entry, ``[0,3]`` a list.  One parameter moves every
 value it selects together: to an absolute value (``mode = "value"``), by a
@@ -45,8 +41,9 @@ import numpy as np
 from ..errors import ModelError
 from ..model import ModelSpec
 from ..model.orientation import rotate_axes
-from ..model.schema import inertia_problems
 from .derived import check_damping_kind
+from .parameter_checks import check_bounds as _check_bounds
+from .parameter_checks import check_domain as _check_domain
 
 __all__ = ["MODES", "Leaf", "Parameter", "apply_values", "resolve_leaves"]
 
@@ -138,9 +135,9 @@ class Parameter:
                              "rotational [3,4,5] entries, or use mode = 'scale'",
                              f"{where}.path")
         if self.mode == "scale" and any(leaf.key[-2:-1] == ("tilt",) for leaf in leaves):
-            raise ModelError(f"{self.path!r} is an angle from the file's orientation (zero "
-                             "there), so it cannot be scaled; use mode = 'value' or 'offset' "
-                             "with angles such as \"5 deg\"", f"{where}.mode")
+            raise ModelError(f"{self.path!r} is an angle from the file's orientation (zero), "
+                             "so it cannot be scaled; use mode = 'value' or 'offset'",
+                             f"{where}.mode")
         if self.mode != "scale" and any(_tabulated(spec, leaf) for leaf in leaves):
             raise ModelError(f"{self.path!r} has a frequency table; only mode = 'scale' can "
                              "change it", f"{where}.mode")
@@ -246,10 +243,8 @@ def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int
         update = {}
         for field, items in fields.items():
             if field == "tilt":
-                angles = np.zeros(3)
-                for index, value in items:
-                    angles[index] = value
-                update["axes"] = rotate_axes(mounts[m].axes, angles)
+                update["axes"] = rotate_axes(mounts[m].axes, np.bincount(
+                    [i for i, _ in items], [v for _, v in items], minlength=3))
                 continue
             array = np.array(getattr(mounts[m], field))
             old = array.copy()
@@ -367,54 +362,3 @@ def _tabulated(spec: ModelSpec, leaf: Leaf) -> bool:
     mount = _joint(spec, leaf.key[1]).mounts[leaf.key[2]]
     return ((leaf.key[3] == "stiffness" and mount.stiffness_table is not None)
             or (leaf.key[3] == "loss_factor" and mount.loss_factor_table is not None))
-
-
-# -- checks -------------------------------------------------------------------------------
-
-def _check_bounds(parameter: Parameter, column: np.ndarray, where: str) -> None:
-    bad = ~np.isfinite(column)
-    if parameter.bounds is not None:
-        lo, hi = parameter.bounds
-        bad |= (column < lo) | (column > hi)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        rule = (f"outside bounds [{parameter.bounds[0]:g}, {parameter.bounds[1]:g}]"
-                if parameter.bounds is not None else "not finite")
-        raise ModelError(f"{bad.sum()} of {len(column)} samples are {rule} (point {i}: "
-                         f"{column[i]:g}); narrow the distribution or widen the bounds", where)
-
-
-def _check_domain(spec, values, parameters, where) -> None:
-    """Impossible model values, found before anything runs."""
-    def owner(key):
-        return next(where[k] for k, p in enumerate(parameters)
-                    if any(leaf.key == key for leaf in p.leaves))
-
-    for key, column in values.items():
-        field = key[2] if key[0] == "body" else key[3]
-        positive = field == "mass"
-        if not np.isfinite(column).all():
-            i = int(np.flatnonzero(~np.isfinite(column))[0])
-            raise ModelError(f"makes {Leaf(key).path()} {column[i]:g} at point {i}; every "
-                             "model value must be finite: narrow the values or set bounds",
-                             owner(key))
-        if field in ("mass", "stiffness", "damping", "damping_ratio", "loss_factor"):
-            bad = ~(column > 0) if positive else ~(column >= 0)
-            if bad.any():
-                i = int(np.flatnonzero(bad)[0])
-                raise ModelError(
-                    f"makes {Leaf(key).path()} {'non-positive' if positive else 'negative'} at "
-                    f"{bad.sum()} of {len(column)} points (point {i}: {column[i]:g} SI); "
-                    "narrow the distribution or set bounds", owner(key))
-    for body in {key[1] for key in values if key[:3][0] == "body" and key[2] == "inertia"}:
-        keys = [key for key in values if key[:3] == ("body", body, "inertia")]
-        n = len(values[keys[0]])
-        tensors = np.repeat(spec.bodies[body].inertia[None], n, axis=0)
-        for key in keys:
-            tensors[:, key[3], key[4]] = tensors[:, key[4], key[3]] = values[key]
-        problems = inertia_problems(tensors)
-        bad = [i for i, p in enumerate(problems) if p]
-        if bad:
-            raise ModelError(f"at {len(bad)} of {n} points (first: point {bad[0]}) "
-                             f"bodies.{body}.inertia is impossible: {problems[bad[0]]}; narrow "
-                             "the distribution or set bounds", owner(keys[0]))
