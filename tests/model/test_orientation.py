@@ -147,3 +147,28 @@ def test_written_model_keeps_its_axes():
     spec = parse_model(_with(axes=[[1, 0, 0], [0, C, S], [0, -S, C]]))
     again = parse_model(model_to_dict(spec))
     np.testing.assert_array_equal(again.joints[0].mounts[2].axes, spec.joints[0].mounts[2].axes)
+
+
+@pytest.mark.parametrize("form", ["axes", "axis"])
+def test_a_tuned_tilt_is_written_back(form):
+    from mstmm.model.schema import load_toml_text
+    from mstmm.model.writer import edit_model_text
+    from mstmm.studies.parameters import Parameter, apply_values, resolve_leaves
+    orientation = ("axes = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\nstiffness = [1e5, 1e5, 3e5]\n"
+                   if form == "axes" else
+                   "axis = [0, 0, 2]\nstiffness = {axial = 3e5, radial = 1e5}\n")
+    text = ('[bodies.box]\nmass = 2\ncentroid = [0, 0, 0]\ninertia = [1, 1, 1]\n'
+            '[joints.spring]\nconnects = ["base", "box"]\nat = [0, 0, 0]\n' + orientation)
+    spec = parse_model(load_toml_text(text, "box.toml"))
+    parameter = Parameter("t", "joints.spring.tilt[0]", "value").resolve(spec, "p")
+    tuned = apply_values(spec, resolve_leaves(spec, [parameter], [[np.radians(30.0)]]), 0)
+    again = parse_model(load_toml_text(edit_model_text(text, tuned, [
+        leaf.key for leaf in parameter.leaves], "box.toml"), "box.toml"))
+    # Turned 30° about x: the axial direction is (0, −sin 30°, cos 30°).
+    np.testing.assert_allclose(again.joints[0].mounts[0].axes[2], [0, -0.5, np.sqrt(0.75)],
+                               atol=1e-15)
+    k = again.joints[0].mounts[0]
+    a = k.axes
+    np.testing.assert_allclose(a.T @ np.diag(k.stiffness[:3]) @ a,
+                               tuned.joints[0].mounts[0].axes.T @ np.diag([1e5, 1e5, 3e5])
+                               @ tuned.joints[0].mounts[0].axes, rtol=1e-12, atol=1e-7)

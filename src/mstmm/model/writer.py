@@ -228,9 +228,12 @@ def _write_leaf(doc: Any, tuned: ModelSpec, key: tuple, source: str) -> None:
     table = _mount_table(doc, joint, k)
     where = f"joints.{joint}" + (f".mounts[{k}]" if "mounts" in doc["joints"][joint] else "")
     where += f".{field}"
-    if field == "tilt":  # a turned mount: its axes, whole (replacing an axis)
-        table.pop("axis", None)
-        table["axes"] = [[float(v) for v in row] for row in mount.local_map[:3, :3]]
+    if field == "tilt":  # a turned mount: its axes whole, or an axisymmetric one's axis
+        rows = [[float(v) for v in row] for row in mount.local_map[:3, :3]]
+        if "axis" in table:
+            table["axis"] = rows[2]
+        else:
+            table["axes"] = rows
         return
     dimension = _dimension(field, i)
     tabulated = {"stiffness": mount.stiffness_table,
