@@ -5,20 +5,19 @@ Split from :mod:`mstmm.studies.parameters` (its leaves and paths) to keep both s
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Any
 
 import numpy as np
 
 from ..errors import ModelError
 from ..model.schema import inertia_problems
 
-if TYPE_CHECKING:
-    from .parameters import Parameter
-
 __all__ = ["check_bounds", "check_domain"]
 
 
-def check_bounds(parameter: "Parameter", column: np.ndarray, where: str) -> None:
+def check_bounds(parameter: Any, column: np.ndarray, where: str) -> None:
+    """Samples of ``parameter`` (a :class:`mstmm.studies.parameters.Parameter`) outside
+    its bounds, or not finite, are an error naming ``where``."""
     bad = ~np.isfinite(column)
     if parameter.bounds is not None:
         lo, hi = parameter.bounds
