@@ -236,7 +236,8 @@ def _result(time: Time, plan: StepPlan, responses, quantity, units, source: Base
     scale = np.array([STANDARD_GRAVITY if u == "g" else 1.0 for u in units])
     table = MountTable(tuple(name for name, _ in mounts), np.abs(value[nr:]).reshape(-1, 3),
                        peak_time[nr:].reshape(-1, 3) + time.start,
-                       tuple(getattr(mount, "travel", None) for _, mount in mounts))
+                       tuple(getattr(mount, "travel", None) for _, mount in mounts),
+                       tuple(bool(getattr(mount, "oriented", False)) for _, mount in mounts))
     inputs = source.forcing(time.step, 1)(0, plan.nout)[0]
     return TransientResponse(Time(time.step, plan.nout, time.start), tuple(responses), quantity,
                              units, history / scale, value[:nr] / scale,
