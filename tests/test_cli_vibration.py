@@ -25,12 +25,28 @@ def run_json(args):
 def test_random_json_contract(tmp_path):
     out = run_json(["random", EXAMPLE, "--psd", PSD, "--excite", "base.y", "--response",
                     "platform.y", "--csv", str(tmp_path / "r.csv"), "--plot",
-                    str(tmp_path / "r.png")])
+                    str(tmp_path / "r.png"), "--limit", "2 g"])
     assert out["input_rms_g"] == pytest.approx(6.03, rel=1e-12)
     assert out["output_rms_g"] == pytest.approx(1.55, rel=0.02)
     assert len(out["frequency_hz"]) == len(out["output_psd_g2_per_hz"])
-    assert out["index"]["passed"] is True
+    assert out["index"]["passed"] is True and out["passed"] is True
+    assert out["index"]["rms_passed"] is True and out["index"]["slope_passed"] is True
     assert (tmp_path / "r.csv").exists() and (tmp_path / "r.png").exists()
+
+
+def test_random_gives_no_verdict_unless_a_limit_is_asked_for():
+    """Issue 18 §5: the paper's 2 g limit is no longer applied to every model."""
+    out = run_json(["random", EXAMPLE, "--psd", PSD, "--response", "platform.y"])
+    assert out["index"] == {} and out["passed"] is None
+    text = runner.invoke(app, ["random", EXAMPLE, "--psd", PSD, "--response", "platform.y"])
+    assert text.exit_code == 0 and "PASS" not in text.output and "FAIL" not in text.output
+    assert "no index verdict" in text.output
+    # --min-drop alone judges the slope alone.
+    out = run_json(["random", EXAMPLE, "--psd", PSD, "--response", "platform.y",
+                    "--min-drop", "6"])
+    verdict = out["index"]["platform.y"]
+    assert verdict["rms_limit"] is None and verdict["rms_passed"] is None
+    assert verdict["slope_passed"] is True and out["passed"] is True
 
 
 def test_random_with_a_preset_and_two_inputs():

@@ -88,7 +88,9 @@ def test_errors_name_the_users_path_not_the_temporary_file(tmp_path):
         atomic_write_text(user_path, "x\n")
     message = str(info.value)
     assert message.startswith(f"{user_path}: cannot create the file")
-    assert ".tmp" not in message and "exists (or can be created)" in message
+    # Issue 18 §7: not "File exists": the message names the file in the way.
+    assert ".tmp" not in message and "File exists" not in message
+    assert f"{blocker} is a file, not a directory" in message
     assert isinstance(info.value, MstmmError) and isinstance(info.value, OSError)
 
 

@@ -243,6 +243,8 @@ def _as_float(value: numbers.Real, path: str) -> float:
 
 def _checked(value: float, path: str, example: str, text: object = None) -> float:
     shown = repr(text) if text is not None else repr(value)
+    if math.isinf(value) and text is not None and not re.search(r"(?i)inf", str(text)):
+        value = math.copysign(MAX_MAGNITUDE * 2, value)  # finite digits times a unit: range
     if not math.isfinite(value):
         raise ModelError(f"{shown} is not a finite number; write a value such as {example!r}",
                          path)

@@ -17,9 +17,23 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["Peak", "refine_peaks"]
+__all__ = ["FLAT_RTOL", "Peak", "flat_to_rounding", "refine_peaks"]
 
 _GOLDEN = (np.sqrt(5.0) - 1) / 2
+#: A "peak" that rises above the grid samples around it by at most this fraction of its
+#: height is rounding noise, not a resonance (|H| of a solve is good to about 1e-13).
+FLAT_RTOL = 1e-9
+
+
+def flat_to_rounding(sampled: np.ndarray, rtol: float = FLAT_RTOL) -> bool:
+    """Whether the samples of |H| vary by at most ``rtol`` of their largest (and are not all 0).
+
+    >>> flat_to_rounding(np.array([1.0, 1 + 1e-15, 1 - 1e-15])), flat_to_rounding(np.ones(2) * 0)
+    (True, False)
+    """
+    values = np.asarray(sampled, float)
+    top = float(values.max()) if values.size else 0.0
+    return top > 0 and float(values.max() - values.min()) <= rtol * top
 
 
 @dataclass(frozen=True)
@@ -73,7 +87,7 @@ def _crossing(f, inside, outside, level, iterations=32):
 
 def refine_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndarray,
                  sampled: np.ndarray, natural_hz: np.ndarray = np.array([]),
-                 rtol: float = 1e-6) -> list[Peak]:
+                 rtol: float = 1e-6, min_rise: float = 0.0) -> list[Peak]:
     """Every local maximum of one response magnitude, refined, highest first.
 
     Parameters
@@ -86,6 +100,10 @@ def refine_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndar
         Natural frequencies: each seeds a bracket of ±5 % (or the grid step).
     rtol : float
         Relative width in frequency to which each peak is located.
+    min_rise : float
+        Drop a peak that rises above the lower of the grid samples two steps either
+        side of it by at most this fraction of its height (rounding noise on a
+        flat curve, e.g. ``FLAT_RTOL``); 0 keeps every local maximum.
 
     Examples
     --------
@@ -145,6 +163,14 @@ def refine_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndar
         elif h_peak[i] > h_peak[unique[-1]]:
             unique[-1] = i
     f_peak, h_peak = f_peak[unique], h_peak[unique]
+    if min_rise > 0:
+        k = np.searchsorted(grid, f_peak)
+        around = np.minimum(values[np.clip(k - 2, 0, len(grid) - 1)],
+                            values[np.clip(k + 1, 0, len(grid) - 1)])
+        rises = h_peak - around > min_rise * h_peak
+        if not rises.any():
+            return []
+        f_peak, h_peak = f_peak[rises], h_peak[rises]
     level = h_peak / np.sqrt(2)
     below = magnitude(f_peak / 1.5)
     above = magnitude(np.minimum(f_peak * 1.5, top if top > 0 else f_peak * 1.5))
@@ -161,17 +187,27 @@ def refine_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndar
     return sorted(peaks, key=lambda p: -p.magnitude)
 
 
-def frf_peaks(magnitude_of: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndarray,
-              sampled: np.ndarray, natural_hz: np.ndarray, rtol: float = 1e-6
-              ) -> list[list[Peak]]:
-    """`refine_peaks` for each column of ``sampled`` (nf, nresp).
+def frf_peaks(magnitude_of: Callable[[np.ndarray, int], np.ndarray], grid_hz: np.ndarray,
+              sampled: np.ndarray, natural_hz: np.ndarray, rtol: float = 1e-6,
+              keys: list | None = None) -> list[list[Peak]]:
+    """`refine_peaks` for each column of ``sampled`` (nf, nresp), rounding noise dropped.
 
-    ``magnitude_of(f_hz)`` returns |H| of every response, shape (n, nresp).
+    ``magnitude_of(f_hz, i)`` returns |H| of response ``i`` only, shape (n,): each
+    refinement then costs one response, so the work is linear in the responses.
+    Columns with equal ``keys`` (the same response named twice) are refined once.
+    A column flat to rounding (`flat_to_rounding`) has no peak, and peaks that rise
+    above their neighbours by no more than ``FLAT_RTOL`` are dropped.
     """
-    out = []
+    out: list[list[Peak]] = []
+    done: dict = {}
     for i in range(sampled.shape[1]):
-        out.append(refine_peaks(lambda f, i=i: magnitude_of(f)[:, i], grid_hz, sampled[:, i],
-                                natural_hz, rtol))
+        key = keys[i] if keys is not None else i
+        if key not in done:
+            column = sampled[:, i]
+            done[key] = [] if flat_to_rounding(column) else refine_peaks(
+                lambda f, i=i: magnitude_of(f, i), grid_hz, column, natural_hz, rtol,
+                min_rise=FLAT_RTOL)
+        out.append(done[key])
     return out
 
 

@@ -36,7 +36,8 @@ from ..model.spec import ModelSpec
 from ..solvers import NewtonEulerModel
 from .frf import QUANTITIES
 from .selection import names_rotation
-from .quadrature import DEFAULT_MAX_EVALUATIONS, QuadratureResult, integrate_psd
+from .quadrature import (DEFAULT_MAX_EVALUATIONS, QuadratureError, QuadratureResult,
+                         integrate_psd)
 from ..units import STANDARD_GRAVITY, quantity_unit, unit_scale
 from .psd import analysis_grid, input_scale
 from .psd import integrate_psd as simpson_log
@@ -325,8 +326,19 @@ def random_rms(model, inputs: Mapping[str, RandomSpectrum], responses: str | Seq
     band, breakpoints = spectra_band(spectra)
     pole_hz, width_hz = model_poles(model, band, poles)
     breakpoints = np.r_[breakpoints, kinks_hz(model.spec)]
-    q = integrate_psd(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
-                      max_evaluations=max_evaluations)
+    try:
+        q = integrate_psd(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
+                          max_evaluations=max_evaluations)
+    except QuadratureError as exc:
+        if "max_evaluations" not in str(exc):  # (the budget is the one case the caller can fix)
+            raise
+        grid = int(min(1_000_000, max(4000, 4 * breakpoints.size)))
+        raise QuadratureError(
+            f"the adaptive RMS integral needs more than {max_evaluations:,} evaluations of "
+            f"the response to reach rtol={rtol:g} (the band holds {breakpoints.size:,} PSD "
+            f"breakpoints and {pole_hz.size:,} modes, each a panel edge); integrate on a fixed "
+            f"log grid instead, --points N on the command line or points=N in Python (e.g. "
+            f"{grid:,}), or give the spectrum with fewer breakpoints") from None
     return RmsResult(tuple(names), units, quantity, q.value, q.error_estimate, q.evaluations,
                      q.frequency_hz, q.integrand, rtol, q)
 

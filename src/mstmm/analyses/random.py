@@ -26,13 +26,16 @@ from .protocols import SupportsFrf
 from .psd import DEFAULT_POINTS, analysis_grid, input_scale, input_unit, integrate_psd
 from .psd_integrals import DEFAULT_RTOL, random_rms
 
+#: Sizes of the fixed integration grid ``points`` may ask for: below 100 the log grid
+#: integrates between breakpoints only; 1e6 points of the LGSIMU take 14 s and 0.34 GB.
+MIN_POINTS, MAX_POINTS = 100, 1_000_000
 #: Largest model (DOF) whose random RMS is integrated adaptively by default: the panels
 #: need its damped poles from a dense eigenproblem of twice this order.
 ADAPTIVE_DOF_LIMIT = 600
 from .selection import names_rotation, parse_response
 
-__all__ = ["IndexVerdict", "RandomResponse", "STANDARD_GRAVITY", "SupportsFrf",
-           "analysis_grid", "random_response"]
+__all__ = ["IndexVerdict", "MAX_POINTS", "MIN_POINTS", "RandomResponse", "STANDARD_GRAVITY",
+           "SupportsFrf", "analysis_grid", "random_response"]
 
 
 def random_response(model: SupportsFrf, inputs: Mapping[str, RandomSpectrum],
@@ -76,6 +79,10 @@ def random_response(model: SupportsFrf, inputs: Mapping[str, RandomSpectrum],
         raise SelectionError("give at least one input spectrum")
     if quantity not in QUANTITIES:
         raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(QUANTITIES)}")
+    if points is not None and not (MIN_POINTS <= points <= MAX_POINTS):
+        raise SelectionError(f"points {points!r}: a fixed grid takes {MIN_POINTS:,} to "
+                             f"{MAX_POINTS:,} points (fewer integrate between breakpoints "
+                             "only; memory grows with the points)")
     frequency = analysis_grid(spectra, DEFAULT_POINTS if points is None else int(points))
     f, omega = frequency.hz, frequency.omega
     scales = np.array([input_scale(e) for e in excites])

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any, Mapping, Sequence
 import numpy as np
 
 from ..errors import ModelError, SelectionError
-from ..frequency import Frequency
+from ..frequency import MAX_HZ, Frequency
 from ..model import BASE, ModelSpec, parse_model, read_model_file
 from ..results import FrequencyResponse, ModeShapes
 from .environments import EnvironmentAnalyses
@@ -217,6 +217,12 @@ class Model(EnvironmentAnalyses):
         method = _check_method(method)
         if not (np.isfinite(max_hz) and max_hz > 0):
             raise SelectionError(f"max_hz must be finite and > 0 Hz, got {max_hz!r}")
+        if max_hz > MAX_HZ:
+            raise SelectionError(f"max_hz {max_hz:g} Hz: the mode search takes limits up to "
+                                 f"{MAX_HZ:g} Hz, the highest frequency mstmm analyses (far "
+                                 "above any rigid-body mode; the count's products of "
+                                 "Omega^2 overflow well below 1e100 Hz); give max_hz <= "
+                                 f"{MAX_HZ:g}")
         omega_max = 2 * np.pi * float(max_hz)
         if method == "mstmm":
             count = int(self.riccati.mode_count(np.array([omega_max]))[0])

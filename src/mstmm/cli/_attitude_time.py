@@ -10,12 +10,15 @@ from ..frequency import Frequency
 from ..units import DEG_PER_H
 from ._output import say
 
-__all__ = ["TIME_DOMAIN_POINTS", "attitude_random_time", "attitude_sine_time",
-           "print_time_domain"]
+__all__ = ["MAX_REALISATIONS", "TIME_DOMAIN_POINTS", "attitude_random_time",
+           "attitude_sine_time", "print_time_domain"]
 
 
 #: Largest sweep simulated point by point with --time-domain (else: its worst grid point).
 TIME_DOMAIN_POINTS = 10
+#: Most random records simulated by --time-domain --psd: about 15 ms each for a 1 s record
+#: of the bundled LGSIMU (measured), so 10,000 take a few minutes; 1e9 would take months.
+MAX_REALISATIONS = 10_000
 
 
 def attitude_sine_time(m, sine_input, body, h, algorithm, result, method) -> dict:

@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
+import math
+
 import typer
 
 from ..api import METHODS
 from ..errors import ModelError, SelectionError
 from ..analyses.limits import parse_limit
-from ..units import to_si
+from ..units import MAX_MAGNITUDE, to_si
 
-__all__ = ["CsvOpt", "JsonOpt", "MethodOpt", "ModelArg", "MountsOpt", "PlotOpt", "one_excitation",
-           "number_in", "parse_interval", "parse_limit"]
+__all__ = ["CsvOpt", "JsonOpt", "MethodOpt", "ModelArg", "MountsOpt", "PlotOpt", "distinct",
+           "number_in", "one_excitation", "parse_count", "parse_interval", "parse_limit"]
 
 ModelArg = typer.Argument(..., help="Model file (TOML).", show_default=False)
 MethodOpt = typer.Option("mstmm", "--method", help=f"One of: {', '.join(METHODS)}.")
@@ -45,19 +47,58 @@ def parse_interval(text: str) -> float:
 
 def number_in(text: str, unit: str, dimension: str, option: str) -> float:
     """An option whose documented default unit is ``unit``: ``"30"`` or ``"30 g"`` (any unit
-    of ``dimension``, e.g. ``"294 m/s^2"``), returned as a number of ``unit``."""
+    of ``dimension``, e.g. ``"294 m/s^2"``), returned as a number of ``unit``.
+
+    A plain number is in range when its SI value is (at most ``MAX_MAGNITUDE``, as for
+    a value with a unit): ``--accel 1e308`` is refused, not turned into infinity."""
     text = str(text).strip()
     try:
-        return float(text)
+        value = float(text)
     except ValueError:
         pass
+    else:
+        # (pint loads only for a number that may be out of range: g, ms are within 1e3 of SI)
+        if math.isfinite(value) and abs(value) > 1e9 and abs(
+                value * (per := to_si(f"1 {unit}", dimension, option))) > MAX_MAGNITUDE:
+            raise SelectionError(f"{option} {text!r}: out of range: at most "
+                                 f"{MAX_MAGNITUDE / per:.3g} {unit} ({MAX_MAGNITUDE:g} in SI "
+                                 "units); check the exponent")
+        return value
     try:
         si = to_si(text, dimension, option)
-        per = to_si(f"1 {unit}", dimension, option)
     except ModelError as exc:
         raise SelectionError(f"{option} {text!r}: {exc.message} (or a plain number of {unit}, "
                              "e.g. 30)") from None
-    return si / per
+    return si / to_si(f"1 {unit}", dimension, option)
+
+
+def parse_count(text: str | int | None, option: str, low: int, high: int,
+                why: str) -> int | None:
+    """A whole-number option (``4000``, ``1e5``) between ``low`` and ``high``; ``why`` says
+    what the upper bound protects.  None stays None."""
+    if text is None:
+        return None
+    shown = str(text).strip()
+    try:
+        value = float(shown)
+    except ValueError:
+        raise SelectionError(f"{option} {shown!r}: give a whole number, e.g. {low}") from None
+    if not (math.isfinite(value) and value == int(value)):
+        raise SelectionError(f"{option} {shown!r}: give a whole number, e.g. {low}")
+    if not low <= value <= high:
+        raise SelectionError(f"{option} {shown}: give at least {low:,} and at most "
+                             f"{high:,} ({why})")
+    return int(value)
+
+
+def distinct(values: list[str], option: str) -> list[str]:
+    """A repeatable option's values, refusing one given twice (it would be computed twice)."""
+    seen: set[str] = set()
+    for value in values:
+        if value in seen:
+            raise SelectionError(f"{option} {value} is given twice; give each once")
+        seen.add(value)
+    return list(values)
 
 
 def one_excitation(excite: list[str], command: str) -> str:

@@ -1,32 +1,70 @@
 """What every command shares: one-line errors, strict JSON, outputs checked before work
-and written atomically, user text printed literally (never as rich markup)."""
+and written atomically, user text printed literally (never as rich markup) and with its
+control characters escaped (a title holding ESC or U+202E cannot drive the terminal)."""
 
 from __future__ import annotations
 
 import contextlib
 import io
 import json
+import os
 import sys
 from pathlib import Path
 from typing import Iterator, Optional, Sequence
 
 import typer
 from rich.console import Console
+from rich.segment import Segment
 from rich.text import Text
 
 from ..errors import MstmmError, SelectionError
 from ..results._base import finite_or_none
 
 __all__ = ["FIGURE_FORMATS", "check_outputs", "console", "emit_json", "errors", "print_error",
-           "save_figure", "say", "user_errors", "warn_coarse_grid", "write_outputs", "wrote",
-           "xyz_text"]
+           "printable", "save_figure", "say", "user_errors", "warn_coarse_grid", "write_outputs",
+           "wrote", "xyz_text"]
+
+
+def printable(text: str) -> str:
+    """``text`` with every control or format character written as an escape (``\\x1b``,
+    ``\\u202e``); line breaks stay.  User text (titles, names, paths) goes through it, so
+    it can neither move the cursor, retitle the window nor reverse the line.
+
+    >>> printable("a\\x1b[2Jb \\u202ec\\n")
+    'a\\\\x1b[2Jb \\\\u202ec\\n'
+    """
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() or c == "\n" else _escape(c) for c in text)
+
+
+def _escape(c: str) -> str:
+    code = ord(c)
+    return f"\\x{code:02x}" if code < 0x100 else (f"\\u{code:04x}" if code < 0x10000
+                                                  else f"\\U{code:08x}")
+
+
+class _Console(Console):
+    """A rich Console that escapes control characters in the text it is given.
+
+    The escape is applied to each text segment before rich adds its own style codes,
+    so colours still work while a user's ESC, BEL or U+202E is printed as ``\\x1b`` ...
+    Control segments (rich's own cursor moves, e.g. progress bars) pass unchanged.
+    """
+
+    def _render_buffer(self, buffer):  # (rich's one place that turns segments into text)
+        return super()._render_buffer(
+            segment if segment.control or segment.text.isprintable()
+            else Segment(printable(segment.text), segment.style, segment.control)
+            for segment in buffer)
+
 
 # markup=False: model titles, body names and messages are printed as written.  Piped output
 # (a file, a CI log) gets wide lines rather than rich's 80-column default, which would cut the
 # names in tables ("joints.p…"); a terminal keeps its own width.
-console = Console(highlight=False, markup=False,
-                  width=None if sys.stdout.isatty() else 240)
-errors = Console(stderr=True, highlight=False, markup=False)
+console = _Console(highlight=False, markup=False,
+                   width=None if sys.stdout.isatty() else 240)
+errors = _Console(stderr=True, highlight=False, markup=False)
 
 #: Figure formats matplotlib's Agg canvas writes.
 FIGURE_FORMATS = ("png", "svg", "pdf", "eps", "ps", "jpg", "jpeg", "tif", "tiff", "webp")
@@ -58,13 +96,13 @@ def user_errors() -> Iterator[None]:
 
 
 def print_error(message: str) -> None:
-    errors.print(Text("error: ", style="bold red") + Text(message), soft_wrap=True)
+    errors.print(Text("error: ", style="bold red") + Text(printable(message)), soft_wrap=True)
     raise typer.Exit(1)
 
 
 def say(text: str, style: str | None = None) -> None:
-    """Print one line of user-facing text literally."""
-    console.print(Text(text, style=style or ""), soft_wrap=True)
+    """Print one line of user-facing text literally (control characters escaped)."""
+    console.print(Text(printable(text), style=style or ""), soft_wrap=True)
 
 
 def emit_json(data: dict) -> None:
@@ -72,19 +110,25 @@ def emit_json(data: dict) -> None:
     sys.stdout.write(json.dumps(finite_or_none(data), allow_nan=False) + "\n")
 
 
-def check_outputs(**paths: Optional[Path]) -> None:
+def check_outputs(inputs: Sequence = (), free_format: Sequence[str] = (),
+                  **paths: Optional[Path]) -> None:
     """Refuse, before any work, outputs that cannot be written as asked.
 
     ``paths`` maps option names (``csv``, ``plot`` ...) to paths or None.  A
-    figure needs a known extension; two options may not name the same file,
-    nor a directory.  (Missing parent directories are created when writing.)
+    figure needs a known extension (unless its option is in ``free_format``, checked
+    by the caller); two options may not name the same file,
+    nor a directory, nor a path below a file; and no output may be one of the
+    ``inputs`` (the model, PSD, record ... files the command reads), also through
+    a symbolic or hard link.  (Missing parent directories are created when writing.)
     """
+    from ..io import file_in_the_way
+    read = [(Path(p), _identity(p)) for p in inputs if p is not None and _identity(p)]
     seen: dict[Path, str] = {}
     for option, path in paths.items():
         if path is None:
             continue
         flag = "--" + option.replace("_", "-")
-        if option == "plot" or option.endswith("_plot"):
+        if (option == "plot" or option.endswith("_plot")) and option not in free_format:
             suffix = path.suffix.lower().lstrip(".")
             if suffix not in FIGURE_FORMATS:
                 raise SelectionError(f"{flag} {path}: unknown figure format "
@@ -97,6 +141,27 @@ def check_outputs(**paths: Optional[Path]) -> None:
         seen[resolved] = option.replace("_", "-")
         if resolved.is_dir():
             raise SelectionError(f"{flag} {path} is a directory; give a file name")
+        blocker = file_in_the_way(path)
+        if blocker is not None:
+            raise SelectionError(f"{flag} {path}: {blocker} is a file, not a directory; give "
+                                 "an output path whose parent is a directory")
+        target = _identity(path)
+        for source, identity in read:
+            if target is not None and target == identity:
+                same = os.path.abspath(path) == os.path.abspath(source)
+                raise SelectionError(f"{flag} {path} is {'' if same else 'a link to '}the "
+                                     f"input {source} of this command; writing it would "
+                                     "replace the input: give another file name for the "
+                                     "output")
+
+
+def _identity(path) -> tuple[int, int] | None:
+    """(device, inode) of an existing file, links followed; None if it does not exist."""
+    try:
+        info = os.stat(path)
+    except (OSError, ValueError):
+        return None
+    return info.st_dev, info.st_ino
 
 
 def save_figure(fig, path: Path) -> None:

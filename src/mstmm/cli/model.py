@@ -12,6 +12,7 @@ from rich.text import Text
 
 from ..api import load
 from ..errors import SelectionError
+from ..frequency import MAX_HZ
 from ._options import CsvOpt, JsonOpt, MethodOpt, ModelArg, small_model_kernels
 from ._output import check_outputs, console, emit_json, say, user_errors, wrote
 
@@ -35,8 +36,7 @@ def check(model: Path = ModelArg, as_json: bool = JsonOpt,
         if plot is not None and plot.suffix.lower() not in (".html", ".png"):
             raise SelectionError(f"--plot {plot}: the model view is written as .html "
                                  "(interactive) or .png; give one of these extensions")
-        if plot is not None and plot.is_dir():
-            raise SelectionError(f"--plot {plot} is a directory; give a file name")
+        check_outputs(inputs=[model], free_format=["plot"], plot=plot)
         m = load(model)
         summary = m.summary()
         if plot is not None:
@@ -91,11 +91,17 @@ def modes(model: Path = ModelArg,
     with user_errors():
         if not (np.isfinite(max_hz) and max_hz > 0):
             raise SelectionError(f"--max-hz {max_hz!r}: give a finite upper limit > 0 Hz")
+        if max_hz > MAX_HZ:
+            raise SelectionError(f"--max-hz {max_hz:g}: the mode search takes limits up to "
+                                 f"{MAX_HZ:g} Hz, the highest frequency mstmm analyses (no "
+                                 "rigid-body model has modes near it, and the count overflows "
+                                 f"far above it); give --max-hz {MAX_HZ:g} or less to find "
+                                 "every mode")
         if html is not None and html.suffix.lower() not in (".html", ".htm"):
             raise SelectionError(f"--html {html}: give a file name ending in .html")
         if png_dir is not None and png_dir.exists() and not png_dir.is_dir():
             raise SelectionError(f"--png-dir {png_dir} is a file; give a directory")
-        check_outputs(csv=csv, html=html)
+        check_outputs(inputs=[model], csv=csv, html=html)
         m = load(model)
         wants_shapes = shapes or csv or html or png_dir
         result = m.mode_shapes(max_hz, method=method) if wants_shapes else None

@@ -27,7 +27,8 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
            amplitude: str = typer.Option("0.2 mm", "--amplitude",
                                          help="Sine amplitude of the attitude sweep."),
            interval: str = typer.Option("20 ms", "--interval", help="Attitude update interval."),
-           limit: str = typer.Option("2 g", "--limit", help="RMS limit of the index."),
+           limit: str = typer.Option("2 g", "--limit", help="RMS limit of the index (the "
+                                     "paper's criterion by default; named so in the report)."),
            isolators: Optional[str] = typer.Option(None, "--isolators",
                                                    help="Joint whose damping Fig. 5 varies."),
            shock_peak: str = typer.Option("30 g", "--shock-peak",
@@ -54,8 +55,10 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
     from ..environments import spectrum_from
     from ..report import ReportSettings, model_notes, write_report
     with user_errors():
-        check_outputs(output=output)
         model = model or example_path()
+        inputs = [model, *([psd] if psd else [])]
+        check_outputs(inputs=inputs, output=output)
+        _check_csv_names(output, inputs)
         bundled_psd = psd is None
         spectrum = spectrum_from(str(example_path("lgsimu-psd.csv")) if bundled_psd else psd)
         m = load(model)
@@ -90,3 +93,16 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
                                    static=static)
             bar.update(task, completed=steps, description="done")
     say(f"wrote {written[0]} and {len(written) - 1} CSV files next to it")
+
+
+def _check_csv_names(output: Path, inputs: list) -> None:
+    """The report writes OUTPUT-STEM-*.csv next to OUTPUT: none of them may be an input."""
+    stem = output.with_suffix("")
+    for source in inputs:
+        path = Path(source)
+        if (path.is_file() and path.suffix.lower() == ".csv"
+                and path.resolve().parent == stem.resolve().parent
+                and path.name.startswith(f"{stem.name}-")):
+            raise SelectionError(f"-o {output}: the report writes its CSVs as {stem.name}-*.csv "
+                                 f"next to it, which would replace the input {source}; give "
+                                 "another output name")

@@ -9,15 +9,19 @@ import numpy as np
 import typer
 
 from ..analyses.compare import max_relative_difference
-from ..analyses.peaks import frf_peaks, natural_frequencies_for_peaks
+from ..analyses.peaks import flat_to_rounding, frf_peaks, natural_frequencies_for_peaks
+from ..analyses.random import MAX_POINTS, MIN_POINTS
 from ..analyses.selection import names_rotation
 from ..api import load
 from ..errors import SelectionError
 from ..frequency import Frequency
 from ..units import DEG_PER_H
-from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, MountsOpt, PlotOpt,
-                       one_excitation, parse_interval, parse_limit, small_model_kernels)
+from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, MountsOpt, PlotOpt, distinct,
+                       one_excitation, parse_count, parse_interval, small_model_kernels)
 from ._mounts import frf_mounts, print_mounts, random_mounts, sine_mounts
+from ._attitude_time import MAX_REALISATIONS
+from ._random import (check_index_options, cross_psd_paths, cross_spectra, index_verdicts,
+                      input_spectra, print_verdicts, verdicts_json)
 from ._output import (check_outputs, emit_json, save_figure, say, user_errors, warn_coarse_grid,
                       write_outputs, wrote, xyz_text)
 
@@ -33,12 +37,25 @@ def _frequency(freq: str, log: bool, linear: bool) -> Frequency:
     return Frequency.parse(freq, log=True if log else (False if linear else None))
 
 
-def _peaks(m, frequency, values, evaluate):
-    """Refined peaks of |values| (nf, nresp) and warnings for grids that miss resonances."""
+def _peaks(m, frequency, values, evaluate, names):
+    """Refined peaks of |values| (nf, nresp); ``evaluate(frequency, name)`` gives one
+    response, so the refinement is linear in the number of responses."""
     natural = natural_frequencies_for_peaks(m, float(frequency.hz.max()))
-    peaks = frf_peaks(lambda f: np.abs(evaluate(Frequency(f))), frequency.hz, np.abs(values),
-                      natural)
-    return peaks
+    return frf_peaks(lambda f, i: np.abs(evaluate(Frequency(f), names[i]))[:, 0],
+                     frequency.hz, np.abs(values), natural, keys=list(names))
+
+
+def _no_peak(name: str, values, excite: str) -> None:
+    """Say why a response has no peak: no response at all, or a curve flat to rounding."""
+    magnitude = np.abs(values)
+    if not magnitude.any():
+        say(f"{name}: no response to {excite} (|H| = 0 at every frequency: this input "
+            "does not drive this DOF)")
+    elif flat_to_rounding(magnitude):
+        say(f"{name}: no peak: |H| is flat to rounding over the range (it varies by "
+            f"{np.ptp(magnitude) / magnitude.max():.1e} of its value)")
+    else:
+        say(f"{name}: no peak in the range")
 
 
 def frf(model: Path = ModelArg,
@@ -70,7 +87,8 @@ def frf(model: Path = ModelArg,
     """Frequency response per unit base motion (or transmissibility), with its true peaks."""
     small_model_kernels()
     with user_errors():
-        check_outputs(csv=csv, plot=plot)
+        check_outputs(inputs=[model], csv=csv, plot=plot)
+        response = distinct(response, "--response")
         per = per or ("acceleration" if quantity == "acceleration" else "displacement")
         m = load(model)
         frequency = _frequency(freq, log, linear)
@@ -80,8 +98,8 @@ def frf(model: Path = ModelArg,
             reference = m.frequency_response(frequency, excite, response, "newton-euler",
                                              quantity, per)
             difference = max_relative_difference(result.values, reference.values)
-        peaks = _peaks(m, frequency, result.values, lambda f: m.frequency_response(
-            f, excite, response, method, quantity, per).values)
+        peaks = _peaks(m, frequency, result.values, lambda f, name: m.frequency_response(
+            f, excite, [name], method, quantity, per).values, response)
         if csv:
             result.to_csv(csv)
         if plot:
@@ -105,16 +123,12 @@ def frf(model: Path = ModelArg,
             out["mounts"] = table
         emit_json(out)
         return
-    for name, unit, ps in zip(result.responses, result.units, peaks):
+    for i, (name, unit, ps) in enumerate(zip(result.responses, result.units, peaks)):
         warn_coarse_grid(name, ps)
         if not ps:
-            say(f"{name}: no peak in the range")
+            _no_peak(name, result.values[:, i], excite)
             continue
         top = ps[0]
-        if top.magnitude == 0:
-            say(f"{name}: no response to {excite} (|H| = 0 at every frequency: this input "
-                "does not drive this DOF)")
-            continue
         shown = "" if unit == "1" else f" {unit}"   # a transmissibility has no unit
         value = (f"{20 * np.log10(top.magnitude):.4g} dB" + (f" re 1{shown}" if shown else "")
                  if db else f"{top.magnitude:.6g}{shown}")
@@ -149,14 +163,15 @@ def sine(model: Path = ModelArg,
     from ..environments import SineInput
     small_model_kernels()
     with user_errors():
-        check_outputs(csv=csv, plot=plot)
+        check_outputs(inputs=[model], csv=csv, plot=plot)
+        response = distinct(response, "--response")
         axis = one_excitation(excite, "sine")
         m = load(model)
         sine_input = SineInput(_frequency(freq, log, linear), *_amplitude(amplitude, axis), axis)
         result = sine_response(m, sine_input, response, quantity, method)
-        peaks = _peaks(m, sine_input.frequency, result.amplitude, lambda f: sine_response(
-            m, SineInput(f, sine_input.amplitude, sine_input.kind, axis), response, quantity,
-            method).amplitude)
+        peaks = _peaks(m, sine_input.frequency, result.amplitude, lambda f, name: sine_response(
+            m, SineInput(f, sine_input.amplitude, sine_input.kind, axis), [name], quantity,
+            method).amplitude, response)
         write_outputs(result, csv, plot)
         table = sine_mounts(m, sine_input, method) if mounts else None
     if as_json:
@@ -167,34 +182,16 @@ def sine(model: Path = ModelArg,
             out["mounts"] = table
         emit_json(out)
         return
-    for name, unit, ps in zip(result.responses, result.units, peaks):
+    for i, (name, unit, ps) in enumerate(zip(result.responses, result.units, peaks)):
         warn_coarse_grid(name, ps)
-        if ps:
+        if not ps:
+            _no_peak(name, result.amplitude[:, i], axis)
+        else:
             say(f"{name}: peak {quantity} amplitude {ps[0].magnitude:.6g} {unit} at "
                 f"{ps[0].frequency_hz:.6g} Hz")
     if table is not None:
         print_mounts(table, "amplitude (grid maximum)")
     wrote([csv, plot])
-
-
-def _cross_spectra(texts: list[str], inputs: dict) -> dict | None:
-    """{(a, b): G_ab} from --cross-psd 'A,B=FILE' options (see `environments.cross_spectrum`)."""
-    from ..environments.cross_spectrum import Coherence, cross_spectrum
-    out = {}
-    for text in texts:
-        pair, _, path = text.partition("=")
-        names = [n.strip() for n in pair.split(",")]
-        if not path or len(names) != 2 or names[0] == names[1]:
-            raise SelectionError(f"--cross-psd {text!r}: write 'base.y,base.z=FILE'")
-        missing = [n for n in names if n not in inputs]
-        if missing:
-            raise SelectionError(f"--cross-psd {text!r}: {missing[0]} has no --psd; give each "
-                                 "correlated input its own --excite and --psd")
-        key = tuple(names)
-        if key in out or key[::-1] in out:
-            raise SelectionError(f"--cross-psd {text!r}: that pair is given twice")
-        out[key] = cross_spectrum(inputs[names[0]], inputs[names[1]], Coherence.read(path))
-    return out or None
 
 
 def _with_body(m, body: str):
@@ -211,18 +208,6 @@ def _amplitude(text: str, excite: str) -> tuple[float, str]:
     return parse_amplitude(text, names_rotation(excite), "--amplitude")
 
 
-def _inputs(psd: list[str], excite: list[str]) -> dict:
-    from ..environments import spectrum_from
-    if len(psd) != len(excite):
-        raise SelectionError(f"give one --excite per --psd, in order (got {len(excite)} "
-                             f"--excite and {len(psd)} --psd)")
-    repeated = sorted({e for e in excite if excite.count(e) > 1})
-    if repeated:
-        raise SelectionError(f"--excite {repeated[0]} is given twice; give each base DOF once "
-                             "(with one --psd)")
-    return {e: spectrum_from(p) for e, p in zip(excite, psd)}
-
-
 def random_(model: Path = ModelArg,
             psd: list[str] = typer.Option(..., "--psd", help="Preset name or PSD file (CSV "
                                           "frequency_hz,g2_per_hz, or TOML); one per --excite."),
@@ -236,57 +221,49 @@ def random_(model: Path = ModelArg,
                 "acceleration", "--quantity", help="displacement, velocity, acceleration, or "
                 "force (mount responses only: dynamic stiffness times deflection, N or N*m)."),
             limit: Optional[str] = typer.Option(
-                None, "--limit", help="RMS limit of the index, with its unit: '2 g' "
-                "(default for translational accelerations), '1 mm', '10 rad/s^2'."),
-            band_start: float = typer.Option(200.0, "--band-start",
-                                             help="Start of the falling-PSD band, Hz."),
-            min_drop: float = typer.Option(6.0, "--min-drop",
-                                           help="Required PSD fall above --band-start, dB/oct."),
+                None, "--limit", help="Judge the vibration-reduction index: RMS limit with its "
+                "unit ('2 g', the paper's criterion; '1 mm', '10 rad/s^2'), and the PSD fall "
+                "of --min-drop above --band-start. No verdict without it."),
+            band_start: Optional[float] = typer.Option(
+                None, "--band-start", help="Start of the falling-PSD band of the index, Hz "
+                "(default 200)."),
+            min_drop: Optional[float] = typer.Option(
+                None, "--min-drop", help="Required PSD fall above --band-start, dB/oct "
+                "(default 6)."),
             cross_psd: list[str] = typer.Option(
                 [], "--cross-psd", help="Correlate two inputs: 'base.y,base.z=FILE', FILE a CSV "
                 "frequency_hz,coherence,phase_deg (coherence amplitude 0..1, phase of the second "
                 "relative to the first); repeatable. Inputs are uncorrelated otherwise."),
-            points: Optional[int] = typer.Option(None, "--points", help="Expert override: "
-                                                 "size of a fixed log integration grid."),
+            points: Optional[str] = typer.Option(
+                None, "--points", help="Expert override: size of a fixed log integration grid "
+                f"({MIN_POINTS:,} to {MAX_POINTS:,})."),
             method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
             plot: Optional[Path] = PlotOpt,
             mounts: bool = MountsOpt,
             as_json: bool = JsonOpt) -> None:
-    """Output PSD, RMS and 3-sigma under random base vibration, and the index verdict."""
+    """Output PSD, RMS and 3-sigma under random base vibration; the index verdict with --limit."""
     from ..analyses.random import random_response
     small_model_kernels()
     with user_errors():
-        check_outputs(csv=csv, plot=plot)
-        if points is not None and points < 100:
-            raise SelectionError(f"--points {points}: a fixed grid needs at least 100 points "
-                                 "(fewer integrates between breakpoints only)")
-        if limit is not None and quantity == "force":
-            raise SelectionError("--limit is not available with --quantity force; judge "
-                                 "deflections with --quantity displacement --limit '1 mm'")
-        inputs = _inputs(psd, excite)
+        check_outputs(inputs=[model, *psd, *cross_psd_paths(cross_psd)], csv=csv, plot=plot)
+        grid = parse_count(points, "--points", MIN_POINTS, MAX_POINTS, "a fixed grid needs "
+                           "100 points to integrate between breakpoints, and memory grows with "
+                           "the points")
+        judged = check_index_options(limit, band_start, min_drop, quantity)
+        names = distinct(response, "--response")
+        inputs = input_spectra(psd, excite)
         m = load(model)
-        result = random_response(m, inputs, response, quantity, method, points,
-                                 _cross_spectra(cross_psd, inputs))
-        verdicts = {}
-        for i, name in enumerate(result.responses):
-            rotation = names_rotation(name)
-            if limit is None and (quantity != "acceleration" or rotation
-                                  or name.startswith("joints.")):
-                continue  # the default 2 g limit is for translational accelerations only
-            value = parse_limit(limit or "2 g", quantity, rotation, name)
-            verdicts[name] = result.check(value, band_start, min_drop, response=i)
+        result = random_response(m, inputs, names, quantity, method, grid,
+                                 cross_spectra(cross_psd, inputs))
+        verdicts = index_verdicts(result, limit, band_start, min_drop) if judged else {}
         write_outputs(result, csv, plot, verdict=list(verdicts.values()) or None)
-        table = random_mounts(m, inputs, method, points) if mounts else None
+        table = random_mounts(m, inputs, method, grid) if mounts else None
     if as_json:
         out = result.to_dict()
         first = out["responses"][result.responses[0]]
         out.update(input_rms_g=float(result.input_rms[0]), output_rms_g=first["rms"],
                    output_three_sigma_g=first["three_sigma"], output_units=first["units"],
-                   output_psd_g2_per_hz=first["output_psd"],
-                   index={name: v.to_dict() for name, v in verdicts.items()},
-                   passed=all(v.passed for v in verdicts.values()) if verdicts else None)
-        if verdicts:  # the first response's verdict also at top level, as before
-            out["index"].update(next(iter(verdicts.values())).to_dict())
+                   output_psd_g2_per_hz=first["output_psd"], **verdicts_json(verdicts))
         if table is not None:
             out["mounts"] = table
         emit_json(out)
@@ -296,11 +273,7 @@ def random_(model: Path = ModelArg,
     for i, name in enumerate(result.responses):
         say(f"{name}: {result.rms[i]:.4g} {result.units[i]} rms, "
             f"3σ {result.three_sigma[i]:.4g} {result.units[i]}")
-    for verdict in verdicts.values():
-        say(str(verdict), style="green" if verdict.passed else "red")
-    if not verdicts:
-        say("no index verdict: give --limit with a unit matching the quantity, e.g. "
-            "--limit '1 mm' for displacement")
+    print_verdicts(verdicts)
     if table is not None:
         print_mounts(table, "RMS")
     wrote([csv, plot])
@@ -326,9 +299,9 @@ def attitude(model: Path = ModelArg,
              time_domain: bool = typer.Option(
                  False, "--time-domain", help="Also simulate the algorithm in time (exact "
                  "quaternion beside it) and print the simulated error rate beside the formula."),
-             realisations: int = typer.Option(8, "--realisations",
-                                              help="Random records simulated with "
-                                                   "--time-domain --psd."),
+             realisations: str = typer.Option(
+                 "8", "--realisations", help="Random records simulated with --time-domain "
+                 f"--psd (2 to {MAX_REALISATIONS:,})."),
              duration: float = typer.Option(1.0, "--duration", help="Length of each random "
                                             "record with --time-domain --psd, s."),
              method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
@@ -338,10 +311,13 @@ def attitude(model: Path = ModelArg,
     from ..environments import SineInput
     small_model_kernels()
     with user_errors():
-        check_outputs(csv=csv, plot=plot)
+        check_outputs(inputs=[model, *psd], csv=csv, plot=plot)
         if (sine_freq is None) == (not psd):
             raise SelectionError("give exactly one of --sine START:STOP:N or --psd PRESET|FILE")
         h = parse_interval(interval)
+        records = parse_count(realisations, "--realisations", 2, MAX_REALISATIONS,
+                              "each is a simulated record; the standard error falls only as "
+                              "1/sqrt(records)")
         if sine_freq is not None:
             axis = one_excitation(excite, "attitude --sine")
             m = _with_body(load(model), body)
@@ -352,7 +328,7 @@ def attitude(model: Path = ModelArg,
             natural = m.natural_frequencies(float(result.frequency.hz.max()))
             write_outputs(result, csv, plot, natural_frequencies_hz=natural)
         else:
-            inputs = _inputs(psd, excite)
+            inputs = input_spectra(psd, excite)
             m = _with_body(load(model), body)
             result = attitude_error_random(m, inputs, body, h, algorithm, accelerometer, method)
             write_outputs(result, csv, plot)
@@ -362,7 +338,7 @@ def attitude(model: Path = ModelArg,
             simulated = (attitude_sine_time(m, sine_input, body, h, algorithm, result, method)
                          if sine_freq is not None else
                          attitude_random_time(m, inputs, body, h, algorithm, duration,
-                                               realisations, method))
+                                               records, method))
     if as_json:
         out = result.to_dict()
         if simulated is not None:

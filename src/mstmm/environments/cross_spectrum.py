@@ -25,6 +25,7 @@ from typing import Callable
 import numpy as np
 
 from ..errors import ModelError
+from ..io import read_input_text
 from .spectrum import RandomSpectrum
 
 __all__ = ["Coherence", "cross_spectrum"]
@@ -45,11 +46,9 @@ class Coherence:
     def read(cls, path: str | Path) -> "Coherence":
         """Read ``frequency_hz,coherence,phase_deg`` rows; errors name the file and row."""
         path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except UnicodeDecodeError:
-            raise ModelError("not a UTF-8 text file; write a CSV with the header "
-                             f"{','.join(_HEADER)}", "", str(path)) from None
+        # A regular file of bounded size, never a FIFO or device; a byte-order mark is dropped.
+        text = read_input_text(path, "cross-PSD file", form=f"CSV text with the header "
+                               f"{','.join(_HEADER)}")
         rows = list(csv.reader(io.StringIO(text)))
         rows = [r for r in rows if r and not r[0].lstrip().startswith("#")]
         if not rows or [c.strip() for c in rows[0]] != _HEADER:

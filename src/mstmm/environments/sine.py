@@ -48,7 +48,9 @@ def parse_amplitude(text: str | float, rotation: bool = False,
     for kind, dimension in _FORMS[rotation]:
         try:
             value = to_si(text, dimension, option)
-        except ModelError:
+        except ModelError as exc:
+            if _unit_reads_as(text, dimension):  # the unit fits: the number is the problem
+                raise ModelError(f"amplitude {exc.message}", option) from None
             continue
         if not (np.isfinite(value) and value > 0):
             raise ModelError(f"amplitude {text!r} must be finite and > 0", option)
@@ -59,6 +61,13 @@ def parse_amplitude(text: str | float, rotation: bool = False,
     kind_of_dof = "rotational" if rotation else "translational"
     raise ModelError(f"cannot read amplitude {text!r} for a {kind_of_dof} base DOF{hint}; "
                      f"write {forms}" + ("" if hint else f", not {other}"), option)
+
+
+def _unit_reads_as(text: str, dimension: str) -> bool:
+    """Whether the unit of ``text`` (its number replaced by 1) is one of ``dimension``."""
+    number = re.match(r"\s*[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?", text)
+    return bool(number) and number.end() < len(text) and _reads_as(
+        "1" + text[number.end():], dimension)
 
 
 def _reads_as(text: str, dimension: str) -> bool:

@@ -30,12 +30,15 @@ from typing import Sequence
 import numpy as np
 
 from ..errors import ModelError
+from ..io import MAX_INPUT_BYTES, MAX_TOML_BYTES, read_input_text
 from ..model.spec import dof_is_rotation
+from ..units import MAX_MAGNITUDE
 
 __all__ = ["RandomSpectrum"]
 
 
 _TOML_KEYS = {"breakpoints", "start", "slopes", "scale_to_grms", "name"}
+_LOG_MAX, _LOG_MIN = math.log(np.finfo(float).max), math.log(np.finfo(float).tiny)
 
 
 @dataclass(frozen=True)
@@ -86,6 +89,11 @@ class RandomSpectrum:
         if not (np.all(np.isfinite(p)) and np.all(p > 0)):
             raise ModelError("PSD levels must be positive (log-log interpolation), got "
                              f"{p.tolist()}", where)
+        with np.errstate(over="ignore"):
+            area = float(np.sum(_segment_areas(f, p)))
+        if not math.isfinite(area):
+            raise ModelError(f"the area under the PSD overflows (levels up to {p.max():g} "
+                             f"{self._level_units()}); check the levels' exponent", where)
         f.setflags(write=False)
         p.setflags(write=False)
         object.__setattr__(self, "frequency_hz", f)
@@ -119,16 +127,12 @@ class RandomSpectrum:
             malformed file.
         """
         path = Path(path)
+        toml = path.suffix.lower() == ".toml"
+        # A regular file of bounded size, never a FIFO or device; a byte-order mark is dropped.
+        text = read_input_text(path, "PSD file", MAX_TOML_BYTES if toml else MAX_INPUT_BYTES,
+                               form="CSV or TOML text")
         try:
-            text = path.read_text(encoding="utf-8")
-        except UnicodeDecodeError as exc:
-            raise ModelError(f"not a UTF-8 text file (byte {exc.start}); a PSD file is CSV or "
-                             "TOML text", source=str(path)) from None
-        except OSError as exc:
-            raise ModelError(f"cannot read the PSD file ({exc.strerror or exc})",
-                             source=str(path)) from None
-        try:
-            if path.suffix.lower() == ".toml":
+            if toml:
                 return cls._from_toml(text, path)
             return cls._from_csv(text, path)
         except ModelError as exc:
@@ -194,13 +198,7 @@ class RandomSpectrum:
     @property
     def segment_areas(self) -> np.ndarray:
         """Exact ∫P df of each segment, g²."""
-        f1, p1 = self.frequency_hz[:-1], self.level[:-1]
-        log_ratio = np.log(self.frequency_hz[1:] / f1)
-        x = (self.slopes + 1) * log_ratio
-        factor = np.ones_like(x)
-        nonzero = x != 0
-        factor[nonzero] = np.expm1(x[nonzero]) / x[nonzero]
-        return p1 * f1 * log_ratio * factor
+        return _segment_areas(self.frequency_hz, self.level)
 
     @property
     def mean_square(self) -> float:
@@ -252,13 +250,35 @@ class RandomSpectrum:
     def scaled_to(self, grms: float) -> "RandomSpectrum":
         """The same shape with levels scaled to an overall RMS (> 0, in :attr:`rms_units`)."""
         grms = _positive(grms, "scale_to_grms")
-        return dataclasses.replace(self, level=self.level * (grms / self.grms) ** 2)
+        if grms > MAX_MAGNITUDE:
+            raise ModelError(f"{grms:g} is out of range: an RMS of at most {MAX_MAGNITUDE:g} "
+                             f"{self.rms_units} is taken; give the RMS in {self.rms_units}, "
+                             "e.g. 6.03", "scale_to_grms")
+        # Checked in logarithms: (1e308 / 0.1)**2 would raise OverflowError.
+        log_level = np.log(self.level) + 2 * (math.log(grms) - math.log(self.grms))
+        if log_level.max() > _LOG_MAX or log_level.min() < _LOG_MIN:
+            raise ModelError(f"scaling to {grms:g} {self.rms_units} takes the PSD levels out "
+                             "of the range of a double; give the RMS in "
+                             f"{self.rms_units}, e.g. 6.03", "scale_to_grms")
+        ratio = grms / self.grms  # level * ratio is in range when both ends are
+        return dataclasses.replace(self, level=self.level * ratio * ratio)
 
     def to_csv_text(self) -> str:
         """The breakpoints as a CSV file that :meth:`read` reads back."""
         lines = ["frequency_hz,g2_per_hz"]
         lines += [f"{f!r},{p!r}" for f, p in zip(self.frequency_hz.tolist(), self.level.tolist())]
         return "\n".join(lines) + "\n"
+
+
+def _segment_areas(f: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """Exact ∫P df of each log-log segment (module notes)."""
+    f1, p1 = f[:-1], p[:-1]
+    log_ratio = np.log(f[1:] / f1)
+    x = (np.diff(np.log(p)) / np.diff(np.log(f)) + 1) * log_ratio
+    factor = np.ones_like(x)
+    nonzero = x != 0
+    factor[nonzero] = np.expm1(x[nonzero]) / x[nonzero]
+    return p1 * f1 * log_ratio * factor
 
 
 def _pairs(value, key: str, form: str) -> np.ndarray:

@@ -9,6 +9,9 @@ Keys of a mount::
     loss_factor = [...]                           # hysteretic, or a table like stiffness
     travel = "4 mm"                               # or ["4 mm", "3 mm", "4 mm"] along x, y, z
 
+A damping ratio above 1 is refused (8 is probably 8 %: write 0.08 or "8 %"), and so
+is a travel above 0.1 m given as a bare number of metres (write its unit).
+
 ``damping_ratio`` is stored on the mount and converted to ``damping`` once
 the whole model is known (:func:`mstmm.model.damping.damping_from_ratio`).
 """
@@ -30,6 +33,12 @@ __all__ = ["MOUNT_KEYS", "parse_mount"]
 #: Keys of a mount; a single spring-damper joint adds ``connects``.
 MOUNT_KEYS = {"at", "stiffness", "damping", "damping_ratio", "loss_factor", "travel"}
 _TABLE_KEYS = {"frequency_hz", "values"}
+#: Largest damping ratio accepted: above critical damping (1) a value is far more often a
+#: percentage (8 for 8 %) than an overdamped mount.
+MAX_DAMPING_RATIO = 1.0
+#: Largest travel accepted as a bare number (metres): 0.1 m; above it the unit must be
+#: written ("3 mm", or "0.3 m" if metres are meant), since "travel = 3" is a unit slip.
+MAX_BARE_TRAVEL = 0.1
 
 
 def parse_mount(data: Mapping[str, Any], path: str) -> Mount:
@@ -133,6 +142,11 @@ def _damping_ratio(value: Any, path: str, n: int) -> np.ndarray:
         out[i] = to_si(v, "dimensionless", where)
         if not out[i] >= 0:
             raise ModelError(f"a damping ratio must be >= 0, got {out[i]:g}", where)
+        if out[i] > MAX_DAMPING_RATIO:
+            # A percentage written as a fraction is the likely slip: 8 meant as 8 %.
+            raise ModelError(f"damping ratio {v!r} is above 1 (critical damping); it is a "
+                             f"fraction of critical: write {out[i] / 100:g} (or "
+                             f"\"{out[i]:g} %\") for {out[i]:g} %", where)
     return out
 
 
@@ -148,4 +162,9 @@ def _travel(value: Any, path: str) -> np.ndarray:
         out[i] = to_si(v, "length", where)
         if not out[i] > 0:
             raise ModelError(f"travel must be a positive length, got {out[i]:g} m", where)
+        if out[i] > MAX_BARE_TRAVEL and not isinstance(v, str):
+            # A bare number is metres; an isolator's sway space is millimetres.
+            raise ModelError(f"travel {v!r} without a unit is read as {out[i]:g} m, more than "
+                             f"an isolator's sway space; write the unit: \"{v!r} mm\" (or "
+                             f"\"{v!r} m\" if metres are meant)", where)
     return out

@@ -38,6 +38,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from ..errors import ModelError
+from ..io import MAX_TOML_BYTES, read_input_text
 from ..units import to_si
 from ._checks import check_keys as _check_keys
 from ._checks import check_name as _check_name
@@ -46,6 +47,7 @@ from ._checks import expect_table as _expect_table
 from ._checks import fmt as _fmt
 from ._checks import suggest as _suggest
 from ._checks import vector as _vector
+from .conditioning import check_conditioning
 from .damping import damping_from_ratio
 from .mounts import MOUNT_KEYS, parse_mount
 from .spec import BASE, Body, Joint, ModelSpec
@@ -63,29 +65,31 @@ _MOUNT_KEYS = MOUNT_KEYS
 def read_model_file(path: str | Path) -> ModelSpec:
     """Read and validate a TOML model file.
 
+    The file is read through :func:`mstmm.io.read_input_text`: a regular file of at
+    most :data:`mstmm.io.MAX_TOML_BYTES`, UTF-8 (a byte-order mark is accepted).
+
     Raises
     ------
     ModelError
-        Naming the file for a missing file, a TOML syntax error or any invalid content.
+        Naming the file for a missing file, a FIFO or device, a file too large, a
+        TOML syntax error or any invalid content.
     """
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ModelError("no such file; check the path", source=str(path)) from None
-    except UnicodeDecodeError as exc:
-        raise ModelError(f"not a UTF-8 text file (byte {exc.start}); a model file is TOML "
-                         "text", source=str(path)) from None
-    except OSError as exc:
-        raise ModelError(f"cannot read the file ({exc.strerror or exc})",
-                         source=str(path)) from None
+    text = read_input_text(path, "model file", MAX_TOML_BYTES, form="TOML text")
     data = load_toml_text(text, str(path))
     return parse_model(data, source=str(path))
 
 
+#: Most parts of a dotted key read (``bodies.platform.points.sensor`` has 4).  Python's
+#: TOML parser takes memory quadratic in the parts of one key (20,000 parts: 2.4 GB).
+MAX_KEY_PARTS = 32
+
+
 def load_toml_text(text: str, source: str) -> dict[str, Any]:
-    """Parse TOML text, turning syntax errors, integers of more than 4300 digits and
-    nesting too deep for the parser into one-line :class:`ModelError` messages."""
+    """Parse TOML text, turning syntax errors, integers of more than 4300 digits, keys of
+    more than :data:`MAX_KEY_PARTS` parts and nesting too deep for the parser into
+    one-line :class:`ModelError` messages.  A leading byte-order mark is ignored."""
+    text = text[1:] if text.startswith("\ufeff") else text
+    _check_key_parts(text, source)
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -96,6 +100,52 @@ def load_toml_text(text: str, source: str) -> dict[str, Any]:
                          "at most a few levels", source=source) from None
     except ValueError as exc:  # e.g. an integer too long to convert
         raise ModelError(f"cannot read a value ({exc})", source=source) from None
+
+
+def _check_key_parts(text: str, source: str) -> None:
+    """Refuse a dotted key of more than MAX_KEY_PARTS parts, in time linear in the text."""
+    if text.count(".") < MAX_KEY_PARTS:
+        return
+    for number, line in enumerate(text.split("\n"), 1):
+        if line.count(".") < MAX_KEY_PARTS:  # a key of more parts has this many dots
+            continue
+        parts = _longest_dotted_key(line)
+        if parts > MAX_KEY_PARTS:
+            raise ModelError(f"line {number}: a dotted key of {parts:,} parts; mstmm reads "
+                             f"keys of at most {MAX_KEY_PARTS} parts (its own have a few, "
+                             "e.g. bodies.platform.points.sensor); shorten the key",
+                             source=source)
+
+
+def _longest_dotted_key(line: str) -> int:
+    """Parts of the longest chain KEY.KEY... on one line outside strings (one pass)."""
+    best = run = 0
+    after_key = False
+    i, n = 0, len(line)
+    while i < n:
+        c = line[i]
+        if c in "\"'":
+            if line.startswith(c * 3, i):
+                break  # a multi-line string: the rest of the line is a value
+            end = i + 1
+            while end < n and line[end] != c:
+                end += 2 if c == '"' and line[end] == "\\" else 1
+            i, after_key = end + 1, True  # (a quoted key part, or a value: "=" resets)
+            continue
+        if c == "#":
+            break
+        if c == ".":
+            run = run + 1 if after_key else 0
+            best = max(best, run)
+            after_key = False
+        elif c.isalnum() or c in "_-":
+            while i + 1 < n and (line[i + 1].isalnum() or line[i + 1] in "_-"):
+                i += 1
+            after_key = True
+        elif c not in " \t":
+            run, after_key = 0, False
+        i += 1
+    return best + 1
 
 
 def parse_model(data: Mapping[str, Any], source: str = "") -> ModelSpec:
@@ -146,6 +196,7 @@ def _parse(data: Mapping[str, Any], source: str) -> ModelSpec:
     _expect_table(joints_data, "joints", "a table of joints, [joints.NAME]")
     joints = tuple(_parse_joint(name, joint, bodies) for name, joint in joints_data.items())
     joints = damping_from_ratio(bodies, joints)
+    check_conditioning(bodies, joints)
     return ModelSpec(bodies=bodies, joints=joints, title=title, source=source)
 
 

@@ -64,7 +64,8 @@ def _mount(mount: Mount) -> dict[str, Any]:
     elif mount.loss_factor.any():
         out["loss_factor"] = mount.loss_factor.tolist()
     if mount.travel is not None:
-        out["travel"] = mount.travel.tolist()
+        # With its unit: a bare travel above 0.1 m is refused as a likely unit slip.
+        out["travel"] = [f"{v!r} m" for v in mount.travel.tolist()]
     return out
 
 

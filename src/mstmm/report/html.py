@@ -90,8 +90,9 @@ def render_html(data: ReportData, csv_names: list[str], static: bool = False,
     judged = (f"<table class='settings'><tr><th>judged response</th><td>"
               f"{html.escape(data.response)}</td></tr><tr><th>input (every analysis)</th><td>"
               f"{html.escape(settings.excite)}</td></tr><tr><th>input PSD</th><td>"
-              f"{html.escape(settings.psd_label or 'given by the caller')}</td></tr><tr><th>RMS "
-              f"limit</th><td>{html.escape(settings.rms_limit)}</td></tr><tr><th>verdict</th><td>"
+              f"{html.escape(settings.psd_label or 'given by the caller')}</td></tr><tr><th>index "
+              f"criterion</th><td>{html.escape(criterion(settings))}</td></tr><tr><th>verdict"
+              "</th><td>"
               f"<b>{html.escape(data.verdict_text)}</b></td></tr><tr><th>sine amplitude</th><td>"
               f"{html.escape(settings.sine_amplitude)}</td></tr><tr><th>attitude update "
               f"interval</th><td>{settings.interval_s * 1e3:g} ms ({html.escape(settings.algorithm)}"
@@ -129,6 +130,17 @@ def _rel(ours: float, reference: float) -> str:
     if ours != ours or reference != reference:
         return "missing"
     return f"{abs(ours - reference) / reference:.1e}"
+
+
+def criterion(settings: ReportSettings) -> str:
+    """The vibration-reduction index the report judges, named as the paper's when it is."""
+    defaults = ReportSettings()
+    paper = (settings.rms_limit.replace(" ", "") == defaults.rms_limit.replace(" ", "")
+             and settings.band_start_hz == defaults.band_start_hz
+             and settings.min_drop_db_per_octave == defaults.min_drop_db_per_octave)
+    return (f"RMS below {settings.rms_limit} and output PSD falling by at least "
+            f"{settings.min_drop_db_per_octave:g} dB/oct above {settings.band_start_hz:g} Hz ("
+            + ("the paper's criterion, applied by default" if paper else "as given") + ")")
 
 
 def write_report(model: Model, spectrum: RandomSpectrum, output: str | Path,

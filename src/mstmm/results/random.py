@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,29 +18,57 @@ __all__ = ["IndexVerdict", "RandomResponse"]
 
 @dataclass(frozen=True)
 class IndexVerdict(ResultMixin):
-    """Pass/fail of a vibration-reduction index, with the numbers."""
+    """Pass/fail of a vibration-reduction index, with the numbers.
 
-    passed: bool
+    Each criterion is judged only when it is asked for and can be formed: the RMS
+    against ``rms_limit`` (None: not asked), the PSD slope above ``band_start_hz``
+    against ``required_slope_db_per_octave`` (None: not asked).  The slope cannot
+    be formed when the output PSD has fewer than two points in the band or is 0
+    there (attenuated below the range of a double); it is then NaN, ``slope_note``
+    says why and the verdict rests on the RMS alone.  ``passed`` is None when no
+    criterion could be judged.
+    """
+
+    passed: bool | None
     rms: float
-    rms_limit: float
+    rms_limit: float | None
     band_start_hz: float
     slope_db_per_octave: float
     required_slope_db_per_octave: float | None
     units: str
     response: str = ""
+    slope_note: str = ""
+
+    @property
+    def rms_passed(self) -> bool | None:
+        """RMS below the limit (None when no limit was given)."""
+        return None if self.rms_limit is None else bool(self.rms < self.rms_limit)
+
+    @property
+    def slope_passed(self) -> bool | None:
+        """The PSD falls by the required dB/octave (None: not asked, or not formed)."""
+        if self.required_slope_db_per_octave is None or not np.isfinite(
+                self.slope_db_per_octave):
+            return None
+        return bool(self.slope_db_per_octave <= -self.required_slope_db_per_octave)
 
     def to_dict(self) -> dict:
-        return dict(self.__dict__)
+        return dict(self.__dict__, rms_passed=self.rms_passed, slope_passed=self.slope_passed)
 
     def __str__(self) -> str:
-        lines = [f"RMS {self.rms:.4g} {self.units} {'<' if self.rms < self.rms_limit else '>='} "
-                 f"limit {self.rms_limit:g} {self.units}"]
+        lines = []
+        if self.rms_limit is not None:
+            lines.append(f"RMS {self.rms:.4g} {self.units} "
+                         f"{'<' if self.rms < self.rms_limit else '>='} limit "
+                         f"{self.rms_limit:g} {self.units}")
         if self.required_slope_db_per_octave is not None:
-            lines.append(f"PSD slope above {self.band_start_hz:g} Hz "
-                         f"{self.slope_db_per_octave:.2f} dB/oct (required <= "
+            where = f"PSD slope above {self.band_start_hz:g} Hz"
+            lines.append(f"{where} not judged: {self.slope_note}" if self.slope_note else
+                         f"{where} {self.slope_db_per_octave:.2f} dB/oct (required <= "
                          f"{-self.required_slope_db_per_octave:g} dB/oct)")
         who = f" {self.response}" if self.response else ""
-        return f"{'PASS' if self.passed else 'FAIL'}{who}: " + "; ".join(lines)
+        word = {True: "PASS", False: "FAIL", None: "NOT JUDGED"}[self.passed]
+        return f"{word}{who}: " + "; ".join(lines)
 
 
 @dataclass(frozen=True)
@@ -82,28 +111,54 @@ class RandomResponse(ResultMixin):
     def three_sigma(self) -> np.ndarray:
         return 3 * self.rms
 
-    def check(self, rms_limit: float, band_start_hz: float = 200.0,
+    def check(self, rms_limit: float | None, band_start_hz: float = 200.0,
               min_drop_db_per_octave: float | None = None, response: int = 0) -> IndexVerdict:
         """Vibration-reduction index: RMS below ``rms_limit`` (in this response's
-        ``units``) and, optionally, the output PSD falling by at least
+        ``units``; None: not judged) and, optionally, the output PSD falling by at least
         ``min_drop_db_per_octave`` above ``band_start_hz``.
 
         The slope is the least-squares fit of 10 log10 G against log2 f over the
-        band from ``band_start_hz`` to the top of the input spectrum.
+        band from ``band_start_hz`` to the top of the input spectrum.  Where it
+        cannot be formed (fewer than two points in the band, or a PSD of 0 there)
+        the verdict says why and rests on the RMS (see :class:`IndexVerdict`).
+
+        Raises
+        ------
+        SelectionError
+            For a limit that is not finite and > 0, a band start that is not finite
+            and > 0 Hz, or a required drop that is not finite.
         """
+        if rms_limit is not None and not (0 < rms_limit < np.inf):
+            raise SelectionError(f"rms_limit {rms_limit!r}: give a finite limit > 0")
+        if not (0 < band_start_hz < np.inf):
+            raise SelectionError(f"band_start_hz {band_start_hz!r}: give the start of the "
+                                 "falling-PSD band as a finite frequency > 0 Hz, e.g. 200")
+        if min_drop_db_per_octave is not None and not np.isfinite(min_drop_db_per_octave):
+            raise SelectionError(f"min_drop_db_per_octave {min_drop_db_per_octave!r}: give "
+                                 "a finite fall in dB/octave, e.g. 6")
+        slope, note = self._slope(band_start_hz, response)
+        rms = float(self.rms[response])
+        verdict = IndexVerdict(None, rms, None if rms_limit is None else float(rms_limit),
+                               float(band_start_hz), slope, min_drop_db_per_octave,
+                               self.units[response], self.responses[response], note)
+        judged = [v for v in (verdict.rms_passed, verdict.slope_passed) if v is not None]
+        return dataclasses.replace(verdict, passed=all(judged) if judged else None)
+
+    def _slope(self, band_start_hz: float, response: int) -> tuple[float, str]:
+        """Fitted dB/octave above ``band_start_hz``, or NaN and why it cannot be formed."""
         f = self.frequency.hz
         band = f >= band_start_hz
-        psd = self.output_psd[:, response]
-        if band.sum() < 2 or np.any(psd[band] <= 0):
-            raise SelectionError(f"no positive output PSD above {band_start_hz:g} Hz to fit "
-                                 "a slope; lower the band start (--band-start)")
-        slope = float(np.polyfit(np.log2(f[band]), 10 * np.log10(psd[band]), 1)[0])
-        rms = float(self.rms[response])
-        passed = rms < rms_limit
-        if min_drop_db_per_octave is not None:
-            passed = passed and slope <= -min_drop_db_per_octave
-        return IndexVerdict(passed, rms, rms_limit, band_start_hz, slope, min_drop_db_per_octave,
-                            self.units[response], self.responses[response])
+        psd = self.output_psd[band, response]
+        if band.sum() < 2:
+            return np.nan, (f"the output PSD has {int(band.sum())} point(s) at or above "
+                            f"{band_start_hz:g} Hz (the input spectrum ends at "
+                            f"{f.max():g} Hz); lower the band start (--band-start)")
+        zero = ~(psd > 0)
+        if zero.any():
+            return np.nan, (f"the output PSD is 0 at {int(zero.sum())} of its {psd.size} "
+                            f"points above {band_start_hz:g} Hz (attenuated below the range "
+                            "of a double, or not driven), so it has no slope in dB")
+        return float(np.polyfit(np.log2(f[band]), 10 * np.log10(psd), 1)[0]), ""
 
     def to_dict(self) -> dict:
         out = {"frequency_hz": self.frequency.hz.tolist(), "inputs": list(self.inputs),
