@@ -125,6 +125,9 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
     for n in range(1, 10):  # numbered by the report itself
         assert f"Fig. {n}:" in page
     assert "judged response</th><td>platform.y" in page
+    # Issue 18 §5: the report keeps the paper's index, and its settings table says whose it is.
+    assert ("index criterion</th><td>RMS below 2 g and output PSD falling by at least 6 dB/oct "
+            "above 200 Hz (the paper&#x27;s criterion, applied by default)") in page
     assert "ILLUSTRATIVE" in page and "ASSUMED" in page
     assert "PASS" in page
     assert not re.search(r"""(src|href)=["'](?!data:)""", page)  # nothing to fetch
@@ -164,6 +167,8 @@ def test_report_judges_the_response_along_the_excitation(tmp_path):
     assert "judged response</th><td>platform.z" in page
     assert "input (every analysis)</th><td>base.z" in page
     assert "limit 3 g" in page and "10 ms" in page and "0.1 mm" in page
+    assert "RMS below 3 g and output PSD falling by at least 6 dB/oct above 200 Hz (as given)" \
+        in page
     assert "a 20 g, 6 ms half-sine along base.z" in page and "sustained 10 g along +z" in page
     assert "shock</th><td>20 g, 6 ms half-sine" in page
     assert "overload</th><td>10 g sustained" in page

@@ -169,3 +169,64 @@ def test_a_failed_rename_leaves_no_temporary_file(tmp_path, monkeypatch):
     with pytest.raises(OutputError, match=r"out\.csv: cannot write the file \(No space left"):
         atomic_write_text(tmp_path / "out.csv", "x\n")
     assert list(tmp_path.iterdir()) == []
+
+
+# -- the input guard (issue 18 §7) ---------------------------------------------------------
+
+def test_inputs_read_whole_regular_files_with_a_bom_dropped(tmp_path):
+    from mstmm.io import read_input_bytes, read_input_text
+    path = tmp_path / "in.csv"
+    path.write_bytes(b"\xef\xbb\xbfa,b\n1,2\n")
+    assert read_input_text(path, "PSD file") == "a,b\n1,2\n"
+    assert read_input_bytes(path, "PSD file") == b"\xef\xbb\xbfa,b\n1,2\n"
+
+
+@pytest.mark.parametrize("make, kind", [
+    (lambda p: os.mkfifo(p), "a FIFO (named pipe)"),
+    (lambda p: p.symlink_to("/dev/zero"), "a character device"),
+    (lambda p: p.mkdir(), None),
+])
+def test_inputs_that_are_not_regular_files_are_refused_unopened(tmp_path, make, kind):
+    from mstmm.errors import ModelError
+    from mstmm.io import read_input_text
+    import threading
+    path = tmp_path / "in.toml"
+    make(path)
+    caught = []
+
+    def read():  # in a thread: a FIFO opened for reading would block without the guard
+        try:
+            read_input_text(path, "model file")
+        except ModelError as exc:
+            caught.append(exc)
+    worker = threading.Thread(target=read, daemon=True)
+    worker.start()
+    worker.join(10)
+    assert not worker.is_alive() and len(caught) == 1
+    expected = (f"is {kind}, not a regular file; give the path of a model file" if kind
+                else "is a directory; give the path of a model file")
+    assert str(caught[0]) == f"{path}: {expected}" + (
+        " (a device or pipe is not read: it could block or never end)" if kind else "")
+
+
+def test_inputs_above_the_cap_are_refused_before_reading(tmp_path):
+    from mstmm.errors import InputError
+    from mstmm.io import read_input_bytes
+    path = tmp_path / "big.csv"
+    path.write_bytes(b"x" * 2049)
+    with pytest.raises(InputError, match=r"big\.csv: is 0\.00195 MiB, above the 0\.00195 MiB "
+                                         r"limit on a record"):
+        read_input_bytes(path, "record", max_bytes=2048, error=InputError)
+    assert read_input_bytes(path, "record", max_bytes=2049) == b"x" * 2049
+
+
+def test_a_missing_or_unreadable_input_names_the_path(tmp_path):
+    from mstmm.errors import ModelError
+    from mstmm.io import read_input_text
+    with pytest.raises(ModelError, match=r"nope\.toml: no such file; check the path"):
+        read_input_text(tmp_path / "nope.toml", "model file")
+    path = tmp_path / "binary.toml"
+    path.write_bytes(b"ok\xff")
+    with pytest.raises(ModelError, match=r"binary\.toml: not a UTF-8 text file \(byte 2\); a "
+                                         r"model file is TOML text"):
+        read_input_text(path, "model file", form="TOML text")

@@ -29,10 +29,43 @@ import numpy as np
 from ..errors import ModelError
 from .spec import BASE, DOFS, Body, Joint
 
-__all__ = ["MAX_STIFFNESS_SPREAD", "check_conditioning"]
+__all__ = ["MAX_STIFFNESS_SPREAD", "check_conditioning", "diagonal_ratios"]
 
 #: Largest ratio of the DOFs' stiffness-to-mass ratios K_ii / M_ii accepted.
 MAX_STIFFNESS_SPREAD = 1e14
+
+
+def diagonal_ratios(bodies: Mapping[str, Body], joints: tuple[Joint, ...]) -> np.ndarray | None:
+    """K_ii / M_ii of every body DOF, shape (nbodies, 6), in (rad/s)^2 (module notes);
+    None for a model without bodies or mounts.  Entries with K_ii = 0 are 0."""
+    names = list(bodies)
+    if not names:
+        return None
+    index = {name: i for i, name in enumerate(names)}
+    centroid = np.array([bodies[n].centroid for n in names])
+    diagonal_mass = np.array([[bodies[n].mass] * 3 + list(np.diag(bodies[n].inertia))
+                              for n in names])
+    owner, at, k = [], [], []
+    for joint in joints:
+        for body in joint.connects:
+            if body == BASE:
+                continue
+            for mount in joint.mounts:
+                owner.append(index[body])
+                at.append(mount.at)
+                k.append(mount.stiffness)
+    if not owner:
+        return None
+    owner, at, k = np.array(owner), np.array(at), np.array(k)
+    r2 = (at - centroid[owner]) ** 2
+    stiffness = np.zeros_like(diagonal_mass)
+    np.add.at(stiffness, owner, np.column_stack([
+        k[:, :3],
+        k[:, 3] + k[:, 1] * r2[:, 2] + k[:, 2] * r2[:, 1],
+        k[:, 4] + k[:, 0] * r2[:, 2] + k[:, 2] * r2[:, 0],
+        k[:, 5] + k[:, 0] * r2[:, 1] + k[:, 1] * r2[:, 0]]))
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        return stiffness / diagonal_mass
 
 
 def check_conditioning(bodies: Mapping[str, Body], joints: tuple[Joint, ...]) -> None:
@@ -52,33 +85,11 @@ def check_conditioning(bodies: Mapping[str, Body], joints: tuple[Joint, ...]) ->
     bodies.b.mass
     """
     names = list(bodies)
-    if not names:
+    ratio = diagonal_ratios(bodies, joints)
+    if ratio is None:
         return
-    index = {name: i for i, name in enumerate(names)}
-    centroid = np.array([bodies[n].centroid for n in names])
     diagonal_mass = np.array([[bodies[n].mass] * 3 + list(np.diag(bodies[n].inertia))
                               for n in names])
-    owner, at, k = [], [], []
-    for joint in joints:
-        for body in joint.connects:
-            if body == BASE:
-                continue
-            for mount in joint.mounts:
-                owner.append(index[body])
-                at.append(mount.at)
-                k.append(mount.stiffness)
-    if not owner:
-        return
-    owner, at, k = np.array(owner), np.array(at), np.array(k)
-    r2 = (at - centroid[owner]) ** 2
-    stiffness = np.zeros_like(diagonal_mass)
-    np.add.at(stiffness, owner, np.column_stack([
-        k[:, :3],
-        k[:, 3] + k[:, 1] * r2[:, 2] + k[:, 2] * r2[:, 1],
-        k[:, 4] + k[:, 0] * r2[:, 2] + k[:, 2] * r2[:, 0],
-        k[:, 5] + k[:, 0] * r2[:, 1] + k[:, 1] * r2[:, 0]]))
-    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        ratio = stiffness / diagonal_mass
     positive = np.isfinite(ratio) & (ratio > 0)
     if not positive.any():
         return
@@ -98,14 +109,14 @@ def check_conditioning(bodies: Mapping[str, Body], joints: tuple[Joint, ...]) ->
     given = (f"mass {bodies[body].mass:.3g} kg" if key == "mass" else
              f"moment of inertia {diagonal_mass[outlier]:.3g} kg m^2 about {dof[1]}")
 
+    other = low if outlier == high else high
+
     def hz(where) -> str:
         return f"{np.sqrt(values[where]) / (2 * np.pi):.3g} Hz"
 
     raise ModelError(
         f"this body's {given} on its mounts puts its {dof} motion near {hz(outlier)} "
-        f"(sqrt(k/m)/2pi), while {names[low[0] if outlier == high else high[0]]}."
-        f"{DOFS[(low if outlier == high else high)[1]]} is near "
-        f"{hz(low if outlier == high else high)}: stiffness-to-mass ratios {spread:.2g} apart "
-        f"(more than {MAX_STIFFNESS_SPREAD:g}) are beyond double precision, whose modes "
-        f"would be rounding noise; check the units of this {key} and of the stiffness",
-        f"bodies.{body}.{key}")
+        f"(sqrt(k/m)/2pi), while {names[other[0]]}.{DOFS[other[1]]} is near {hz(other)}: "
+        f"stiffness-to-mass ratios {spread:.2g} apart (more than {MAX_STIFFNESS_SPREAD:g}) "
+        "are beyond double precision, whose modes would be rounding noise; check the units "
+        f"of this {key} and of the stiffness", f"bodies.{body}.{key}")
