@@ -273,7 +273,7 @@ def test_counts_have_upper_bounds(args, fragment):
 
 def test_peak_refinement_evaluates_one_response_at_a_time():
     """Distinct responses cost linearly: each refinement evaluates its own response only."""
-    from mstmm.analyses.peaks import frf_peaks
+    from mstmm.analyses.frequency.peaks import frf_peaks
     f0 = np.array([50.0, 80.0, 120.0])
     calls = []
 

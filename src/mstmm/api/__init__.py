@@ -12,6 +12,7 @@ from ..frequency import MAX_HZ, Frequency
 from ..model import BASE, ModelSpec, parse_model, read_model_file
 from ..results import FrequencyResponse, ModeShapes
 from .environments import EnvironmentAnalyses
+from ..analyses.conventions import default_per, squeeze_responses
 
 if TYPE_CHECKING:  # the solvers (numba kernels) load on first use, not with the facade
     from ..solvers import NewtonEulerModel, PlainSolver, RiccatiSolver
@@ -25,8 +26,8 @@ METHODS = ("mstmm", "mstmm-plain", "newton-euler")
 MAX_MODES = 100_000
 
 
-def load(path: str | Path, root: str | None = None) -> "Model":
-    """Read a TOML model file.
+def load(path: str | Path, root: str | None = None, kernels: str = "compiled") -> "Model":
+    """Read a TOML model file (``root`` and ``kernels`` as in `Model`).
 
     Examples
     --------
@@ -35,11 +36,26 @@ def load(path: str | Path, root: str | None = None) -> "Model":
     >>> sorted(model.spec.bodies)[:2]
     ['foundation', 'gyro_x']
     """
-    return Model(read_model_file(path), root=root)
+    return Model(read_model_file(path), root=root, kernels=kernels)
 
 
 class Model(EnvironmentAnalyses):
     """A tree of rigid bodies and elastic joints on a moving base.
+
+    Its methods are mstmm's API; each is also a free function of the same name
+    taking the model first (``mstmm.frequency_response(model, ...)`` is
+    ``model.frequency_response(...)``).
+
+    Conventions shared by every analysis:
+
+    - **Units.** Frequencies in Hz; base accelerations given as numbers or arrays
+      are in g for translations and rad/s² for rotations (:meth:`transient_response`,
+      :meth:`static_overload`); mstmm's input objects (`RandomSpectrum`,
+      `SineInput`, pulses, records) carry their own units; everything else is SI.
+    - **Responses.** ``response`` (or ``responses``) is a string or a sequence of
+      strings.  Result objects always keep a response axis, in the order given
+      (a string is a one-element list).  Only the array conveniences (:meth:`frf`)
+      drop it, for a string, unless ``squeeze`` says otherwise.
 
     Parameters
     ----------
@@ -48,6 +64,11 @@ class Model(EnvironmentAnalyses):
     root : str, optional
         Root body of the transfer; by default the centre of each tree.
         Results do not depend on it.
+    kernels : {"compiled", "numpy", "auto"}
+        The Riccati sweep's level kernels: compiled (numba, the default), their numpy
+        twins, or ``"auto"``: numpy for models of at most 12 bodies, so that a short
+        process never imports numba (what the CLI uses;
+        `mstmm.solvers.riccati.kernels`).  The numbers agree to rounding.
 
     Raises
     ------
@@ -55,9 +76,11 @@ class Model(EnvironmentAnalyses):
         For loops, bodies with no path to the base and singular joints.
     """
 
-    def __init__(self, spec: ModelSpec, root: str | None = None) -> None:
+    def __init__(self, spec: ModelSpec, root: str | None = None,
+                 kernels: str = "compiled") -> None:
         self.spec = spec
         self.root = root
+        self.kernels = kernels
         self._solvers: dict[str, Any] = {}
         try:
             self.riccati  # validates the topology now, not at the first analysis
@@ -67,9 +90,9 @@ class Model(EnvironmentAnalyses):
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "",
-                  root: str | None = None) -> "Model":
+                  root: str | None = None, kernels: str = "compiled") -> "Model":
         """Build a model from a dictionary with the TOML file's structure."""
-        return cls(parse_model(data, source=source), root=root)
+        return cls(parse_model(data, source=source), root=root, kernels=kernels)
 
     def __repr__(self) -> str:
         title = f" {self.spec.title!r}" if self.spec.title else ""
@@ -87,7 +110,8 @@ class Model(EnvironmentAnalyses):
         method = _check_method(method)
         if method not in self._solvers:
             from ..solvers import NewtonEulerModel, PlainSolver, RiccatiSolver
-            build = {"mstmm": lambda: RiccatiSolver(self.spec, self.root),
+            build = {"mstmm": lambda: RiccatiSolver(self.spec, self.root,
+                                                    kernels=self.kernels),
                      "mstmm-plain": lambda: PlainSolver(self.spec, self.root),
                      "newton-euler": lambda: NewtonEulerModel(self.spec)}[method]
             self._solvers[method] = build()
@@ -126,8 +150,8 @@ class Model(EnvironmentAnalyses):
 
     def frf(self, freq_hz: Any, excite: str = "base.y", response: str | Sequence[str] = "",
             method: str = "mstmm", quantity: str = "displacement",
-            per: str = "displacement") -> np.ndarray:
-        """Frequency response functions per unit base motion.
+            per: str | None = None, squeeze: bool | None = None) -> np.ndarray:
+        """Frequency response functions per unit base motion, as an array.
 
         Parameters
         ----------
@@ -137,18 +161,26 @@ class Model(EnvironmentAnalyses):
             Base DOF: ``base.x`` ... ``base.rz`` (motion given at the global origin).
         response : str or sequence of str
             ``BODY.DOF`` (at the centroid) or ``BODY.POINT.DOF``; DOF one of
-            x, y, z, rx, ry, rz.
+            x, y, z, rx, ry, rz.  Mount responses ``joints.J.mounts[i].DOF``.
         method : {"mstmm", "mstmm-plain", "newton-euler"}
-        quantity : {"displacement", "velocity", "acceleration"}
+        quantity : {"displacement", "velocity", "acceleration", "force"}
             Response quantity.
-        per : {"displacement", "acceleration"}
+        per : {"displacement", "acceleration"}, optional
             Per unit base displacement (or rotation), or per unit base
-            acceleration (with ``quantity="acceleration"``: the transmissibility).
+            acceleration.  By default acceleration per acceleration (the
+            transmissibility, dimensionless, as ``mstmm frf --quantity
+            acceleration``) when ``quantity="acceleration"``, per unit base
+            displacement otherwise.
+        squeeze : bool, optional
+            The response rule of every analysis (see :class:`Model`): by default
+            a single response named by a string gives shape (nf,), a sequence
+            gives (nf, nresp).  ``True`` drops the response axis when it has
+            length one; ``False`` always keeps it.
 
         Returns
         -------
         ndarray
-            Complex, shape (nf,) for one response, (nf, nresp) for a list.
+            Complex, shape (nf,) or (nf, nresp) (see ``squeeze``).
 
         Examples
         --------
@@ -159,25 +191,40 @@ class Model(EnvironmentAnalyses):
         (2,)
         >>> bool(abs(abs(model.frf([1e-3], "base.y", "platform.y")[0]) - 1) < 1e-6)
         True
+        >>> t = model.frf([1e-3], "base.y", "platform.y", quantity="acceleration")
+        >>> bool(abs(abs(t[0]) - 1) < 1e-6)            # g/g: the transmissibility
+        True
         """
         result = self.frequency_response(freq_hz, excite, response, method, quantity, per)
-        return result.values[:, 0] if isinstance(response, str) else result.values
+        return squeeze_responses(result.values, response, squeeze)
 
     def frequency_response(self, freq_hz: Any, excite: str = "base.y",
                            response: str | Sequence[str] = "", method: str = "mstmm",
                            quantity: str = "displacement",
-                           per: str = "displacement") -> FrequencyResponse:
-        """Same as :meth:`frf`, as a result object with its axis, units and ``plot()``."""
-        from ..analyses.frf import frequency_response
+                           per: str | None = None) -> FrequencyResponse:
+        """Same as :meth:`frf`, as a result object with its axis, units, ``peaks()`` and
+        ``plot()``; ``per`` has the same default."""
+        from ..analyses.frequency.frf import frequency_response
+        from ..analyses.frequency.peaks import attach_peak_finder
         names = [response] if isinstance(response, str) else list(response)
-        return frequency_response(self.spec, _AllBodies(self.solver(method), self.spec)
-                                  if method != "mstmm" else self.riccati,
-                                  _frequency(freq_hz), excite, names, quantity, method, per)
+        per = default_per(quantity, per)
+        solver = (_AllBodies(self.solver(method), self.spec) if method != "mstmm"
+                  else self.riccati)
+
+        def evaluate(frequency: Frequency, chosen: list[str] = names) -> FrequencyResponse:
+            return frequency_response(self.spec, solver, frequency, excite, chosen, quantity,
+                                      method, per)
+
+        result = evaluate(_frequency(freq_hz))
+        # Each peak refinement evaluates its own response only: linear in the responses.
+        return attach_peak_finder(
+            result, self, lambda f, i: np.abs(evaluate(Frequency(f), [names[i]]).values[:, 0]),
+            result.values)
 
     def modal_tables(self, max_hz: float, method: str = "mstmm"):
         """Energy shares, effective masses and decoupling of the modes below ``max_hz``
-        (:func:`mstmm.analyses.modal_tables.modal_tables`)."""
-        from ..analyses.modal_tables import modal_tables
+        (:func:`mstmm.analyses.modal.tables.modal_tables`)."""
+        from ..analyses.modal.tables import modal_tables
         return modal_tables(self.spec, self.mode_shapes(max_hz, method))
 
     def plot(self, path: str | Path | None = None):
@@ -204,7 +251,7 @@ class Model(EnvironmentAnalyses):
         frequency isolates each root in its own bracket (so none is missed),
         then a safeguarded Brent iteration on det D(Ω²) converges it to 1e-13
         relative; clusters and exact multiplicities stay on bisection
-        (`mstmm.analyses.mode_search`).
+        (`mstmm.analyses.modal.search`).
 
         Examples
         --------
@@ -233,9 +280,9 @@ class Model(EnvironmentAnalyses):
             hz, _ = self.newton_euler.natural_frequencies()
             return hz[hz < max_hz]
         if method == "mstmm-plain":
-            from ..analyses.modes import scan_natural_frequencies
+            from ..analyses.modal.modes import scan_natural_frequencies
             return scan_natural_frequencies(self.plain, omega_max) / (2 * np.pi)
-        from ..analyses.mode_search import find_natural_frequencies
+        from ..analyses.modal.search import find_natural_frequencies
         return find_natural_frequencies(self.riccati, omega_max) / (2 * np.pi)
 
     def mode_count(self, freq_hz: Any) -> np.ndarray:
@@ -259,7 +306,7 @@ class Model(EnvironmentAnalyses):
         if method == "mstmm-plain":
             raise SelectionError("mode shapes need method 'mstmm' or 'newton-euler'")
         omega = 2 * np.pi * self.natural_frequencies(max_hz, method="mstmm")
-        from ..analyses.modes import mode_shapes_by_inverse_iteration
+        from ..analyses.modal.modes import mode_shapes_by_inverse_iteration
         shapes = mode_shapes_by_inverse_iteration(self.riccati, omega, mass)
         return ModeShapes(omega / (2 * np.pi), shapes, bodies, mass)
 

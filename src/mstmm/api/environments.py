@@ -25,20 +25,20 @@ class EnvironmentAnalyses:
     def sine_response(self, sine, responses, quantity: str = "acceleration",
                       method: str = "mstmm"):
         """:func:`mstmm.sine_response` of this model."""
-        from ..analyses.sine import sine_response
+        from ..analyses.frequency.sine import sine_response
         return sine_response(self, sine, responses, quantity, method)
 
     def random_response(self, inputs, responses, quantity: str = "acceleration",
                         method: str = "mstmm", points: int | None = None, cross_psd=None):
         """:func:`mstmm.random_response` of this model."""
-        from ..analyses.random import random_response
+        from ..analyses.random.response import random_response
         return random_response(self, inputs, responses, quantity, method, points, cross_psd)
 
     def attitude_error_sine(self, sine, body: str, interval: float,
                             algorithm: str = "uncompensated", accelerometer: str | None = None,
                             method: str = "mstmm"):
         """:func:`mstmm.attitude_error_sine` of this model."""
-        from ..analyses.attitude import attitude_error_sine
+        from ..analyses.attitude.frequency_domain import attitude_error_sine
         return attitude_error_sine(self, sine, body, interval, algorithm, accelerometer, method)
 
     def attitude_error_random(self, inputs, body: str, interval: float,
@@ -46,11 +46,20 @@ class EnvironmentAnalyses:
                               accelerometer: str | None = None, method: str = "mstmm",
                               points: int | None = None):
         """:func:`mstmm.attitude_error_random` of this model."""
-        from ..analyses.attitude import attitude_error_random
+        from ..analyses.attitude.frequency_domain import attitude_error_random
         return attitude_error_random(self, inputs, body, interval, algorithm, accelerometer,
                                      method, points)
 
-    def transient(self, time_s: Any, base_acceleration: Mapping[str, Any],
+    def random_rms(self, inputs, responses, quantity: str = "acceleration",
+                   method: str = "mstmm", rtol: float | None = None, points: int | None = None,
+                   cross_psd=None):
+        """:func:`mstmm.random_rms` of this model: RMS only, to a guaranteed relative error
+        (adaptive quadrature), without the output PSDs of :meth:`random_response`."""
+        from ..analyses.random.rms import DEFAULT_RTOL, random_rms
+        return random_rms(self, inputs, responses, quantity, method,
+                          DEFAULT_RTOL if rtol is None else rtol, points, cross_psd)
+
+    def transient_response(self, time_s: Any, base_acceleration: Mapping[str, Any],
                   responses: str | Sequence[str], quantity: str = "acceleration",
                   tolerance: float = 1e-4, **options) -> TransientResponse:
         """Response histories to base acceleration, starting from rest.
@@ -73,7 +82,7 @@ class EnvironmentAnalyses:
             Target relative error of the peaks, 1e-4 by default (down to 1e-7).
         **options
             ``method``, ``step_s``, ``end_s``, ``levels``, ``mounts`` of
-            :func:`~mstmm.analyses.transient.transient_response`.
+            :func:`~mstmm.analyses.time.transient.transient_response`.
 
         Returns
         -------
@@ -89,17 +98,17 @@ class EnvironmentAnalyses:
         ...                      "stiffness": [4e4] * 6, "damping": [20] * 6}}})
         >>> t = np.arange(0, 0.02, 1e-4)
         >>> a = np.where(t < 0.01, np.sin(np.pi * t / 0.01), 0.0)     # 1 g half-sine
-        >>> result = model.transient(t, {"base.y": a}, "m.y", end_s=0.1)
+        >>> result = model.transient_response(t, {"base.y": a}, "m.y", end_s=0.1)
         >>> result.units, bool(1.0 < result.peak[0] < 2.0)
         (('g',), True)
         """
-        from ..analyses.transient import transient_response
+        from ..analyses.time.transient import transient_response
         si = {name: _acceleration_si(name, value, time_s)
               for name, value in base_acceleration.items()}
         names = [responses] if isinstance(responses, str) else list(responses)
         return transient_response(self.spec, time_s, si, names, quantity, tolerance, **options)
 
-    def overload(self, accel_g: float, axis: str = "y") -> OverloadResult:
+    def static_overload(self, accel_g: float, axis: str = "y") -> OverloadResult:
         """Static displacement of every body and deflection of every mount under n g.
 
         Parameters
@@ -121,10 +130,10 @@ class EnvironmentAnalyses:
         ...     "bodies": {"m": {"mass": 2.0, "centroid": [0, 0, 0], "inertia": [1, 1, 1]}},
         ...     "joints": {"k": {"connects": ["base", "m"], "at": [0, 0, 0],
         ...                      "stiffness": [1e5] * 6}}})
-        >>> round(float(model.overload(15, "y").displacement[0, 1]) * 1e3, 6)   # -m a / k, mm
+        >>> round(float(model.static_overload(15, "y").displacement[0, 1]) * 1e3, 6)   # -m a / k, mm
         -2.941995
         """
-        from ..analyses.overload import static_overload
+        from ..analyses.time.overload import static_overload
         from ..analyses.selection import names_rotation
         from ..errors import TransientError
         if isinstance(accel_g, bool) or not isinstance(accel_g, (int, float, np.floating)) \
@@ -132,6 +141,10 @@ class EnvironmentAnalyses:
             raise TransientError(f"accel: expected a finite number of g, got {accel_g!r}")
         scale = 1.0 if names_rotation(f"base.{axis.split('.')[-1]}") else STANDARD_GRAVITY
         return static_overload(self.spec, float(accel_g) * scale, axis)
+
+    #: The same methods under the short names of mstmm 0.1's examples.
+    transient = transient_response
+    overload = static_overload
 
 
 def _acceleration_si(name: str, value: Any, time_s: Any):
@@ -156,3 +169,4 @@ def _acceleration_si(name: str, value: Any, time_s: Any):
             scaled.breakpoints = value.breakpoints
         return scaled
     return scale * np.asarray(value, dtype=float)
+

@@ -8,16 +8,14 @@ from typing import Optional
 import numpy as np
 import typer
 
-from ..analyses.compare import max_relative_difference
-from ..analyses.peaks import flat_to_rounding, frf_peaks, natural_frequencies_for_peaks
-from ..analyses.random import MAX_POINTS, MIN_POINTS
+from ..analyses.frequency.compare import max_relative_difference
 from ..analyses.selection import names_rotation
 from ..api import load
 from ..errors import SelectionError
 from ..frequency import Frequency
 from ..units import DEG_PER_H
 from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, MountsOpt, PlotOpt, distinct,
-                       one_excitation, parse_count, parse_interval, small_model_kernels)
+                       one_excitation, parse_count, parse_interval)
 from ._mounts import frf_mounts, print_mounts, random_mounts, sine_mounts
 from ._attitude_time import MAX_REALISATIONS
 from ._random import (check_index_options, cross_psd_paths, cross_spectra, index_verdicts,
@@ -37,16 +35,9 @@ def _frequency(freq: str, log: bool, linear: bool) -> Frequency:
     return Frequency.parse(freq, log=True if log else (False if linear else None))
 
 
-def _peaks(m, frequency, values, evaluate, names):
-    """Refined peaks of |values| (nf, nresp); ``evaluate(frequency, name)`` gives one
-    response, so the refinement is linear in the number of responses."""
-    natural = natural_frequencies_for_peaks(m, float(frequency.hz.max()))
-    return frf_peaks(lambda f, i: np.abs(evaluate(Frequency(f), names[i]))[:, 0],
-                     frequency.hz, np.abs(values), natural, keys=list(names))
-
-
 def _no_peak(name: str, values, excite: str) -> None:
     """Say why a response has no peak: no response at all, or a curve flat to rounding."""
+    from ..analyses.frequency.peaks import flat_to_rounding
     magnitude = np.abs(values)
     if not magnitude.any():
         say(f"{name}: no response to {excite} (|H| = 0 at every frequency: this input "
@@ -85,12 +76,10 @@ def frf(model: Path = ModelArg,
         mounts: bool = MountsOpt,
         as_json: bool = JsonOpt) -> None:
     """Frequency response per unit base motion (or transmissibility), with its true peaks."""
-    small_model_kernels()
     with user_errors():
         check_outputs(inputs=[model], csv=csv, plot=plot)
         response = distinct(response, "--response")
-        per = per or ("acceleration" if quantity == "acceleration" else "displacement")
-        m = load(model)
+        m = load(model, kernels="auto")
         frequency = _frequency(freq, log, linear)
         result = m.frequency_response(frequency, excite, response, method, quantity, per)
         reference = difference = None
@@ -98,8 +87,7 @@ def frf(model: Path = ModelArg,
             reference = m.frequency_response(frequency, excite, response, "newton-euler",
                                              quantity, per)
             difference = max_relative_difference(result.values, reference.values)
-        peaks = _peaks(m, frequency, result.values, lambda f, name: m.frequency_response(
-            f, excite, [name], method, quantity, per).values, response)
+        peaks = result.peaks()
         if csv:
             result.to_csv(csv)
         if plot:
@@ -111,7 +99,7 @@ def frf(model: Path = ModelArg,
                                               labels=[result.method, "newton-euler"])
                 fig.suptitle(f"max relative difference {difference:.2e}", fontsize="small")
             save_figure(fig, plot)
-        table = frf_mounts(m, frequency, excite, method, per) if mounts else None
+        table = frf_mounts(m, frequency, excite, method, result.per) if mounts else None
     if as_json:
         out = result.to_dict()
         out["peaks"] = {name: [{"frequency_hz": p.frequency_hz, "magnitude": p.magnitude,
@@ -159,19 +147,16 @@ def sine(model: Path = ModelArg,
          mounts: bool = MountsOpt,
          as_json: bool = JsonOpt) -> None:
     """Steady-state amplitude and phase under sinusoidal base motion."""
-    from ..analyses.sine import sine_response
+    from ..analyses.frequency.sine import sine_response
     from ..environments import SineInput
-    small_model_kernels()
     with user_errors():
         check_outputs(inputs=[model], csv=csv, plot=plot)
         response = distinct(response, "--response")
         axis = one_excitation(excite, "sine")
-        m = load(model)
+        m = load(model, kernels="auto")
         sine_input = SineInput(_frequency(freq, log, linear), *_amplitude(amplitude, axis), axis)
         result = sine_response(m, sine_input, response, quantity, method)
-        peaks = _peaks(m, sine_input.frequency, result.amplitude, lambda f, name: sine_response(
-            m, SineInput(f, sine_input.amplitude, sine_input.kind, axis), [name], quantity,
-            method).amplitude, response)
+        peaks = result.peaks()
         write_outputs(result, csv, plot)
         table = sine_mounts(m, sine_input, method) if mounts else None
     if as_json:
@@ -236,14 +221,13 @@ def random_(model: Path = ModelArg,
                 "relative to the first); repeatable. Inputs are uncorrelated otherwise."),
             points: Optional[str] = typer.Option(
                 None, "--points", help="Expert override: size of a fixed log integration grid "
-                f"({MIN_POINTS:,} to {MAX_POINTS:,})."),
+                "(100 to 1,000,000)."),
             method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
             plot: Optional[Path] = PlotOpt,
             mounts: bool = MountsOpt,
             as_json: bool = JsonOpt) -> None:
     """Output PSD, RMS and 3-sigma under random base vibration; the index verdict with --limit."""
-    from ..analyses.random import random_response
-    small_model_kernels()
+    from ..analyses.random.response import MAX_POINTS, MIN_POINTS, random_response
     with user_errors():
         check_outputs(inputs=[model, *psd, *cross_psd_paths(cross_psd)], csv=csv, plot=plot)
         grid = parse_count(points, "--points", MIN_POINTS, MAX_POINTS, "a fixed grid needs "
@@ -252,7 +236,7 @@ def random_(model: Path = ModelArg,
         judged = check_index_options(limit, band_start, min_drop, quantity)
         names = distinct(response, "--response")
         inputs = input_spectra(psd, excite)
-        m = load(model)
+        m = load(model, kernels="auto")
         result = random_response(m, inputs, names, quantity, method, grid,
                                  cross_spectra(cross_psd, inputs))
         verdicts = index_verdicts(result, limit, band_start, min_drop) if judged else {}
@@ -273,6 +257,8 @@ def random_(model: Path = ModelArg,
     for i, name in enumerate(result.responses):
         say(f"{name}: {result.rms[i]:.4g} {result.units[i]} rms, "
             f"3σ {result.three_sigma[i]:.4g} {result.units[i]}")
+    if result.rms_method and "dense Newton–Euler" not in result.rms_method:
+        say(f"RMS by {result.rms_method}")   # the method changed with the model's size
     print_verdicts(verdicts)
     if table is not None:
         print_mounts(table, "RMS")
@@ -307,9 +293,8 @@ def attitude(model: Path = ModelArg,
              method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
              plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
     """Savage coning and attitude-algorithm error rates (deg/h) under sine or random vibration."""
-    from ..analyses.attitude import attitude_error_random, attitude_error_sine
+    from ..analyses.attitude.frequency_domain import attitude_error_random, attitude_error_sine
     from ..environments import SineInput
-    small_model_kernels()
     with user_errors():
         check_outputs(inputs=[model, *psd], csv=csv, plot=plot)
         if (sine_freq is None) == (not psd):
@@ -320,7 +305,7 @@ def attitude(model: Path = ModelArg,
                               "1/sqrt(records)")
         if sine_freq is not None:
             axis = one_excitation(excite, "attitude --sine")
-            m = _with_body(load(model), body)
+            m = _with_body(load(model, kernels="auto"), body)
             sine_input = SineInput(_frequency(sine_freq, log, linear),
                                    *_amplitude(amplitude, axis), axis)
             result = attitude_error_sine(m, sine_input, body, h, algorithm, accelerometer,
@@ -329,7 +314,7 @@ def attitude(model: Path = ModelArg,
             write_outputs(result, csv, plot, natural_frequencies_hz=natural)
         else:
             inputs = input_spectra(psd, excite)
-            m = _with_body(load(model), body)
+            m = _with_body(load(model, kernels="auto"), body)
             result = attitude_error_random(m, inputs, body, h, algorithm, accelerometer, method)
             write_outputs(result, csv, plot)
         simulated = None

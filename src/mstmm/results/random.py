@@ -11,13 +11,13 @@ from ..errors import SelectionError
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import unit_suffix
-from ._base import ResultMixin, plot_with
+from ._base import Result, plot_with
 
 __all__ = ["IndexVerdict", "RandomResponse"]
 
 
 @dataclass(frozen=True)
-class IndexVerdict(ResultMixin):
+class IndexVerdict(Result):
     """Pass/fail of a vibration-reduction index, with the numbers.
 
     Each criterion is judged only when it is asked for and can be formed: the RMS
@@ -55,6 +55,24 @@ class IndexVerdict(ResultMixin):
     def to_dict(self) -> dict:
         return dict(self.__dict__, rms_passed=self.rms_passed, slope_passed=self.slope_passed)
 
+    def to_csv(self, path) -> None:
+        """One row: the RMS and its limit in ``units``, the slope and the required slope
+        (dB/octave), the band start (Hz) and the verdict (1 pass, 0 fail); NaN where a
+        criterion is not asked for or cannot be formed."""
+        u = unit_suffix(self.units)
+        required = (np.nan if self.required_slope_db_per_octave is None
+                    else self.required_slope_db_per_octave)
+        limit = np.nan if self.rms_limit is None else self.rms_limit
+        passed = np.nan if self.passed is None else float(self.passed)  # NaN: not judged
+        write_csv(path, [f"rms_{u}", f"rms_limit_{u}", "slope_db_per_octave",
+                         "required_slope_db_per_octave", "band_start_hz", "passed"],
+                  [[self.rms], [limit], [self.slope_db_per_octave], [required],
+                   [self.band_start_hz], [passed]])
+
+    def plot(self, ax=None):
+        """The RMS against its limit, verdict in the title; returns the figure."""
+        return plot_with("summary.plot_index_verdict", self, ax=ax)
+
     def __str__(self) -> str:
         lines = []
         if self.rms_limit is not None:
@@ -72,7 +90,7 @@ class IndexVerdict(ResultMixin):
 
 
 @dataclass(frozen=True)
-class RandomResponse(ResultMixin):
+class RandomResponse(Result):
     """Output PSDs and RMS of responses to random base vibration.
 
     Attributes
@@ -91,6 +109,9 @@ class RandomResponse(ResultMixin):
         Exact (closed-form) RMS of each input spectrum.
     rms : ndarray, shape (nresp,)
         RMS of each response (the integral of its PSD, by the analysis).
+    rms_method : str
+        How the RMS was integrated (the adaptive quadrature and how its panels were
+        placed, or the fixed grid given by ``points``).
     rms_error_estimate : ndarray, shape (nresp,), optional
         Estimated absolute error of ``rms`` when the integrator provides one.
     """
@@ -106,6 +127,7 @@ class RandomResponse(ResultMixin):
     rms: np.ndarray
     rms_error_estimate: np.ndarray | None = None
     input_units: tuple[str, ...] = ()
+    rms_method: str = ""
 
     @property
     def three_sigma(self) -> np.ndarray:
@@ -169,6 +191,7 @@ class RandomResponse(ResultMixin):
                                     "output_psd": self.output_psd[:, i].tolist()}
                              for i, (name, unit, r) in enumerate(zip(self.responses, self.units,
                                                                      self.rms))}}
+        out["rms_method"] = self.rms_method
         if self.rms_error_estimate is not None:
             for name, e in zip(self.responses, self.rms_error_estimate):
                 out["responses"][name]["rms_error_estimate"] = float(e)
