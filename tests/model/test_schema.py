@@ -123,28 +123,51 @@ def _paths(node, prefix=()):
         yield from _paths(value, prefix + (key,))
 
 
+#: Values no key of a model accepts (the title, a free string, is not mutated with them).
+_ALWAYS_INVALID = [None, True, float("nan"), float("inf"), 10**400, "(", "nan kg", "1e999 kg",
+                   "10**10**10 kg", [float("nan")] * 3, {"a": 1}]
+
+
+def _key_path(path) -> str:
+    return "".join(f"[{k}]" if isinstance(k, int) else (f".{k}" if i else k)
+                   for i, k in enumerate(path))
+
+
 def test_mutated_example_models_raise_only_model_errors():
+    """Every mutation raises a ModelError or nothing else; a value no key accepts is always
+    refused, by a message naming the mutated key or the table that holds it."""
     import copy
     import random
     import tomllib
     base = tomllib.loads(mstmm.example_path().read_text())
-    paths = list(_paths(base))
+    paths = [p for p in _paths(base) if p != ("title",)]
     rng = random.Random(1)
+    refused = 0
     for _ in range(400):
         data = copy.deepcopy(base)
         path = rng.choice(paths)
         node = data
         for key in path[:-1]:
             node = node[key]
+        hostile = rng.random() < 0.5
+        value = copy.deepcopy(rng.choice(_ALWAYS_INVALID if hostile else _HOSTILE))
         if isinstance(node[path[-1]], dict) and rng.random() < 0.3:
-            node[path[-1]][rng.choice(["damping_ratio", "travel", "damping", "bogus"])] = \
-                copy.deepcopy(rng.choice(_HOSTILE))
+            node[path[-1]][rng.choice(["damping_ratio", "travel", "damping", "bogus"])] = value
+            where = _key_path(path)
         else:
-            node[path[-1]] = copy.deepcopy(rng.choice(_HOSTILE))
-        try:
-            mstmm.Model.from_dict(data)  # model checks and the topology
-        except ModelError:
-            pass
+            node[path[-1]] = value
+            where = _key_path(path[:-1])
+        if not hostile:
+            try:
+                mstmm.Model.from_dict(data)  # model checks and the topology
+            except ModelError:
+                pass
+            continue
+        with pytest.raises(ModelError) as info:
+            mstmm.Model.from_dict(data)
+        assert info.value.path.startswith(where), (path, value, str(info.value))
+        refused += 1
+    assert refused > 150  # about half of the 400 mutations
 
 
 def test_nan_inertia_is_named_as_not_finite_rather_than_not_positive_definite():

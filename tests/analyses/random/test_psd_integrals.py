@@ -16,7 +16,64 @@ from mstmm.analyses.attitude.rates import attitude_rates
 from mstmm.analyses.random.rms import (DEFAULT_RTOL, modal_poles, random_integrand,
                                           random_rms)
 from mstmm.errors import MstmmError
+from mstmm.solvers import NewtonEulerModel
 from psd_reference import PSD, lgsimu, reference
+
+
+G = 9.80665  # standard gravity: translational PSDs in g^2/Hz, accelerations in g
+
+
+def newton_euler_transfer(spec, f, excite, responses, quantity):
+    """Per unit base acceleration (SI), from the Newton–Euler matrices alone: the absolute
+    centroid motion per unit base displacement is x = (D − Ω²M)⁻¹ D R (D = K(1 + iη) + iΩC,
+    R the rigid-body motion), a point's motion is [[I, −[p − c]×], [0, I]] x, and per unit
+    base acceleration displacement is x / (−Ω²), acceleration x."""
+    from mstmm.model import DOFS
+    ne = NewtonEulerModel(spec)
+    omega = 2 * np.pi * np.asarray(f, float)
+    column = DOFS.index(excite.split(".")[-1])
+    b = ne.incidence.toarray()  # D = Bᵀ diag(k(1 + iη) + iΩc) B, mount by mount
+    dynamic = (b.T[None] * ne.mount_coefficients(omega)[:, None, :]) @ b
+    x = np.linalg.solve(dynamic - omega[:, None, None] ** 2 * ne.mass,
+                        dynamic @ ne.rigid_motion[:, column, None])[..., 0]
+    bodies = list(spec.bodies)
+    out = []
+    for name in responses:
+        parts = name.split(".")
+        body, dof = spec.bodies[parts[0]], DOFS.index(parts[-1])
+        lever = np.eye(6)
+        if len(parts) == 3:
+            r = body.points[parts[1]] - body.centroid
+            lever[:3, 3:] = -np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
+        i = 6 * bodies.index(parts[0])
+        motion = x[:, i:i + 6] @ lever[dof]
+        out.append(motion if quantity == "acceleration" else motion / -omega**2)
+    return np.stack(out, axis=1)
+
+
+def newton_euler_mean_square(model, inputs, responses, quantity, cross=None):
+    """∫ G_y df of each response, independently of the code under test: the integrand is
+    built here from `newton_euler_transfer`, G_y = Σ_ab T_a G_ab T_b* (G_aa the input
+    PSDs, G_ab the cross-spectra, in SI), and integrated by the composite Gauss–Legendre
+    rule of ``psd_reference`` (its own convergence checked to 1e-12)."""
+    excites = list(inputs)
+    scale = np.array([1.0 if e.split(".")[-1].startswith("r") else G for e in excites])
+    out = np.array([G if quantity == "acceleration" and not r.split(".")[-1].startswith("r")
+                    else 1.0 for r in responses])
+
+    def evaluate(f):
+        t = np.stack([newton_euler_transfer(model.spec, f, e, responses, quantity)
+                      for e in excites], axis=-1)
+        g = np.zeros((f.size, len(excites), len(excites)), complex)
+        for k, e in enumerate(excites):
+            g[:, k, k] = inputs[e](f)
+        for (a, b), func in (cross or {}).items():
+            i, j = excites.index(a), excites.index(b)
+            g[:, i, j], g[:, j, i] = func(f), np.conj(func(f))
+        g *= scale[:, None] * scale[None, :]
+        return np.einsum("fri,fij,frj->fr", t, g, t.conj()).real / out**2
+
+    return reference(evaluate, model.spec)
 
 
 @pytest.fixture(scope="module")
@@ -38,8 +95,10 @@ def test_lgsimu_rms_needs_fewer_evaluations_than_the_old_grid(nominal):
     assert np.all(np.abs(result.mean_square - exact) <= result.mean_square_error_estimate)
     assert np.all(result.mean_square_error_estimate <= DEFAULT_RTOL * exact)
     assert result.rms[0] == pytest.approx(1.55, rel=0.01)
-    old = mstmm.random_response(nominal, {"base.y": PSD}, responses)
-    assert_allclose(result.rms, old.rms, rtol=1e-6)
+    # Against the dense Newton–Euler integrand (not random_response, which calls random_rms):
+    # the RMS within rtol/2 = 5e-7, plus the two solvers' 1e-9 difference.
+    independent = newton_euler_mean_square(nominal, {"base.y": PSD}, responses, "acceleration")
+    assert_allclose(result.rms, np.sqrt(independent), rtol=DEFAULT_RTOL / 2 + 1e-9)
 
 
 def test_lgsimu_with_fifty_times_less_damping_meets_1e6_where_the_old_grid_does_not(light):
@@ -75,13 +134,14 @@ def test_correlated_inputs_and_other_quantities_match_random_response(nominal):
                                        quantity=quantity, cross_psd=cross)
         exact = reference(evaluate, nominal.spec)
         assert np.all(np.abs(result.mean_square - exact) <= result.mean_square_error_estimate)
-        old = mstmm.random_response(nominal, inputs, ["platform.accelerometer_y.y",
-                                                      "gyro_z.rz"], quantity=quantity,
-                                    cross_psd=cross)
-        # The old grid's own error on this well-damped model is below 1e-8.
+        # Against the dense Newton–Euler integrand, with the cross-spectrum, built in the
+        # test (not random_response, which calls random_rms).
+        independent = newton_euler_mean_square(
+            nominal, inputs, ["platform.accelerometer_y.y", "gyro_z.rz"], quantity, cross)
         assert_allclose(result.output_psd, evaluate(result.frequency_hz), rtol=1e-14)
-        assert_allclose(result.rms, old.rms, rtol=1e-6)
-        assert result.units == old.units
+        assert_allclose(result.rms, np.sqrt(independent), rtol=DEFAULT_RTOL / 2 + 1e-9)
+        assert result.units == (("g", "rad/s^2") if quantity == "acceleration"
+                                else ("m", "rad"))
 
 
 def test_modal_poles_of_a_tabulated_joint_freeze_the_stiffness():
