@@ -53,7 +53,7 @@ def test_hostile_unit_string_in_a_model_is_a_model_error():
 
 @pytest.mark.parametrize("value, fragment", [
     (float("inf"), "not a finite number"), (float("nan"), "not a finite number"),
-    ("1e999 kg", "not a finite number"), ("inf kg", "not a finite number"),
+    ("1e999 kg", "out of range"), ("inf kg", "not a finite number"),
     (10**400, "far out of range"), (int("9" * 400), "far out of range"),
     (1e300, "out of range: values must be at most 1e\\+15"),
     ("1e300 kg", "out of range"), ("2e15 kg", "out of range")])
@@ -115,7 +115,7 @@ def test_parse_quantity_returns_the_matching_dimension(text, si, dimension):
 @pytest.mark.parametrize("text, fragment", [
     ("2", "'2' has no units; write the units, e.g. '25 mm' or '5 g'"),
     ("-5 g", "is negative"), ("nan g", "not a finite number"), ("inf mm", "not a finite"),
-    ("1e999 mm", "not a finite"), ("5 s", "has dimension"), ("10**10**10 mm", "too large")])
+    ("1e999 mm", "out of range"), ("5 s", "has dimension"), ("10**10**10 mm", "too large")])
 def test_parse_quantity_refuses(text, fragment):
     with pytest.raises(ModelError, match=r"^--amplitude: .*" + fragment):
         parse_quantity(text, ("length", "acceleration"), "--amplitude")
