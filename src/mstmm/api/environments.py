@@ -7,18 +7,28 @@ accelerations in g for translations, rad/s² for rotations.
 
 from __future__ import annotations
 
-from typing import Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
 
 from ..results import OverloadResult, TransientResponse
 from ..units import STANDARD_GRAVITY
 
+if TYPE_CHECKING:
+    from ..model.spec import ModelSpec
+
 __all__ = ["EnvironmentAnalyses"]
 
 
 class EnvironmentAnalyses:
     """Mixin of `Model`: needs ``self.spec`` and the solver accessors of `Model`."""
+
+    if TYPE_CHECKING:  # what `Model` provides
+        spec: ModelSpec
+
+        def frf(self, freq_hz: Any, excite: str = ..., response: str | Sequence[str] = ...,
+                method: str = ..., quantity: str = ..., per: str | None = ...,
+                squeeze: bool | None = ...) -> np.ndarray: ...
 
     # -- vibration environments (each also a free function of the same name) ----------
 
@@ -66,8 +76,11 @@ class EnvironmentAnalyses:
 
         Parameters
         ----------
-        time_s : Time or array_like
-            Uniform output axis, s.  Sampled inputs are given on it.
+        time_s : Time, array_like or None
+            Uniform output axis, s; the result has exactly this axis (unless
+            ``end_s`` is given).  Sampled inputs are given on it.  None: the
+            analysis fits the axis to the pulses and chooses the end, as
+            ``mstmm shock`` does.
         base_acceleration : mapping
             ``{"base.y": a}``.  ``a`` is an array on ``time_s`` or a callable of
             time in s: translations in g, rotations in rad/s².  A pulse, record
@@ -81,7 +94,8 @@ class EnvironmentAnalyses:
         tolerance : float
             Target relative error of the peaks, 1e-4 by default (down to 1e-7).
         **options
-            ``method``, ``step_s``, ``end_s``, ``levels``, ``mounts`` of
+            ``method``, ``step_s``, ``end_s`` (a time, or ``"auto"``: until the
+            response has decayed), ``levels``, ``mounts`` of
             :func:`~mstmm.analyses.time.transient.transient_response`.
 
         Returns
@@ -166,7 +180,11 @@ def _acceleration_si(name: str, value: Any, time_s: Any):
         def scaled(t):
             return scale * np.asarray(value(t), dtype=float)
         if hasattr(value, "breakpoints"):
-            scaled.breakpoints = value.breakpoints
+            scaled.breakpoints = value.breakpoints  # type: ignore[attr-defined]  # the kinks
+        if hasattr(value, "limits"):
+            def limits(t):
+                return tuple(scale * np.asarray(v, dtype=float) for v in value.limits(t))
+            scaled.limits = limits  # type: ignore[attr-defined]  # left/right at jumps
         return scaled
     return scale * np.asarray(value, dtype=float)
 

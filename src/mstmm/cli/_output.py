@@ -17,12 +17,13 @@ from rich.console import Console
 from rich.segment import Segment
 from rich.text import Text
 
+from .._optional import require
 from ..errors import MstmmError, SelectionError
 from ..results._base import finite_or_none
 
-__all__ = ["FIGURE_FORMATS", "check_outputs", "console", "emit_json", "errors", "print_error",
-           "printable", "save_figure", "say", "user_errors", "warn_coarse_grid", "write_outputs",
-           "wrote", "xyz_text"]
+__all__ = ["FIGURE_FORMATS", "check_outputs", "console", "emit_json", "errors", "needs_plots",
+           "print_error", "printable", "save_figure", "say", "user_errors", "warn_coarse_grid",
+           "write_outputs", "wrote", "xyz_text"]
 
 
 def printable(text: str) -> str:
@@ -121,6 +122,8 @@ def check_outputs(inputs: Sequence = (), free_format: Sequence[str] = (),
     ``inputs`` (the model, PSD, record ... files the command reads), also through
     a symbolic or hard link.  (Missing parent directories are created when writing.)
     """
+    needs_plots(**{option: path for option, path in paths.items()
+                   if option in ("plot", "html") or option.endswith("_plot")})
     from ..io import file_in_the_way
     read = [(Path(p), _identity(p)) for p in inputs if p is not None and _identity(p)]
     seen: dict[Path, str] = {}
@@ -162,6 +165,13 @@ def _identity(path) -> tuple[int, int] | None:
     except (OSError, ValueError):
         return None
     return info.st_dev, info.st_ino
+
+
+def needs_plots(**options: object) -> None:
+    """Before any work: a figure option given without the plots extra is one clear error."""
+    for option, value in options.items():
+        if value is not None:
+            require("plots", feature="--" + option.replace("_", "-"))
 
 
 def save_figure(fig, path: Path) -> None:

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
+from typing import Any, Optional
 
 import typer
 
 from ._options import number_in, parse_interval
+from .._optional import require
 from ..errors import SelectionError
 from ._output import check_outputs, errors, say, user_errors
 
@@ -48,6 +49,8 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
     By default the figures are interactive (zoom, hover, log axes), with the 3D model and
     the animated mode shapes; plotly.js is embedded once, so the file opens offline.
     """
+    with user_errors():  # before the imports: a missing extra is one line
+        require("plots", "studies", feature="mstmm report")
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from .. import example_path
@@ -66,10 +69,10 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
         if bundled_psd:
             notes.append("Input PSD (ASSUMED): the paper's Fig. 10 is lost; the NAVMAT P-9492 "
                          "screening shape scaled to the paper's 6.03 Grms is used instead.")
-        shock = {"shock_peak_g": number_in(shock_peak, "g", "acceleration", "--shock-peak"),
-                 "shock_duration_s": number_in(shock_duration, "ms", "time",
-                                               "--shock-duration") / 1e3,
-                 "overload_g": number_in(overload, "g", "acceleration", "--overload")}
+        shock: dict[str, Any] = {
+            "shock_peak_g": number_in(shock_peak, "g", "acceleration", "--shock-peak"),
+            "shock_duration_s": number_in(shock_duration, "ms", "time", "--shock-duration") / 1e3,
+            "overload_g": number_in(overload, "g", "acceleration", "--overload")}
         for option, value in zip(("--shock-peak", "--shock-duration", "--overload"),
                                  shock.values()):
             if not (0 < value < float("inf")):

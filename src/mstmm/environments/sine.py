@@ -66,8 +66,9 @@ def parse_amplitude(text: str | float, rotation: bool = False,
 def _unit_reads_as(text: str, dimension: str) -> bool:
     """Whether the unit of ``text`` (its number replaced by 1) is one of ``dimension``."""
     number = re.match(r"\s*[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?", text)
-    return bool(number) and number.end() < len(text) and _reads_as(
-        "1" + text[number.end():], dimension)
+    if number is None or number.end() == len(text):
+        return False
+    return _reads_as("1" + text[number.end():], dimension)
 
 
 def _reads_as(text: str, dimension: str) -> bool:

@@ -45,19 +45,19 @@ def diagonal_ratios(bodies: Mapping[str, Body], joints: tuple[Joint, ...]) -> np
     centroid = np.array([bodies[n].centroid for n in names])
     diagonal_mass = np.array([[bodies[n].mass] * 3 + list(np.diag(bodies[n].inertia))
                               for n in names])
-    owner, at, k = [], [], []
+    owners, points, values = [], [], []
     for joint in joints:
         for body in joint.connects:
             if body == BASE:
                 continue
             for mount in joint.mounts:
-                owner.append(index[body])
-                at.append(mount.at)
-                k.append(mount.stiffness)
-    if not owner:
+                owners.append(index[body])
+                points.append(mount.at)
+                values.append(mount.stiffness)
+    if not owners:
         return None
-    owner, at, k = np.array(owner), np.array(at), np.array(k)
-    r2 = (at - centroid[owner]) ** 2
+    owner, k = np.array(owners), np.array(values)
+    r2 = (np.array(points) - centroid[owner]) ** 2
     stiffness = np.zeros_like(diagonal_mass)
     np.add.at(stiffness, owner, np.column_stack([
         k[:, :3],

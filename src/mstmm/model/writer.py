@@ -10,7 +10,6 @@ import re
 from typing import Any, Iterable, Mapping
 
 import numpy as np
-import tomli_w
 import tomlkit
 
 from ..errors import ModelError
@@ -49,7 +48,7 @@ def model_to_dict(spec: ModelSpec) -> dict[str, Any]:
 def model_to_toml(spec: ModelSpec, header: str = "") -> str:
     """TOML text of :func:`model_to_dict`, after ``header`` written as comments."""
     comments = "".join(f"# {line}\n" if line else "#\n" for line in header.splitlines())
-    return comments + tomli_w.dumps(model_to_dict(spec))
+    return comments + tomlkit.dumps(model_to_dict(spec))
 
 
 def _mount(mount: Mount) -> dict[str, Any]:
@@ -259,6 +258,7 @@ def _write_one_ratio(table: Any, mount: Mount, where: str, source: str) -> None:
     stay equal, else one per stiffness value."""
     stiffness = table["stiffness"]
     n = len(stiffness["values"][0]) if isinstance(stiffness, Mapping) else len(stiffness)
+    assert mount.damping_ratio is not None   # only mounts declared with a ratio come here
     ratios = [float(r) for r in mount.damping_ratio[:n]]
     if all(r == ratios[0] for r in ratios):
         _set(table, "damping_ratio", ratios[0], "dimensionless", where, source)

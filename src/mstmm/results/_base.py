@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import json
 import math
-from typing import Any
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -72,11 +72,12 @@ class Result:
 
 
 
-def dataset(variables: dict[str, tuple[tuple[str, ...], Any, str]], coords: dict[str, Any],
+def dataset(variables: Mapping[str, tuple[tuple[str, ...], Any, str]], coords: Mapping[str, Any],
             attrs: dict[str, Any] | None = None):
     """An ``xarray.Dataset`` of ``{name: (dims, values, unit)}`` with a ``units`` attribute on
     every variable (xarray loads only here: it is an optional dependency of the results)."""
-    import xarray as xr
+    from .._optional import optional_import
+    xr = optional_import("xarray", "studies", feature="to_xarray()")
     data = {name: xr.Variable(dims, np.asarray(values), attrs={"units": unit})
             for name, (dims, values, unit) in variables.items()}
     return xr.Dataset(data, coords=coords, attrs={k: v for k, v in (attrs or {}).items()

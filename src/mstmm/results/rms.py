@@ -90,7 +90,8 @@ class RmsResult(Result):
 
     def to_xarray(self):
         """The output PSDs on the integration nodes (frequency_hz x response), RMS in coords."""
-        import xarray as xr
+        from .._optional import optional_import
+        xr = optional_import("xarray", "studies", feature="to_xarray()")
         return xr.DataArray(self.output_psd, dims=("frequency_hz", "response"),
                             coords={"frequency_hz": self.frequency_hz,
                                     "response": list(self.responses),

@@ -273,8 +273,8 @@ def run_study(study: StudyLike, output: str | Path | None = None, scheduler: str
             for index in pending:
                 finished(index, evaluate_batch(study, index))
     dataset = assemble(study, results)
-    if output is not None:
-        write_dataset(dataset, output)
+    if store is not None:
+        write_dataset(dataset, store.output)
         store.remove()
     return dataset
 

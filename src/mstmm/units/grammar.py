@@ -23,17 +23,9 @@ from .pint_cache import unit_answer as _unit
 __all__ = ["parse_quantity", "to_si"]
 
 _MAX_TEXT = 100          # characters in one quantity string
-
-
 _MAX_POWER = 9           # |n| in unit^n
-
-
 _MAX_DEPTH = 3           # nested parentheses in a unit expression
-
-
 _NUMBER = re.compile(r"\s*([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)")
-
-
 _TOKEN = re.compile(r"\s*(?:(?P<name>[^\W\d]\w*|°)|(?P<pow>\*\*|\^)|(?P<op>[*/])"
                     r"|(?P<paren>[()])|(?P<int>-?\d+)|(?P<percent>%)|(?P<dot>·))")
 
@@ -191,7 +183,9 @@ def _split(text: str, path: str, example: str) -> tuple[float, tuple[tuple[str, 
             raise ModelError(f"cannot read {text!r} as a quantity: unexpected "
                              f"{rest[position:].strip()[:10]!r} (a number, then units made of "
                              f"names, '*', '/', '^' and parentheses); {hint}", path)
-        tokens.append((token.lastgroup, token.group(token.lastgroup)))
+        kind = token.lastgroup
+        assert kind is not None  # every alternative of _TOKEN is a named group
+        tokens.append((kind, token.group(kind)))
         position = token.end()
     if not tokens:
         return number, None

@@ -13,7 +13,7 @@ coarser than a resonance.
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Callable
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -74,8 +74,8 @@ def _crossing(f, inside, outside, level, iterations=32):
 
 
 def refine_frf_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndarray,
-                 sampled: np.ndarray, natural_hz: np.ndarray = np.array([]),
-                 rtol: float = 1e-6, min_rise: float = 0.0) -> list[Peak]:
+                     sampled: np.ndarray, natural_hz: Sequence[float] | np.ndarray = (),
+                     rtol: float = 1e-6, min_rise: float = 0.0) -> list[Peak]:
     """Every local maximum of one response magnitude, refined, highest first.
 
     Parameters
@@ -107,26 +107,27 @@ def refine_frf_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.
     """
     grid = np.asarray(grid_hz, float)
     values = np.asarray(sampled, float)
-    lo, hi = [], []
+    lows: list[float] = []
+    highs: list[float] = []
     positive = grid > 0
-    for k in np.flatnonzero(positive):
+    for k in np.flatnonzero(positive).tolist():
         left = values[k - 1] if k > 0 else -np.inf
         right = values[k + 1] if k + 1 < len(grid) else -np.inf
         if values[k] >= left and values[k] >= right:
             # Never below the grid: the peak asked for lies in the user's range.
-            lo.append(grid[k - 1] if k > 0 and grid[k - 1] > 0 else grid[k])
-            hi.append(grid[k + 1] if k + 1 < len(grid) else grid[k])
+            lows.append(grid[k - 1] if k > 0 and grid[k - 1] > 0 else grid[k])
+            highs.append(grid[k + 1] if k + 1 < len(grid) else grid[k])
     top = grid.max() if grid.size else 0.0
     bottom = grid[positive].min() if positive.any() else 0.0
     for fn in np.asarray(natural_hz, float):
         if bottom < fn < top:
-            k = np.searchsorted(grid, fn)
+            k = int(np.searchsorted(grid, fn))
             step = max(grid[min(k, len(grid) - 1)] - grid[max(k - 1, 0)], 0.05 * fn)
-            lo.append(max(fn - step, bottom))
-            hi.append(min(fn + step, top))
-    if not lo:
+            lows.append(max(fn - step, bottom))
+            highs.append(min(fn + step, top))
+    if not lows:
         return []
-    lo, hi = np.array(lo), np.array(hi)
+    lo, hi = np.array(lows), np.array(highs)
     keep = hi > lo
     if not keep.any():  # one grid point: its value is all there is
         k = int(np.argmax(values))
@@ -193,10 +194,15 @@ def frf_peaks(magnitude_of: Callable[[np.ndarray, int], np.ndarray], grid_hz: np
         if key not in done:
             column = sampled[:, i]
             done[key] = [] if flat_to_rounding(column) else refine_frf_peaks(
-                lambda f, i=i: magnitude_of(f, i), grid_hz, column, natural_hz, rtol,
-                min_rise=FLAT_RTOL)
+                _one(magnitude_of, i), grid_hz, column, natural_hz, rtol, min_rise=FLAT_RTOL)
         out.append(done[key])
     return out
+
+
+def _one(magnitude_of: Callable[[np.ndarray, int], np.ndarray],
+         i: int) -> Callable[[np.ndarray], np.ndarray]:
+    """|H| of response ``i`` alone, as `refine_frf_peaks` takes it."""
+    return lambda f: magnitude_of(f, i)
 
 
 def natural_frequencies_for_peaks(model, top_hz: float, limit: int = 400) -> np.ndarray:

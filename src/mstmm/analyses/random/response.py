@@ -24,9 +24,8 @@ from ...units import STANDARD_GRAVITY, quantity_unit, unit_scale
 from ..frequency.frf import FRF_QUANTITIES
 from ..protocols import SupportsFrf
 from .grid import DEFAULT_POINTS, analysis_grid, input_scale, input_unit, integrate_on_grid
-from .rms import DEFAULT_RTOL, random_rms
-
 from ..selection import names_rotation, parse_response
+from .rms import DEFAULT_RTOL, random_rms
 
 #: Sizes of the fixed integration grid ``points`` may ask for: below 100 the log grid
 #: integrates between breakpoints only; 1e6 points of the LGSIMU take 14 s and 0.34 GB.
