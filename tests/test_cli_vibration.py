@@ -25,12 +25,28 @@ def run_json(args):
 def test_random_json_contract(tmp_path):
     out = run_json(["random", EXAMPLE, "--psd", PSD, "--excite", "base.y", "--response",
                     "platform.y", "--csv", str(tmp_path / "r.csv"), "--plot",
-                    str(tmp_path / "r.png")])
+                    str(tmp_path / "r.png"), "--limit", "2 g"])
     assert out["input_rms_g"] == pytest.approx(6.03, rel=1e-12)
     assert out["output_rms_g"] == pytest.approx(1.55, rel=0.02)
     assert len(out["frequency_hz"]) == len(out["output_psd_g2_per_hz"])
-    assert out["index"]["passed"] is True
+    assert out["index"]["passed"] is True and out["passed"] is True
+    assert out["index"]["rms_passed"] is True and out["index"]["slope_passed"] is True
     assert (tmp_path / "r.csv").exists() and (tmp_path / "r.png").exists()
+
+
+def test_random_gives_no_verdict_unless_a_limit_is_asked_for():
+    """Issue 18 §5: the paper's 2 g limit is no longer applied to every model."""
+    out = run_json(["random", EXAMPLE, "--psd", PSD, "--response", "platform.y"])
+    assert out["index"] == {} and out["passed"] is None
+    text = runner.invoke(app, ["random", EXAMPLE, "--psd", PSD, "--response", "platform.y"])
+    assert text.exit_code == 0 and "PASS" not in text.output and "FAIL" not in text.output
+    assert "no index verdict" in text.output
+    # --min-drop alone judges the slope alone.
+    out = run_json(["random", EXAMPLE, "--psd", PSD, "--response", "platform.y",
+                    "--min-drop", "6"])
+    verdict = out["index"]["platform.y"]
+    assert verdict["rms_limit"] is None and verdict["rms_passed"] is None
+    assert verdict["slope_passed"] is True and out["passed"] is True
 
 
 def test_random_with_a_preset_and_two_inputs():
@@ -109,6 +125,9 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
     for n in range(1, 10):  # numbered by the report itself
         assert f"Fig. {n}:" in page
     assert "judged response</th><td>platform.y" in page
+    # Issue 18 §5: the report keeps the paper's index, and its settings table says whose it is.
+    assert ("index criterion</th><td>RMS below 2 g and output PSD falling by at least 6 dB/oct "
+            "above 200 Hz (the paper&#x27;s criterion, applied by default)") in page
     assert "ILLUSTRATIVE" in page and "ASSUMED" in page
     assert "PASS" in page
     assert not re.search(r"""(src|href)=["'](?!data:)""", page)  # nothing to fetch
@@ -148,6 +167,8 @@ def test_report_judges_the_response_along_the_excitation(tmp_path):
     assert "judged response</th><td>platform.z" in page
     assert "input (every analysis)</th><td>base.z" in page
     assert "limit 3 g" in page and "10 ms" in page and "0.1 mm" in page
+    assert "RMS below 3 g and output PSD falling by at least 6 dB/oct above 200 Hz (as given)" \
+        in page
     assert "a 20 g, 6 ms half-sine along base.z" in page and "sustained 10 g along +z" in page
     assert "shock</th><td>20 g, 6 ms half-sine" in page
     assert "overload</th><td>10 g sustained" in page

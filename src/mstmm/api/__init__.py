@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any, Mapping, Sequence
 import numpy as np
 
 from ..errors import ModelError, SelectionError
-from ..frequency import Frequency
+from ..frequency import MAX_HZ, Frequency
 from ..model import BASE, ModelSpec, parse_model, read_model_file
 from ..results import FrequencyResponse, ModeShapes
 from .environments import EnvironmentAnalyses
@@ -211,13 +211,15 @@ class Model(EnvironmentAnalyses):
         solver = (_AllBodies(self.solver(method), self.spec) if method != "mstmm"
                   else self.riccati)
 
-        def evaluate(frequency: Frequency) -> FrequencyResponse:
-            return frequency_response(self.spec, solver, frequency, excite, names, quantity,
+        def evaluate(frequency: Frequency, chosen: list[str] = names) -> FrequencyResponse:
+            return frequency_response(self.spec, solver, frequency, excite, chosen, quantity,
                                       method, per)
 
         result = evaluate(_frequency(freq_hz))
-        return attach_peak_finder(result, self, lambda f: np.abs(evaluate(Frequency(f)).values),
-                                  result.values)
+        # Each peak refinement evaluates its own response only: linear in the responses.
+        return attach_peak_finder(
+            result, self, lambda f, i: np.abs(evaluate(Frequency(f), [names[i]]).values[:, 0]),
+            result.values)
 
     def modal_tables(self, max_hz: float, method: str = "mstmm"):
         """Energy shares, effective masses and decoupling of the modes below ``max_hz``
@@ -262,6 +264,12 @@ class Model(EnvironmentAnalyses):
         method = _check_method(method)
         if not (np.isfinite(max_hz) and max_hz > 0):
             raise SelectionError(f"max_hz must be finite and > 0 Hz, got {max_hz!r}")
+        if max_hz > MAX_HZ:
+            raise SelectionError(f"max_hz {max_hz:g} Hz: the mode search takes limits up to "
+                                 f"{MAX_HZ:g} Hz, the highest frequency mstmm analyses (far "
+                                 "above any rigid-body mode; the count's products of "
+                                 "Omega^2 overflow well below 1e100 Hz); give max_hz <= "
+                                 f"{MAX_HZ:g}")
         omega_max = 2 * np.pi * float(max_hz)
         if method == "mstmm":
             count = int(self.riccati.mode_count(np.array([omega_max]))[0])

@@ -37,8 +37,9 @@ def plot_index_verdict(verdict, ax=None):
     """The RMS as a bar against its limit (dashed), the verdict as the title."""
     ax = _axes(ax, figsize=(5, 3.5))
     ax.bar([verdict.response or "response"], [verdict.rms],
-           color="tab:green" if verdict.passed else "tab:red")
-    ax.axhline(verdict.rms_limit, ls="--", color="k", label=f"limit {verdict.rms_limit:g}")
+           color={True: "tab:green", False: "tab:red"}.get(verdict.passed, "tab:gray"))
+    if verdict.rms_limit is not None:  # (None: the RMS was not judged)
+        ax.axhline(verdict.rms_limit, ls="--", color="k", label=f"limit {verdict.rms_limit:g}")
     ax.set_ylabel(f"RMS [{verdict.units}]")
     ax.set_title(str(verdict), fontsize="small", wrap=True)
     _legend(ax)

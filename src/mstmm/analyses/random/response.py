@@ -27,8 +27,12 @@ from .grid import DEFAULT_POINTS, analysis_grid, input_scale, input_unit, integr
 from ..selection import names_rotation, parse_response
 from .rms import DEFAULT_RTOL, random_rms
 
-__all__ = ["IndexVerdict", "RandomResponse", "STANDARD_GRAVITY", "SupportsFrf",
-           "analysis_grid", "random_response"]
+#: Sizes of the fixed integration grid ``points`` may ask for: below 100 the log grid
+#: integrates between breakpoints only; 1e6 points of the LGSIMU take 14 s and 0.34 GB.
+MIN_POINTS, MAX_POINTS = 100, 1_000_000
+
+__all__ = ["IndexVerdict", "MAX_POINTS", "MIN_POINTS", "RandomResponse", "STANDARD_GRAVITY",
+           "SupportsFrf", "analysis_grid", "random_response"]
 
 
 def random_response(model: SupportsFrf, inputs: Mapping[str, RandomSpectrum],
@@ -72,6 +76,10 @@ def random_response(model: SupportsFrf, inputs: Mapping[str, RandomSpectrum],
         raise SelectionError("give at least one input spectrum")
     if quantity not in FRF_QUANTITIES:
         raise SelectionError(f"unknown quantity {quantity!r}; use one of {', '.join(FRF_QUANTITIES)}")
+    if points is not None and not (MIN_POINTS <= points <= MAX_POINTS):
+        raise SelectionError(f"points {points!r}: a fixed grid takes {MIN_POINTS:,} to "
+                             f"{MAX_POINTS:,} points (fewer integrate between breakpoints "
+                             "only; memory grows with the points)")
     frequency = analysis_grid(spectra, DEFAULT_POINTS if points is None else int(points))
     f, omega = frequency.hz, frequency.omega
     scales = np.array([input_scale(e) for e in excites])
