@@ -426,3 +426,28 @@ def test_a_psd_of_100000_rows_says_what_the_cli_user_can_do(tmp_path):
 def test_range_messages_say_out_of_range(args, fragments):
     line = refused(args, *fragments, inputs=[EXAMPLE])
     assert "got inf" not in line and "cannot read" not in line
+
+
+@pytest.mark.parametrize("which", ["record", "required SRS"])
+def test_a_fifo_record_or_required_srs_is_refused_without_blocking(tmp_path, which):
+    # The shared input guard (mstmm.io.read_input_bytes) also reads shock records and
+    # required SRS files: a FIFO is refused at once, never opened for a blocking read.
+    import os
+    import subprocess
+    import sys
+    fifo = tmp_path / "input.csv"
+    os.mkfifo(fifo)
+    args = (["srs", str(fifo)] if which == "record" else
+            ["shock", str(mstmm_example()), "--pulse", "half-sine", "--peak", "30",
+             "--duration-ms", "11", "--response", "platform.y", "--srs",
+             "--required-srs", str(fifo)])
+    done = subprocess.run([sys.executable, "-m", "mstmm.cli", *args], capture_output=True,
+                          text=True, timeout=60)
+    assert done.returncode == 1, done.stdout + done.stderr
+    assert "is a FIFO (named pipe), not a regular file" in done.stderr + done.stdout
+    assert "Traceback" not in done.stderr
+
+
+def mstmm_example():
+    import mstmm
+    return mstmm.example_path()

@@ -98,5 +98,5 @@ def test_binary_undecodable_and_missing_files(tmp_path):
     (tmp_path / "latin.csv").write_bytes("time_s,base.y\n0,1 µ\n".encode("latin-1"))
     with pytest.raises(InputError, match="latin.csv: not UTF-8 text \\(byte 18\\)"):
         read_record(tmp_path / "latin.csv")
-    with pytest.raises(InputError, match="missing.csv: cannot read the record"):
+    with pytest.raises(InputError, match="missing.csv: no such file; check the path"):
         read_record(tmp_path / "missing.csv")

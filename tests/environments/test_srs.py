@@ -293,7 +293,7 @@ def test_required_srs_files(tmp_path):
     with pytest.raises(InputError, match="line 1: the first line must be the header"):
         RequiredSRS.read(tmp_path / "head.csv")
     (tmp_path / "bin.csv").write_bytes(b"\xff\xfe\x00\x81")
-    with pytest.raises(InputError, match="bin.csv: cannot read the required SRS"):
+    with pytest.raises(InputError, match="bin.csv: not a UTF-8 text file"):
         RequiredSRS.read(tmp_path / "bin.csv")
     with pytest.raises(InputError, match="tolerance_db: tolerances are magnitudes"):
         RequiredSRS([1, 2], [1, 1], tolerance_db=-3)

@@ -157,9 +157,11 @@ def test_study_that_is_not_a_regular_bounded_file(tmp_path, kind):
         study = tmp_path / "huge.toml"
         with open(study, "wb") as handle:  # sparse: no disk used
             handle.truncate(65 * 2**20)
-    hint = "the file is larger than 64 MiB" if kind == "huge" else "not a regular file"
+    hint = {"fifo": "is a FIFO (named pipe), not a regular file",
+            "device": "is a character device, not a regular file",
+            "directory": "is a directory", "huge": "above the 64 MiB limit"}[kind]
     started = time.perf_counter()
-    _refused(["sweep", str(study), "-o", str(tmp_path / "o.nc")], tmp_path, f"{study}: {hint}")
+    _refused(["sweep", str(study), "-o", str(tmp_path / "o.nc")], tmp_path, f"{study}: ", hint)
     assert time.perf_counter() - started < 20
 
 

@@ -34,6 +34,7 @@ import numpy as np
 
 from ..time_axis import Time
 from ..errors import ModelError
+from ..io import read_input_bytes
 from ..model.spec import DOFS
 from ..units import STANDARD_GRAVITY, to_si
 from ..errors import InputError
@@ -177,11 +178,8 @@ def read_record(path: str | Path) -> Record:
     """
     path = Path(path)
     source = str(path)
-    try:
-        data = path.read_bytes()
-    except OSError as exc:
-        raise InputError(f"cannot read the record ({exc.strerror or exc})", source=source) \
-            from None
+    # regular files only, bounded: a FIFO or /dev/zero is refused before it is read
+    data = read_input_bytes(path, "record (CSV)", error=InputError)
     if b"\x00" in data:
         raise InputError("this is a binary file, not a CSV text record", source=source)
     try:

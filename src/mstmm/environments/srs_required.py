@@ -13,6 +13,7 @@ from typing import Any, Sequence, cast
 import numpy as np
 
 from ..errors import InputError
+from ..io import MAX_TOML_BYTES, read_input_text
 
 __all__ = ["RequiredSRS", "SRSCheck"]
 
@@ -163,10 +164,7 @@ class RequiredSRS:
         """Read a CSV (header ``frequency_hz,g``) or TOML file (``breakpoints = [[f, g], ...]``,
         optional ``tolerance_db = 3`` or ``[below, above]`` and ``name``)."""
         path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise InputError(f"cannot read the required SRS ({exc})", source=str(path)) from None
+        text = read_input_text(path, "required SRS file", MAX_TOML_BYTES, InputError)
         try:
             if path.suffix.lower() == ".toml":
                 try:

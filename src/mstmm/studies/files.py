@@ -6,7 +6,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from ..errors import ModelError
+
+from ..io import read_input_text
 
 __all__ = ["MAX_STUDY_BYTES", "read_text", "too_long"]
 
@@ -15,30 +16,10 @@ MAX_STUDY_BYTES = 64 * 2**20
 
 
 def read_text(path: Path) -> str:
-    """The text of a regular, bounded UTF-8 file; devices, FIFOs and huge files are
-    refused before they are read (a FIFO would block, /dev/zero never ends)."""
-    source, what = str(path), "give a study file (TOML)"
-    if not path.exists():
-        raise ModelError("no such file; check the path", source=source)
-    if not path.is_file():
-        raise ModelError(f"not a regular file (a directory, device or FIFO); {what}",
-                         source=source)
-    try:
-        if path.stat().st_size > MAX_STUDY_BYTES:
-            raise ModelError(f"the file is larger than {MAX_STUDY_BYTES // 2**20} MiB; {what}",
-                             source=source)
-        with path.open("rb") as handle:  # bounded: the file may grow meanwhile
-            raw = handle.read(MAX_STUDY_BYTES + 1)
-    except OSError as exc:
-        raise ModelError(f"cannot read the file ({exc.strerror or exc})", source=source) from None
-    if len(raw) > MAX_STUDY_BYTES:
-        raise ModelError(f"the file is larger than {MAX_STUDY_BYTES // 2**20} MiB; {what}",
-                         source=source)
-    try:
-        return raw.decode("utf-8-sig")  # a byte-order mark is allowed
-    except UnicodeDecodeError as exc:
-        raise ModelError(f"not a UTF-8 text file (byte {exc.start}); {what}",
-                         source=source) from None
+    """The text of a regular, bounded UTF-8 file (:func:`mstmm.io.read_input_text`): devices,
+    FIFOs and huge files are refused before they are read (a FIFO would block, /dev/zero
+    never ends)."""
+    return read_input_text(path, "study file (TOML)", MAX_STUDY_BYTES, form="TOML text")
 
 
 def too_long(text: str) -> str:
