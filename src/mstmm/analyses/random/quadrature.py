@@ -190,6 +190,55 @@ def integrate_adaptive_batch(evaluate: Callable[[np.ndarray, np.ndarray], np.nda
     >>> bool(abs(a.value - exact[0]) <= a.error_estimate and a.rounds == b.rounds)
     True
     """
+    lo, hi = _checked_options(band_hz, rtol, max_evaluations, poles_hz,
+                              half_power_bandwidth_hz)
+    count = len(poles_hz)
+    knots = [initial_knots((lo, hi), p, w, breakpoints_hz, levels)
+             for p, w in zip(poles_hz, half_power_bandwidth_hz)]
+    nodes, wk, wg = gauss_kronrod_15()
+    a = np.concatenate([k[:-1] for k in knots])
+    b = np.concatenate([k[1:] for k in knots])
+    m = np.repeat(np.arange(count), [k.size - 1 for k in knots])
+    leaves: _Leaves | None = None
+    evaluations = np.zeros(count, int)
+    rounds = 0
+    while True:
+        new = evaluations + 15 * np.bincount(m, minlength=count)
+        if np.any(new > max_evaluations):
+            worst = int(np.argmax(new))
+            shown = ("?" if leaves is None else
+                     _worst(leaves.err, leaves.absolute, leaves.member, worst))
+            raise QuadratureError(
+                f"the quadrature needs more than max_evaluations={max_evaluations} integrand "
+                f"values to reach rtol={rtol:g}" + (f" for member {worst}" if count > 1 else "")
+                + f" (error estimate {shown} of the scale "
+                f"after {evaluations[worst]}); raise max_evaluations or rtol")
+        values, shape = _panel_values(evaluate, a, b, m, nodes)
+        evaluations, rounds = new, rounds + 1
+        half = 0.5 * (b - a)
+        panels = _Leaves(a, b, m, half[:, None] * np.einsum("k,pkc->pc", wk, values),
+                         half[:, None] * np.einsum("k,pkc->pc", wg, values),
+                         half[:, None] * np.einsum("k,pkc->pc", wk, np.abs(values)), values)
+        leaves = panels if leaves is None else leaves.joined(panels)
+        scale = _group_scale(_member_sum(leaves.absolute, leaves.member, count), groups)
+        tolerance = np.maximum(rtol * scale, np.broadcast_to(
+            np.asarray(atol, float).ravel(), scale.shape[1:])[None, :])
+        error = _member_sum(leaves.err, leaves.member, count)
+        if np.all(error <= tolerance):
+            break
+        split = _panels_to_split(leaves.err, leaves.member, error, tolerance)
+        _refuse_roundoff_panels(leaves, split, poles_hz, half_power_bandwidth_hz, rtol)
+        mid = 0.5 * (leaves.a[split] + leaves.b[split])
+        a = np.concatenate([leaves.a[split], mid])
+        b = np.concatenate([mid, leaves.b[split]])
+        m = np.tile(leaves.member[split], 2)
+        leaves = leaves.kept(~split)
+    return _member_results(leaves, count, scale, error, evaluations, rounds, shape, nodes, wk)
+
+
+def _checked_options(band_hz, rtol, max_evaluations, poles_hz, half_power_bandwidth_hz
+                     ) -> tuple[float, float]:
+    """The band, after refusing options outside what the quadrature can honour."""
     lo, hi = check_band(band_hz)
     if not (np.isfinite(rtol) and 1e-13 <= rtol < 1):
         raise SelectionError(f"rtol must be between 1e-13 and 1, got {rtol!r}: the solver's "
@@ -199,94 +248,90 @@ def integrate_adaptive_batch(evaluate: Callable[[np.ndarray, np.ndarray], np.nda
     if len(poles_hz) != len(half_power_bandwidth_hz) or len(poles_hz) == 0:
         raise SelectionError(f"give poles_hz and half_power_bandwidth_hz for each member, got "
                              f"{len(poles_hz)} and {len(half_power_bandwidth_hz)} lists")
-    count = len(poles_hz)
-    knots = [initial_knots((lo, hi), p, w, breakpoints_hz, levels)
-             for p, w in zip(poles_hz, half_power_bandwidth_hz)]
-    nodes, wk, wg = gauss_kronrod_15()
-    a = np.concatenate([k[:-1] for k in knots])
-    b = np.concatenate([k[1:] for k in knots])
-    m = np.repeat(np.arange(count), [k.size - 1 for k in knots])
-    # Leaves: edges, member, Kronrod sums, |K - G|, ∫|g| and integrand values per panel.
-    leaf_a, leaf_b, leaf_m = np.empty(0), np.empty(0), np.empty(0, int)
-    leaf_k = leaf_err = leaf_abs = leaf_values = None
-    evaluations = np.zeros(count, int)
-    rounds = 0
-    while True:
-        new = evaluations + 15 * np.bincount(m, minlength=count)
-        if np.any(new > max_evaluations):
-            worst = int(np.argmax(new))
-            raise QuadratureError(
-                f"the quadrature needs more than max_evaluations={max_evaluations} integrand "
-                f"values to reach rtol={rtol:g}" + (f" for member {worst}" if count > 1 else "")
-                + f" (error estimate {_worst(leaf_err, leaf_abs, leaf_m, worst)} of the scale "
-                f"after {evaluations[worst]}); raise max_evaluations or rtol")
-        centre, half = 0.5 * (a + b), 0.5 * (b - a)
-        f = (centre[:, None] + half[:, None] * nodes[None, :]).ravel()
-        values = np.asarray(evaluate(f, np.repeat(m, 15)), dtype=float)
-        if values.shape[:1] != f.shape:
-            raise SelectionError(f"evaluate returned shape {values.shape} for {f.size} "
-                                 "frequencies; the frequency must be axis 0")
-        if not np.all(np.isfinite(values)):
-            bad = f[~np.isfinite(values.reshape(f.size, -1)).all(axis=1)]
-            raise QuadratureError(f"the integrand is not finite at {bad[:3].tolist()} Hz; "
-                                  "check the model's damping and the band")
-        shape = values.shape[1:]
-        values = values.reshape(a.size, 15, -1)
-        evaluations, rounds = new, rounds + 1
-        kron = half[:, None] * np.einsum("k,pkc->pc", wk, values)
-        gauss = half[:, None] * np.einsum("k,pkc->pc", wg, values)
-        absolute = half[:, None] * np.einsum("k,pkc->pc", wk, np.abs(values))
-        if leaf_k is None:
-            leaf_k = leaf_err = leaf_abs = np.empty((0, kron.shape[1]))
-            leaf_values = np.empty((0, 15, kron.shape[1]))
-        leaf_a, leaf_b = np.concatenate([leaf_a, a]), np.concatenate([leaf_b, b])
-        leaf_m = np.concatenate([leaf_m, m])
-        leaf_k = np.concatenate([leaf_k, kron])
-        leaf_err = np.concatenate([leaf_err, np.abs(kron - gauss)])
-        leaf_abs = np.concatenate([leaf_abs, absolute])
-        leaf_values = np.concatenate([leaf_values, values])
-        scale = _group_scale(_member_sum(leaf_abs, leaf_m, count), groups)
-        tolerance = np.maximum(rtol * scale, np.broadcast_to(
-            np.asarray(atol, float).ravel(), scale.shape[1:])[None, :])
-        error = _member_sum(leaf_err, leaf_m, count)
-        if np.all(error <= tolerance):
-            break
-        split = _panels_to_split(leaf_err, leaf_m, error, tolerance)
-        narrow = split & (leaf_b - leaf_a <= 1e-11 * leaf_b)
-        if narrow.any():
-            near = leaf_a[narrow]
-            undamped = np.concatenate([np.asarray(p, float).ravel()[np.asarray(w).ravel() == 0]
-                                       for p, w in zip(poles_hz, half_power_bandwidth_hz)])
-            hit = undamped[np.any(np.abs(undamped[:, None] - near) <= 1e-9 * near, axis=1)]
-            if hit.size:
-                raise QuadratureError(
-                    f"the integral diverges at the undamped mode at {hit[0]:.6g} Hz (zero "
-                    "half-power bandwidth, seen by the response); give its joints damping")
-            raise QuadratureError(
-                f"panels near {near[:3].tolist()} Hz are down to roundoff width and "
-                f"the error estimate is still above rtol={rtol:g}; the integrand is not smooth "
-                "there (a breakpoint or pole missing from the lists?) or rtol is below its noise")
-        mid = 0.5 * (leaf_a[split] + leaf_b[split])
-        a = np.concatenate([leaf_a[split], mid])
-        b = np.concatenate([mid, leaf_b[split]])
-        m = np.tile(leaf_m[split], 2)
-        keep = ~split
-        leaf_a, leaf_b, leaf_m = leaf_a[keep], leaf_b[keep], leaf_m[keep]
-        leaf_k, leaf_err, leaf_abs = leaf_k[keep], leaf_err[keep], leaf_abs[keep]
-        leaf_values = leaf_values[keep]
-    value = _member_sum(leaf_k, leaf_m, count)
-    order = np.lexsort((leaf_a, leaf_m))
-    bounds = np.r_[0, np.cumsum(np.bincount(leaf_m, minlength=count))]
+    return lo, hi
+
+
+def _panel_values(evaluate, a: np.ndarray, b: np.ndarray, m: np.ndarray, nodes: np.ndarray
+                  ) -> tuple[np.ndarray, tuple[int, ...]]:
+    """The integrand at the 15 Kronrod nodes of every panel: (npanels, 15, nch), and the
+    shape of one value (the channels)."""
+    centre, half = 0.5 * (a + b), 0.5 * (b - a)
+    f = (centre[:, None] + half[:, None] * nodes[None, :]).ravel()
+    values = np.asarray(evaluate(f, np.repeat(m, 15)), dtype=float)
+    if values.shape[:1] != f.shape:
+        raise SelectionError(f"evaluate returned shape {values.shape} for {f.size} "
+                             "frequencies; the frequency must be axis 0")
+    if not np.all(np.isfinite(values)):
+        bad = f[~np.isfinite(values.reshape(f.size, -1)).all(axis=1)]
+        raise QuadratureError(f"the integrand is not finite at {bad[:3].tolist()} Hz; "
+                              "check the model's damping and the band")
+    return values.reshape(a.size, 15, -1), values.shape[1:]
+
+
+@dataclass(frozen=True)
+class _Leaves:
+    """The current panels: edges, member, Kronrod sums, Gauss sums, ∫|g|, node values."""
+
+    a: np.ndarray
+    b: np.ndarray
+    member: np.ndarray
+    kron: np.ndarray
+    gauss: np.ndarray
+    absolute: np.ndarray
+    values: np.ndarray
+
+    @property
+    def err(self) -> np.ndarray:
+        """|Kronrod − Gauss| per panel and channel: the local error estimate."""
+        return np.abs(self.kron - self.gauss)
+
+    def joined(self, other: "_Leaves") -> "_Leaves":
+        return _Leaves(*(np.concatenate([x, y]) for x, y in zip(self._arrays(),
+                                                                 other._arrays())))
+
+    def kept(self, keep: np.ndarray) -> "_Leaves":
+        return _Leaves(*(x[keep] for x in self._arrays()))
+
+    def _arrays(self) -> tuple[np.ndarray, ...]:
+        return (self.a, self.b, self.member, self.kron, self.gauss, self.absolute, self.values)
+
+
+def _refuse_roundoff_panels(leaves: _Leaves, split: np.ndarray, poles_hz,
+                            half_power_bandwidth_hz, rtol: float) -> None:
+    """Stop, saying why, when panels to split are already at roundoff width."""
+    narrow = split & (leaves.b - leaves.a <= 1e-11 * leaves.b)
+    if not narrow.any():
+        return
+    near = leaves.a[narrow]
+    undamped = np.concatenate([np.asarray(p, float).ravel()[np.asarray(w).ravel() == 0]
+                               for p, w in zip(poles_hz, half_power_bandwidth_hz)])
+    hit = undamped[np.any(np.abs(undamped[:, None] - near) <= 1e-9 * near, axis=1)]
+    if hit.size:
+        raise QuadratureError(
+            f"the integral diverges at the undamped mode at {hit[0]:.6g} Hz (zero "
+            "half-power bandwidth, seen by the response); give its joints damping")
+    raise QuadratureError(
+        f"panels near {near[:3].tolist()} Hz are down to roundoff width and "
+        f"the error estimate is still above rtol={rtol:g}; the integrand is not smooth "
+        "there (a breakpoint or pole missing from the lists?) or rtol is below its noise")
+
+
+def _member_results(leaves: _Leaves, count: int, scale, error, evaluations, rounds, shape,
+                    nodes, wk) -> list[QuadratureResult]:
+    """One result per member: its value, estimate, scale, nodes and weights in order."""
+    value = _member_sum(leaves.kron, leaves.member, count)
+    order = np.lexsort((leaves.a, leaves.member))
+    bounds = np.r_[0, np.cumsum(np.bincount(leaves.member, minlength=count))]
     results = []
     for i in range(count):  # one result object per member (not a numerical loop)
         rows = order[bounds[i]:bounds[i + 1]]
-        half = 0.5 * (leaf_b - leaf_a)[rows]
-        freq = (0.5 * (leaf_a + leaf_b)[rows, None] + half[:, None] * nodes[None, :]).ravel()
+        half = 0.5 * (leaves.b - leaves.a)[rows]
+        freq = (0.5 * (leaves.a + leaves.b)[rows, None] + half[:, None] * nodes[None, :]).ravel()
         results.append(QuadratureResult(
             value[i].reshape(shape), error[i].reshape(shape), scale[i].reshape(shape),
             int(evaluations[i]), rounds, freq, (half[:, None] * wk[None, :]).ravel(),
-            leaf_values[rows].reshape((freq.size,) + shape),
-            np.append(leaf_a[rows], leaf_b[rows][-1])))
+            leaves.values[rows].reshape((freq.size,) + shape),
+            np.append(leaves.a[rows], leaves.b[rows][-1])))
     return results
 
 

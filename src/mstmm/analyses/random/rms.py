@@ -139,7 +139,7 @@ def random_integrand(model, inputs: Mapping[str, RandomSpectrum], responses: Seq
     >>> model = mstmm.load(mstmm.example_path())
     >>> psd = RandomSpectrum.read(mstmm.example_path("lgsimu-psd.csv"))
     >>> evaluate, units = random_integrand(model, {"base.y": psd}, ["platform.y"])
-    >>> old = mstmm.random_response(model, {"base.y": psd}, "platform.y", points=50)
+    >>> old = mstmm.random_response(model, {"base.y": psd}, "platform.y", points=100)
     >>> f = old.frequency.hz
     >>> bool(np.allclose(evaluate(f), old.output_psd, rtol=1e-12)), units
     (True, ('g',))
