@@ -227,6 +227,13 @@ class Model(EnvironmentAnalyses):
         from ..analyses.modal.tables import modal_tables
         return modal_tables(self.spec, self.mode_shapes(max_hz, method))
 
+    def isolator_stiffness(self, joints: Sequence[str] | None = None) -> dict:
+        """Each joint's static 6x6 stiffness about the centre of mass it carries, its
+        elastic centre and their offset, ``{joint: GroupStiffness}``
+        (:func:`mstmm.model.stiffness.isolator_stiffness`)."""
+        from ..model.stiffness import isolator_stiffness
+        return isolator_stiffness(self.spec, None if joints is None else list(joints))
+
     def plot(self, path: str | Path | None = None):
         """The 3D model view (plotly): inertia-equivalent boxes, mounts and springs.
 

@@ -39,6 +39,8 @@ def check(model: Path = ModelArg, as_json: bool = JsonOpt,
         check_outputs(inputs=[model], free_format=["plot"], plot=plot)
         m = load(model, kernels="auto")
         summary = m.summary()
+        summary["isolator_stiffness"] = {name: group.to_dict() for name, group in
+                                         m.isolator_stiffness().items()}
         if plot is not None:
             from ..plots.model3d import model_png, write_model_html
             (write_model_html if plot.suffix.lower() == ".html" else model_png)(m.spec, plot)
@@ -63,7 +65,36 @@ def check(model: Path = ModelArg, as_json: bool = JsonOpt,
         say(f"  boundary ends: free {tree['free_ends'] or '-'}, base {tree['base_ends']}")
         say(f"  overall transfer equation order {tree['transfer_equation_order']} vs "
             f"{tree['newton_euler_dof']} Newton–Euler DOF")
+    _print_stiffness(summary["isolator_stiffness"], summary["joints"])
     wrote([plot])
+
+
+def _vector(values) -> str:
+    return "-" if values is None else str(np.round(values, 4).tolist())
+
+
+def _print_stiffness(groups: dict, joints: dict) -> None:
+    """The stiffness about each carried centre of mass (6x6 for groups of mounts)."""
+    table = Table("joint", "carried [kg]", "centre of mass [m]", "elastic centre [m]",
+                  "offset [m]", "coupling at CoM", "decoupled")
+    for name, g in groups.items():
+        mass = "-" if g["carried_mass_kg"] is None else f"{g['carried_mass_kg']:.4g}"
+        coupling = g["coupling_at_centre_of_mass"]
+        table.add_row(Text(name), mass, _vector(g["centre_of_mass_m"]),
+                      _vector(g["elastic_centre_m"]), _vector(g["elastic_centre_offset_m"]),
+                      "-" if coupling is None else f"{coupling:.3g}",
+                      "yes" if g["decoupled"] else "no")
+    console.print(Text("static stiffness about the carried centre of mass (coupling "
+                       "||K_tr|| / sqrt(||K_tt|| ||K_rr||); elastic centre: K_tr symmetric)"))
+    console.print(table)
+    for name, g in groups.items():
+        if joints[name]["mounts"] < 2:
+            continue
+        matrix = Table("6x6 " + name, *("x y z rx ry rz".split()))
+        for dof, row in zip("x y z rx ry rz".split(), g["stiffness_6x6"]):
+            matrix.add_row(dof, *(f"{v:.4g}" for v in row))
+        console.print(matrix)
+        say("  units: N/m, N/rad (x y z rows); N*m/m, N*m/rad (rx ry rz rows)")
 
 
 def modes(model: Path = ModelArg,

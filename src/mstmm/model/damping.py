@@ -53,7 +53,7 @@ import numpy as np
 from ..errors import ModelError
 from .spec import BASE, Body, Joint
 
-__all__ = ["RatioPlan", "damping_from_ratio"]
+__all__ = ["RatioPlan", "damping_from_ratio", "load_tensor"]
 
 
 @dataclass(frozen=True)
@@ -91,8 +91,12 @@ class RatioPlan:
     sets: tuple[np.ndarray, ...] = ()
 
     @classmethod
-    def of(cls, bodies: Mapping[str, Body], joints: tuple[Joint, ...]) -> "RatioPlan | None":
+    def of(cls, bodies: Mapping[str, Body], joints: tuple[Joint, ...],
+           every: bool = False) -> "RatioPlan | None":
         """The plan of a model, or None when no mount gives a damping ratio.
+
+        With ``every`` the plan holds every pair of joined bodies (for the loads the
+        joints carry, `carried_moments`), damping ratios or not.
 
         Raises
         ------
@@ -103,7 +107,7 @@ class RatioPlan:
         for i, joint in enumerate(joints):
             pairs[frozenset(joint.connects)].append(i)
         wanted = [pair for pair, idx in pairs.items()
-                  if any(m.damping_ratio is not None for i in idx for m in joints[i].mounts)]
+                  if every or any(m.damping_ratio is not None for i in idx for m in joints[i].mounts)]
         if not wanted:
             return None
         names = tuple(bodies)
@@ -157,6 +161,24 @@ class RatioPlan:
         ndarray, shape (npoints, nmounts, 6)
             2 ζ k √(load / Σ k) per mount; zero where a mount gives no ratio.
         """
+        carried = self.carried_moments(mass, centroid, inertia)
+        counts = np.diff(np.r_[self.starts, at.shape[1]])
+        p = np.add.reduceat(at, self.starts, axis=1) / counts[None, :, None]
+        total = np.add.reduceat(stiffness, self.starts, axis=1)
+        group = self.group_of()
+        if axes is None:
+            load = _load(carried, p)
+            scale = np.sqrt(np.divide(load, total, out=np.zeros_like(total), where=total > 0))
+            scale = scale[:, group]
+        else:
+            scale = _oriented_scale(carried, p, stiffness, axes, self.starts, group)
+        out = 2.0 * ratio * stiffness * scale
+        return np.where(self.ratio[None, :, None], out, 0.0)
+
+    def carried_moments(self, mass: np.ndarray, centroid: np.ndarray, inertia: np.ndarray
+                        ) -> np.ndarray:
+        """Σ m, Σ m c, Σ m c cᵀ and Σ J (inertia about the centroids) of each group's
+        carried bodies, shape (npoints, ngroups, 22); arrays as in `damping`."""
         npoints = mass.shape[0]
         # Per body: m, m c, m c c^T, J, so that subsets add.
         moments = np.concatenate([
@@ -171,18 +193,7 @@ class RatioPlan:
             carried = sums[:, self.roots]
         else:
             carried = np.stack([moments[:, s].sum(axis=1) for s in self.sets], axis=1)
-        counts = np.diff(np.r_[self.starts, at.shape[1]])
-        p = np.add.reduceat(at, self.starts, axis=1) / counts[None, :, None]
-        total = np.add.reduceat(stiffness, self.starts, axis=1)
-        group = self.group_of()
-        if axes is None:
-            load = _load(carried, p)
-            scale = np.sqrt(np.divide(load, total, out=np.zeros_like(total), where=total > 0))
-            scale = scale[:, group]
-        else:
-            scale = _oriented_scale(carried, p, stiffness, axes, self.starts, group)
-        out = 2.0 * ratio * stiffness * scale
-        return np.where(self.ratio[None, :, None], out, 0.0)
+        return carried
 
 
 def damping_from_ratio(bodies: Mapping[str, Body],
@@ -244,7 +255,7 @@ def _oriented_scale(carried: np.ndarray, p: np.ndarray, stiffness: np.ndarray,
     diag(k_j) A_j) a (translations, and rotations apart) and its load is the carried
     mass, or aᵀ I_p a.  For a = e_d both reduce to the module rule."""
     scale = np.zeros(stiffness.shape)
-    mass, inertia = _load_tensor(carried, p)
+    mass, inertia = load_tensor(carried, p)
     for part in (slice(0, 3), slice(3, 6)):
         k = stiffness[..., part]
         tensor = np.einsum("pmki,pmk,pmkj->pmij", axes, k, axes)
@@ -259,7 +270,7 @@ def _oriented_scale(carried: np.ndarray, p: np.ndarray, stiffness: np.ndarray,
     return scale
 
 
-def _load_tensor(moments: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def load_tensor(moments: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Carried mass (...) and inertia tensor about p (..., 3, 3) from ``moments``."""
     m, s1 = moments[..., 0], moments[..., 1:4]
     s2 = moments[..., 4:13].reshape(*moments.shape[:-1], 3, 3)
