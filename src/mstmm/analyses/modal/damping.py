@@ -22,7 +22,7 @@ import numpy as np
 from ...model.spec import ModelSpec
 from ...solvers import NewtonEulerModel
 
-__all__ = ["half_power_bandwidths"]
+__all__ = ["DENSE_DOF", "half_power_bandwidths", "modal_damping"]
 
 
 def half_power_bandwidths(spec: ModelSpec, omega: np.ndarray, shapes: np.ndarray
@@ -59,3 +59,54 @@ def half_power_bandwidths(spec: ModelSpec, omega: np.ndarray, shapes: np.ndarray
     relative = ne.incidence @ shapes.reshape(len(omega), -1).T        # (6 nmounts, nmodes)
     dissipation = np.einsum("mj,jm->m", ne.mount_coefficients(omega).imag, relative**2)
     return np.maximum(dissipation, 0.0) / (2 * np.pi * omega)
+
+
+#: Largest model (degrees of freedom) whose damped pencil is solved densely.
+DENSE_DOF = 600
+
+
+def modal_damping(spec: ModelSpec, frequencies_hz: np.ndarray, shapes: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, str]:
+    """Modal damping ratios and damped natural frequencies of the lowest modes.
+
+    Parameters
+    ----------
+    spec : ModelSpec
+    frequencies_hz : ndarray, shape (nmodes,)
+        The undamped natural frequencies (the lowest ``nmodes``), Hz.
+    shapes : ndarray, shape (nmodes, nbodies, 6)
+        Their mass-normalised shapes (used by the Rayleigh quotient).
+
+    Returns
+    -------
+    zeta : ndarray, shape (nmodes,)
+    damped_hz : ndarray, shape (nmodes,)
+        Im λ / 2π of the complex modes (NaN for an overdamped one).
+    method : {"damped pencil", "rayleigh quotient"}
+        ``damped pencil``: the exact complex eigenvalues λ of M λ² + C λ + K (Newton–Euler
+        matrices, dense), for viscous models of at most `DENSE_DOF` degrees of freedom:
+        ζ = −Re λ / |λ|, the modes taken in order of |λ|.  Otherwise (larger models,
+        loss factors or frequency tables) the Rayleigh quotient of
+        `half_power_bandwidths`: ζ = Δf / 2f, f_d = f √(1 − ζ²), first order in ζ.
+    """
+    hz = np.asarray(frequencies_hz, dtype=float)
+    ne = NewtonEulerModel(spec)
+    n = ne.mass.shape[0]
+    if n <= DENSE_DOF and not ne.frequency_dependent and hz.size:
+        import scipy.linalg
+        zero, eye = np.zeros((n, n)), np.eye(n)
+        a = np.block([[zero, eye], [-ne.stiffness, -ne.damping]])
+        b = np.block([[eye, zero], [zero, ne.mass]])
+        lam = scipy.linalg.eigvals(a, b)
+        # one root per mode: the upper half plane, and for overdamped (real) pairs
+        # the root nearer zero; modes in order of |λ|
+        under = lam[lam.imag > 1e-12 * np.abs(lam)]
+        real = np.sort(np.abs(lam[np.abs(lam.imag) <= 1e-12 * np.abs(lam)].real))
+        roots = np.r_[under, -real[: max(0, n - len(under))]]
+        roots = roots[np.argsort(np.abs(roots), kind="stable")][: hz.size]
+        zeta = -roots.real / np.abs(roots)
+        damped = np.where(roots.imag > 0, roots.imag, np.nan) / (2 * np.pi)
+        return zeta, damped, "damped pencil"
+    zeta = half_power_bandwidths(spec, 2 * np.pi * hz, shapes) / (2 * hz) if hz.size \
+        else np.zeros(0)
+    return zeta, hz * np.sqrt(np.clip(1 - zeta**2, 0, None)), "rayleigh quotient"
