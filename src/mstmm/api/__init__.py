@@ -11,6 +11,7 @@ from ..errors import ModelError, SelectionError
 from ..frequency import MAX_HZ, Frequency
 from ..model import BASE, ModelSpec, parse_model, read_model_file
 from ..results import FrequencyResponse, ModeShapes
+from .design import DesignAnalyses
 from .environments import EnvironmentAnalyses
 from ..analyses.conventions import default_per, squeeze_responses
 
@@ -39,7 +40,7 @@ def load(path: str | Path, root: str | None = None, kernels: str = "compiled") -
     return Model(read_model_file(path), root=root, kernels=kernels)
 
 
-class Model(EnvironmentAnalyses):
+class Model(EnvironmentAnalyses, DesignAnalyses):
     """A tree of rigid bodies and elastic joints on a moving base.
 
     Its methods are mstmm's API; each is also a free function of the same name
@@ -226,13 +227,6 @@ class Model(EnvironmentAnalyses):
         (:func:`mstmm.analyses.modal.tables.modal_tables`)."""
         from ..analyses.modal.tables import modal_tables
         return modal_tables(self.spec, self.mode_shapes(max_hz, method))
-
-    def isolator_stiffness(self, joints: Sequence[str] | None = None) -> dict:
-        """Each joint's static 6x6 stiffness about the centre of mass it carries, its
-        elastic centre and their offset, ``{joint: GroupStiffness}``
-        (:func:`mstmm.model.stiffness.isolator_stiffness`)."""
-        from ..model.stiffness import isolator_stiffness
-        return isolator_stiffness(self.spec, None if joints is None else list(joints))
 
     def plot(self, path: str | Path | None = None):
         """The 3D model view (plotly): inertia-equivalent boxes, mounts and springs.

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
+from typing import Any, Optional
 
 import numpy as np
 import typer
@@ -139,6 +139,9 @@ def modes(model: Path = ModelArg,
         frequencies = (result.frequencies_hz if result is not None
                        else m.natural_frequencies(max_hz, method=method))
         tables = modal_tables(m.spec, result) if result is not None and len(frequencies) else None
+        damping: dict[str, Any] = m.modal_damping(max_hz, method=method) if tables is None else {
+            "damping_ratio": tables.damping_ratio, "method": tables.damping_method,
+            "damped_frequencies_hz": tables.damped_frequencies_hz}
         if csv:
             if tables is None:
                 raise SelectionError(f"--csv: no mode below --max-hz {max_hz:g}; raise it")
@@ -154,7 +157,11 @@ def modes(model: Path = ModelArg,
                 pngs = mode_shape_pngs(m.spec, result, png_dir, tables)
     if as_json:
         out = {"frequencies_hz": frequencies.tolist(), "count": len(frequencies),
-               "max_hz": max_hz, "method": method}
+               "max_hz": max_hz, "method": method,
+               "damping_ratio": np.asarray(damping["damping_ratio"]).tolist(),
+               "damped_frequencies_hz": [None if not np.isfinite(v) else float(v)
+                                         for v in damping["damped_frequencies_hz"]],
+               "damping_method": damping["method"]}
         if shapes and result is not None:
             out["shapes"] = result.to_dict()["shapes"]
             out["shape_reference"] = result.to_dict()["reference"]
@@ -174,10 +181,12 @@ def modes(model: Path = ModelArg,
         say("Shapes: body centroid motions in global axes, mass-normalised (phi^T M phi = 1); "
             "decoupling = kinetic-energy share of the dominant body DOF.")
     else:
-        table = Table("mode", "frequency [Hz]",
-                      title=f"natural frequencies below {max_hz:g} Hz ({method})")
-        for i, f in enumerate(frequencies, 1):
-            table.add_row(str(i), f"{f:.6f}")
+        table = Table("mode", "frequency [Hz]", "damping ratio [%]", "damped frequency [Hz]",
+                      title=f"natural frequencies below {max_hz:g} Hz ({method}; damping "
+                      f"from the {damping['method']})")
+        for i, (f, z, fd) in enumerate(zip(frequencies, damping["damping_ratio"],
+                                           damping["damped_frequencies_hz"]), 1):
+            table.add_row(str(i), f"{f:.6f}", f"{100 * z:.3g}", f"{fd:.6g}")
         console.print(table)
     wrote([csv, html])
     if png_dir:

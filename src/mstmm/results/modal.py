@@ -53,6 +53,11 @@ class ModalTables(Result):
         Rᵀ M R: the total mass and the inertia about the global origin.
     rayleigh_ratio : ndarray, shape (nmodes,)
         φᵀ K φ / (ω² φᵀ M φ): 1 for an exact mode; a check on the shapes.
+    damping_ratio, damped_frequencies_hz : ndarray, shape (nmodes,), optional
+        Modal damping ratio ζ and damped natural frequency (complex modes) of each mode
+        (:func:`mstmm.analyses.modal.damping.modal_damping`); None when not computed.
+    damping_method : str
+        How they were found: ``damped pencil`` (exact) or ``rayleigh quotient``.
     """
 
     frequencies_hz: np.ndarray
@@ -63,6 +68,9 @@ class ModalTables(Result):
     participation: np.ndarray
     rigid_mass: np.ndarray
     rayleigh_ratio: np.ndarray
+    damping_ratio: np.ndarray | None = None
+    damped_frequencies_hz: np.ndarray | None = None
+    damping_method: str = ""
 
     @property
     def kinetic_energy_by_body(self) -> np.ndarray:
@@ -154,10 +162,15 @@ class ModalTables(Result):
                 "strain_energy_share": dict(zip(self.elements, strain[k].tolist())),
                 "strain_energy_share_by_joint": dict(zip(self.joints, by_joint[k].tolist())),
             })
+            if self.damping_ratio is not None and self.damped_frequencies_hz is not None:
+                modes[-1]["damping_ratio"] = float(self.damping_ratio[k])
+                damped = float(self.damped_frequencies_hz[k])
+                modes[-1]["damped_frequency_hz"] = damped if np.isfinite(damped) else None
         return {"shapes_refer_to": "body centroids, global axes; mass-normalised "
                                    "(phi^T M phi = 1), largest entry positive",
                 "rigid_mass": {"mass_kg": float(self.rigid_mass[0, 0]),
                                "inertia_about_origin_kg_m2": self.rigid_mass[3:, 3:].tolist()},
+                "damping_method": self.damping_method or None,
                 "modes": modes}
 
     def to_csv(self, path: str | Path) -> None:
@@ -187,6 +200,9 @@ class ModalTables(Result):
                    self.kinetic_energy_by_direction, self.kinetic_energy.reshape(n, -1),
                    self.strain_energy_by_element,
                    self.strain_energy_by_joint[:, [j not in self.elements for j in self.joints]]]
+        if self.damping_ratio is not None and self.damped_frequencies_hz is not None:
+            header[2:2] = ["damping_ratio [1]", "damped_frequency [Hz]"]
+            columns[2:2] = [self.damping_ratio, self.damped_frequencies_hz]
         write_csv(path, header, [np.reshape(c, (n, -1)) for c in columns])
 
     def plot(self, ax=None):

@@ -60,3 +60,39 @@ def test_rayleigh_quotient_with_a_uniform_loss_factor_is_half_eta():
     assert method == "rayleigh quotient"
     np.testing.assert_allclose(zeta, 0.04, rtol=1e-9)
     np.testing.assert_allclose(damped, modes.frequencies_hz * np.sqrt(1 - 0.04**2), rtol=1e-12)
+
+
+def test_modes_cli_tables_and_api_carry_the_damping(tmp_path):
+    import csv
+    import json
+
+    from typer.testing import CliRunner
+
+    from mstmm.cli import app
+    model, mass, k, c = _model(damping=40.0)
+    lam = scipy.linalg.eigvals(np.block([[np.zeros((6, 6)), np.eye(6)],
+                                         [-np.linalg.solve(mass, k), -np.linalg.solve(mass, c)]]))
+    lam = lam[lam.imag > 0]
+    zeta = -lam.real / np.abs(lam)
+    zeta = zeta[np.argsort(np.abs(lam))]
+    api = model.modal_damping(1e4)
+    np.testing.assert_allclose(api["damping_ratio"], zeta, rtol=1e-9)
+    assert api["method"] == "damped pencil"
+    tables = model.modal_tables(1e4)
+    np.testing.assert_allclose(tables.damping_ratio, zeta, rtol=1e-9)
+    described = tables.to_dict()
+    assert described["damping_method"] == "damped pencil"
+    assert [m["damping_ratio"] for m in described["modes"]] == tables.damping_ratio.tolist()
+    tables.to_csv(tmp_path / "t.csv")
+    with open(tmp_path / "t.csv") as f:
+        header = next(csv.reader(f))
+    assert header[2:4] == ["damping_ratio [1]", "damped_frequency [Hz]"]
+    path = tmp_path / "m.toml"
+    from mstmm.model.writer import model_to_toml
+    path.write_text(model_to_toml(model.spec))
+    for extra in ([], ["--shapes"]):
+        out = CliRunner().invoke(app, ["modes", str(path), "--max-hz", "1e4", "--json", *extra])
+        assert out.exit_code == 0, out.output
+        data = json.loads(out.output)
+        np.testing.assert_allclose(data["damping_ratio"], zeta, rtol=1e-9)
+        assert data["damping_method"] == "damped pencil"

@@ -22,7 +22,7 @@ import numpy as np
 from ...model.spec import ModelSpec
 from ...solvers import NewtonEulerModel
 
-__all__ = ["DENSE_DOF", "half_power_bandwidths", "modal_damping"]
+__all__ = ["DENSE_DOF", "dense_pencil_applies", "half_power_bandwidths", "modal_damping"]
 
 
 def half_power_bandwidths(spec: ModelSpec, omega: np.ndarray, shapes: np.ndarray
@@ -65,7 +65,13 @@ def half_power_bandwidths(spec: ModelSpec, omega: np.ndarray, shapes: np.ndarray
 DENSE_DOF = 600
 
 
-def modal_damping(spec: ModelSpec, frequencies_hz: np.ndarray, shapes: np.ndarray
+def dense_pencil_applies(spec: ModelSpec) -> bool:
+    """Whether `modal_damping` solves the damped pencil (viscous, at most `DENSE_DOF`)."""
+    ne = NewtonEulerModel(spec)
+    return ne.mass.shape[0] <= DENSE_DOF and not ne.frequency_dependent
+
+
+def modal_damping(spec: ModelSpec, frequencies_hz: np.ndarray, shapes: np.ndarray | None
                   ) -> tuple[np.ndarray, np.ndarray, str]:
     """Modal damping ratios and damped natural frequencies of the lowest modes.
 
@@ -74,8 +80,9 @@ def modal_damping(spec: ModelSpec, frequencies_hz: np.ndarray, shapes: np.ndarra
     spec : ModelSpec
     frequencies_hz : ndarray, shape (nmodes,)
         The undamped natural frequencies (the lowest ``nmodes``), Hz.
-    shapes : ndarray, shape (nmodes, nbodies, 6)
-        Their mass-normalised shapes (used by the Rayleigh quotient).
+    shapes : ndarray, shape (nmodes, nbodies, 6), or None
+        Their mass-normalised shapes (used by the Rayleigh quotient; may be None where
+        `dense_pencil_applies`).
 
     Returns
     -------
@@ -107,6 +114,9 @@ def modal_damping(spec: ModelSpec, frequencies_hz: np.ndarray, shapes: np.ndarra
         zeta = -roots.real / np.abs(roots)
         damped = np.where(roots.imag > 0, roots.imag, np.nan) / (2 * np.pi)
         return zeta, damped, "damped pencil"
-    zeta = half_power_bandwidths(spec, 2 * np.pi * hz, shapes) / (2 * hz) if hz.size \
-        else np.zeros(0)
+    if not hz.size:
+        return np.zeros(0), np.zeros(0), "rayleigh quotient"
+    if shapes is None:
+        raise ValueError("modal_damping: the Rayleigh quotient needs the mode shapes")
+    zeta = half_power_bandwidths(spec, 2 * np.pi * hz, shapes) / (2 * hz)
     return zeta, hz * np.sqrt(np.clip(1 - zeta**2, 0, None)), "rayleigh quotient"

@@ -124,9 +124,12 @@ def modal_tables(spec: ModelSpec, modes: ModeShapes) -> ModalTables:
     rigid_mass = np.einsum("bie,bid->ed", rigid, mass_rigid)
     with np.errstate(divide="ignore", invalid="ignore"):
         rayleigh = generalised_stiffness / (omega**2 * generalised_mass)
+    from .damping import modal_damping
+    zeta, damped, how = modal_damping(spec, modes.frequencies_hz, phi)
     return ModalTables(
         frequencies_hz=np.asarray(modes.frequencies_hz, dtype=float).copy(),
         bodies=tuple(spec.bodies), elements=element_labels(spec),
         kinetic_energy=kinetic / generalised_mass[:, None, None],
         strain_energy=strain / generalised_stiffness[:, None, None],
-        participation=participation, rigid_mass=rigid_mass, rayleigh_ratio=rayleigh)
+        participation=participation, rigid_mass=rigid_mass, rayleigh_ratio=rayleigh,
+        damping_ratio=zeta, damped_frequencies_hz=damped, damping_method=how)
