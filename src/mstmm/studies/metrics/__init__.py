@@ -16,17 +16,19 @@ from typing import Any, Mapping
 
 from ...errors import ModelError, MstmmError
 from .base import REQUIRED, Metric, Variable
-from .modal import NaturalFrequencies
+from .modal import ModalDecoupling, NaturalFrequencies
 from .random import AttitudeRandom, RandomRms, ReductionIndex, SineAttitude
 from .response import PeakTransmissibility, SineAmplitude
 
-__all__ = ["METRICS", "AttitudeRandom", "Metric", "NaturalFrequencies", "PeakTransmissibility",
+__all__ = ["METRICS", "AttitudeRandom", "Metric", "ModalDecoupling", "NaturalFrequencies",
+           "PeakTransmissibility",
            "RandomRms", "ReductionIndex", "SineAmplitude", "SineAttitude", "Variable",
            "parse_metric"]
 
 #: Metric kinds by name.
 METRICS: dict[str, type[Metric]] = {cls.kind: cls for cls in (
-    NaturalFrequencies, PeakTransmissibility, SineAmplitude, RandomRms, ReductionIndex,
+    NaturalFrequencies, ModalDecoupling, PeakTransmissibility, SineAmplitude, RandomRms,
+    ReductionIndex,
     AttitudeRandom, SineAttitude)}
 
 _SEQUENCES = ("band_hz", "frequencies_hz")

@@ -6,11 +6,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...analyses.modal.damping import DENSE_DOF, modal_damping
 from ...analyses.modal.modes import bisect_design_natural_frequencies
+from ...analyses.modal.tables import modal_tables
 from ...errors import ModelError, SolverError
+from ...model.spec import DOFS
+from ...results import ModeShapes
+from ...solvers import NewtonEulerModel
 from .base import Metric, Variable
 
-__all__ = ["NaturalFrequencies"]
+__all__ = ["ModalDecoupling", "NaturalFrequencies"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -99,3 +104,58 @@ class NaturalFrequencies(Metric):
         if band is not None:
             result[self._prefixed("modes_in_band")] = counts.astype(float)
         return result
+
+
+@dataclass(frozen=True, kw_only=True)
+class ModalDecoupling(Metric):
+    """Energy decoupling and damping of the first ``first`` modes at every design point.
+
+    Per mode: the kinetic-energy fraction in each global direction, all bodies
+    summed (``ModalTables.kinetic_energy_by_direction``: the energy decoupling
+    rate of the mode in each DOF), the largest of them (``direction_decoupling``,
+    1 = fully decoupled), and the modal damping ratio and damped frequency
+    (:func:`~mstmm.analyses.modal.damping.modal_damping`: the exact damped pencil for
+    viscous models up to 600 DOF, else the Rayleigh quotient).  The modes are the
+    Newton–Euler modes (dense), so a model has at most 600 degrees of freedom here.
+    """
+
+    kind = "modal_decoupling"
+    first: int = 6
+
+    def check(self, spec) -> None:
+        first = self.first
+        if not (isinstance(first, int) and not isinstance(first, bool) and first > 0):
+            raise ModelError(f"first must be a positive integer, got {first!r}", "first")
+        dof = 6 * len(spec.bodies)
+        if first > dof:
+            raise ModelError(f"first = {first} asks for more modes than the model has ({dof} "
+                             f"degrees of freedom); give at most {dof}", "first")
+        if dof > DENSE_DOF:
+            raise ModelError(f"modal_decoupling solves the modes densely: the model has {dof} "
+                             f"degrees of freedom, at most {DENSE_DOF} are allowed", "kind")
+
+    def variables(self) -> list[Variable]:
+        mode, direction = self._prefixed("mode"), self._prefixed("direction")
+        modes = {mode: list(range(1, self.first + 1))}
+        return [
+            Variable(self._prefixed("kinetic_energy_fraction"), (mode, direction),
+                     {**modes, direction: list(DOFS)}, "1",
+                     "share of the mode's kinetic energy in each global direction, all bodies"),
+            Variable(self._prefixed("direction_decoupling"), (mode,), modes, "1",
+                     "largest kinetic-energy share of one direction (1 = decoupled)"),
+            Variable(self._prefixed("damping_ratio"), (mode,), modes, "1",
+                     "modal damping ratio (complex modes)"),
+            Variable(self._prefixed("damped_frequency_hz"), (mode,), modes, "Hz",
+                     "damped natural frequency, Im(lambda) / 2 pi")]
+
+    def evaluate(self, model) -> dict[str, np.ndarray]:
+        spec = model.spec
+        hz, shapes = NewtonEulerModel(spec).natural_frequencies()
+        hz, shapes = hz[:self.first], shapes[:self.first]
+        mass = np.array([b.mass_matrix for b in spec.bodies.values()])
+        tables = modal_tables(spec, ModeShapes(hz, shapes, tuple(spec.bodies), mass))
+        zeta, damped, _ = modal_damping(spec, hz, shapes)
+        return {self._prefixed("kinetic_energy_fraction"): tables.kinetic_energy_by_direction,
+                self._prefixed("direction_decoupling"): tables.direction_decoupling,
+                self._prefixed("damping_ratio"): zeta,
+                self._prefixed("damped_frequency_hz"): damped}
