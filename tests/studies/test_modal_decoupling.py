@@ -77,3 +77,24 @@ def test_bad_first_is_refused(tmp_path):
                          "parameters": [{"name": "k0", "mode": "scale", "values": [1.0],
                                          "path": "joints.iso.mounts[0].stiffness"}],
                          "metrics": [{"kind": "modal_decoupling", "first": 7}]})
+
+
+def test_tune_bounds_the_decoupling_from_below(tmp_path):
+    """Stiffening one mount couples every mode; tuning its stiffness so that the third
+    mode (yaw in the symmetric layout) is 99.99 % decoupled recovers the symmetric
+    layout (factor 1)."""
+    from mstmm.studies.tune import tune
+    path = tmp_path / "m.toml"
+    path.write_text(model_to_toml(mstmm.Model.from_dict(_data()).spec))
+    result = tune(Study.from_dict({
+        "model": str(path),
+        "parameters": [{"name": "k0", "mode": "scale", "bounds": [0.5, 4.0],
+                        "path": "joints.iso.mounts[0].stiffness"}],
+        "metrics": [{"kind": "modal_decoupling", "first": 6}],
+        "tune": {"start": {"k0": 2.0},
+                 "targets": [{"variable": "direction_decoupling", "select": {"mode": 3},
+                              "at_least": 0.9999}]}}))
+    assert result.success
+    energy, *_ = _by_hand(result.parameters["k0"])
+    assert energy.max(axis=1)[2] >= 0.9999 * (1 - 1e-3)
+    assert abs(result.parameters["k0"] - 1.0) < 0.05
