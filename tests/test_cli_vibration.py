@@ -125,6 +125,13 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
     for n in range(1, 10):  # numbered by the report itself
         assert f"Fig. {n}:" in page
     assert "judged response</th><td>platform.y" in page
+    # Issue 19 §2: every isolator group's stiffness about its carried centre of mass
+    groups = mstmm.load(mstmm.example_path()).isolator_stiffness()
+    assert "Isolator groups: stiffness about the carried centre of mass" in page
+    for name in ("platform_isolators", "foundation_isolators"):
+        centre = ", ".join(f"{1e3 * x:.1f}" for x in groups[name].elastic_centre_m)
+        assert f"<tr><td>{name}</td><td>{groups[name].carried_mass_kg:.4g}</td>" in page
+        assert centre in page
     # Issue 18 §5: the report keeps the paper's index, and its settings table says whose it is.
     assert ("index criterion</th><td>RMS below 2 g and output PSD falling by at least 6 dB/oct "
             "above 200 Hz (the paper&#x27;s criterion, applied by default)") in page
