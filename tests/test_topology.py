@@ -85,16 +85,22 @@ def test_depth_of_a_3000_body_chain_needs_no_recursion():
 
 
 def test_a_20000_body_chain_is_oriented_in_linear_time(monkeypatch):
-    spec = parse_model(_chain(20000))
     # Time the topology work only: the hinge elements' 6x6 algebra is not topology.
     monkeypatch.setattr(topology, "hinge_element", lambda joints: joints[0].name)
-    elapsed = []
-    for _ in range(3):  # the best of three, as the machine may be shared
-        start = time.perf_counter()
-        (tree,) = build_forest(spec)
-        depth = tree.depth
-        elapsed.append(time.perf_counter() - start)
-    assert (tree.root, depth) == ("b10000", 10000)
-    # Measured 0.4-0.7 s on a loaded 2-core machine; the old search from every body (N^2 =
-    # 4e8 steps) takes minutes here.
-    assert min(elapsed) < 1.0
+
+    def best_of_three(n):
+        spec = parse_model(_chain(n))
+        elapsed = []
+        for _ in range(3):  # the best of three, as the machine may be shared
+            start = time.perf_counter()
+            (tree,) = build_forest(spec)
+            elapsed.append(time.perf_counter() - start)
+        return tree, min(elapsed)
+
+    small, t_small = best_of_three(5000)
+    tree, t_large = best_of_three(20000)
+    assert (tree.root, tree.depth) == ("b10000", 10000)
+    # A ratio measured in one run, not a wall-clock bound (a loaded machine slows both
+    # alike): linear work gives about 4 for 4x the bodies, the old search from every body
+    # (N^2) gives 16.
+    assert t_large / t_small < 8.0, (t_small, t_large)
