@@ -51,9 +51,9 @@ class RandomResponse(ResultMixin):
     frequency : Frequency
     input_psd : ndarray, shape (nf, ninputs)
         Input PSD in its own units (``input_units`` squared per Hz: g²/Hz for
-    translations, (rad/s^2)²/Hz for rotations).
+        translations, (rad/s^2)²/Hz for rotations).
     output_psd : ndarray, shape (nf, nresp)
-        In ``units``² per Hz (g²/Hz for translational accelerations).
+        In ``units`` squared per Hz (g²/Hz for translational accelerations).
     inputs, responses : tuple of str
     quantity : str
     units : tuple of str

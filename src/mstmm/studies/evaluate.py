@@ -27,7 +27,7 @@ __all__ = ["BatchResult", "evaluate_points"]
 class BatchResult:
     """Metric values of consecutive design points.
 
-    ``values[name]`` has shape (npoints, *extra dims); ``error[i]`` is "" for
+    ``values[name]`` has shape ``(npoints, *extra_dims)``; ``error[i]`` is "" for
     a point that was evaluated and the reason otherwise (its values are NaN).
     """
 
