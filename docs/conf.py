@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import importlib
 import re
+import sys
 import os
 from pathlib import Path
 
 import mstmm
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE / "_ext"))
 
 project = "mstmm"
 author = "mstmm developers"
@@ -27,6 +29,7 @@ extensions = [
     "sphinx.ext.viewcode",
     "numpydoc",
     "myst_nb",
+    "testlinks",              # :test:`tests/...::test_name`, checked at build time
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
@@ -53,7 +56,8 @@ def defined_here(module: str, name: str) -> bool:
 
 #: Public modules with a page of their own; a name ``mstmm`` re-exports from one of them is
 #: documented there and only linked from the ``mstmm`` page.
-PUBLIC_PAGES = ("mstmm.results", "mstmm.environments", "mstmm.studies")
+PUBLIC_PAGES = ("mstmm.results", "mstmm.environments", "mstmm.studies", "mstmm.plots",
+                "mstmm.report")
 
 
 def home(module: str, name: str) -> str:

@@ -46,8 +46,8 @@ def render_html(data: ReportData, csv_names: list[str], static: bool = False,
                 views: tuple[str, str] = ("", "")) -> str:
     """The report page; ``csv_names`` are the file names of the sections' CSVs.
 
-    ``static``: matplotlib PNGs instead of plotly figures.  ``views``: the
-    ``<div>``s of the 3D model and of the mode animation (interactive page only,
+    ``static``: matplotlib PNGs instead of plotly figures.  ``views``: the HTML
+    ``<div>`` elements of the 3D model and of the mode animation (interactive page only,
     from :func:`mstmm.report.interactive.model_divs`).
     """
     model, settings = data.model, data.settings
