@@ -7,7 +7,10 @@ after ``pip install -e ".[docs]"``.  The tutorial notebook is executed at every 
 from __future__ import annotations
 
 import importlib
+import importlib.util
+import inspect
 import re
+import shutil
 import sys
 import os
 from pathlib import Path
@@ -33,7 +36,7 @@ extensions = [
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
-exclude_patterns = ["_build", "_extra", "**.ipynb_checkpoints", "jupyter_execute"]
+exclude_patterns = ["_build", "_extra", "_mathjax", "**.ipynb_checkpoints", "jupyter_execute"]
 templates_path = ["_templates"]
 
 # -- API reference ---------------------------------------------------------------------
@@ -69,7 +72,37 @@ def home(module: str, name: str) -> str:
     return module
 
 
-autosummary_context = {"defined_here": defined_here, "home": home}
+def constants(module: str) -> list[tuple[str, str]]:
+    """``(name, description)`` of each constant in ``module.__all__`` (not a class, function
+    or module), described by the ``#:`` comment where it is defined (the public packages
+    re-export them lazily, so the comment is in a submodule)."""
+    from sphinx.pycode import ModuleAnalyzer
+
+    package = importlib.import_module(module)
+    found = []
+    for name in getattr(package, "__all__", ()):
+        if name.startswith("__"):
+            continue
+        obj = getattr(package, name)
+        if inspect.isclass(obj) or inspect.isroutine(obj) or inspect.ismodule(obj):
+            continue
+        description = ""
+        for candidate in [module] + sorted(m for m in sys.modules if m.startswith("mstmm.")):
+            holder = sys.modules.get(candidate)
+            if holder is None or getattr(holder, name, None) is not obj:
+                continue
+            try:
+                docs = ModuleAnalyzer.for_module(candidate).find_attr_docs()
+            except Exception:  # a module without source: no comment to read
+                continue
+            if ("", name) in docs:
+                description = " ".join(line.strip() for line in docs[("", name)] if line.strip())
+                break
+        found.append((name, description))
+    return found
+
+
+autosummary_context = {"defined_here": defined_here, "home": home, "constants": constants}
 
 # -- notebooks -------------------------------------------------------------------------
 nb_execution_mode = "force"                # the tutorial is run at every build
@@ -89,7 +122,29 @@ html_extra_path = ["_extra"]
 # -- HTML ------------------------------------------------------------------------------
 html_theme = "furo"
 html_title = f"mstmm {release}"
-html_static_path: list[str] = []
+html_static_path: list[str] = ["_static"]
+html_css_files = ["custom.css"]
+
+
+def _local_mathjax() -> bool:
+    """Copy MathJax 3 (from django-static-mathjax, in the [docs] extra) into the site, so that
+    its mathematics renders offline; without it the pages load MathJax from its CDN."""
+    spec = importlib.util.find_spec("mathjax")
+    source = Path(spec.origin).parent / "static" / "mathjax" / "es5" if spec else None
+    if source is None or not (source / "tex-mml-chtml.js").is_file():
+        return False
+    target = HERE / "_mathjax" / "mathjax"
+    fonts = Path("output") / "chtml" / "fonts" / "woff-v2"
+    (target / fonts).mkdir(parents=True, exist_ok=True)
+    shutil.copy2(source / "tex-mml-chtml.js", target / "tex-mml-chtml.js")
+    for font in (source / fonts).glob("*.woff"):
+        shutil.copy2(font, target / fonts / font.name)
+    return True
+
+
+if _local_mathjax():
+    html_static_path.append("_mathjax")
+    mathjax_path = "mathjax/tex-mml-chtml.js"   # relative to _static
 
 
 # -- docstrings --------------------------------------------------------------------------

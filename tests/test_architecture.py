@@ -14,7 +14,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1] / "src" / "mstmm"
 
-#: Layer of each top-level part of the package, bottom-up (see the README's architecture).
+#: Layer of each top-level part of the package, bottom-up (see docs/architecture.md).
 LAYERS = {
     "units": 0, "errors": 0, "io": 0, "frequency": 0, "time_axis": 0, "_lazy": 0,
     "model": 1,
