@@ -37,10 +37,10 @@ def _definitions(path: Path) -> dict[str, int]:
 
 
 def _page(relpath: str) -> str:
-    return f"{PAGES}/{relpath.removesuffix('.py')}"
+    return f"{PAGES}/{relpath.removeprefix('tests/').removesuffix('.py')}"
 
 
-def test_role(name, rawtext, text, lineno, inliner, options=None, content=None):
+def link_role(name, rawtext, text, lineno, inliner, options=None, content=None):
     env = inliner.document.settings.env
     target = text.strip()
     relpath, _, test = target.partition("::")
@@ -75,7 +75,8 @@ def collect_pages(app):
     for relpath in sorted(getattr(app.env, "mstmm_test_files", ())):
         code = (ROOT / relpath).read_text(encoding="utf-8")
         body = (f"<h1>{relpath}</h1><p>The test source as of this build.</p>"
-                f'<div class="highlight">{highlight(code, PythonLexer(), formatter)}</div>')
+                f'<div class="highlight-python notranslate mstmm-test-source">'
+                f'{highlight(code, PythonLexer(), formatter)}</div>')
         yield _page(relpath), {"title": relpath, "body": body}, "page.html"
 
 
@@ -85,7 +86,7 @@ def merge(app, env, docnames, other):
 
 
 def setup(app):
-    app.add_role("test", test_role)
+    app.add_role("test", link_role)
     app.connect("html-collect-pages", collect_pages)
     app.connect("env-merge-info", merge)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -23,7 +23,7 @@ def _preset(name, points, grms, reference) -> Preset:
     return Preset(RandomSpectrum(f, p, name), grms, reference)
 
 
-#: Test-standard random spectra by name (the `--psd` presets), each with its Grms.
+#: Test-standard random spectra by name (the ``--psd`` presets), each with its Grms.
 PRESETS: dict[str, Preset] = {p.spectrum.name: p for p in (
     _preset("gevs-qualification", [(20, 0.026), (50, 0.16), (800, 0.16), (2000, 0.026)], 14.1,
             "NASA GSFC-STD-7000 (GEVS), generalized random vibration test levels, "
