@@ -25,12 +25,13 @@ _EXPORTS = {
     "PRESETS": "environments", "RandomSpectrum": "environments", "SineInput": "environments",
     "FrequencyResponse": "results", "SineResponse": "results", "RandomResponse": "results",
     "IndexVerdict": "results", "AttitudeSineResult": "results",
-    "AttitudeRandomResult": "results", "ModeShapes": "results",
-    "sine_response": "analyses.sine", "random_response": "analyses.random",
-    "attitude_error_sine": "analyses.attitude", "attitude_error_random": "analyses.attitude",
-    "frequency_response": "analyses.frf", "modal_tables": "analyses.modal_tables",
-    "transient_response": "analyses.transient", "static_overload": "analyses.overload",
-    "random_rms": "analyses.psd_integrals",
+    "AttitudeRandomResult": "results", "ModeShapes": "results", "RmsResult": "results",
+    "TransientResponse": "results", "OverloadResult": "results", "ShockSpectrum": "results",
+    "ModalTables": "results",
+    **{name: "api.functions" for name in (
+        "attitude_error_random", "attitude_error_sine", "frequency_response", "frf",
+        "modal_tables", "mode_count", "mode_shapes", "natural_frequencies", "random_response",
+        "random_rms", "sine_response", "static_overload", "transient_response")},
 }
 
 __all__ = sorted([*_EXPORTS, "example_path", "__version__"])

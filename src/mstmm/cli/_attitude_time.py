@@ -23,12 +23,12 @@ def attitude_sine_time(m, sine_input, body, h, algorithm, result, method) -> dic
 
     Each grid frequency f is moved to the nearest f' with f' h = p/q, q ≤ 1000, so that a
     whole number of motion periods is a whole number of updates and the simulated mean
-    rate is the drift (see :func:`~mstmm.analyses.attitude_time.attitude_error_sine_time`);
+    rate is the drift (see :func:`~mstmm.analyses.attitude.time_domain.attitude_error_sine_time`);
     the formula is evaluated at that same f'.
     """
     from fractions import Fraction
 
-    from ..analyses.attitude_time import attitude_error_sine_time
+    from ..analyses.attitude.time_domain import attitude_error_sine_time
     from ..environments import SineInput
     hz = sine_input.frequency.hz
     if len(hz) <= TIME_DOMAIN_POINTS:
@@ -41,10 +41,12 @@ def attitude_sine_time(m, sine_input, body, h, algorithm, result, method) -> dic
         if f <= 0:
             raise SelectionError(f"--time-domain: {hz[k]:g} Hz is below one cycle per 1000 "
                                  "updates; use a longer --interval or a higher frequency")
-        one = SineInput(Frequency([f]), sine_input.amplitude, sine_input.kind, sine_input.excite)
+        one = SineInput(Frequency(np.array([f])), sine_input.amplitude, sine_input.kind,
+                        sine_input.excite)
         theta = m.frf([f], one.excite, [f"{body}.rx", f"{body}.ry", f"{body}.rz"],
                       method=method)[0] * one.displacement[0]
         run = attitude_error_sine_time(theta, f, h, algorithms=(algorithm,), body=body)
+        assert run.formula_error_rate is not None  # a sine run has its formula
         sim, formula = run.mean_error_rate[0], run.formula_error_rate[0]
         scale = max(float(np.linalg.norm(formula)), 1e-300)
         rows.append({"grid_frequency_hz": float(hz[k]), "frequency_hz": f,
@@ -58,12 +60,16 @@ def attitude_sine_time(m, sine_input, body, h, algorithm, result, method) -> dic
 def attitude_random_time(m, inputs, body, h, algorithm, duration, realisations,
                           method) -> dict:
     """Monte Carlo records through the algorithm, beside the PSD formula, with standard errors."""
-    from ..analyses.attitude_time import attitude_error_random_time
+    from ..analyses.attitude.time_domain import attitude_error_random_time
     if not (np.isfinite(duration) and duration > 0):
         raise SelectionError(f"--duration {duration!r}: the record length must be > 0 s")
     updates = max(1, int(round(duration / h)))
     run = attitude_error_random_time(m, inputs, body, h, updates * h, realisations=realisations,
                                      algorithms=(algorithm,), method=method)
+    # A random run sets every estimate and its formula.
+    assert run.standard_error is not None and run.formula_error_rate is not None
+    assert run.rotation_rms is not None and run.rotation_rms_standard_error is not None
+    assert run.formula_rotation_rms is not None
     return {"algorithm": algorithm, "interval_s": h, "duration_s": updates * h,
             "realisations": run.realisations,
             "simulated_mean_error_rate_deg_per_h": (run.mean_error_rate[0] * DEG_PER_H).tolist(),

@@ -18,7 +18,8 @@ from typing import Sequence
 
 import numpy as np
 
-from .compute import ReportData, Section
+from .compute import ReportData
+from .sections import Section
 
 __all__ = ["column_label", "model_divs", "section_figure", "report_figures"]
 
@@ -104,7 +105,7 @@ def section_figure(section: Section, number: int | None = None, title: bool = Tr
 
     Examples
     --------
-    >>> from mstmm.report.compute import Section
+    >>> from mstmm.report.sections import Section
     >>> s = Section("Fig. 1: a PSD", None, "psd", ["frequency_hz", "g2_per_hz"],
     ...             [np.geomspace(10, 1000, 50), np.geomspace(1e-3, 1e-1, 50)])
     >>> fig = section_figure(s)
@@ -163,19 +164,20 @@ def section_figure(section: Section, number: int | None = None, title: bool = Tr
     else:  # the words the curves share ("peak deflection" of x, y, z), not "value"
         names = [column_label(header[i])[0].split() for i in levels]
         common = []
-        for words in zip(*names):
-            if len(set(words)) > 1:
+        for shared in zip(*names):
+            if len(set(shared)) > 1:
                 break
-            common.append(words[0])
+            common.append(shared[0])
         ylabel = _axis("PSD" if density else (" ".join(common) or "response"), unit)
     fig.update_yaxes(title_text=ylabel, row=1, col=1)
     if phases:
         fig.update_yaxes(title_text="phase [deg]", range=[-185, 185], dtick=90, row=2, col=1)
     fig.update_xaxes(title_text=_axis(xwords, xunit), row=rows, col=1)
+    heading = ""
     if title:
-        title = section.title if number is None else re.sub(r"^Fig\. \d+", f"Fig. {number}",
-                                                             section.title)
-    fig.update_layout(title={"text": title if title else "", "font": {"size": 14}},
+        heading = section.title if number is None else re.sub(r"^Fig\. \d+", f"Fig. {number}",
+                                                               section.title)
+    fig.update_layout(title={"text": heading, "font": {"size": 14}},
                       template="plotly_white",
                       height=560 if phases else 430, hovermode="x unified",
                       legend={"orientation": "h", "yanchor": "top", "y": -0.18 if not phases
@@ -195,7 +197,7 @@ def model_divs(data: ReportData) -> tuple[str, str]:
     The modes are those of the report's table (below ``settings.modes_max_hz``);
     their hover gives the frequency, the dominant DOF and the energy shares.
     """
-    from ..analyses.modal_tables import modal_tables
+    from ..analyses.modal.tables import modal_tables
     from ..plots.model3d import model_html
     from ..plots.modes3d import modes_html
     spec = data.model.spec

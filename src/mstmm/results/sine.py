@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 
@@ -10,13 +11,15 @@ from ..environments import SineInput
 from ..frequency import Frequency
 from ..io import write_csv
 from ..units import unit_suffix
-from ._base import ResultMixin, plot_with
+from .._optional import optional_import
+from ._base import Result, plot_with
+from .peaks import Peak, RefinablePeaks
 
 __all__ = ["SineResponse"]
 
 
 @dataclass(frozen=True)
-class SineResponse(ResultMixin):
+class SineResponse(RefinablePeaks, Result):
     """Response amplitudes and phases to a sine input.
 
     For w(t) = W sin(Ωt + α) the response is y(t) = Y sin(Ωt + α + φ).
@@ -31,6 +34,9 @@ class SineResponse(ResultMixin):
     responses: tuple[str, ...]
     quantity: str
     units: tuple[str, ...]
+    #: Set by the analysis that computed the result: refines the peaks on the model.
+    peak_finder: Callable[[], list[list[Peak]]] | None = field(default=None, repr=False,
+                                                               compare=False)
 
     @property
     def frequency(self) -> Frequency:
@@ -59,7 +65,7 @@ class SineResponse(ResultMixin):
 
     def to_xarray(self):
         """Amplitude and phase as an ``xarray.Dataset`` (frequency_hz x response)."""
-        import xarray as xr
+        xr = optional_import("xarray", "studies", feature="to_xarray()")
         coords = {"frequency_hz": self.frequency.hz, "response": list(self.responses)}
         return xr.Dataset(
             {"amplitude": (("frequency_hz", "response"), self.amplitude),

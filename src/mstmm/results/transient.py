@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -11,13 +10,13 @@ import numpy as np
 from ..io import write_csv
 from ..model.spec import dof_is_rotation
 from ..time_axis import Time
-from ._base import plot_with
+from ._base import Result, dataset, plot_with
 
 __all__ = ["MountTable", "OverloadResult", "TransientResponse"]
 
 
 @dataclass(frozen=True)
-class MountTable:
+class MountTable(Result):
     """Peak deflection of every mount against its travel (sway space).
 
     Attributes
@@ -54,13 +53,29 @@ class MountTable:
                   zip(self.travel, self.peak_deflection, self.names) if t is not None]
         return min(ratios)[1] if ratios else None
 
+    def to_csv(self, path: str | Path) -> None:
+        """One row per mount (numbered as ``mount``): peak deflection, travel and margin per
+        axis in mm (NaN where no travel is declared), and when each peak occurs."""
+        header = ["mount"] + [f"peak_deflection_{a}_mm" for a in "xyz"] + [
+            f"travel_{a}_mm" for a in "xyz"] + [f"margin_{a}_mm" for a in "xyz"]
+        travel = np.array([np.full(3, np.nan) if t is None else t for t in self.travel])
+        columns = [np.arange(len(self.names)), 1e3 * self.peak_deflection, 1e3 * travel,
+                   1e3 * (travel - self.peak_deflection)]
+        if self.peak_time_s is not None:
+            header += [f"peak_time_{a}_s" for a in "xyz"]
+            columns.append(self.peak_time_s)
+        write_csv(path, header, columns)
+
+    def plot(self, ax=None):
+        """Peak deflection of every mount per axis against its travel; returns the figure."""
+        return plot_with("mounts.plot_mount_deflections", self, ax=ax)
+
     def to_dict(self) -> dict:
         out = {}
         for k, name in enumerate(self.names):
-            margin = self.margin(k)
+            margin, travel = self.margin(k), self.travel[k]
             out[name] = {"peak_deflection_m": self.peak_deflection[k].tolist(),
-                         "travel_m": None if self.travel[k] is None else
-                         self.travel[k].tolist(),
+                         "travel_m": None if travel is None else travel.tolist(),
                          "margin": None if margin is None else margin.tolist(),
                          "passed": self.passed(k)}
             if self.peak_time_s is not None:
@@ -69,7 +84,7 @@ class MountTable:
 
 
 @dataclass(frozen=True)
-class TransientResponse:
+class TransientResponse(Result):
     """Time histories of responses to base acceleration, with peaks and mount deflections.
 
     Attributes
@@ -97,6 +112,12 @@ class TransientResponse:
         ``step`` (Newmark on the tree, Richardson-extrapolated) or ``fft``.
     step_s : float
         Finest solver step (``step``) or sample step (``fft``).
+    note : str
+        What the analysis did that the user should know ("" when nothing), e.g. a
+        pulse sampled because no output step fits its times.
+    input_functions : tuple
+        Per input, the callable it was given as (a pulse, a record channel), or None
+        for samples; :meth:`srs` takes the input's SRS from it, exactly.
     """
 
     time: Time
@@ -112,11 +133,14 @@ class TransientResponse:
     mounts: MountTable
     method: str
     step_s: float
+    note: str = ""
+    input_functions: tuple = ()
 
     def to_dict(self) -> dict:
-        """JSON-ready dictionary with ``time_s``, ``responses`` and ``mounts``."""
+        """JSON-ready dictionary with ``time_s``, ``responses`` and ``mounts``; an error
+        estimate that could not be formed (one level) is None."""
         return {"time_s": self.time.seconds.tolist(), "quantity": self.quantity,
-                "method": self.method, "step_s": self.step_s,
+                "method": self.method, "step_s": self.step_s, "note": self.note,
                 "responses": {name: {"units": unit, "peak": float(self.peak[i]),
                                      "peak_time_s": float(self.peak_time_s[i]),
                                      "error_estimate": float(self.error_estimate[i]),
@@ -126,8 +150,19 @@ class TransientResponse:
                 "mounts": self.mounts.to_dict(),
                 "first_to_bottom_out": self.mounts.first_to_bottom_out}
 
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict())
+    def to_xarray(self):
+        """Histories (time_s x response, units per response) and the base input
+        (time_s x input, SI), peaks and error estimates as per-response variables."""
+        return dataset(
+            {"history": (("time_s", "response"), self.history, ", ".join(sorted(set(self.units)))),
+             "input_history": (("time_s", "input"), np.asarray(self.input_history), "SI"),
+             "peak": (("response",), self.peak, ", ".join(sorted(set(self.units)))),
+             "peak_time_s": (("response",), self.peak_time_s, "s"),
+             "error_estimate": (("response",), self.error_estimate,
+                                ", ".join(sorted(set(self.units))))},
+            {"time_s": self.time.seconds, "response": list(self.responses),
+             "units": ("response", list(self.units)), "input": list(self.inputs)},
+            {"quantity": self.quantity, "method": self.method, "step_s": self.step_s})
 
     def to_csv(self, path: str | Path) -> None:
         """Time, then each response, units in every header (``platform.y_acceleration_g``)."""
@@ -139,14 +174,30 @@ class TransientResponse:
         """Response histories with the base acceleration overlaid; returns the figure."""
         return plot_with("transient.plot_transient_response", self, ax=ax)
 
+    def srs_frequencies(self, per_octave: int = 12) -> np.ndarray:
+        """The default SRS frequencies: ``per_octave`` per octave from 10 Hz up to the
+        Nyquist frequency of the output step (at most 10 kHz), and for a record input
+        up to a tenth of its sample rate (the band it holds)."""
+        from ..environments.srs import RECORD_BAND_FRACTION, octave_frequencies
+        from ..errors import TransientError
+        top = min(10_000.0, 0.5 / self.time.step)
+        for function in self.input_functions:
+            record_time = getattr(function, "time", None)
+            if record_time is not None:
+                top = min(top, RECORD_BAND_FRACTION / record_time.step)
+        if top <= 10.0:
+            raise TransientError(f"srs: the output step {self.time.step:.6g} s (or the "
+                                 "record's) resolves nothing above 10 Hz; give frequency_hz "
+                                 "or a finer step")
+        return octave_frequencies(10.0, top, per_octave)
+
     def srs(self, frequency_hz=None, q: float = 10.0, requirement=None, **options):
         """Maximax absolute-acceleration SRS of the input(s) and of every response.
 
         Parameters
         ----------
         frequency_hz : array_like, optional
-            Natural frequencies, Hz; by default 1/12 octave from 10 Hz up to the
-            Nyquist frequency of the output step (at most 10 kHz).
+            Natural frequencies, Hz; by default :meth:`srs_frequencies`.
         q : float
             Quality factor (10 by default).
         requirement : RequiredSRS, optional
@@ -162,10 +213,13 @@ class TransientResponse:
 
         Notes
         -----
-        The signals are the histories on the output axis, taken as linear
-        between samples (the filter's assumption); the input is the base
-        acceleration sampled there, so a coarse output step clips a short pulse.
-        Only an absolute acceleration has an SRS: other quantities raise.
+        An input given as a callable (a pulse, a record channel) has the exact
+        SRS of that callable over the output axis, jumps included; a sampled
+        input and the responses are taken as linear between their samples on
+        the output axis, which is exact for a record and, for a response, as
+        good as its output step.  A record warns (MstmmWarning) for frequencies
+        above a tenth of its sample rate.  Only an absolute acceleration has an
+        SRS: other quantities raise.
 
         Examples
         --------
@@ -181,32 +235,35 @@ class TransientResponse:
         >>> spectrum.names, spectrum.units
         (('input', 'm.y'), ('g', 'g'))
         """
+        from ..environments.srs import warn_above_record_band
         from ..errors import TransientError
+        from ..units import STANDARD_GRAVITY
         from .srs import ShockSpectrum
         if self.quantity != "acceleration":
             raise TransientError(f"srs: the SRS is of absolute acceleration, this result holds "
                                  f"{self.quantity!r}; compute it with quantity='acceleration'")
         if frequency_hz is None:
-            from ..environments.srs import octave_frequencies
-            top = min(10_000.0, 0.5 / self.time.step)
-            if top <= 10.0:
-                raise TransientError(f"srs: the output step {self.time.step:.6g} s resolves "
-                                     "nothing above 10 Hz; give frequency_hz or a finer step")
-            frequency_hz = octave_frequencies(10.0, top, 12)
-        from ..units import STANDARD_GRAVITY
+            frequency_hz = self.srs_frequencies()
         signals, units = {}, []
-        for j, name in enumerate(self.inputs):
-            signals["input" if j == 0 else name] = np.asarray(self.input_history)[:, j]
+        functions = self.input_functions or (None,) * len(self.inputs)
+        for j, (name, function) in enumerate(zip(self.inputs, functions)):
+            signals["input" if j == 0 else name] = (
+                function if function is not None else np.asarray(self.input_history)[:, j])
             units.append("rad/s^2" if dof_is_rotation(name) else "g")
+            record_time = getattr(function, "time", None)
+            if record_time is not None:
+                warn_above_record_band(frequency_hz, record_time.step, f"the {name} record")
         for i, (name, unit) in enumerate(zip(self.responses, self.units)):
             signals[name] = self.history[:, i] * (STANDARD_GRAVITY if unit == "g" else 1.0)
             units.append(unit)
+        end = self.time.start + self.time.duration
         return ShockSpectrum.compute(signals, self.time.step, frequency_hz, q=q, units=units,
-                                     requirement=requirement, **options)
+                                     requirement=requirement, span_s=(self.time.start, end),
+                                     **options)
 
 
 @dataclass(frozen=True)
-class OverloadResult:
+class OverloadResult(Result):
     """Static response to a sustained base acceleration.
 
     Attributes
@@ -233,8 +290,15 @@ class OverloadResult:
                 "mounts": self.mounts.to_dict(),
                 "first_to_bottom_out": self.mounts.first_to_bottom_out}
 
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict())
+    def to_csv(self, path: str | Path) -> None:
+        """One row per body: centroid displacement relative to the base (mm, mrad)."""
+        header = ["body"] + [f"{d}_{'mrad' if k >= 3 else 'mm'}"
+                             for k, d in enumerate(("x", "y", "z", "rx", "ry", "rz"))]
+        write_csv(path, header, [np.arange(len(self.bodies)), 1e3 * self.displacement])
+
+    def plot(self, ax=None):
+        """Static deflection of every mount per axis against its travel; the figure."""
+        return self.mounts.plot(ax=ax)
 
 
 def unit_suffix(unit: str) -> str:

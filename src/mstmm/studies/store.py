@@ -15,7 +15,7 @@ import io
 import json
 import shutil
 from pathlib import Path
-from typing import Mapping
+from typing import Any, Mapping
 
 import numpy as np
 import xarray as xr
@@ -23,7 +23,7 @@ import xarray as xr
 from ..errors import ResultsError
 from ..io import atomic_write_bytes, atomic_write_text
 from .evaluate import BatchResult
-from .study import Study
+from .protocol import StudyLike
 
 __all__ = ["PartStore", "ResultsError", "assemble", "write_dataset"]
 
@@ -31,7 +31,7 @@ __all__ = ["PartStore", "ResultsError", "assemble", "write_dataset"]
 class PartStore:
     """Finished batches of one study, kept until the study completes."""
 
-    def __init__(self, output: str | Path, study: Study) -> None:
+    def __init__(self, output: str | Path, study: StudyLike) -> None:
         self.output = Path(output)
         self.directory = self.output.with_name(self.output.name + ".parts")
         self.study = study
@@ -63,15 +63,15 @@ class PartStore:
 
     def write(self, index: int, result: BatchResult) -> None:
         buffer = io.BytesIO()
-        np.savez(buffer, error=result.error.astype(str),
-                 **{f"v:{k}": v for k, v in result.values.items()})
+        arrays: dict[str, Any] = {f"v:{k}": v for k, v in result.values.items()}
+        np.savez(buffer, error=result.error.astype(str), **arrays)
         atomic_write_bytes(self._part(index), buffer.getvalue())
 
     def remove(self) -> None:
         shutil.rmtree(self.directory, ignore_errors=True)
 
 
-def assemble(study: Study, results: Mapping[int, BatchResult]) -> xr.Dataset:
+def assemble(study: StudyLike, results: Mapping[int, BatchResult]) -> xr.Dataset:
     """The labelled result of every point, in point order."""
     ordered = [results[i] for i in range(len(study.batches()))]
     coords: dict = {"point": np.arange(len(study))}
@@ -79,7 +79,7 @@ def assemble(study: Study, results: Mapping[int, BatchResult]) -> xr.Dataset:
         coords[parameter.name] = ("point", study.design[:, k],
                                   {"units": parameter.units, "path": parameter.path,
                                    "mode": parameter.mode})
-    data_vars = {}
+    data_vars: dict[str, Any] = {}
     for metric in study.metrics:
         for var in metric.variables():
             for dim in var.dims:
@@ -100,4 +100,4 @@ def assemble(study: Study, results: Mapping[int, BatchResult]) -> xr.Dataset:
 
 def write_dataset(dataset: xr.Dataset, path: str | Path) -> None:
     """Write a result as netCDF, atomically."""
-    atomic_write_bytes(path, dataset.to_netcdf(engine="h5netcdf"))
+    atomic_write_bytes(path, bytes(dataset.to_netcdf(engine="h5netcdf")))
