@@ -20,8 +20,8 @@ it starts just before 0 so that every jump is a sample, and the kinks left
 between samples (the pre-pulse's start, the post-pulse's end, where the
 input is continuous) are integrated across; their O(h²) error varies with
 where they fall in a step, so the error estimate then also covers the spread
-of the finest runs (:mod:`.transient`).  Only when no step holds the jumps is
-the pulse sampled at T/2000.  The result's ``note`` says which.
+of the finest runs (:mod:`mstmm.analyses.time.transient`).  Only when no step
+holds the jumps is the pulse sampled at T/2000.  The result's ``note`` says which.
 """
 
 from __future__ import annotations

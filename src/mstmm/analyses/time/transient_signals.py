@@ -1,6 +1,6 @@
 """What the time-domain routes observe: response and mount-deflection signals, signed peaks.
 
-Shared by the stepping route (:mod:`.transient`), the FFT route
+Shared by the stepping route (:mod:`mstmm.analyses.time.transient`), the FFT route
 (:mod:`.transient_fft`) and the static overload (:mod:`.overload`), so that
 none of them imports another.
 """
