@@ -8,6 +8,16 @@ Keys of a mount::
     damping_ratio = 0.03                          # or one per stiffness value; not with damping
     loss_factor = [...]                           # hysteretic, or a table like stiffness
     travel = "4 mm"                               # or ["4 mm", "3 mm", "4 mm"] along x, y, z
+    axes = [[...], [...], [...]]                  # optional: local x, y, z rows (global axes)
+    axis = [ax, ay, az]                           # or: local z of an axisymmetric mount, with
+    stiffness = {axial = ..., radial = ...}       #   this form for any coefficient or travel
+
+With ``axes`` or ``axis`` every coefficient, table and ``travel`` acts along the
+mount's local axes (:mod:`mstmm.model.orientation`); without them, along the
+global axes.
+
+A damping ratio above 1 is refused (8 is probably 8 %: write 0.08 or "8 %"), and so
+is a travel above 0.1 m given as a bare number of metres (write its unit).
 
 ``damping_ratio`` is stored on the mount and converted to ``damping`` once
 the whole model is known (:func:`mstmm.model.damping.damping_from_ratio`).
@@ -23,17 +33,46 @@ import numpy as np
 from ..errors import ModelError
 from ..units import to_si
 from ._checks import check_keys, describe, vector
+from .orientation import (axisymmetric_form, check_axisymmetric, parse_axes, parse_axis)
 from .spec import Mount, Table
 
 __all__ = ["MOUNT_KEYS", "parse_mount"]
 
 #: Keys of a mount; a single spring-damper joint adds ``connects``.
-MOUNT_KEYS = {"at", "stiffness", "damping", "damping_ratio", "loss_factor", "travel"}
+MOUNT_KEYS = {"at", "stiffness", "damping", "damping_ratio", "loss_factor", "travel", "axes",
+              "axis"}
+_AXIAL_FORM_KEYS = ("stiffness", "damping", "damping_ratio", "loss_factor", "travel")
 _TABLE_KEYS = {"frequency_hz", "values"}
+#: Largest damping ratio accepted: above critical damping (1) a value is far more often a
+#: percentage (8 for 8 %) than an overdamped mount.
+MAX_DAMPING_RATIO = 1.0
+#: Largest travel accepted as a bare number (metres): 0.1 m; above it the unit must be
+#: written ("3 mm", or "0.3 m" if metres are meant), since "travel = 3" is a unit slip.
+MAX_BARE_TRAVEL = 0.1
 
 
 def parse_mount(data: Mapping[str, Any], path: str) -> Mount:
     """A mount from its table (keys :data:`MOUNT_KEYS`); errors name ``path``."""
+    if "axes" in data and "axis" in data:
+        raise ModelError("give either axes = [[...], [...], [...]] (local x, y, z) or axis = "
+                         "[...] (an axisymmetric mount's local z), not both", f"{path}.axis")
+    axes = (parse_axes(data["axes"], f"{path}.axes") if "axes" in data else
+            parse_axis(data["axis"], f"{path}.axis") if "axis" in data else None)
+    data = {key: axisymmetric_form(value, f"{path}.{key}", "axis" in data)
+            if key in _AXIAL_FORM_KEYS else value for key, value in data.items()}
+    mount = _parse_mount(data, path, axes)
+    if "axis" in data:
+        for key, values in (("stiffness", mount.stiffness), ("damping", mount.damping),
+                            ("loss_factor", mount.loss_factor),
+                            ("damping_ratio", mount.damping_ratio), ("travel", mount.travel),
+                            ("stiffness", getattr(mount.stiffness_table, "values", None)),
+                            ("loss_factor", getattr(mount.loss_factor_table, "values", None))):
+            if values is not None:
+                check_axisymmetric(values, f"{path}.{key}", key)
+    return mount
+
+
+def _parse_mount(data: Mapping[str, Any], path: str, axes: np.ndarray | None) -> Mount:
     at = vector(data["at"], f"{path}.at", "length")
     stiffness, stiffness_table, n = _maybe_table(data["stiffness"], f"{path}.stiffness",
                                                  ("stiffness", "rotational_stiffness"))
@@ -61,7 +100,7 @@ def parse_mount(data: Mapping[str, Any], path: str) -> Mount:
     return Mount(at=at, stiffness=stiffness, damping=coefficients["damping"],
                  loss_factor=coefficients["loss_factor"], stiffness_table=stiffness_table,
                  loss_factor_table=tables.get("loss_factor"), travel=travel,
-                 damping_ratio=ratio)
+                 damping_ratio=ratio, axes=axes)
 
 
 def _maybe_table(value: Any, path: str, dimensions: tuple[str, str]):
@@ -133,6 +172,11 @@ def _damping_ratio(value: Any, path: str, n: int) -> np.ndarray:
         out[i] = to_si(v, "dimensionless", where)
         if not out[i] >= 0:
             raise ModelError(f"a damping ratio must be >= 0, got {out[i]:g}", where)
+        if out[i] > MAX_DAMPING_RATIO:
+            # A percentage written as a fraction is the likely slip: 8 meant as 8 %.
+            raise ModelError(f"damping ratio {v!r} is above 1 (critical damping); it is a "
+                             f"fraction of critical: write {out[i] / 100:g} (or "
+                             f"\"{out[i]:g} %\") for {out[i]:g} %", where)
     return out
 
 
@@ -148,4 +192,9 @@ def _travel(value: Any, path: str) -> np.ndarray:
         out[i] = to_si(v, "length", where)
         if not out[i] > 0:
             raise ModelError(f"travel must be a positive length, got {out[i]:g} m", where)
+        if out[i] > MAX_BARE_TRAVEL and not isinstance(v, str):
+            # A bare number is metres; an isolator's sway space is millimetres.
+            raise ModelError(f"travel {v!r} without a unit is read as {out[i]:g} m, more than "
+                             f"an isolator's sway space; write the unit: \"{v!r} mm\" (or "
+                             f"\"{v!r} m\" if metres are meant)", where)
     return out

@@ -19,10 +19,24 @@ import numpy as np
 
 from ...results.peaks import Peak
 
-__all__ = ["Peak", "attach_peak_finder", "frf_peaks", "natural_frequencies_for_peaks",
-           "refine_frf_peaks"]
+__all__ = ["FLAT_RTOL", "Peak", "attach_peak_finder", "flat_to_rounding", "frf_peaks",
+           "natural_frequencies_for_peaks", "refine_frf_peaks"]
 
 _GOLDEN = (np.sqrt(5.0) - 1) / 2
+#: A "peak" that rises above the grid samples around it by at most this fraction of its
+#: height is rounding noise, not a resonance (|H| of a solve is good to about 1e-13).
+FLAT_RTOL = 1e-9
+
+
+def flat_to_rounding(sampled: np.ndarray, rtol: float = FLAT_RTOL) -> bool:
+    """Whether the samples of |H| vary by at most ``rtol`` of their largest (and are not all 0).
+
+    >>> flat_to_rounding(np.array([1.0, 1 + 1e-15, 1 - 1e-15])), flat_to_rounding(np.zeros(2))
+    (True, False)
+    """
+    values = np.asarray(sampled, float)
+    top = float(values.max()) if values.size else 0.0
+    return top > 0 and float(values.max() - values.min()) <= rtol * top
 
 
 def _golden_max(f: Callable[[np.ndarray], np.ndarray], lo: np.ndarray, hi: np.ndarray,
@@ -61,7 +75,7 @@ def _crossing(f, inside, outside, level, iterations=32):
 
 def refine_frf_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndarray,
                      sampled: np.ndarray, natural_hz: Sequence[float] | np.ndarray = (),
-                     rtol: float = 1e-6) -> list[Peak]:
+                     rtol: float = 1e-6, min_rise: float = 0.0) -> list[Peak]:
     """Every local maximum of one response magnitude, refined, highest first.
 
     Parameters
@@ -74,6 +88,10 @@ def refine_frf_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.
         Natural frequencies: each seeds a bracket of ±5 % (or the grid step).
     rtol : float
         Relative width in frequency to which each peak is located.
+    min_rise : float
+        Drop a peak that rises above the lower of the grid samples two steps either
+        side of it by at most this fraction of its height (rounding noise on a
+        flat curve, e.g. ``FLAT_RTOL``); 0 keeps every local maximum.
 
     Examples
     --------
@@ -134,6 +152,14 @@ def refine_frf_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.
         elif h_peak[i] > h_peak[unique[-1]]:
             unique[-1] = i
     f_peak, h_peak = f_peak[unique], h_peak[unique]
+    if min_rise > 0:
+        k = np.searchsorted(grid, f_peak)
+        around = np.minimum(values[np.clip(k - 2, 0, len(grid) - 1)],
+                            values[np.clip(k + 1, 0, len(grid) - 1)])
+        rises = h_peak - around > min_rise * h_peak
+        if not rises.any():
+            return []
+        f_peak, h_peak = f_peak[rises], h_peak[rises]
     level = h_peak / np.sqrt(2)
     below = magnitude(f_peak / 1.5)
     above = magnitude(np.minimum(f_peak * 1.5, top if top > 0 else f_peak * 1.5))
@@ -150,17 +176,33 @@ def refine_frf_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.
     return sorted(peaks, key=lambda p: -p.magnitude)
 
 
-def frf_peaks(magnitude_of: Callable[[np.ndarray], np.ndarray], grid_hz: np.ndarray,
-              sampled: np.ndarray, natural_hz: np.ndarray, rtol: float = 1e-6
-              ) -> list[list[Peak]]:
-    """`refine_frf_peaks` for each column of ``sampled`` (nf, nresp).
+def frf_peaks(magnitude_of: Callable[[np.ndarray, int], np.ndarray], grid_hz: np.ndarray,
+              sampled: np.ndarray, natural_hz: np.ndarray, rtol: float = 1e-6,
+              keys: list | None = None) -> list[list[Peak]]:
+    """`refine_frf_peaks` for each column of ``sampled`` (nf, nresp), rounding noise dropped.
 
-    ``magnitude_of(f_hz)`` returns |H| of every response, shape (n, nresp).
+    ``magnitude_of(f_hz, i)`` returns |H| of response ``i`` only, shape (n,): each
+    refinement then costs one response, so the work is linear in the responses.
+    Columns with equal ``keys`` (the same response named twice) are refined once.
+    A column flat to rounding (`flat_to_rounding`) has no peak, and peaks that rise
+    above their neighbours by no more than ``FLAT_RTOL`` are dropped.
     """
-    def column(i: int) -> Callable[[np.ndarray], np.ndarray]:
-        return lambda f: magnitude_of(f)[:, i]
-    return [refine_frf_peaks(column(i), grid_hz, sampled[:, i], natural_hz, rtol)
-            for i in range(sampled.shape[1])]
+    out: list[list[Peak]] = []
+    done: dict = {}
+    for i in range(sampled.shape[1]):
+        key = keys[i] if keys is not None else i
+        if key not in done:
+            column = sampled[:, i]
+            done[key] = [] if flat_to_rounding(column) else refine_frf_peaks(
+                _one(magnitude_of, i), grid_hz, column, natural_hz, rtol, min_rise=FLAT_RTOL)
+        out.append(done[key])
+    return out
+
+
+def _one(magnitude_of: Callable[[np.ndarray, int], np.ndarray],
+         i: int) -> Callable[[np.ndarray], np.ndarray]:
+    """|H| of response ``i`` alone, as `refine_frf_peaks` takes it."""
+    return lambda f: magnitude_of(f, i)
 
 
 def natural_frequencies_for_peaks(model, top_hz: float, limit: int = 400) -> np.ndarray:
@@ -171,13 +213,15 @@ def natural_frequencies_for_peaks(model, top_hz: float, limit: int = 400) -> np.
     return model.natural_frequencies(top_hz)
 
 
-def attach_peak_finder(result, model, magnitude: Callable[[np.ndarray], np.ndarray],
+def attach_peak_finder(result, model, magnitude: Callable[[np.ndarray, int], np.ndarray],
                        sampled: np.ndarray, rtol: float = 1e-6):
-    """``result`` (a frozen result with a ``peak_finder`` field and a ``frequency`` axis)
-    with its ``peaks()`` bound to ``model`` (its natural frequencies seed the search) and
-    ``magnitude(f_hz) -> (n, nresp)``, the magnitudes on the grid being ``sampled``."""
+    """``result`` (a frozen result with a ``peak_finder`` field, a ``frequency`` axis and
+    ``responses``) with its ``peaks()`` bound to ``model`` (its natural frequencies seed the
+    search) and ``magnitude(f_hz, i) -> (n,)``, |H| of response ``i`` alone (so the work is
+    linear in the responses), the magnitudes on the grid being ``sampled``."""
     def find() -> list[list[Peak]]:
         grid = result.frequency.hz
         natural = natural_frequencies_for_peaks(model, float(grid.max()))
-        return frf_peaks(magnitude, grid, np.abs(sampled), natural, rtol)
+        return frf_peaks(magnitude, grid, np.abs(sampled), natural, rtol,
+                         keys=list(getattr(result, "responses", ())) or None)
     return replace(result, peak_finder=find)

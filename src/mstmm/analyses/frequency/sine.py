@@ -36,8 +36,8 @@ def sine_response(model: SupportsFrf, sine: SineInput, responses: str | Sequence
                            else names_rotation(n), quantity) for n in names]
     scale = np.array([unit_scale(u) for u in units])
 
-    def ratio_at(frequency: Frequency) -> np.ndarray:
-        h = model.frf(frequency, sine.excite, names, method=method, quantity=quantity,
+    def ratio_at(frequency: Frequency, chosen: list[str] = names) -> np.ndarray:
+        h = model.frf(frequency, sine.excite, chosen, method=method, quantity=quantity,
                       per="displacement", squeeze=False)
         return h if sine.kind == "displacement" else h / (-frequency.omega**2)[:, None]
 
@@ -47,6 +47,6 @@ def sine_response(model: SupportsFrf, sine: SineInput, responses: str | Sequence
                           tuple(units))
     if not hasattr(model, "mode_count"):
         return result
-    return attach_peak_finder(
-        result, model, lambda f: np.abs(ratio_at(Frequency(f))) * sine.amplitude / scale,
-        amplitude)
+    return attach_peak_finder(  # each refinement evaluates its own response only
+        result, model, lambda f, i: np.abs(ratio_at(Frequency(f), [names[i]]))[:, 0]
+        * sine.amplitude / scale[i], amplitude)

@@ -65,7 +65,9 @@ def mount_signals(spec: ModelSpec, stepper: TreeStepper, wanted: bool = True
                 for t, (sign, name) in enumerate(zip((1.0, -1.0), joint.connects)):
                     if name != BASE:
                         b[t] = stepper.position(name)
-                        s[t] = sign * point_map(mount.at - spec.bodies[name].centroid)[axis]
+                        # along the mount's own axes (identity for unoriented mounts)
+                        s[t] = sign * (mount.local_map @ point_map(
+                            mount.at - spec.bodies[name].centroid))[axis]
                 body.append(b)
                 selector.append(s)
     n = len(names)
