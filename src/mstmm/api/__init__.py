@@ -12,6 +12,7 @@ from ..frequency import MAX_HZ, Frequency
 from ..model import BASE, ModelSpec, parse_model, read_model_file
 from ..results import FrequencyResponse, ModeShapes
 from .environments import EnvironmentAnalyses
+from .temperature import AtTemperature
 from ..analyses.conventions import default_per, squeeze_responses
 
 if TYPE_CHECKING:  # the solvers (numba kernels) load on first use, not with the facade
@@ -26,8 +27,14 @@ METHODS = ("mstmm", "mstmm-plain", "newton-euler")
 MAX_MODES = 100_000
 
 
-def load(path: str | Path, root: str | None = None, kernels: str = "compiled") -> "Model":
+def load(path: str | Path, root: str | None = None, kernels: str = "compiled",
+         temperature: str | None = None) -> "Model":
     """Read a TOML model file (``root`` and ``kernels`` as in `Model`).
+
+    ``temperature`` (``"-40 degC"``, ``"233.15 K"``, ``"-40 degF"``; a number without a
+    unit is refused) evaluates the mounts' temperature tables; by default the file's
+    ``reference_temperature`` (:mod:`mstmm.model.temperature`).  A model with
+    temperature tables needs one or the other.
 
     Examples
     --------
@@ -36,10 +43,10 @@ def load(path: str | Path, root: str | None = None, kernels: str = "compiled") -
     >>> sorted(model.spec.bodies)[:2]
     ['foundation', 'gyro_x']
     """
-    return Model(read_model_file(path), root=root, kernels=kernels)
+    return Model(read_model_file(path, temperature=temperature), root=root, kernels=kernels)
 
 
-class Model(EnvironmentAnalyses):
+class Model(EnvironmentAnalyses, AtTemperature):
     """A tree of rigid bodies and elastic joints on a moving base.
 
     Its methods are mstmm's API; each is also a free function of the same name
@@ -90,9 +97,13 @@ class Model(EnvironmentAnalyses):
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "",
-                  root: str | None = None, kernels: str = "compiled") -> "Model":
-        """Build a model from a dictionary with the TOML file's structure."""
-        return cls(parse_model(data, source=source), root=root, kernels=kernels)
+                  root: str | None = None, kernels: str = "compiled",
+                  temperature: str | None = None) -> "Model":
+        """Build a model from a dictionary with the TOML file's structure
+        (``temperature`` as in :func:`load`)."""
+        return cls(parse_model(data, source=source, temperature=temperature), root=root,
+                   kernels=kernels)
+
 
     def __repr__(self) -> str:
         title = f" {self.spec.title!r}" if self.spec.title else ""

@@ -35,6 +35,7 @@ from ..units import to_si
 from ._checks import check_keys, describe, vector
 from .orientation import (axisymmetric_form, check_axisymmetric, parse_axes, parse_axis)
 from .spec import Mount, Table
+from .temperature import is_temperature_table, parse_temperature_table
 
 __all__ = ["MOUNT_KEYS", "parse_mount"]
 
@@ -74,8 +75,10 @@ def parse_mount(data: Mapping[str, Any], path: str) -> Mount:
 
 def _parse_mount(data: Mapping[str, Any], path: str, axes: np.ndarray | None) -> Mount:
     at = vector(data["at"], f"{path}.at", "length")
+    temperature: dict = {}
     stiffness, stiffness_table, n = _maybe_table(data["stiffness"], f"{path}.stiffness",
-                                                 ("stiffness", "rotational_stiffness"))
+                                                 ("stiffness", "rotational_stiffness"),
+                                                 temperature, "stiffness")
     if "damping" in data and "damping_ratio" in data:
         raise ModelError("give either damping (N*s/m) or damping_ratio (dimensionless), not "
                          "both", f"{path}.damping_ratio")
@@ -85,11 +88,12 @@ def _parse_mount(data: Mapping[str, Any], path: str, axes: np.ndarray | None) ->
                       ("loss_factor", ("dimensionless", "dimensionless"))):
         if key not in data:
             continue
-        if key == "damping":
+        if key == "damping" and not is_temperature_table(data[key]):
             values, table = _coefficients(data[key], f"{path}.{key}", dims), None
             count = len(data[key])
         else:
-            values, table, count = _maybe_table(data[key], f"{path}.{key}", dims)
+            values, table, count = _maybe_table(data[key], f"{path}.{key}", dims,
+                                                temperature, key)
         if count != n:
             raise ModelError(f"{key} has {count} values but stiffness has {n}; give the same "
                              "number (3 or 6)", f"{path}.{key}")
@@ -100,12 +104,24 @@ def _parse_mount(data: Mapping[str, Any], path: str, axes: np.ndarray | None) ->
     return Mount(at=at, stiffness=stiffness, damping=coefficients["damping"],
                  loss_factor=coefficients["loss_factor"], stiffness_table=stiffness_table,
                  loss_factor_table=tables.get("loss_factor"), travel=travel,
-                 damping_ratio=ratio, axes=axes)
+                 damping_ratio=ratio, axes=axes, temperature_tables=temperature)
 
 
-def _maybe_table(value: Any, path: str, dimensions: tuple[str, str]):
+def _maybe_table(value: Any, path: str, dimensions: tuple[str, str],
+                 temperature: dict | None = None, key: str = ""):
     """A coefficient list, or a table against frequency.  Returns (first row, Table or
-    None, number of values per row)."""
+    None, number of values per row).  A table against temperature goes into
+    ``temperature[key]`` and its first entry stands in until the model's temperature
+    is applied (:mod:`mstmm.model.temperature`)."""
+    if is_temperature_table(value) and temperature is not None:
+        check = _check_positive_columns if dimensions[0] == "stiffness" else None
+        t_table, count = parse_temperature_table(value, path, dimensions, _coefficients,
+                                                 check, frequency=key != "damping")
+        temperature[key] = t_table
+        first = t_table.values[0]
+        if t_table.frequency_hz is None:
+            return first, None, count
+        return first[0], Table(t_table.frequency_hz, first), count
     if not isinstance(value, Mapping):
         return _coefficients(value, path, dimensions), None, len(value) if isinstance(
             value, list) else 0

@@ -51,10 +51,12 @@ from .conditioning import check_conditioning
 from .damping import damping_from_ratio
 from .mounts import MOUNT_KEYS, parse_mount
 from .spec import BASE, Body, Joint, ModelSpec
+from .temperature import joints_at_temperature, needs_temperature
+from ..units.temperature import temperature_c as _temperature_c
 
 __all__ = ["parse_model", "read_model_file"]
 
-_TOP_KEYS = {"title", "bodies", "joints"}
+_TOP_KEYS = {"title", "bodies", "joints", "reference_temperature"}
 _BODY_KEYS = {"mass", "centroid", "inertia", "points"}
 _REQUIRED_BODY_KEYS = ("mass", "centroid", "inertia")
 _SPRING_KEYS = {"connects"} | MOUNT_KEYS
@@ -62,7 +64,7 @@ _GROUP_KEYS = {"connects", "mounts"}
 _MOUNT_KEYS = MOUNT_KEYS
 
 
-def read_model_file(path: str | Path) -> ModelSpec:
+def read_model_file(path: str | Path, temperature: Any = None) -> ModelSpec:
     """Read and validate a TOML model file.
 
     The file is read through :func:`mstmm.io.read_input_text`: a regular file of at
@@ -73,10 +75,12 @@ def read_model_file(path: str | Path) -> ModelSpec:
     ModelError
         Naming the file for a missing file, a FIFO or device, a file too large, a
         TOML syntax error or any invalid content.
+
+    ``temperature`` is as in :func:`parse_model`.
     """
     text = read_input_text(path, "model file", MAX_TOML_BYTES, form="TOML text")
     data = load_toml_text(text, str(path))
-    return parse_model(data, source=str(path))
+    return parse_model(data, source=str(path), temperature=temperature)
 
 
 #: Most parts of a dotted key read (``bodies.platform.points.sensor`` has 4).  Python's
@@ -148,7 +152,8 @@ def _longest_dotted_key(line: str) -> int:
     return best + 1
 
 
-def parse_model(data: Mapping[str, Any], source: str = "") -> ModelSpec:
+def parse_model(data: Mapping[str, Any], source: str = "",
+                temperature: Any = None) -> ModelSpec:
     """Validate a model given as a dictionary (the parsed TOML structure).
 
     Parameters
@@ -157,6 +162,10 @@ def parse_model(data: Mapping[str, Any], source: str = "") -> ModelSpec:
         Same structure as the TOML file: ``title``, ``bodies``, ``joints``.
     source : str
         Name used in error messages (the file path, if any).
+    temperature : str or float, optional
+        The temperature to evaluate the mounts' temperature tables at: ``"-40 degC"``,
+        ``"233.15 K"``, ``"-40 degF"`` (a number without a unit is refused); by default the file's
+        ``reference_temperature`` (:mod:`mstmm.model.temperature`).
 
     Returns
     -------
@@ -176,12 +185,12 @@ def parse_model(data: Mapping[str, Any], source: str = "") -> ModelSpec:
     ['mass']
     """
     try:
-        return _parse(data, source)
+        return _parse(data, source, temperature)
     except ModelError as exc:
         raise exc.with_source(source) if source and not exc.source else exc from None
 
 
-def _parse(data: Mapping[str, Any], source: str) -> ModelSpec:
+def _parse(data: Mapping[str, Any], source: str, temperature: Any = None) -> ModelSpec:
     _expect_table(data, "", "the model")
     _check_keys(data, "", _TOP_KEYS, required=("bodies", "joints"))
     title = data.get("title", "")
@@ -195,9 +204,17 @@ def _parse(data: Mapping[str, Any], source: str) -> ModelSpec:
     joints_data = data["joints"]
     _expect_table(joints_data, "joints", "a table of joints, [joints.NAME]")
     joints = tuple(_parse_joint(name, joint, bodies) for name, joint in joints_data.items())
+    reference = (_temperature_c(data["reference_temperature"], "reference_temperature")
+                 if "reference_temperature" in data else None)
+    t_c = reference if temperature is None else _temperature_c(temperature, "temperature")
+    if any(m.temperature_tables for j in joints for m in j.mounts):
+        if t_c is None:
+            raise needs_temperature(joints)
+        joints = joints_at_temperature(joints, t_c)
     joints = damping_from_ratio(bodies, joints)
     check_conditioning(bodies, joints)
-    return ModelSpec(bodies=bodies, joints=joints, title=title, source=source)
+    return ModelSpec(bodies=bodies, joints=joints, title=title, source=source,
+                     temperature_c=t_c, reference_temperature_c=reference)
 
 
 # -- bodies -------------------------------------------------------------------

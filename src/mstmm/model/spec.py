@@ -15,7 +15,7 @@ import numpy as np
 
 from ..errors import ModelError
 
-__all__ = ["BASE", "DOFS", "Body", "Joint", "ModelSpec", "Mount", "Table"]
+__all__ = ["BASE", "DOFS", "Body", "Joint", "ModelSpec", "Mount", "Table", "TemperatureTable"]
 
 #: Reserved name of the vehicle: a rigid body whose motion is prescribed at the origin.
 BASE = "base"
@@ -126,6 +126,40 @@ class Table:
 
 
 @dataclass(frozen=True)
+class TemperatureTable:
+    """Coefficients tabulated against temperature, optionally against frequency too.
+
+    ``values[i]`` holds the 6 coefficients at ``temperature_c[i]`` (shape (nT, 6)), or,
+    with ``frequency_hz``, a frequency table per temperature (shape (nT, nf, 6), indexed
+    [temperature][frequency][dof]).  Between temperatures every value is interpolated
+    linearly in temperature (:func:`mstmm.model.temperature.mount_at_temperature`); a
+    temperature outside the table is refused unless ``hold`` (the end values hold).
+    """
+
+    temperature_c: np.ndarray
+    values: np.ndarray
+    frequency_hz: np.ndarray | None = None
+    hold: bool = False
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "temperature_c", _frozen(self.temperature_c))
+        object.__setattr__(self, "values", _frozen(self.values))
+        if self.frequency_hz is not None:
+            object.__setattr__(self, "frequency_hz", _frozen(self.frequency_hz))
+
+    def at(self, temperature_c: float) -> np.ndarray:
+        """Values at one temperature, (6,) or (nf, 6); the caller checks the range."""
+        t = np.clip(temperature_c, self.temperature_c[0], self.temperature_c[-1])
+        i = int(np.clip(np.searchsorted(self.temperature_c, t, side="right") - 1, 0,
+                        max(len(self.temperature_c) - 2, 0)))
+        if len(self.temperature_c) == 1:
+            return np.array(self.values[0])
+        t0, t1 = self.temperature_c[i], self.temperature_c[i + 1]
+        w = (t - t0) / (t1 - t0)
+        return (1 - w) * self.values[i] + w * self.values[i + 1]
+
+
+@dataclass(frozen=True)
 class Mount:
     """One zero-length point spring-damper.
 
@@ -147,6 +181,10 @@ class Mount:
     damping_ratio : ndarray, shape (6,), optional
         The damping ratios ``damping`` was converted from (see
         :func:`mstmm.model.damping.damping_from_ratio`); None when ``damping`` was given.
+    temperature_tables : mapping of str to TemperatureTable
+        ``stiffness``, ``damping`` or ``loss_factor`` tabulated against temperature; the
+        other fields hold their values at the model's temperature
+        (``ModelSpec.temperature_c``).
     axes : ndarray, shape (3, 3), optional
         An oriented mount's local x, y, z (the rows, orthonormal and right-handed) in
         global axes; None for a mount along the global axes.  Every coefficient, table
@@ -170,8 +208,11 @@ class Mount:
     travel: np.ndarray | None = None
     damping_ratio: np.ndarray | None = None
     axes: np.ndarray | None = None
+    temperature_tables: Mapping[str, TemperatureTable] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        # a plain dict (a mappingproxy would not pickle to study workers)
+        object.__setattr__(self, "temperature_tables", dict(self.temperature_tables))
         for name in ("at", "stiffness", "damping", "loss_factor"):
             object.__setattr__(self, name, _frozen(getattr(self, name)))
         for name in ("travel", "damping_ratio", "axes"):
@@ -236,18 +277,31 @@ class Joint:
 
 @dataclass(frozen=True)
 class ModelSpec:
-    """A validated model: bodies and joints in SI units, global frame."""
+    """A validated model: bodies and joints in SI units, global frame.
+
+    ``temperature_c`` is the temperature its mounts' values are evaluated at (None for a
+    model without temperature tables, unless one was asked for); ``reference_temperature_c``
+    the file's ``reference_temperature`` (the temperature used when none is given).
+    """
 
     bodies: Mapping[str, Body]
     joints: tuple[Joint, ...]
     title: str = ""
     source: str = ""
+    temperature_c: float | None = None
+    reference_temperature_c: float | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "bodies", MappingProxyType(dict(self.bodies)))
 
     def __reduce__(self):  # mappingproxy does not pickle; rebuild from a dict
-        return (ModelSpec, (dict(self.bodies), self.joints, self.title, self.source))
+        return (ModelSpec, (dict(self.bodies), self.joints, self.title, self.source,
+                            self.temperature_c, self.reference_temperature_c))
+
+    @property
+    def temperature_dependent(self) -> bool:
+        """Whether any mount has a table against temperature."""
+        return any(m.temperature_tables for j in self.joints for m in j.mounts)
 
 
 def dof_is_rotation(name: str) -> bool:
