@@ -50,7 +50,7 @@ def temperature_c(value: object, path: str, bare: str = "") -> float:
 
     Examples
     --------
-    >>> temperature_c("-40 degC", "--temperature"), temperature_c("233.15 K", "x")
+    >>> temperature_c("-40 degC", "--temperature"), round(temperature_c("233.15 K", "x"), 9)
     (-40.0, -40.0)
     >>> round(temperature_c("-40 degF", "x"), 12)
     -40.0
