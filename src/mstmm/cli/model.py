@@ -10,10 +10,10 @@ import typer
 from rich.table import Table
 from rich.text import Text
 
-from ..api import load
 from ..errors import SelectionError
 from ..frequency import MAX_HZ
 from ._options import JsonOpt, MethodOpt, ModelArg
+from ._temperature import TemperatureOpt, load_model
 from ._output import check_outputs, console, emit_json, needs_plots, say, user_errors, wrote
 
 __all__ = ["check", "modes"]
@@ -26,7 +26,8 @@ MODAL_TABLES = (("summary", "dominant motion, decoupling and the largest energy 
                 ("strain_energy", "strain-energy share per mount and isolator group"))
 
 
-def check(model: Path = ModelArg, as_json: bool = JsonOpt,
+def check(model: Path = ModelArg,
+        temperature: Optional[str] = TemperatureOpt, as_json: bool = JsonOpt,
           plot: Optional[Path] = typer.Option(
               None, "--plot", help="Write the 3D model view: .html (interactive, opens "
               "offline) or .png.")) -> None:
@@ -37,7 +38,7 @@ def check(model: Path = ModelArg, as_json: bool = JsonOpt,
             raise SelectionError(f"--plot {plot}: the model view is written as .html "
                                  "(interactive) or .png; give one of these extensions")
         check_outputs(inputs=[model], free_format=["plot"], plot=plot)
-        m = load(model, kernels="auto")
+        m = load_model(model, temperature, kernels="auto")
         summary = m.summary()
         if plot is not None:
             from ..plots.model3d import model_png, write_model_html
@@ -67,6 +68,7 @@ def check(model: Path = ModelArg, as_json: bool = JsonOpt,
 
 
 def modes(model: Path = ModelArg,
+        temperature: Optional[str] = TemperatureOpt,
           max_hz: float = typer.Option(..., "--max-hz", help="Upper frequency limit, Hz "
                                        "(finite, > 0)."),
           method: str = MethodOpt,
@@ -102,7 +104,7 @@ def modes(model: Path = ModelArg,
             raise SelectionError(f"--png-dir {png_dir} is a file; give a directory")
         needs_plots(png_dir=png_dir)
         check_outputs(inputs=[model], csv=csv, html=html)
-        m = load(model, kernels="auto")
+        m = load_model(model, temperature, kernels="auto")
         wants_shapes = shapes or csv or html or png_dir
         result = m.mode_shapes(max_hz, method=method) if wants_shapes else None
         frequencies = (result.frequencies_hz if result is not None

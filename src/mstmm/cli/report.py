@@ -10,12 +10,14 @@ import typer
 from ._options import number_in, parse_interval
 from .._optional import require
 from ..errors import SelectionError
+from ._temperature import TemperatureOpt, load_model
 from ._output import check_outputs, errors, say, user_errors
 
 __all__ = ["report"]
 
 
 def report(model: Path = typer.Argument(None, help="Model file (default: bundled LGSIMU)."),
+           temperature: Optional[str] = TemperatureOpt,
            output: Path = typer.Option(Path("report.html"), "-o", "--output",
                                        help="HTML file to write; CSVs go next to it."),
            psd: Optional[str] = typer.Option(None, "--psd", help="Input PSD, preset or file "
@@ -54,7 +56,6 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from .. import example_path
-    from ..api import load
     from ..environments import spectrum_from
     from ..report import ReportSettings, model_notes, write_report
     with user_errors():
@@ -64,7 +65,7 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
         _check_csv_names(output, inputs)
         bundled_psd = psd is None
         spectrum = spectrum_from(str(example_path("lgsimu-psd.csv")) if bundled_psd else psd)
-        m = load(model)
+        m = load_model(model, temperature)
         notes = model_notes(model)
         if bundled_psd:
             notes.append("Input PSD (ASSUMED): the paper's Fig. 10 is lost; the NAVMAT P-9492 "

@@ -17,6 +17,7 @@ import typer
 from ..analyses.selection import names_rotation
 from ..errors import InputError, SelectionError
 from ._options import CsvOpt, JsonOpt, ModelArg, PlotOpt, number_in, one_excitation
+from ._temperature import TemperatureOpt, load_model
 from ._output import check_outputs, emit_json, save_figure, say, user_errors, wrote
 
 __all__ = ["overload", "shock", "srs"]
@@ -162,6 +163,7 @@ def _print_shock(result, spectrum, quantity: str, q: float) -> None:
 
 
 def shock(model: Path = ModelArg,
+        temperature: Optional[str] = TemperatureOpt,
           pulse: Optional[str] = typer.Option(
               None, "--pulse", help="half-sine, haversine, terminal-peak-sawtooth, "
               "initial-peak-sawtooth, trapezoid or square."),
@@ -208,7 +210,6 @@ def shock(model: Path = ModelArg,
                                                   help="Write the SRS figure (log-log)."),
           as_json: bool = JsonOpt) -> None:
     """Response histories to a classical shock pulse or a measured record, with mount travel."""
-    from ..api import load
     with user_errors():
         check_outputs(csv=csv, plot=plot, srs_csv=srs_csv, srs_plot=srs_plot)
         if (srs_csv or srs_plot or required_srs) and not with_srs:
@@ -222,9 +223,9 @@ def shock(model: Path = ModelArg,
         if note and not as_json:
             say(f"note: {note}", style="yellow")
         requirement = _requirement(required_srs) if with_srs else None
-        result = load(model).transient(time_s, inputs, response, quantity, tolerance,
-                                       step_s=times["--step"],
-                                       end_s=times["--end"] or "auto")
+        result = load_model(model, temperature).transient(
+            time_s, inputs, response, quantity, tolerance, step_s=times["--step"],
+            end_s=times["--end"] or "auto")
         if result.note and not as_json:
             say(f"note: {result.note}", style="yellow")
         spectrum = (result.srs(result.srs_frequencies(octave), q=q, requirement=requirement)
@@ -298,13 +299,13 @@ def srs(record_file: Path = typer.Argument(..., help="Record CSV: time_s and bas
 
 
 def overload(model: Path = ModelArg,
+        temperature: Optional[str] = TemperatureOpt,
              accel: str = typer.Option(..., "--accel", help="Sustained base acceleration: a "
                                        "number of g (15) or a quantity ('15 g'); rad/s^2 for a "
                                        "rotation axis."),
              axis: str = typer.Option("y", "--axis", help="Base axis: x, y, z (or rx, ry, rz)."),
              plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
     """Static displacement of every body and every mount's sag under sustained acceleration."""
-    from ..api import load
     with user_errors():
         check_outputs(plot=plot)
         value = (number_in(accel, "rad/s^2", "angular_acceleration", "--accel")
@@ -312,7 +313,7 @@ def overload(model: Path = ModelArg,
                  else number_in(accel, "g", "acceleration", "--accel"))
         if not np.isfinite(value) or value == 0:
             raise InputError(f"must be a finite non-zero number of g, got {value!r}", "--accel")
-        m = load(model)
+        m = load_model(model, temperature)
         result = m.overload(value, axis)
         if plot:
             from ..plots.mounts import plot_mount_deflections

@@ -10,7 +10,6 @@ import typer
 
 from ..analyses.frequency.compare import max_relative_difference
 from ..analyses.selection import names_rotation
-from ..api import load
 from ..errors import SelectionError
 from ..frequency import Frequency
 from ..units import DEG_PER_H
@@ -20,6 +19,7 @@ from ._mounts import frf_mounts, print_mounts, random_mounts, sine_mounts
 from ._attitude_time import MAX_REALISATIONS
 from ._random import (check_index_options, cross_psd_paths, cross_spectra, index_verdicts,
                       input_spectra, print_verdicts, verdicts_json)
+from ._temperature import TemperatureOpt, load_model
 from ._output import (check_outputs, emit_json, save_figure, say, user_errors, warn_coarse_grid,
                       write_outputs, wrote, xyz_text)
 
@@ -50,6 +50,7 @@ def _no_peak(name: str, values, excite: str) -> None:
 
 
 def frf(model: Path = ModelArg,
+        temperature: Optional[str] = TemperatureOpt,
         excite: str = typer.Option("base.y", "--excite", help="Base DOF, e.g. base.y."),
         response: list[str] = typer.Option(
             ..., "--response", help="BODY.DOF, BODY.POINT.DOF, or a mount deflection "
@@ -79,7 +80,7 @@ def frf(model: Path = ModelArg,
     with user_errors():
         check_outputs(inputs=[model], csv=csv, plot=plot)
         response = distinct(response, "--response")
-        m = load(model, kernels="auto")
+        m = load_model(model, temperature, kernels="auto")
         frequency = _frequency(freq, log, linear)
         result = m.frequency_response(frequency, excite, response, method, quantity, per)
         reference = difference = None
@@ -129,6 +130,7 @@ def frf(model: Path = ModelArg,
 
 
 def sine(model: Path = ModelArg,
+        temperature: Optional[str] = TemperatureOpt,
          excite: list[str] = typer.Option(["base.y"], "--excite", help="Base DOF (one)."),
          response: list[str] = typer.Option(
             ..., "--response", help="BODY.DOF, BODY.POINT.DOF, or a mount deflection "
@@ -153,7 +155,7 @@ def sine(model: Path = ModelArg,
         check_outputs(inputs=[model], csv=csv, plot=plot)
         response = distinct(response, "--response")
         axis = one_excitation(excite, "sine")
-        m = load(model, kernels="auto")
+        m = load_model(model, temperature, kernels="auto")
         sine_input = SineInput(_frequency(freq, log, linear), *_amplitude(amplitude, axis), axis)
         result = sine_response(m, sine_input, response, quantity, method)
         peaks = result.peaks()
@@ -194,6 +196,7 @@ def _amplitude(text: str, excite: str) -> tuple[float, str]:
 
 
 def random_(model: Path = ModelArg,
+        temperature: Optional[str] = TemperatureOpt,
             psd: list[str] = typer.Option(..., "--psd", help="Preset name or PSD file (CSV "
                                           "frequency_hz,g2_per_hz, or TOML); one per --excite."),
             excite: list[str] = typer.Option(["base.y"], "--excite",
@@ -236,7 +239,7 @@ def random_(model: Path = ModelArg,
         judged = check_index_options(limit, band_start, min_drop, quantity)
         names = distinct(response, "--response")
         inputs = input_spectra(psd, excite)
-        m = load(model, kernels="auto")
+        m = load_model(model, temperature, kernels="auto")
         result = random_response(m, inputs, names, quantity, method, grid,
                                  cross_spectra(cross_psd, inputs))
         verdicts = index_verdicts(result, limit, band_start, min_drop) if judged else {}
@@ -266,6 +269,7 @@ def random_(model: Path = ModelArg,
 
 
 def attitude(model: Path = ModelArg,
+        temperature: Optional[str] = TemperatureOpt,
              excite: list[str] = typer.Option(["base.y"], "--excite",
                                               help="Base DOF; with --psd, repeat with one "
                                                    "--psd each (uncorrelated inputs)."),
@@ -307,7 +311,7 @@ def attitude(model: Path = ModelArg,
                               "1/sqrt(records)")
         if sine_freq is not None:
             axis = one_excitation(excite, "attitude --sine")
-            m = _with_body(load(model, kernels="auto"), body)
+            m = _with_body(load_model(model, temperature, kernels="auto"), body)
             sine_input = SineInput(_frequency(sine_freq, log, linear),
                                    *_amplitude(amplitude, axis), axis)
             result = attitude_error_sine(m, sine_input, body, h, algorithm, accelerometer,
@@ -316,7 +320,7 @@ def attitude(model: Path = ModelArg,
             write_outputs(result, csv, plot, natural_frequencies_hz=natural)
         else:
             inputs = input_spectra(psd, excite)
-            m = _with_body(load(model, kernels="auto"), body)
+            m = _with_body(load_model(model, temperature, kernels="auto"), body)
             result = attitude_error_random(m, inputs, body, h, algorithm, accelerometer, method)
             write_outputs(result, csv, plot)
         simulated = None
