@@ -12,7 +12,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.schema import inertia_problems
 
-__all__ = ["check_bounds", "check_domain"]
+__all__ = ["check_bounds", "check_domain", "check_with_temperature"]
 
 
 def check_bounds(parameter: Any, column: np.ndarray, where: str) -> None:
@@ -40,6 +40,9 @@ def check_domain(spec, values, parameters, where) -> None:
                     if any(leaf.key == key for leaf in p.leaves))
 
     for key, column in values.items():
+        if key[0] == "temperature":
+            _check_temperatures(spec, column, owner(key))
+            continue
         field = key[2] if key[0] == "body" else key[3]
         positive = field == "mass"
         if not np.isfinite(column).all():
@@ -67,3 +70,35 @@ def check_domain(spec, values, parameters, where) -> None:
             raise ModelError(f"at {len(bad)} of {n} points (first: point {bad[0]}) "
                              f"bodies.{body}.inertia is impossible: {problems[bad[0]]}; narrow "
                              "the distribution or set bounds", owner(keys[0]))
+
+
+def _check_temperatures(spec, column: np.ndarray, where: str) -> None:
+    """Temperatures outside a table (without ``hold``) are refused before anything runs:
+    the tables are piecewise linear, so the extreme samples decide."""
+    from ..model.temperature import spec_at_temperature
+    from ..units.temperature import ABSOLUTE_ZERO_C
+    if not np.isfinite(column).all() or column.min() < ABSOLUTE_ZERO_C:
+        raise ModelError("every temperature must be finite and above absolute zero "
+                         "(-273.15 degC); check the values", where)
+    for t in (float(column.min()), float(column.max())):
+        try:
+            spec_at_temperature(spec, t)
+        except ModelError as exc:
+            raise ModelError(f"{exc.path}: {exc.message}" if exc.path else exc.message,
+                             where) from None
+
+
+def check_with_temperature(spec, parameters, where) -> None:
+    """A temperature parameter moves every temperature table; a parameter on a tabulated
+    coefficient would be overwritten by it (or override it), so the two are refused."""
+    if not any(leaf.key[0] == "temperature" for p in parameters for leaf in p.leaves):
+        return
+    for k, parameter in enumerate(parameters):
+        for leaf in parameter.leaves:
+            if leaf.key[0] == "mount" and leaf.key[3] in next(
+                    j for j in spec.joints if j.name == leaf.key[1]).mounts[
+                        leaf.key[2]].temperature_tables:
+                raise ModelError(f"{parameter.path!r} is tabulated against temperature_c, "
+                                 "and the study also varies temperature, which sets it; vary "
+                                 "one or the other (or scale the table in the model file)",
+                                 where[k])

@@ -16,6 +16,13 @@ A path names model values the way the TOML file does::
 about its own axis i from the file's orientation (``value`` and ``offset`` alike;
 :func:`mstmm.model.orientation.rotate_axes`).
 
+``temperature`` (a temperature, ``"-40 degC"``, or a number of degC) evaluates every
+temperature table of the model at each point (:mod:`mstmm.model.temperature`; modes
+``value`` and ``offset``): a sweep over it gives modes, transmissibility and Grms from
+-40 to +70 degC.  It is applied before every other parameter, and damping from
+``damping_ratio`` is then derived again at each point; a parameter on a coefficient that
+is itself tabulated against temperature cannot be combined with it.
+
 ``[*]`` selects every entry, ``[0,3]`` a list.  One parameter moves every
 value it selects together: to an absolute value (``mode = "value"``), by a
 factor (``"scale"``) or by a shift (``"offset"``, e.g. a mount position).
@@ -40,10 +47,13 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model import ModelSpec
+from ..model.damping import damping_from_ratio
 from ..model.orientation import rotate_axes
+from ..model.temperature import spec_at_temperature
 from .derived import check_damping_kind
 from .parameter_checks import check_bounds as _check_bounds
 from .parameter_checks import check_domain as _check_domain
+from .parameter_checks import check_with_temperature as _check_with_temperature
 
 __all__ = ["MODES", "Leaf", "Parameter", "apply_values", "resolve_leaves"]
 
@@ -64,6 +74,8 @@ class Leaf:
 
     @property
     def dimension(self) -> str:
+        if self.key[0] == "temperature":
+            return "temperature"
         if self.key[0] == "body":  # mass, inertia or centroid
             return "length" if self.key[2] == "centroid" else self.key[2]
         field, index = self.key[3], self.key[4]
@@ -79,6 +91,8 @@ class Leaf:
 
     def path(self) -> str:
         k = self.key
+        if k[0] == "temperature":
+            return "temperature"
         if k[0] == "body":
             index = "".join(f"[{i}]" for i in k[3:])
             return f"bodies.{k[1]}.{k[2]}{index}"
@@ -86,6 +100,8 @@ class Leaf:
 
     def base_value(self, spec: ModelSpec) -> float:
         k = self.key
+        if k[0] == "temperature":  # degC; NaN when the model was read at none
+            return float("nan") if spec.temperature_c is None else spec.temperature_c
         if k[0] == "body":
             value = getattr(spec.bodies[k[1]], k[2])
             return float(value if k[2] == "mass" else value[k[3:]])
@@ -134,6 +150,9 @@ class Parameter:
                              f"({', '.join(sorted(dims))}); select translational [0,1,2] or "
                              "rotational [3,4,5] entries, or use mode = 'scale'",
                              f"{where}.path")
+        if self.mode == "scale" and leaves[0].key[0] == "temperature":
+            raise ModelError("a temperature cannot be scaled (degC is not a ratio scale); "
+                             "use mode = 'value' or 'offset'", f"{where}.mode")
         if self.mode == "scale" and any(leaf.key[-2:-1] == ("tilt",) for leaf in leaves):
             raise ModelError(f"{self.path!r} is an angle from the file's orientation (zero), "
                              "so it cannot be scaled; use mode = 'value' or 'offset'",
@@ -178,6 +197,7 @@ def resolve_leaves(spec: ModelSpec, parameters: Sequence[Parameter], samples: np
         impossible (mass <= 0, negative stiffness, non-SPD inertia).
     """
     where = list(where or [f"parameters[{i}]" for i in range(len(parameters))])
+    _check_with_temperature(spec, parameters, where)
     samples = np.atleast_2d(np.asarray(samples, dtype=float))
     values: dict[tuple, np.ndarray] = {}
     for k, parameter in enumerate(parameters):
@@ -210,6 +230,10 @@ def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int
         its damping and loses its ratio (which no longer describes it).
     """
     derived = derived or {}
+    temperature = values.get(("temperature",))
+    if temperature is not None:  # first: the other values are written into the model at T
+        spec = spec_at_temperature(spec, float(temperature[point]))
+        values = {k: v for k, v in values.items() if k[0] != "temperature"}
     bodies = dict(spec.bodies)
     body_changes: dict[str, dict] = {}
     mount_changes: dict[tuple[str, int], dict] = {}
@@ -263,12 +287,21 @@ def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int
         mounts[m] = dataclasses.replace(mounts[m], **update)
         reference = np.mean([mount.at for mount in mounts], axis=0)
         joints[j] = dataclasses.replace(joints[j], mounts=tuple(mounts), reference=reference)
+    if temperature is not None:  # ratio damping from the stiffness at this temperature
+        joints = list(damping_from_ratio(bodies, tuple(joints)))
     return dataclasses.replace(spec, bodies=bodies, joints=tuple(joints))
+
 
 
 # -- paths --------------------------------------------------------------------------------
 
 def _leaves(spec: ModelSpec, path: str, where: str) -> Iterable[Leaf]:
+    if path == "temperature":
+        if not spec.temperature_dependent:
+            raise ModelError("the model has no temperature tables (temperature_c), so a "
+                             "temperature changes nothing; give a mount's stiffness, damping "
+                             "or loss_factor as {temperature_c = [...], values = [...]}", where)
+        return [Leaf(("temperature",))]
     parts = path.split(".") if isinstance(path, str) else []
     matched = [_SEGMENT.match(p) for p in parts]
     parsed = [m for m in matched if m is not None]

@@ -50,6 +50,7 @@ from ..errors import ModelError
 from ..model import ModelSpec, read_model_file
 from ..solvers import RiccatiSolver
 from ..units import to_si
+from ..units.temperature import temperature_c
 from .metrics import Metric, parse_metric
 from .parameters import Parameter, resolve_leaves
 from .files import read_text, too_long
@@ -65,9 +66,10 @@ MAX_BATCH = 1024
 #: SI unit label of each parameter dimension, stored with the results.
 SI_UNITS = {"mass": "kg", "length": "m", "inertia": "kg*m^2", "stiffness": "N/m",
             "rotational_stiffness": "N*m/rad", "damping": "N*s/m",
-            "rotational_damping": "N*m*s/rad", "dimensionless": "1"}
+            "rotational_damping": "N*m*s/rad", "dimensionless": "1", "temperature": "degC"}
 
-_STUDY_KEYS = {"title", "model", "sampling", "parameters", "metrics", "batch_size", "tune"}
+_STUDY_KEYS = {"title", "model", "sampling", "parameters", "metrics", "batch_size", "tune",
+               "temperature"}
 _PARAMETER_KEYS = {"name", "path", "mode", "values", "range", "distribution", "bounds"}
 
 
@@ -153,6 +155,14 @@ class Study:
             "metrics": [[m.kind, m.settings] for m in self.metrics],
             # results of damping_ratio mounts made before their damping was derived per
             # point (it was held as loaded) are not resumed into
+            **({"temperature_tables": [[j.name, i, key, t.temperature_c.tolist(),
+                                        t.values.tolist(), None if t.frequency_hz is None
+                                        else t.frequency_hz.tolist(), t.hold]
+                                       for j in self.model.joints
+                                       for i, m in enumerate(j.mounts)
+                                       for key, t in sorted(m.temperature_tables.items())],
+                "temperature_c": self.model.temperature_c}
+               if self.model.temperature_dependent else {}),
             **({"damping_ratio": "derived at every point"} if any(
                 m.damping_ratio is not None for j in self.model.joints for m in j.mounts)
                else {})}, sort_keys=True)
@@ -215,7 +225,9 @@ def _parse(data: Mapping[str, Any], base_dir: Path, source: str) -> Study:
     if model_path.exists() and not model_path.is_file():
         raise ModelError(f"{model_path} is not a regular file (a directory, device or FIFO); "
                          "give the model file (TOML)", "model")
-    spec = read_model_file(model_path)
+    # the base point's temperature, for a model with temperature tables and no
+    # reference_temperature (a temperature parameter then moves it)
+    spec = read_model_file(model_path, temperature=data.get("temperature"))
     try:
         RiccatiSolver(spec)  # validates the topology and static restraint now
     except ModelError as exc:
@@ -291,7 +303,7 @@ def _column(item, method, dim, where):
                              f"{where}.distribution")
         keys = ("mean", "std") if dist["kind"] == "normal" else ("low", "high")
         _keys(dist, f"{where}.distribution", {"kind", *keys}, required=keys)
-        numbers = {k: to_si(dist[k], dim, f"{where}.distribution.{k}") for k in keys}
+        numbers = {k: _si(dist[k], dim, f"{where}.distribution.{k}") for k in keys}
         if dist["kind"] == "normal" and not numbers["std"] >= 0:
             raise ModelError("std must be >= 0", f"{where}.distribution.std")
         if dist["kind"] == "uniform" and not numbers["low"] <= numbers["high"]:
@@ -301,7 +313,7 @@ def _column(item, method, dim, where):
         r = item["range"]
         _keys(r, f"{where}.range", {"start", "stop", "num", "spacing"},
               required=("start", "stop", "num"))
-        start, stop = (to_si(r[k], dim, f"{where}.range.{k}") for k in ("start", "stop"))
+        start, stop = (_si(r[k], dim, f"{where}.range.{k}") for k in ("start", "stop"))
         spacing = r.get("spacing", "linear")
         if spacing not in ("linear", "log") or not (isinstance(r["num"], int) and r["num"] > 0):
             raise ModelError("range needs num >= 1 and spacing 'linear' or 'log'",
@@ -340,7 +352,14 @@ def _design(method, columns, sampling):
 
 
 def _numbers(values, dim, where) -> list[float]:
-    return [to_si(v, dim, f"{where}[{i}]") for i, v in enumerate(_list(values, where))]
+    return [_si(v, dim, f"{where}[{i}]") for i, v in enumerate(_list(values, where))]
+
+
+def _si(value, dim: str, where: str) -> float:
+    """A sample in SI units; a temperature in degC ("-40 degC", "233.15 K", or -40)."""
+    if dim == "temperature":
+        return temperature_c(value, where, bare="degC")
+    return to_si(value, dim, where)
 
 
 def _list(value, where) -> Sequence:
