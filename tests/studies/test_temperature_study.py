@@ -97,7 +97,7 @@ def test_scaling_a_temperature_or_combining_it_with_its_tables_is_refused(tmp_pa
         mode = "scale"
         values = [1.0]
         """))
-    with pytest.raises(ModelError, match="tabulated against temperature_c.*also varies"):
+    with pytest.raises(ModelError, match=r"parameters\[1\].path.*tabulated against temperature_c.*cannot vary"):
         read_study(tmp_path / "s2.toml")
 
 

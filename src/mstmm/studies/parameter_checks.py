@@ -12,7 +12,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.schema import inertia_problems
 
-__all__ = ["check_bounds", "check_domain", "check_with_temperature"]
+__all__ = ["check_bounds", "check_domain"]
 
 
 def check_bounds(parameter: Any, column: np.ndarray, where: str) -> None:
@@ -87,18 +87,3 @@ def _check_temperatures(spec, column: np.ndarray, where: str) -> None:
             raise ModelError(f"{exc.path}: {exc.message}" if exc.path else exc.message,
                              where) from None
 
-
-def check_with_temperature(spec, parameters, where) -> None:
-    """A temperature parameter moves every temperature table; a parameter on a tabulated
-    coefficient would be overwritten by it (or override it), so the two are refused."""
-    if not any(leaf.key[0] == "temperature" for p in parameters for leaf in p.leaves):
-        return
-    for k, parameter in enumerate(parameters):
-        for leaf in parameter.leaves:
-            if leaf.key[0] == "mount" and leaf.key[3] in next(
-                    j for j in spec.joints if j.name == leaf.key[1]).mounts[
-                        leaf.key[2]].temperature_tables:
-                raise ModelError(f"{parameter.path!r} is tabulated against temperature_c, "
-                                 "and the study also varies temperature, which sets it; vary "
-                                 "one or the other (or scale the table in the model file)",
-                                 where[k])

@@ -18,10 +18,9 @@ about its own axis i from the file's orientation (``value`` and ``offset`` alike
 
 ``temperature`` (a temperature, ``"-40 degC"``, or a number of degC) evaluates every
 temperature table of the model at each point (:mod:`mstmm.model.temperature`; modes
-``value`` and ``offset``): a sweep over it gives modes, transmissibility and Grms from
--40 to +70 degC.  It is applied before every other parameter, and damping from
-``damping_ratio`` is then derived again at each point; a parameter on a coefficient that
-is itself tabulated against temperature cannot be combined with it.
+``value`` and ``offset``), before every other parameter; damping from ``damping_ratio`` is
+then derived again at each point.  A coefficient tabulated against temperature cannot be a
+parameter itself (the table sets it).
 
 ``[*]`` selects every entry, ``[0,3]`` a list.  One parameter moves every
 value it selects together: to an absolute value (``mode = "value"``), by a
@@ -53,7 +52,6 @@ from ..model.temperature import spec_at_temperature
 from .derived import check_damping_kind
 from .parameter_checks import check_bounds as _check_bounds
 from .parameter_checks import check_domain as _check_domain
-from .parameter_checks import check_with_temperature as _check_with_temperature
 
 __all__ = ["MODES", "Leaf", "Parameter", "apply_values", "resolve_leaves"]
 
@@ -157,6 +155,12 @@ class Parameter:
             raise ModelError(f"{self.path!r} is an angle from the file's orientation (zero), "
                              "so it cannot be scaled; use mode = 'value' or 'offset'",
                              f"{where}.mode")
+        if any(leaf.key[0] == "mount" and leaf.key[3] in _joint(
+                spec, leaf.key[1]).mounts[leaf.key[2]].temperature_tables for leaf in leaves):
+            raise ModelError(f"{self.path!r} is tabulated against temperature_c, so a study "
+                             "cannot vary it (the table sets it at every temperature); vary "
+                             "temperature, or edit the table in the model file",
+                             f"{where}.path")
         if self.mode != "scale" and any(_tabulated(spec, leaf) for leaf in leaves):
             raise ModelError(f"{self.path!r} has a frequency table; only mode = 'scale' can "
                              "change it", f"{where}.mode")
@@ -197,7 +201,6 @@ def resolve_leaves(spec: ModelSpec, parameters: Sequence[Parameter], samples: np
         impossible (mass <= 0, negative stiffness, non-SPD inertia).
     """
     where = list(where or [f"parameters[{i}]" for i in range(len(parameters))])
-    _check_with_temperature(spec, parameters, where)
     samples = np.atleast_2d(np.asarray(samples, dtype=float))
     values: dict[tuple, np.ndarray] = {}
     for k, parameter in enumerate(parameters):
