@@ -22,6 +22,9 @@ The file format (a contract; extend, never rename)::
     mounts = [{at = [...], stiffness = [...], damping = [...]}, ...]
     # a mount may give damping_ratio = 0.03 instead of damping (see
     # mstmm.model.damping) and its free travel, travel = "4 mm" or [x, y, z]
+    # stiffness, damping and loss_factor may be tables against temperature_c
+    # (mstmm.model.temperature); the model then needs a temperature, or a top-level
+    # reference_temperature = "20 degC"
 
 Every number may be a string with units (:func:`mstmm.units.to_si`: a lone ``g``
 is the gram for a mass, standard gravity for an acceleration).  Errors name
