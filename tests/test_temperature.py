@@ -135,3 +135,36 @@ def test_a_model_without_tables_is_unchanged_by_a_temperature():
     warm = plain.at_temperature("50 degC")
     assert warm.temperature_c == 50.0
     assert np.array_equal(plain.frf(F, "base.z", "m.z"), warm.frf(F, "base.z", "m.z"))
+
+
+def test_the_time_domain_and_the_static_overload_see_the_temperature():
+    t = -25.0
+
+    def viscous(first):  # time stepping takes viscous damping only (no loss factor)
+        data = _model(first)
+        data["joints"]["iso"]["mounts"][2] = {"at": [0, 0.05, 0.01], "stiffness": [2e5] * 3,
+                                              "damping": [15.0] * 3}
+        return data
+    tabled = mstmm.Model.from_dict(viscous({"stiffness": {"temperature_c": T, "values": K},
+                                            "damping": [20.0] * 3}), temperature="-25 degC")
+    written = mstmm.Model.from_dict(viscous({"stiffness": _lin(t, T, K), "damping": [20.0] * 3}))
+    time = np.arange(0, 0.02, 1e-4)
+    pulse = {"base.z": np.where(time < 0.011, 30 * np.sin(np.pi * time / 0.011), 0.0)}
+    a = tabled.transient_response(time, pulse, ["m.z", "m.rx"], end_s=0.05, method="step")
+    b = written.transient_response(time, pulse, ["m.z", "m.rx"], end_s=0.05, method="step")
+    _close(a.history, b.history)
+    a, b = tabled.static_overload(15.0, "z"), written.static_overload(15.0, "z")
+    _close(a.displacement, b.displacement)
+
+
+def test_check_reports_the_temperature():
+    data = _model({"stiffness": {"temperature_c": T, "values": K}})
+    summary = mstmm.Model.from_dict(data, temperature="5 degC").summary()
+    assert summary["temperature_c"] == 5.0 and summary["temperature_dependent"] is True
+
+
+def test_an_axisymmetric_mount_is_checked_at_every_temperature():
+    rows = [[1e5, 1e5, 3e5], [2e5, 1e5, 3e5], [1e5, 1e5, 3e5]]   # x != y at 20 degC
+    data = _model({"axis": [0, 0, 1], "stiffness": {"temperature_c": T, "values": rows}})
+    with pytest.raises(ModelError, match="axisymmetric"):
+        mstmm.Model.from_dict(data, temperature="-40 degC")

@@ -350,6 +350,9 @@ class Model(EnvironmentAnalyses, AtTemperature):
                        for j in self.spec.joints},
             "trees": trees,
             "newton_euler_dof": 6 * len(self.spec.bodies),
+            # degC the mounts are evaluated at (None: no temperature given or declared)
+            "temperature_c": self.spec.temperature_c,
+            "temperature_dependent": self.spec.temperature_dependent,
         }
 
 

@@ -67,7 +67,9 @@ def parse_mount(data: Mapping[str, Any], path: str) -> Mount:
                             ("loss_factor", mount.loss_factor),
                             ("damping_ratio", mount.damping_ratio), ("travel", mount.travel),
                             ("stiffness", getattr(mount.stiffness_table, "values", None)),
-                            ("loss_factor", getattr(mount.loss_factor_table, "values", None))):
+                            ("loss_factor", getattr(mount.loss_factor_table, "values", None)),
+                            *((key, table.values.reshape(-1, table.values.shape[-1]))
+                              for key, table in mount.temperature_tables.items())):
             if values is not None:
                 check_axisymmetric(values, f"{path}.{key}", key)
     return mount
