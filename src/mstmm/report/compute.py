@@ -83,17 +83,32 @@ class ReportData:
 
 
 def default_isolator_joint(model: Model, body: str) -> str:
-    """The joint joining ``body`` to its neighbour on the path to the base."""
+    """The isolator group nearest ``body`` on its path to the base: the first joint of that
+    path with more than one mount, else the first joint (a body on one spring)."""
+    path = _joints_to_base(model, body)
+    return next((name for name, mounts in path if mounts > 1), path[0][0])
+
+
+def _joints_to_base(model: Model, body: str) -> list[tuple[str, int]]:
+    """(joint, number of mounts) from ``body`` down to the base, in order."""
     tree = next(t for t in build_forest(model.spec, root=body) if body in t.order)
     # Rooted at the body, the branch that contains a base joint leads to the base.
     reaches: dict[str, bool] = {}
     for b in tree.order:  # children first
         reaches[b] = bool(tree.base_hinges[b]) or any(reaches[c] for c in tree.children[b])
-    for child in tree.children[body]:
-        if reaches[child]:
-            pair = {body, child}
-            return next(j.name for j in model.spec.joints if set(j.connects) == pair)
-    return next(j.name for j in model.spec.joints if set(j.connects) == {body, BASE})
+
+    def joining(pair: set[str]) -> tuple[str, int]:
+        joint = next(j for j in model.spec.joints if set(j.connects) == pair)
+        return joint.name, len(joint.mounts)
+
+    path, current = [], body
+    while True:
+        step = next((c for c in tree.children[current] if reaches[c]), None)
+        if step is None:
+            path.append(joining({current, BASE}))
+            return path
+        path.append(joining({current, step}))
+        current = step
 
 
 def compute_report(model: Model, spectrum: RandomSpectrum, settings: ReportSettings,
@@ -104,14 +119,14 @@ def compute_report(model: Model, spectrum: RandomSpectrum, settings: ReportSetti
     progress("natural frequencies and mode shapes")
     modes = model.mode_shapes(settings.modes_max_hz)
     table, ours, theirs = _modes_table(model, modes, settings.modes_max_hz)
-    progress("Fig. 7-8: frequency response, MSTMM and Newton–Euler")
+    progress("Fig. 1 (the paper's Figs. 7-8): frequency response, MSTMM and Newton–Euler")
     sections = [_frf_section(model, settings, response)]
-    progress("Fig. 9: attitude error rate under sine vibration")
+    progress("Fig. 2 (the paper's Fig. 9): attitude error rate under sine vibration")
     sections.append(_attitude_sine_section(model, settings, body, modes.frequencies_hz))
-    progress("Fig. 10-11: random response and vibration-reduction index")
+    progress("Figs. 3-4 (the paper's Figs. 10-11): random response and the index")
     random_sections, verdict = _random_sections(model, settings, spectrum, response, limit)
     sections += random_sections
-    progress("Fig. 12: mean attitude error rate vs isolator damping")
+    progress("Fig. 5 (the paper's Fig. 12): mean attitude error rate vs isolator damping")
     sections.append(_damping_section(model, settings, spectrum, body, joint))
     progress(f"Shock and overload: {settings.shock_peak_g:g} g half-sine, SRS, mount travel, "
              f"{settings.overload_g:g} g")
@@ -215,7 +230,10 @@ def _damping_section(model: Model, settings: ReportSettings, spectrum: RandomSpe
                      body: str, joint: str) -> Section:
     """Mean attitude error rate against a common scale of the joint's mount damping (a study)."""
     scales = np.array(settings.damping_scales, dtype=float)
-    parameter = Parameter("damping", f"joints.{joint}.mounts[*].damping", "scale").resolve(
+    # Mounts declared by their damping ratio are scaled through it (c follows the ratio).
+    mounts = next(j for j in model.spec.joints if j.name == joint).mounts
+    field = "damping_ratio" if any(m.damping_ratio is not None for m in mounts) else "damping"
+    parameter = Parameter("damping", f"joints.{joint}.mounts[*].{field}", "scale").resolve(
         model.spec, "report")
     metric = AttitudeRandom(excite=settings.excite, body=body, psd=spectrum,
                             interval=settings.interval_s, algorithm=settings.algorithm,
