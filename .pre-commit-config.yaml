@@ -1,5 +1,5 @@
-# pre-commit install   (after pip install -e ".[dev]": the hooks run the pinned ruff and mypy
-# of the dev extra, with the project's dependencies importable, as .ci/run does)
+# pre-commit install   (after pip install -e ".[test]": the hooks run the pinned ruff and mypy
+# of the test extra, with the project's dependencies importable, as .ci/run does)
 repos:
   - repo: local
     hooks:
