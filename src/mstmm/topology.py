@@ -1,14 +1,21 @@
 """From the joint graph to oriented trees.
 
 Bodies joined by body-body joints form the graph; joints to ``base`` are
-boundary ends and never close a loop.  Each connected component must be a
-tree (after merging parallel joints) with at least one joint to the base.
-Components that meet only at the base are independent systems and are
-solved separately.
+boundary ends and never close a loop.  Each connected component needs at
+least one joint to the base.  Components that meet only at the base are
+independent systems and are solved separately.
+
+A body-body joint that closes a loop is *cut* (theory §10): the joints are
+taken in file order, parallel joints between the same two bodies merged, and
+each joint whose bodies the earlier ones already connect becomes a `Cut` of
+its tree instead of a hinge.  The tree without its cuts is what the sweeps
+eliminate; the cut joints' wrenches are solved for in
+`mstmm.solvers.riccati.loops`.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections import defaultdict
 from dataclasses import dataclass
 from types import MappingProxyType
@@ -18,8 +25,28 @@ from .elements import IsolatorGroup
 from .errors import ModelError
 from .model.spec import BASE, Joint, ModelSpec
 
-__all__ = ["Tree", "build_forest", "hinge_element", "reroot", "transfer_equation_order",
+__all__ = ["Cut", "Tree", "build_forest", "hinge_element", "reroot", "transfer_equation_order",
            "with_joints_of"]
+
+
+@dataclass(frozen=True)
+class Cut:
+    """A loop-closing joint, cut: its bodies and its element.
+
+    Attributes
+    ----------
+    bodies : tuple of str
+        (a, b): the relative motion across the cut is u = L_b x_b − L_a x_a at
+        the element's reference point (a, b in the ``connects`` order of its first joint).
+    element : IsolatorGroup
+        The joint (parallel joints between a and b merged).
+    joints : tuple of str
+        Names of the joints merged into it.
+    """
+
+    bodies: tuple[str, str]
+    element: IsolatorGroup
+    joints: tuple[str, ...]
 
 
 @dataclass(frozen=True)
@@ -40,6 +67,8 @@ class Tree:
         Element joining each non-root body to its parent (parallel joints merged).
     base_hinges : mapping
         For each body, the elements joining it to the base: each one its own boundary end.
+    cuts : tuple of Cut
+        Loop-closing joints of this component, cut (empty for a tree).
     """
 
     root: str
@@ -48,6 +77,7 @@ class Tree:
     children: Mapping[str, tuple[str, ...]]
     hinge: Mapping[str, IsolatorGroup]
     base_hinges: Mapping[str, tuple[IsolatorGroup, ...]]
+    cuts: tuple[Cut, ...] = ()
 
     @property
     def depth(self) -> int:
@@ -79,20 +109,20 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
     Raises
     ------
     ModelError
-        For a closed loop among bodies, or a body with no path to the base.
+        For a body with no path to the base.
         (Statically unrestrained motions are found by the solver, which sees
         all the joints acting together.)
     """
     pair_joints, base_joints = _joints_by_connection(spec)
     neighbours: dict[str, set[str]] = {name: set() for name in spec.bodies}
-    for pair in pair_joints:
+    tree_pairs, cut_pairs = _spanning_pairs(spec, pair_joints)
+    for pair in tree_pairs:
         a, b = sorted(pair)
         neighbours[a].add(b)
         neighbours[b].add(a)
 
     trees = []
     for component in _components(neighbours):
-        _check_is_tree(component, neighbours, pair_joints)
         if not any(base_joints.get(body) for body in component):
             raise ModelError(
                 f"bodies {', '.join(sorted(component))} have no path to 'base', so they are "
@@ -101,7 +131,10 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
             chosen = root
         else:
             chosen = _centre(component, neighbours)
-        trees.append(_orient(chosen, neighbours, pair_joints, base_joints))
+        tree = _orient(chosen, neighbours, pair_joints, base_joints)
+        trees.append(dataclasses.replace(
+            tree, cuts=_cuts([p for p in cut_pairs if next(iter(p)) in tree.children],
+                             pair_joints)))
     if root is not None and root not in spec.bodies:
         raise ModelError(f"unknown root body {root!r}; choose one of {', '.join(spec.bodies)}")
     return tuple(trees)
@@ -112,7 +145,51 @@ def with_joints_of(tree: Tree, spec: ModelSpec) -> Tree:
     tree was built from (same bodies, joint names and connections; other values)."""
     pair_joints, base_joints = _joints_by_connection(spec)
     hinge, base = _hinges(tree.parent, tree.order, pair_joints, base_joints)
-    return Tree(tree.root, tree.order, tree.parent, tree.children, hinge, base)
+    cuts = _cuts([frozenset(c.bodies) for c in tree.cuts], pair_joints)
+    return Tree(tree.root, tree.order, tree.parent, tree.children, hinge, base, cuts)
+
+
+def _spanning_pairs(spec: ModelSpec, pair_joints) -> tuple[list, list]:
+    """Body pairs of the spanning trees and the loop-closing (cut) pairs.
+
+    Kruskal's rule in file order: a joint whose bodies are not yet connected
+    by the joints before it is a hinge; one whose bodies are is cut.  Parallel
+    joints follow their pair's first joint.  Deterministic, and the user picks
+    the cut by the order of the joints in the file.
+    """
+    leader = {name: name for name in spec.bodies}
+
+    def find(body: str) -> str:
+        while leader[body] != body:
+            leader[body] = leader[leader[body]]
+            body = leader[body]
+        return body
+
+    tree_pairs: list[frozenset[str]] = []
+    cut_pairs: list[frozenset[str]] = []
+    seen: set[frozenset[str]] = set()
+    for joint in spec.joints:
+        pair = frozenset(joint.connects)
+        if joint.to_base or pair in seen or pair not in pair_joints:
+            continue
+        seen.add(pair)
+        a, b = (find(body) for body in pair)
+        if a == b:
+            cut_pairs.append(pair)
+        else:
+            leader[a] = b
+            tree_pairs.append(pair)
+    return tree_pairs, cut_pairs
+
+
+def _cuts(pairs, pair_joints) -> tuple[Cut, ...]:
+    out = []
+    for pair in pairs:
+        joints = tuple(sorted(pair_joints[pair], key=lambda j: j.name))
+        first = min(pair_joints[pair], key=lambda j: j.name)
+        out.append(Cut((first.connects[0], first.connects[1]), hinge_element(joints),
+                       tuple(j.name for j in joints)))
+    return tuple(out)
 
 
 def _joints_by_connection(spec: ModelSpec):
@@ -152,41 +229,6 @@ def _components(neighbours: Mapping[str, set[str]]) -> list[list[str]]:
                 stack.append(other)
         components.append(sorted(component))
     return components
-
-
-def _check_is_tree(component, neighbours, pair_joints) -> None:
-    edges = sum(len(neighbours[b]) for b in component) // 2
-    if edges == len(component) - 1:
-        return
-    cycle = _find_cycle(component, neighbours)
-    names = sorted(j.name for a, b in zip(cycle, cycle[1:])
-                   for j in pair_joints[frozenset((a, b))])
-    raise ModelError(
-        f"the joints {', '.join(names)} close a loop {' - '.join(cycle)}; mstmm solves tree "
-        "systems only (joints to 'base' never close a loop); remove one joint of the loop",
-        "joints")
-
-
-def _find_cycle(component, neighbours) -> list[str]:
-    parent: dict[str, str | None] = {component[0]: None}
-    stack = [component[0]]
-    while stack:
-        body = stack.pop()
-        for other in sorted(neighbours[body]):
-            if other == parent[body]:
-                continue
-            if other in parent:  # found a back edge: climb both paths to their meeting point
-                path_a, path_b = [body], [other]
-                while path_a[-1] is not None:
-                    path_a.append(parent[path_a[-1]])
-                while path_b[-1] is not None:
-                    path_b.append(parent[path_b[-1]])
-                common = next(p for p in path_a if p in path_b)
-                loop = path_a[:path_a.index(common) + 1] + path_b[:path_b.index(common)][::-1]
-                return loop + [loop[0]]
-            parent[other] = body
-            stack.append(other)
-    raise AssertionError("no cycle found in a graph with too many edges")
 
 
 def _centre(component, neighbours) -> str:
@@ -272,7 +314,7 @@ def reroot(tree: Tree, root: str) -> Tree:
              for child, up in parent.items()}
     return Tree(root=root, order=tuple(reversed(preorder)), parent=MappingProxyType(parent),
                 children=MappingProxyType(children), hinge=MappingProxyType(hinge),
-                base_hinges=tree.base_hinges)
+                base_hinges=tree.base_hinges, cuts=tree.cuts)
 
 
 def transfer_equation_order(tree: Tree) -> int:

@@ -65,6 +65,7 @@ from ...topology import Tree, build_forest, reroot, with_joints_of
 from ..mechanism import describe_mechanism
 from .plan import Plan
 from .kernels import resolve_kernels
+from .loops import LoopPlanSet
 from .planset import PlanSet
 from .sweep import response_sweep, static_pivots
 
@@ -105,9 +106,17 @@ class RiccatiSolver:
         spread = float(np.max(np.linalg.norm(np.array(points) - np.mean(points, axis=0), axis=1)))
         self.length_scale = spread if spread > 0 else 1.0
         trees = build_forest(spec, root) if forest is None else forest
-        self.plans = PlanSet(spec.bodies, [self._plan(t) for t in trees], self._plan_rooted_at)
+        self.plans: PlanSet | LoopPlanSet = PlanSet(
+            spec.bodies, [self._plan(t) for t in trees], self._plan_rooted_at)
         for plan in self.plans.forest:
             self._check_statically_restrained(plan)
+        if self.has_cuts:  # closed loops: the cut joints added back per frequency (loops.py)
+            self.plans = LoopPlanSet(self.plans, spec)
+
+    @property
+    def has_cuts(self) -> bool:
+        """Whether loop-closing joints were cut (`mstmm.solvers.riccati.loops`)."""
+        return any(plan.tree.cuts for plan in self.plans.forest)
 
     @property
     def forest(self) -> tuple[Plan, ...]:

@@ -1,0 +1,228 @@
+"""Closed loops by cutting: the cut joints' wrenches on top of the tree sweeps (theory §10).
+
+`mstmm.topology` cuts every loop-closing body-body joint (a `~mstmm.topology.Cut`);
+the tree left is eliminated by the ordinary sweeps, and this module adds the
+cut joints back, per frequency, through a small dense system.
+
+Notes
+-----
+For cut c between bodies a and b with element impedance Z_c (6x6 at its
+reference point P) the relative motion across the cut is
+u_c = L_b x_b − L_a x_a, L = point_map(P − centroid); stacked over the cuts,
+u = G x.  The cut joints add Gᵀ Z G to the tree's dynamic stiffness D_t:
+
+    (D_t + Gᵀ Z G) x = f.
+
+With μ = Z u the cut wrenches, D_t x = f − Gᵀ μ, so by linearity
+x = x⁰ − X μ with x⁰ = D_t⁻¹ f and X = D_t⁻¹ Gᵀ (unit wrench pairs at the two
+ends of every cut: one sweep with 6 load columns per cut), and u = u⁰ − F μ
+with F = G X.  The joint law closes it::
+
+    (I + Z F) μ = Z u⁰,        x = x⁰ − X μ.
+
+No Z⁻¹ is needed, so a joint with zero rotational stiffness (a 3-value
+spring) is cut like any other.
+
+Mode count (undamped, real symmetric): with Z = V diag(d) Vᵀ and only the
+r eigenvalues d ≠ 0 kept (Δ = diag(d_k), H = V_kᵀ G), D = D_t + Hᵀ Δ H is the
+Schur complement of −Δ⁻¹ in the augmented matrix [[D_t, Hᵀ], [H, −Δ⁻¹]], and
+−S = −(Δ⁻¹ + V_kᵀ F V_k) that of D_t.  Haynsworth's inertia additivity gives
+
+    n₋(D) = n₋(D_t) + n₊(S) − n₊(Δ),
+
+the Sturm count of the cut tree plus a correction from an r x r matrix; and
+det D = det D_t · det(I + Z F) (Sylvester's determinant identity), smooth
+for the mode search.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+from ...elements import point_map
+from ...model.spec import ModelSpec
+from .planset import _COUNT_SHIFTS, PlanSet, _chunk_size, _hz_list
+from .sweep import _solve, count_sweep
+
+__all__ = ["LoopPlanSet", "cut_joint_names"]
+
+#: Eigenvalues of a cut's stiffness below this fraction of the largest are exact zeros
+#: (a 3-value spring's rotations): they are left out of the augmented count.
+_ZERO_STIFFNESS = 1e-12
+#: Working-memory budget of one frequency chunk of the cut correction, bytes.
+_CHUNK_BYTES = 32 * 2**20
+
+
+def cut_joint_names(forest) -> list[str]:
+    """Names of the joints cut to open the loops of ``forest`` (trees or plans)."""
+    trees = [getattr(t, "tree", t) for t in forest]
+    return [name for tree in trees for cut in tree.cuts for name in cut.joints]
+
+
+class _Cuts:
+    """The cuts of a set of trees: ends, lever maps, unit loads and impedances."""
+
+    def __init__(self, cuts, spec: ModelSpec, body_names: list[str]) -> None:
+        self.cuts = tuple(cuts)
+        index = {name: i for i, name in enumerate(body_names)}
+        self.ends = list(dict.fromkeys(b for cut in self.cuts for b in cut.bodies))
+        nc = len(self.cuts)
+        self.size = 6 * nc
+        self.lever_a = np.array([point_map(c.element.reference
+                                           - spec.bodies[c.bodies[0]].centroid)
+                                 for c in self.cuts])
+        self.lever_b = np.array([point_map(c.element.reference
+                                           - spec.bodies[c.bodies[1]].centroid)
+                                 for c in self.cuts])
+        # Gᵀ: unit cut wrench k pushes b by L_bᵀ e_k and a by −L_aᵀ e_k (centroid wrenches).
+        self.unit_loads = np.zeros((len(body_names), 6, self.size))
+        for k, cut in enumerate(self.cuts):
+            a, b = (index[name] for name in cut.bodies)
+            self.unit_loads[b, :, 6 * k:6 * k + 6] += self.lever_b[k].T
+            self.unit_loads[a, :, 6 * k:6 * k + 6] -= self.lever_a[k].T
+
+    def relative(self, motion: np.ndarray, rows: list[int]) -> np.ndarray:
+        """G x: (nf, 6 ncuts, nrhs) from centroid motions (nf, nw, 6, nrhs), where
+        ``rows[i]`` is the row of ``self.ends[i]`` in ``motion``."""
+        where = dict(zip(self.ends, rows))
+        ia = [where[c.bodies[0]] for c in self.cuts]
+        ib = [where[c.bodies[1]] for c in self.cuts]
+        u = self.lever_b @ motion[:, ib] - self.lever_a @ motion[:, ia]
+        return u.reshape(len(motion), self.size, motion.shape[-1])
+
+    def impedance(self, omega: np.ndarray, damped: bool) -> np.ndarray:
+        """Block-diagonal Z(Ω), (nf, 6 ncuts, 6 ncuts); undamped: the real stiffness only."""
+        z = np.zeros((len(omega), self.size, self.size), complex if damped else float)
+        for k, cut in enumerate(self.cuts):
+            block = cut.element.impedance(omega)
+            z[:, 6 * k:6 * k + 6, 6 * k:6 * k + 6] = block if damped else block.real
+        return z
+
+
+class LoopPlanSet:
+    """The sweeps of a `PlanSet` whose trees have cuts, with the cut joints added back.
+
+    Answers `solve`, `determinant` and `mode_count` like a `PlanSet` (without
+    design members: `DesignBatch` refuses loops and its callers solve one by one).
+    """
+
+    def __init__(self, inner: PlanSet, spec: ModelSpec) -> None:
+        self.inner = inner
+        self.spec = spec
+        self.body_names = inner.body_names
+        self.forest = inner.forest
+        self._all = _Cuts([c for p in self.forest for c in p.tree.cuts], spec, self.body_names)
+        self._per_tree = [(p, _Cuts(p.tree.cuts, spec, self.body_names))
+                          for p in self.forest if p.tree.cuts]
+        self._trees = PlanSet(self.body_names, [p for p in self.forest if not p.tree.cuts],
+                              inner.rooted_at)
+
+    def rooted_at(self, body: str):
+        return self.inner.rooted_at(body)
+
+    # -- responses -------------------------------------------------------------------
+
+    def solve(self, omega, bodies, columns, loads, damped, reroot, members=None):
+        if members is not None:
+            raise ValueError("design members are not supported for models with loops")
+        cuts = self._all
+        names = self.body_names if bodies is None else list(bodies)
+        extra = [b for b in cuts.ends if b not in names]
+        asked = None if bodies is None else names + extra
+        rows_of = {n: i for i, n in enumerate(self.body_names if asked is None else asked)}
+        end_rows = [rows_of[b] for b in cuts.ends]
+        nrhs = len(columns) if loads is None else loads.shape[-1]
+        width = len(rows_of)
+        chunk = max(1, _CHUNK_BYTES // (16 * width * 6 * (nrhs + 2 * cuts.size) * 3))
+        out = np.zeros((len(omega), len(names), 6, nrhs), complex)
+        for start in range(0, len(omega), chunk):
+            s = slice(start, start + chunk)
+            w = omega[s]
+            unit = np.broadcast_to(cuts.unit_loads, (len(w), *cuts.unit_loads.shape))
+            if loads is None:
+                x0 = self.inner.solve(w, asked, columns, None, damped, reroot)
+                xg = self.inner.solve(w, asked, [], unit, damped, reroot)
+            else:
+                both = self.inner.solve(w, asked, [], np.concatenate([loads[s], unit], -1),
+                                        damped, reroot)
+                x0, xg = both[..., :nrhs], both[..., nrhs:]
+            flex = cuts.relative(xg, end_rows)                   # F = G X
+            z = cuts.impedance(w, damped)
+            system = np.eye(cuts.size) + z @ flex
+            mu, _ = _solve(system, z @ cuts.relative(x0, end_rows))
+            keep = slice(0, len(names))
+            out[s] = x0[:, keep] - np.einsum("fwic,fcr->fwir", xg[:, keep], mu)
+        return out
+
+    # -- counting --------------------------------------------------------------------
+
+    def determinant(self, omega, members=None):
+        """det D = det D_t · Π det(I + Z F) over the trees with cuts."""
+        sign, logdet = self.inner.determinant(omega)
+        for plan, cuts in self._per_tree:
+            s, ld, _, _ = self._correction(plan, cuts, omega)
+            sign, logdet = sign * s, logdet + ld
+        return sign, logdet
+
+    def mode_count(self, omega, members=None, warn_doubtful=True):
+        count = self._trees.mode_count(omega, None, warn_doubtful)
+        for plan, cuts in self._per_tree:
+            pending = np.arange(len(omega))
+            for attempt, shift in enumerate(_COUNT_SHIFTS):
+                trial = omega[pending] * (1 + shift)
+                _, _, extra, doubtful = self._correction(plan, cuts, trial)
+                tree = np.zeros(len(trial), dtype=int)
+                chunk = _chunk_size(plan, 0, 1)
+                for start in range(0, len(trial), chunk):
+                    part = count_sweep(plan, trial[start:start + chunk])
+                    tree[start:start + chunk] = part.counts
+                    doubtful[start:start + chunk] |= part.doubtful
+                last = attempt == len(_COUNT_SHIFTS) - 1
+                if last and doubtful.any() and warn_doubtful:
+                    warnings.warn(
+                        "MSTMM: the mode count at "
+                        f"{_hz_list(omega[pending[doubtful]])} Hz stays doubtful after "
+                        f"{len(_COUNT_SHIFTS) - 1} shifted retries (a clamped subtree or "
+                        "cut-tree frequency coincides with it); it is taken as computed.",
+                        RuntimeWarning, stacklevel=2)
+                if last:
+                    doubtful[:] = False
+                count[pending[~doubtful]] += (tree + extra)[~doubtful]
+                pending = pending[doubtful]
+                if pending.size == 0:
+                    break
+        return count
+
+    def _correction(self, plan, cuts: _Cuts, omega):
+        """(sign, log|det|) of I + Z F, the count correction n₊(S) − n₊(Δ) and a
+        doubtful flag (F not finite: the cut tree exactly singular), undamped."""
+        nf = len(omega)
+        flex = np.zeros((nf, cuts.size, cuts.size))
+        chunk = max(1, _CHUNK_BYTES // (16 * len(cuts.ends) * 6 * cuts.size * 3))
+        for start in range(0, nf, chunk):
+            s = slice(start, start + chunk)
+            unit = np.broadcast_to(cuts.unit_loads, (len(omega[s]), *cuts.unit_loads.shape))
+            # The plan of the count sweep, never re-rooted, so that F and n₋(D_t) come
+            # from the same pivots (their large terms next to a cut-tree mode agree).
+            xg = self.inner._solve_tree(plan, omega[s], cuts.ends, [], unit, False, None)
+            flex[s] = cuts.relative(xg.real, list(range(len(cuts.ends))))
+        z = cuts.impedance(omega, False)
+        z = 0.5 * (z + np.swapaxes(z, 1, 2))
+        finite = np.isfinite(flex).all(axis=(1, 2))
+        flex = np.where(finite[:, None, None], 0.5 * (flex + np.swapaxes(flex, 1, 2)), 0.0)
+        sign, logdet = np.linalg.slogdet(np.eye(cuts.size) + z @ flex)
+        d, v = np.linalg.eigh(z)
+        scale = np.abs(d).max(axis=1, keepdims=True)
+        kept = np.abs(d) > _ZERO_STIFFNESS * np.where(scale > 0, scale, 1.0)
+        # S = Δ⁻¹ + V_kᵀ F V_k on the kept directions; a dropped one becomes a decoupled −1,
+        # which adds nothing to n₊(S).
+        s_matrix = np.swapaxes(v, 1, 2) @ flex @ v
+        s_matrix = np.where(kept[:, :, None] & kept[:, None, :], s_matrix, 0.0)
+        idx = np.arange(cuts.size)
+        s_matrix[:, idx, idx] = np.where(kept, s_matrix[:, idx, idx]
+                                         + 1.0 / np.where(kept, d, 1.0), -1.0)
+        positive = (np.linalg.eigvalsh(s_matrix) > 0).sum(axis=1)
+        correction = positive - ((d > 0) & kept).sum(axis=1)
+        return sign, logdet, correction, ~finite
