@@ -25,8 +25,8 @@ from .elements import IsolatorGroup
 from .errors import ModelError
 from .model.spec import BASE, Joint, ModelSpec
 
-__all__ = ["Cut", "Tree", "build_forest", "hinge_element", "reroot", "transfer_equation_order",
-           "with_joints_of"]
+__all__ = ["Cut", "Tree", "build_forest", "has_loops", "hinge_element", "refuse_cuts", "reroot",
+           "transfer_equation_order", "with_joints_of"]
 
 
 @dataclass(frozen=True)
@@ -138,6 +138,21 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
     if root is not None and root not in spec.bodies:
         raise ModelError(f"unknown root body {root!r}; choose one of {', '.join(spec.bodies)}")
     return tuple(trees)
+
+
+def has_loops(spec: ModelSpec) -> bool:
+    """Whether some body-body joint closes a loop (and would be cut), in O(joints)."""
+    pair_joints, _ = _joints_by_connection(spec)
+    return bool(_spanning_pairs(spec, pair_joints)[1])
+
+
+def refuse_cuts(forest, method: str, instead: str) -> None:
+    """ModelError if ``forest`` has closed loops, for a method that solves trees only."""
+    names = [name for tree in forest for cut in tree.cuts for name in cut.joints]
+    if names:
+        raise ModelError(
+            f"the joints {', '.join(names)} close loops among bodies, which {method} cannot "
+            f"solve (it takes trees only); {instead}", "joints")
 
 
 def with_joints_of(tree: Tree, spec: ModelSpec) -> Tree:

@@ -35,7 +35,7 @@ import numpy as np
 from ..elements import RigidBody, point_map, static_stiffness_is_singular
 from ..errors import SolverError
 from ..model.spec import ModelSpec
-from ..topology import transfer_equation_order, Tree, build_forest
+from ..topology import transfer_equation_order, Tree, build_forest, refuse_cuts
 
 __all__ = ["PlainSolver"]
 
@@ -58,6 +58,7 @@ class PlainSolver:
     def __init__(self, spec: ModelSpec, root: str | None = None) -> None:
         self.spec = spec
         self.forest = build_forest(spec, root)
+        refuse_cuts(self.forest, "method 'mstmm-plain'", "use method='mstmm'")
         self.body_index = {name: i for i, name in enumerate(spec.bodies)}
         for tree in self.forest:
             for hinge in [*tree.hinge.values(), *sum(tree.base_hinges.values(), ())]:

@@ -38,6 +38,7 @@ from ..errors import ModelError
 from ..model.spec import BASE, DOFS, ModelSpec
 from ..topology import build_forest
 from . import _transient_kernels as kernels
+from .loops_transient import refuse_stepping, static_with_cuts
 
 __all__ = ["SignalSet", "TreeData", "TreeStepper", "StepRun"]
 
@@ -65,6 +66,7 @@ class TreeData:
     transfer: np.ndarray
     c_diag: np.ndarray         # diagonal blocks of the global C (as seen by each body)
     k_diag: np.ndarray         # diagonal blocks of the global K
+    cuts: tuple = ()           # loop-closing joints, cut (static solves only: loops_transient)
 
     @classmethod
     def from_spec(cls, spec: ModelSpec, static: bool = False) -> "TreeData":
@@ -76,6 +78,9 @@ class TreeData:
         # search of build_forest, which is O(N²) on a chain.
         on_base = next((j.other(BASE) for j in spec.joints if j.to_base), None)
         forest = build_forest(spec, root=on_base)
+        cuts = tuple(cut for tree in forest for cut in tree.cuts)
+        if not static:
+            refuse_stepping(cuts)
         for tree in forest:
             start = len(names)
             local = {n: start + i for i, n in enumerate(tree.order)}
@@ -117,7 +122,7 @@ class TreeData:
         order = {n: i for i, n in enumerate(spec.bodies)}
         return cls(tuple(names), np.array([order[n] for n in names]), np.array(parent),
                    mass, rigid, k_base, c_base, k_piv, c_piv, k_cpl, c_cpl, transfer, c_diag,
-                   k_diag)
+                   k_diag, cuts)
 
     def factor(self, s0: float, s1: float) -> tuple[np.ndarray, np.ndarray]:
         """Inverse pivots and gains of s0 M + K + s1 C; ModelError at a singular pivot."""
@@ -239,6 +244,8 @@ class TreeStepper:
         pinv, gain = self.data.factor(0.0, 0.0)
         local = np.ascontiguousarray(np.asarray(loads, float)[self.data.index])
         x = kernels.solve(self.data.parent, pinv, gain, local)
+        if self.data.cuts:
+            x = static_with_cuts(self.data, self.spec, pinv, gain, local, x)
         out = np.empty_like(x)
         out[self.data.index] = x
         return out
