@@ -121,10 +121,11 @@ def test_bad_model_gets_one_clear_error(tmp_path, case):
         assert fragment in message, (fragment, message)
 
 
-def test_loop_is_refused(tmp_path):
+def test_a_loop_is_cut_not_refused(tmp_path):
+    """A joint closing a loop among bodies is cut (issue 20 §2): `check` names it."""
     result = run(["check", str(write(tmp_path, LOOP))])
-    assert result.exit_code == 1
-    assert "close a loop" in result.output and "bridge" in result.output
+    assert result.exit_code == 0, result.output
+    assert "loops closed by bridge (cut" in result.output
 
 
 def test_missing_file(tmp_path):

@@ -173,6 +173,7 @@ def _spanning_pairs(spec: ModelSpec, pair_joints) -> tuple[list, list]:
     the cut by the order of the joints in the file.
     """
     leader = {name: name for name in spec.bodies}
+    size = dict.fromkeys(spec.bodies, 1)
 
     def find(body: str) -> str:
         while leader[body] != body:
@@ -191,8 +192,11 @@ def _spanning_pairs(spec: ModelSpec, pair_joints) -> tuple[list, list]:
         a, b = (find(body) for body in pair)
         if a == b:
             cut_pairs.append(pair)
-        else:
+        else:  # union by size: the finds stay short whatever the joint order
+            if size[a] > size[b]:
+                a, b = b, a
             leader[a] = b
+            size[b] += size[a]
             tree_pairs.append(pair)
     return tree_pairs, cut_pairs
 

@@ -341,6 +341,8 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
                 "depth": tree.depth,
                 "transfer_equation_order": _order(tree),
                 "newton_euler_dof": 6 * len(tree.order),
+                # loop-closing joints, cut: their wrenches are solved for per frequency
+                "cut_joints": [name for cut in tree.cuts for name in cut.joints],
             })
         return {
             "title": self.spec.title,

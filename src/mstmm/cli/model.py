@@ -66,6 +66,9 @@ def check(model: Path = ModelArg,
         say(f"  boundary ends: free {tree['free_ends'] or '-'}, base {tree['base_ends']}")
         say(f"  overall transfer equation order {tree['transfer_equation_order']} vs "
             f"{tree['newton_euler_dof']} Newton–Euler DOF")
+        if tree["cut_joints"]:
+            say(f"  loops closed by {', '.join(tree['cut_joints'])} (cut; solved with the "
+                "cut joints' forces as unknowns)")
     _print_stiffness(summary["isolator_stiffness"], summary["joints"])
     wrote([plot])
 

@@ -1,0 +1,200 @@
+"""Closed loops by cutting (issue 20 §2) against the independent Newton–Euler model.
+
+Newton–Euler assembles K, C and M mount by mount from every joint, so a loop is
+just more joints there; MSTMM cuts the loop-closing joints and solves for
+their wrenches (`mstmm.solvers.riccati.loops`).  Nothing here is computed with
+the code under test.
+"""
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+import mstmm
+from mstmm.errors import ModelError
+from mstmm.solvers import NewtonEulerModel, PlainSolver
+from mstmm.topology import build_forest
+from random_models import random_joint, random_tree
+
+FREQ_HZ = np.geomspace(0.5, 3000, 120)
+
+
+def assert_frf_close(actual, reference, rtol=1e-8, atol=1e-12):
+    """|H − H_ref| ≤ rtol |H_ref| + atol element-wise (the issue's FRF target)."""
+    excess = np.abs(actual - reference) - (rtol * np.abs(reference) + atol)
+    worst = np.unravel_index(np.argmax(excess), excess.shape)
+    assert excess.max() <= 0, f"worst at {worst}: {actual[worst]} vs {reference[worst]}"
+
+
+def loop_model(seed: int, cuts: int, nbodies: int = 6, three_value: bool = False,
+               undamped: bool = False) -> dict:
+    """A random tree plus ``cuts`` joints between random body pairs (never the base)."""
+    model = random_tree(seed, nbodies=nbodies, undamped=undamped)
+    rng = np.random.default_rng(seed + 7)
+    names = list(model["bodies"])
+    joined = {frozenset(j["connects"]) for j in model["joints"].values()}
+    free = [(a, b) for a in range(len(names)) for b in range(a + 1, len(names))
+            if frozenset((names[a], names[b])) not in joined]
+    for k in range(cuts):
+        # A pair not joined yet: each of these joints closes a loop of its own.
+        a, b = free.pop(int(rng.integers(len(free))))
+        ca = np.array(model["bodies"][names[a]]["centroid"])
+        cb = np.array(model["bodies"][names[b]]["centroid"])
+        joint = random_joint(rng, names[a], names[b], 0.5 * (ca + cb), undamped)
+        if three_value or (k == 0 and seed % 3 == 0):
+            # A 3-value spring at one point: zero rotational stiffness, Z_c singular.
+            joint = {"connects": [names[a], names[b]],
+                     "at": (0.5 * (ca + cb)).tolist(),
+                     "stiffness": rng.uniform(1e5, 1e6, 3).tolist()}
+            if not undamped:
+                joint["damping"] = rng.uniform(10, 100, 3).tolist()
+        model["joints"][f"loop{k}"] = joint
+    return model
+
+
+def reference_modes_hz(model):
+    """Every natural frequency from eigh(K, M) of the Newton–Euler matrices (dense)."""
+    ne = NewtonEulerModel(model.spec)
+    return np.sqrt(np.abs(scipy.linalg.eigh(ne.stiffness, ne.mass, eigvals_only=True))) / (
+        2 * np.pi)
+
+
+CASES = [(seed, cuts) for seed in range(4) for cuts in (1, 2, 3)]
+
+
+@pytest.mark.parametrize("seed, cuts", CASES)
+def test_loop_modes_match_newton_euler(seed, cuts):
+    model = mstmm.Model.from_dict(loop_model(seed, cuts))
+    assert sum(len(t.cuts) for t in model.forest) == cuts
+    reference, _ = NewtonEulerModel(model.spec).natural_frequencies()
+    top = 0.5 * (reference[-3] + reference[-2])   # all but the top two: a bound between modes
+    found = model.natural_frequencies(top, method="mstmm")
+    expected = reference[reference < top]
+    assert len(found) == len(expected)
+    np.testing.assert_allclose(found, expected, rtol=1e-9, atol=0)
+
+
+@pytest.mark.parametrize("seed, cuts", CASES[::2])
+def test_loop_mode_count_is_the_sturm_count_of_the_whole_model(seed, cuts):
+    """N(Ω) at trial frequencies between, and very near, the modes equals the number of
+    eigh(K, M) eigenvalues below Ω, including next to the cut tree's own modes."""
+    model = mstmm.Model.from_dict(loop_model(seed, cuts))
+    hz = reference_modes_hz(model)
+    spec = model.spec
+    cut_names = {n for t in model.forest for c in t.cuts for n in c.joints}
+    tree_only = mstmm.Model.from_dict({
+        "bodies": {n: {"mass": b.mass, "centroid": b.centroid.tolist(),
+                       "inertia": b.inertia.tolist()} for n, b in spec.bodies.items()},
+        "joints": {j.name: {"connects": list(j.connects),
+                            "mounts": [{"at": m.at.tolist(), "stiffness": m.stiffness.tolist()}
+                                       for m in j.mounts]}
+                   for j in spec.joints if j.name not in cut_names}})
+    tree_hz = reference_modes_hz(tree_only)
+    trial = np.sort(np.r_[0.5 * (hz[1:] + hz[:-1]), hz * (1 + 1e-6), hz * (1 - 1e-6),
+                          tree_hz * (1 + 1e-9), tree_hz * (1 - 1e-9), 0.3 * hz[0]])
+    trial = trial[trial < hz[-1]]
+    expected = np.searchsorted(hz, trial)
+    with np.errstate(all="ignore"):
+        count = model.riccati.mode_count(2 * np.pi * trial)
+    np.testing.assert_array_equal(count, expected)
+
+
+@pytest.mark.parametrize("seed, cuts", CASES)
+def test_loop_frf_matches_newton_euler(seed, cuts):
+    model = mstmm.Model.from_dict(loop_model(seed, cuts))
+    omega = 2 * np.pi * FREQ_HZ
+    reference = NewtonEulerModel(model.spec).base_response(omega)
+    assert_frf_close(model.riccati.base_response(omega), reference)
+    # A subset of bodies (the root moves to the first one asked for) and of columns.
+    names = list(model.spec.bodies)
+    wanted = [names[-1], names[0]]
+    part = model.riccati.base_response(omega, bodies=wanted, columns=[1, 5])
+    rows = [names.index(n) for n in wanted]
+    assert_frf_close(part, reference[:, rows][..., [1, 5]])
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_loop_load_response_matches_a_dense_solve(seed):
+    model = mstmm.Model.from_dict(loop_model(seed, 2))
+    ne = NewtonEulerModel(model.spec)
+    omega = 2 * np.pi * FREQ_HZ[::6]
+    rng = np.random.default_rng(seed)
+    loads = rng.standard_normal((len(omega), len(model.spec.bodies), 6, 2))
+    x = model.riccati.load_response(omega, loads)
+    dynamic = ne.dynamic_stiffness(omega) - omega[:, None, None] ** 2 * ne.mass
+    reference = np.linalg.solve(dynamic, loads.reshape(len(omega), -1, 2)).reshape(x.shape)
+    assert_frf_close(x, reference, atol=1e-12 * np.abs(reference).max())
+
+
+def test_a_singular_cut_three_value_spring():
+    """Every cut a 3-value spring (zero rotational stiffness: Z_c singular, the
+    augmented count without Z_c⁻¹): modes, counts and FRF."""
+    model = mstmm.Model.from_dict(loop_model(11, 2, three_value=True))
+    cuts = [c for t in model.forest for c in t.cuts]
+    assert cuts and all(np.linalg.matrix_rank(c.element.stiffness) == 3 for c in cuts)
+    reference, _ = NewtonEulerModel(model.spec).natural_frequencies()
+    top = 0.5 * (reference[-3] + reference[-2])
+    found = model.natural_frequencies(top, method="mstmm")
+    expected = reference[reference < top]
+    assert len(found) == len(expected)
+    np.testing.assert_allclose(found, expected, rtol=1e-9, atol=0)
+    omega = 2 * np.pi * FREQ_HZ
+    assert_frf_close(model.riccati.base_response(omega),
+                     NewtonEulerModel(model.spec).base_response(omega))
+
+
+def test_loop_mode_shapes_match_newton_euler():
+    model = mstmm.Model.from_dict(loop_model(5, 2))
+    ne_hz, ne_shapes = NewtonEulerModel(model.spec).natural_frequencies()
+    top = 0.5 * (ne_hz[7] + ne_hz[8])
+    shapes = model.mode_shapes(top).shapes
+    assert shapes.shape[0] == 8
+    for k in range(8):
+        a, b = shapes[k].ravel(), ne_shapes[k].ravel()
+        b = b * np.sign(a @ b)   # both M-normalised: equal up to sign
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-7 * np.abs(b).max())
+
+
+def test_static_overload_with_a_loop_matches_k_inverse():
+    from mstmm.analyses.time.overload import static_overload
+    model = mstmm.Model.from_dict(loop_model(2, 2))
+    ne = NewtonEulerModel(model.spec)
+    result = static_overload(model.spec, 3 * 9.80665, "z")
+    force = -(ne.mass @ ne.rigid_motion[:, 2]) * 3 * 9.80665
+    expected = np.linalg.solve(ne.stiffness, force).reshape(-1, 6)
+    np.testing.assert_allclose(result.displacement, expected, rtol=0,
+                               atol=1e-10 * np.abs(expected).max())
+
+
+def test_the_later_joint_in_the_file_is_cut_and_the_base_closes_no_loop():
+    bodies = {n: {"mass": 1.0, "centroid": c, "inertia": [1e-3] * 3}
+              for n, c in (("a", [0, 0, 0]), ("b", [0.1, 0, 0]), ("c", [0.05, 0.1, 0]))}
+    k6 = [1e5] * 3 + [100] * 3
+    joints = {"ab": {"connects": ["a", "b"], "at": [0.05, 0, 0], "stiffness": k6},
+              "a0": {"connects": ["a", "base"], "at": [0, 0, 0], "stiffness": k6},
+              "b0": {"connects": ["base", "b"], "at": [0.1, 0, 0], "stiffness": k6},
+              "ca": {"connects": ["c", "a"], "at": [0, 0.05, 0], "stiffness": k6}}
+    # a - b - base - a is no loop: joints to the base are boundary ends.
+    spec = mstmm.Model.from_dict({"bodies": bodies, "joints": joints}).spec
+    assert [t.cuts for t in build_forest(spec)] == [()]
+    joints["bc"] = {"connects": ["b", "c"], "at": [0.1, 0.05, 0], "stiffness": k6}
+    joints["bc2"] = {"connects": ["c", "b"], "at": [0.08, 0.06, 0], "stiffness": k6}
+    spec = mstmm.Model.from_dict({"bodies": bodies, "joints": joints}).spec
+    (tree,) = build_forest(spec)
+    # ab, then ca, hinge; bc closes a - b - c - a and is cut, merged with its parallel bc2.
+    assert [(c.bodies, c.joints) for c in tree.cuts] == [(("b", "c"), ("bc", "bc2"))]
+    assert set(tree.parent.items()) | set((v, k) for k, v in tree.parent.items()) >= {
+        ("a", "b"), ("c", "a")} - set()
+    # The same cuts whatever the root.
+    for root in "abc":
+        (other,) = build_forest(spec, root=root)
+        assert [c.joints for c in other.cuts] == [("bc", "bc2")]
+
+
+def test_methods_that_take_trees_only_say_so():
+    model = mstmm.Model.from_dict(loop_model(1, 1))
+    with pytest.raises(ModelError, match="close loops among bodies.*mstmm-plain"):
+        PlainSolver(model.spec)
+    from mstmm.solvers.transient import TreeStepper
+    with pytest.raises(ModelError, match="time stepping does not take.*method='fft'"):
+        TreeStepper(model.spec)
