@@ -198,3 +198,34 @@ def test_methods_that_take_trees_only_say_so():
     from mstmm.solvers.transient import TreeStepper
     with pytest.raises(ModelError, match="time stepping does not take.*method='fft'"):
         TreeStepper(model.spec)
+
+
+@pytest.mark.parametrize("seed", [2])
+def test_shock_of_a_loop_model_against_the_exact_state_space(seed):
+    """Time domain with loops: 'auto' takes the FFT route (time stepping refuses loops),
+    against the exact Newton–Euler state space (matrix exponential, input linear between
+    samples, as in tests/analyses/time/test_transient.py)."""
+    from mstmm.analyses.time.transient import transient_response
+    from mstmm.elements import point_map
+    from mstmm.time_axis import Time
+    from transient_reference import ExactStateSpace
+    g = 9.80665
+    spec = mstmm.Model.from_dict(loop_model(seed, 2)).spec
+    time = Time(1e-4, 81)
+    t = time.seconds
+    accel = {"base.y": 20 * g * np.where(t <= 0.004, np.sin(np.pi * t / 0.004) ** 2, 0.0)}
+    body = list(spec.bodies)[-1]
+    tolerance = 1e-5
+    result = transient_response(spec, time, accel, [f"{body}.y"], quantity="acceleration",
+                                end_s=0.03, tolerance=tolerance)
+    sub, n = 16, result.time.n
+    coarse = np.zeros(n)
+    coarse[:time.n] = accel["base.y"]
+    fine_t = np.arange((n - 1) * sub + 1) / sub
+    fine = np.interp(fine_t, np.arange(n), coarse)[:, None]
+    _, _, a, _, _ = ExactStateSpace(spec, [1]).run(time.step / sub, fine)
+    b = list(spec.bodies).index(body)
+    absolute = a[:, 6 * b + 1] + fine[:, 0] * point_map(spec.bodies[body].centroid)[1, 1]
+    exact = absolute[::sub] / g
+    peak = np.abs(exact).max()
+    np.testing.assert_allclose(result.history[:, 0], exact, rtol=0, atol=tolerance * peak)

@@ -210,7 +210,7 @@ class LoopPlanSet:
             flex[s] = cuts.relative(xg.real, list(range(len(cuts.ends))))
         z = cuts.impedance(omega, False)
         z = 0.5 * (z + np.swapaxes(z, 1, 2))
-        finite = np.isfinite(flex).all(axis=(1, 2))
+        finite: np.ndarray = np.asarray(np.isfinite(flex).all(axis=(1, 2)))
         flex = np.where(finite[:, None, None], 0.5 * (flex + np.swapaxes(flex, 1, 2)), 0.0)
         sign, logdet = np.linalg.slogdet(np.eye(cuts.size) + z @ flex)
         d, v = np.linalg.eigh(z)
