@@ -25,7 +25,7 @@ from .elements import IsolatorGroup
 from .errors import ModelError
 from .model.spec import BASE, Joint, ModelSpec
 
-__all__ = ["Cut", "Tree", "build_forest", "has_loops", "hinge_element", "refuse_cuts", "reroot",
+__all__ = ["Cut", "Tree", "build_forest", "hinge_element", "refuse_cuts", "reroot",
            "transfer_equation_order", "with_joints_of"]
 
 
@@ -138,12 +138,6 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
     if root is not None and root not in spec.bodies:
         raise ModelError(f"unknown root body {root!r}; choose one of {', '.join(spec.bodies)}")
     return tuple(trees)
-
-
-def has_loops(spec: ModelSpec) -> bool:
-    """Whether some body-body joint closes a loop (and would be cut), in O(joints)."""
-    pair_joints, _ = _joints_by_connection(spec)
-    return bool(_spanning_pairs(spec, pair_joints)[1])
 
 
 def refuse_cuts(forest, method: str, instead: str) -> None:

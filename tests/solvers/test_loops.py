@@ -195,16 +195,14 @@ def test_methods_that_take_trees_only_say_so():
     model = mstmm.Model.from_dict(loop_model(1, 1))
     with pytest.raises(ModelError, match="close loops among bodies.*mstmm-plain"):
         PlainSolver(model.spec)
-    from mstmm.solvers.transient import TreeStepper
-    with pytest.raises(ModelError, match="time stepping does not take.*method='fft'"):
-        TreeStepper(model.spec)
 
 
-@pytest.mark.parametrize("seed", [2])
-def test_shock_of_a_loop_model_against_the_exact_state_space(seed):
-    """Time domain with loops: 'auto' takes the FFT route (time stepping refuses loops),
-    against the exact Newton–Euler state space (matrix exponential, input linear between
-    samples, as in tests/analyses/time/test_transient.py)."""
+@pytest.mark.parametrize("seed, method", [(2, "step"), (9, "step"), (2, "fft")])
+def test_shock_of_a_loop_model_against_the_exact_state_space(seed, method):
+    """Time domain with loops, Newmark stepping (the cut joints' Schur complement of the
+    effective stiffness) and the FFT route, against the exact Newton–Euler state space
+    (matrix exponential, input linear between samples, as in
+    tests/analyses/time/test_transient.py)."""
     from mstmm.analyses.time.transient import transient_response
     from mstmm.elements import point_map
     from mstmm.time_axis import Time
@@ -217,7 +215,7 @@ def test_shock_of_a_loop_model_against_the_exact_state_space(seed):
     body = list(spec.bodies)[-1]
     tolerance = 1e-5
     result = transient_response(spec, time, accel, [f"{body}.y"], quantity="acceleration",
-                                end_s=0.03, tolerance=tolerance)
+                                end_s=0.03, tolerance=tolerance, method=method)
     sub, n = 16, result.time.n
     coarse = np.zeros(n)
     coarse[:time.n] = accel["base.y"]

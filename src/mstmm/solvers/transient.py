@@ -38,7 +38,7 @@ from ..errors import ModelError
 from ..model.spec import BASE, DOFS, ModelSpec
 from ..topology import build_forest
 from . import _transient_kernels as kernels
-from .loops_transient import refuse_stepping, static_with_cuts
+from .loops_transient import cut_step_chunk, static_with_cuts
 
 __all__ = ["SignalSet", "TreeData", "TreeStepper", "StepRun"]
 
@@ -66,7 +66,7 @@ class TreeData:
     transfer: np.ndarray
     c_diag: np.ndarray         # diagonal blocks of the global C (as seen by each body)
     k_diag: np.ndarray         # diagonal blocks of the global K
-    cuts: tuple = ()           # loop-closing joints, cut (static solves only: loops_transient)
+    cuts: tuple = ()           # loop-closing joints, cut (added back by loops_transient)
 
     @classmethod
     def from_spec(cls, spec: ModelSpec, static: bool = False) -> "TreeData":
@@ -78,9 +78,9 @@ class TreeData:
         # search of build_forest, which is O(N²) on a chain.
         on_base = next((j.other(BASE) for j in spec.joints if j.to_base), None)
         forest = build_forest(spec, root=on_base)
-        cuts = tuple(cut for tree in forest for cut in tree.cuts)
-        if not static:
-            refuse_stepping(cuts)
+        cuts = tuple(cut for tree in forest for cut in tree.cuts)  # closed loops
+        for cut in cuts if not static else ():
+            _constant_coefficients(cut.element, f"joint {', '.join(cut.joints)}")
         for tree in forest:
             start = len(names)
             local = {n: start + i for i, n in enumerate(tree.order)}
@@ -294,10 +294,12 @@ class TreeStepper:
         sig = (signals.body, signals.selector, signals.quantity, base)
         kernels.observe(0, state, motion, *sig, record, every, 0, hist, best,
                         best_index, window, ring, pending)
+        step_chunk = kernels.step_chunk if not d.cuts else cut_step_chunk(
+            d, self.spec, pinv, gain, 2.0 / h)        # closed loops: loops_transient
         for start in range(1, nsteps + 1, chunk):
             stop = min(start + chunk, nsteps + 1)
             accel, jumps = forcing(start, stop)
-            kernels.step_chunk(start - 1, h, d.parent, pinv, gain, force_map,
+            step_chunk(start - 1, h, d.parent, pinv, gain, force_map,
                                rigid_map, d.c_diag, d.c_coupling, d.k_diag, d.k_coupling,
                                np.ascontiguousarray(accel, float),
                                np.ascontiguousarray(jumps, float), state, motion,

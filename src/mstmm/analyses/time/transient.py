@@ -34,7 +34,6 @@ from ...model.spec import ModelSpec
 from ...results.transient import MountTable, TransientResponse
 from ...solvers.transient import SignalSet, StepRun, TreeStepper
 from ...time_axis import Time
-from ...topology import has_loops
 from ...units import STANDARD_GRAVITY
 from .sample_peaks import refine_peaks, richardson
 from .transient_fft import fft_transient_response
@@ -122,8 +121,7 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray | None,
     end = _end_request(end_s, time, automatic=time_s is None or np.isscalar(time_s))
     frequency_dependent = any(m.frequency_dependent or np.any(m.loss_factor)
                               for j in spec.joints for m in j.mounts)
-    loops = has_loops(spec)  # time stepping refuses closed loops: the FFT route takes them
-    if method == "fft" or (method == "auto" and (frequency_dependent or loops)):
+    if method == "fft" or (method == "auto" and frequency_dependent):
         return fft_transient_response(spec, time, base_acceleration, responses, quantity,
                                       tolerance, end, mounts, note)
     source = BaseInput(time, base_acceleration)
