@@ -227,3 +227,75 @@ def test_shock_of_a_loop_model_against_the_exact_state_space(seed, method):
     exact = absolute[::sub] / g
     peak = np.abs(exact).max()
     np.testing.assert_allclose(result.history[:, 0], exact, rtol=0, atol=tolerance * peak)
+
+
+def test_hysteretic_and_tabulated_cut_joints_match_newton_euler():
+    """A cut joint of rubber mounts (stiffness and loss factor tables against frequency)
+    and a hysteretic one: Z_c(Ω) per frequency in the cut system."""
+    data = loop_model(4, 2)
+    rubber = {"frequency_hz": [1.0, 20.0, 200.0, 2000.0],
+              "values": [[1.0e5, 3.0e5, 1.0e5], [1.2e5, 3.5e5, 1.2e5], [1.6e5, 4.6e5, 1.5e5],
+                         [2.4e5, 6.5e5, 2.2e5]]}
+    loss = {"frequency_hz": [1.0, 100.0, 3000.0], "values": [[0.08] * 3, [0.15] * 3, [0.25] * 3]}
+    a, b = data["joints"]["loop0"]["connects"]
+    centre = np.array(data["bodies"][a]["centroid"])
+    data["joints"]["loop0"] = {"connects": [a, b], "mounts": [
+        {"at": (centre + offset).tolist(), "stiffness": rubber, "loss_factor": loss}
+        for offset in ([0.05, 0, 0.03], [-0.05, 0, 0.03], [0, 0.04, -0.05])]}
+    loop1 = data["joints"]["loop1"]
+    for mount in loop1.get("mounts", [loop1]):
+        mount["loss_factor"] = [0.12] * len(mount["stiffness"])
+    model = mstmm.Model.from_dict(data)
+    assert {n for t in model.forest for c in t.cuts for n in c.joints} == {"loop0", "loop1"}
+    omega = 2 * np.pi * FREQ_HZ
+    assert_frf_close(model.riccati.base_response(omega),
+                     NewtonEulerModel(model.spec).base_response(omega))
+    # The count with K(Ω): against eigh of the real dynamic stiffness at each trial.
+    ne = NewtonEulerModel(model.spec)
+    trial = 2 * np.pi * np.geomspace(2, 2000, 25)
+    dynamic = ne.dynamic_stiffness(trial, damped=False).real
+    expected = [int((scipy.linalg.eigh(d - w**2 * ne.mass, eigvals_only=True) < 0).sum())
+                for d, w in zip(dynamic, trial)]
+    np.testing.assert_array_equal(model.riccati.mode_count(trial), expected)
+
+
+def test_numpy_kernels_and_the_newton_euler_square_root_form_on_loops():
+    from mstmm.analyses.modal.search import find_natural_frequencies
+    from mstmm.solvers import RiccatiSolver
+    model = mstmm.Model.from_dict(loop_model(6, 3))
+    eigh_hz = reference_modes_hz(model)
+    ne_hz, _ = NewtonEulerModel(model.spec).natural_frequencies()
+    # Newton–Euler takes the loop as just more joints: its SVD form equals eigh(K, M).
+    np.testing.assert_allclose(ne_hz, eigh_hz, rtol=1e-9)
+    top = 2 * np.pi * 0.5 * (eigh_hz[-3] + eigh_hz[-2])
+    found = find_natural_frequencies(RiccatiSolver(model.spec, kernels="numpy"), top)
+    np.testing.assert_allclose(found / (2 * np.pi), ne_hz[:len(found)], rtol=1e-9)
+    assert len(found) == len(ne_hz) - 2
+
+
+def test_a_study_of_a_loop_model_solves_its_points_one_by_one(tmp_path):
+    """Design batches take trees only; a study of a loop model still runs (point by point)
+    and equals the edited model's natural frequencies (Newton–Euler)."""
+    from mstmm.studies import read_study
+    data = loop_model(1, 2)
+    (tmp_path / "loop.toml").write_text(_toml(data), encoding="utf-8")
+    study = tmp_path / "study.toml"
+    study.write_text('model = "loop.toml"\n[[parameters]]\nname = "k"\n'
+                     'path = "joints.loop1.mounts[*].stiffness[*]"\nmode = "scale"\n'
+                     'values = [0.5, 2.0]\n[[metrics]]\nkind = "natural_frequencies"\n'
+                     'first = 4\n', encoding="utf-8")
+    result = read_study(study).run(workers=1)
+    got = np.asarray(result.natural_frequency_hz.values)
+    for k, factor in enumerate([0.5, 2.0]):
+        edited = {**data, "joints": dict(data["joints"])}
+        joint = dict(edited["joints"]["loop1"])
+        joint["mounts"] = [{**m, "stiffness": [factor * v for v in m["stiffness"]]}
+                           for m in joint["mounts"]]
+        edited["joints"]["loop1"] = joint
+        expected, _ = NewtonEulerModel(mstmm.Model.from_dict(edited).spec).natural_frequencies()
+        np.testing.assert_allclose(got[k], expected[:4], rtol=1e-9)
+
+
+def _toml(data: dict) -> str:
+    import tomlkit   # a dependency of mstmm (its model writer)
+    return tomlkit.dumps(data)
