@@ -21,9 +21,11 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Mapping
 
-from .elements import IsolatorGroup
+import numpy as np
+
+from .elements import IsolatorGroup, static_stiffness_is_singular
 from .errors import ModelError
-from .model.spec import BASE, Joint, ModelSpec
+from .model.spec import BASE, Joint, ModelSpec, Mount
 
 __all__ = ["Cut", "Tree", "build_forest", "hinge_element", "refuse_cuts", "reroot",
            "transfer_equation_order", "with_joints_of"]
@@ -47,6 +49,9 @@ class Cut:
     bodies: tuple[str, str]
     element: IsolatorGroup
     joints: tuple[str, ...]
+    #: −1 for the negative spring that takes back a restraint added to a hinge
+    #: (see `_restrain_loop_paths`; no joint of the file, ``joints`` empty).
+    scale: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -132,9 +137,8 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
         else:
             chosen = _centre(component, neighbours)
         tree = _orient(chosen, neighbours, pair_joints, base_joints)
-        trees.append(dataclasses.replace(
-            tree, cuts=_cuts([p for p in cut_pairs if next(iter(p)) in tree.children],
-                             pair_joints)))
+        cuts = _cuts([p for p in cut_pairs if next(iter(p)) in tree.children], pair_joints)
+        trees.append(_restrain_loop_paths(dataclasses.replace(tree, cuts=cuts), spec))
     if root is not None and root not in spec.bodies:
         raise ModelError(f"unknown root body {root!r}; choose one of {', '.join(spec.bodies)}")
     return tuple(trees)
@@ -154,8 +158,56 @@ def with_joints_of(tree: Tree, spec: ModelSpec) -> Tree:
     tree was built from (same bodies, joint names and connections; other values)."""
     pair_joints, base_joints = _joints_by_connection(spec)
     hinge, base = _hinges(tree.parent, tree.order, pair_joints, base_joints)
-    cuts = _cuts([frozenset(c.bodies) for c in tree.cuts], pair_joints)
-    return Tree(tree.root, tree.order, tree.parent, tree.children, hinge, base, cuts)
+    cuts = _cuts([frozenset(c.bodies) for c in tree.cuts if c.joints], pair_joints)
+    return _restrain_loop_paths(
+        Tree(tree.root, tree.order, tree.parent, tree.children, hinge, base, cuts), spec)
+
+
+def _restrain_loop_paths(tree: Tree, spec: ModelSpec) -> Tree:
+    """Make every hinge on a cut's tree path statically regular, with a spring taken back.
+
+    A loop can restrain what the tree left after cutting leaves free (a sensor held by
+    three 3-value ties, one of them a hinge): the tree's static pivots would then be
+    singular although the model is not.  Each hinge on the tree path between a cut's two
+    ends that is singular on its own gets a spring R (6 values at its point) in parallel,
+    and a cut between the same bodies with −R takes it back exactly: the tree's stiffness
+    changes, the model's does not.  With every hinge on every cut's path regular, a free
+    motion of the tree would move each cut's ends rigidly together, deforming no cut, so
+    it would be a free motion of the model too.
+    """
+    if not tree.cuts:
+        return tree
+    on_paths: set[str] = set()
+    for cut in tree.cuts:
+        up = [cut.bodies[0]]
+        while up[-1] in tree.parent:
+            up.append(tree.parent[up[-1]])
+        ancestors = set(up)
+        body = cut.bodies[1]
+        while body not in ancestors:
+            on_paths.add(body)
+            body = tree.parent[body]
+        on_paths.update(up[:up.index(body)])
+    hinge, extra = dict(tree.hinge), []
+    for child in sorted(on_paths):
+        element = hinge[child]
+        if not static_stiffness_is_singular(element.stiffness):
+            continue
+        diagonal = np.diag(element.stiffness)
+        translation = float(diagonal[:3].max())
+        translation = translation if translation > 0 else float(diagonal.max())
+        arm = max(float(np.linalg.norm(spec.bodies[b].centroid - element.reference))
+                  for b in (child, tree.parent[child]))
+        rotation = float(diagonal[3:].max())
+        rotation = rotation if rotation > 0 else translation * max(arm, 1e-3) ** 2
+        spring = Mount(at=element.reference, stiffness=np.r_[[translation] * 3, [rotation] * 3],
+                       damping=np.zeros(6))
+        hinge[child] = IsolatorGroup([*element.mounts, spring], reference=element.reference)
+        extra.append(Cut((child, tree.parent[child]),
+                         IsolatorGroup([spring], reference=element.reference), (), -1.0))
+    if not extra:
+        return tree
+    return dataclasses.replace(tree, hinge=MappingProxyType(hinge), cuts=tree.cuts + tuple(extra))
 
 
 def _spanning_pairs(spec: ModelSpec, pair_joints) -> tuple[list, list]:

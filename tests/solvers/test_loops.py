@@ -203,17 +203,19 @@ def test_shock_of_a_loop_model_against_the_exact_state_space(seed, method):
     effective stiffness) and the FFT route, against the exact Newton–Euler state space
     (matrix exponential, input linear between samples, as in
     tests/analyses/time/test_transient.py)."""
+    assert_shock_matches_exact(mstmm.Model.from_dict(loop_model(seed, 2)).spec, method)
+
+
+def assert_shock_matches_exact(spec, method, tolerance=1e-5):
     from mstmm.analyses.time.transient import transient_response
     from mstmm.elements import point_map
     from mstmm.time_axis import Time
     from transient_reference import ExactStateSpace
     g = 9.80665
-    spec = mstmm.Model.from_dict(loop_model(seed, 2)).spec
     time = Time(1e-4, 81)
     t = time.seconds
     accel = {"base.y": 20 * g * np.where(t <= 0.004, np.sin(np.pi * t / 0.004) ** 2, 0.0)}
     body = list(spec.bodies)[-1]
-    tolerance = 1e-5
     result = transient_response(spec, time, accel, [f"{body}.y"], quantity="acceleration",
                                 end_s=0.03, tolerance=tolerance, method=method)
     sub, n = 16, result.time.n
@@ -227,6 +229,56 @@ def test_shock_of_a_loop_model_against_the_exact_state_space(seed, method):
     exact = absolute[::sub] / g
     peak = np.abs(exact).max()
     np.testing.assert_allclose(result.history[:, 0], exact, rtol=0, atol=tolerance * peak)
+
+
+def tied_sensor(ties: int) -> dict:
+    """A sensor hung from a platform by one 3-value cable and tied to the housing by
+    ``ties`` more: whichever joint is a hinge, the tree left after cutting leaves the
+    sensor free to turn; with two ties the loop restrains it, with one it does not."""
+    k6 = [1e5] * 3 + [100] * 3
+    points = ([0.04, 0.09, 0.01], [0.0, 0.1, -0.02])
+    joints = {
+        "mount": {"connects": ["housing", "base"], "at": [0, 0, 0],
+                  "stiffness": [1e6] * 3 + [1e3] * 3, "damping": [50] * 3 + [0.1] * 3},
+        "iso": {"connects": ["platform", "housing"], "at": [0, 0.03, 0], "stiffness": k6,
+                "damping": [20] * 3 + [0.01] * 3},
+        "cable": {"connects": ["sensor", "platform"], "at": [0.02, 0.07, 0],
+                  "stiffness": [2e4] * 3, "damping": [5] * 3}}
+    for k in range(ties):
+        joints[f"tie{k}"] = {"connects": ["sensor", "housing"], "at": points[k],
+                             "stiffness": [3e4, 2.5e4, 3.5e4], "damping": [3] * 3}
+    return {"bodies": {
+        "housing": {"mass": 3.0, "centroid": [0, 0, 0], "inertia": [1e-2] * 3},
+        "platform": {"mass": 1.0, "centroid": [0, 0.05, 0], "inertia": [1e-3] * 3},
+        "sensor": {"mass": 0.2, "centroid": [0.02, 0.08, 0], "inertia": [1e-4] * 3}},
+        "joints": joints}
+
+
+def test_a_loop_restrains_what_the_tree_left_after_cutting_leaves_free():
+    """The hinge on the loop's path gets a restraint that a negative cut takes back
+    (topology): modes, FRF, static and time stepping still equal Newton–Euler's."""
+    model = mstmm.Model.from_dict(tied_sensor(2))
+    (tree,) = model.forest
+    assert [(c.joints, c.scale) for c in tree.cuts] == [(("tie0", "tie1"), 1.0), ((), -1.0)]
+    assert model.summary()["trees"][0]["cut_joints"] == ["tie0", "tie1"]
+    ne = NewtonEulerModel(model.spec)
+    reference, _ = ne.natural_frequencies()
+    found = model.natural_frequencies(0.5 * (reference[-2] + reference[-1]))
+    assert len(found) == len(reference) - 1
+    np.testing.assert_allclose(found, reference[:-1], rtol=1e-9, atol=0)
+    omega = 2 * np.pi * FREQ_HZ
+    assert_frf_close(model.riccati.base_response(omega), ne.base_response(omega))
+    from mstmm.analyses.time.overload import static_overload
+    force = -(ne.mass @ ne.rigid_motion[:, 1]) * 9.80665
+    expected = np.linalg.solve(ne.stiffness, force).reshape(-1, 6)
+    np.testing.assert_allclose(static_overload(model.spec, 9.80665, "y").displacement,
+                               expected, rtol=0, atol=1e-10 * np.abs(expected).max())
+    assert_shock_matches_exact(model.spec, "step")
+
+
+def test_a_mechanism_that_the_loop_does_not_restrain_is_refused():
+    with pytest.raises(ModelError, match="mechanism.*sensor"):
+        mstmm.Model.from_dict(tied_sensor(1))
 
 
 def test_hysteretic_and_tabulated_cut_joints_match_newton_euler():

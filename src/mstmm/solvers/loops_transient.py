@@ -35,8 +35,9 @@ class CutArrays:
                                            - spec.bodies[c.bodies[0]].centroid) for c in cuts])
         self.lever_b = np.array([point_map(c.element.reference
                                            - spec.bodies[c.bodies[1]].centroid) for c in cuts])
-        self.stiffness = np.array([c.element.stiffness for c in cuts])
-        self.damping = np.array([c.element.damping for c in cuts])
+        # scale −1: the restraint added to a hinge on a loop's path, taken back (topology)
+        self.stiffness = np.array([c.scale * c.element.stiffness for c in cuts])
+        self.damping = np.array([c.scale * c.element.damping for c in cuts])
         self.nb = len(data.names)
 
     def relative(self, x: np.ndarray) -> np.ndarray:

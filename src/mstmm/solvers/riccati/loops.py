@@ -96,7 +96,7 @@ class _Cuts:
         """Block-diagonal Z(Ω), (nf, 6 ncuts, 6 ncuts); undamped: the real stiffness only."""
         z = np.zeros((len(omega), self.size, self.size), complex if damped else float)
         for k, cut in enumerate(self.cuts):
-            block = cut.element.impedance(omega)
+            block = cut.scale * cut.element.impedance(omega)   # −1: a restraint taken back
             z[:, 6 * k:6 * k + 6, 6 * k:6 * k + 6] = block if damped else block.real
         return z
 
@@ -225,4 +225,22 @@ class LoopPlanSet:
                                          + 1.0 / np.where(kept, d, 1.0), -1.0)
         positive = (np.linalg.eigvalsh(s_matrix) > 0).sum(axis=1)
         correction = positive - ((d > 0) & kept).sum(axis=1)
+        self._last_s = s_matrix
         return sign, logdet, correction, ~finite
+
+    def statically_singular(self, tol: float = 1e-10) -> bool:
+        """Whether the static stiffness with the cut joints is singular (a mechanism that
+        only the whole model has: the cut trees' own pivots are checked by the solver).
+
+        K = K_t + Hᵀ Δ H is singular exactly where S is (inertia additivity at Ω = 0);
+        S is equilibrated by its diagonal, as `static_stiffness_is_singular` does a pivot.
+        """
+        for plan, cuts in self._per_tree:
+            self._correction(plan, cuts, np.zeros(1))
+            s_matrix = self._last_s[0]
+            diagonal = np.abs(np.diagonal(s_matrix))
+            scale = 1 / np.sqrt(np.where(diagonal > 0, diagonal, 1.0))
+            values = np.linalg.eigvalsh(s_matrix * scale[:, None] * scale[None, :])
+            if not np.isfinite(values).all() or np.abs(values).min() < tol:
+                return True
+        return False

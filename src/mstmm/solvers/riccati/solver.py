@@ -112,6 +112,9 @@ class RiccatiSolver:
             self._check_statically_restrained(plan)
         if self.has_cuts:  # closed loops: the cut joints added back per frequency (loops.py)
             self.plans = LoopPlanSet(self.plans, spec)
+            if self.plans.statically_singular():
+                body = next(c.bodies[0] for p in self.forest for c in p.tree.cuts)
+                raise ModelError(*describe_mechanism(spec, body))
 
     @property
     def has_cuts(self) -> bool:
