@@ -351,3 +351,26 @@ def test_a_study_of_a_loop_model_solves_its_points_one_by_one(tmp_path):
 def _toml(data: dict) -> str:
     import tomlkit   # a dependency of mstmm (its model writer)
     return tomlkit.dumps(data)
+
+
+def test_the_force_in_a_cut_joint_matches_newton_euler():
+    """Mount responses of a cut joint (deflection and force, from the body motions),
+    against the deflection and force computed here from the Newton–Euler motions."""
+    from mstmm.elements import point_map
+    model = mstmm.Model.from_dict(loop_model(0, 2))
+    joint = next(j for j in model.spec.joints if j.name == "loop0")
+    assert len(joint.mounts) == 1 and "loop0" in {n for t in model.forest for c in t.cuts
+                                                  for n in c.joints}
+    mount = joint.mounts[0]
+    omega = 2 * np.pi * FREQ_HZ
+    x = NewtonEulerModel(model.spec).base_response(omega)[..., 1]     # per unit base.y
+    names = list(model.spec.bodies)
+    a, b = joint.connects
+    side = [point_map(mount.at - model.spec.bodies[n].centroid) @ x[:, names.index(n)].T
+            for n in (a, b)]
+    delta = (side[0] - side[1]).T                                     # first minus second
+    force = mount.dynamic_stiffness(omega) * delta
+    for quantity, expected in (("displacement", delta), ("force", force)):
+        got = model.frf(FREQ_HZ, "base.y", [f"joints.loop0.{d}" for d in ("x", "y", "z")],
+                        quantity=quantity)
+        assert_frf_close(got, expected[:, :3], atol=1e-12 * np.abs(expected).max())
