@@ -100,9 +100,12 @@ def find_natural_frequencies(solver, omega_max: float, rtol: float = 1e-13) -> n
     >>> len(hz) == len(reference), bool(np.allclose(hz, reference, rtol=1e-9, atol=0))
     (True, True)
     """
-    if getattr(solver, "kernels", "compiled") == "numpy" or getattr(solver, "has_cuts", False):
-        # The general sweep (numpy kernels): no numba for a small model in a short process;
-        # with closed loops, the cut correction of `mstmm.solvers.riccati.loops`.
+    if getattr(solver, "has_cuts", False):
+        # Closed loops: the cut tree's count with the cut correction, in one elimination
+        # per tree (`mstmm.solvers.riccati.loops`).
+        evaluate = solver.plans.count_and_determinant
+    elif getattr(solver, "kernels", "compiled") == "numpy":
+        # The general sweep (numpy kernels): no numba for a small model in a short process.
         def evaluate(omega):
             return (solver.mode_count(omega, warn_doubtful=False), *solver.determinant(omega))
     else:

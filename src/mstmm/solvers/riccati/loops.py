@@ -43,8 +43,9 @@ import numpy as np
 
 from ...elements import point_map
 from ...model.spec import ModelSpec
+from .kernels import kernel_module
 from .planset import _COUNT_SHIFTS, PlanSet, _chunk_size, _hz_list
-from .sweep import _solve, count_sweep
+from .sweep import COUNT_PIVOT_TOL, _eliminate, _solve
 
 __all__ = ["LoopPlanSet", "cut_joint_names"]
 
@@ -158,27 +159,22 @@ class LoopPlanSet:
 
     # -- counting --------------------------------------------------------------------
 
-    def determinant(self, omega, members=None):
-        """det D = det D_t · Π det(I + Z F) over the trees with cuts."""
-        sign, logdet = self.inner.determinant(omega)
-        for plan, cuts in self._per_tree:
-            s, ld, _, _ = self._correction(plan, cuts, omega)
-            sign, logdet = sign * s, logdet + ld
-        return sign, logdet
+    def count_and_determinant(self, omega, warn_doubtful: bool = False):
+        """Mode count, sign and log|det D| below each Ω, undamped, base fixed.
 
-    def mode_count(self, omega, members=None, warn_doubtful=True):
+        Per tree with cuts one elimination gives both the tree's Sturm count and F (its
+        pivots and the unit cut loads in one pass); a count whose tree pivots are doubtful
+        is re-taken at a shifted frequency, all three outputs from the same trial (as
+        `mstmm.solvers._mode_kernels.sturm_sweep` does).
+        """
+        omega = np.asarray(omega, dtype=float)
         count = self._trees.mode_count(omega, None, warn_doubtful)
+        sign, logdet = self._trees.determinant(omega)
         for plan, cuts in self._per_tree:
             pending = np.arange(len(omega))
             for attempt, shift in enumerate(_COUNT_SHIFTS):
                 trial = omega[pending] * (1 + shift)
-                _, _, extra, doubtful = self._correction(plan, cuts, trial)
-                tree = np.zeros(len(trial), dtype=int)
-                chunk = _chunk_size(plan, 0, 1)
-                for start in range(0, len(trial), chunk):
-                    part = count_sweep(plan, trial[start:start + chunk])
-                    tree[start:start + chunk] = part.counts
-                    doubtful[start:start + chunk] |= part.doubtful
+                c, sg, ld, doubtful = self._tree_with_cuts(plan, cuts, trial)
                 last = attempt == len(_COUNT_SHIFTS) - 1
                 if last and doubtful.any() and warn_doubtful:
                     warnings.warn(
@@ -189,44 +185,36 @@ class LoopPlanSet:
                         RuntimeWarning, stacklevel=2)
                 if last:
                     doubtful[:] = False
-                count[pending[~doubtful]] += (tree + extra)[~doubtful]
+                done = pending[~doubtful]
+                count[done] += c[~doubtful]
+                sign[done] *= sg[~doubtful]
+                logdet[done] += ld[~doubtful]
                 pending = pending[doubtful]
                 if pending.size == 0:
                     break
-        return count
+        return count, sign, logdet
 
-    def _correction(self, plan, cuts: _Cuts, omega):
-        """(sign, log|det|) of I + Z F, the count correction n₊(S) − n₊(Δ) and a
-        doubtful flag (F not finite: the cut tree exactly singular), undamped."""
+    def mode_count(self, omega, members=None, warn_doubtful=True):
+        return self.count_and_determinant(omega, warn_doubtful)[0]
+
+    def determinant(self, omega, members=None):
+        """det D = det D_t · det(I + Z F) per tree with cuts."""
+        return self.count_and_determinant(omega)[1:]
+
+    def _tree_with_cuts(self, plan, cuts: _Cuts, omega):
+        """Count, sign and log|det D| of one tree with its cuts, and a doubtful flag."""
         nf = len(omega)
+        tree = (np.zeros(nf, dtype=int), np.zeros(nf, dtype=bool), np.ones(nf), np.zeros(nf))
         flex = np.zeros((nf, cuts.size, cuts.size))
-        chunk = max(1, _CHUNK_BYTES // (16 * len(cuts.ends) * 6 * cuts.size * 3))
+        chunk = _chunk_size(plan, len(cuts.ends), cuts.size)
         for start in range(0, nf, chunk):
             s = slice(start, start + chunk)
-            unit = np.broadcast_to(cuts.unit_loads, (len(omega[s]), *cuts.unit_loads.shape))
-            # The plan of the count sweep, never re-rooted, so that F and n₋(D_t) come
-            # from the same pivots (their large terms next to a cut-tree mode agree).
-            xg = self.inner._solve_tree(plan, omega[s], cuts.ends, [], unit, False, None)
-            flex[s] = cuts.relative(xg.real, list(range(len(cuts.ends))))
-        z = cuts.impedance(omega, False)
-        z = 0.5 * (z + np.swapaxes(z, 1, 2))
-        finite: np.ndarray = np.asarray(np.isfinite(flex).all(axis=(1, 2)))
-        flex = np.where(finite[:, None, None], 0.5 * (flex + np.swapaxes(flex, 1, 2)), 0.0)
-        sign, logdet = np.linalg.slogdet(np.eye(cuts.size) + z @ flex)
-        d, v = np.linalg.eigh(z)
-        scale = np.abs(d).max(axis=1, keepdims=True)
-        kept = np.abs(d) > _ZERO_STIFFNESS * np.where(scale > 0, scale, 1.0)
-        # S = Δ⁻¹ + V_kᵀ F V_k on the kept directions; a dropped one becomes a decoupled −1,
-        # which adds nothing to n₊(S).
-        s_matrix = np.swapaxes(v, 1, 2) @ flex @ v
-        s_matrix = np.where(kept[:, :, None] & kept[:, None, :], s_matrix, 0.0)
-        idx = np.arange(cuts.size)
-        s_matrix[:, idx, idx] = np.where(kept, s_matrix[:, idx, idx]
-                                         + 1.0 / np.where(kept, d, 1.0), -1.0)
-        positive = (np.linalg.eigvalsh(s_matrix) > 0).sum(axis=1)
-        correction = positive - ((d > 0) & kept).sum(axis=1)
-        self._last_s = s_matrix
-        return sign, logdet, correction, ~finite
+            part = _count_and_flex(plan, omega[s], cuts)
+            for whole, piece in zip(tree, part[:4]):
+                whole[s] = piece
+            flex[s] = part[4]
+        sign, logdet, correction, bad, _ = _correction(cuts, omega, flex)
+        return (tree[0] + correction, tree[2] * sign, tree[3] + logdet, tree[1] | bad)
 
     def statically_singular(self, tol: float = 1e-10) -> bool:
         """Whether the static stiffness with the cut joints is singular (a mechanism that
@@ -236,11 +224,68 @@ class LoopPlanSet:
         S is equilibrated by its diagonal, as `static_stiffness_is_singular` does a pivot.
         """
         for plan, cuts in self._per_tree:
-            self._correction(plan, cuts, np.zeros(1))
-            s_matrix = self._last_s[0]
+            flex = _count_and_flex(plan, np.zeros(1), cuts)[4]
+            s_matrix = _correction(cuts, np.zeros(1), flex)[4][0]
             diagonal = np.abs(np.diagonal(s_matrix))
             scale = 1 / np.sqrt(np.where(diagonal > 0, diagonal, 1.0))
             values = np.linalg.eigvalsh(s_matrix * scale[:, None] * scale[None, :])
             if not np.isfinite(values).all() or np.abs(values).min() < tol:
                 return True
         return False
+
+
+def _count_and_flex(plan, omega, cuts: _Cuts):
+    """One undamped elimination of ``plan``: the Sturm count, doubtful flags, sign and
+    log|det D_t| (as `count_sweep`) and F = G D_t⁻¹ Gᵀ (as `response_sweep` under the unit
+    cut loads), from the same pivots, never re-rooted: next to a frequency of the cut tree
+    n₋(D_t) and F jump together."""
+    nf = len(omega)
+    counts, doubtful = np.zeros(nf, dtype=int), np.zeros(nf, dtype=bool)
+    sign, logdet = np.ones(nf), np.zeros(nf)
+    count_pivots = kernel_module(plan.kernels).count_pivots
+    position = {name: i for i, name in enumerate(plan.names)}
+    wanted = [position[name] for name in cuts.ends]
+    keep = set(plan.kept_positions(np.array(wanted)).tolist())
+    gains: dict[int, np.ndarray] = {}
+
+    def on_level(level, y, pivot, measure):
+        count_pivots(np.ascontiguousarray(pivot.real), True, COUNT_PIVOT_TOL, counts,
+                     doubtful, sign, logdet)
+        for slot, p in enumerate(level.positions):
+            if int(p) in keep:
+                gains[int(p)] = y[:, slot]
+
+    loads = np.broadcast_to(cuts.unit_loads, (nf, *cuts.unit_loads.shape))
+    a, g = _eliminate(plan, omega, None, loads, False, None, keep, True, on_level)
+    count_pivots(np.ascontiguousarray(a.real), False, COUNT_PIVOT_TOL, counts, doubtful, sign,
+                 logdet)
+    root_motion, _ = _solve(a[:, 0], g[:, 0])
+    motion = {plan.root_position: root_motion}
+    for p in sorted(keep, reverse=True):  # parents come after their children
+        y = gains[p]
+        motion[p] = y[..., 6:] + y[..., :6] @ motion[plan.parent[p]]
+    ends = np.stack([motion[p] for p in wanted], axis=1).real
+    return counts, doubtful, sign, logdet, cuts.relative(ends, list(range(len(wanted))))
+
+
+def _correction(cuts: _Cuts, omega, flex):
+    """(sign, log|det|) of I + Z F, the count correction n₊(S) − n₊(Δ), a doubtful flag
+    (F not finite: the cut tree exactly singular) and S, undamped."""
+    z = cuts.impedance(omega, False)
+    z = 0.5 * (z + np.swapaxes(z, 1, 2))
+    finite: np.ndarray = np.asarray(np.isfinite(flex).all(axis=(1, 2)))
+    flex = np.where(finite[:, None, None], 0.5 * (flex + np.swapaxes(flex, 1, 2)), 0.0)
+    sign, logdet = np.linalg.slogdet(np.eye(cuts.size) + z @ flex)
+    d, v = np.linalg.eigh(z)
+    scale = np.abs(d).max(axis=1, keepdims=True)
+    kept = np.abs(d) > _ZERO_STIFFNESS * np.where(scale > 0, scale, 1.0)
+    # S = Δ⁻¹ + V_kᵀ F V_k on the kept directions; a dropped one becomes a decoupled −1,
+    # which adds nothing to n₊(S).
+    s_matrix = np.swapaxes(v, 1, 2) @ flex @ v
+    s_matrix = np.where(kept[:, :, None] & kept[:, None, :], s_matrix, 0.0)
+    idx = np.arange(cuts.size)
+    s_matrix[:, idx, idx] = np.where(kept, s_matrix[:, idx, idx]
+                                     + 1.0 / np.where(kept, d, 1.0), -1.0)
+    positive = (np.linalg.eigvalsh(s_matrix) > 0).sum(axis=1)
+    correction = positive - ((d > 0) & kept).sum(axis=1)
+    return sign, logdet, correction, ~finite, s_matrix
