@@ -20,7 +20,7 @@ LAYERS = {
     "units": 0, "errors": 0, "io": 0, "frequency": 0, "time_axis": 0, "_lazy": 0, "_optional": 0,
     "model": 1,
     "elements": 2,
-    "topology": 3,
+    "topology": 3, "topology_cuts": 3,
     "solvers": 4, "environments": 4,
     "results": 5,
     "analyses": 6,

@@ -21,37 +21,13 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Mapping
 
-import numpy as np
-
-from .elements import IsolatorGroup, static_stiffness_is_singular
+from .elements import IsolatorGroup
 from .errors import ModelError
-from .model.spec import BASE, Joint, ModelSpec, Mount
+from .model.spec import BASE, Joint, ModelSpec
+from .topology_cuts import Cut, cuts_of, refuse_cuts, restrain_loop_paths, spanning_pairs
 
 __all__ = ["Cut", "Tree", "build_forest", "hinge_element", "refuse_cuts", "reroot",
            "transfer_equation_order", "with_joints_of"]
-
-
-@dataclass(frozen=True)
-class Cut:
-    """A loop-closing joint, cut: its bodies and its element.
-
-    Attributes
-    ----------
-    bodies : tuple of str
-        (a, b): the relative motion across the cut is u = L_b x_b − L_a x_a at
-        the element's reference point (a, b in the ``connects`` order of its first joint).
-    element : IsolatorGroup
-        The joint (parallel joints between a and b merged).
-    joints : tuple of str
-        Names of the joints merged into it.
-    """
-
-    bodies: tuple[str, str]
-    element: IsolatorGroup
-    joints: tuple[str, ...]
-    #: −1 for the negative spring that takes back a restraint added to a hinge
-    #: (see `_restrain_loop_paths`; no joint of the file, ``joints`` empty).
-    scale: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -120,7 +96,7 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
     """
     pair_joints, base_joints = _joints_by_connection(spec)
     neighbours: dict[str, set[str]] = {name: set() for name in spec.bodies}
-    tree_pairs, cut_pairs = _spanning_pairs(spec, pair_joints)
+    tree_pairs, cut_pairs = spanning_pairs(spec, pair_joints)
     for pair in tree_pairs:
         a, b = sorted(pair)
         neighbours[a].add(b)
@@ -137,20 +113,11 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
         else:
             chosen = _centre(component, neighbours)
         tree = _orient(chosen, neighbours, pair_joints, base_joints)
-        cuts = _cuts([p for p in cut_pairs if next(iter(p)) in tree.children], pair_joints)
-        trees.append(_restrain_loop_paths(dataclasses.replace(tree, cuts=cuts), spec))
+        cuts = cuts_of([p for p in cut_pairs if next(iter(p)) in tree.children], pair_joints)
+        trees.append(restrain_loop_paths(dataclasses.replace(tree, cuts=cuts), spec))
     if root is not None and root not in spec.bodies:
         raise ModelError(f"unknown root body {root!r}; choose one of {', '.join(spec.bodies)}")
     return tuple(trees)
-
-
-def refuse_cuts(forest, method: str, instead: str) -> None:
-    """ModelError if ``forest`` has closed loops, for a method that solves trees only."""
-    names = [name for tree in forest for cut in tree.cuts for name in cut.joints]
-    if names:
-        raise ModelError(
-            f"the joints {', '.join(names)} close loops among bodies, which {method} cannot "
-            f"solve (it takes trees only); {instead}", "joints")
 
 
 def with_joints_of(tree: Tree, spec: ModelSpec) -> Tree:
@@ -158,103 +125,9 @@ def with_joints_of(tree: Tree, spec: ModelSpec) -> Tree:
     tree was built from (same bodies, joint names and connections; other values)."""
     pair_joints, base_joints = _joints_by_connection(spec)
     hinge, base = _hinges(tree.parent, tree.order, pair_joints, base_joints)
-    cuts = _cuts([frozenset(c.bodies) for c in tree.cuts if c.joints], pair_joints)
-    return _restrain_loop_paths(
+    cuts = cuts_of([frozenset(c.bodies) for c in tree.cuts if c.joints], pair_joints)
+    return restrain_loop_paths(
         Tree(tree.root, tree.order, tree.parent, tree.children, hinge, base, cuts), spec)
-
-
-def _restrain_loop_paths(tree: Tree, spec: ModelSpec) -> Tree:
-    """Make every hinge on a cut's tree path statically regular, with a spring taken back.
-
-    A loop can restrain what the tree left after cutting leaves free (a sensor held by
-    three 3-value ties, one of them a hinge): the tree's static pivots would then be
-    singular although the model is not.  Each hinge on the tree path between a cut's two
-    ends that is singular on its own gets a spring R (6 values at its point) in parallel,
-    and a cut between the same bodies with −R takes it back exactly: the tree's stiffness
-    changes, the model's does not.  With every hinge on every cut's path regular, a free
-    motion of the tree would move each cut's ends rigidly together, deforming no cut, so
-    it would be a free motion of the model too.
-    """
-    if not tree.cuts:
-        return tree
-    on_paths: set[str] = set()
-    for cut in tree.cuts:
-        up = [cut.bodies[0]]
-        while up[-1] in tree.parent:
-            up.append(tree.parent[up[-1]])
-        ancestors = set(up)
-        body = cut.bodies[1]
-        while body not in ancestors:
-            on_paths.add(body)
-            body = tree.parent[body]
-        on_paths.update(up[:up.index(body)])
-    hinge, extra = dict(tree.hinge), []
-    for child in sorted(on_paths):
-        element = hinge[child]
-        if not static_stiffness_is_singular(element.stiffness):
-            continue
-        diagonal = np.diag(element.stiffness)
-        translation = float(diagonal[:3].max())
-        translation = translation if translation > 0 else float(diagonal.max())
-        arm = max(float(np.linalg.norm(spec.bodies[b].centroid - element.reference))
-                  for b in (child, tree.parent[child]))
-        rotation = float(diagonal[3:].max())
-        rotation = rotation if rotation > 0 else translation * max(arm, 1e-3) ** 2
-        spring = Mount(at=element.reference, stiffness=np.r_[[translation] * 3, [rotation] * 3],
-                       damping=np.zeros(6))
-        hinge[child] = IsolatorGroup([*element.mounts, spring], reference=element.reference)
-        extra.append(Cut((child, tree.parent[child]),
-                         IsolatorGroup([spring], reference=element.reference), (), -1.0))
-    if not extra:
-        return tree
-    return dataclasses.replace(tree, hinge=MappingProxyType(hinge), cuts=tree.cuts + tuple(extra))
-
-
-def _spanning_pairs(spec: ModelSpec, pair_joints) -> tuple[list, list]:
-    """Body pairs of the spanning trees and the loop-closing (cut) pairs.
-
-    Kruskal's rule in file order: a joint whose bodies are not yet connected
-    by the joints before it is a hinge; one whose bodies are is cut.  Parallel
-    joints follow their pair's first joint.  Deterministic, and the user picks
-    the cut by the order of the joints in the file.
-    """
-    leader = {name: name for name in spec.bodies}
-    size = dict.fromkeys(spec.bodies, 1)
-
-    def find(body: str) -> str:
-        while leader[body] != body:
-            leader[body] = leader[leader[body]]
-            body = leader[body]
-        return body
-
-    tree_pairs: list[frozenset[str]] = []
-    cut_pairs: list[frozenset[str]] = []
-    seen: set[frozenset[str]] = set()
-    for joint in spec.joints:
-        pair = frozenset(joint.connects)
-        if joint.to_base or pair in seen or pair not in pair_joints:
-            continue
-        seen.add(pair)
-        a, b = (find(body) for body in pair)
-        if a == b:
-            cut_pairs.append(pair)
-        else:  # union by size: the finds stay short whatever the joint order
-            if size[a] > size[b]:
-                a, b = b, a
-            leader[a] = b
-            size[b] += size[a]
-            tree_pairs.append(pair)
-    return tree_pairs, cut_pairs
-
-
-def _cuts(pairs, pair_joints) -> tuple[Cut, ...]:
-    out = []
-    for pair in pairs:
-        joints = tuple(sorted(pair_joints[pair], key=lambda j: j.name))
-        first = min(pair_joints[pair], key=lambda j: j.name)
-        out.append(Cut((first.connects[0], first.connects[1]), hinge_element(joints),
-                       tuple(j.name for j in joints)))
-    return tuple(out)
 
 
 def _joints_by_connection(spec: ModelSpec):
