@@ -21,7 +21,9 @@ with F = G X.  The joint law closes it::
     (I + Z F) μ = Z u⁰,        x = x⁰ − X μ.
 
 No Z⁻¹ is needed, so a joint with zero rotational stiffness (a 3-value
-spring) is cut like any other.
+spring) is cut like any other.  A cut with ``scale = −1`` is the negative
+spring that takes back a restraint `mstmm.topology_cuts.restrain_loop_paths`
+added to a singular hinge on a loop's path.
 
 Mode count (undamped, real symmetric): with Z = V diag(d) Vᵀ and only the
 r eigenvalues d ≠ 0 kept (Δ = diag(d_k), H = V_kᵀ G), D = D_t + Hᵀ Δ H is the
@@ -47,19 +49,13 @@ from .kernels import kernel_module
 from .planset import _COUNT_SHIFTS, PlanSet, _chunk_size, _hz_list
 from .sweep import COUNT_PIVOT_TOL, _eliminate, _solve
 
-__all__ = ["LoopPlanSet", "cut_joint_names"]
+__all__ = ["LoopPlanSet"]
 
 #: Eigenvalues of a cut's stiffness below this fraction of the largest are exact zeros
 #: (a 3-value spring's rotations): they are left out of the augmented count.
 _ZERO_STIFFNESS = 1e-12
 #: Working-memory budget of one frequency chunk of the cut correction, bytes.
 _CHUNK_BYTES = 32 * 2**20
-
-
-def cut_joint_names(forest) -> list[str]:
-    """Names of the joints cut to open the loops of ``forest`` (trees or plans)."""
-    trees = [getattr(t, "tree", t) for t in forest]
-    return [name for tree in trees for cut in tree.cuts for name in cut.joints]
 
 
 class _Cuts:
