@@ -9,6 +9,8 @@ the code under test.
 import numpy as np
 import pytest
 import scipy.linalg
+from hypothesis import given
+from hypothesis import strategies as st
 
 import mstmm
 from mstmm.errors import ModelError
@@ -28,14 +30,15 @@ def assert_frf_close(actual, reference, rtol=1e-8, atol=1e-12):
 
 def loop_model(seed: int, cuts: int, nbodies: int = 6, three_value: bool = False,
                undamped: bool = False) -> dict:
-    """A random tree plus ``cuts`` joints between random body pairs (never the base)."""
+    """A random tree plus ``cuts`` joints between random body pairs not joined yet (never
+    the base; fewer if there are not that many pairs)."""
     model = random_tree(seed, nbodies=nbodies, undamped=undamped)
     rng = np.random.default_rng(seed + 7)
     names = list(model["bodies"])
     joined = {frozenset(j["connects"]) for j in model["joints"].values()}
     free = [(a, b) for a in range(len(names)) for b in range(a + 1, len(names))
             if frozenset((names[a], names[b])) not in joined]
-    for k in range(cuts):
+    for k in range(min(cuts, len(free))):
         # A pair not joined yet: each of these joints closes a loop of its own.
         a, b = free.pop(int(rng.integers(len(free))))
         ca = np.array(model["bodies"][names[a]]["centroid"])
@@ -72,6 +75,22 @@ def test_loop_modes_match_newton_euler(seed, cuts):
     expected = reference[reference < top]
     assert len(found) == len(expected)
     np.testing.assert_allclose(found, expected, rtol=1e-9, atol=0)
+
+
+@given(seed=st.integers(0, 2**31), cuts=st.integers(1, 5), nbodies=st.integers(4, 12),
+       three_value=st.booleans())
+def test_random_loop_models_against_newton_euler(seed, cuts, nbodies, three_value):
+    """Random trees with up to five loop-closing joints (hypothesis; 400 fresh ones per
+    `thorough` run): every mode with its count, and the FRF."""
+    model = mstmm.Model.from_dict(loop_model(seed, cuts, nbodies, three_value))
+    ne = NewtonEulerModel(model.spec)
+    reference, _ = ne.natural_frequencies()
+    top = 0.5 * (reference[-3] + reference[-2])
+    found = model.natural_frequencies(top)
+    assert len(found) == np.count_nonzero(reference < top)
+    np.testing.assert_allclose(found, reference[reference < top], rtol=1e-9, atol=0)
+    omega = 2 * np.pi * FREQ_HZ[::3]
+    assert_frf_close(model.riccati.base_response(omega), ne.base_response(omega))
 
 
 @pytest.mark.parametrize("seed, cuts", CASES[::2])
