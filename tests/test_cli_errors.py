@@ -3,13 +3,17 @@
 Each case writes a model file to disk and runs it through the CLI.
 """
 
+import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+import mstmm
 from mstmm.cli import app
+from mstmm.solvers import NewtonEulerModel
 
 VALID = """
 title = "two bodies"
@@ -126,6 +130,13 @@ def test_a_loop_is_cut_not_refused(tmp_path):
     result = run(["check", str(write(tmp_path, LOOP))])
     assert result.exit_code == 0, result.output
     assert "loops closed by bridge (cut" in result.output
+    # and its modes are those of the Newton–Euler model, which takes the loop as a joint
+    path = write(tmp_path, LOOP)
+    result = run(["modes", str(path), "--max-hz", "300", "--json"])
+    assert result.exit_code == 0, result.output
+    found = json.loads(result.stdout)["frequencies_hz"]
+    reference, _ = NewtonEulerModel(mstmm.load(path).spec).natural_frequencies()
+    np.testing.assert_allclose(found, reference[reference < 300], rtol=1e-9)
 
 
 def test_missing_file(tmp_path):
