@@ -1,14 +1,21 @@
 """From the joint graph to oriented trees.
 
 Bodies joined by body-body joints form the graph; joints to ``base`` are
-boundary ends and never close a loop.  Each connected component must be a
-tree (after merging parallel joints) with at least one joint to the base.
-Components that meet only at the base are independent systems and are
-solved separately.
+boundary ends and never close a loop.  Each connected component needs at
+least one joint to the base.  Components that meet only at the base are
+independent systems and are solved separately.
+
+A body-body joint that closes a loop is *cut* (theory §10): the joints are
+taken in file order, parallel joints between the same two bodies merged, and
+each joint whose bodies the earlier ones already connect becomes a `Cut` of
+its tree instead of a hinge.  The tree without its cuts is what the sweeps
+eliminate; the cut joints' wrenches are solved for in
+`mstmm.solvers.riccati.loops`.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections import defaultdict
 from dataclasses import dataclass
 from types import MappingProxyType
@@ -17,9 +24,10 @@ from typing import Mapping
 from .elements import IsolatorGroup
 from .errors import ModelError
 from .model.spec import BASE, Joint, ModelSpec
+from .topology_cuts import Cut, cuts_of, refuse_cuts, restrain_loop_paths, spanning_pairs
 
-__all__ = ["Tree", "build_forest", "hinge_element", "reroot", "transfer_equation_order",
-           "with_joints_of"]
+__all__ = ["Cut", "Tree", "build_forest", "hinge_element", "refuse_cuts", "reroot",
+           "transfer_equation_order", "with_joints_of"]
 
 
 @dataclass(frozen=True)
@@ -40,6 +48,8 @@ class Tree:
         Element joining each non-root body to its parent (parallel joints merged).
     base_hinges : mapping
         For each body, the elements joining it to the base: each one its own boundary end.
+    cuts : tuple of Cut
+        Loop-closing joints of this component, cut (empty for a tree).
     """
 
     root: str
@@ -48,6 +58,7 @@ class Tree:
     children: Mapping[str, tuple[str, ...]]
     hinge: Mapping[str, IsolatorGroup]
     base_hinges: Mapping[str, tuple[IsolatorGroup, ...]]
+    cuts: tuple[Cut, ...] = ()
 
     @property
     def depth(self) -> int:
@@ -79,20 +90,20 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
     Raises
     ------
     ModelError
-        For a closed loop among bodies, or a body with no path to the base.
+        For a body with no path to the base.
         (Statically unrestrained motions are found by the solver, which sees
         all the joints acting together.)
     """
     pair_joints, base_joints = _joints_by_connection(spec)
     neighbours: dict[str, set[str]] = {name: set() for name in spec.bodies}
-    for pair in pair_joints:
+    tree_pairs, cut_pairs = spanning_pairs(spec, pair_joints)
+    for pair in tree_pairs:
         a, b = sorted(pair)
         neighbours[a].add(b)
         neighbours[b].add(a)
 
     trees = []
     for component in _components(neighbours):
-        _check_is_tree(component, neighbours, pair_joints)
         if not any(base_joints.get(body) for body in component):
             raise ModelError(
                 f"bodies {', '.join(sorted(component))} have no path to 'base', so they are "
@@ -101,7 +112,9 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
             chosen = root
         else:
             chosen = _centre(component, neighbours)
-        trees.append(_orient(chosen, neighbours, pair_joints, base_joints))
+        tree = _orient(chosen, neighbours, pair_joints, base_joints)
+        cuts = cuts_of([p for p in cut_pairs if next(iter(p)) in tree.children], pair_joints)
+        trees.append(restrain_loop_paths(dataclasses.replace(tree, cuts=cuts), spec))
     if root is not None and root not in spec.bodies:
         raise ModelError(f"unknown root body {root!r}; choose one of {', '.join(spec.bodies)}")
     return tuple(trees)
@@ -112,7 +125,9 @@ def with_joints_of(tree: Tree, spec: ModelSpec) -> Tree:
     tree was built from (same bodies, joint names and connections; other values)."""
     pair_joints, base_joints = _joints_by_connection(spec)
     hinge, base = _hinges(tree.parent, tree.order, pair_joints, base_joints)
-    return Tree(tree.root, tree.order, tree.parent, tree.children, hinge, base)
+    cuts = cuts_of([frozenset(c.bodies) for c in tree.cuts if c.joints], pair_joints)
+    return restrain_loop_paths(
+        Tree(tree.root, tree.order, tree.parent, tree.children, hinge, base, cuts), spec)
 
 
 def _joints_by_connection(spec: ModelSpec):
@@ -152,41 +167,6 @@ def _components(neighbours: Mapping[str, set[str]]) -> list[list[str]]:
                 stack.append(other)
         components.append(sorted(component))
     return components
-
-
-def _check_is_tree(component, neighbours, pair_joints) -> None:
-    edges = sum(len(neighbours[b]) for b in component) // 2
-    if edges == len(component) - 1:
-        return
-    cycle = _find_cycle(component, neighbours)
-    names = sorted(j.name for a, b in zip(cycle, cycle[1:])
-                   for j in pair_joints[frozenset((a, b))])
-    raise ModelError(
-        f"the joints {', '.join(names)} close a loop {' - '.join(cycle)}; mstmm solves tree "
-        "systems only (joints to 'base' never close a loop); remove one joint of the loop",
-        "joints")
-
-
-def _find_cycle(component, neighbours) -> list[str]:
-    parent: dict[str, str | None] = {component[0]: None}
-    stack = [component[0]]
-    while stack:
-        body = stack.pop()
-        for other in sorted(neighbours[body]):
-            if other == parent[body]:
-                continue
-            if other in parent:  # found a back edge: climb both paths to their meeting point
-                path_a, path_b = [body], [other]
-                while path_a[-1] is not None:
-                    path_a.append(parent[path_a[-1]])
-                while path_b[-1] is not None:
-                    path_b.append(parent[path_b[-1]])
-                common = next(p for p in path_a if p in path_b)
-                loop = path_a[:path_a.index(common) + 1] + path_b[:path_b.index(common)][::-1]
-                return loop + [loop[0]]
-            parent[other] = body
-            stack.append(other)
-    raise AssertionError("no cycle found in a graph with too many edges")
 
 
 def _centre(component, neighbours) -> str:
@@ -272,7 +252,7 @@ def reroot(tree: Tree, root: str) -> Tree:
              for child, up in parent.items()}
     return Tree(root=root, order=tuple(reversed(preorder)), parent=MappingProxyType(parent),
                 children=MappingProxyType(children), hinge=MappingProxyType(hinge),
-                base_hinges=tree.base_hinges)
+                base_hinges=tree.base_hinges, cuts=tree.cuts)
 
 
 def transfer_equation_order(tree: Tree) -> int:
