@@ -7,7 +7,10 @@ Keys of a mount::
     damping = [...]                               # N*s/m (N*m*s/rad), same count, optional
     damping_ratio = 0.03                          # or one per stiffness value; not with damping
     loss_factor = [...]                           # hysteretic, or a table like stiffness
-    travel = "4 mm"                               # or ["4 mm", "3 mm", "4 mm"] along x, y, z
+    travel = "4 mm"                               # or ["4 mm", "3 mm", "4 mm"] along x, y, z,
+                                                  # or {positive = ..., negative = ...}
+    snubber = {stiffness = ..., damping = ...}    # the stop beyond the travel (optional
+                                                  # hardening = "... N/m^3"; mstmm.model.snubbers)
     axes = [[...], [...], [...]]                  # optional: local x, y, z rows (global axes)
     axis = [ax, ay, az]                           # or: local z of an axisymmetric mount, with
     stiffness = {axial = ..., radial = ...}       #   this form for any coefficient or travel
@@ -34,6 +37,7 @@ from ..errors import ModelError
 from ..units import to_si
 from ._checks import check_keys, describe, vector
 from .orientation import (axisymmetric_form, check_axisymmetric, parse_axes, parse_axis)
+from .snubbers import parse_snubber, parse_travel
 from .spec import Mount, Table
 from .temperature import is_temperature_table, parse_temperature_table
 
@@ -41,7 +45,7 @@ __all__ = ["MOUNT_KEYS", "parse_mount"]
 
 #: Keys of a mount; a single spring-damper joint adds ``connects``.
 MOUNT_KEYS = {"at", "stiffness", "damping", "damping_ratio", "loss_factor", "travel", "axes",
-              "axis"}
+              "axis", "snubber"}
 _AXIAL_FORM_KEYS = ("stiffness", "damping", "damping_ratio", "loss_factor", "travel")
 _TABLE_KEYS = {"frequency_hz", "values"}
 #: Largest damping ratio accepted: above critical damping (1) a value is far more often a
@@ -66,6 +70,9 @@ def parse_mount(data: Mapping[str, Any], path: str) -> Mount:
         for key, values in (("stiffness", mount.stiffness), ("damping", mount.damping),
                             ("loss_factor", mount.loss_factor),
                             ("damping_ratio", mount.damping_ratio), ("travel", mount.travel),
+                            ("travel", mount.travel_negative),
+                            *((f"snubber.{key}", getattr(mount.snubber, key, None))
+                              for key in ("stiffness", "damping", "hardening")),
                             ("stiffness", getattr(mount.stiffness_table, "values", None)),
                             ("loss_factor", getattr(mount.loss_factor_table, "values", None)),
                             *((key, table.values.reshape(-1, table.values.shape[-1]))
@@ -102,11 +109,16 @@ def _parse_mount(data: Mapping[str, Any], path: str, axes: np.ndarray | None) ->
         coefficients[key], tables[key] = values, table
     ratio = _damping_ratio(data["damping_ratio"], f"{path}.damping_ratio", n) if (
         "damping_ratio" in data) else None
-    travel = _travel(data["travel"], f"{path}.travel") if "travel" in data else None
+    has_axis = "axis" in data
+    travel, negative = parse_travel(data["travel"], f"{path}.travel", has_axis, _travel) if (
+        "travel" in data) else (None, None)
+    snubber = parse_snubber(data["snubber"], f"{path}.snubber", has_axis, travel is not None
+                            ) if "snubber" in data else None
     return Mount(at=at, stiffness=stiffness, damping=coefficients["damping"],
                  loss_factor=coefficients["loss_factor"], stiffness_table=stiffness_table,
                  loss_factor_table=tables.get("loss_factor"), travel=travel,
-                 damping_ratio=ratio, axes=axes, temperature_tables=temperature)
+                 damping_ratio=ratio, axes=axes, temperature_tables=temperature,
+                 travel_negative=negative, snubber=snubber)
 
 
 def _maybe_table(value: Any, path: str, dimensions: tuple[str, str],

@@ -15,7 +15,8 @@ import numpy as np
 
 from ..errors import ModelError
 
-__all__ = ["BASE", "DOFS", "Body", "Joint", "ModelSpec", "Mount", "Table", "TemperatureTable"]
+__all__ = ["BASE", "DOFS", "Body", "Joint", "ModelSpec", "Mount", "Snubber", "Table",
+           "TemperatureTable"]
 
 #: Reserved name of the vehicle: a rigid body whose motion is prescribed at the origin.
 BASE = "base"
@@ -160,6 +161,40 @@ class TemperatureTable:
 
 
 @dataclass(frozen=True)
+class Snubber:
+    """The stop a mount meets beyond its travel, per local translation axis x, y, z.
+
+    Beyond the travel g on either side of an axis (penetration p = δ − g⁺ > 0 or
+    p = δ + g⁻ < 0), the contact force along the axis is
+    ``stiffness p + hardening p³ + damping δ̇``, added to the mount's own force, on the
+    axes whose ``stiffness`` or ``hardening`` is positive (theory notes §8).  Used by
+    time stepping and static overload; frequency-domain analyses keep the stop open.
+
+    Attributes
+    ----------
+    stiffness : ndarray, shape (3,)
+        Contact stiffness, N/m.
+    damping : ndarray, shape (3,)
+        Contact damping, N s/m (acts only while the stop is engaged).
+    hardening : ndarray, shape (3,)
+        Cubic term, N/m³.
+    """
+
+    stiffness: np.ndarray
+    damping: np.ndarray
+    hardening: np.ndarray
+
+    def __post_init__(self) -> None:
+        for name in ("stiffness", "damping", "hardening"):
+            object.__setattr__(self, name, _frozen(getattr(self, name)))
+
+    @property
+    def axes(self) -> np.ndarray:
+        """Whether each local axis x, y, z has a stop (a positive stiffness or hardening)."""
+        return (self.stiffness > 0) | (self.hardening > 0)
+
+
+@dataclass(frozen=True)
 class Mount:
     """One zero-length point spring-damper.
 
@@ -178,6 +213,13 @@ class Mount:
         Frequency-dependent values replacing ``stiffness`` / ``loss_factor``.
     travel : ndarray, shape (3,), optional
         Free travel (sway space) along the mount's x, y, z, m, positive; None if not given.
+        With ``travel_negative`` it is the travel on the positive side only.
+    travel_negative : ndarray, shape (3,), optional
+        Free travel on the negative side (deflection down to −travel_negative), m, when the
+        model gives ``travel = {positive = ..., negative = ...}``; None: the same as
+        ``travel``.
+    snubber : Snubber, optional
+        The stop met beyond the travel (time domain and overload only).
     damping_ratio : ndarray, shape (6,), optional
         The damping ratios ``damping`` was converted from (see
         :func:`mstmm.model.damping.damping_from_ratio`); None when ``damping`` was given.
@@ -209,19 +251,29 @@ class Mount:
     damping_ratio: np.ndarray | None = None
     axes: np.ndarray | None = None
     temperature_tables: Mapping[str, TemperatureTable] = field(default_factory=dict)
+    travel_negative: np.ndarray | None = None
+    snubber: Snubber | None = None
 
     def __post_init__(self) -> None:
         # a plain dict (a mappingproxy would not pickle to study workers)
         object.__setattr__(self, "temperature_tables", dict(self.temperature_tables))
         for name in ("at", "stiffness", "damping", "loss_factor"):
             object.__setattr__(self, name, _frozen(getattr(self, name)))
-        for name in ("travel", "damping_ratio", "axes"):
+        for name in ("travel", "damping_ratio", "axes", "travel_negative"):
             if getattr(self, name) is not None:
                 object.__setattr__(self, name, _frozen(getattr(self, name)))
 
     @property
     def frequency_dependent(self) -> bool:
         return self.stiffness_table is not None or self.loss_factor_table is not None
+
+    @property
+    def travel_sides(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """(positive, negative) free travel per axis, m, both positive; None without travel."""
+        if self.travel is None:
+            return None
+        negative = self.travel if self.travel_negative is None else self.travel_negative
+        return self.travel, negative
 
     @property
     def oriented(self) -> bool:
@@ -302,6 +354,11 @@ class ModelSpec:
     def temperature_dependent(self) -> bool:
         """Whether any mount has a table against temperature."""
         return any(m.temperature_tables for j in self.joints for m in j.mounts)
+
+    @property
+    def has_snubbers(self) -> bool:
+        """Whether any mount declares a snubber (a stop beyond its travel)."""
+        return any(m.snubber is not None for j in self.joints for m in j.mounts)
 
 
 def dof_is_rotation(name: str) -> bool:

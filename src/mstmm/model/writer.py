@@ -65,6 +65,12 @@ def _mount(mount: Mount) -> dict[str, Any]:
     if mount.travel is not None:
         # With its unit: a bare travel above 0.1 m is refused as a likely unit slip.
         out["travel"] = [f"{v!r} m" for v in mount.travel.tolist()]
+        if mount.travel_negative is not None:
+            out["travel"] = {"positive": out["travel"],
+                             "negative": [f"{v!r} m" for v in mount.travel_negative.tolist()]}
+    if mount.snubber is not None:
+        out["snubber"] = {key: getattr(mount.snubber, key).tolist()
+                          for key in ("stiffness", "damping", "hardening")}
     if mount.axes is not None:
         out["axes"] = mount.axes.tolist()
     return out

@@ -34,6 +34,7 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "stiffness": ("[mass] / [time] ** 2", "250 N/mm"),
     "rotational_stiffness": ("[mass] * [length] ** 2 / [time] ** 2", "40 N*m/rad"),
     "damping": ("[mass] / [time]", "30 N*s/m"),
+    "cubic_stiffness": ("[mass] / [length] ** 2 / [time] ** 2", "1e12 N/m^3"),
     "rotational_damping": ("[mass] * [length] ** 2 / [time]", "0.1 N*m*s/rad"),
     "frequency": ("1 / [time]", "200 Hz"),
     "time": ("[time]", "20 ms"),

@@ -32,6 +32,7 @@ from ...environments import RecordChannel
 from ...errors import TransientError  # re-exported
 from ...model.spec import ModelSpec
 from ...results.transient import MountTable, TransientResponse
+from ...solvers.contact import ContactStepper
 from ...solvers.transient import SignalSet, StepRun, TreeStepper
 from ...time_axis import Time
 from ...units import STANDARD_GRAVITY
@@ -125,7 +126,7 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray | None,
         return fft_transient_response(spec, time, base_acceleration, responses, quantity,
                                       tolerance, end, mounts, note)
     source = BaseInput(time, base_acceleration)
-    stepper = TreeStepper(spec)
+    stepper = ContactStepper(spec) if spec.has_snubbers else TreeStepper(spec)
     wanted, units = response_signals(spec, stepper, responses, quantity)
     deflections, mount_list = mount_signals(spec, stepper, mounts)
     signals = join_signals(wanted, deflections)      # the stepper tracks y and −y
