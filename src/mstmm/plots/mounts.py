@@ -46,3 +46,44 @@ def plot_mount_deflections(table, ax=None, title: str = ""):
                   f"margin: {first.replace('joints.', '')}")
     ax.set_title("; ".join(p for p in (title, status) if p), fontsize="small")
     return ax.figure
+
+
+def plot_contacts(table, ax=None, title: str = ""):
+    """Timeline of snubber contacts: one row per mount axis, a bar per engagement from
+    its closing to its opening (ms), labelled with its largest contact force.
+
+    Parameters
+    ----------
+    table : ContactTable
+    ax : matplotlib Axes, optional
+    title : str
+        Prefix of the title (the load case).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from . import new_figure
+    if ax is None:
+        _, ax = new_figure(figsize=(8, 1.6 + 0.35 * max(len(set(table.axes)), 1)))
+    rows = sorted(set(table.axes))
+    end = np.nanmax(np.r_[table.time_out_s, table.time_in_s, 0.0]) * 1e3
+    for k, name in enumerate(table.axes):
+        start = table.time_in_s[k] * 1e3
+        stop = table.time_out_s[k] * 1e3 if np.isfinite(table.time_out_s[k]) else end
+        y = rows.index(name)
+        ax.barh(y, max(stop - start, 1e-6), left=start, height=0.5,
+                color="C3" if table.side[k] > 0 else "C0")
+        ax.annotate(f"{table.force_n[k]:.3g} N", (stop, y), xytext=(3, 0),
+                    textcoords="offset points", va="center", fontsize="small")
+    ax.set_yticks(range(len(rows)), [r.replace("joints.", "") for r in rows],
+                  fontsize="small")
+    ax.set_xlabel("time [ms]")
+    ax.grid(True, axis="x", alpha=0.3)
+    if not len(table):
+        ax.text(0.5, 0.5, "no snubber contact" if table.snubbers else "no snubbers in the model",
+                transform=ax.transAxes, ha="center", va="center")
+    status = table.summary().split(";")[0] if len(table) else "no contact"
+    ax.set_title(f"{title + ': ' if title else ''}snubber contacts (red: positive side, blue: "
+                 f"negative); {status}", fontsize="medium")
+    return ax.figure

@@ -13,7 +13,8 @@ from .._lazy import lazy_exports
 #: Public name -> submodule that defines it.
 _EXPORTS = {
     "AttitudeRandomResult": "attitude", "AttitudeSineResult": "attitude",
-    "AttitudeTimeResult": "attitude_time", "FrequencyResponse": "frf",
+    "AttitudeTimeResult": "attitude_time", "ContactTable": "contact",
+    "FrequencyResponse": "frf",
     "IndexVerdict": "random", "ModeShapes": "modes", "MountTable": "transient",
     "OverloadResult": "transient", "RandomResponse": "random", "ShockSpectrum": "srs",
     "SineResponse": "sine", "TransientResponse": "transient", "ModalTables": "modal",

@@ -11,6 +11,7 @@ from ..io import write_csv
 from ..model.spec import dof_is_rotation
 from ..time_axis import Time
 from ._base import Result, dataset, plot_with
+from .contact import ContactTable
 
 __all__ = ["MountTable", "OverloadResult", "TransientResponse"]
 
@@ -35,6 +36,13 @@ class MountTable(Result):
         Per mount, whether its x, y, z are its own local axes (a mount with ``axes`` or
         ``axis``: deflections, travel and margins along them) rather than global;
         ``to_dict`` says so as ``"axes": "local"`` or ``"global"``.  Empty: all global.
+    peak_positive, peak_negative : ndarray, shape (nmounts, 3), optional
+        The largest deflection on the positive side and the largest on the negative
+        side (as a positive number), m; 0 where the deflection never goes that way.
+        None: only ``peak_deflection`` is known.
+    travel_negative : tuple of (ndarray (3,) or None)
+        The travel on the negative side where the model gives two sides
+        (``travel = {positive, negative}``); empty or None entries: as ``travel``.
     """
 
     names: tuple[str, ...]
@@ -42,11 +50,26 @@ class MountTable(Result):
     peak_time_s: np.ndarray | None
     travel: tuple[np.ndarray | None, ...]
     oriented: tuple[bool, ...] = ()
+    peak_positive: np.ndarray | None = None
+    peak_negative: np.ndarray | None = None
+    travel_negative: tuple[np.ndarray | None, ...] = ()
+
+    def _negative_travel(self, k: int) -> np.ndarray | None:
+        if self.travel_negative and self.travel_negative[k] is not None:
+            return self.travel_negative[k]
+        return self.travel[k]
 
     def margin(self, k: int) -> np.ndarray | None:
-        """Travel minus peak deflection per axis (m) of mount ``k``; None without travel."""
+        """Travel minus peak deflection per axis (m) of mount ``k``, on the side that has
+        less (each side against its own travel); None without travel."""
         t = self.travel[k]
-        return None if t is None else t - self.peak_deflection[k]
+        if t is None:
+            return None
+        if self.peak_positive is None or self.peak_negative is None:
+            return t - self.peak_deflection[k]
+        negative = self._negative_travel(k)
+        assert negative is not None
+        return np.minimum(t - self.peak_positive[k], negative - self.peak_negative[k])
 
     def passed(self, k: int) -> bool | None:
         margin = self.margin(k)
@@ -55,8 +78,9 @@ class MountTable(Result):
     @property
     def first_to_bottom_out(self) -> str | None:
         """The mount with the smallest margin ratio (travel − peak) / travel, if any travel."""
-        ratios = [(float(np.min((t - p) / t)), name) for t, p, name in
-                  zip(self.travel, self.peak_deflection, self.names) if t is not None]
+        ratios = [(float(np.min(self.margin(k) / np.minimum(t, self._negative_travel(k)))),
+                   name) for k, (t, name) in enumerate(zip(self.travel, self.names))
+                  if t is not None]
         return min(ratios)[1] if ratios else None
 
     def to_csv(self, path: str | Path) -> None:
@@ -87,6 +111,12 @@ class MountTable(Result):
                          "axes": "local" if self.oriented and self.oriented[k] else "global"}
             if self.peak_time_s is not None:
                 out[name]["peak_time_s"] = self.peak_time_s[k].tolist()
+            if self.peak_positive is not None and self.peak_negative is not None:
+                out[name]["peak_positive_m"] = self.peak_positive[k].tolist()
+                out[name]["peak_negative_m"] = self.peak_negative[k].tolist()
+            negative = self._negative_travel(k)
+            if negative is not travel and negative is not None:
+                out[name]["travel_negative_m"] = negative.tolist()
         return out
 
 
@@ -125,6 +155,9 @@ class TransientResponse(Result):
     input_functions : tuple
         Per input, the callable it was given as (a pulse, a record channel), or None
         for samples; :meth:`srs` takes the input's SRS from it, exactly.
+    contacts : ContactTable, optional
+        The snubber contact events (None: the model has no snubbers, or the FFT
+        route, which keeps the stops open).
     """
 
     time: Time
@@ -142,6 +175,26 @@ class TransientResponse(Result):
     step_s: float
     note: str = ""
     input_functions: tuple = ()
+    contacts: ContactTable | None = None
+
+    def sway_summary(self) -> str:
+        """The sway-space answer in one line: without contact the first mount to bottom
+        out (or "within travel"); with contact where and when a stop closes, its peak
+        force and the peak of each response, e.g. ``joints.upper.mounts[2].y bottoms out
+        at 4 mm at 12.3 ms; snubber force 812 N peak (...); platform.y 94.9 g``."""
+        peaks = "; ".join(f"{name} {self.peak[i]:.4g} {self.units[i]}"
+                          for i, name in enumerate(self.responses))
+        if self.contacts is not None and len(self.contacts):
+            return f"{self.contacts.summary()}; {peaks}"
+        first = self.mounts.first_to_bottom_out
+        if first is None:
+            return peaks
+        k = self.mounts.names.index(first)
+        margin = self.mounts.margin(k)
+        assert margin is not None
+        state = "within travel" if np.all(margin >= 0) else "BOTTOMS OUT"
+        return (f"{state}: smallest margin {float(np.min(margin)) * 1e3:.3g} mm at {first}; "
+                f"{peaks}")
 
     def to_dict(self) -> dict:
         """JSON-ready dictionary with ``time_s``, ``responses`` and ``mounts``; an error
@@ -155,7 +208,9 @@ class TransientResponse(Result):
                               for i, (name, unit) in enumerate(zip(self.responses,
                                                                    self.units))},
                 "mounts": self.mounts.to_dict(),
-                "first_to_bottom_out": self.mounts.first_to_bottom_out}
+                "first_to_bottom_out": self.mounts.first_to_bottom_out,
+                "contacts": None if self.contacts is None else self.contacts.to_dict(),
+                "sway_summary": self.sway_summary()}
 
     def to_xarray(self):
         """Histories (time_s x response, units per response) and the base input

@@ -136,8 +136,8 @@ class ContactStepper(TreeStepper):
         self.contacts = ContactSet.from_spec(spec, self)
         self._factors: dict[float, tuple[np.ndarray, np.ndarray]] = {}
         self._columns: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
-        #: The contact events of the last run.
-        self.events: list[ContactEvent] = []
+        #: The contact events of each run so far (the last is the latest run's).
+        self.events: list[list[ContactEvent]] = []
 
     # -- factors and flexibilities, cached by step size -----------------------------------
 
@@ -217,7 +217,7 @@ class ContactStepper(TreeStepper):
             done = stop
         for event in run.open.values():
             self._close(event, None)
-        self.events = sorted(run.events, key=lambda e: (e.time_in_s, e.axis))
+        self.events.append(sorted(run.events, key=lambda e: (e.time_in_s, e.axis)))
         return StepRun(h, nsteps, every, hist, best_index, window,
                        np.where(self._track[8] >= 0, self._track[7], np.nan), self._track[8])
 

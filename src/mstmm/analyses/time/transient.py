@@ -37,6 +37,7 @@ from ...solvers.transient import SignalSet, StepRun, TreeStepper
 from ...time_axis import Time
 from ...units import STANDARD_GRAVITY
 from .sample_peaks import refine_peaks, richardson
+from .contacts import contact_table
 from .transient_fft import fft_transient_response
 from .transient_input import Acceleration, BaseInput, pulse_time_axis, time_axis_of
 from .transient_plan import (ModalRates, StepPlan, check_cost, input_bandwidth, modal_rates,
@@ -135,10 +136,12 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray | None,
                      source.sampled, tolerance, step_s, end)
     check_cost(plan, len(spec.bodies), len(responses), len(signals),
                rates.slowest_decay if rates is not None else np.inf)
-    runs, value, error, peak_time = _extrapolate(stepper, source, signals, len(responses),
-                                                 plan, tolerance, levels)
+    runs, value, error, peak_time, two_sided = _extrapolate(
+        stepper, source, signals, len(responses), plan, tolerance, levels)
+    contacts = contact_table(stepper.contacts, stepper.events, time.start) if isinstance(
+        stepper, ContactStepper) else None
     return _result(time, plan, responses, quantity, units, source, runs, value, error,
-                   peak_time, mount_list, note)
+                   peak_time, two_sided, mount_list, note, contacts)
 
 
 def _check_options(tolerance, method, step_s, levels) -> None:
@@ -215,6 +218,7 @@ def _extrapolate(stepper: TreeStepper, source: BaseInput, signals: SignalSet, nr
             raw = peaks[-2:, :, 0]
             error = np.maximum(error, 2 * np.maximum(np.abs(value - raw[1]),
                                                      np.abs(raw[1] - raw[0])))
+        two_sided = value
         value, error, peak_time = signed_peaks(value, error, peaks[-1, :, 1] * runs[-1].step_s,
                                                len(signals))
         scale = np.r_[np.abs(value[:nresp]), np.full(len(value) - nresp, np.abs(
@@ -227,24 +231,29 @@ def _extrapolate(stepper: TreeStepper, source: BaseInput, signals: SignalSet, nr
         else:
             runs = runs[1:]        # drop the coarsest level, add a finer one
             every *= 2
-    return runs, value, error, peak_time
+    return runs, value, error, peak_time, two_sided
 
 
 def _result(time: Time, plan: StepPlan, responses, quantity, units, source: BaseInput, runs,
-            value, error, peak_time, mounts, note: str) -> TransientResponse:
+            value, error, peak_time, two_sided, mounts, note: str, contacts
+            ) -> TransientResponse:
     history, _ = richardson(np.array([r.history for r in runs]))
     nr = len(responses)
     scale = np.array([STANDARD_GRAVITY if u == "g" else 1.0 for u in units])
+    n = len(value)
     table = MountTable(tuple(name for name, _ in mounts), np.abs(value[nr:]).reshape(-1, 3),
                        peak_time[nr:].reshape(-1, 3) + time.start,
                        tuple(getattr(mount, "travel", None) for _, mount in mounts),
-                       tuple(bool(getattr(mount, "oriented", False)) for _, mount in mounts))
+                       tuple(bool(getattr(mount, "oriented", False)) for _, mount in mounts),
+                       np.maximum(two_sided[nr:n], 0.0).reshape(-1, 3),
+                       np.maximum(two_sided[n + nr:], 0.0).reshape(-1, 3),
+                       tuple(getattr(mount, "travel_negative", None) for _, mount in mounts))
     inputs = source.forcing(time.step, 1)(0, plan.nout)[0]
     return TransientResponse(Time(time.step, plan.nout, time.start), tuple(responses), quantity,
                              units, history / scale, value[:nr] / scale,
                              peak_time[:nr] + time.start, error[:nr] / scale, source.names,
                              inputs, table, "step", runs[-1].step_s, note,
-                             _input_functions(source))
+                             _input_functions(source), contacts)
 
 
 def _input_functions(source: BaseInput) -> tuple:
