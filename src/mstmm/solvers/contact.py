@@ -294,8 +294,8 @@ class ContactStepper(TreeStepper):
         grid = np.linspace(0.0, 1.0, 129)
         basis = np.stack([2 * grid**3 - 3 * grid**2 + 1, (grid**3 - 2 * grid**2 + grid) * h,
                           -2 * grid**3 + 3 * grid**2, (grid**3 - grid**2) * h], axis=1)
-        curve = basis @ np.stack([u0, ud0, u1, ud1])[:, crossing]          # (129, ncross)
-        rc = self._residuals(curve, run.side[crossing], towards[crossing])
+        curve = basis @ np.stack([u0, ud0, u1, ud1])                        # (129, nc)
+        rc = self._residuals(curve, run.side, towards)[:, crossing]
         first = np.argmax(rc > 0, axis=0)
         pick = int(np.argmin(first))
         axis, i = int(crossing[pick]), int(first[pick])

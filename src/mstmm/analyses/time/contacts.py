@@ -8,10 +8,13 @@ result bit for bit.  Engaged stops stiffen the model; the Richardson levels of
 :func:`.transient.transient_response` add finer steps while the error estimate
 says the contact phases need them.
 
-**Events.**  The contact events are those of the finest Newmark run; the error
-estimate of each largest penetration and force is its difference to the same
-event of the next coarser run (NaN where that run has no such event).  Both
-are the largest values at the solver's steps (not refined between them).
+**Events.**  The contact events are those of the finest Newmark run.  An event's
+closing and opening times are located to the run's own accuracy, O(h²), and are
+extrapolated with the same event of the next coarser run (h twice as large):
+t = t_h + (t_h − t_2h)/3.  The error estimate of each largest penetration and
+force is its difference to that coarser event (NaN where that run has no such
+event); both are the largest values at the solver's steps (not refined between
+them).
 """
 
 from __future__ import annotations
@@ -46,7 +49,7 @@ def contact_table(contacts: ContactSet, runs: list[list[ContactEvent]], start: f
     for k, e in key(fine).items():
         other = matched.get(k)
         rows.append((e, np.nan if other is None else abs(e.penetration_m - other.penetration_m),
-                     np.nan if other is None else abs(e.force_n - other.force_n)))
+                     np.nan if other is None else abs(e.force_n - other.force_n), other))
     rows.sort(key=lambda r: (r[0].time_in_s, r[0].axis))
     gaps = np.where(np.array([r[0].side for r in rows]) > 0,
                     contacts.gap_positive[[r[0].axis for r in rows]],
@@ -56,12 +59,19 @@ def contact_table(contacts: ContactSet, runs: list[list[ContactEvent]], start: f
         return start + np.array([np.nan if getattr(r[0], name) is None else getattr(r[0], name)
                                  for r in rows], dtype=float)
 
+    def extrapolated(name):
+        fine_t = column(name)
+        coarse_t = start + np.array([np.nan if r[3] is None or getattr(r[3], name) is None
+                                     else getattr(r[3], name) for r in rows], dtype=float)
+        return np.where(np.isfinite(coarse_t), fine_t + (fine_t - coarse_t) / 3, fine_t)
+
     def value(name):
         return np.array([getattr(r[0], name) for r in rows], dtype=float)
 
     return ContactTable(tuple(contacts.names[r[0].axis] for r in rows),
                         np.array([r[0].side for r in rows], dtype=int), gaps,
-                        column("time_in_s"), column("time_out_s"), value("penetration_m"),
+                        extrapolated("time_in_s"), extrapolated("time_out_s"),
+                        value("penetration_m"),
                         column("penetration_time_s"), value("force_n"),
                         column("force_time_s"), len(contacts),
                         np.array([r[1] for r in rows]), np.array([r[2] for r in rows]))

@@ -136,14 +136,18 @@ def refine_peak(window: np.ndarray, index: int, knots: np.ndarray) -> tuple[floa
     return float(value), float(at)
 
 
-def richardson(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def richardson(values: np.ndarray, orders: int | None = None
+               ) -> tuple[np.ndarray, np.ndarray]:
     """Romberg extrapolation of results at steps h, h/2, h/4, ... (axis 0).
 
     For an error expansion c₂h² + c₄h⁴ + ..., row k of the Romberg table
     removes the h^(2k) term: R_{j,k} = R_{j,k-1} + (R_{j,k-1} − R_{j-1,k-1})/(4^k − 1).
 
     Returns the most extrapolated value and an estimate of its error: the
-    difference to the best value one order lower.
+    difference to the best value one order lower.  ``orders`` caps the columns
+    (1: remove the h² term only, for an expansion c₂h² + c₃h³ + ..., as events
+    located inside steps leave; the estimate is then the difference of the two
+    finest h²-free values, about the error of the coarser one).
 
     Examples
     --------
@@ -154,6 +158,10 @@ def richardson(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     (1.0, True)
     """
     columns = [[np.asarray(v, dtype=float) for v in values]]
+    if orders is not None and len(values) > orders + 1:
+        first = richardson(values[:orders + 1], orders)[0]
+        rest = richardson(values[1:], orders)[0]
+        return rest, np.abs(rest - first)
     for k in range(1, len(values)):
         last = columns[-1]
         columns.append([last[j] + (last[j] - last[j - 1]) / (4.0**k - 1)

@@ -141,7 +141,7 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray | None,
     contacts = contact_table(stepper.contacts, stepper.events, time.start) if isinstance(
         stepper, ContactStepper) else None
     return _result(time, plan, responses, quantity, units, source, runs, value, error,
-                   peak_time, two_sided, mount_list, note, contacts)
+                   peak_time, two_sided, mount_list, note, contacts, _orders(stepper))
 
 
 def _check_options(tolerance, method, step_s, levels) -> None:
@@ -208,7 +208,8 @@ def _extrapolate(stepper: TreeStepper, source: BaseInput, signals: SignalSet, nr
             runs.append(stepper.run(h, (plan.nout - 1) * m, source.columns,
                                     source.forcing(h, m), signals, record, m))
         peaks = np.array([_peaks_of(run, source.knots(run.every)) for run in runs])
-        value, error = richardson(peaks[..., 0])
+        orders = _orders(stepper)
+        value, error = richardson(peaks[..., 0], orders)
         # Rounding: the finest run's values carry about one unit of rounding per step.
         error = np.maximum(error, max(ROUNDING * runs[-1].nsteps, RESOLUTION) * np.abs(value))
         if source.kinks_between_samples and len(runs) > 1:
@@ -234,10 +235,17 @@ def _extrapolate(stepper: TreeStepper, source: BaseInput, signals: SignalSet, nr
     return runs, value, error, peak_time, two_sided
 
 
+def _orders(stepper: TreeStepper) -> int | None:
+    """Romberg columns: all, unless contact events occurred (their location inside a step
+    leaves an h³ term: only the h² term is removed, :func:`.sample_peaks.richardson`)."""
+    events = getattr(stepper, "events", None)
+    return 1 if events and any(events) else None
+
+
 def _result(time: Time, plan: StepPlan, responses, quantity, units, source: BaseInput, runs,
-            value, error, peak_time, two_sided, mounts, note: str, contacts
+            value, error, peak_time, two_sided, mounts, note: str, contacts, orders
             ) -> TransientResponse:
-    history, _ = richardson(np.array([r.history for r in runs]))
+    history, _ = richardson(np.array([r.history for r in runs]), orders)
     nr = len(responses)
     scale = np.array([STANDARD_GRAVITY if u == "g" else 1.0 for u in units])
     n = len(value)
