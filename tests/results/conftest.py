@@ -1,5 +1,7 @@
 """One instance of every result class, computed on a small two-body model."""
 
+import copy
+
 import numpy as np
 import pytest
 
@@ -18,7 +20,15 @@ def build_results() -> dict:
     from mstmm.analyses.attitude.time_domain import attitude_error_sine_time
     theta = model.frf([40.0], "base.y", ["plate.rx", "plate.ry", "plate.rz"])[0]
     overload = model.static_overload(10, "y")
+    snubbed = copy.deepcopy(TWO_BODIES)
+    for mount in snubbed["joints"]["iso"]["mounts"]:
+        mount.update(travel="0.3 mm", snubber={"stiffness": 6e5, "damping": 20})
+    contacts = mstmm.Model.from_dict(snubbed).transient_response(
+        np.arange(0, 0.03, 1e-4), {"base.y": HalfSine.from_g(20, 0.006)}, ["plate.y"],
+        end_s=0.03).contacts
+    assert len(contacts) > 0
     return {
+        "ContactTable": contacts,
         "FrequencyResponse": model.frequency_response(np.geomspace(5, 500, 50), "base.y",
                                                       ["plate.y", "gyro.z"]),
         "SineResponse": model.sine_response(sine, ["plate.y", "plate.acc.z"]),

@@ -98,7 +98,8 @@ def test_results_on_a_frequency_or_time_axis_have_to_xarray(name, every_result):
     result = every_result[name]
     axis = [a for a in ("frequency", "time", "frequency_hz") if hasattr(result, a)]
     if not axis:
-        assert name in {"IndexVerdict", "ModalTables", "ModeShapes", "MountTable",
+        assert name in {"ContactTable", "IndexVerdict", "ModalTables", "ModeShapes",
+                        "MountTable",
                         "OverloadResult"}, f"{name}: say whether it has an axis"
         return
     labelled = result.to_xarray()

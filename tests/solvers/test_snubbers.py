@@ -287,3 +287,63 @@ def test_stops_never_reached_give_the_linear_result_bit_for_bit():
     np.testing.assert_array_equal(a.history, b.history)
     np.testing.assert_array_equal(a.peak, b.peak)
     np.testing.assert_array_equal(a.error_estimate, b.error_estimate)
+
+
+def test_overload_with_a_stop_is_the_piecewise_static_solution():
+    from scipy.optimize import brentq
+    m, k, ks, kh, gp, gn = 2.0, 5e4, 5e5, 2e12, 1e-3, 0.4e-3
+    joint = {"connects": ["m", "base"], "at": [0, 0, 0], "stiffness": [k, k, k, 1, 1, 1],
+             "travel": {"positive": f"{gp} m", "negative": f"{gn} m"},
+             "snubber": {"stiffness": ks, "hardening": kh}}
+    model = mstmm.Model.from_dict({"bodies": {"m": {"mass": m, "centroid": [0, 0, 0],
+                                                    "inertia": [1, 1, 1]}},
+                                   "joints": {"k": joint}})
+    for g, expected_side in ((5.0, -1), (-12.0, 1), (1.0, 0)):
+        load = -m * g * G0                     # d'Alembert: the body lags the base
+
+        def balance(y, load=load):
+            side = 1 if y > gp else -1 if y < -gn else 0
+            return k * y + _law(side, y, 0.0, gp, gn, ks, kh, 0.0) - load
+        y = brentq(balance, -1.0, 1.0, xtol=1e-16, rtol=1e-15)
+        result = model.static_overload(g, "y")
+        assert result.displacement[0, 1] == pytest.approx(y, rel=1e-12, abs=1e-18)
+        table = result.contacts
+        assert list(table.side) == ([expected_side] if expected_side else [])
+        if expected_side:
+            p = abs(y) - (gp if y > 0 else gn)
+            assert table.force_n[0] == pytest.approx(ks * p + kh * p**3, rel=1e-10)
+            assert table.penetration_m[0] == pytest.approx(p, rel=1e-9)
+
+
+def test_overload_on_a_tree_of_stops_matches_newton_euler():
+    from scipy.optimize import fsolve
+    spec = mstmm.Model.from_dict(_tree()).spec
+    ne = NewtonEulerModel(spec)
+    b = ne.incidence.toarray()
+    rows, laws, row = [], [], 0
+    for joint in spec.joints:
+        for mount in joint.mounts:
+            if mount.snubber is not None:
+                positive, negative = mount.travel_sides
+                for axis in range(3):
+                    rows.append(-b[row + axis])
+                    laws.append((positive[axis], negative[axis], mount.snubber.stiffness[axis],
+                                 mount.snubber.hardening[axis]))
+            row += 6
+    g_rows = np.array(rows)
+    a = np.zeros(6)
+    a[1] = 30 * G0
+    load = -ne.mass @ ne.rigid_motion @ a
+
+    def residual(y):
+        u = g_rows @ y
+        phi = [_law(1 if uj > gp else -1 if uj < -gn else 0, uj, 0.0, gp, gn, ks, kh, 0.0)
+               for uj, (gp, gn, ks, kh) in zip(u, laws)]
+        return ne.stiffness @ y + g_rows.T @ np.array(phi) - load
+    start = np.linalg.solve(ne.stiffness, load)
+    y = fsolve(residual, start, xtol=1e-14, full_output=False)
+    assert np.max(np.abs(residual(y))) < 1e-8 * np.max(np.abs(load))
+    result = mstmm.Model.from_dict(_tree()).static_overload(30, "y")
+    np.testing.assert_allclose(result.displacement.ravel(), y, rtol=0,
+                               atol=1e-10 * np.max(np.abs(y)))
+    assert len(result.contacts) >= 2

@@ -45,6 +45,12 @@ def _print_mounts(table, what: str = "peak deflection") -> None:
         peak = np.where(table.peak_deflection[k] > noise, table.peak_deflection[k], 0.0) * 1e3
         axes = "local x, y, z" if table.oriented and table.oriented[k] else "x, y, z"
         text = f"{name}: {what} {axes} = {_mm(peak)} mm"
+        if table.peak_positive is not None and table.peak_negative is not None:
+            # both sides, each judged against its own travel
+            sides = [f"+{p:.4g}/-{n:.4g}" for p, n in zip(
+                np.where(table.peak_positive[k] > noise, table.peak_positive[k], 0) * 1e3,
+                np.where(table.peak_negative[k] > noise, table.peak_negative[k], 0) * 1e3)]
+            text = f"{name}: {what} {axes} = [{', '.join(sides)}] mm"
         margin = table.margin(k)
         if margin is None:
             say(text + " (no travel declared)")
@@ -60,6 +66,27 @@ def _print_mounts(table, what: str = "peak deflection") -> None:
         label = "least margin" if passed else "first to bottom out"
         say(f"{label}: {first}; travel {'PASS' if passed else 'FAIL'} "
             f"({sum(judged)}/{len(judged)} mounts pass)", style="green" if passed else "red")
+
+
+def _print_contacts(result) -> None:
+    """Each snubber engagement, then the sway-space answer in one line."""
+    table = result.contacts
+    if table is None:
+        return
+    if not len(table):
+        say(f"snubbers: no contact ({table.snubbers} stop(s) stay open)", style="green")
+        return
+    shown = 10
+    for k, name in enumerate(table.axes[:shown]):
+        out = (f"{table.time_out_s[k] * 1e3:.4g} ms" if np.isfinite(table.time_out_s[k])
+               else "the end (still closed)")
+        say(f"{name}: snubber closed on the {'positive' if table.side[k] > 0 else 'negative'} "
+            f"side from {table.time_in_s[k] * 1e3:.4g} to {out}; "
+            f"{table.penetration_m[k] * 1e3:.3g} mm past the travel, peak force "
+            f"{table.force_n[k]:.4g} N at {table.force_time_s[k] * 1e3:.4g} ms")
+    if len(table) > shown:
+        say(f"... and {len(table) - shown} later engagement(s) (all in --json)")
+    say(f"sway: {result.sway_summary()}", style="yellow")
 
 
 def _srs_json(spectrum) -> dict:
@@ -154,6 +181,7 @@ def _print_shock(result, spectrum, quantity: str, q: float) -> None:
         say(f"{name}: peak {quantity} {result.peak[i]:.6g} {unit} at "
             f"{result.peak_time_s[i]:.6g} s (error estimate {said})")
     _print_mounts(result.mounts)
+    _print_contacts(result)
     if spectrum is not None:
         for i, name in enumerate(spectrum.names):
             k = int(np.argmax(spectrum.maximax[:, i]))

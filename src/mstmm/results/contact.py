@@ -71,9 +71,13 @@ class ContactTable(Result):
         peak (joints.upper.mounts[2].y at 13.1 ms)``; "" without events."""
         if not len(self):
             return ""
-        first = int(np.argmin(self.time_in_s))
         k = self.largest_force
         assert k is not None
+        if not np.all(np.isfinite(self.time_in_s)):          # a static load
+            return (f"{len(self)} stop(s) closed; snubber force {self.force_n[k]:.4g} N on "
+                    f"{self.axes[k]}, {self.penetration_m[k] * 1e3:.3g} mm past its "
+                    f"{self.travel_m[k] * 1e3:.3g} mm travel")
+        first = int(np.argmin(self.time_in_s))
         return (f"{self.axes[first]} bottoms out at {self.travel_m[first] * 1e3:.3g} mm at "
                 f"{self.time_in_s[first] * 1e3:.4g} ms; snubber force {self.force_n[k]:.4g} N "
                 f"peak ({self.axes[k]} at {self.force_time_s[k] * 1e3:.4g} ms, "

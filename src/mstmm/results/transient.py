@@ -337,6 +337,9 @@ class OverloadResult(Result):
     displacement : ndarray, shape (nbodies, 6)
         Centroid displacement of each body relative to the base, SI (m, rad).
     mounts : MountTable
+    contacts : ContactTable, optional
+        The snubbers engaged at equilibrium (times NaN: a static load), with their
+        penetration and force; None when the model has no snubbers.
     """
 
     acceleration: float
@@ -344,13 +347,15 @@ class OverloadResult(Result):
     bodies: tuple[str, ...]
     displacement: np.ndarray
     mounts: MountTable
+    contacts: ContactTable | None = None
 
     def to_dict(self) -> dict:
         return {"acceleration_m_s2": self.acceleration, "axis": self.axis,
                 "bodies": {name: {"displacement": self.displacement[i].tolist()}
                            for i, name in enumerate(self.bodies)},
                 "mounts": self.mounts.to_dict(),
-                "first_to_bottom_out": self.mounts.first_to_bottom_out}
+                "first_to_bottom_out": self.mounts.first_to_bottom_out,
+                "contacts": None if self.contacts is None else self.contacts.to_dict()}
 
     def to_csv(self, path: str | Path) -> None:
         """One row per body: centroid displacement relative to the base (mm, mrad)."""

@@ -8,7 +8,9 @@ f_b = −M_b R_b a e_axis and the mounts the static problem K x = f.  It is the
 tree elimination at s = 0 (:meth:`TreeStepper.static`): no global matrix.
 Base accelerating along +y ⇒ the bodies lag, relative displacement along −y.
 Joints with a loss factor or a stiffness table enter with their static
-(reference) stiffness.
+(reference) stiffness.  Snubbers act beyond their travel with their static law
+k_s p + k_h p³ (:func:`mstmm.solvers.contact.static_with_contacts`: Newton on the
+stop axes through their flexibility, an active-set iteration on which are engaged).
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ import numpy as np
 from ...errors import SelectionError, TransientError
 from ...model.spec import DOFS, ModelSpec
 from ...results.transient import MountTable, OverloadResult
+from ...results.contact import ContactTable
+from ...solvers.contact import ContactSet, static_with_contacts
 from ...solvers.transient import TreeStepper
 from .transient import mount_signals
 
@@ -67,7 +71,11 @@ def static_overload(spec: ModelSpec, acceleration_si: float, axis: str) -> Overl
     d = stepper.data
     loads = np.empty((len(d.names), 6))
     loads[d.index] = -np.einsum("bij,bjk,k->bi", d.mass, d.rigid_map, a)
-    x = stepper.static(loads)
+    contacts = ContactSet.from_spec(spec, stepper) if spec.has_snubbers else None
+    if contacts is None:
+        x = stepper.static(loads)
+    else:
+        x, side, force = static_with_contacts(stepper, contacts, loads)
     signals, mounts = mount_signals(spec, stepper)
     deflection = np.zeros(len(signals))
     xp = x[d.index]                                  # processing order
@@ -78,5 +86,18 @@ def static_overload(spec: ModelSpec, acceleration_si: float, axis: str) -> Overl
                 deflection[s] = deflection[s] + signals.selector[s, t] @ xp[b]
     table = MountTable(tuple(n for n, _ in mounts), np.abs(deflection).reshape(-1, 3), None,
                        tuple(getattr(m, "travel", None) for _, m in mounts),
-                       tuple(bool(getattr(m, "oriented", False)) for _, m in mounts))
-    return OverloadResult(float(acceleration_si), name, tuple(spec.bodies), x, table)
+                       tuple(bool(getattr(m, "oriented", False)) for _, m in mounts),
+                       np.maximum(deflection, 0).reshape(-1, 3),
+                       np.maximum(-deflection, 0).reshape(-1, 3),
+                       tuple(getattr(m, "travel_negative", None) for _, m in mounts))
+    engaged = None
+    if contacts is not None:
+        rows = np.flatnonzero(side)
+        gaps = np.where(side[rows] > 0, contacts.gap_positive[rows], contacts.gap_negative[rows])
+        lookup = {n: s for n, s in zip(signals.names, deflection)}
+        depth = np.array([abs(lookup[contacts.names[j]]) for j in rows]) - gaps
+        nan = np.full(len(rows), np.nan)
+        engaged = ContactTable(tuple(contacts.names[j] for j in rows), side[rows], gaps, nan,
+                               nan, depth, nan, np.abs(force[rows]), nan, len(contacts), nan,
+                               nan)
+    return OverloadResult(float(acceleration_si), name, tuple(spec.bodies), x, table, engaged)
