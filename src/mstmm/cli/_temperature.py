@@ -17,12 +17,14 @@ TemperatureOpt = typer.Option(
     "the model's reference_temperature. No effect on a model without temperature tables.")
 
 
-def load_model(path: Path, temperature: Optional[str], **options: Any):
+def load_model(path: Path, temperature: Optional[str], linear: bool = False,
+               **options: Any):
     """The model of ``path`` at ``temperature`` (``mstmm.load(path, temperature=...)``).
 
     A temperature without a unit is refused naming ``--temperature``; one given to a model
     without temperature tables is accepted and a one-line note on stderr says it changes
-    nothing.
+    nothing.  ``linear``: the command is a frequency-domain analysis, which keeps the
+    snubbers open; a note on stderr says so when the model has any.
     """
     from ..api import load
     from ..units.temperature import temperature_c
@@ -32,4 +34,9 @@ def load_model(path: Path, temperature: Optional[str], **options: Any):
     if temperature is not None and not model.spec.temperature_dependent:
         errors.print(f"note: --temperature {temperature} has no effect: {path} has no "
                      "temperature tables (temperature_c)", soft_wrap=True)
+    if linear and model.spec.has_snubbers:
+        count = sum(m.snubber is not None for j in model.spec.joints for m in j.mounts)
+        errors.print(f"note: frequency-domain analyses use the linear model: the snubbers of "
+                     f"{count} mount(s) stay open (they act in shock and overload)",
+                     soft_wrap=True)
     return model

@@ -135,7 +135,7 @@ def modes(model: Path = ModelArg,
             raise SelectionError(f"--png-dir {png_dir} is a file; give a directory")
         needs_plots(png_dir=png_dir)
         check_outputs(inputs=[model], csv=csv, html=html)
-        m = load_model(model, temperature, kernels="auto")
+        m = load_model(model, temperature, linear=True, kernels="auto")
         wants_shapes = shapes or csv or html or png_dir
         result = m.mode_shapes(max_hz, method=method) if wants_shapes else None
         frequencies = (result.frequencies_hz if result is not None

@@ -80,7 +80,7 @@ def frf(model: Path = ModelArg,
     with user_errors():
         check_outputs(inputs=[model], csv=csv, plot=plot)
         response = distinct(response, "--response")
-        m = load_model(model, temperature, kernels="auto")
+        m = load_model(model, temperature, linear=True, kernels="auto")
         frequency = _frequency(freq, log, linear)
         result = m.frequency_response(frequency, excite, response, method, quantity, per)
         reference = difference = None
@@ -155,7 +155,7 @@ def sine(model: Path = ModelArg,
         check_outputs(inputs=[model], csv=csv, plot=plot)
         response = distinct(response, "--response")
         axis = one_excitation(excite, "sine")
-        m = load_model(model, temperature, kernels="auto")
+        m = load_model(model, temperature, linear=True, kernels="auto")
         sine_input = SineInput(_frequency(freq, log, linear), *_amplitude(amplitude, axis), axis)
         result = sine_response(m, sine_input, response, quantity, method)
         peaks = result.peaks()
@@ -239,7 +239,7 @@ def random_(model: Path = ModelArg,
         judged = check_index_options(limit, band_start, min_drop, quantity)
         names = distinct(response, "--response")
         inputs = input_spectra(psd, excite)
-        m = load_model(model, temperature, kernels="auto")
+        m = load_model(model, temperature, linear=True, kernels="auto")
         result = random_response(m, inputs, names, quantity, method, grid,
                                  cross_spectra(cross_psd, inputs))
         verdicts = index_verdicts(result, limit, band_start, min_drop) if judged else {}
@@ -311,7 +311,7 @@ def attitude(model: Path = ModelArg,
                               "1/sqrt(records)")
         if sine_freq is not None:
             axis = one_excitation(excite, "attitude --sine")
-            m = _with_body(load_model(model, temperature, kernels="auto"), body)
+            m = _with_body(load_model(model, temperature, linear=True, kernels="auto"), body)
             sine_input = SineInput(_frequency(sine_freq, log, linear),
                                    *_amplitude(amplitude, axis), axis)
             result = attitude_error_sine(m, sine_input, body, h, algorithm, accelerometer,
@@ -320,7 +320,7 @@ def attitude(model: Path = ModelArg,
             write_outputs(result, csv, plot, natural_frequencies_hz=natural)
         else:
             inputs = input_spectra(psd, excite)
-            m = _with_body(load_model(model, temperature, kernels="auto"), body)
+            m = _with_body(load_model(model, temperature, linear=True, kernels="auto"), body)
             result = attitude_error_random(m, inputs, body, h, algorithm, accelerometer, method)
             write_outputs(result, csv, plot)
         simulated = None

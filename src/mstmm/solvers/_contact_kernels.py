@@ -110,6 +110,8 @@ def contact_chunk(n0, h, parent, pinv, gain, force_map, rigid_map, c_diag, c_cou
     z = np.empty((nb, 6))          # x + h v + h²/4 a
     load = np.empty((nb, 6))
     an = np.empty((nb, 6))
+    xlin = np.empty((nb, 6))
+    vlin = np.empty((nb, 6))
     left = np.empty(ncol)
     ulin = np.empty(nc)
     udlin = np.empty(nc)
@@ -146,10 +148,11 @@ def contact_chunk(n0, h, parent, pinv, gain, force_map, rigid_map, c_diag, c_cou
         for b in range(nb):
             for k in range(6):
                 an[b, k] *= s0             # the linear prediction of a₊
+                xlin[b, k] = z[b, k] + hh * an[b, k]
+                vlin[b, k] = u[b, k] + 0.5 * h * an[b, k]
         for j in range(nc):
-            ulin[j] = _coordinate(j, cbody, csel, z) + hh * _coordinate(j, cbody, csel, an)
-            udlin[j] = _coordinate(j, cbody, csel, u) + 0.5 * h * _coordinate(j, cbody,
-                                                                                csel, an)
+            ulin[j] = _coordinate(j, cbody, csel, xlin)
+            udlin[j] = _coordinate(j, cbody, csel, vlin)
         if na > 0:
             for k in range(na):
                 f[k] = 0.0

@@ -38,7 +38,7 @@ from .transient import SignalSet, StepRun, TreeStepper
 __all__ = ["ContactEvent", "ContactSet", "ContactStepper", "EVENT_TOLERANCE"]
 
 #: An event is located when the axis is at its stop to this fraction of its travel.
-EVENT_TOLERANCE = 1e-10
+EVENT_TOLERANCE = 1e-8
 #: Fractions of a step closer than this to its start or end are taken as the start or end.
 EDGE = 1e-12
 #: Events handled within one solver step before it is refused as chatter.
@@ -91,6 +91,27 @@ class ContactSet:
                    np.array(columns[3], dtype=np.int64).reshape(n, 2),
                    np.array(columns[4], dtype=float).reshape(n, 2, 6),
                    *(np.array(c, dtype=float) for c in columns[5:]))
+
+    def coordinates(self, field: np.ndarray) -> np.ndarray:
+        """u = G x of every stop axis for a per-body field (nb, 6) in processing order."""
+        mask = self.selector * (self.body >= 0)[:, :, None]
+        return np.einsum("jti,jti->j", mask, field[np.clip(self.body, 0, None)])
+
+    def flexibility(self, parent: np.ndarray, pinv: np.ndarray, gain: np.ndarray,
+                    active: tuple[int, ...] | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """W = K_eff⁻¹ Gᵀ for the ``active`` axes (na, nb, 6), one tree solve each, and
+        F = G W (nc, na), from the factors of K_eff."""
+        nb = parent.shape[0]
+        wcols = np.zeros((len(active), nb, 6))
+        for k, j in enumerate(active):
+            load = np.zeros((nb, 6))
+            for t in range(2):
+                if self.body[j, t] >= 0:
+                    load[self.body[j, t]] += self.selector[j, t]
+            wcols[k] = kernels.solve(parent, pinv, gain, load)
+        mask = self.selector * (self.body >= 0)[:, :, None]
+        fcols = np.einsum("jti,kjti->jk", mask, wcols[:, np.clip(self.body, 0, None)])
+        return np.ascontiguousarray(wcols), np.ascontiguousarray(fcols)
 
     def kernel_arrays(self) -> tuple:
         return (self.body, np.ascontiguousarray(self.selector), self.gap_positive,
@@ -155,17 +176,7 @@ class ContactStepper(TreeStepper):
             if len(self._columns) > 256:
                 self._columns = {k: v for k, v in list(self._columns.items())[:16]}
             pinv, gain = self._factor(h)
-            c, nb = self.contacts, len(self.data.names)
-            wcols = np.zeros((len(active), nb, 6))
-            for k, j in enumerate(active):
-                load = np.zeros((nb, 6))
-                for t in range(2):
-                    if c.body[j, t] >= 0:
-                        load[c.body[j, t]] += c.selector[j, t]
-                wcols[k] = kernels.solve(self.data.parent, pinv, gain, load)
-            mask = (c.body >= 0)[:, :, None] * c.selector                  # (nc, 2, 6)
-            fcols = np.einsum("jti,kjti->jk", mask, wcols[:, np.clip(c.body, 0, None)])
-            self._columns[key] = (np.ascontiguousarray(wcols), np.ascontiguousarray(fcols))
+            self._columns[key] = self.contacts.flexibility(self.data.parent, pinv, gain, active)
         return self._columns[key]
 
     # -- the run -----------------------------------------------------------------------------
@@ -247,10 +258,12 @@ class ContactStepper(TreeStepper):
         """Finish grid step n → n + 1 across the contact events inside it."""
         left = accel_row - jump_row          # base acceleration just before the step's end
         done = 0.0                            # fraction of the step done
-        for _ in range(MAX_EVENTS_PER_STEP):
+        for attempt in range(MAX_EVENTS_PER_STEP):
             rest = 1.0 - done
-            if self._steps(n, h * rest, accel_row[None], jump_row[None], state, motion, run,
-                           observing=True, accept=False, t0=(n + done) * h) == 1:
+            # the first attempt is the one that found the event (its ends are kept)
+            if attempt and self._steps(n, h * rest, accel_row[None], jump_row[None], state,
+                                       motion, run, observing=True, accept=False,
+                                       t0=(n + done) * h) == 1:
                 return
             theta, trial, towards = self._locate(h * rest, left, state, motion, run,
                                                  (n + done) * h)
@@ -274,11 +287,6 @@ class ContactStepper(TreeStepper):
         back = np.where(side > 0, c.gap_positive - u, u + c.gap_negative)
         scale = np.minimum(c.gap_positive, c.gap_negative)
         return np.where(side == 0, beyond, back) / scale
-
-    def _coordinates(self, field: np.ndarray) -> np.ndarray:
-        c = self.contacts
-        return np.einsum("jti,jti->j", c.selector * (c.body >= 0)[:, :, None],
-                         field[np.clip(c.body, 0, None)])
 
     def _locate(self, h: float, left, state, motion, run: _Run, t0: float):
         """Where in a step of h (started from ``state``) the first axis changes state.
@@ -307,7 +315,7 @@ class ContactStepper(TreeStepper):
         trial, last = None, 0
         for _ in range(MAX_LOCATE):
             trial = self._trial(h, theta, left, state, motion, run, t0)
-            r = self._residuals(self._coordinates(trial[0][0]), run.side, towards)
+            r = self._residuals(self.contacts.coordinates(trial[0][0]), run.side, towards)
             if abs(r[axis]) <= EVENT_TOLERANCE:
                 others = np.flatnonzero(r > EVENT_TOLERANCE)
                 if others.size == 0:
@@ -353,7 +361,7 @@ class ContactStepper(TreeStepper):
     def _switch(self, state, run: _Run, towards: np.ndarray, time: float) -> None:
         """Switch every axis at its stop (to the tolerance), with the force's jump."""
         c, d = self.contacts, self.data
-        u, ud = self._coordinates(state[0]), self._coordinates(state[1])
+        u, ud = self.contacts.coordinates(state[0]), self.contacts.coordinates(state[1])
         r = self._residuals(u, run.side, towards)
         for j in np.flatnonzero(r >= -EVENT_TOLERANCE):
             old = int(run.side[j])
@@ -389,71 +397,3 @@ class ContactStepper(TreeStepper):
             self._stats[1][j])
         event.force_n, event.force_time_s = float(self._stats[2][j]), float(self._stats[3][j])
 
-
-def static_with_contacts(stepper: TreeStepper, contacts: ContactSet, loads: np.ndarray
-                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Solve K x + Gᵀ φ(G x) = f for centroid loads (nbodies, 6) in file order.
-
-    The static contact law is φ = k_s p + k_h p³ beyond the travel.  Through the
-    flexibility F = G K⁻¹ Gᵀ of the stop axes (one tree solve per axis) the problem
-    is u = u_lin − F φ(u) on the stop axes alone: an active-set iteration (engage the
-    axes beyond their travel, release those pulled back within it) with Newton on the
-    engaged axes, until the set repeats.
-
-    Returns the displacements (nbodies, 6) in file order, and per stop axis the
-    engaged side (+1, −1, 0) and the contact force, N.
-    """
-    d = stepper.data
-    pinv, gain = d.factor(0.0, 0.0)
-    local = np.ascontiguousarray(np.asarray(loads, float)[d.index])
-    x = kernels.solve(d.parent, pinv, gain, local)
-    nc, nb = len(contacts), len(d.names)
-    if nc == 0:
-        out = np.empty_like(x)
-        out[d.index] = x
-        return out, np.zeros(0, dtype=np.int64), np.zeros(0)
-    w = np.zeros((nc, nb, 6))
-    for j in range(nc):
-        load = np.zeros((nb, 6))
-        for t in range(2):
-            if contacts.body[j, t] >= 0:
-                load[contacts.body[j, t]] += contacts.selector[j, t]
-        w[j] = kernels.solve(d.parent, pinv, gain, load)
-    mask = (contacts.body >= 0)[:, :, None] * contacts.selector
-    flex = np.einsum("jti,kjti->jk", mask, w[:, np.clip(contacts.body, 0, None)])
-    u_lin = np.einsum("jti,jti->j", mask, x[np.clip(contacts.body, 0, None)])
-    side = np.where(u_lin > contacts.gap_positive, 1,
-                    np.where(u_lin < -contacts.gap_negative, -1, 0)).astype(np.int64)
-    force = np.zeros(nc)
-    seen = set()
-    for _ in range(4 * nc + 8):
-        active = np.flatnonzero(side).astype(np.int64)
-        f = np.zeros(len(active))
-        if len(active) and not ckernels._contact_forces(
-                1.0, active, side, u_lin, np.zeros(nc), np.ascontiguousarray(flex[:, active]),
-                contacts.gap_positive, contacts.gap_negative, contacts.stiffness,
-                contacts.hardening, np.zeros(nc), f):
-            raise TransientError("the static snubber forces did not converge; check the "
-                                 "snubbers' hardening")
-        force = np.zeros(nc)
-        force[active] = f
-        u = u_lin - flex @ force
-        new = side.copy()
-        new[(side == 0) & (u > contacts.gap_positive)] = 1
-        new[(side == 0) & (u < -contacts.gap_negative)] = -1
-        new[(side > 0) & (u < contacts.gap_positive)] = 0
-        new[(side < 0) & (u > -contacts.gap_negative)] = 0
-        if np.array_equal(new, side):
-            break
-        key = tuple(new.tolist())
-        if key in seen:
-            raise TransientError("the static contact set cycles between states; the stops "
-                                 "are on the verge of closing: change the load slightly")
-        seen.add(key)
-        side = new
-    else:
-        raise TransientError("the static contact set did not settle")
-    x = x - np.einsum("j,jbi->bi", force, w)
-    out = np.empty_like(x)
-    out[d.index] = x
-    return out, side, force

@@ -9,7 +9,7 @@ tree elimination at s = 0 (:meth:`TreeStepper.static`): no global matrix.
 Base accelerating along +y ⇒ the bodies lag, relative displacement along −y.
 Joints with a loss factor or a stiffness table enter with their static
 (reference) stiffness.  Snubbers act beyond their travel with their static law
-k_s p + k_h p³ (:func:`mstmm.solvers.contact.static_with_contacts`: Newton on the
+k_s p + k_h p³ (:func:`mstmm.solvers.contact_static.static_with_contacts`: Newton on the
 stop axes through their flexibility, an active-set iteration on which are engaged).
 """
 
@@ -21,7 +21,8 @@ from ...errors import SelectionError, TransientError
 from ...model.spec import DOFS, ModelSpec
 from ...results.transient import MountTable, OverloadResult
 from ...results.contact import ContactTable
-from ...solvers.contact import ContactSet, static_with_contacts
+from ...solvers.contact import ContactSet
+from ...solvers.contact_static import static_with_contacts
 from ...solvers.transient import TreeStepper
 from .transient import mount_signals
 

@@ -123,7 +123,16 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray | None,
     end = _end_request(end_s, time, automatic=time_s is None or np.isscalar(time_s))
     frequency_dependent = any(m.frequency_dependent or np.any(m.loss_factor)
                               for j in spec.joints for m in j.mounts)
+    if method == "auto" and frequency_dependent and spec.has_snubbers:
+        raise TransientError(
+            "the model has snubbers, which need time stepping, and mounts with a loss factor "
+            "or a stiffness table, which time stepping cannot model; give method='fft' "
+            "(--method fft) to run the linear model with the snubbers open, or give those "
+            "mounts viscous damping")
     if method == "fft" or (method == "auto" and frequency_dependent):
+        if spec.has_snubbers:
+            note = "; ".join(filter(None, [note, "the FFT route is linear: the snubbers stay "
+                                                 "open"]))
         return fft_transient_response(spec, time, base_acceleration, responses, quantity,
                                       tolerance, end, mounts, note)
     source = BaseInput(time, base_acceleration)
