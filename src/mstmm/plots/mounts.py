@@ -84,6 +84,7 @@ def plot_contacts(table, ax=None, title: str = ""):
         ax.text(0.5, 0.5, "no snubber contact" if table.snubbers else "no snubbers in the model",
                 transform=ax.transAxes, ha="center", va="center")
     status = table.summary().split(";")[0] if len(table) else "no contact"
+    ax.set_xlim(left=0.0)
     ax.set_title(f"{title + ': ' if title else ''}snubber contacts (red: positive side, blue: "
-                 f"negative); {status}", fontsize="medium")
+                 f"negative)\n{status}", fontsize="medium")
     return ax.figure

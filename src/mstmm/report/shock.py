@@ -2,8 +2,9 @@
 
 The isolated IMU under a 30 g, 11 ms half-sine along the report's excitation
 axis (history of the judged response with the pulse, SRS of the input and of
-the response, every mount's peak deflection against its travel), then the
-static deflections under 15 g along the same axis.  Numbers come from
+the response, every mount's peak deflection against its travel, and, for a model with snubbers,
+when each stop closes and the force it takes), then the static deflections under
+15 g along the same axis (with the stops that close).  Numbers come from
 :meth:`Model.transient` (with its own output axis, step and end, as ``mstmm
 shock``) and :meth:`Model.overload`; this module only builds `Section` objects.
 """
@@ -32,10 +33,32 @@ OVERLOAD_G = 15.0
 def _mount_columns(table) -> tuple[list[str], list[np.ndarray]]:
     travel = np.array([np.full(3, np.nan) if t is None else t for t in table.travel])
     travel = travel.reshape(len(table.names), 3)
+    # each side against its own travel (two-sided travel), the smaller margin per axis
+    margin = np.array([np.full(3, np.nan) if table.margin(k) is None else table.margin(k)
+                       for k in range(len(table.names))]).reshape(len(table.names), 3)
     header = (["mount"] + [f"peak_deflection_{a}_mm" for a in "xyz"]
               + [f"travel_{a}_mm" for a in "xyz"] + [f"margin_{a}_mm" for a in "xyz"])
     return header, [np.arange(1, len(table.names) + 1), table.peak_deflection * 1e3,
-                    travel * 1e3, (travel - table.peak_deflection) * 1e3]
+                    travel * 1e3, margin * 1e3]
+
+
+def _contact_section(shock, number: int, load: str) -> Section:
+    """The snubber engagements of the shock: a timeline and one CSV row per engagement."""
+    table = shock.contacts
+    header = ["mount", "side_1", "time_in_ms", "time_out_ms", "penetration_mm", "force_n"]
+    columns = [np.arange(1, len(table) + 1), table.side, table.time_in_s * 1e3,
+               table.time_out_s * 1e3, table.penetration_m * 1e3, table.force_n]
+    if len(table):
+        names = ", ".join(sorted(set(table.axes)))
+        caption = (f"{emphasis(shock.sway_summary())}. {len(table)} engagement(s) of the stops "
+                   f"on {names}; each bar from the stop's closing to its opening, labelled with "
+                   "its peak contact force. The histories, peaks and SRS above include the "
+                   "contact (Newmark with the contact events located inside the steps).")
+    else:
+        caption = (f"No snubber is reached: the {table.snubbers} stop axes stay open, and the "
+                   "response is the linear one.")
+    return Section(f"Fig. {number}: snubber contacts under {load}",
+                   table.plot(), "shock-contacts", header, columns, caption)
 
 
 def _mount_caption(table) -> str:
@@ -104,7 +127,9 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
          shock.history[:, 0]],
         f"Peak {emphasis(f'{shock.peak[0]:.4g} {unit}')} at {shock.peak_time_s[0] * 1e3:.4g} ms "
         f"(estimated error {shock.error_estimate[0]:.2g} {unit}; Newmark on the tree, "
-        f"Richardson-extrapolated, finest step {shock.step_s:.2g} s). Dashed: the pulse."))
+        f"Richardson-extrapolated, finest step {shock.step_s:.2g} s). Dashed: the pulse."
+        + (f" With the snubbers: {shock.contacts.summary()}." if shock.contacts is not None
+           and len(shock.contacts) else "")))
     spectrum = shock.srs(shock.srs_frequencies(12))
     fig = spectrum.plot()
     k = int(np.argmax(spectrum.maximax[:, 1]))
@@ -121,16 +146,22 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
         f"Fig. {first_number + 2}: peak mount deflections under {load}, against travel",
         plot_mount_deflections(shock.mounts, title=load), "shock-mounts", header, columns,
         _mount_caption(shock.mounts)))
+    number = first_number + 3
+    if shock.contacts is not None:
+        sections.append(_contact_section(shock, number, load))
+        number += 1
     static = model.overload(overload_g, axis)
     header, columns = _mount_columns(static.mounts)
     moved = np.linalg.norm(static.displacement[:, :3], axis=1)
     worst = int(np.argmax(moved))
     sections.append(Section(
-        f"Fig. {first_number + 3}: static mount deflections under a sustained {overload_g:g} g "
+        f"Fig. {number}: static mount deflections under a sustained {overload_g:g} g "
         f"along +{axis}", plot_mount_deflections(static.mounts,
                                                  title=f"{overload_g:g} g along +{axis}"),
         "overload-mounts", header, columns,
         f"The bodies lag behind the base (displacement along −{axis}); the largest is "
         f"{static.bodies[worst]}, {moved[worst] * 1e3:.3g} mm. "
-        + _mount_caption(static.mounts)))
+        + _mount_caption(static.mounts)
+        + (f" Snubbers at equilibrium: {static.contacts.summary()}." if static.contacts
+           is not None and len(static.contacts) else "")))
     return sections
