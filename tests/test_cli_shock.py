@@ -353,3 +353,50 @@ def test_shock_runs_on_a_1200_dof_chain(tmp_path):
         entry = out["responses"][name]
         assert np.isfinite(entry["error_estimate"])
         assert entry["error_estimate"] <= 1e-4 * abs(entry["peak"])
+
+
+SNUBBED = MODEL.replace('travel = "3 mm" }', 'travel = {positive = "1 mm", negative = "0.5 mm"}, '
+                        'snubber = {stiffness = "2e6 N/m", damping = "40 N*s/m"} }')
+
+
+@pytest.fixture
+def snubbed(tmp_path):
+    path = tmp_path / "snubbed.toml"
+    path.write_text(SNUBBED)
+    return str(path)
+
+
+def test_shock_with_a_snubber_reports_each_engagement_and_the_sway_answer(snubbed):
+    args = ["shock", snubbed, "--pulse", "half-sine", "--peak", "30 g", "--duration-ms", "11",
+            "--excite", "base.y", "--response", "box.y"]
+    text = run(args).output
+    assert "snubber closed on the" in text and "sway:" in text and "bottoms out at" in text
+    data = run_json(args)
+    assert data["contacts"]["snubbers"] == 3 and data["contacts"]["events"]
+    first = data["contacts"]["events"][0]
+    assert first["axis"] == "joints.mount.mounts[0].y" and first["travel_m"] in (1e-3, 5e-4)
+    assert first["time_in_s"] < first["time_out_s"]
+    assert "bottoms out" in data["sway_summary"]
+    for key in ("time_s", "responses", "mounts"):
+        assert key in data
+    mount = data["mounts"]["joints.mount.mounts[0]"]
+    assert mount["travel_negative_m"] == [5e-4] * 3 and len(mount["peak_negative_m"]) == 3
+
+
+def test_overload_with_a_snubber_is_the_piecewise_static_solution(snubbed):
+    # 30 g on 2 kg along +y: the box lags by m a / k = 2.94 mm linearly; the mount (base
+    # relative to the box, as connects = ["base", "box"]) deflects +y past its 1 mm positive
+    # travel: k y + k_s (y - 1 mm) = m a
+    data = run_json(["overload", snubbed, "--accel", "30"])
+    y = (MASS * 30 * G + 2e6 * 1e-3) / (K + 2e6)
+    assert data["bodies"]["box"]["displacement"][1] == pytest.approx(-y, rel=1e-12)
+    event, = data["contacts"]["events"]
+    assert event["side"] == "positive"
+    assert event["force_n"] == pytest.approx(2e6 * (y - 1e-3), rel=1e-10)
+    assert "snubber closed" in run(["overload", snubbed, "--accel", "30"]).output
+
+
+def test_frequency_domain_commands_say_the_snubbers_stay_open(snubbed):
+    result = runner.invoke(app, ["frf", snubbed, "--excite", "base.y", "--response", "box.y"])
+    assert result.exit_code == 0
+    assert "snubbers of 1 mount(s) stay open" in result.output

@@ -362,4 +362,12 @@ def overload(model: Path = ModelArg,
     for i, name in enumerate(result.bodies):
         say(f"{name:{width}}  " + " ".join(f"{v:9.4g}" for v in shown[i]))
     _print_mounts(result.mounts, "static deflection")
+    if result.contacts is not None:
+        table = result.contacts
+        for k, name in enumerate(table.axes):
+            say(f"{name}: snubber closed on the {'positive' if table.side[k] > 0 else 'negative'}"
+                f" side, {table.penetration_m[k] * 1e3:.3g} mm past the travel, force "
+                f"{table.force_n[k]:.4g} N")
+        if not len(table):
+            say(f"snubbers: none closed ({table.snubbers} stop(s) stay open)", style="green")
     wrote([plot])
