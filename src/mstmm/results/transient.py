@@ -78,9 +78,11 @@ class MountTable(Result):
     @property
     def first_to_bottom_out(self) -> str | None:
         """The mount with the smallest margin ratio (travel − peak) / travel, if any travel."""
-        ratios = [(float(np.min(self.margin(k) / np.minimum(t, self._negative_travel(k)))),
-                   name) for k, (t, name) in enumerate(zip(self.travel, self.names))
-                  if t is not None]
+        ratios = []
+        for k, (t, name) in enumerate(zip(self.travel, self.names)):
+            margin, negative = self.margin(k), self._negative_travel(k)
+            if t is not None and margin is not None and negative is not None:
+                ratios.append((float(np.min(margin / np.minimum(t, negative))), name))
         return min(ratios)[1] if ratios else None
 
     def to_csv(self, path: str | Path) -> None:

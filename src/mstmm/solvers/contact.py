@@ -239,7 +239,7 @@ class ContactStepper(TreeStepper):
         wcols, fcols = self._flexibility(h, active)
         parent, _, _, *fixed = self._fixed
         f_end = np.zeros(len(active)) if f_end is None else f_end
-        moved = ckernels.contact_chunk(
+        moved = ckernels.contact_chunk(  # type: ignore[call-arg]  # numba's stub: no arity
             n0, h, parent, pinv, gain, *fixed, accel, jumps, state, motion,
             *self._sig[:4], self._sig[4], self._sig[5], self._sig[6], *self._track,
             *self.contacts.kernel_arrays(), run.side,
@@ -363,7 +363,7 @@ class ContactStepper(TreeStepper):
         c, d = self.contacts, self.data
         u, ud = self.contacts.coordinates(state[0]), self.contacts.coordinates(state[1])
         r = self._residuals(u, run.side, towards)
-        for j in np.flatnonzero(r >= -EVENT_TOLERANCE):
+        for j in np.flatnonzero(r >= -EVENT_TOLERANCE).tolist():
             old = int(run.side[j])
             new = 0 if old else int(towards[j])
             force_old = self._law(j, old, u[j], ud[j])
