@@ -101,7 +101,9 @@ class EnvironmentAnalyses:
         Returns
         -------
         TransientResponse
-            With ``plot()``, ``to_csv()``, ``to_json()`` and ``srs()``.
+            With ``plot()``, ``to_csv()``, ``to_json()`` and ``srs()``.  For a model with
+            snubbers (mounts with ``snubber``) the stepping includes the contact, and
+            ``contacts`` lists every engagement (``sway_summary()`` says it in one line).
 
         Examples
         --------
@@ -115,6 +117,17 @@ class EnvironmentAnalyses:
         >>> result = model.transient_response(t, {"base.y": a}, "m.y", end_s=0.1)
         >>> result.units, bool(1.0 < result.peak[0] < 2.0)
         (('g',), True)
+
+        A stop 0.1 mm away (the free response reaches 0.4 mm) catches the mass:
+
+        >>> stopped = mstmm.Model.from_dict({
+        ...     "bodies": {"m": {"mass": 1.0, "centroid": [0, 0, 0], "inertia": [1, 1, 1]}},
+        ...     "joints": {"k": {"connects": ["m", "base"], "at": [0, 0, 0],
+        ...                      "stiffness": [4e4] * 6, "damping": [20] * 6,
+        ...                      "travel": "0.1 mm", "snubber": {"stiffness": 4e5}}}})
+        >>> caught = stopped.transient_response(t, {"base.y": a}, "m.y", end_s=0.1)
+        >>> caught.contacts.axes[0], bool(caught.peak[0] > result.peak[0])
+        ('joints.k.mounts[0].y', True)
         """
         from ..analyses.time.transient import transient_response
         si = {name: _acceleration_si(name, value, time_s)

@@ -155,6 +155,7 @@ class ContactStepper(TreeStepper):
     def __init__(self, spec: ModelSpec) -> None:
         super().__init__(spec)
         self.contacts = ContactSet.from_spec(spec, self)
+        self._mass_inverse = np.linalg.inv(self.data.mass)
         self._factors: dict[float, tuple[np.ndarray, np.ndarray]] = {}
         self._columns: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
         #: The contact events of each run so far (the last is the latest run's).
@@ -268,7 +269,8 @@ class ContactStepper(TreeStepper):
             theta, trial, towards = self._locate(h * rest, left, state, motion, run,
                                                  (n + done) * h)
             if trial is not None:
-                state[...], motion[...] = trial
+                state[...], motion[...] = trial[:2]
+                self._stats = trial[2]
             self._switch(state, run, towards, (n + done + theta * rest) * h)
             done += theta * rest
             if done >= 1.0 - EDGE:
@@ -337,13 +339,14 @@ class ContactStepper(TreeStepper):
     def _trial(self, h: float, theta: float, left, state, motion, run: _Run, t0: float):
         """State after θh from ``state`` with the engaged set unchanged (not committed)."""
         st, mo = state.copy(), motion.copy()
+        kept = self._stats
+        self._stats = [s.copy() for s in kept]
         if theta > 0:
             a_mid = mo[2] + theta * (left - mo[2])      # ẅ linear over the step
-            stats = [s.copy() for s in self._stats]
             self._steps(0, h * theta, a_mid[None], np.zeros((1, len(left))), st, mo, run,
                         observing=False, accept=True, t0=t0)
-            self._stats = stats
-        return st, mo
+        stats, self._stats = self._stats, kept          # the trial's, if it is kept
+        return st, mo, stats
 
     def _finish_at_grid(self, n: int, accel_row, jump_row, state, motion) -> None:
         """The bookkeeping of a step that an event ended exactly at grid step n: the base
@@ -360,9 +363,10 @@ class ContactStepper(TreeStepper):
 
     def _switch(self, state, run: _Run, towards: np.ndarray, time: float) -> None:
         """Switch every axis at its stop (to the tolerance), with the force's jump."""
-        c, d = self.contacts, self.data
+        c = self.contacts
         u, ud = self.contacts.coordinates(state[0]), self.contacts.coordinates(state[1])
         r = self._residuals(u, run.side, towards)
+        mass_inv = self._mass_inverse
         for j in np.flatnonzero(r >= -EVENT_TOLERANCE).tolist():
             old = int(run.side[j])
             new = 0 if old else int(towards[j])
@@ -373,7 +377,7 @@ class ContactStepper(TreeStepper):
             for t in range(2):
                 b = c.body[j, t]
                 if b >= 0 and jump:
-                    state[2, b] -= np.linalg.solve(d.mass[b], c.selector[j, t] * jump)
+                    state[2, b] -= mass_inv[b] @ (c.selector[j, t] * jump)
             if old:
                 self._close(run.open.pop(int(j)), time)
             else:
