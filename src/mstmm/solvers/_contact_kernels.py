@@ -23,7 +23,7 @@ import numpy as np
 
 from ._transient_kernels import _jump_peak, _solve_tree, observe
 
-__all__ = ["contact_chunk"]
+__all__ = ["contact_chunk", "coordinates", "flexibility"]
 
 #: Newton iterations on the contact forces before giving up (quadratic convergence
 #: takes 3-6 even with a strong cubic term).
@@ -39,6 +39,38 @@ def _coordinate(j, cbody, csel, field):
             for i in range(6):
                 t += csel[j, s, i] * field[b, i]
     return t
+
+
+@numba.njit(cache=True)
+def coordinates(cbody, csel, field):
+    """u = G x of every stop axis for a per-body field (nb, 6)."""
+    out = np.empty(cbody.shape[0])
+    for j in range(cbody.shape[0]):
+        out[j] = _coordinate(j, cbody, csel, field)
+    return out
+
+
+@numba.njit(cache=True)
+def flexibility(parent, pinv, gain, cbody, csel, active):
+    """W = K_eff⁻¹ Gᵀ of the ``active`` axes (na, nb, 6) and F = G W (nc, na)."""
+    nb = parent.shape[0]
+    nc = cbody.shape[0]
+    na = active.shape[0]
+    wcols = np.zeros((na, nb, 6))
+    fcols = np.zeros((nc, na))
+    load = np.zeros((nb, 6))
+    for k in range(na):
+        j = active[k]
+        load[:, :] = 0.0
+        for t in range(2):
+            b = cbody[j, t]
+            if b >= 0:
+                for i in range(6):
+                    load[b, i] += csel[j, t, i]
+        _solve_tree(parent, pinv, gain, load, wcols[k])
+        for m in range(nc):
+            fcols[m, k] = _coordinate(m, cbody, csel, wcols[k])
+    return wcols, fcols
 
 
 @numba.njit(cache=True)

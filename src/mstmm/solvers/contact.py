@@ -94,24 +94,18 @@ class ContactSet:
 
     def coordinates(self, field: np.ndarray) -> np.ndarray:
         """u = G x of every stop axis for a per-body field (nb, 6) in processing order."""
-        mask = self.selector * (self.body >= 0)[:, :, None]
-        return np.einsum("jti,jti->j", mask, field[np.clip(self.body, 0, None)])
+        return ckernels.coordinates(self.body, self._selector, np.ascontiguousarray(field))
 
     def flexibility(self, parent: np.ndarray, pinv: np.ndarray, gain: np.ndarray,
                     active: tuple[int, ...] | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """W = K_eff⁻¹ Gᵀ for the ``active`` axes (na, nb, 6), one tree solve each, and
         F = G W (nc, na), from the factors of K_eff."""
-        nb = parent.shape[0]
-        wcols = np.zeros((len(active), nb, 6))
-        for k, j in enumerate(active):
-            load = np.zeros((nb, 6))
-            for t in range(2):
-                if self.body[j, t] >= 0:
-                    load[self.body[j, t]] += self.selector[j, t]
-            wcols[k] = kernels.solve(parent, pinv, gain, load)
-        mask = self.selector * (self.body >= 0)[:, :, None]
-        fcols = np.einsum("jti,kjti->jk", mask, wcols[:, np.clip(self.body, 0, None)])
-        return np.ascontiguousarray(wcols), np.ascontiguousarray(fcols)
+        return ckernels.flexibility(parent, pinv, gain, self.body, self._selector,
+                                    np.asarray(active, dtype=np.int64))
+
+    @property
+    def _selector(self) -> np.ndarray:
+        return np.ascontiguousarray(self.selector)
 
     def kernel_arrays(self) -> tuple:
         return (self.body, np.ascontiguousarray(self.selector), self.gap_positive,
