@@ -182,7 +182,8 @@ class ContactStepper(TreeStepper):
         d, c = self.data, self.contacts
         h = float(step_s)
         cols = list(columns)
-        self._fixed = (d.parent, None, None, np.ascontiguousarray(d.mass @ d.rigid_map[:, :, cols]),
+        # the run's constant kernel arguments: force map, rigid map, C and K blocks
+        self._fixed = (np.ascontiguousarray(d.mass @ d.rigid_map[:, :, cols]),
                        np.ascontiguousarray(d.rigid_map[:, :, cols]), d.c_diag, d.c_coupling,
                        d.k_diag, d.k_coupling)
         ns, nb, ncol = 2 * len(signals), len(d.names), len(cols)
@@ -228,14 +229,14 @@ class ContactStepper(TreeStepper):
                        np.where(self._track[8] >= 0, self._track[7], np.nan), self._track[8])
 
     def _steps(self, n0: int, h: float, accel, jumps, state, motion, run: _Run,
-               observing: bool, accept: bool, t0: float, f_end=None) -> int:
+               observing: bool, accept: bool, t0: float) -> int:
+        """Run the kernel from global step n0 with step h; returns the steps committed."""
         active = tuple(int(j) for j in np.flatnonzero(run.side))
         pinv, gain = self._factor(h)
         wcols, fcols = self._flexibility(h, active)
-        parent, _, _, *fixed = self._fixed
-        f_end = np.zeros(len(active)) if f_end is None else f_end
+        f_end = np.zeros(len(active))
         moved = ckernels.contact_chunk(  # type: ignore[call-arg]  # numba's stub: no arity
-            n0, h, parent, pinv, gain, *fixed, accel, jumps, state, motion,
+            n0, h, self.data.parent, pinv, gain, *self._fixed, accel, jumps, state, motion,
             *self._sig[:4], self._sig[4], self._sig[5], self._sig[6], *self._track,
             *self.contacts.kernel_arrays(), run.side,
             np.array(active, dtype=np.int64), wcols, fcols, observing, accept, t0,
@@ -345,7 +346,7 @@ class ContactStepper(TreeStepper):
     def _finish_at_grid(self, n: int, accel_row, jump_row, state, motion) -> None:
         """The bookkeeping of a step that an event ended exactly at grid step n: the base
         acceleration's jump there, then the sample."""
-        rigid = self._fixed[4]
+        rigid = self._fixed[1]
         body, sel, qty, base, record, every, out0 = self._sig
         hist, best, best_index, window, ring, pending, jbest, jvalue, jindex = self._track
         if np.any(jump_row):
