@@ -32,10 +32,12 @@ from ...environments import RecordChannel
 from ...errors import TransientError  # re-exported
 from ...model.spec import ModelSpec
 from ...results.transient import MountTable, TransientResponse
+from ...solvers.contact import ContactStepper
 from ...solvers.transient import SignalSet, StepRun, TreeStepper
 from ...time_axis import Time
 from ...units import STANDARD_GRAVITY
 from .sample_peaks import refine_peaks, richardson
+from .contacts import contact_table
 from .transient_fft import fft_transient_response
 from .transient_input import Acceleration, BaseInput, pulse_time_axis, time_axis_of
 from .transient_plan import (ModalRates, StepPlan, check_cost, input_bandwidth, modal_rates,
@@ -121,11 +123,20 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray | None,
     end = _end_request(end_s, time, automatic=time_s is None or np.isscalar(time_s))
     frequency_dependent = any(m.frequency_dependent or np.any(m.loss_factor)
                               for j in spec.joints for m in j.mounts)
+    if method == "auto" and frequency_dependent and spec.has_snubbers:
+        raise TransientError(
+            "the model has snubbers, which need time stepping, and mounts with a loss factor "
+            "or a stiffness table, which time stepping cannot model; give method='fft' "
+            "(--method fft) to run the linear model with the snubbers open, or give those "
+            "mounts viscous damping")
     if method == "fft" or (method == "auto" and frequency_dependent):
+        if spec.has_snubbers:
+            note = "; ".join(filter(None, [note, "the FFT route is linear: the snubbers stay "
+                                                 "open"]))
         return fft_transient_response(spec, time, base_acceleration, responses, quantity,
                                       tolerance, end, mounts, note)
     source = BaseInput(time, base_acceleration)
-    stepper = TreeStepper(spec)
+    stepper = ContactStepper(spec) if spec.has_snubbers else TreeStepper(spec)
     wanted, units = response_signals(spec, stepper, responses, quantity)
     deflections, mount_list = mount_signals(spec, stepper, mounts)
     signals = join_signals(wanted, deflections)      # the stepper tracks y and −y
@@ -134,10 +145,12 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray | None,
                      source.sampled, tolerance, step_s, end)
     check_cost(plan, len(spec.bodies), len(responses), len(signals),
                rates.slowest_decay if rates is not None else np.inf)
-    runs, value, error, peak_time = _extrapolate(stepper, source, signals, len(responses),
-                                                 plan, tolerance, levels)
+    runs, value, error, peak_time, two_sided = _extrapolate(
+        stepper, source, signals, len(responses), plan, tolerance, levels)
+    contacts = contact_table(stepper.contacts, stepper.events, time.start) if isinstance(
+        stepper, ContactStepper) else None
     return _result(time, plan, responses, quantity, units, source, runs, value, error,
-                   peak_time, mount_list, note)
+                   peak_time, two_sided, mount_list, note, contacts, _orders(stepper))
 
 
 def _check_options(tolerance, method, step_s, levels) -> None:
@@ -204,7 +217,8 @@ def _extrapolate(stepper: TreeStepper, source: BaseInput, signals: SignalSet, nr
             runs.append(stepper.run(h, (plan.nout - 1) * m, source.columns,
                                     source.forcing(h, m), signals, record, m))
         peaks = np.array([_peaks_of(run, source.knots(run.every)) for run in runs])
-        value, error = richardson(peaks[..., 0])
+        orders = _orders(stepper)
+        value, error = richardson(peaks[..., 0], orders)
         # Rounding: the finest run's values carry about one unit of rounding per step.
         error = np.maximum(error, max(ROUNDING * runs[-1].nsteps, RESOLUTION) * np.abs(value))
         if source.kinks_between_samples and len(runs) > 1:
@@ -214,6 +228,7 @@ def _extrapolate(stepper: TreeStepper, source: BaseInput, signals: SignalSet, nr
             raw = peaks[-2:, :, 0]
             error = np.maximum(error, 2 * np.maximum(np.abs(value - raw[1]),
                                                      np.abs(raw[1] - raw[0])))
+        two_sided = value
         value, error, peak_time = signed_peaks(value, error, peaks[-1, :, 1] * runs[-1].step_s,
                                                len(signals))
         scale = np.r_[np.abs(value[:nresp]), np.full(len(value) - nresp, np.abs(
@@ -226,24 +241,36 @@ def _extrapolate(stepper: TreeStepper, source: BaseInput, signals: SignalSet, nr
         else:
             runs = runs[1:]        # drop the coarsest level, add a finer one
             every *= 2
-    return runs, value, error, peak_time
+    return runs, value, error, peak_time, two_sided
+
+
+def _orders(stepper: TreeStepper) -> int | None:
+    """Romberg columns: all, unless contact events occurred (their location inside a step
+    leaves an h³ term: only the h² term is removed, :func:`.sample_peaks.richardson`)."""
+    events = getattr(stepper, "events", None)
+    return 1 if events and any(events) else None
 
 
 def _result(time: Time, plan: StepPlan, responses, quantity, units, source: BaseInput, runs,
-            value, error, peak_time, mounts, note: str) -> TransientResponse:
-    history, _ = richardson(np.array([r.history for r in runs]))
+            value, error, peak_time, two_sided, mounts, note: str, contacts, orders
+            ) -> TransientResponse:
+    history, _ = richardson(np.array([r.history for r in runs]), orders)
     nr = len(responses)
     scale = np.array([STANDARD_GRAVITY if u == "g" else 1.0 for u in units])
+    n = len(value)
     table = MountTable(tuple(name for name, _ in mounts), np.abs(value[nr:]).reshape(-1, 3),
                        peak_time[nr:].reshape(-1, 3) + time.start,
                        tuple(getattr(mount, "travel", None) for _, mount in mounts),
-                       tuple(bool(getattr(mount, "oriented", False)) for _, mount in mounts))
+                       tuple(bool(getattr(mount, "oriented", False)) for _, mount in mounts),
+                       np.maximum(two_sided[nr:n], 0.0).reshape(-1, 3),
+                       np.maximum(two_sided[n + nr:], 0.0).reshape(-1, 3),
+                       tuple(getattr(mount, "travel_negative", None) for _, mount in mounts))
     inputs = source.forcing(time.step, 1)(0, plan.nout)[0]
     return TransientResponse(Time(time.step, plan.nout, time.start), tuple(responses), quantity,
                              units, history / scale, value[:nr] / scale,
                              peak_time[:nr] + time.start, error[:nr] / scale, source.names,
                              inputs, table, "step", runs[-1].step_s, note,
-                             _input_functions(source))
+                             _input_functions(source), contacts)
 
 
 def _input_functions(source: BaseInput) -> tuple:
