@@ -347,3 +347,27 @@ def test_overload_on_a_tree_of_stops_matches_newton_euler():
     np.testing.assert_allclose(result.displacement.ravel(), y, rtol=0,
                                atol=1e-10 * np.max(np.abs(y)))
     assert len(result.contacts) >= 2
+
+
+def test_snubbers_with_a_closed_loop_are_refused_in_one_line():
+    def body(x):
+        return {"mass": 1.0, "centroid": [x, 0, 0], "inertia": [1e-3, 1e-3, 1e-3]}
+
+    def spring(a, b, x, **extra):
+        return {"connects": [a, b], "at": [x, 0, 0], "stiffness": [1e5] * 6,
+                "damping": [10] * 6, **extra}
+    model = mstmm.Model.from_dict({
+        "bodies": {"a": body(0.0), "b": body(0.1), "c": body(0.2)},
+        "joints": {"ground": spring("a", "base", 0.0, travel="0.1 mm",
+                                    snubber={"stiffness": 1e6}),
+                   "ab": spring("a", "b", 0.05), "bc": spring("b", "c", 0.15),
+                   "ca": spring("c", "a", 0.1)}})
+    for call in (lambda: model.transient_response(np.arange(0, 0.01, 1e-4),
+                                                  {"base.y": np.ones(100)}, "a.y"),
+                 lambda: model.static_overload(10, "y")):
+        with pytest.raises(mstmm.errors.TransientError) as error:
+            call()
+        assert "closed loop" in str(error.value) and "\n" not in str(error.value)
+    fft = model.transient_response(np.arange(0, 0.01, 1e-4), {"base.y": np.ones(100)}, "a.y",
+                                   method="fft", end_s=0.01)
+    assert "snubbers stay open" in fft.note

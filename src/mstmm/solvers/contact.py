@@ -35,7 +35,8 @@ from . import _contact_kernels as ckernels
 from . import _transient_kernels as kernels
 from .transient import SignalSet, StepRun, TreeStepper
 
-__all__ = ["ContactEvent", "ContactSet", "ContactStepper", "EVENT_TOLERANCE"]
+__all__ = ["ContactEvent", "ContactSet", "ContactStepper", "EVENT_TOLERANCE",
+           "refuse_with_cuts"]
 
 #: An event is located when the axis is at its stop to this fraction of its travel.
 EVENT_TOLERANCE = 1e-8
@@ -112,6 +113,16 @@ class ContactSet:
                 self.gap_negative, self.stiffness, self.hardening, self.damping)
 
 
+def refuse_with_cuts(stepper: TreeStepper) -> None:
+    """Snubbers and closed loops do not combine yet: say so in one line."""
+    if stepper.data.cuts:
+        joints = ", ".join(j for cut in stepper.data.cuts for j in cut.joints)
+        raise TransientError(
+            f"snubbers on a model with a closed loop (cut joint {joints}) are not supported "
+            "in the time domain yet; give method='fft' (--method fft) to run the linear model "
+            "with the snubbers open, or remove the snubbers")
+
+
 @dataclass
 class ContactEvent:
     """One engagement of a stop: when it closed and opened, its largest penetration
@@ -148,6 +159,7 @@ class ContactStepper(TreeStepper):
 
     def __init__(self, spec: ModelSpec) -> None:
         super().__init__(spec)
+        refuse_with_cuts(self)
         self.contacts = ContactSet.from_spec(spec, self)
         self._mass_inverse = np.linalg.inv(self.data.mass)
         self._factors: dict[float, tuple[np.ndarray, np.ndarray]] = {}

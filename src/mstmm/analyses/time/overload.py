@@ -21,7 +21,7 @@ from ...errors import SelectionError, TransientError
 from ...model.spec import DOFS, ModelSpec
 from ...results.transient import MountTable, OverloadResult
 from ...results.contact import ContactTable
-from ...solvers.contact import ContactSet
+from ...solvers.contact import ContactSet, refuse_with_cuts
 from ...solvers.contact_static import static_with_contacts
 from ...solvers.transient import TreeStepper
 from .transient import mount_signals
@@ -72,6 +72,8 @@ def static_overload(spec: ModelSpec, acceleration_si: float, axis: str) -> Overl
     d = stepper.data
     loads = np.empty((len(d.names), 6))
     loads[d.index] = -np.einsum("bij,bjk,k->bi", d.mass, d.rigid_map, a)
+    if spec.has_snubbers:
+        refuse_with_cuts(stepper)
     contacts = ContactSet.from_spec(spec, stepper) if spec.has_snubbers else None
     if contacts is None:
         x = stepper.static(loads)
