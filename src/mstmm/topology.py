@@ -15,6 +15,8 @@ from types import MappingProxyType
 from typing import Mapping
 
 from .elements import IsolatorGroup
+from .elements.beam import BeamElement
+from .elements.beam_hinge import BeamHinge
 from .errors import ModelError
 from .model.spec import BASE, Joint, ModelSpec
 
@@ -37,17 +39,19 @@ class Tree:
     children : mapping
         Children of every body, sorted by name.
     hinge : mapping
-        Element joining each non-root body to its parent (parallel joints merged).
+        Element joining each non-root body to its parent (parallel joints merged; a
+        `BeamHinge` where beams join them).
     base_hinges : mapping
-        For each body, the elements joining it to the base: each one its own boundary end.
+        For each body, the elements joining it to the base: each one its own boundary end
+        (a beam to the base is a `BeamHinge`).
     """
 
     root: str
     order: tuple[str, ...]
     parent: Mapping[str, str]
     children: Mapping[str, tuple[str, ...]]
-    hinge: Mapping[str, IsolatorGroup]
-    base_hinges: Mapping[str, tuple[IsolatorGroup, ...]]
+    hinge: Mapping[str, IsolatorGroup | BeamHinge]
+    base_hinges: Mapping[str, tuple[IsolatorGroup | BeamHinge, ...]]
 
     @property
     def depth(self) -> int:
@@ -85,7 +89,8 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
     """
     pair_joints, base_joints = _joints_by_connection(spec)
     neighbours: dict[str, set[str]] = {name: set() for name in spec.bodies}
-    for pair in pair_joints:
+    beam_pairs, beam_base = _beam_edges(spec)
+    for pair in [*pair_joints, *beam_pairs]:
         a, b = sorted(pair)
         neighbours[a].add(b)
         neighbours[b].add(a)
@@ -93,7 +98,7 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
     trees = []
     for component in _components(neighbours):
         _check_is_tree(component, neighbours, pair_joints)
-        if not any(base_joints.get(body) for body in component):
+        if not any(base_joints.get(body) or beam_base.get(body) for body in component):
             raise ModelError(
                 f"bodies {', '.join(sorted(component))} have no path to 'base', so they are "
                 "free to drift; connect one of them to the base with a joint", "joints")
@@ -101,7 +106,7 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
             chosen = root
         else:
             chosen = _centre(component, neighbours)
-        trees.append(_orient(chosen, neighbours, pair_joints, base_joints))
+        trees.append(_orient(chosen, neighbours, pair_joints, base_joints, spec))
     if root is not None and root not in spec.bodies:
         raise ModelError(f"unknown root body {root!r}; choose one of {', '.join(spec.bodies)}")
     return tuple(trees)
@@ -111,7 +116,7 @@ def with_joints_of(tree: Tree, spec: ModelSpec) -> Tree:
     """The same orientation with the joints of ``spec``, a design variant of the model the
     tree was built from (same bodies, joint names and connections; other values)."""
     pair_joints, base_joints = _joints_by_connection(spec)
-    hinge, base = _hinges(tree.parent, tree.order, pair_joints, base_joints)
+    hinge, base = _hinges(tree.parent, tree.order, pair_joints, base_joints, spec)
     return Tree(tree.root, tree.order, tree.parent, tree.children, hinge, base)
 
 
@@ -126,14 +131,36 @@ def _joints_by_connection(spec: ModelSpec):
     return pair_joints, base_joints
 
 
-def _hinges(parent, bodies, pair_joints, base_joints):
+def _hinges(parent, bodies, pair_joints, base_joints, spec):
     def name(joint):
         return joint.name
-    hinge = {child: hinge_element(tuple(sorted(pair_joints[frozenset((child, up))], key=name)))
-             for child, up in parent.items()}
+    pair_beams, base_beams = _beam_edges(spec)
+
+    def edge(child, up):
+        joints = tuple(sorted(pair_joints.get(frozenset((child, up)), []), key=name))
+        group = hinge_element(joints) if joints else None
+        beams = pair_beams.get(frozenset((child, up)))
+        return BeamHinge(group, beams) if beams else group
+    hinge = {child: edge(child, up) for child, up in parent.items()}
     base = {body: tuple(hinge_element((j,)) for j in sorted(base_joints.get(body, []), key=name))
+            + tuple(BeamHinge(None, (b,)) for b in base_beams.get(body, ()))
             for body in bodies}
     return MappingProxyType(hinge), MappingProxyType(base)
+
+
+def _beam_edges(spec: ModelSpec) -> tuple[dict, dict]:
+    """Beam elements by the pair of bodies they weld, and by body for beams to the base
+    (built once per spec: the elements hold only the beam's constants)."""
+    pair: dict[frozenset[str], list[BeamElement]] = defaultdict(list)
+    base: dict[str, list[BeamElement]] = defaultdict(list)
+    for beam in spec.beams:
+        element = BeamElement(beam)
+        a, b = beam.connects
+        if BASE in beam.connects:
+            base[b if a == BASE else a].append(element)
+        else:
+            pair[frozenset((a, b))].append(element)
+    return dict(pair), dict(base)
 
 
 def _components(neighbours: Mapping[str, set[str]]) -> list[list[str]]:
@@ -223,9 +250,9 @@ def _farthest(start: str, neighbours) -> tuple[str, dict[str, str]]:
     return last, parent
 
 
-def _orient(root, neighbours, pair_joints, base_joints) -> Tree:
+def _orient(root, neighbours, pair_joints, base_joints, spec) -> Tree:
     parent, children, preorder = _traverse(root, neighbours)
-    hinge, base = _hinges(parent, preorder, pair_joints, base_joints)
+    hinge, base = _hinges(parent, preorder, pair_joints, base_joints, spec)
     return Tree(root=root, order=tuple(reversed(preorder)), parent=MappingProxyType(parent),
                 children=MappingProxyType(children), hinge=hinge, base_hinges=base)
 

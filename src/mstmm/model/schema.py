@@ -50,6 +50,7 @@ from ._checks import expect_table as _expect_table
 from ._checks import fmt as _fmt
 from ._checks import suggest as _suggest
 from ._checks import vector as _vector
+from .beams import parse_beams
 from .conditioning import check_conditioning
 from .damping import damping_from_ratio
 from .mounts import MOUNT_KEYS, parse_mount
@@ -59,7 +60,7 @@ from ..units.temperature import temperature_c as _temperature_c
 
 __all__ = ["parse_model", "read_model_file"]
 
-_TOP_KEYS = {"title", "bodies", "joints", "reference_temperature"}
+_TOP_KEYS = {"title", "bodies", "joints", "reference_temperature", "beams"}
 _BODY_KEYS = {"mass", "centroid", "inertia", "points"}
 _REQUIRED_BODY_KEYS = ("mass", "centroid", "inertia")
 _SPRING_KEYS = {"connects"} | MOUNT_KEYS
@@ -195,16 +196,18 @@ def parse_model(data: Mapping[str, Any], source: str = "",
 
 def _parse(data: Mapping[str, Any], source: str, temperature: Any = None) -> ModelSpec:
     _expect_table(data, "", "the model")
-    _check_keys(data, "", _TOP_KEYS, required=("bodies", "joints"))
+    # a model of beams may have no joints ([beams.NAME]: mstmm.model.beams)
+    _check_keys(data, "", _TOP_KEYS, required=("bodies",) if "beams" in data else ("bodies",
+                                                                                 "joints"))
     title = data.get("title", "")
     if not isinstance(title, str):
         raise ModelError(f"expected a string, got {type(title).__name__}", "title")
     bodies_data = data["bodies"]
     _expect_table(bodies_data, "bodies", "a table of bodies, [bodies.NAME]")
-    if not bodies_data:
+    if not bodies_data and "beams" not in data:
         raise ModelError("no bodies are defined; add at least one [bodies.NAME] table", "bodies")
     bodies = {name: _parse_body(name, body) for name, body in bodies_data.items()}
-    joints_data = data["joints"]
+    joints_data = data.get("joints", {})
     _expect_table(joints_data, "joints", "a table of joints, [joints.NAME]")
     joints = tuple(_parse_joint(name, joint, bodies) for name, joint in joints_data.items())
     reference = (_temperature_c(data["reference_temperature"], "reference_temperature")
@@ -216,8 +219,9 @@ def _parse(data: Mapping[str, Any], source: str, temperature: Any = None) -> Mod
         joints = joints_at_temperature(joints, t_c)
     joints = damping_from_ratio(bodies, joints)
     check_conditioning(bodies, joints)
-    return ModelSpec(bodies=bodies, joints=joints, title=title, source=source,
-                     temperature_c=t_c, reference_temperature_c=reference)
+    beams, nodes = parse_beams(data["beams"], bodies) if "beams" in data else ((), {})
+    return ModelSpec(bodies={**bodies, **nodes}, joints=joints, title=title, source=source,
+                     temperature_c=t_c, reference_temperature_c=reference, beams=beams)
 
 
 # -- bodies -------------------------------------------------------------------

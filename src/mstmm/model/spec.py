@@ -290,13 +290,15 @@ class ModelSpec:
     source: str = ""
     temperature_c: float | None = None
     reference_temperature_c: float | None = None
+    #: Flexible beams (`mstmm.model.beams.BeamSpec`); their free ends are massless bodies.
+    beams: tuple = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "bodies", MappingProxyType(dict(self.bodies)))
 
     def __reduce__(self):  # mappingproxy does not pickle; rebuild from a dict
         return (ModelSpec, (dict(self.bodies), self.joints, self.title, self.source,
-                            self.temperature_c, self.reference_temperature_c))
+                            self.temperature_c, self.reference_temperature_c, self.beams))
 
     @property
     def temperature_dependent(self) -> bool:

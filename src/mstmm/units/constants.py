@@ -43,4 +43,9 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "angle": ("[]", "0.01 rad"),
     "angular_acceleration": ("1 / [time] ** 2", "50 rad/s^2"),
     "dimensionless": ("[]", "0.1"),
+    # beams (mstmm.model.beams)
+    "pressure": ("[mass] / [length] / [time] ** 2", "210 GPa"),
+    "density": ("[mass] / [length] ** 3", "7850 kg/m^3"),
+    "area": ("[length] ** 2", "12 mm^2"),
+    "second_moment": ("[length] ** 4", "40 mm^4"),
 }

@@ -100,7 +100,8 @@ def find_natural_frequencies(solver, omega_max: float, rtol: float = 1e-13) -> n
     >>> len(hz) == len(reference), bool(np.allclose(hz, reference, rtol=1e-9, atol=0))
     (True, True)
     """
-    if getattr(solver, "kernels", "compiled") == "numpy":
+    if getattr(solver, "kernels", "compiled") == "numpy" or getattr(solver, "beams", ()):
+        # (beams: their J₀ and pole factors are added by the solver's own count)
         # The general sweep (numpy kernels): no numba for a small model in a short process.
         def evaluate(omega):
             return (solver.mode_count(omega, warn_doubtful=False), *solver.determinant(omega))

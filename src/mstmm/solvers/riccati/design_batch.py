@@ -54,6 +54,8 @@ class DesignBatch:
                 raise DesignBatchError("design variants must share one topology")
         if any(plan.has_tabulated for s in solvers for plan in s.forest):
             raise DesignBatchError("design variants with tabulated joints are solved one by one")
+        if any(plan.has_beams for s in solvers for plan in s.forest):
+            raise DesignBatchError("design variants with beams are solved one by one")
         self.solvers = tuple(solvers)
         self.spec = first.spec
         self.plans = PlanSet(first.spec.bodies,

@@ -19,6 +19,7 @@ import numpy as np
 
 from ...model.spec import ModelSpec
 from ...topology import Tree
+from .beams import BaseBeam, HingeBeam
 
 __all__ = ["Level", "Plan", "point_maps"]
 
@@ -90,6 +91,10 @@ class Level:
     parents: np.ndarray | None = None
     #: Where each parent's summed contributions go: (level, rows of the sums, slots).
     destinations: tuple = ()
+    #: Beams to the base, (slot, `BaseBeam`), and to the parent, (slot, `HingeBeam`):
+    #: evaluated per frequency by the sweep (`mstmm.solvers.riccati.beams`).
+    beam_base: tuple = ()
+    beams: tuple = ()
 
     @classmethod
     def stack(cls, levels: Sequence["Level"]) -> "Level":
@@ -115,6 +120,8 @@ class _Bodies:
         self.base_a, self.force_a = np.zeros((n, 6, 6), complex), np.zeros((n, 6, 6), complex)
         self.base_c, self.force_c = np.zeros((n, 6, 6)), np.zeros((n, 6, 6))
         self.tabulated_base: dict[int, list] = {}
+        self.beam_base: dict[int, list] = {}
+        self.beams: dict[int, list] = {}
         owner_list, hinges = [], []
         for i, name in enumerate(order):
             for hinge in tree.base_hinges[name]:
@@ -126,6 +133,11 @@ class _Bodies:
             lever = point_maps(reference - centroid[owners])
             lever_base = point_maps(reference)
             tabulated = np.array([h.frequency_dependent for h in hinges])
+            for k, hinge in enumerate(hinges):
+                for beam in getattr(hinge, "beams", ()):
+                    end = 0 if beam.spec.connects[0] == order[owners[k]] else 1
+                    self.beam_base.setdefault(int(owners[k]), []).append(
+                        BaseBeam(beam, end, centroid[owners[k]]))
             for k in np.flatnonzero(tabulated).tolist():
                 self.tabulated_base.setdefault(int(owners[k]), []).append(
                     (hinges[k], lever[k], lever_base[k]))
@@ -164,6 +176,11 @@ class _Bodies:
             for k, hinge in enumerate(hinges):
                 if hinge.frequency_dependent:
                     self.tabulated[int(child[k])] = (hinge, to_point[k], parent_to_point[k])
+                for beam in getattr(hinge, "beams", ()):
+                    c = int(child[k])
+                    end = 0 if beam.spec.connects[0] == order[c] else 1
+                    self.beams.setdefault(c, []).append(
+                        HingeBeam(beam, end, centroid[c], centroid[parent[c]]))
 
 
 @dataclass(frozen=True)
@@ -220,6 +237,8 @@ class Plan:
                                      if int(p) in data.tabulated_base
                                      for entry in data.tabulated_base[int(p)])
                 if data.tabulated_base else (),
+                beam_base=tuple((int(slot[p]), term) for p in positions
+                                for term in data.beam_base.get(int(p), ())),
                 is_root=h == len(bounds) - 2)
             if fields["is_root"]:
                 levels.append(Level(**fields))
@@ -245,6 +264,8 @@ class Plan:
                                                            "coupling_c", "transfer_t")},
                 tabulated=tuple((int(slot[p]), *data.tabulated[int(p)]) for p in positions
                                 if int(p) in data.tabulated) if data.tabulated else (),
+                beams=tuple((int(slot[p]), term) for p in positions
+                            for term in data.beams.get(int(p), ())),
                 order=order_, starts=starts, parents=unique_parents,
                 destinations=destinations, **fields))
         scale = np.r_[np.ones(3), np.full(3, length_scale)]
@@ -261,6 +282,10 @@ class Plan:
     @property
     def has_tabulated(self) -> bool:
         return any(level.tabulated or level.tabulated_base for level in self.levels)
+
+    @property
+    def has_beams(self) -> bool:
+        return any(level.beams or level.beam_base for level in self.levels)
 
     @property
     def root_position(self) -> int:

@@ -63,6 +63,8 @@ from ...errors import ModelError
 from ...model.spec import ModelSpec
 from ...topology import Tree, build_forest, reroot, with_joints_of
 from ..mechanism import describe_mechanism
+from ...elements.beam import BeamElement
+from .beams import clamped_count, pole_factor
 from .plan import Plan
 from .kernels import resolve_kernels
 from .planset import PlanSet
@@ -102,6 +104,9 @@ class RiccatiSolver:
         self.body_index = {name: i for i, name in enumerate(spec.bodies)}
         points = [b.centroid for b in spec.bodies.values()]
         points += [j.reference for j in spec.joints]
+        points += [p for b in spec.beams for p in (b.start, b.end)]
+        #: The model's beams (exact members: their J₀ joins the mode count).
+        self.beams = tuple(BeamElement(b) for b in spec.beams)
         spread = float(np.max(np.linalg.norm(np.array(points) - np.mean(points, axis=0), axis=1)))
         self.length_scale = spread if spread > 0 else 1.0
         trees = build_forest(spec, root) if forest is None else forest
@@ -188,9 +193,16 @@ class RiccatiSolver:
         """Sign and log|det| of the undamped dynamic stiffness D(Ω), base fixed.
 
         det D is the product of the Riccati pivots' determinants; it changes
-        sign only at natural frequencies of odd multiplicity.
+        sign only at natural frequencies of odd multiplicity.  With beams it is
+        multiplied by their clamped–clamped characteristic functions, which cancel the
+        poles of their exact dynamic stiffness (`.beams.pole_factor`).
         """
-        return self.plans.determinant(np.asarray(omega, dtype=float))
+        omega = np.asarray(omega, dtype=float)
+        sign, logdet = self.plans.determinant(omega)
+        if self.beams:  # times the members' clamped–clamped factors: no poles left
+            beam_sign, beam_log = pole_factor(self.beams, omega)
+            sign, logdet = sign * beam_sign, logdet + beam_log
+        return sign, logdet
 
     def mode_count(self, omega: np.ndarray, members: np.ndarray | None = None,
                    warn_doubtful: bool = True) -> np.ndarray:
@@ -205,7 +217,10 @@ class RiccatiSolver:
         its bracket, already 1e-13 wide).  Tabulated joints enter with their
         real stiffness at each trial frequency.
         """
-        return self.plans.mode_count(np.asarray(omega, dtype=float), None, warn_doubtful)
+        omega = np.asarray(omega, dtype=float)
+        count = self.plans.mode_count(omega, None, warn_doubtful)
+        # Wittrick–Williams: the pivots' count plus each beam's clamped–clamped count J₀.
+        return count + clamped_count(self.beams, omega) if self.beams else count
 
     def worst_transmissibility(self, omega: np.ndarray) -> np.ndarray:
         """Largest scaled subtree transmissibility |Y_Q| of the default-root sweep (nf,).

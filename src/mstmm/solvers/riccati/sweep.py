@@ -97,7 +97,7 @@ def _hinge_constants(level: Level, omega, real, dtype, members) -> tuple:
            contiguous(level.transfer_t)]
     rows = (np.zeros(len(omega), np.int64) if members is None
             else np.asarray(members, np.int64))
-    if level.tabulated:  # one row per frequency (design batches never have these)
+    if level.tabulated or level.beams:  # one row per frequency (never in design batches)
         out = [np.repeat(m, len(omega), axis=0) for m in out]
         for slot, hinge, to_point, parent_to_point in level.tabulated:
             z = real(hinge.impedance(omega))
@@ -106,6 +106,18 @@ def _hinge_constants(level: Level, omega, real, dtype, members) -> tuple:
             out[1][:, slot] = out[3][:, slot] = 0.0
         rows = np.arange(len(omega), dtype=np.int64)
     return (*out, rows)
+
+
+def _add_beams(level: Level, omega, hinges) -> list:
+    """Add the beams to the parent (`.beams`) to the pivots and couplings of ``hinges``
+    (already one row per frequency); their rigid-motion forces for `HingeBeam.correction`."""
+    corrections = []
+    for slot, term in level.beams:
+        pivot, coupling, r_child, r_parent = term.parts(omega)
+        hinges[0][:, slot] += pivot
+        hinges[2][:, slot] += coupling
+        corrections.append((slot, term, r_child, r_parent))
+    return corrections
 
 
 def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pivots,
@@ -157,14 +169,22 @@ def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pi
             a[:, slot] += lever.T @ z @ lever
             if nrhs and loads is None:
                 g[:, slot] += (lever.T @ z @ lever_base)[..., cols]
+        for slot, term in level.beam_base:  # beams welded to the base
+            beam_a, beam_g = term.terms(omega)
+            a[:, slot] += beam_a
+            if nrhs and loads is None:
+                g[:, slot] += beam_g[..., cols]
         if level.is_root:
             return a, g
         hinges = _hinge_constants(level, omega, real, dtype, members)
+        beam_corrections = _add_beams(level, omega, hinges) if level.beams else []
         # O(level width), not O(len(keep)) per level: keep is a set of positions.
         kept_here = bool(keep) and any(int(p) in keep for p in level.positions)
         # The forcing columns' solution is only needed on the paths to the responses.
         y, added_a, added_g, measure, pivot = kernels.condense(
             a, g, iw, *hinges, plan.scale2, kept_here, want_pivots)
+        for slot, term, r_child, r_parent in beam_corrections:
+            added_a[:, slot] += term.correction(r_child, r_parent, y[:, slot, :, :6])
         on_level(level, y, pivot, measure)
         assert level.starts is not None  # set on every level but the root's
         if len(level.starts) == 1:  # one parent (a chain, or a star like the LGSIMU)

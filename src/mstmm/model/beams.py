@@ -1,0 +1,247 @@
+"""Flexible beams in a model file: ``[beams.NAME]`` (a contract; extend, never rename).
+
+::
+
+    [beams.bracket]
+    connects = ["base", "imu"]      # each end: a body, "base" or "free"
+    from = [0, 0, 0]                # end points, global frame
+    to = ["80 mm", 0, 0]
+    E = "70 GPa"
+    G = "26 GPa"                    # or nu = 0.33
+    density = "2700 kg/m^3"
+    area = "60 mm^2"                # section: area, Iy, Iz and J ...
+    Iy = "45 mm^4"
+    Iz = "720 mm^4"
+    J = "160 mm^4"
+    # ... or a shape helper: section = {shape = "rectangle", width = "12 mm",
+    #     height = "5 mm"}, {shape = "circle", diameter = ...},
+    #     {shape = "tube", outer_diameter = ..., inner_diameter = ...}
+    y_axis = [0, 1, 0]              # the section's local y (projected normal to the axis)
+    theory = "euler-bernoulli"      # the default
+
+Each end is welded (all 6 DOFs) to its body, to the base, or ``"free"``: a free end is a
+massless node named ``NAME:from`` or ``NAME:to`` (a body of zero mass in
+`ModelSpec.bodies`, so responses such as ``bracket:to.z`` name it).  Local axes: x from
+``from`` to ``to``; y = ``y_axis`` made normal to x (default: global z × x, or global y
+for a beam along z); z = x × y.  ``Iy`` and ``Iz`` are the second moments about the
+local y and z axes (``Iz`` resists bending in the local xy plane), ``J`` the torsion
+constant; the torsional inertia is ρ(Iy + Iz).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+import numpy as np
+
+from ..errors import ModelError
+from ..units import to_si
+from ._checks import check_keys, check_name, describe, expect_table, suggest, vector
+from .spec import BASE, Body, _frozen
+
+__all__ = ["BEAM_KEYS", "FREE", "BeamSpec", "free_node_name", "parse_beams"]
+
+#: The end of a beam that is not welded to anything.
+FREE = "free"
+BEAM_KEYS = {"connects", "from", "to", "E", "G", "nu", "density", "area", "Iy", "Iz", "J",
+             "section", "y_axis", "theory", "shear_coefficient"}
+_THEORIES = ("euler-bernoulli", "timoshenko")
+_SHAPES = {"rectangle": ("width", "height"), "circle": ("diameter",),
+           "tube": ("outer_diameter", "inner_diameter")}
+
+
+@dataclass(frozen=True)
+class BeamSpec:
+    """A uniform straight beam between two end points, in SI units.
+
+    ``connects`` holds body names (a free end's massless node already substituted) or
+    ``base``; ``axes`` has the local x, y, z as rows; ``free`` says which ends are free.
+    """
+
+    name: str
+    connects: tuple[str, str]
+    start: np.ndarray
+    end: np.ndarray
+    E: float
+    G: float
+    density: float
+    area: float
+    Iy: float
+    Iz: float
+    J: float
+    axes: np.ndarray
+    theory: str = "euler-bernoulli"
+    shear_coefficient: float | None = None
+    free: tuple[bool, bool] = (False, False)
+
+    def __post_init__(self) -> None:
+        for name in ("start", "end", "axes"):
+            object.__setattr__(self, name, _frozen(getattr(self, name)))
+
+    @property
+    def length(self) -> float:
+        return float(np.linalg.norm(self.end - self.start))
+
+    @property
+    def mass(self) -> float:
+        return self.density * self.area * self.length
+
+
+def free_node_name(beam: str, end: int) -> str:
+    """Name of the massless node at a free end: ``NAME:from`` or ``NAME:to``."""
+    return f"{beam}:{'from' if end == 0 else 'to'}"
+
+
+def parse_beams(data: Any, bodies: Mapping[str, Body]
+                ) -> tuple[tuple[BeamSpec, ...], dict[str, Body]]:
+    """The ``[beams]`` table: the beams and the massless nodes of their free ends."""
+    expect_table(data, "beams", "a table of beams, [beams.NAME]")
+    beams, nodes = [], {}
+    for name, beam in data.items():
+        spec = _parse_beam(name, beam, bodies)
+        for end in (0, 1):
+            if spec.free[end]:
+                node = spec.connects[end]
+                if node in bodies:
+                    raise ModelError(f"the free end's node {node!r} has the name of a body; "
+                                     "rename that body", f"beams.{name}.connects[{end}]")
+                point = spec.start if end == 0 else spec.end
+                nodes[node] = Body(node, 0.0, point, np.zeros((3, 3)))
+        beams.append(spec)
+    return tuple(beams), nodes
+
+
+def _positive(data: Mapping[str, Any], key: str, path: str, dimension: str) -> float:
+    value = to_si(data[key], dimension, f"{path}.{key}")
+    if not value > 0:
+        raise ModelError(f"{key} must be positive, got {value:g} (SI)", f"{path}.{key}")
+    return value
+
+
+def _parse_beam(name: str, data: Any, bodies: Mapping[str, Body]) -> BeamSpec:
+    path = f"beams.{name}"
+    check_name(name, path)
+    expect_table(data, path, "a table with connects, from, to, material and section")
+    check_keys(data, path, BEAM_KEYS, required=("connects", "from", "to", "E", "density"))
+    connects, free = _beam_connects(data["connects"], f"{path}.connects", name, bodies)
+    start = vector(data["from"], f"{path}.from", "length")
+    end = vector(data["to"], f"{path}.to", "length")
+    length = float(np.linalg.norm(end - start))
+    if not length > 0:
+        raise ModelError("from and to are the same point; a beam needs a positive length",
+                         f"{path}.to")
+    E = _positive(data, "E", path, "pressure")
+    if ("G" in data) == ("nu" in data):
+        raise ModelError("give the shear modulus G or Poisson's ratio nu (one of them)",
+                         path)
+    if "G" in data:
+        G = _positive(data, "G", path, "pressure")
+    else:
+        nu = to_si(data["nu"], "dimensionless", f"{path}.nu")
+        if not -1 < nu < 0.5:
+            raise ModelError(f"Poisson's ratio must lie in (-1, 0.5), got {nu:g}",
+                             f"{path}.nu")
+        G = E / (2 * (1 + nu))
+    density = _positive(data, "density", path, "density")
+    section = _section(data, path)
+    theory = data.get("theory", "euler-bernoulli")
+    if theory not in _THEORIES:
+        raise ModelError(f"unknown theory {theory!r}{suggest(str(theory), _THEORIES)}; "
+                         f"choose {' or '.join(map(repr, _THEORIES))}", f"{path}.theory")
+    if theory == "timoshenko":
+        raise ModelError("theory = \"timoshenko\" is not available yet in this version; "
+                         "use \"euler-bernoulli\" (slender beams, L/h > 10)", f"{path}.theory")
+    if "shear_coefficient" in data:
+        raise ModelError("shear_coefficient applies to theory = \"timoshenko\" only; "
+                         "remove it", f"{path}.shear_coefficient")
+    axes = _axes(start, end, data.get("y_axis"), f"{path}.y_axis")
+    return BeamSpec(name, connects, start, end, E, G, density, *section, axes=axes,
+                    theory=theory, free=free)
+
+
+def _beam_connects(value: Any, path: str, name: str, bodies: Mapping[str, Body]
+                   ) -> tuple[tuple[str, str], tuple[bool, bool]]:
+    if (not isinstance(value, list) or len(value) != 2
+            or not all(isinstance(v, str) for v in value)):
+        raise ModelError('expected two ends such as ["base", "imu"] (a body, "base" or '
+                         f'"free"), got {describe(value)}', path)
+    for i, end in enumerate(value):
+        if end not in (BASE, FREE) and end not in bodies:
+            raise ModelError(f"unknown body {end!r}{suggest(end, [*bodies, BASE, FREE])}; "
+                             f"an end is a body ({', '.join(sorted(bodies))}), '{BASE}' or "
+                             f"'{FREE}'", f"{path}[{i}]")
+    if value[0] == value[1]:
+        what = {BASE: "both ends on the base carry nothing",
+                FREE: "a beam with two free ends is not attached to anything"}.get(
+                    value[0], f"it welds {value[0]!r} to itself")
+        raise ModelError(f"{what}; connect the ends to two different bodies (or the base)",
+                         path)
+    free = (value[0] == FREE, value[1] == FREE)
+    ends = tuple(free_node_name(name, i) if f else v for i, (v, f) in
+                 enumerate(zip(value, free)))
+    return (ends[0], ends[1]), free
+
+
+def _section(data: Mapping[str, Any], path: str) -> tuple[float, float, float, float]:
+    values: dict[str, float] = {}
+    if "section" in data:
+        values = _shape(data["section"], f"{path}.section")
+    for key, dim in (("area", "area"), ("Iy", "second_moment"), ("Iz", "second_moment"),
+                     ("J", "second_moment")):
+        if key in data:  # an explicit value replaces the shape helper's
+            values[key] = _positive(data, key, path, dim)
+    missing = [k for k in ("area", "Iy", "Iz", "J") if k not in values]
+    if missing:
+        raise ModelError(f"missing section propert{'y' if len(missing) == 1 else 'ies'} "
+                         f"{', '.join(missing)}; give area, Iy, Iz and J, or a shape helper "
+                         'section = {shape = "rectangle", width = ..., height = ...}', path)
+    return values["area"], values["Iy"], values["Iz"], values["J"]
+
+
+def _shape(value: Any, path: str) -> dict[str, float]:
+    expect_table(value, path, 'a table such as {shape = "circle", diameter = "6 mm"}')
+    shape = value.get("shape")
+    if shape not in _SHAPES:
+        raise ModelError(f"shape must be one of {', '.join(_SHAPES)}, got {shape!r}",
+                         f"{path}.shape")
+    check_keys(value, path, {"shape", *_SHAPES[shape]}, required=_SHAPES[shape])
+    size = {k: _positive(value, k, path, "length") for k in _SHAPES[shape]}
+    if shape == "rectangle":
+        b, h = size["width"], size["height"]   # along local y and local z
+        a, c = max(b, h), min(b, h)
+        # Saint-Venant torsion constant of a rectangle (Roark's series, within 0.5%).
+        j = a * c**3 * (1 / 3 - 0.21 * (c / a) * (1 - c**4 / (12 * a**4)))
+        return {"area": b * h, "Iy": b * h**3 / 12, "Iz": h * b**3 / 12, "J": j}
+    if shape == "circle":
+        d = size["diameter"]
+        i = np.pi * d**4 / 64
+        return {"area": np.pi * d**2 / 4, "Iy": i, "Iz": i, "J": 2 * i}
+    outer, inner = size["outer_diameter"], size["inner_diameter"]
+    if not inner < outer:
+        raise ModelError("inner_diameter must be smaller than outer_diameter",
+                         f"{path}.inner_diameter")
+    i = np.pi * (outer**4 - inner**4) / 64
+    return {"area": np.pi * (outer**2 - inner**2) / 4, "Iy": i, "Iz": i, "J": 2 * i}
+
+
+def _axes(start: np.ndarray, end: np.ndarray, y_axis: Any, path: str) -> np.ndarray:
+    x = (end - start) / np.linalg.norm(end - start)
+    if y_axis is None:
+        y = np.cross([0.0, 0.0, 1.0], x)
+        if np.linalg.norm(y) < 1e-9:
+            y = np.array([0.0, 1.0, 0.0])
+    else:
+        if not isinstance(y_axis, list) or len(y_axis) != 3:
+            raise ModelError(f"expected a direction [x, y, z], got {describe(y_axis)}", path)
+        y = np.array([to_si(v, "dimensionless", f"{path}[{i}]") for i, v in enumerate(y_axis)])
+        if not np.linalg.norm(y) > 0:
+            raise ModelError("y_axis is the zero vector; give the section's local y direction",
+                             path)
+        y = y / np.linalg.norm(y)
+    y = y - (y @ x) * x
+    if np.linalg.norm(y) < 1e-6:
+        raise ModelError("y_axis is parallel to the beam (from -> to); give a direction "
+                         "across it", path)
+    y = y / np.linalg.norm(y)
+    return np.array([x, y, np.cross(x, y)])
