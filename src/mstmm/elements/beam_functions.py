@@ -4,7 +4,7 @@ Each entry of the dynamic stiffness of one family (axial/torsion, or one Euler�
 bending plane) is a ratio N(β)/Δ(β) of combinations of cos, sin, cosh and sinh of the
 frequency parameter β.  Two regimes:
 
-* β ≥ `SWITCH`: numerator and denominator are divided by cosh β (bending), so every
+* β ≥ `SWITCH` (3): numerator and denominator are divided by cosh β (bending), so every
   term is bounded (tanh, sech, cos, sin): no overflow at any frequency;
 * β < `SWITCH`: the exact Taylor series of N and Δ, with coefficients computed once in
   rational arithmetic, so that the leading terms that cancel analytically (1 − cos β
@@ -27,7 +27,7 @@ __all__ = ["AXIAL", "BENDING", "SWITCH", "bending_clamped_count", "axial_clamped
            "evaluate", "pole_factor"]
 
 #: β below which the series is used.
-SWITCH = 1.5
+SWITCH = 3.0
 _DEGREE = 72
 
 #: Static dimensionless stiffness of a bending plane (w/L, θ = w') per (row, column).
