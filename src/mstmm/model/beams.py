@@ -21,7 +21,8 @@
 
 Each end is welded (all 6 DOFs) to its body, to the base, or ``"free"``: a free end is a
 massless node named ``NAME:from`` or ``NAME:to`` (a body of zero mass in
-`ModelSpec.bodies`, so responses such as ``bracket:to.z`` name it).  Local axes: x from
+`ModelSpec.bodies`, so responses such as ``bracket:to.z`` name it); other beams may weld
+to that node by its name (``connects = ["bracket:to", "base"]``), which builds frames.  Local axes: x from
 ``from`` to ``to``; y = ``y_axis`` made normal to x (default: global z × x, or global y
 for a beam along z); z = x × y.  ``Iy`` and ``Iz`` are the second moments about the
 local y and z axes (``Iz`` resists bending in the local xy plane), ``J`` the torsion
@@ -98,12 +99,17 @@ def parse_beams(data: Any, bodies: Mapping[str, Body]
     """The ``[beams]`` table: the beams and the massless nodes of their free ends."""
     expect_table(data, "beams", "a table of beams, [beams.NAME]")
     beams, nodes = [], {}
+    # Another beam may weld to a free end's node ("arm:to"): frames of beams.
+    free_nodes = {free_node_name(name, i) for name, beam in data.items()
+                  if isinstance(beam, Mapping) and isinstance(beam.get("connects"), list)
+                  for i, end in enumerate(beam["connects"][:2]) if end == FREE}
+    ends = {**bodies, **{node: None for node in free_nodes}}
     for name, beam in data.items():
-        spec = _parse_beam(name, beam, bodies)
+        spec = _parse_beam(name, beam, ends)
         for end in (0, 1):
             if spec.free[end]:
                 node = spec.connects[end]
-                if node in bodies:
+                if node in bodies:  # (a body named like "NAME:to")
                     raise ModelError(f"the free end's node {node!r} has the name of a body; "
                                      "rename that body", f"beams.{name}.connects[{end}]")
                 point = spec.start if end == 0 else spec.end
@@ -119,7 +125,7 @@ def _positive(data: Mapping[str, Any], key: str, path: str, dimension: str) -> f
     return value
 
 
-def _parse_beam(name: str, data: Any, bodies: Mapping[str, Body]) -> BeamSpec:
+def _parse_beam(name: str, data: Any, bodies: Mapping[str, Any]) -> BeamSpec:
     path = f"beams.{name}"
     check_name(name, path)
     expect_table(data, path, "a table with connects, from, to, material and section")
@@ -160,7 +166,7 @@ def _parse_beam(name: str, data: Any, bodies: Mapping[str, Body]) -> BeamSpec:
                     theory=theory, free=free)
 
 
-def _beam_connects(value: Any, path: str, name: str, bodies: Mapping[str, Body]
+def _beam_connects(value: Any, path: str, name: str, bodies: Mapping[str, Any]
                    ) -> tuple[tuple[str, str], tuple[bool, bool]]:
     if (not isinstance(value, list) or len(value) != 2
             or not all(isinstance(v, str) for v in value)):
