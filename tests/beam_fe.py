@@ -85,3 +85,20 @@ def rigid_map(offset):
     out = np.eye(6)
     out[:3, 3:] = -skew(offset)
     return out
+
+
+def welded_beam(start, end, axes, n, props, first, last):
+    """(K, M) of a beam whose end nodes are welded to rigid bodies.
+
+    ``first`` and ``last`` are the centroids of the bodies at ``start`` and ``end``
+    (None: that end node keeps its own 6 DOFs).  DOF order: the first body's 6 (or the
+    start node's), the interior nodes', the last body's 6 (or the end node's).
+    """
+    K, M = beam_model(start, end, axes, n, *props)
+    size = 6 * (n + 1)
+    t = np.eye(size)
+    if first is not None:
+        t[:6, :6] = rigid_map(np.asarray(start) - first)
+    if last is not None:
+        t[-6:, -6:] = rigid_map(np.asarray(end) - last)
+    return t.T @ K @ t, t.T @ M @ t

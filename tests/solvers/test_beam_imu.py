@@ -1,0 +1,151 @@
+"""A rigid IMU on a flexible bracket, against an independent finite-element model.
+
+The reference is a fine FE discretisation (`beam_fe`: cubic Hermite bending, linear
+axial/torsion, consistent mass) assembled here with the rigid bodies and isolators in
+the Newton–Euler way (theory notes §4), sharing no code with mstmm.  It converges as
+c₂h² + c₄h⁴; three meshes extrapolated (`beam_fe.extrapolated`) leave O(h⁶), and the
+FE model's own rounding grows with its size (its condensation at 384 elements is good to
+about 1e-7), so the meshes below are chosen where both are small: the tolerances state
+what they leave.
+"""
+
+import numpy as np
+from numpy.testing import assert_allclose
+from scipy.linalg import eigh
+
+from beam_fe import extrapolated, rigid_map, welded_beam
+from mstmm.analyses.modal.search import find_natural_frequencies
+from mstmm.model.schema import parse_model
+from mstmm.solvers.riccati.solver import RiccatiSolver
+
+E, NU, RHO = 70e9, 0.33, 2700.0
+WIDTH, HEIGHT = 0.012, 0.004                   # rectangle: local y, local z
+START, END = np.array([0.0, 0.02, 0.01]), np.array([0.09, 0.05, 0.04])
+Y_AXIS = [0.0, 0.2, 1.0]
+IMU_CENTROID = END + np.array([0.012, -0.006, 0.015])
+IMU_MASS = 0.15
+IMU_INERTIA = np.array([[9e-5, 1e-5, -4e-6], [1e-5, 7e-5, 6e-6], [-4e-6, 6e-6, 8e-5]])
+
+PLATFORM_CENTROID = np.array([-0.01, 0.015, 0.0])
+PLATFORM_MASS = 0.8
+PLATFORM_INERTIA = np.diag([6e-4, 8e-4, 7e-4])
+MOUNT_POINTS = np.array([[0.04, 0.05, -0.02], [-0.06, 0.05, -0.02], [0.04, -0.04, -0.02],
+                         [-0.06, -0.04, -0.02]])
+MOUNT_K, MOUNT_C = np.array([2e5, 2.5e5, 4e5]), np.array([30.0, 35.0, 50.0])
+
+
+def _section():
+    a, c = max(WIDTH, HEIGHT), min(WIDTH, HEIGHT)
+    j = a * c**3 * (1 / 3 - 0.21 * (c / a) * (1 - c**4 / (12 * a**4)))
+    return (WIDTH * HEIGHT, WIDTH * HEIGHT**3 / 12, HEIGHT * WIDTH**3 / 12, j)
+
+
+def _axes():
+    x = (END - START) / np.linalg.norm(END - START)
+    y = np.array(Y_AXIS) - (np.array(Y_AXIS) @ x) * x
+    y /= np.linalg.norm(y)
+    return np.array([x, y, np.cross(x, y)])
+
+
+def _props():
+    area, iy, iz, j = _section()
+    return (E, E / (2 * (1 + NU)), RHO, area, iy, iz, j)
+
+
+def _beam_table(connects):
+    return {"connects": connects, "from": START.tolist(), "to": END.tolist(),
+            "E": "70 GPa", "nu": NU, "density": "2.7 g/cm^3", "y_axis": Y_AXIS,
+            "section": {"shape": "rectangle", "width": "12 mm", "height": "4 mm"}}
+
+
+def _body(centroid, mass, inertia):
+    return {"mass": mass, "centroid": centroid.tolist(), "inertia": inertia.tolist()}
+
+
+def _mass(mass, inertia):
+    out = np.zeros((6, 6))
+    out[:3, :3] = mass * np.eye(3)
+    out[3:, 3:] = inertia
+    return out
+
+
+def test_imu_on_a_cantilever_bracket_modes_and_counts():
+    spec = parse_model({"bodies": {"imu": _body(IMU_CENTROID, IMU_MASS, IMU_INERTIA)},
+                        "beams": {"bracket": _beam_table(["base", "imu"])}})
+    solver = RiccatiSolver(spec, kernels="numpy")
+    omega_max = 2 * np.pi * 10000
+    found = find_natural_frequencies(solver, omega_max)
+
+    def fe(n):
+        K, M = welded_beam(START, END, _axes(), n, _props(), None, IMU_CENTROID)
+        M[-6:, -6:] += _mass(IMU_MASS, IMU_INERTIA)
+        K, M = K[6:, 6:], M[6:, 6:]                          # node 0 clamped
+        s = 1 / np.sqrt(np.diag(M))                          # equilibrated: same eigenvalues
+        w2 = eigh(K * np.outer(s, s), M * np.outer(s, s), eigvals_only=True)
+        return np.sqrt(w2[:len(found) + 2])
+    meshes = {n: fe(n) for n in (8, 16, 32, 64)}
+    coarse = extrapolated([meshes[n] for n in (8, 16, 32)])
+    reference = extrapolated([meshes[n] for n in (16, 32, 64)])
+    assert len(found) == np.sum(reference < omega_max)
+    # The FE reference's own error: truncation O(h⁶) on coarse meshes, and on fine ones the
+    # rounding of its eigenvalues (≈ eps λ_max/λ, λ_max growing like n⁴): estimated by the
+    # spread of two extrapolations, 1e-10 to 2e-8 here (measured).  mstmm must lie within
+    # that estimate (twice) plus 1e-9.
+    uncertainty = 2 * np.abs(reference - coarse)[:len(found)]
+    assert np.all(np.abs(found - reference[:len(found)])
+                  <= 1e-9 * reference[:len(found)] + uncertainty)
+    assert np.all(uncertainty < 1e-6 * reference[:len(found)])
+    between = np.r_[0.5 * (reference[1:len(found)] + reference[:len(found) - 1]), omega_max]
+    assert_allclose(solver.mode_count(between), np.arange(1, len(found) + 1))
+
+
+def _isolated_spec():
+    mounts = [{"at": p.tolist(), "stiffness": MOUNT_K.tolist(), "damping": MOUNT_C.tolist()}
+              for p in MOUNT_POINTS]
+    return parse_model({
+        "bodies": {"platform": _body(PLATFORM_CENTROID, PLATFORM_MASS, PLATFORM_INERTIA),
+                   "imu": _body(IMU_CENTROID, IMU_MASS, IMU_INERTIA)},
+        "joints": {"isolators": {"connects": ["platform", "base"], "mounts": mounts}},
+        "beams": {"bracket": _beam_table(["platform", "imu"])}})
+
+
+def _fe_response(n, omega):
+    """Centroid motions of (platform, imu) per unit base motion at the origin, FE model."""
+    K, M = welded_beam(START, END, _axes(), n, _props(), PLATFORM_CENTROID, IMU_CENTROID)
+    size = K.shape[0]
+    C = np.zeros_like(K)
+    M[:6, :6] += _mass(PLATFORM_MASS, PLATFORM_INERTIA)
+    M[-6:, -6:] += _mass(IMU_MASS, IMU_INERTIA)
+    kb, cb = np.zeros((size, 6)), np.zeros((size, 6))
+    for p in MOUNT_POINTS:  # a 3-axis spring between the platform and the base at p
+        lever = rigid_map(p - PLATFORM_CENTROID)[:3]
+        base = rigid_map(p)[:3]
+        for matrix, coupling, values in ((K, kb, MOUNT_K), (C, cb, MOUNT_C)):
+            matrix[:6, :6] += lever.T @ np.diag(values) @ lever
+            coupling[:6] += lever.T @ np.diag(values) @ base
+    out = []
+    for w in omega:
+        x = np.linalg.solve(K - w**2 * M + 1j * w * C, kb + 1j * w * cb)
+        out.append(np.stack([x[:6], x[-6:]]))
+    return np.array(out)
+
+
+def test_frf_of_an_isolated_imu_on_a_bracket():
+    # platform on damped isolators, the IMU welded to it by the beam: a hinge beam
+    omega = 2 * np.pi * np.array([0.05, 1.0, 17.0, 60.0, 140.0, 333.0, 900.0, 2500.0, 7000.0])
+    meshes = {n: _fe_response(n, omega) for n in (4, 8, 16, 32)}
+    coarse = extrapolated([meshes[n] for n in (4, 8, 16)])
+    reference = extrapolated([meshes[n] for n in (8, 16, 32)])
+    scale = np.abs(reference).max(axis=(1, 2, 3))
+    # As for the modes: the FE reference's error (truncation on coarse meshes, rounding of
+    # its solve on fine ones: 1e-8 at 32 elements, 2e-7 at 64, measured) estimated by the
+    # spread of two extrapolations; mstmm must lie within twice that plus 1e-9.
+    uncertainty = 2 * np.abs(reference - coarse).max(axis=(1, 2, 3)) / scale
+    assert uncertainty.max() < 5e-6  # (at 7 kHz, 4 elements are coarse: 3e-6)
+    for kernels in ("numpy", "compiled"):
+        solver = RiccatiSolver(_isolated_spec(), kernels=kernels)
+        h = solver.base_response(omega, bodies=["platform", "imu"])
+        error = np.abs(h - reference).max(axis=(1, 2, 3)) / scale
+        assert np.all(error <= 1e-9 + uncertainty), (error, uncertainty)
+    # at low frequency the FE model is exact with few elements (static shapes): 4 suffice
+    assert np.abs(h[:2] - meshes[4][:2]).max() < 1e-9 * scale[:2].max()
