@@ -41,7 +41,7 @@ from ..units import to_si
 from ._checks import check_keys, check_name, describe, expect_table, suggest, vector
 from .spec import BASE, Body, _frozen
 
-__all__ = ["BEAM_KEYS", "FREE", "BeamSpec", "free_node_name", "parse_beams"]
+__all__ = ["BEAM_KEYS", "FREE", "BeamSpec", "free_node_name", "parse_beams", "refuse_beams"]
 
 #: The end of a beam that is not welded to anything.
 FREE = "free"
@@ -87,6 +87,14 @@ class BeamSpec:
     @property
     def mass(self) -> float:
         return self.density * self.area * self.length
+
+
+def refuse_beams(spec: Any, method: str, use: str = "method='mstmm'") -> None:
+    """Raise the one-line error of a solver or analysis that does not take beams."""
+    if getattr(spec, "beams", ()):
+        names = ", ".join(b.name for b in spec.beams)
+        raise ModelError(f"{method} does not model flexible beams ({names}); use {use}, "
+                         "which solves them exactly", "beams")
 
 
 def free_node_name(beam: str, end: int) -> str:

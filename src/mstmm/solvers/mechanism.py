@@ -37,7 +37,7 @@ def describe_mechanism(spec: ModelSpec, fallback_body: str) -> tuple[str, str]:
     message, path : str
     """
     n = 6 * len(spec.bodies)
-    if n > _DENSE_LIMIT:
+    if n > _DENSE_LIMIT or spec.beams:  # (the dense model has no beams)
         names = [j.name for j in spec.joints if fallback_body in j.connects]
         return (f"body {fallback_body} (or the bodies it carries) is free to move at zero "
                 f"frequency; joints {', '.join(names)} do not restrain it (a mechanism): add "

@@ -28,6 +28,7 @@ import scipy.sparse.linalg
 
 from ..elements.kinematics import skew
 from ..errors import SolverError
+from ..model.beams import refuse_beams
 from ..model.spec import BASE, ModelSpec
 
 __all__ = ["NewtonEulerModel"]
@@ -69,6 +70,7 @@ class NewtonEulerModel:
     """
 
     def __init__(self, spec: ModelSpec) -> None:
+        refuse_beams(spec, "method 'newton-euler'")
         self.spec = spec
         index = {name: i for i, name in enumerate(spec.bodies)}
         n = 6 * len(index)

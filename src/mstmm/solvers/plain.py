@@ -34,6 +34,7 @@ import numpy as np
 
 from ..elements import RigidBody, point_map, static_stiffness_is_singular
 from ..errors import SolverError
+from ..model.beams import refuse_beams
 from ..model.spec import ModelSpec
 from ..topology import transfer_equation_order, Tree, build_forest
 
@@ -56,6 +57,7 @@ class PlainSolver:
     """
 
     def __init__(self, spec: ModelSpec, root: str | None = None) -> None:
+        refuse_beams(spec, "method 'mstmm-plain'")
         self.spec = spec
         self.forest = build_forest(spec, root)
         self.body_index = {name: i for i, name in enumerate(spec.bodies)}

@@ -35,6 +35,7 @@ import numpy as np
 
 from ..elements import inverse_point_map, point_map
 from ..errors import ModelError
+from ..model.beams import refuse_beams
 from ..model.spec import BASE, DOFS, ModelSpec
 from ..topology import build_forest
 from . import _transient_kernels as kernels
@@ -70,6 +71,8 @@ class TreeData:
     def from_spec(cls, spec: ModelSpec, static: bool = False) -> "TreeData":
         """Build the data; ``static`` accepts frequency-dependent joints (their
         reference stiffness is used, for static solves only)."""
+        refuse_beams(spec, "the time domain (shock, transient, overload)",
+                     "the frequency-domain analyses (frf, sine, random, modes)")
         names: list[str] = []
         parent: list[int] = []
         # Any root gives the same solution; rooting at a body on the base skips the centre
