@@ -14,7 +14,9 @@ from numpy.testing import assert_allclose
 from scipy.linalg import eigh
 
 from beam_fe import extrapolated, rigid_map, welded_beam
+from mstmm.analyses.frequency.frf import SolverFrf
 from mstmm.analyses.modal.search import find_natural_frequencies
+from mstmm.model.spec import DOFS
 from mstmm.model.schema import parse_model
 from mstmm.solvers.riccati.solver import RiccatiSolver
 
@@ -126,26 +128,56 @@ def _fe_response(n, omega):
     out = []
     for w in omega:
         x = np.linalg.solve(K - w**2 * M + 1j * w * C, kb + 1j * w * cb)
-        out.append(np.stack([x[:6], x[-6:]]))
+        quarter, half = 6 * (n // 4), 6 * (n // 2)  # interior nodes at ξ = 1/4 and 1/2
+        out.append(np.stack([x[:6], x[-6:], x[quarter:quarter + 6], x[half:half + 6]]))
     return np.array(out)
 
 
+def _mstmm_response(solver, omega):
+    """(nf, 4, 6, 6) as `_fe_response`: platform, imu, beam at ξ = 1/4 and 1/2."""
+    model_frf = SolverFrf(solver.spec, solver)
+    bodies = solver.base_response(omega, bodies=["platform", "imu"])
+    names = [f"beams.bracket[{xi}].{d}" for xi in (0.25, 0.5) for d in DOFS]
+    beam = np.stack([model_frf.frf(omega / (2 * np.pi), f"base.{e}", names, squeeze=False)
+                     for e in DOFS], axis=-1).reshape(len(omega), 2, 6, 6)
+    return np.concatenate([bodies, beam], axis=1)
+
+
 def test_frf_of_an_isolated_imu_on_a_bracket():
-    # platform on damped isolators, the IMU welded to it by the beam: a hinge beam
+    # platform on damped isolators, the IMU welded to it by the beam: a hinge beam; the
+    # responses of the bodies and of two interior points of the beam (beams.NAME[xi].DOF)
     omega = 2 * np.pi * np.array([0.05, 1.0, 17.0, 60.0, 140.0, 333.0, 900.0, 2500.0, 7000.0])
-    meshes = {n: _fe_response(n, omega) for n in (4, 8, 16, 32)}
-    coarse = extrapolated([meshes[n] for n in (4, 8, 16)])
+    meshes = {n: _fe_response(n, omega) for n in (4, 8, 16, 32, 64)}
     reference = extrapolated([meshes[n] for n in (8, 16, 32)])
-    scale = np.abs(reference).max(axis=(1, 2, 3))
     # As for the modes: the FE reference's error (truncation on coarse meshes, rounding of
-    # its solve on fine ones: 1e-8 at 32 elements, 2e-7 at 64, measured) estimated by the
-    # spread of two extrapolations; mstmm must lie within twice that plus 1e-9.
-    uncertainty = 2 * np.abs(reference - coarse).max(axis=(1, 2, 3)) / scale
-    assert uncertainty.max() < 5e-6  # (at 7 kHz, 4 elements are coarse: 3e-6)
+    # its solve on fine ones: 1e-8 at 32 elements, 3e-7 at 64, measured) is estimated by
+    # its spread from a neighbouring extrapolation: the coarser one below 1 kHz (where
+    # rounding dominates), the finer one above (truncation); mstmm must lie within twice
+    # that plus 1e-9.  The estimate stays below 1.1e-6 (at 7 kHz; 1e-7 or less elsewhere).
+    other = np.where((omega < 2 * np.pi * 1000)[:, None, None, None],
+                     extrapolated([meshes[n] for n in (4, 8, 16)]),
+                     extrapolated([meshes[n] for n in (16, 32, 64)]))
+    scale = np.abs(reference).max(axis=(1, 2, 3))
+    uncertainty = 2 * np.abs(reference - other).max(axis=(1, 2, 3)) / scale
+    assert uncertainty.max() < 2e-6
     for kernels in ("numpy", "compiled"):
         solver = RiccatiSolver(_isolated_spec(), kernels=kernels)
-        h = solver.base_response(omega, bodies=["platform", "imu"])
+        h = _mstmm_response(solver, omega)
         error = np.abs(h - reference).max(axis=(1, 2, 3)) / scale
         assert np.all(error <= 1e-9 + uncertainty), (error, uncertainty)
     # at low frequency the FE model is exact with few elements (static shapes): 4 suffice
     assert np.abs(h[:2] - meshes[4][:2]).max() < 1e-9 * scale[:2].max()
+
+
+def test_beam_end_points_move_with_their_bodies():
+    solver = RiccatiSolver(_isolated_spec(), kernels="numpy")
+    omega = 2 * np.pi * np.array([3.0, 300.0, 3000.0])
+    frf = SolverFrf(solver.spec, solver)
+    x = solver.base_response(omega, bodies=["platform", "imu"])    # (nf, 2, 6, 6)
+    for xi, body, centroid, point in ((0, 0, PLATFORM_CENTROID, START),
+                                      (1, 1, IMU_CENTROID, END)):
+        rigid = np.einsum("ij,fjk->fik", rigid_map(point - centroid), x[:, body])
+        for e, excite in enumerate(DOFS):
+            h = frf.frf(omega / (2 * np.pi), f"base.{excite}",
+                        [f"beams.bracket[{xi}].{d}" for d in DOFS])
+            assert_allclose(h, rigid[..., e], rtol=1e-13, atol=1e-15 * np.abs(rigid).max())

@@ -140,6 +140,9 @@ def parse_response(name: str, spec: ModelSpec) -> ResponsePoint | MountPoint:
     ``joints.`` is a mount deflection (:func:`parse_mount_response`)."""
     if isinstance(name, str) and name.startswith("joints.") and "joints" not in spec.bodies:
         return parse_mount_response(name, spec)
+    if isinstance(name, str) and name.startswith("beams.") and spec.beams:
+        from .beam_points import parse_beam_response  # beams.NAME[xi].DOF
+        return parse_beam_response(name, spec)
     parts = name.split(".")
     if len(parts) not in (2, 3):
         raise SelectionError(f"cannot read response {name!r}; write BODY.DOF or "

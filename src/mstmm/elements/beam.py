@@ -22,6 +22,8 @@ ends; the beam applies −D u to the bodies it is welded to.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from ..model.beams import BeamSpec
@@ -135,6 +137,32 @@ class BeamElement:
 
     def end_points(self) -> tuple[np.ndarray, np.ndarray]:
         return self.spec.start, self.spec.end
+
+    def point(self, xi: float) -> np.ndarray:
+        """The point at the fraction ``xi`` of the length from ``from``."""
+        return self.spec.start + xi * (self.spec.end - self.spec.start)
+
+    def interior_map(self, xi: float, omega: np.ndarray) -> np.ndarray:
+        """(nf, 6, 12): the motion (global, at `point` (xi)) per end motions (global 6-vectors
+        at ``from`` then at ``to``): the field solution of the beam between its ends.
+
+        The beam is cut at ξ into two exact beams a = [0, ξ], b = [ξ, 1] joined by a
+        massless node, whose equilibrium (D_a,22 + D_b,11) u = −D_a,21 u₁ − D_b,12 u₂ gives
+        its motion: the same stable D(Ω) as the ends, no growing exponentials.
+        """
+        omega = np.asarray(omega, dtype=float)
+        out = np.zeros((len(omega), 6, 12))
+        if xi <= 0.0 or xi >= 1.0:
+            out[:, range(6), range(6) if xi <= 0.0 else range(6, 12)] = 1.0
+            return out
+        middle = self.point(xi)
+        a = BeamElement(dataclasses.replace(self.spec, end=middle))
+        b = BeamElement(dataclasses.replace(self.spec, start=middle))
+        da, db = a.dynamic_stiffness(omega), b.dynamic_stiffness(omega)
+        node = da[:, 6:, 6:] + db[:, :6, :6]
+        out[:, :, :6] = -np.linalg.solve(node, da[:, 6:, :6])
+        out[:, :, 6:] = -np.linalg.solve(node, db[:, :6, 6:])
+        return out
 
     # -- Wittrick–Williams ----------------------------------------------------
 

@@ -14,6 +14,7 @@ from ...units import quantity_unit
 from ..conventions import default_per, squeeze_responses
 from ..protocols import SupportsBaseResponse
 from .mount_response import mount_deflection, mount_force
+from ..beam_points import BeamPoint, beam_motion
 from ..selection import MountPoint, ResponsePoint, parse_excitation, parse_response
 
 __all__ = ["PER", "FRF_QUANTITIES", "SolverFrf", "frequency_response", "response_units",
@@ -116,11 +117,16 @@ def frequency_response(spec: ModelSpec, solver: SupportsBaseResponse, frequency:
     motion = (solver.base_response(omega, bodies=bodies, columns=[column])[..., 0] if bodies
               else np.zeros((len(omega), 0, 6), complex))
     values = np.zeros((len(omega), len(points)), complex)
-    on_bodies = [k for k, p in enumerate(points) if not isinstance(p, MountPoint)]
+    on_bodies = [k for k, p in enumerate(points) if isinstance(p, ResponsePoint)]
     on_mounts = [k for k, p in enumerate(points) if isinstance(p, MountPoint)]
+    on_beams = [k for k, p in enumerate(points) if isinstance(p, BeamPoint)]
     if on_bodies:
         values[:, on_bodies] = select_responses(
-            motion, omega, bodies, [p for p in points if not isinstance(p, MountPoint)], quantity)
+            motion, omega, bodies, [points[k] for k in on_bodies], quantity)
+    if on_beams:  # beams.NAME[xi].DOF: the beam's field solution between its ends
+        values[:, on_beams] = beam_motion(motion, bodies, [points[k] for k in on_beams],
+                                          column, omega) * (
+            (1j * omega) ** FRF_QUANTITIES[quantity])[:, None]
     if on_mounts:
         mounts = [p for p in points if isinstance(p, MountPoint)]
         delta = mount_deflection(motion, bodies, mounts, column)
