@@ -309,6 +309,10 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
         `NewtonEulerModel.natural_frequencies`).
         """
         method = _check_method(method)
+        if self.spec.beams:  # the shapes' normalisation would need the beams' own mass
+            from ..model.beams import refuse_beams
+            refuse_beams(self.spec, "mode_shapes (and the modal tables)",
+                         "natural_frequencies and mode_count include them")
         bodies = tuple(self.spec.bodies)
         mass = np.array([b.mass_matrix for b in self.spec.bodies.values()])
         if method == "newton-euler":

@@ -89,12 +89,12 @@ class BeamSpec:
         return self.density * self.area * self.length
 
 
-def refuse_beams(spec: Any, method: str, use: str = "method='mstmm'") -> None:
+def refuse_beams(spec: Any, what: str,
+                 advice: str = "use method='mstmm', which solves beams exactly") -> None:
     """Raise the one-line error of a solver or analysis that does not take beams."""
     if getattr(spec, "beams", ()):
         names = ", ".join(b.name for b in spec.beams)
-        raise ModelError(f"{method} does not model flexible beams ({names}); use {use}, "
-                         "which solves them exactly", "beams")
+        raise ModelError(f"{what} does not take flexible beams ({names}); {advice}", "beams")
 
 
 def free_node_name(beam: str, end: int) -> str:

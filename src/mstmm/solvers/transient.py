@@ -72,7 +72,8 @@ class TreeData:
         """Build the data; ``static`` accepts frequency-dependent joints (their
         reference stiffness is used, for static solves only)."""
         refuse_beams(spec, "the time domain (shock, transient, overload)",
-                     "the frequency-domain analyses (frf, sine, random, modes)")
+                     "the frequency-domain analyses (frf, sine, random) and the natural "
+                     "frequencies include them")
         names: list[str] = []
         parent: list[int] = []
         # Any root gives the same solution; rooting at a body on the base skips the centre
