@@ -194,7 +194,7 @@ def test_axial_and_torsion_closed_forms_with_and_without_the_tip_mass():
         solver = RiccatiSolver(tip_mass_spec(mu, mu), kernels="numpy") if mu else \
             RiccatiSolver(cantilever_spec(), kernels="numpy")
         if mu:
-            beta = _roots(lambda b: b * np.sin(b) - np.cos(b) / mu, 12.0)
+            beta = _roots(lambda b, mu=mu: b * np.sin(b) - np.cos(b) / mu, 12.0)
         else:
             beta = (2 * np.arange(1, 5) - 1) * np.pi / 2
         found = find_natural_frequencies(solver, _axial_omega(12.0) * 1.0001)

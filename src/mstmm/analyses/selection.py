@@ -6,13 +6,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import re
-from typing import NoReturn
+from typing import TYPE_CHECKING, NoReturn
 
 import numpy as np
 
 from ..elements import point_map
 from ..errors import SelectionError
 from ..model.spec import BASE, DOFS, ModelSpec, dof_is_rotation
+
+if TYPE_CHECKING:
+    from .beam_points import BeamPoint
 
 __all__ = ["MountPoint", "ResponsePoint", "names_rotation", "parse_excitation",
            "parse_mount_response", "parse_response"]
@@ -135,7 +138,7 @@ def parse_excitation(name: str) -> int:
     return DOFS.index(parts[1])
 
 
-def parse_response(name: str, spec: ModelSpec) -> ResponsePoint | MountPoint:
+def parse_response(name: str, spec: ModelSpec) -> "ResponsePoint | MountPoint | BeamPoint":
     """Read ``BODY.DOF`` (at the centroid) or ``BODY.POINT.DOF``; a name starting with
     ``joints.`` is a mount deflection (:func:`parse_mount_response`)."""
     if isinstance(name, str) and name.startswith("joints.") and "joints" not in spec.bodies:

@@ -93,7 +93,7 @@ class BeamElement:
             out[:, i, j] = out[:, j, i] = d12
         L = self.length
         scale = np.array([1 / L, 1.0, 1 / L, 1.0])
-        for (stiff, per), (dofs, sign) in ((self._bend_z, _PLANE_XY), (self._bend_y, _PLANE_XZ)):
+        for (stiff, per), (plane, sign) in ((self._bend_z, _PLANE_XY), (self._bend_y, _PLANE_XZ)):
             beta = per * np.sqrt(omega)
             block = np.zeros((len(omega), 4, 4))
             for (r, c), _ in bf.BENDING.static.items():
@@ -103,7 +103,7 @@ class BeamElement:
             block[:, 2, 2], block[:, 3, 3] = block[:, 0, 0], block[:, 1, 1]
             block[:, 2, 3] = block[:, 3, 2] = -block[:, 0, 1]
             factor = stiff * (scale * sign)[:, None] * (scale * sign)[None, :]
-            idx = np.array(dofs)
+            idx = np.array(plane)
             out[:, idx[:, None], idx[None, :]] = block * factor
         return out
 

@@ -34,6 +34,10 @@ class BeamHinge:
                                   else zero.astype(complex))
         self.frequency_dependent = group.frequency_dependent if group is not None else False
 
+    def transfer_matrix(self, omega: np.ndarray) -> np.ndarray:
+        """Not defined: the plain products refuse beams (`mstmm.model.beams.refuse_beams`)."""
+        raise NotImplementedError("beams have no 12x12 transfer matrix in the plain products")
+
     def impedance(self, omega: np.ndarray) -> np.ndarray:
         """The joints' dynamic stiffness (nf, 6, 6) at ``reference`` (zero without joints)."""
         if self.group is not None:

@@ -58,7 +58,7 @@ def select_responses(motion: np.ndarray, omega: np.ndarray, bodies: Sequence[str
 PER = ("displacement", "acceleration")
 
 
-def response_units(point: ResponsePoint | MountPoint, excite: str, quantity: str,
+def response_units(point: ResponsePoint | MountPoint | BeamPoint, excite: str, quantity: str,
                    per: str = "displacement") -> str:
     """SI units of one FRF, e.g. ``"(m/s^2)/m"``; ``"1"`` for a transmissibility."""
     rotation_in = parse_excitation(excite) >= 3
@@ -122,9 +122,10 @@ def frequency_response(spec: ModelSpec, solver: SupportsBaseResponse, frequency:
     on_beams = [k for k, p in enumerate(points) if isinstance(p, BeamPoint)]
     if on_bodies:
         values[:, on_bodies] = select_responses(
-            motion, omega, bodies, [points[k] for k in on_bodies], quantity)
+            motion, omega, bodies, [p for p in points if isinstance(p, ResponsePoint)], quantity)
     if on_beams:  # beams.NAME[xi].DOF: the beam's field solution between its ends
-        values[:, on_beams] = beam_motion(motion, bodies, [points[k] for k in on_beams],
+        values[:, on_beams] = beam_motion(motion, bodies,
+                                          [p for p in points if isinstance(p, BeamPoint)],
                                           column, omega) * (
             (1j * omega) ** FRF_QUANTITIES[quantity])[:, None]
     if on_mounts:
