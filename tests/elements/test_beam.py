@@ -143,3 +143,27 @@ def test_element_matrices_helper_is_symmetric():
     k, m = element_matrices(0.1, *FE_ARGS[3:])
     assert_allclose(k, k.T)
     assert_allclose(m, m.T)
+
+
+@pytest.mark.parametrize("hz", [0.5, 700.0, 3100.0])
+def test_loss_factor_is_a_complex_modulus(hz):
+    # FE with K (1 + iη): the same moduli; undamped solves ignore η
+    eta = 0.03
+    spec = BeamSpec("b", ("p", "q"), START, END, axes=_axes(), loss_factor=eta, **PROPS)
+    omega = 2 * np.pi * hz
+    length, local = np.linalg.norm(END - START), np.kron(np.eye(4), SPEC.axes)
+
+    def fe(n):
+        k, m = beam_model([0, 0, 0], [length, 0, 0], np.eye(3), n, *FE_ARGS[3:])
+        return local.T @ condensed(k * (1 + 1j * eta), m, omega) @ local
+    reference = extrapolated([fe(n) for n in (24, 48, 96)])
+    element = BeamElement(spec)
+    d = element.dynamic_stiffness(np.array([omega]), damped=True)[0]
+    assert_allclose(d, reference, rtol=0, atol=5e-9 * np.abs(reference).max())
+    assert_allclose(element.dynamic_stiffness(np.array([omega]))[0],
+                    BeamElement(SPEC).dynamic_stiffness(np.array([omega]))[0], rtol=1e-15)
+    # the rigid motions' forces stay the product D @ rigid (from ΔD alone, complex too)
+    rigid = np.vstack([np.eye(6), rigid_map(END - START)])
+    r = element.rigid_forces(np.array([omega]), 0, damped=True)[0]
+    assert_allclose(r, d @ rigid, rtol=0, atol=1e-9 * np.abs(d @ rigid).max() + 1e-9 * (
+        0 if hz > 1 else np.abs(d).max()))

@@ -10,6 +10,7 @@ what they leave.
 """
 
 import numpy as np
+import pytest
 from numpy.testing import assert_allclose
 from scipy.linalg import eigh
 
@@ -54,8 +55,8 @@ def _props():
     return (E, E / (2 * (1 + NU)), RHO, area, iy, iz, j)
 
 
-def _beam_table(connects):
-    return {"connects": connects, "from": START.tolist(), "to": END.tolist(),
+def _beam_table(connects, loss_factor=0.0):
+    return {"connects": connects, "loss_factor": loss_factor, "from": START.tolist(), "to": END.tolist(),
             "E": "70 GPa", "nu": NU, "density": "2.7 g/cm^3", "y_axis": Y_AXIS,
             "section": {"shape": "rectangle", "width": "12 mm", "height": "4 mm"}}
 
@@ -101,28 +102,30 @@ def test_imu_on_a_cantilever_bracket_modes_and_counts():
     assert_allclose(solver.mode_count(between), np.arange(1, len(found) + 1))
 
 
-def _isolated_spec():
+def _isolated_spec(loss_factor=0.0):
     mounts = [{"at": p.tolist(), "stiffness": MOUNT_K.tolist(), "damping": MOUNT_C.tolist()}
               for p in MOUNT_POINTS]
     return parse_model({
         "bodies": {"platform": _body(PLATFORM_CENTROID, PLATFORM_MASS, PLATFORM_INERTIA),
                    "imu": _body(IMU_CENTROID, IMU_MASS, IMU_INERTIA)},
         "joints": {"isolators": {"connects": ["platform", "base"], "mounts": mounts}},
-        "beams": {"bracket": _beam_table(["platform", "imu"])}})
+        "beams": {"bracket": _beam_table(["platform", "imu"], loss_factor)}})
 
 
-def _fe_response(n, omega):
-    """Centroid motions of (platform, imu) per unit base motion at the origin, FE model."""
+def _fe_response(n, omega, loss_factor=0.0):
+    """Centroid motions of (platform, imu) per unit base motion at the origin, FE model;
+    the beam's stiffness times 1 + iη (hysteretic damping)."""
     K, M = welded_beam(START, END, _axes(), n, _props(), PLATFORM_CENTROID, IMU_CENTROID)
+    K = K * (1 + 1j * loss_factor)
     size = K.shape[0]
-    C = np.zeros_like(K)
+    C = np.zeros(K.shape)
     M[:6, :6] += _mass(PLATFORM_MASS, PLATFORM_INERTIA)
     M[-6:, -6:] += _mass(IMU_MASS, IMU_INERTIA)
     kb, cb = np.zeros((size, 6)), np.zeros((size, 6))
     for p in MOUNT_POINTS:  # a 3-axis spring between the platform and the base at p
         lever = rigid_map(p - PLATFORM_CENTROID)[:3]
         base = rigid_map(p)[:3]
-        for matrix, coupling, values in ((K, kb, MOUNT_K), (C, cb, MOUNT_C)):
+        for matrix, coupling, values in ((K, kb, MOUNT_K), (C, cb, MOUNT_C)):  # noqa: B007
             matrix[:6, :6] += lever.T @ np.diag(values) @ lever
             coupling[:6] += lever.T @ np.diag(values) @ base
     out = []
@@ -143,11 +146,12 @@ def _mstmm_response(solver, omega):
     return np.concatenate([bodies, beam], axis=1)
 
 
-def test_frf_of_an_isolated_imu_on_a_bracket():
+@pytest.mark.parametrize("loss_factor", [0.0, 0.02])
+def test_frf_of_an_isolated_imu_on_a_bracket(loss_factor):
     # platform on damped isolators, the IMU welded to it by the beam: a hinge beam; the
     # responses of the bodies and of two interior points of the beam (beams.NAME[xi].DOF)
     omega = 2 * np.pi * np.array([0.05, 1.0, 17.0, 60.0, 140.0, 333.0, 900.0, 2500.0, 7000.0])
-    meshes = {n: _fe_response(n, omega) for n in (4, 8, 16, 32, 64)}
+    meshes = {n: _fe_response(n, omega, loss_factor) for n in (4, 8, 16, 32, 64)}
     reference = extrapolated([meshes[n] for n in (8, 16, 32)])
     # As for the modes: the FE reference's error (truncation on coarse meshes, rounding of
     # its solve on fine ones: 1e-8 at 32 elements, 3e-7 at 64, measured) is estimated by
@@ -161,7 +165,7 @@ def test_frf_of_an_isolated_imu_on_a_bracket():
     uncertainty = 2 * np.abs(reference - other).max(axis=(1, 2, 3)) / scale
     assert uncertainty.max() < 2e-6
     for kernels in ("numpy", "compiled"):
-        solver = RiccatiSolver(_isolated_spec(), kernels=kernels)
+        solver = RiccatiSolver(_isolated_spec(loss_factor), kernels=kernels)
         h = _mstmm_response(solver, omega)
         error = np.abs(h - reference).max(axis=(1, 2, 3)) / scale
         assert np.all(error <= 1e-9 + uncertainty), (error, uncertainty)

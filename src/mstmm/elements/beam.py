@@ -9,7 +9,8 @@ families, each exact (distributed mass, no discretisation):
 * bending in the xy plane (v, θz = v'): EIz, ρA, β⁴ = ρAΩ²L⁴/(EIz);
 * bending in the xz plane (w, θy = −w'): EIy, ρA, β⁴ = ρAΩ²L⁴/(EIy)
 
-(Euler–Bernoulli: no shear deformation, no rotary inertia).  The entries are the
+(Euler–Bernoulli: no shear deformation, no rotary inertia).  A loss factor η makes the
+moduli E(1 + iη), G(1 + iη) in damped solves (hysteretic damping, as for the mounts).  The entries are the
 classical frequency-dependent stiffnesses (e.g. axial (EA/L) β cot β); they are
 evaluated by `.beam_functions`, stably at every β.  D(Ω) = K_static + ΔD(Ω): the static
 part has the rigid motions in its null space exactly, ΔD keeps full relative precision
@@ -80,12 +81,17 @@ class BeamElement:
 
     # -- local matrices -------------------------------------------------------
 
-    def _local(self, omega: np.ndarray, dynamic_part: bool) -> np.ndarray:
-        """(nf, 12, 12) local D (or ΔD = D − K_static with ``dynamic_part``)."""
+    def _local(self, omega: np.ndarray, dynamic_part: bool, damped: bool = False
+               ) -> np.ndarray:
+        """(nf, 12, 12) local D (or ΔD = D − K_static with ``dynamic_part``); ``damped``:
+        with the complex moduli E(1 + iη), G(1 + iη) (complex β, principal roots)."""
         omega = np.abs(np.asarray(omega, dtype=float))
-        out = np.zeros((len(omega), 12, 12))
+        eta = self.spec.loss_factor if damped else 0.0
+        modulus: complex | float = 1 + 1j * eta if eta else 1.0
+        out = np.zeros((len(omega), 12, 12), complex if eta else float)
         for (stiff, per), dofs in ((self._axial, _AXIAL_DOFS), (self._torsion, _TORSION_DOFS)):
-            beta = per * omega
+            beta = per * omega / np.sqrt(modulus)
+            stiff = stiff * modulus
             d11 = stiff * bf.evaluate(bf.AXIAL, (0, 0), beta, dynamic_part)
             d12 = stiff * bf.evaluate(bf.AXIAL, (0, 1), beta, dynamic_part)
             i, j = dofs
@@ -94,8 +100,9 @@ class BeamElement:
         L = self.length
         scale = np.array([1 / L, 1.0, 1 / L, 1.0])
         for (stiff, per), (plane, sign) in ((self._bend_z, _PLANE_XY), (self._bend_y, _PLANE_XZ)):
-            beta = per * np.sqrt(omega)
-            block = np.zeros((len(omega), 4, 4))
+            beta = per * np.sqrt(omega) / modulus ** 0.25
+            stiff = stiff * modulus
+            block = np.zeros((len(omega), 4, 4), out.dtype)
             for (r, c), _ in bf.BENDING.static.items():
                 value = bf.evaluate(bf.BENDING, (r, c), beta, dynamic_part)
                 block[:, r, c] = block[:, c, r] = value
@@ -119,20 +126,21 @@ class BeamElement:
 
     # -- global matrices ------------------------------------------------------
 
-    def dynamic_stiffness(self, omega: np.ndarray) -> np.ndarray:
+    def dynamic_stiffness(self, omega: np.ndarray, damped: bool = False) -> np.ndarray:
         """(nf, 12, 12) D(Ω) in global axes, DOFs (x, y, z, rx, ry, rz) at ``from`` then
-        at ``to``, real (the beam is undamped)."""
-        local = self._local(omega, False)
+        at ``to``: real, or complex with ``damped`` and a loss factor."""
+        local = self._local(omega, False, damped)
         return self._g12.T @ local @ self._g12
 
-    def dynamic_part(self, omega: np.ndarray) -> np.ndarray:
+    def dynamic_part(self, omega: np.ndarray, damped: bool = False) -> np.ndarray:
         """(nf, 12, 12) D(Ω) − D(0) in global axes, to full relative precision."""
-        return self._g12.T @ self._local(omega, True) @ self._g12
+        return self._g12.T @ self._local(omega, True, damped) @ self._g12
 
-    def rigid_forces(self, omega: np.ndarray, fixed_end: int) -> np.ndarray:
+    def rigid_forces(self, omega: np.ndarray, fixed_end: int, damped: bool = False
+                     ) -> np.ndarray:
         """(nf, 12, 6) D(Ω) applied to the rigid motions of end ``fixed_end`` (global
         6-vectors at that end point), from ΔD alone (the static part gives exactly 0)."""
-        local = self._local(omega, True) @ self._rigid_local(fixed_end)
+        local = self._local(omega, True, damped) @ self._rigid_local(fixed_end)
         return self._g12.T @ local @ self._g6
 
     def end_points(self) -> tuple[np.ndarray, np.ndarray]:
@@ -142,7 +150,7 @@ class BeamElement:
         """The point at the fraction ``xi`` of the length from ``from``."""
         return self.spec.start + xi * (self.spec.end - self.spec.start)
 
-    def interior_map(self, xi: float, omega: np.ndarray) -> np.ndarray:
+    def interior_map(self, xi: float, omega: np.ndarray, damped: bool = True) -> np.ndarray:
         """(nf, 6, 12): the motion (global, at `point` (xi)) per end motions (global 6-vectors
         at ``from`` then at ``to``): the field solution of the beam between its ends.
 
@@ -151,14 +159,15 @@ class BeamElement:
         its motion: the same stable D(Ω) as the ends, no growing exponentials.
         """
         omega = np.asarray(omega, dtype=float)
-        out = np.zeros((len(omega), 6, 12))
+        out = np.zeros((len(omega), 6, 12), complex if damped and self.spec.loss_factor
+                       else float)
         if xi <= 0.0 or xi >= 1.0:
             out[:, range(6), range(6) if xi <= 0.0 else range(6, 12)] = 1.0
             return out
         middle = self.point(xi)
         a = BeamElement(dataclasses.replace(self.spec, end=middle))
         b = BeamElement(dataclasses.replace(self.spec, start=middle))
-        da, db = a.dynamic_stiffness(omega), b.dynamic_stiffness(omega)
+        da, db = a.dynamic_stiffness(omega, damped), b.dynamic_stiffness(omega, damped)
         node = da[:, 6:, 6:] + db[:, :6, :6]
         out[:, :, :6] = -np.linalg.solve(node, da[:, 6:, :6])
         out[:, :, 6:] = -np.linalg.solve(node, db[:, :6, 6:])

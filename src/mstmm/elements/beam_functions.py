@@ -139,10 +139,15 @@ def _series(family_key: str, entry: tuple[int, int], dynamic_part: bool
 
 def evaluate(family: _Family, entry: tuple[int, int], beta: np.ndarray,
              dynamic_part: bool = False) -> np.ndarray:
-    """One dimensionless entry at every β (array); ``dynamic_part``: minus its static value."""
-    beta = np.asarray(beta, dtype=float)
+    """One dimensionless entry at every β (array); ``dynamic_part``: minus its static value.
+
+    β may be complex (a loss factor) with Re β > 0: the series and the scaled forms hold
+    as they are (the bending entries are functions of β⁴, any root gives them).
+    """
+    beta = np.asarray(beta)
+    beta = beta.astype(complex if np.iscomplexobj(beta) else float)
     out = np.empty_like(beta)
-    small = beta < SWITCH
+    small = np.abs(beta) < SWITCH
     if small.any():
         b = beta[small]
         n_order, n_coeff, d_order, d_coeff = _series(family.denominator, entry, dynamic_part)

@@ -18,6 +18,7 @@
     #     {shape = "tube", outer_diameter = ..., inner_diameter = ...}
     y_axis = [0, 1, 0]              # the section's local y (projected normal to the axis)
     theory = "euler-bernoulli"      # the default
+    loss_factor = 0.002             # optional: E(1 + iη), G(1 + iη) in damped solves
 
 Each end is welded (all 6 DOFs) to its body, to the base, or ``"free"``: a free end is a
 massless node named ``NAME:from`` or ``NAME:to`` (a body of zero mass in
@@ -46,7 +47,7 @@ __all__ = ["BEAM_KEYS", "FREE", "BeamSpec", "free_node_name", "parse_beams", "re
 #: The end of a beam that is not welded to anything.
 FREE = "free"
 BEAM_KEYS = {"connects", "from", "to", "E", "G", "nu", "density", "area", "Iy", "Iz", "J",
-             "section", "y_axis", "theory", "shear_coefficient"}
+             "section", "y_axis", "theory", "shear_coefficient", "loss_factor"}
 _THEORIES = ("euler-bernoulli", "timoshenko")
 _SHAPES = {"rectangle": ("width", "height"), "circle": ("diameter",),
            "tube": ("outer_diameter", "inner_diameter")}
@@ -75,6 +76,7 @@ class BeamSpec:
     theory: str = "euler-bernoulli"
     shear_coefficient: float | None = None
     free: tuple[bool, bool] = (False, False)
+    loss_factor: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("start", "end", "axes"):
@@ -170,8 +172,12 @@ def _parse_beam(name: str, data: Any, bodies: Mapping[str, Any]) -> BeamSpec:
         raise ModelError("shear_coefficient applies to theory = \"timoshenko\" only; "
                          "remove it", f"{path}.shear_coefficient")
     axes = _axes(start, end, data.get("y_axis"), f"{path}.y_axis")
+    eta = to_si(data.get("loss_factor", 0.0), "dimensionless", f"{path}.loss_factor")
+    if not 0 <= eta < 1:
+        raise ModelError(f"loss_factor must lie in [0, 1), got {eta:g} (metals: 1e-4 to 1e-3)",
+                         f"{path}.loss_factor")
     return BeamSpec(name, connects, start, end, E, G, density, *section, axes=axes,
-                    theory=theory, free=free)
+                    theory=theory, free=free, loss_factor=eta)
 
 
 def _beam_connects(value: Any, path: str, name: str, bodies: Mapping[str, Any]

@@ -49,9 +49,9 @@ class BaseBeam:
         self.lever = point_map(points[body_end] - centroid)
         self.lever_base = point_map(np.asarray(points[1 - body_end]))
 
-    def terms(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def terms(self, omega: np.ndarray, damped: bool) -> tuple[np.ndarray, np.ndarray]:
         """(impedance added to the body, forcing per unit base motion), (nf, 6, 6) each."""
-        d = self.beam.dynamic_stiffness(omega)
+        d = self.beam.dynamic_stiffness(omega, damped)
         own, other = _blocks(self.beam, self.body_end)
         lt = self.lever.T
         return lt @ d[:, own, own] @ self.lever, -(lt @ d[:, own, other] @ self.lever_base)
@@ -68,11 +68,12 @@ class HingeBeam:
         self.to_parent = point_map(points[1 - child_end] - parent_centroid)
         self.rigid = point_map(child_centroid - parent_centroid)   # T
 
-    def parts(self, omega: np.ndarray) -> tuple[np.ndarray, ...]:
-        """(pivot D̃_cc, coupling −D̃_cp, R̃_c, R̃_p), each (nf, 6, 6)."""
-        d = self.beam.dynamic_stiffness(omega)
+    def parts(self, omega: np.ndarray, damped: bool) -> tuple[np.ndarray, ...]:
+        """(pivot D̃_cc, coupling −D̃_cp, R̃_c, R̃_p), each (nf, 6, 6); ``damped``: with the
+        beam's loss factor (undamped sweeps, the mode counts, take it without)."""
+        d = self.beam.dynamic_stiffness(omega, damped)
         own, other = _blocks(self.beam, self.child_end)
-        r = self.beam.rigid_forces(omega, 1 - self.child_end)    # rigid with the parent end
+        r = self.beam.rigid_forces(omega, 1 - self.child_end, damped)  # rigid with the parent
         lc, lp = self.to_child, self.to_parent
         return (lc.T @ d[:, own, own] @ lc, -(lc.T @ d[:, own, other] @ lp),
                 lc.T @ r[:, own] @ lp, lp.T @ r[:, other] @ lp)

@@ -108,12 +108,12 @@ def _hinge_constants(level: Level, omega, real, dtype, members) -> tuple:
     return (*out, rows)
 
 
-def _add_beams(level: Level, omega, hinges) -> list:
+def _add_beams(level: Level, omega, hinges, damped) -> list:
     """Add the beams to the parent (`.beams`) to the pivots and couplings of ``hinges``
     (already one row per frequency); their rigid-motion forces for `HingeBeam.correction`."""
     corrections = []
     for slot, term in level.beams:
-        pivot, coupling, r_child, r_parent = term.parts(omega)
+        pivot, coupling, r_child, r_parent = term.parts(omega, damped)
         hinges[0][:, slot] += pivot
         hinges[2][:, slot] += coupling
         corrections.append((slot, term, r_child, r_parent))
@@ -170,14 +170,14 @@ def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pi
             if nrhs and loads is None:
                 g[:, slot] += (lever.T @ z @ lever_base)[..., cols]
         for slot, term in level.beam_base:  # beams welded to the base
-            beam_a, beam_g = term.terms(omega)
+            beam_a, beam_g = term.terms(omega, damped)
             a[:, slot] += beam_a
             if nrhs and loads is None:
                 g[:, slot] += beam_g[..., cols]
         if level.is_root:
             return a, g
         hinges = _hinge_constants(level, omega, real, dtype, members)
-        beam_corrections = _add_beams(level, omega, hinges) if level.beams else []
+        beam_corrections = _add_beams(level, omega, hinges, damped) if level.beams else []
         # O(level width), not O(len(keep)) per level: keep is a set of positions.
         kept_here = bool(keep) and any(int(p) in keep for p in level.positions)
         # The forcing columns' solution is only needed on the paths to the responses.
