@@ -331,6 +331,10 @@ def model_poles(model, band: tuple[float, float], poles=None) -> tuple[np.ndarra
     if poles is not None:
         return np.asarray(poles[0], float), np.asarray(poles[1], float)
     top = POLE_MARGIN * band[1]
+    if pole_method(model) == "beams":  # no dense pencil: the search's frequencies
+        hz = model.natural_frequencies(top)
+        eta = min((b.loss_factor for b in model.spec.beams), default=0.0)
+        return hz, hz * max(eta, BEAM_BANDWIDTH_FLOOR)
     if pole_method(model) == "sturm":
         return sturm_poles(model, top)
     natural = model.natural_frequencies(top) if _tabulated(model.spec) else None
@@ -350,11 +354,20 @@ POLE_METHODS = {
     "sturm": "panels placed at the Sturm-count natural frequencies with Rayleigh-quotient "
              f"half-power bandwidths (the model has more than {DENSE_POLE_DOF} DOF)",
     "blind": f"panels placed blind (more than {MAX_SEED_MODES} modes below the pole margin)",
+    "beams": "panels placed at the Sturm-count natural frequencies with half-power "
+             "bandwidths f max(the beams' least loss factor, 1e-4) (the model has beams)",
 }
 
 
+#: Relative half-power bandwidth below which no beam mode's is assumed (the panels of a
+#: model with beams sit at its natural frequencies with width f max(η_min, this)).
+BEAM_BANDWIDTH_FLOOR = 1e-4
+
+
 def pole_method(model) -> str:
-    """``"dense"`` or ``"sturm"``: how :func:`model_poles` finds ``model``'s poles."""
+    """``"dense"``, ``"sturm"`` or ``"beams"``: how :func:`model_poles` finds the poles."""
+    if getattr(model.spec, "beams", ()):
+        return "beams"
     large = 6 * len(model.spec.bodies) > DENSE_POLE_DOF
     return "sturm" if large and getattr(model, "riccati", None) is not None else "dense"
 
