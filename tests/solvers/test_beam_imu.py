@@ -185,3 +185,31 @@ def test_beam_end_points_move_with_their_bodies():
             h = frf.frf(omega / (2 * np.pi), f"base.{excite}",
                         [f"beams.bracket[{xi}].{d}" for d in DOFS])
             assert_allclose(h, rigid[..., e], rtol=1e-13, atol=1e-15 * np.abs(rigid).max())
+
+
+def test_mode_shapes_against_the_fe_eigenvectors():
+    # shapes normalised with the beams' exact mass −∂D/∂Ω² against the FE eigenvectors
+    # normalised with the FE mass (which holds the beam's consistent mass): the IMU's motion
+    import mstmm
+    model = mstmm.Model(parse_model({
+        "bodies": {"imu": _body(IMU_CENTROID, IMU_MASS, IMU_INERTIA)},
+        "beams": {"bracket": _beam_table(["base", "imu"])}}), kernels="numpy")
+    modes = model.mode_shapes(6000)
+    assert len(modes.shapes) == 8
+
+    def fe(n):
+        K, M = welded_beam(START, END, _axes(), n, _props(), None, IMU_CENTROID)
+        M[-6:, -6:] += _mass(IMU_MASS, IMU_INERTIA)
+        _, vectors = eigh(K[6:, 6:], M[6:, 6:])
+        imu = vectors[-6:, :len(modes.shapes)].T
+        return imu * np.sign(imu[np.arange(len(imu)), np.argmax(np.abs(imu), axis=1)])[:, None]
+    meshes = {n: fe(n) for n in (4, 8, 16, 32)}
+    reference = extrapolated([meshes[n] for n in (8, 16, 32)])
+    other = extrapolated([meshes[n] for n in (4, 8, 16)])
+    scale = np.abs(reference).max(axis=1)
+    error = np.abs(modes.shapes[:, 0] - reference).max(axis=1) / scale
+    uncertainty = 2 * np.abs(reference - other).max(axis=1) / scale
+    # Measured: the first five modes (to 900 Hz) within 1e-9, the three above 2 kHz within
+    # 6e-6 (the FE eigenvectors' own error there; their spread is 3e-5)
+    assert np.all(error <= 1e-8 + uncertainty), (error, uncertainty)
+    assert np.all(error[:5] < 2e-9)

@@ -309,11 +309,13 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
         `NewtonEulerModel.natural_frequencies`).
         """
         method = _check_method(method)
-        if self.spec.beams:  # the shapes' normalisation would need the beams' own mass
-            from ..model.beams import refuse_beams
-            refuse_beams(self.spec, "mode_shapes (and the modal tables)",
-                         "natural_frequencies and mode_count include them")
         bodies = tuple(self.spec.bodies)
+        if self.spec.beams and method == "mstmm":
+            # normalised with the beams' exact mass (no block-diagonal body mass to carry)
+            from ..analyses.modal.beam_modes import beam_mode_shapes
+            omega = 2 * np.pi * self.natural_frequencies(max_hz, method="mstmm")
+            return ModeShapes(omega / (2 * np.pi), beam_mode_shapes(self.riccati, omega),
+                              bodies, None)
         mass = np.array([b.mass_matrix for b in self.spec.bodies.values()])
         if method == "newton-euler":
             hz, shapes = self.newton_euler.natural_frequencies()

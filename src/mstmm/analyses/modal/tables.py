@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import SelectionError, SolverError
+from ...model.beams import refuse_beams
 from ...model.spec import ModelSpec
 from ...results.modal import ModalTables
 from ...solvers import NewtonEulerModel
@@ -97,6 +98,8 @@ def modal_tables(spec: ModelSpec, modes: ModeShapes) -> ModalTables:
         raise SelectionError(f"modes.bodies {list(modes.bodies)} differ from the model's bodies "
                              f"{list(spec.bodies)}: compute the shapes with this model's "
                              "mode_shapes()")
+    refuse_beams(spec, "the modal tables (energy shares, effective masses)",
+                 "mode_shapes gives the shapes, normalised with the beams' exact mass")
     phi = np.asarray(modes.shapes, dtype=float)
     nmodes = len(phi)
     omega = 2 * np.pi * np.asarray(modes.frequencies_hz, dtype=float)

@@ -1,0 +1,111 @@
+"""Mode shapes of models with beams: inverse iteration on the exact dynamic stiffness.
+
+With exact beam members the eigenproblem D(Ω)x = 0 is nonlinear in Ω², and the mass that
+normalises a shape is the derivative of the dynamic stiffness (Wittrick–Williams):
+
+    M_eff(Ω) = −∂D/∂(Ω²) = blockdiag(M_bodies) + Σ_beams Gᵀ (−∂D_beam/∂(Ω²)) G,
+
+G mapping the body centroids' motions to the beam's end motions.  For a beam this is the
+kinetic-energy form of its exact field (it tends to the consistent mass matrix as Ω → 0),
+so a shape normalised by it has unit generalised mass, beams included; xᵀ M_eff x is what
+the FE model's mass-normalised eigenvector gives as it converges.  The derivative is taken
+by central differences of ΔD = D − K_static in Ω², extrapolated (steps h, h/2), which is
+exact to about 1e-11 relative away from a member's clamped–clamped pole.
+
+Shapes are found by inverse iteration with the Riccati load solver at Ω(1 + 1e-8); modes
+closer than ``cluster_rtol`` are taken together (block iteration, Rayleigh–Ritz with
+M_eff at their mean).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...elements import point_map
+from ...elements.beam import BeamElement
+from ...model.spec import BASE, ModelSpec
+
+__all__ = ["beam_mode_shapes", "effective_mass"]
+
+_STEP = 1e-3
+
+
+def _beam_mass(beam: BeamElement, omega: float) -> np.ndarray:
+    """−∂D/∂(Ω²) (12x12, global) at ``omega`` > 0, by extrapolated central differences."""
+    lam = omega**2
+
+    def slope(h):
+        w = np.sqrt(lam * np.array([1 + h, 1 - h]))
+        d = beam.dynamic_part(w)
+        return (d[0] - d[1]) / (2 * h * lam)
+    coarse, fine = slope(_STEP), slope(_STEP / 2)
+    return -(fine + (fine - coarse) / 3)
+
+
+def effective_mass(spec: ModelSpec, omega: float) -> np.ndarray:
+    """(6n, 6n) M_eff(Ω) over the bodies (file order, free-end nodes included)."""
+    names = list(spec.bodies)
+    n = len(names)
+    out = np.zeros((6 * n, 6 * n))
+    for i, body in enumerate(spec.bodies.values()):
+        out[6 * i:6 * i + 6, 6 * i:6 * i + 6] = body.mass_matrix
+    for beam_spec in spec.beams:
+        beam = BeamElement(beam_spec)
+        m = _beam_mass(beam, omega)
+        g = np.zeros((12, 6 * n))
+        for end, (side, point) in enumerate(zip(beam_spec.connects, beam.end_points())):
+            if side == BASE:
+                continue
+            k = names.index(side)
+            g[6 * end:6 * end + 6, 6 * k:6 * k + 6] = point_map(
+                point - spec.bodies[side].centroid)
+        out += g.T @ m @ g
+    return 0.5 * (out + out.T)
+
+
+def beam_mode_shapes(solver, omega: np.ndarray, cluster_rtol: float = 1e-5,
+                     iterations: int = 3) -> np.ndarray:
+    """(nmodes, nbodies, 6) shapes at the natural frequencies ``omega`` (rad/s, sorted),
+    each with xᵀ M_eff(ω) x = 1 (an orthonormal basis within a cluster), largest entry
+    positive."""
+    spec = solver.spec
+    nbodies = len(spec.bodies)
+    shapes = np.zeros((len(omega), nbodies, 6))
+    rng = np.random.default_rng(20130854583)
+    start = 0
+    while start < len(omega):
+        stop = start + 1
+        while stop < len(omega) and omega[stop] - omega[stop - 1] <= cluster_rtol * omega[stop]:
+            stop += 1
+        k = stop - start
+        sigma = float(omega[start:stop].mean()) * (1 + 1e-8)
+        mass = effective_mass(spec, sigma)
+        basis = rng.standard_normal((6 * nbodies, k))
+        for _ in range(iterations + 1):
+            basis = _orthonormal(basis, mass)
+            basis = _inverse(solver, sigma, mass, basis)
+        basis = _orthonormal(basis, mass)
+        if k > 1:
+            image = _inverse(solver, sigma, mass, basis)
+            projected = basis.T @ mass @ image
+            _, ritz = np.linalg.eigh(0.5 * (projected + projected.T))
+            basis = basis @ ritz
+        for j in range(k):
+            vector = basis[:, j]
+            shapes[start + j] = (vector * np.sign(vector[np.argmax(np.abs(vector))])
+                                 ).reshape(nbodies, 6)
+        start = stop
+    return shapes
+
+
+def _orthonormal(basis: np.ndarray, mass: np.ndarray) -> np.ndarray:
+    gram = basis.T @ mass @ basis
+    factor = np.linalg.cholesky(0.5 * (gram + gram.T))
+    return np.linalg.solve(factor, basis.T).T
+
+
+def _inverse(solver, sigma: float, mass: np.ndarray, basis: np.ndarray) -> np.ndarray:
+    nbodies = basis.shape[0] // 6
+    loads = (mass @ basis).reshape(1, nbodies, 6, -1)
+    out = solver.load_response(np.array([sigma]), loads, damped=False, reroot=False)[0].real
+    return out.reshape(6 * nbodies, -1)
