@@ -76,6 +76,8 @@ def inertia_box(mass: float, centroid: np.ndarray, inertia: np.ndarray) -> Box:
     moments, axes = np.linalg.eigh(0.5 * (inertia + inertia.T))
     if np.linalg.det(axes) < 0:
         axes[:, 2] *= -1
+    if mass == 0:  # a beam's free end (a massless node): a point
+        return Box(np.asarray(centroid, float), axes, np.zeros(3), moments, False)
     squares = 6.0 / mass * (moments.sum() - 2 * moments)
     largest = np.sqrt(max(squares.max(), 0.0))
     floor = (MIN_SIDE_FRACTION * largest) ** 2

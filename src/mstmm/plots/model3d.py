@@ -176,7 +176,16 @@ def model_figure(spec: ModelSpec):
     import plotly.graph_objects as go
     geometry = model_geometry(spec)
     title = (spec.title or "model") + f": {len(spec.bodies)} bodies, {len(spec.joints)} joints"
-    return go.Figure(scene_traces(geometry), layout=scene_layout(geometry, title))
+    traces = list(scene_traces(geometry))
+    if spec.beams:  # each beam as a thick line between its end points
+        ends = np.array([[b.start, b.end] for b in spec.beams])
+        lines = _lines(ends)
+        traces.append(go.Scatter3d(x=lines[:, 0], y=lines[:, 1], z=lines[:, 2], mode="lines",
+                                   name="beams", line={"color": "#1f6fb4", "width": 8},
+                                   hovertext=[b.name for b in spec.beams for _ in range(3)],
+                                   hoverinfo="text"))
+        title += f", {len(spec.beams)} beams"
+    return go.Figure(traces, layout=scene_layout(geometry, title))
 
 
 def model_html(spec: ModelSpec, *, full_html: bool = True,
