@@ -22,6 +22,7 @@ from ..environments import RandomSpectrum, SineInput
 from ..errors import SelectionError
 from ..frequency import Frequency
 from ..model import BASE
+from ..model.beams import refuse_beams
 from ..model.spec import DOFS
 from ..plots import (plot_attitude_sine, plot_frequency_response, plot_input_spectrum,
                      plot_metric_vs_parameter, plot_random_response)
@@ -114,6 +115,8 @@ def _joints_to_base(model: Model, body: str) -> list[tuple[str, int]]:
 def compute_report(model: Model, spectrum: RandomSpectrum, settings: ReportSettings,
                    progress: Callable[[str], None] = lambda step: None) -> ReportData:
     """Run the paper's analysis of ``model`` (Figs. 7–12) and return its sections."""
+    refuse_beams(model.spec, "the report (MSTMM against Newton–Euler, modal tables, shock)",
+                 "run mstmm frf, sine, random and modes on it")
     body, response, joint = _judged(model, settings)
     limit = parse_limit(settings.rms_limit, "acceleration", names_rotation(response), response)
     progress("natural frequencies and mode shapes")
