@@ -1,0 +1,79 @@
+"""The command line with beams: the analyses that take them, one-line refusals of the rest."""
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from mstmm.cli import app
+
+runner = CliRunner()
+
+MODEL = '''
+title = "cantilever bracket with an IMU"
+
+[bodies.imu]
+mass = "150 g"
+centroid = ["100 mm", 0, 0]
+inertia = ["1 kg*cm^2", "1 kg*cm^2", "1 kg*cm^2"]
+
+[beams.bracket]
+connects = ["base", "imu"]
+from = [0, 0, 0]
+to = ["100 mm", 0, 0]
+E = "70 GPa"
+nu = 0.33
+density = "2700 kg/m^3"
+loss_factor = 0.01
+section = {shape = "rectangle", width = "12 mm", height = "4 mm"}
+
+[beams.whip]
+connects = ["imu", "free"]
+from = ["100 mm", 0, 0]
+to = ["100 mm", 0, "60 mm"]
+E = "200 GPa"
+nu = 0.3
+density = "7850 kg/m^3"
+section = {shape = "circle", diameter = "2 mm"}
+'''
+
+
+@pytest.fixture(scope="module")
+def model_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("beams") / "bracket.toml"
+    path.write_text(MODEL)
+    return str(path)
+
+
+def test_modes_and_frf_take_beams(model_file):
+    result = runner.invoke(app, ["modes", model_file, "--max-hz", "2000", "--json"])
+    assert result.exit_code == 0, result.output
+    out = json.loads(result.stdout)
+    assert out["count"] == len(out["frequencies_hz"]) > 0
+    assert out["damping_method"] == "undamped beams (not computed)"
+    result = runner.invoke(app, ["frf", model_file, "--excite", "base.z", "--response",
+                                 "imu.z", "--response", "beams.bracket[0.5].z", "--response",
+                                 "whip:to.x", "--freq", "10:1000:40", "--json"])
+    assert result.exit_code == 0, result.output
+
+
+@pytest.mark.parametrize("args", [
+    ["modes", "{m}", "--max-hz", "500", "--method", "newton-euler"],
+    ["modes", "{m}", "--max-hz", "500", "--shapes"],
+    ["shock", "{m}", "--pulse", "half-sine", "--peak", "30 g", "--duration-ms", "11",
+     "--response", "imu.z"],
+    ["overload", "{m}", "--accel", "5 g"],
+])
+def test_what_does_not_take_beams_says_so_in_one_line(model_file, args):
+    result = runner.invoke(app, [a.format(m=model_file) for a in args])
+    assert result.exit_code == 1
+    lines = [line for line in result.output.splitlines() if line.strip()]
+    assert len(lines) == 1 and "flexible beams (bracket, whip)" in lines[0], result.output
+
+
+def test_a_response_inside_a_beam_is_checked(model_file):
+    for bad, words in (("beams.bracket[1.5].z", "from 0"), ("beams.brace[0.5].z",
+                                                              "unknown beam"),
+                       ("beams.bracket[0.5].q", "unknown DOF")):
+        result = runner.invoke(app, ["frf", model_file, "--response", bad, "--freq", "100"])
+        assert result.exit_code == 1 and words in result.output, result.output
