@@ -310,12 +310,6 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
         """
         method = _check_method(method)
         bodies = tuple(self.spec.bodies)
-        if self.spec.beams and method == "mstmm":
-            # normalised with the beams' exact mass (no block-diagonal body mass to carry)
-            from ..analyses.modal.beam_modes import beam_mode_shapes
-            omega = 2 * np.pi * self.natural_frequencies(max_hz, method="mstmm")
-            return ModeShapes(omega / (2 * np.pi), beam_mode_shapes(self.riccati, omega),
-                              bodies, None)
         mass = np.array([b.mass_matrix for b in self.spec.bodies.values()])
         if method == "newton-euler":
             hz, shapes = self.newton_euler.natural_frequencies()
@@ -326,7 +320,8 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
         omega = 2 * np.pi * self.natural_frequencies(max_hz, method="mstmm")
         from ..analyses.modal.modes import mode_shapes_by_inverse_iteration
         shapes = mode_shapes_by_inverse_iteration(self.riccati, omega, mass)
-        return ModeShapes(omega / (2 * np.pi), shapes, bodies, mass)
+        # (with beams the shapes are normalised with their exact mass: no body mass to carry)
+        return ModeShapes(omega / (2 * np.pi), shapes, bodies, None if self.spec.beams else mass)
 
     # -- shock and overload ----------------------------------------------------------------
 

@@ -197,7 +197,13 @@ def mode_shapes_by_inverse_iteration(solver: RiccatiSolver, omega: np.ndarray,
     Returns
     -------
     ndarray, shape (nmodes, nbodies, 6)
+
+    With beams the shapes come from `.beam_modes.beam_mode_shapes` (normalised with the
+    beams' exact mass as well; ``mass`` is not used).
     """
+    if getattr(solver, "beams", ()):
+        from .beam_modes import beam_mode_shapes
+        return beam_mode_shapes(solver, omega, cluster_rtol, iterations)
     nbodies = mass.shape[0]
     shapes = np.zeros((len(omega), nbodies, 6))
     rng = np.random.default_rng(20130854583)  # fixed: the result must not vary run to run
