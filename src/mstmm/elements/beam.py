@@ -91,9 +91,8 @@ class BeamElement:
         out = np.zeros((len(omega), 12, 12), complex if eta else float)
         for (stiff, per), dofs in ((self._axial, _AXIAL_DOFS), (self._torsion, _TORSION_DOFS)):
             beta = per * omega / np.sqrt(modulus)
-            stiff = stiff * modulus
-            d11 = stiff * bf.evaluate(bf.AXIAL, (0, 0), beta, dynamic_part)
-            d12 = stiff * bf.evaluate(bf.AXIAL, (0, 1), beta, dynamic_part)
+            d11 = stiff * modulus * bf.evaluate(bf.AXIAL, (0, 0), beta, dynamic_part)
+            d12 = stiff * modulus * bf.evaluate(bf.AXIAL, (0, 1), beta, dynamic_part)
             i, j = dofs
             out[:, i, i] = out[:, j, j] = d11
             out[:, i, j] = out[:, j, i] = d12
@@ -101,7 +100,6 @@ class BeamElement:
         scale = np.array([1 / L, 1.0, 1 / L, 1.0])
         for (stiff, per), (plane, sign) in ((self._bend_z, _PLANE_XY), (self._bend_y, _PLANE_XZ)):
             beta = per * np.sqrt(omega) / modulus ** 0.25
-            stiff = stiff * modulus
             block = np.zeros((len(omega), 4, 4), out.dtype)
             for (r, c), _ in bf.BENDING.static.items():
                 value = bf.evaluate(bf.BENDING, (r, c), beta, dynamic_part)
@@ -109,7 +107,7 @@ class BeamElement:
             # mirror symmetry: D33 = D11, D34 = −D12, D44 = D22
             block[:, 2, 2], block[:, 3, 3] = block[:, 0, 0], block[:, 1, 1]
             block[:, 2, 3] = block[:, 3, 2] = -block[:, 0, 1]
-            factor = stiff * (scale * sign)[:, None] * (scale * sign)[None, :]
+            factor = stiff * modulus * (scale * sign)[:, None] * (scale * sign)[None, :]
             idx = np.array(plane)
             out[:, idx[:, None], idx[None, :]] = block * factor
         return out
