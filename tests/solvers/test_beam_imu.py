@@ -213,3 +213,26 @@ def test_mode_shapes_against_the_fe_eigenvectors():
     # 6e-6 (the FE eigenvectors' own error there; their spread is 3e-5)
     assert np.all(error <= 1e-8 + uncertainty), (error, uncertainty)
     assert np.all(error[:5] < 2e-9)
+
+
+def test_frf_at_the_clamped_frequencies_of_the_beam_subtree():
+    # Rooted at the platform, the IMU on its bracket is a subtree clamped at the platform:
+    # its pivot is singular at the cantilever's frequencies (which the first test finds),
+    # and the sweep must re-root there (as for joints) and stay accurate.
+    cantilever = parse_model({"bodies": {"imu": _body(IMU_CENTROID, IMU_MASS, IMU_INERTIA)},
+                              "beams": {"bracket": _beam_table(["base", "imu"])}})
+    clamped = find_natural_frequencies(RiccatiSolver(cantilever, kernels="numpy"),
+                                       2 * np.pi * 1000)
+    omega = np.r_[clamped, clamped * (1 + 1e-9)]
+    solver = RiccatiSolver(_isolated_spec(), root="platform", kernels="numpy")
+    assert solver.worst_transmissibility(omega).min() > 1e8    # next to singular
+    h = solver.base_response(omega)                               # all bodies: re-rooted
+    meshes = {n: _fe_response(n, omega)[:, :2] for n in (4, 8, 16, 32)}
+    reference = extrapolated([meshes[n] for n in (8, 16, 32)])
+    scale = np.abs(reference).max(axis=(1, 2, 3))
+    error = np.abs(h - reference).max(axis=(1, 2, 3)) / scale
+    uncertainty = 2 * np.abs(reference - extrapolated([meshes[n] for n in (4, 8, 16)])).max(
+        axis=(1, 2, 3)) / scale
+    # as in the FRF test: within 1e-9 plus twice the FE reference's estimated error
+    assert np.all(error <= 1e-9 + uncertainty) and uncertainty.max() < 1e-7, (error,
+                                                                              uncertainty)
