@@ -22,6 +22,8 @@ from types import MappingProxyType
 from typing import Mapping
 
 from .elements import IsolatorGroup
+from .elements.beam import BeamElement
+from .elements.beam_hinge import BeamHinge
 from .errors import ModelError
 from .model.spec import BASE, Joint, ModelSpec
 from .topology_cuts import Cut, cuts_of, refuse_cuts, restrain_loop_paths, spanning_pairs
@@ -45,9 +47,11 @@ class Tree:
     children : mapping
         Children of every body, sorted by name.
     hinge : mapping
-        Element joining each non-root body to its parent (parallel joints merged).
+        Element joining each non-root body to its parent (parallel joints merged; a
+        `BeamHinge` where beams join them).
     base_hinges : mapping
-        For each body, the elements joining it to the base: each one its own boundary end.
+        For each body, the elements joining it to the base: each one its own boundary end
+        (a beam to the base is a `BeamHinge`).
     cuts : tuple of Cut
         Loop-closing joints of this component, cut (empty for a tree).
     """
@@ -56,8 +60,8 @@ class Tree:
     order: tuple[str, ...]
     parent: Mapping[str, str]
     children: Mapping[str, tuple[str, ...]]
-    hinge: Mapping[str, IsolatorGroup]
-    base_hinges: Mapping[str, tuple[IsolatorGroup, ...]]
+    hinge: Mapping[str, IsolatorGroup | BeamHinge]
+    base_hinges: Mapping[str, tuple[IsolatorGroup | BeamHinge, ...]]
     cuts: tuple[Cut, ...] = ()
 
     @property
@@ -97,14 +101,17 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
     pair_joints, base_joints = _joints_by_connection(spec)
     neighbours: dict[str, set[str]] = {name: set() for name in spec.bodies}
     tree_pairs, cut_pairs = spanning_pairs(spec, pair_joints)
-    for pair in tree_pairs:
+    beam_pairs, beam_base = _beam_edges(spec)
+    if beam_pairs or beam_base:
+        _refuse_loops_with_beams(spec, cut_pairs, tree_pairs, beam_pairs)
+    for pair in {*tree_pairs, *beam_pairs}:
         a, b = sorted(pair)
         neighbours[a].add(b)
         neighbours[b].add(a)
 
     trees = []
     for component in _components(neighbours):
-        if not any(base_joints.get(body) for body in component):
+        if not any(base_joints.get(body) or beam_base.get(body) for body in component):
             raise ModelError(
                 f"bodies {', '.join(sorted(component))} have no path to 'base', so they are "
                 "free to drift; connect one of them to the base with a joint", "joints")
@@ -112,7 +119,7 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
             chosen = root
         else:
             chosen = _centre(component, neighbours)
-        tree = _orient(chosen, neighbours, pair_joints, base_joints)
+        tree = _orient(chosen, neighbours, pair_joints, base_joints, spec)
         cuts = cuts_of([p for p in cut_pairs if next(iter(p)) in tree.children], pair_joints)
         trees.append(restrain_loop_paths(dataclasses.replace(tree, cuts=cuts), spec))
     if root is not None and root not in spec.bodies:
@@ -124,10 +131,33 @@ def with_joints_of(tree: Tree, spec: ModelSpec) -> Tree:
     """The same orientation with the joints of ``spec``, a design variant of the model the
     tree was built from (same bodies, joint names and connections; other values)."""
     pair_joints, base_joints = _joints_by_connection(spec)
-    hinge, base = _hinges(tree.parent, tree.order, pair_joints, base_joints)
+    hinge, base = _hinges(tree.parent, tree.order, pair_joints, base_joints, spec)
     cuts = cuts_of([frozenset(c.bodies) for c in tree.cuts if c.joints], pair_joints)
     return restrain_loop_paths(
         Tree(tree.root, tree.order, tree.parent, tree.children, hinge, base, cuts), spec)
+
+
+def _refuse_loops_with_beams(spec: ModelSpec, cut_pairs, tree_pairs, beam_pairs) -> None:
+    """Beams and closed loops do not combine yet (the loop correction of the mode count
+    does not carry the beams' clamped-clamped terms): refuse in one line."""
+    if cut_pairs:
+        names = sorted(j.name for j in spec.joints if frozenset(j.connects) in set(cut_pairs))
+        raise ModelError(f"the joints {', '.join(names)} close a loop in a model with beams, "
+                         "which mstmm does not solve yet; remove the loop (or the beams)",
+                         "joints")
+    leader = {name: name for name in spec.bodies}
+
+    def find(body: str) -> str:
+        while leader[body] != body:
+            body = leader[body]
+        return body
+    for pair in [*tree_pairs, *(p for p in beam_pairs if p not in set(tree_pairs))]:
+        a, b = (find(body) for body in pair)
+        if a == b:
+            raise ModelError(f"a beam between {' and '.join(sorted(pair))} closes a loop, which "
+                             "mstmm does not solve with beams yet; remove one connection of the "
+                             "loop", "beams")
+        leader[a] = b
 
 
 def _joints_by_connection(spec: ModelSpec):
@@ -141,14 +171,36 @@ def _joints_by_connection(spec: ModelSpec):
     return pair_joints, base_joints
 
 
-def _hinges(parent, bodies, pair_joints, base_joints):
+def _hinges(parent, bodies, pair_joints, base_joints, spec):
     def name(joint):
         return joint.name
-    hinge = {child: hinge_element(tuple(sorted(pair_joints[frozenset((child, up))], key=name)))
-             for child, up in parent.items()}
+    pair_beams, base_beams = _beam_edges(spec)
+
+    def edge(child, up):
+        joints = tuple(sorted(pair_joints.get(frozenset((child, up)), []), key=name))
+        group = hinge_element(joints) if joints else None
+        beams = pair_beams.get(frozenset((child, up)))
+        return BeamHinge(group, beams) if beams else group
+    hinge = {child: edge(child, up) for child, up in parent.items()}
     base = {body: tuple(hinge_element((j,)) for j in sorted(base_joints.get(body, []), key=name))
+            + tuple(BeamHinge(None, (b,)) for b in base_beams.get(body, ()))
             for body in bodies}
     return MappingProxyType(hinge), MappingProxyType(base)
+
+
+def _beam_edges(spec: ModelSpec) -> tuple[dict, dict]:
+    """Beam elements by the pair of bodies they weld, and by body for beams to the base
+    (built once per spec: the elements hold only the beam's constants)."""
+    pair: dict[frozenset[str], list[BeamElement]] = defaultdict(list)
+    base: dict[str, list[BeamElement]] = defaultdict(list)
+    for beam in spec.beams:
+        element = BeamElement(beam)
+        a, b = beam.connects
+        if BASE in beam.connects:
+            base[b if a == BASE else a].append(element)
+        else:
+            pair[frozenset((a, b))].append(element)
+    return dict(pair), dict(base)
 
 
 def _components(neighbours: Mapping[str, set[str]]) -> list[list[str]]:
@@ -203,9 +255,9 @@ def _farthest(start: str, neighbours) -> tuple[str, dict[str, str]]:
     return last, parent
 
 
-def _orient(root, neighbours, pair_joints, base_joints) -> Tree:
+def _orient(root, neighbours, pair_joints, base_joints, spec) -> Tree:
     parent, children, preorder = _traverse(root, neighbours)
-    hinge, base = _hinges(parent, preorder, pair_joints, base_joints)
+    hinge, base = _hinges(parent, preorder, pair_joints, base_joints, spec)
     return Tree(root=root, order=tuple(reversed(preorder)), parent=MappingProxyType(parent),
                 children=MappingProxyType(children), hinge=hinge, base_hinges=base)
 

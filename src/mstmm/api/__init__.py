@@ -320,7 +320,8 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
         omega = 2 * np.pi * self.natural_frequencies(max_hz, method="mstmm")
         from ..analyses.modal.modes import mode_shapes_by_inverse_iteration
         shapes = mode_shapes_by_inverse_iteration(self.riccati, omega, mass)
-        return ModeShapes(omega / (2 * np.pi), shapes, bodies, mass)
+        # (with beams the shapes are normalised with their exact mass: no body mass to carry)
+        return ModeShapes(omega / (2 * np.pi), shapes, bodies, None if self.spec.beams else mass)
 
     # -- shock and overload ----------------------------------------------------------------
 
