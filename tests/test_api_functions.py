@@ -1,6 +1,7 @@
 """One API (issue 17, item 1): every function in ``mstmm.__all__`` is the `Model` method of
 the same name, with the model first, the same arguments and the same return."""
 
+import dataclasses
 import inspect
 import json
 
@@ -34,6 +35,8 @@ CALLS = {
     "transient_response": ((np.arange(0, 0.03, 2e-4), {"base.y": HalfSine.from_g(20, 0.006)},
                             "plate.y"), {"end_s": 0.03}),
     "static_overload": ((12.0, "y"), {}),
+    "modal_damping": ((400.0,), {}),
+    "isolator_stiffness": ((), {}),
 }
 
 
@@ -52,7 +55,24 @@ def test_every_free_function_is_listed_here_and_exported():
 def _plain(value):
     if hasattr(value, "to_json"):
         return json.loads(value.to_json())
+    if isinstance(value, dict):      # modal_damping, isolator_stiffness: dicts of arrays
+        return {k: _plain(v) for k, v in value.items()}
+    if dataclasses.is_dataclass(value):
+        return {f.name: _plain(getattr(value, f.name)) for f in dataclasses.fields(value)}
+    if isinstance(value, (str, tuple)) or value is None:
+        return value
     return np.asarray(value)
+
+
+def _assert_same(a, b):
+    if isinstance(a, dict):
+        assert a.keys() == b.keys() and a
+        for key in a:
+            _assert_same(a[key], b[key])
+    elif isinstance(a, np.ndarray):
+        np.testing.assert_array_equal(a, b)
+    else:
+        assert a == b
 
 
 @pytest.mark.parametrize("name", sorted(CALLS))
@@ -61,11 +81,7 @@ def test_the_free_function_equals_the_method(name, model):
     free = getattr(mstmm, name)(model, *args, **kwargs)
     method = getattr(model, name)(*args, **kwargs)
     assert type(free) is type(method)
-    a, b = _plain(free), _plain(method)
-    if isinstance(a, np.ndarray):
-        np.testing.assert_array_equal(a, b)
-    else:
-        assert a == b
+    _assert_same(_plain(free), _plain(method))
 
 
 @pytest.mark.parametrize("name", sorted(CALLS))

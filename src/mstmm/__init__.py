@@ -30,7 +30,7 @@ _EXPORTS = {
     "ModalTables": "results",
     **{name: "api.functions" for name in (
         "attitude_error_random", "attitude_error_sine", "frequency_response", "frf",
-        "modal_tables", "mode_count", "mode_shapes", "natural_frequencies", "random_response",
+        "isolator_stiffness", "modal_damping", "modal_tables", "mode_count", "mode_shapes", "natural_frequencies", "random_response",
         "random_rms", "sine_response", "static_overload", "transient_response")},
 }
 

@@ -21,7 +21,7 @@ from typing import Any, Callable
 from . import Model
 
 __all__ = ["FUNCTIONS", "attitude_error_random", "attitude_error_sine", "frequency_response",
-           "frf", "modal_tables", "mode_count", "mode_shapes", "natural_frequencies",
+           "frf", "isolator_stiffness", "modal_damping", "modal_tables", "mode_count", "mode_shapes", "natural_frequencies",
            "random_response", "random_rms", "sine_response", "static_overload",
            "transient_response"]
 
@@ -64,9 +64,11 @@ attitude_error_sine = _free(Model.attitude_error_sine)
 attitude_error_random = _free(Model.attitude_error_random)
 transient_response = _free(Model.transient_response)
 static_overload = _free(Model.static_overload)
+modal_damping = _free(Model.modal_damping)
+isolator_stiffness = _free(Model.isolator_stiffness)
 
 #: Every free function, by name.
 FUNCTIONS = {f.__name__: f for f in (
     frequency_response, frf, natural_frequencies, mode_count, mode_shapes, modal_tables,
     sine_response, random_response, random_rms, attitude_error_sine, attitude_error_random,
-    transient_response, static_overload)}
+    transient_response, static_overload, modal_damping, isolator_stiffness)}
