@@ -15,13 +15,16 @@ import tomlkit
 from ..errors import ModelError
 from ..units import to_si
 from .schema import load_toml_text, parse_model
-from .spec import ModelSpec, Mount
+from .spec import ModelSpec, Mount, TemperatureTable
 
 __all__ = ["edit_model_text", "model_to_dict", "model_to_toml"]
 
 
 def model_to_dict(spec: ModelSpec) -> dict[str, Any]:
     """The model as a dictionary with the model file's structure, SI numbers.
+
+    Temperature tables and ``reference_temperature`` are written as declared: read back
+    (at the same temperature) the dictionary gives the same model.
 
     Examples
     --------
@@ -41,6 +44,8 @@ def model_to_dict(spec: ModelSpec) -> dict[str, Any]:
     joints = {j.name: {"connects": list(j.connects), "mounts": [_mount(m) for m in j.mounts]}
               for j in spec.joints}
     out: dict[str, Any] = {"title": spec.title} if spec.title else {}
+    if spec.reference_temperature_c is not None:
+        out["reference_temperature"] = f"{spec.reference_temperature_c!r} degC"
     out.update(bodies=bodies, joints=joints)
     return out
 
@@ -52,12 +57,26 @@ def model_to_toml(spec: ModelSpec, header: str = "") -> str:
 
 
 def _mount(mount: Mount) -> dict[str, Any]:
-    out: dict[str, Any] = {"at": mount.at.tolist(), "stiffness": mount.stiffness.tolist(),
-                           "damping": mount.damping.tolist()}
-    if mount.stiffness_table is not None:
+    """One mount's keys; its temperature tables (1-D or 2-D, ``hold``), frequency tables,
+    ``damping_ratio`` (not the damping derived from it, so a re-read at another temperature
+    re-derives it), travel and axes are written as declared, so that reading the dict back
+    gives the same mount."""
+    tables = mount.temperature_tables
+    out: dict[str, Any] = {"at": mount.at.tolist(), "stiffness": mount.stiffness.tolist()}
+    if "stiffness" in tables:
+        out["stiffness"] = _temperature_table(tables["stiffness"])
+    elif mount.stiffness_table is not None:
         out["stiffness"] = {"frequency_hz": mount.stiffness_table.frequency_hz.tolist(),
                             "values": mount.stiffness_table.values.tolist()}
-    if mount.loss_factor_table is not None:
+    if mount.damping_ratio is not None:
+        out["damping_ratio"] = mount.damping_ratio.tolist()
+    elif "damping" in tables:
+        out["damping"] = _temperature_table(tables["damping"])
+    else:
+        out["damping"] = mount.damping.tolist()
+    if "loss_factor" in tables:
+        out["loss_factor"] = _temperature_table(tables["loss_factor"])
+    elif mount.loss_factor_table is not None:
         out["loss_factor"] = {"frequency_hz": mount.loss_factor_table.frequency_hz.tolist(),
                               "values": mount.loss_factor_table.values.tolist()}
     elif mount.loss_factor.any():
@@ -67,6 +86,16 @@ def _mount(mount: Mount) -> dict[str, Any]:
         out["travel"] = [f"{v!r} m" for v in mount.travel.tolist()]
     if mount.axes is not None:
         out["axes"] = mount.axes.tolist()
+    return out
+
+
+def _temperature_table(table: TemperatureTable) -> dict[str, Any]:
+    out: dict[str, Any] = {"temperature_c": table.temperature_c.tolist()}
+    if table.frequency_hz is not None:
+        out["frequency_hz"] = table.frequency_hz.tolist()
+    out["values"] = table.values.tolist()
+    if table.hold:
+        out["hold"] = True
     return out
 
 
