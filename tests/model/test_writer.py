@@ -34,6 +34,7 @@ def _model() -> dict:
     return {
         "title": "round trip",
         "reference_temperature": "20 degC",
+        "operating_temperatures": ["70 degC", "-40 degC", "293.15 K"],
         "bodies": {
             "plate": {"mass": "1.2 kg", "centroid": [0, 0, 0.02], "inertia": [2e-3, 2e-3, 3e-3],
                       "points": {"acc": [0.01, 0, 0.03]}},
@@ -98,6 +99,7 @@ def test_load_write_load_gives_the_same_model(temperature):
     text = model_to_toml(spec, header="written back")
     _same(spec, parse_model(load_toml_text(text, "again.toml"), temperature=temperature), "spec")
     assert again.reference_temperature_c == 20.0
+    assert again.operating_temperatures_c == (-40.0, 20.0, 70.0)
     assert again.temperature_c == (20.0 if temperature is None else spec.temperature_c)
 
 

@@ -54,12 +54,13 @@ from .conditioning import check_conditioning
 from .damping import damping_from_ratio
 from .mounts import MOUNT_KEYS, parse_mount
 from .spec import BASE, Body, Joint, ModelSpec
+from .operating import check_operating_range, parse_operating_temperatures
 from .temperature import joints_at_temperature, needs_temperature
 from ..units.temperature import temperature_c as _temperature_c
 
 __all__ = ["parse_model", "read_model_file"]
 
-_TOP_KEYS = {"title", "bodies", "joints", "reference_temperature"}
+_TOP_KEYS = {"title", "bodies", "joints", "reference_temperature", "operating_temperatures"}
 _BODY_KEYS = {"mass", "centroid", "inertia", "points"}
 _REQUIRED_BODY_KEYS = ("mass", "centroid", "inertia")
 _SPRING_KEYS = {"connects"} | MOUNT_KEYS
@@ -214,10 +215,15 @@ def _parse(data: Mapping[str, Any], source: str, temperature: Any = None) -> Mod
         if t_c is None:
             raise needs_temperature(joints)
         joints = joints_at_temperature(joints, t_c)
+    operating = ()
+    if "operating_temperatures" in data:  # where the report judges (model.operating)
+        operating = parse_operating_temperatures(data["operating_temperatures"])
+        check_operating_range(operating, joints)
     joints = damping_from_ratio(bodies, joints)
     check_conditioning(bodies, joints)
     return ModelSpec(bodies=bodies, joints=joints, title=title, source=source,
-                     temperature_c=t_c, reference_temperature_c=reference)
+                     temperature_c=t_c, reference_temperature_c=reference,
+                     operating_temperatures_c=operating)
 
 
 # -- bodies -------------------------------------------------------------------

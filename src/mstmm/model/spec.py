@@ -281,7 +281,9 @@ class ModelSpec:
 
     ``temperature_c`` is the temperature its mounts' values are evaluated at (None for a
     model without temperature tables, unless one was asked for); ``reference_temperature_c``
-    the file's ``reference_temperature`` (the temperature used when none is given).
+    the file's ``reference_temperature`` (the temperature used when none is given);
+    ``operating_temperatures_c`` its ``operating_temperatures`` (increasing; where the
+    report judges, :mod:`mstmm.model.operating`).
     """
 
     bodies: Mapping[str, Body]
@@ -290,13 +292,17 @@ class ModelSpec:
     source: str = ""
     temperature_c: float | None = None
     reference_temperature_c: float | None = None
+    operating_temperatures_c: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "bodies", MappingProxyType(dict(self.bodies)))
+        object.__setattr__(self, "operating_temperatures_c",
+                           tuple(float(t) for t in self.operating_temperatures_c))
 
     def __reduce__(self):  # mappingproxy does not pickle; rebuild from a dict
         return (ModelSpec, (dict(self.bodies), self.joints, self.title, self.source,
-                            self.temperature_c, self.reference_temperature_c))
+                            self.temperature_c, self.reference_temperature_c,
+                            self.operating_temperatures_c))
 
     @property
     def temperature_dependent(self) -> bool:

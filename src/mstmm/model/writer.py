@@ -23,7 +23,7 @@ __all__ = ["edit_model_text", "model_to_dict", "model_to_toml"]
 def model_to_dict(spec: ModelSpec) -> dict[str, Any]:
     """The model as a dictionary with the model file's structure, SI numbers.
 
-    Temperature tables and ``reference_temperature`` are written as declared: read back
+    Temperature tables, ``reference_temperature`` and ``operating_temperatures`` are written as declared: read back
     (at the same temperature) the dictionary gives the same model.
 
     Examples
@@ -46,6 +46,8 @@ def model_to_dict(spec: ModelSpec) -> dict[str, Any]:
     out: dict[str, Any] = {"title": spec.title} if spec.title else {}
     if spec.reference_temperature_c is not None:
         out["reference_temperature"] = f"{spec.reference_temperature_c!r} degC"
+    if spec.operating_temperatures_c:
+        out["operating_temperatures"] = [f"{t!r} degC" for t in spec.operating_temperatures_c]
     out.update(bodies=bodies, joints=joints)
     return out
 

@@ -7,6 +7,7 @@ plain-text caption.  The HTML layer (`report.html`) lays them out and escapes.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Callable, Sequence
 
@@ -29,6 +30,8 @@ from ..studies import Parameter, evaluate_points
 from ..studies.metrics import AttitudeRandom
 from ..topology import build_forest
 from ..units import DEG_PER_H, unit_suffix
+from ..model.operating import EXAMPLE, check_operating_range
+from .envelope import Envelope, compute_envelope
 from .sections import Section, emphasis
 from .shock import shock_sections
 
@@ -59,6 +62,8 @@ class ReportSettings:
     overload_g: float = 15.0
     psd_label: str = ""
     notes: tuple[str, ...] = field(default_factory=tuple)
+    #: degC; empty: the model's operating_temperatures (report.envelope)
+    operating_temperatures_c: tuple[float, ...] = ()
 
     def response_for(self, spec) -> str:
         """The judged response: as given, else the body's DOF along the excitation."""
@@ -80,6 +85,8 @@ class ReportData:
     modes_columns: Sequence[np.ndarray]
     verdict_text: str
     sections: list[Section]
+    envelope: Envelope | None = None        # the verdicts at the operating temperatures
+    temperature_note: str = ""              # why there is no envelope, when that matters
 
 
 def default_isolator_joint(model: Model, body: str) -> str:
@@ -133,9 +140,29 @@ def compute_report(model: Model, spectrum: RandomSpectrum, settings: ReportSetti
     sections += shock_sections(model, settings.excite, response, len(sections) + 1,
                                settings.shock_peak_g, settings.shock_duration_s,
                                settings.overload_g)
+    envelope, note = None, ""
+    temperatures = settings.operating_temperatures_c or model.spec.operating_temperatures_c
+    if model.spec.temperature_dependent and temperatures:
+        check_operating_range(temperatures, model.spec.joints, "--temperatures" if
+                              settings.operating_temperatures_c else "operating_temperatures")
+        progress(f"Fig. {len(sections) + 1}: temperature envelope at "
+                 f"{', '.join(f'{t:g}' for t in temperatures)} degC")
+        envelope, figure = compute_envelope(model, temperatures, spectrum, settings, response,
+                                            limit)
+        sections.append(dataclasses.replace(figure,
+                                            title=f"Fig. {len(sections) + 1}: {figure.title}"))
+    elif model.spec.temperature_dependent:
+        note = (f"The mounts are tabulated against temperature, but no operating temperatures "
+                f"are declared: the report judges at {model.spec.temperature_c:g} degC only. "
+                f"Declare them in the model file ({EXAMPLE}) or give mstmm report "
+                "--temperatures \"-40 degC, 20 degC, 70 degC\".")
+    elif temperatures:
+        note = ("The model has no temperature tables, so its operating temperatures change "
+                "nothing: it is judged once.")
     return ReportData(model, settings, response, joint, table,
                       ["mode", "frequency_hz", "newton_euler_hz"],
-                      [np.arange(1, len(ours) + 1), ours, theirs], str(verdict), sections)
+                      [np.arange(1, len(ours) + 1), ours, theirs], str(verdict), sections,
+                      envelope, note)
 
 
 def _judged(model: Model, settings: ReportSettings) -> tuple[str, str, str]:
