@@ -85,7 +85,7 @@ def test_out_of_range_temperatures_are_refused_before_anything_runs(tmp_path):
         _study(tmp_path, '["-40 degC", "90 degC"]')
 
 
-def test_scaling_a_temperature_or_combining_it_with_its_tables_is_refused(tmp_path):
+def test_scaling_a_temperature_or_setting_a_tabulated_value_is_refused(tmp_path):
     (tmp_path / "rubber.toml").write_text(MODEL)
     spec = mstmm.load(tmp_path / "rubber.toml", temperature="0 degC").spec
     with pytest.raises(ModelError, match="cannot be scaled"):
@@ -94,10 +94,13 @@ def test_scaling_a_temperature_or_combining_it_with_its_tables_is_refused(tmp_pa
     (tmp_path / "s2.toml").write_text((tmp_path / "study.toml").read_text() + textwrap.dedent("""
         [[parameters]]
         path = "joints.iso.mounts[0].stiffness[2]"
-        mode = "scale"
-        values = [1.0]
+        mode = "value"
+        values = [1e5]
         """))
-    with pytest.raises(ModelError, match=r"parameters\[1\].path.*tabulated against temperature_c.*cannot vary"):
+    # a tabulated coefficient is changed by a scale of its table only
+    # (tests/studies/test_scaled_tables.py)
+    with pytest.raises(ModelError, match=r"parameters\[1\].mode.*tabulated against "
+                                         r"temperature_c; only mode = 'scale'"):
         read_study(tmp_path / "s2.toml")
 
 

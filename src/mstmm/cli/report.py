@@ -18,6 +18,10 @@ __all__ = ["report"]
 
 def report(model: Path = typer.Argument(None, help="Model file (default: bundled LGSIMU)."),
            temperature: Optional[str] = TemperatureOpt,
+           temperatures: Optional[str] = typer.Option(
+               None, "--temperatures", help="Operating temperatures the report judges at, "
+               "each with its unit: \"-40 degC, 20 degC, 70 degC\" (default: the model's "
+               "operating_temperatures). Needs temperature tables (temperature_c)."),
            output: Path = typer.Option(Path("report.html"), "-o", "--output",
                                        help="HTML file to write; CSVs go next to it."),
            psd: Optional[str] = typer.Option(None, "--psd", help="Input PSD, preset or file "
@@ -66,6 +70,7 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
         bundled_psd = psd is None
         spectrum = spectrum_from(str(example_path("lgsimu-psd.csv")) if bundled_psd else psd)
         m = load_model(model, temperature)
+        operating = _operating(temperatures, m, model)
         notes = model_notes(model)
         if bundled_psd:
             notes.append("Input PSD (ASSUMED): the paper's Fig. 10 is lost; the NAVMAT P-9492 "
@@ -83,8 +88,9 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
                                   isolator_joint=isolators or "", sine_amplitude=amplitude,
                                   interval_s=parse_interval(interval), rms_limit=limit,
                                   psd_label=psd or "bundled examples/lgsimu-psd.csv",
-                                  notes=tuple(notes))
-        steps = 7
+                                  notes=tuple(notes), operating_temperatures_c=operating)
+        steps = 8 if m.spec.temperature_dependent and (
+            operating or m.spec.operating_temperatures_c) else 7
         with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(),
                       console=errors, transient=False) as bar:
             task = bar.add_task("report", total=steps)
@@ -97,6 +103,21 @@ def report(model: Path = typer.Argument(None, help="Model file (default: bundled
                                    static=static)
             bar.update(task, completed=steps, description="done")
     say(f"wrote {written[0]} and {len(written) - 1} CSV files next to it")
+
+
+def _operating(option: Optional[str], model: Any, path: Path) -> tuple[float, ...]:
+    """``--temperatures "-40 degC, 20 degC, 70 degC"`` in degC (each item with its unit)."""
+    if option is None:
+        return ()
+    from ..model.operating import check_operating_range, parse_operating_temperatures
+    items = [item.strip() for item in option.split(",")]
+    temperatures = parse_operating_temperatures(
+        items, "--temperatures", how='--temperatures "-40 degC, 20 degC, 70 degC"')
+    check_operating_range(temperatures, model.spec.joints, "--temperatures")
+    if not model.spec.temperature_dependent:
+        errors.print(f"note: --temperatures {option} has no effect: {path} has no temperature "
+                     "tables (temperature_c)", soft_wrap=True)
+    return temperatures
 
 
 def _check_csv_names(output: Path, inputs: list) -> None:

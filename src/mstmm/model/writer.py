@@ -279,6 +279,9 @@ def _write_leaf(doc: Any, tuned: ModelSpec, key: tuple, source: str) -> None:
     if field == "damping_ratio" and not isinstance(values, list):
         _write_one_ratio(table, mount, where, source)
         return
+    if isinstance(values, Mapping) and "temperature_c" in values:
+        _write_temperature_rows(values, mount, field, i, dimension, where, source)
+        return
     if tabulated is not None and isinstance(values, Mapping):
         for r, row in enumerate(values["values"]):
             if i < len(row):
@@ -291,6 +294,19 @@ def _write_leaf(doc: Any, tuned: ModelSpec, key: tuple, source: str) -> None:
         raise ModelError(f"the file gives {len(values)} values; the tuned entry [{i}] needs "
                          "all 6", where, source)
     _set(values, i, float(getattr(mount, field)[i]), dimension, f"{where}[{i}]", source)
+
+
+def _write_temperature_rows(values: Any, mount: Mount, field: str, i: int, dimension: str,
+                            where: str, source: str) -> None:
+    """Every row of a table against temperature (and frequency): a study scales it whole."""
+    table = mount.temperature_tables[field].values
+    for r, row in enumerate(values["values"]):
+        blocks = row if isinstance(row[0], list) else [row]      # 2-D: one row per frequency
+        for f, block in enumerate(blocks):
+            if i < len(block):
+                value = table[r, f, i] if table.ndim == 3 else table[r, i]
+                at = f"{where}.values[{r}]" + (f"[{f}]" if table.ndim == 3 else "") + f"[{i}]"
+                _set(block, i, value, dimension, at, source)
 
 
 def _write_one_ratio(table: Any, mount: Mount, where: str, source: str) -> None:
@@ -336,6 +352,10 @@ def _difference(a: ModelSpec, b: ModelSpec) -> str:
                     return f"joints.{ja.name}.mounts[{k}].{field}"
             if not np.allclose(ma.local_map, mb.local_map, rtol=0, atol=1e-9):
                 return f"joints.{ja.name}.mounts[{k}].axes"
+            for key, tb in mb.temperature_tables.items():
+                ta = ma.temperature_tables.get(key)
+                if ta is None or not _close(ta.values, tb.values):
+                    return f"joints.{ja.name}.mounts[{k}].{key}"
             for field in ("stiffness_table", "loss_factor_table"):
                 ta, tb = getattr(ma, field), getattr(mb, field)
                 if (ta is None) != (tb is None) or (ta is not None and not _close(

@@ -212,7 +212,7 @@ def _worst(points: list[TemperaturePoint], unit: str, settings) -> Envelope:
     q = points[i]
     word = {True: "PASS", False: "FAIL", None: "NOT JUDGED"}[passed]
     if check == "index":
-        what = f"the index: {q.index}"
+        what = str(q.index)
     else:
         load = (f"{settings.shock_peak_g:g} g, {settings.shock_duration_s * 1e3:g} ms shock"
                 if check == "shock" else f"{settings.overload_g:g} g overload")

@@ -19,8 +19,9 @@ about its own axis i from the file's orientation (``value`` and ``offset`` alike
 ``temperature`` (a temperature, ``"-40 degC"``, or a number of degC) evaluates every
 temperature table of the model at each point (:mod:`mstmm.model.temperature`; modes
 ``value`` and ``offset``), before every other parameter; damping from ``damping_ratio`` is
-then derived again at each point.  A coefficient tabulated against temperature cannot be a
-parameter itself (the table sets it).
+then derived again at each point.  A coefficient tabulated against temperature or
+frequency is changed by ``scale`` only, which scales its table
+(:mod:`mstmm.studies.tabulated`).
 
 ``[*]`` selects every entry, ``[0,3]`` a list.  One parameter moves every
 value it selects together: to an absolute value (``mode = "value"``), by a
@@ -52,6 +53,7 @@ from ..model.temperature import spec_at_temperature
 from .derived import check_damping_kind
 from .parameter_checks import check_bounds as _check_bounds
 from .parameter_checks import check_domain as _check_domain
+from .tabulated import scaled_tables
 
 __all__ = ["MODES", "Leaf", "Parameter", "apply_values", "resolve_leaves"]
 
@@ -155,12 +157,11 @@ class Parameter:
             raise ModelError(f"{self.path!r} is an angle from the file's orientation (zero), "
                              "so it cannot be scaled; use mode = 'value' or 'offset'",
                              f"{where}.mode")
-        if any(leaf.key[0] == "mount" and leaf.key[3] in _joint(
+        if self.mode != "scale" and any(leaf.key[0] == "mount" and leaf.key[3] in _joint(
                 spec, leaf.key[1]).mounts[leaf.key[2]].temperature_tables for leaf in leaves):
-            raise ModelError(f"{self.path!r} is tabulated against temperature_c, so a study "
-                             "cannot vary it (the table sets it at every temperature); vary "
-                             "temperature, or edit the table in the model file",
-                             f"{where}.path")
+            raise ModelError(f"{self.path!r} is tabulated against temperature_c; only mode = "
+                             "'scale' can change it (the factor scales the table at every "
+                             "temperature)", f"{where}.mode")
         if self.mode != "scale" and any(_tabulated(spec, leaf) for leaf in leaves):
             raise ModelError(f"{self.path!r} has a frequency table; only mode = 'scale' can "
                              "change it", f"{where}.mode")
@@ -232,7 +233,7 @@ def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int
         A ``damping_ratio`` mount whose stiffness moves without a derived damping keeps
         its damping and loses its ratio (which no longer describes it).
     """
-    derived = derived or {}
+    derived, given = derived or {}, spec
     temperature = values.get(("temperature",))
     if temperature is not None:  # first: the other values are written into the model at T
         spec = spec_at_temperature(spec, float(temperature[point]))
@@ -277,12 +278,9 @@ def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int
             old = array.copy()
             for index, value in items:
                 array[index] = value
-            update[field] = array
-            table = mounts[m].stiffness_table if field == "stiffness" else None
-            if table is not None:  # a scaled tabulated stiffness keeps its shape
-                factor = np.divide(array, old, out=np.ones(6), where=old != 0)
-                update["stiffness_table"] = dataclasses.replace(table,
-                                                                values=table.values * factor)
+            update.update(scaled_tables(  # a table scales with its coefficient
+                mounts[m], _joint(given, name).mounts[m], field, array, old,
+                [i for i, _ in items], update.get("temperature_tables")))
         if (name, m) in derived:
             update["damping"] = np.array(derived[name, m][point])
         elif mounts[m].damping_ratio is not None and {"damping", "stiffness"} & set(update):
