@@ -14,6 +14,7 @@ Run ``python scripts/tune_lgsimu.py`` after editing the template.
 from __future__ import annotations
 
 import dataclasses
+import re
 import sys
 import tomllib
 from pathlib import Path
@@ -33,10 +34,51 @@ KEYS = ("PA1", "PA2", "PS1", "PS2", "FA1", "FA2", "FS1", "FS2", "PDA", "PDS", "F
 DAMPING_RATIO = {"platform": 0.05, "foundation": 0.05}
 
 
+# Labelled assumptions of the template (its header says so): the platform isolators'
+# inclination, and every isolator's stiffness and damping against temperature relative to
+# the reference temperature (20 degC, factor 1: the tuning holds there).
+INCLINATION_DEG = 20.0
+PLATFORM_MOUNTS_MM = [(81, 75), (-75, 79), (-78, -74), (77, -81)]   # (x, z), as the template
+TEMPERATURES_C = [-40, -10, 20, 45, 70]
+STIFFNESS_FACTORS = [2.0, 1.4, 1.0, 0.85, 0.75]
+DAMPING_FACTORS = [2.8, 1.7, 1.0, 0.75, 0.6]
+
+
+def inclined_axes(x: float, z: float, degrees: float = INCLINATION_DEG) -> np.ndarray:
+    """Rows local x, y, z: y (axial) tilted from the vertical towards the centre line."""
+    radial = np.array([x, 0.0, z]) / np.hypot(x, z)
+    up, tilt = np.array([0.0, 1.0, 0.0]), np.radians(degrees)
+    axial = np.cos(tilt) * up - np.sin(tilt) * radial
+    inplane = np.sin(tilt) * up + np.cos(tilt) * radial
+    return np.array([inplane, axial, np.cross(inplane, axial)])
+
+
+def _table(values: list[float], factors: list[float], digits: int) -> str:
+    rows = "".join(f"    [{', '.join(f'{v * f:.{digits}g}' for v in values)}],   # {t} degC\n"
+                   for t, f in zip(TEMPERATURES_C, factors))
+    return (f"{{ temperature_c = [{', '.join(str(t) for t in TEMPERATURES_C)}], values = [\n"
+            f"{rows}] }}")
+
+
 def render(params: dict[str, float], digits: int = 10) -> str:
     text = TEMPLATE.read_text()
+    for kind, factors in (("STIFFNESS", STIFFNESS_FACTORS), ("DAMPING", DAMPING_FACTORS)):
+        for keys in set(re.findall(rf"@{kind}\(([A-Z0-9,]+)\)@", text)):
+            values = [params[k] for k in keys.split(",")]
+            text = text.replace(f"@{kind}({keys})@", _table(values, factors, digits))
+    for i, (x, z) in enumerate(PLATFORM_MOUNTS_MM):
+        rows = inclined_axes(x, z)
+        text = text.replace(f"@AXES{i}@", "[" + ", ".join(
+            "[" + ", ".join(f"{v:.12f}" for v in row) + "]" for row in rows) + "]")
+    text = (text.replace("@INCLINATION_DEG@", f"{INCLINATION_DEG:g}")
+            .replace("@TEMPERATURES@", ", ".join(f"{t:+d}" for t in TEMPERATURES_C))
+            .replace("@STIFFNESS_FACTORS@", "/".join(f"{f:g}" for f in STIFFNESS_FACTORS))
+            .replace("@DAMPING_FACTORS@", "/".join(f"{f:g}" for f in DAMPING_FACTORS)))
     for key, value in params.items():
         text = text.replace(f"@{key}@", f"{value:.{digits}g}")
+    if "@" in text:
+        raise SystemExit(f"unfilled placeholder in {TEMPLATE}: "
+                         f"{re.search(r'@[^@]*@', text).group(0)}")
     return text
 
 
