@@ -168,3 +168,10 @@ def test_an_axisymmetric_mount_is_checked_at_every_temperature():
     data = _model({"axis": [0, 0, 1], "stiffness": {"temperature_c": T, "values": rows}})
     with pytest.raises(ModelError, match="axisymmetric"):
         mstmm.Model.from_dict(data, temperature="-40 degC")
+
+
+def test_an_integer_beyond_any_float_is_refused_as_not_finite():
+    """Found by the example's mutation test once the example had temperature tables."""
+    from mstmm.units.temperature import temperature_c
+    with pytest.raises(ModelError, match=r"temperature_c\[0\]: temperature 1000.* is not finite"):
+        temperature_c(10 ** 400, "temperature_c[0]", bare="degC")

@@ -67,7 +67,10 @@ def temperature_c(value: object, path: str, bare: str = "") -> float:
                              f"unit such as {_EXAMPLE}", path)
         number, unit = float(match.group(1)), match.group(2)
     else:
-        number, unit = float(value), None
+        try:
+            number, unit = float(value), None
+        except OverflowError:   # an integer beyond any float
+            raise ModelError(f"temperature {value!r} is not finite", path) from None
     if unit is None:
         if not bare:
             raise ModelError(f"{value!r} has no unit; write the temperature with its unit, "
