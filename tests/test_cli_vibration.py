@@ -109,10 +109,10 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
     result = runner.invoke(app, ["report", "-o", str(output)], catch_exceptions=False)
     assert result.exit_code == 0, result.output
     page = output.read_text()
-    # Interactive by default: Figs 7-8, 9, 10, 11, 12 and the shock and overload sections as
-    # plotly figures, plus the 3D model and
+    # Interactive by default: Figs 7-8, 9, 10, 11, 12, the shock and overload sections and
+    # the temperature envelope as plotly figures, plus the 3D model and
     # the mode animation; plotly.js embedded once; no PNG.
-    assert page.count('class="plotly-graph-div"') == 11
+    assert page.count('class="plotly-graph-div"') == 12
     from plotly.offline import get_plotlyjs
     bundle = get_plotlyjs()
     assert page.count(bundle) == 1
@@ -122,8 +122,14 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
                    "cf. the paper's Fig. 10", "cf. the paper's Fig. 11",
                    "cf. the paper's Fig. 12", "Natural frequencies"):
         assert figure in page
-    for n in range(1, 10):  # numbered by the report itself
+    for n in range(1, 11):  # numbered by the report itself
         assert f"Fig. {n}:" in page
+    # Issue 19 §3, §5: the bundled example is judged at its operating temperatures, and the
+    # summary verdict is the worst of them, naming the temperature that governs
+    assert "Temperature envelope: the verdicts at the operating temperatures" in page
+    assert ("verdict (worst over the operating temperatures)</th><td><b>FAIL over 3 operating "
+            "temperatures (-40 .. 70 degC); governed by 70 degC (hot), shock travel") in page
+    assert "Fig. 10: temperature envelope: transmissibility of platform.y" in page
     assert "judged response</th><td>platform.y" in page
     # Issue 19 §2: every isolator group's stiffness about its carried centre of mass
     groups = mstmm.load(mstmm.example_path()).isolator_stiffness()

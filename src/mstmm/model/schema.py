@@ -215,7 +215,7 @@ def _parse(data: Mapping[str, Any], source: str, temperature: Any = None) -> Mod
         if t_c is None:
             raise needs_temperature(joints)
         joints = joints_at_temperature(joints, t_c)
-    operating = ()
+    operating: tuple[float, ...] = ()
     if "operating_temperatures" in data:  # where the report judges (model.operating)
         operating = parse_operating_temperatures(data["operating_temperatures"])
         check_operating_range(operating, joints)

@@ -17,7 +17,7 @@ governs a FAIL is a failing one, and for a PASS it is the least margin.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
@@ -30,6 +30,9 @@ from ..plots import plot_frequency_response
 from ..results import IndexVerdict
 from ..units import unit_suffix
 from .sections import Section
+
+if TYPE_CHECKING:
+    from .compute import ReportSettings
 
 __all__ = ["Envelope", "TemperaturePoint", "compute_envelope", "temperature_labels"]
 
@@ -51,8 +54,8 @@ class TemperaturePoint:
     index: IndexVerdict
     shock_peak: float
     shock_unit: str
-    shock_mounts: object                     # MountTable of the shock
-    overload_mounts: object                  # MountTable of the overload
+    shock_mounts: Any                        # MountTable of the shock
+    overload_mounts: Any                     # MountTable of the overload
     ratios: dict = field(default_factory=dict)   # check -> demand / capacity (NaN: not judged)
     worst_mount: dict = field(default_factory=dict)  # check -> mount name
 
@@ -157,7 +160,7 @@ def _index_ratio(verdict: IndexVerdict) -> float:
 
 
 def compute_envelope(model: Model, temperatures: Sequence[float], spectrum: RandomSpectrum,
-                     settings, response: str, limit: float) -> tuple[Envelope, Section]:
+                     settings: "ReportSettings", response: str, limit: float) -> tuple[Envelope, Section]:
     """The envelope over ``temperatures`` (degC) and its figure, the transmissibility of
     ``response`` per unit ``settings.excite`` at each temperature.
 
@@ -198,7 +201,7 @@ def compute_envelope(model: Model, temperatures: Sequence[float], spectrum: Rand
     return envelope, _figure(points, curves, settings, response)
 
 
-def _worst(points: list[TemperaturePoint], unit: str, settings) -> Envelope:
+def _worst(points: list[TemperaturePoint], unit: str, settings: "ReportSettings") -> Envelope:
     judged = [(q.ratios[c], i, c) for i, q in enumerate(points) for c in CHECKS
               if not np.isnan(q.ratios[c])]
     overall = [q.overall for q in points if q.overall is not None]
@@ -230,7 +233,8 @@ def _worst(points: list[TemperaturePoint], unit: str, settings) -> Envelope:
     return Envelope(points, i, check, passed, summary, unit)
 
 
-def _figure(points: list[TemperaturePoint], curves: list, settings, response: str) -> Section:
+def _figure(points: list[TemperaturePoint], curves: list, settings: "ReportSettings",
+            response: str) -> Section:
     fig = plot_frequency_response(curves, labels=[q.name for q in points])
     unit = curves[0].units[0]
     peaks = "; ".join(f"{q.name}: {q.peak_transmissibility:.3g} at {q.peak_hz:.3g} Hz"

@@ -45,6 +45,6 @@ def scaled_tables(mount: Mount, given: Mount, field: str, array: np.ndarray,
         factor = np.divide(array, old, out=np.ones(6), where=old != 0)
         update = {field: array}
     table = getattr(mount, table_of) if table_of else None
-    if table is not None:   # a scaled frequency table keeps its shape
+    if table_of and table is not None:   # a scaled frequency table keeps its shape
         update[table_of] = dataclasses.replace(table, values=table.values * factor)
     return update
