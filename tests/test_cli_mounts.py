@@ -48,7 +48,8 @@ def test_sine_mounts_table_matches_the_mount_responses():
     assert_allclose(rows[MOUNT]["travel_used"], rows[MOUNT]["deflection"] / 4e-3, rtol=1e-12)
     text = runner.invoke(app, args)
     assert text.exit_code == 0
-    line = next(t for t in text.output.splitlines() if t.startswith(MOUNT + " "))
+    # (an oriented mount, as the example's inclined isolators, is marked "*": local axes)
+    line = next(t for t in text.output.splitlines() if t.startswith((MOUNT + " ", MOUNT + "*")))
     assert f"{rows[MOUNT]['deflection']:.4g} m" in line and "%" in line
 
 

@@ -85,8 +85,11 @@ def test_bad_temperatures_are_one_line_errors(path, args, message):
     assert len(result.output.strip().splitlines()) <= 3
 
 
-def test_a_model_without_tables_notes_that_the_temperature_changes_nothing():
-    example = str(mstmm.example_path())
+def test_a_model_without_tables_notes_that_the_temperature_changes_nothing(tmp_path):
+    import tomlkit
+    from small_models import TWO_BODIES      # the bundled example has tables since issue 19
+    example = str(tmp_path / "plain.toml")
+    (tmp_path / "plain.toml").write_text(tomlkit.dumps(TWO_BODIES))
     plain = json.loads(run(["modes", example, "--max-hz", "100", "--json"]).stdout)
     result = run(["modes", example, "--max-hz", "100", "--json", "--temperature", "70 degC"])
     assert json.loads(result.stdout) == plain

@@ -132,7 +132,7 @@ def test_item12_transmissibility_in_g_per_g_and_db():
     assert abs(complex(out["re"][0], out["im"][0])) == pytest.approx(1.0, abs=1e-6)
     text = run(["frf", EXAMPLE, "--response", "platform.y", "--freq", "10:100:50",
                 "--quantity", "acceleration", "--db"])
-    assert "peak |H| = 12.51 dB at" in text.output  # g/g: no unit to refer to
+    assert "peak |H| = 13.17 dB at" in text.output  # g/g: no unit to refer to
 
 
 def test_item16_user_text_is_printed_literally(tmp_path):

@@ -145,7 +145,8 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
     assert "PASS" in page
     assert not re.search(r"""(src|href)=["'](?!data:)""", page)  # nothing to fetch
     csvs = sorted(p.name for p in output.parent.glob("*.csv"))
-    assert csvs == ["report-fig07-08-frf.csv", "report-fig09-attitude-sine.csv",
+    assert csvs == ["report-envelope-transmissibility.csv", "report-envelope.csv",
+                    "report-fig07-08-frf.csv", "report-fig09-attitude-sine.csv",
                     "report-fig10-input-psd.csv", "report-fig11-output-psd.csv",
                     "report-fig12-error-vs-damping.csv", "report-modes.csv",
                     "report-overload-mounts.csv", "report-shock-history.csv",
@@ -160,12 +161,13 @@ def test_report_static_keeps_the_matplotlib_pngs(tmp_path):
                            catch_exceptions=False)
     assert result.exit_code == 0, result.output
     page = output.read_text()
-    assert page.count("data:image/png;base64,") == 9  # Figs 7-8, 9, 10, 11, 12, shock, overload
+    # Figs 7-8, 9, 10, 11, 12, shock, overload and the temperature envelope
+    assert page.count("data:image/png;base64,") == 10
     assert "Plotly.newPlot" not in page and "plotly.js" not in page
     for n in range(1, 6):
         assert f"Fig. {n}:" in page
     assert not re.search(r"""(src|href)=["'](?!data:)""", page)
-    assert len(list(tmp_path.glob("static-*.csv"))) == 10
+    assert len(list(tmp_path.glob("static-*.csv"))) == 12   # with the envelope's two
 
 
 def test_report_judges_the_response_along_the_excitation(tmp_path):

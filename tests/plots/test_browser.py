@@ -133,7 +133,7 @@ def test_mode_animation_renders_and_plays(tmp_path, example):
     dom, log = chromium(tmp_path, hooked(page), "--dump-dom")
     assert_renders(dom)
     assert_no_javascript_error(dom, log)
-    assert "slider-container" in dom and "Mode 1: 15.79 Hz" in dom
+    assert "slider-container" in dom and "Mode 1: 17.61 Hz" in dom
     assert_screenshot(tmp_path, page, "modes.png")
     # Autoplay starts the play loop of mode 1: frames after the first are reached.
     playing = write_modes_html(example.spec, modes, tmp_path / "playing.html", autoplay=True)
@@ -151,7 +151,8 @@ def test_mode_animation_renders_and_plays(tmp_path, example):
 
 def test_interactive_report_of_the_example_renders_every_figure(tmp_path):
     """Issue 14, item 7: the bundled example's report opens offline, every figure renders
-    (9 curve figures as SVG: the paper's five and the shock and overload sections; the 3D
+    (10 curve figures as SVG: the paper's five, the shock and overload sections and the
+    temperature envelope; the 3D
     model and the mode animation as WebGL), no JavaScript error is logged."""
     from typer.testing import CliRunner
 
@@ -163,13 +164,13 @@ def test_interactive_report_of_the_example_renders_every_figure(tmp_path):
     dom, log = chromium(tmp_path, hooked(page), "--dump-dom", budget_ms=30000)
     assert_no_javascript_error(dom, log)
     figures = dom.count('class="plotly-graph-div')
-    assert figures == 11
+    assert figures == 12
     # Every figure has drawn: plotly adds its SVG layers to each div, and a GL container to
     # each 3D scene; the curve figures each draw their traces as SVG paths.
     assert dom.count('class="main-svg"') >= 2 * figures
     assert dom.count("gl-container") >= 2 and dom.count("<canvas") >= 2
     assert dom.count('class="scatterlayer') >= 6  # 5 curve figures, the FRF with 2 panels
-    assert "Mode 1: 15.79 Hz" in dom and "cf. the paper's Fig. 12" in dom
+    assert "Mode 1: 17.61 Hz" in dom and "cf. the paper's Fig. 12" in dom
     shot = tmp_path / "report.png"
     chromium(tmp_path, page, f"--screenshot={shot}", "--window-size=1300,6000",
              budget_ms=30000)

@@ -12,7 +12,19 @@ from mstmm.errors import ModelError
 from mstmm.model import parse_model
 from mstmm.studies.parameters import Parameter, apply_values, resolve_leaves
 
-RAW = tomllib.loads(mstmm.example_path().read_text())
+def _plain(node):
+    """The example with its temperature tables replaced by their 20 degC rows (the model as
+    loaded), so that paths edit plain lists; scaling tables: tests/studies/test_scaled_tables.py."""
+    if isinstance(node, dict) and "temperature_c" in node:
+        return node["values"][node["temperature_c"].index(20)]
+    if isinstance(node, dict):
+        return {k: _plain(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_plain(v) for v in node]
+    return node
+
+
+RAW = _plain(tomllib.loads(mstmm.example_path().read_text()))
 SPEC = parse_model(RAW)
 
 

@@ -105,6 +105,7 @@ def test_scaling_a_temperature_or_setting_a_tabulated_value_is_refused(tmp_path)
 
 
 def test_a_model_without_tables_cannot_sweep_temperature():
-    spec = mstmm.load(mstmm.example_path()).spec
+    from small_models import TWO_BODIES      # the bundled example has tables since issue 19
+    spec = mstmm.Model.from_dict(TWO_BODIES).spec
     with pytest.raises(ModelError, match="no temperature tables"):
         Parameter("t", "temperature").resolve(spec, "p")

@@ -42,7 +42,7 @@ def test_minimum_attitude_error_subject_to_an_rms_limit():
                     {"kind": "random", "response": "platform.y", "psd": PSD}],
         "tune": {"start": {"damping": 0.5},
                  "minimize": "mean_attitude_error_magnitude_deg_per_h",
-                 "targets": [{"variable": "grms", "at_most": 1.45}]}})
+                 "targets": [{"variable": "grms", "at_most": 1.40}]}})
     result = tune(study)
     assert result.success
     best = result.parameters["damping"]
@@ -54,11 +54,13 @@ def test_minimum_attitude_error_subject_to_an_rms_limit():
         "parameters": [{"name": "damping", "mode": "scale",
                         "values": np.linspace(0.25, 4, 61).tolist(),
                         "path": "joints.platform_isolators.mounts[*].damping"}]}).run(workers=1)
-    feasible = scan.grms.values <= 1.45
-    assert result.achieved[0] <= 1.45 * (1 + 1e-6)
+    feasible = scan.grms.values <= 1.40
+    assert result.achieved[0] <= 1.40 * (1 + 1e-6)
     assert result.objective <= scan.mean_attitude_error_magnitude_deg_per_h.values[
         feasible].min() * (1 + 1e-6)
-    assert_allclose(result.achieved[0], 1.45, rtol=1e-4)  # the limit is active
+    # the limit is active: the error falls with damping all the way to the bound 4, while
+    # the Grms has its minimum 1.38 near 2.3 and rises again, through 1.40 near 3.2
+    assert_allclose(result.achieved[0], 1.40, rtol=1e-4)
     assert 1.0 < best < 4.0
 
 

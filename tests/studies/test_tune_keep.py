@@ -239,8 +239,16 @@ def test_bundled_demo_keeps_its_lines_and_changes_only_stiffness(tmp_path):
     before = mstmm.example_path().read_text(encoding="utf-8").splitlines()
     after = out.read_text(encoding="utf-8").splitlines()
     assert len(after) == len(before)
-    changed = [(a, b) for a, b in zip(before, after) if a != b]
-    assert changed and all("stiffness" in a for a, _ in changed)
-    # Outside the stiffness lists each changed line is unchanged, byte for byte.
-    strip = re.compile(r"stiffness = \[[^\]]*\]")
-    assert all(strip.sub("", a) == strip.sub("", b) for a, b in changed)
+    changed = [i for i, (a, b) in enumerate(zip(before, after)) if a != b]
+    # The lines of a stiffness value: a list on its line, or (the isolators' tables against
+    # temperature, issue 19) every row of the table up to its closing "] }".
+    stiffness, inside = set(), False
+    for i, line in enumerate(before):
+        inside = inside or line.lstrip().startswith("stiffness =")
+        if inside:
+            stiffness.add(i)
+            inside = not (line.startswith("stiffness = [") or line.rstrip().endswith("] }"))
+    assert changed and set(changed) <= stiffness
+    # Outside its numbers each changed line is unchanged, byte for byte.
+    strip = re.compile(r"[-+]?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?")
+    assert all(strip.sub("#", before[i]) == strip.sub("#", after[i]) for i in changed)

@@ -17,7 +17,7 @@ governs a FAIL is a failing one, and for a PASS it is the least margin.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -30,9 +30,6 @@ from ..plots import plot_frequency_response
 from ..results import IndexVerdict
 from ..units import unit_suffix
 from .sections import Section
-
-if TYPE_CHECKING:
-    from .compute import ReportSettings
 
 __all__ = ["Envelope", "TemperaturePoint", "compute_envelope", "temperature_labels"]
 
@@ -160,17 +157,19 @@ def _index_ratio(verdict: IndexVerdict) -> float:
 
 
 def compute_envelope(model: Model, temperatures: Sequence[float], spectrum: RandomSpectrum,
-                     settings: "ReportSettings", response: str, limit: float) -> tuple[Envelope, Section]:
+                     settings: Any, response: str, limit: float) -> tuple[Envelope, Section]:
     """The envelope over ``temperatures`` (degC) and its figure, the transmissibility of
     ``response`` per unit ``settings.excite`` at each temperature.
 
-    ``settings`` is the report's :class:`~mstmm.report.compute.ReportSettings`; ``limit``
+    ``settings`` is the report's :class:`~mstmm.report.compute.ReportSettings` (not
+    imported: compute imports this module); ``limit``
     its RMS limit in SI.
     """
     excite = settings.excite
     shock_excite = "base.y" if names_rotation(excite) else excite
     translational = not (names_rotation(excite) or names_rotation(response))
-    freq = Frequency.from_range(*settings.frf_range_hz, log=True)
+    lo, hi, count = settings.frf_range_hz
+    freq = Frequency.from_range(lo, hi, count, log=True)
     pulse = HalfSine.from_g(settings.shock_peak_g, settings.shock_duration_s)
     room = model.spec.reference_temperature_c
     labels = temperature_labels(list(temperatures), room if room is not None
@@ -201,7 +200,7 @@ def compute_envelope(model: Model, temperatures: Sequence[float], spectrum: Rand
     return envelope, _figure(points, curves, settings, response)
 
 
-def _worst(points: list[TemperaturePoint], unit: str, settings: "ReportSettings") -> Envelope:
+def _worst(points: list[TemperaturePoint], unit: str, settings: Any) -> Envelope:
     judged = [(q.ratios[c], i, c) for i, q in enumerate(points) for c in CHECKS
               if not np.isnan(q.ratios[c])]
     overall = [q.overall for q in points if q.overall is not None]
@@ -233,7 +232,7 @@ def _worst(points: list[TemperaturePoint], unit: str, settings: "ReportSettings"
     return Envelope(points, i, check, passed, summary, unit)
 
 
-def _figure(points: list[TemperaturePoint], curves: list, settings: "ReportSettings",
+def _figure(points: list[TemperaturePoint], curves: list, settings: Any,
             response: str) -> Section:
     fig = plot_frequency_response(curves, labels=[q.name for q in points])
     unit = curves[0].units[0]

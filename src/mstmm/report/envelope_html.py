@@ -34,7 +34,7 @@ def envelope_html(envelope: Envelope, csv_name: str) -> str:
             f"<td>{_word(q.overall)}</td></tr>")
     governs = envelope.points[envelope.governing].name if envelope.governing_check else "–"
     return (
-        "<h2 id='temperature-envelope'>Temperature envelope: the verdicts at the operating "
+        "<h2>Temperature envelope: the verdicts at the operating "
         "temperatures</h2>"
         f"<p><b>{html.escape(envelope.summary)}</b></p>"
         f"<table><tr><th>temperature</th><th>lowest {MODES_SHOWN} natural frequencies [Hz]"

@@ -147,8 +147,8 @@ def _summary_row(data: ReportData) -> str:
     if data.envelope is None:
         return ""
     return (f"<tr><th>verdict (worst over the operating temperatures)</th><td><b>"
-            f"{html.escape(data.envelope.summary)}</b> (<a href='#temperature-envelope'>"
-            "temperature envelope</a>)</td></tr>")
+            f"{html.escape(data.envelope.summary)}</b> (see the temperature envelope below)"
+            "</td></tr>")
 
 
 def _temperature_note(data: ReportData) -> str:

@@ -34,6 +34,8 @@ def scaled_tables(mount: Mount, given: Mount, field: str, array: np.ndarray,
     """
     tables = mount.temperature_tables if tables is None else tables
     table_of = {"stiffness": "stiffness_table", "loss_factor": "loss_factor_table"}.get(field)
+    if field not in mount.temperature_tables and table_of is None:
+        return {field: array}              # a position, a damping without a table, ...
     if field in mount.temperature_tables:
         base, factor = np.asarray(getattr(given, field)), np.ones(6)
         for i in changed:    # the others keep their values at this temperature
@@ -42,7 +44,7 @@ def scaled_tables(mount: Mount, given: Mount, field: str, array: np.ndarray,
             **tables, field: dataclasses.replace(tables[field],
                                                  values=tables[field].values * factor)}}
     else:
-        factor = np.divide(array, old, out=np.ones(6), where=old != 0)
+        factor = np.divide(array, old, out=np.ones_like(array), where=old != 0)
         update = {field: array}
     table = getattr(mount, table_of) if table_of else None
     if table_of and table is not None:   # a scaled frequency table keeps its shape

@@ -162,11 +162,13 @@ def model():
 def test_random_phases_match_the_psd_formulas(model):
     """Fixed amplitudes, random phases: each record's mean square is the Riemann sum of the
     PSD area on lines 1/T = 0.5 Hz apart, so what is left is that discretisation (measured
-    < 1e-3 on the RMS, < 1e-2 on the rates) against the formulas' log-grid integrals."""
+    2.2e-3 on the RMS about x of the example with inclined isolators, whose 17.6 Hz rocking
+    resonance is a few lines wide; < 1e-2 on the rates) against the formulas' log-grid
+    integrals."""
     spectrum = mstmm.PRESETS["navmat-p9492"].spectrum
     result = attitude_error_random_time(model, {"base.y": spectrum}, "platform", 1 / 500, 2.0,
                                         realisations=2, seed=11, amplitudes="fixed")
-    assert_allclose(result.rotation_rms, result.formula_rotation_rms, rtol=2e-3)
+    assert_allclose(result.rotation_rms, result.formula_rotation_rms, rtol=3e-3)
     for measured, formula in zip(result.mean_error_rate, result.formula_error_rate):
         assert_allclose(measured, formula, rtol=0, atol=1.5e-2 * np.abs(formula).max())
 

@@ -27,7 +27,8 @@ def lever(point, centre):
 
 
 def reference_tables(spec, max_hz):
-    """Everything from scratch: K from the mounts, eigh(K, M), energies and Γ by loops."""
+    """Everything from scratch: K from the mounts (along their own axes), eigh(K, M),
+    energies and Γ by loops."""
     names = list(spec.bodies)
     n = 6 * len(names)
     mass = scipy.linalg.block_diag(*[b.mass_matrix for b in spec.bodies.values()])
@@ -40,6 +41,9 @@ def reference_tables(spec, max_hz):
                 if name != "base":
                     i = names.index(name)
                     b[:, 6 * i:6 * i + 6] = sign * lever(mount.at, spec.bodies[name].centroid)
+            # an oriented mount (the example's inclined isolators) deflects along its axes
+            axes = np.eye(3) if mount.axes is None else mount.axes
+            b = scipy.linalg.block_diag(axes, axes) @ b
             stiffness += b.T @ np.diag(mount.stiffness) @ b
             mounts.append((b, mount.stiffness))
     lam, vectors = scipy.linalg.eigh(stiffness, mass)
