@@ -162,8 +162,8 @@ def compute_envelope(model: Model, temperatures: Sequence[float], spectrum: Rand
     ``response`` per unit ``settings.excite`` at each temperature.
 
     ``settings`` is the report's :class:`~mstmm.report.compute.ReportSettings` (not
-    imported: compute imports this module); ``limit``
-    its RMS limit in SI.
+    imported: compute imports this module); ``limit`` its RMS limit, in the judged
+    response's unit (:func:`mstmm.analyses.limits.parse_limit`).
     """
     excite = settings.excite
     shock_excite = "base.y" if names_rotation(excite) else excite
