@@ -15,13 +15,16 @@ import tomlkit
 from ..errors import ModelError
 from ..units import to_si
 from .schema import load_toml_text, parse_model
-from .spec import ModelSpec, Mount
+from .spec import ModelSpec, Mount, TemperatureTable
 
 __all__ = ["edit_model_text", "model_to_dict", "model_to_toml"]
 
 
 def model_to_dict(spec: ModelSpec) -> dict[str, Any]:
     """The model as a dictionary with the model file's structure, SI numbers.
+
+    Temperature tables, ``reference_temperature`` and ``operating_temperatures`` are written as declared: read back
+    (at the same temperature) the dictionary gives the same model.
 
     Examples
     --------
@@ -41,6 +44,10 @@ def model_to_dict(spec: ModelSpec) -> dict[str, Any]:
     joints = {j.name: {"connects": list(j.connects), "mounts": [_mount(m) for m in j.mounts]}
               for j in spec.joints}
     out: dict[str, Any] = {"title": spec.title} if spec.title else {}
+    if spec.reference_temperature_c is not None:
+        out["reference_temperature"] = f"{spec.reference_temperature_c!r} degC"
+    if spec.operating_temperatures_c:
+        out["operating_temperatures"] = [f"{t!r} degC" for t in spec.operating_temperatures_c]
     out.update(bodies=bodies, joints=joints)
     return out
 
@@ -52,12 +59,26 @@ def model_to_toml(spec: ModelSpec, header: str = "") -> str:
 
 
 def _mount(mount: Mount) -> dict[str, Any]:
-    out: dict[str, Any] = {"at": mount.at.tolist(), "stiffness": mount.stiffness.tolist(),
-                           "damping": mount.damping.tolist()}
-    if mount.stiffness_table is not None:
+    """One mount's keys; its temperature tables (1-D or 2-D, ``hold``), frequency tables,
+    ``damping_ratio`` (not the damping derived from it, so a re-read at another temperature
+    re-derives it), travel and axes are written as declared, so that reading the dict back
+    gives the same mount."""
+    tables = mount.temperature_tables
+    out: dict[str, Any] = {"at": mount.at.tolist(), "stiffness": mount.stiffness.tolist()}
+    if "stiffness" in tables:
+        out["stiffness"] = _temperature_table(tables["stiffness"])
+    elif mount.stiffness_table is not None:
         out["stiffness"] = {"frequency_hz": mount.stiffness_table.frequency_hz.tolist(),
                             "values": mount.stiffness_table.values.tolist()}
-    if mount.loss_factor_table is not None:
+    if mount.damping_ratio is not None:
+        out["damping_ratio"] = mount.damping_ratio.tolist()
+    elif "damping" in tables:
+        out["damping"] = _temperature_table(tables["damping"])
+    else:
+        out["damping"] = mount.damping.tolist()
+    if "loss_factor" in tables:
+        out["loss_factor"] = _temperature_table(tables["loss_factor"])
+    elif mount.loss_factor_table is not None:
         out["loss_factor"] = {"frequency_hz": mount.loss_factor_table.frequency_hz.tolist(),
                               "values": mount.loss_factor_table.values.tolist()}
     elif mount.loss_factor.any():
@@ -73,6 +94,16 @@ def _mount(mount: Mount) -> dict[str, Any]:
                           for key in ("stiffness", "damping", "hardening")}
     if mount.axes is not None:
         out["axes"] = mount.axes.tolist()
+    return out
+
+
+def _temperature_table(table: TemperatureTable) -> dict[str, Any]:
+    out: dict[str, Any] = {"temperature_c": table.temperature_c.tolist()}
+    if table.frequency_hz is not None:
+        out["frequency_hz"] = table.frequency_hz.tolist()
+    out["values"] = table.values.tolist()
+    if table.hold:
+        out["hold"] = True
     return out
 
 
@@ -254,6 +285,9 @@ def _write_leaf(doc: Any, tuned: ModelSpec, key: tuple, source: str) -> None:
     if field == "damping_ratio" and not isinstance(values, list):
         _write_one_ratio(table, mount, where, source)
         return
+    if isinstance(values, Mapping) and "temperature_c" in values:
+        _write_temperature_rows(values, mount, field, i, dimension, where, source)
+        return
     if tabulated is not None and isinstance(values, Mapping):
         for r, row in enumerate(values["values"]):
             if i < len(row):
@@ -266,6 +300,19 @@ def _write_leaf(doc: Any, tuned: ModelSpec, key: tuple, source: str) -> None:
         raise ModelError(f"the file gives {len(values)} values; the tuned entry [{i}] needs "
                          "all 6", where, source)
     _set(values, i, float(getattr(mount, field)[i]), dimension, f"{where}[{i}]", source)
+
+
+def _write_temperature_rows(values: Any, mount: Mount, field: str, i: int, dimension: str,
+                            where: str, source: str) -> None:
+    """Every row of a table against temperature (and frequency): a study scales it whole."""
+    table = mount.temperature_tables[field].values
+    for r, row in enumerate(values["values"]):
+        blocks = row if isinstance(row[0], list) else [row]      # 2-D: one row per frequency
+        for f, block in enumerate(blocks):
+            if i < len(block):
+                value = table[r, f, i] if table.ndim == 3 else table[r, i]
+                at = f"{where}.values[{r}]" + (f"[{f}]" if table.ndim == 3 else "") + f"[{i}]"
+                _set(block, i, value, dimension, at, source)
 
 
 def _write_one_ratio(table: Any, mount: Mount, where: str, source: str) -> None:
@@ -311,6 +358,10 @@ def _difference(a: ModelSpec, b: ModelSpec) -> str:
                     return f"joints.{ja.name}.mounts[{k}].{field}"
             if not np.allclose(ma.local_map, mb.local_map, rtol=0, atol=1e-9):
                 return f"joints.{ja.name}.mounts[{k}].axes"
+            for key, tb in mb.temperature_tables.items():
+                ta = ma.temperature_tables.get(key)
+                if ta is None or not _close(ta.values, tb.values):
+                    return f"joints.{ja.name}.mounts[{k}].{key}"
             for field in ("stiffness_table", "loss_factor_table"):
                 ta, tb = getattr(ma, field), getattr(mb, field)
                 if (ta is None) != (tb is None) or (ta is not None and not _close(
