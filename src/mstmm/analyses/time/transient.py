@@ -9,9 +9,11 @@ so on a step boundary at every level: the state is carried across it, the
 step that ends there uses the input's left limit and the next its right
 limit (:mod:`.transient_input`).  Runs at h, h/2 (then h/4) sharing the
 output samples are combined by Romberg extrapolation (O(h⁴), then O(h⁶));
-the difference to the value one order lower is the reported error estimate
-(conservative: it is about the error of the lower-order value), at least the
-rounding of the finest run (16ε per step, and 2e-10).  Peaks are
+three times the difference to the value one order lower is the reported error
+estimate (the difference is about the error of the lower-order value; it was
+measured up to 1.9x below the best value's error on the bundled example), at
+least the rounding of the finest run (16ε per step, and 2e-10).  After contact
+events (snubbers) only the h² term is removed (:func:`.sample_peaks.richardson`).  Peaks are
 refined between samples on each run (:mod:`._peaks`) and extrapolated the
 same way.  While the estimate exceeds the tolerance, a level is added: h/4,
 then h/8 with h dropped, and so on (at most three runs are kept).
@@ -55,6 +57,11 @@ MAX_LEVELS = 6
 #: 1e-11 to 1e-10 of the peak over 1e4-1e5 steps, where the extrapolation stops shrinking).
 ROUNDING = 16 * np.finfo(float).eps
 RESOLUTION = 2e-10
+#: Factor on the Romberg difference of a run without contact events.  The difference is the
+#: error of the value one order lower, which usually exceeds the best value's; on the
+#: inclined, temperature-tabulated LGSIMU it was measured up to 1.9x below the actual error
+#: of the best value (pulses at 1e-4 and 1e-7), so it is tripled.
+ROMBERG_SAFETY = 3.0
 
 
 def transient_response(spec: ModelSpec, time_s: Time | np.ndarray | None,
@@ -219,6 +226,8 @@ def _extrapolate(stepper: TreeStepper, source: BaseInput, signals: SignalSet, nr
         peaks = np.array([_peaks_of(run, source.knots(run.every)) for run in runs])
         orders = _orders(stepper)
         value, error = richardson(peaks[..., 0], orders)
+        if orders is None:
+            error = ROMBERG_SAFETY * error
         # Rounding: the finest run's values carry about one unit of rounding per step.
         error = np.maximum(error, max(ROUNDING * runs[-1].nsteps, RESOLUTION) * np.abs(value))
         if source.kinks_between_samples and len(runs) > 1:
