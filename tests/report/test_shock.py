@@ -1,5 +1,7 @@
 """The report's Shock and overload sections hold the API's numbers."""
 
+import tomllib
+
 import numpy as np
 from numpy.testing import assert_allclose
 
@@ -12,7 +14,7 @@ def test_sections_carry_the_api_results():
     model = mstmm.load(mstmm.example_path())
     sections = shock_sections(model, "base.y", "platform.y", first_number=6)
     assert [s.csv_name for s in sections] == ["shock-history", "shock-srs", "shock-mounts",
-                                              "overload-mounts"]
+                                              "shock-contacts", "overload-mounts"]
     assert sections[0].title.startswith("Fig. 6: shock and overload")
     for section in sections:          # every CSV is rectangular with its header
         rows = np.column_stack(section.columns)
@@ -23,20 +25,36 @@ def test_sections_carry_the_api_results():
     history = sections[0].columns[2]
     assert_allclose(history, shock.history[:, 0], rtol=1e-12)
     assert f"{shock.peak[0]:.4g} g" in sections[0].caption
+    # The example's snubbers catch the platform: the contacts section is the API's table.
+    contacts = sections[3]
+    assert len(shock.contacts) > 0
+    assert_allclose(contacts.columns[2], shock.contacts.time_in_s * 1e3, rtol=1e-12)
+    assert_allclose(contacts.columns[5], shock.contacts.force_n, rtol=1e-12)
+    assert shock.sway_summary() in contacts.caption
+    assert sections[4].title.startswith("Fig. 10: static mount deflections")
     static = model.overload(15, "y")
-    assert_allclose(sections[3].columns[1], static.mounts.peak_deflection * 1e3, rtol=1e-12)
+    assert_allclose(sections[4].columns[1], static.mounts.peak_deflection * 1e3, rtol=1e-12)
     # The example declares 4 mm of travel on its isolators; the hinges declare none.
-    travel = sections[3].columns[2]
+    travel = sections[4].columns[2]
     assert np.all(np.isnan(travel[:3])) and np.allclose(travel[3:], 4.0)
     expected = "PASS" if all(static.mounts.passed(k) is not False
                              for k in range(len(static.mounts.names))) else "FAIL"
-    assert f"**{expected}**" in sections[3].caption   # plain text; bold in the HTML
+    assert f"**{expected}**" in sections[4].caption   # plain text; bold in the HTML
+
+
+def _without_snubbers():
+    data = tomllib.loads(mstmm.example_path().read_text())
+    for joint in data["joints"].values():
+        for mount in joint.get("mounts", [joint]):
+            mount.pop("snubber", None)
+    return mstmm.Model.from_dict(data)
 
 
 def test_the_shock_and_overload_are_the_ones_asked_for():
-    # Linear system: half the shock and half the overload give exactly half the
-    # deflections (same steps, same pulse shape), and the titles say what was applied.
-    model = mstmm.load(mstmm.example_path())
+    # Linear system (the example without its snubbers): half the shock and half the
+    # overload give exactly half the deflections (same steps, same pulse shape), and the
+    # titles say what was applied.
+    model = _without_snubbers()
     full = shock_sections(model, "base.y", "platform.y", peak_g=30.0, duration_s=0.011,
                           overload_g=15.0)
     half = shock_sections(model, "base.y", "platform.y", peak_g=15.0, duration_s=0.011,

@@ -55,6 +55,8 @@ class TemperaturePoint:
     overload_mounts: Any                     # MountTable of the overload
     ratios: dict = field(default_factory=dict)   # check -> demand / capacity (NaN: not judged)
     worst_mount: dict = field(default_factory=dict)  # check -> mount name
+    shock_sway: str = ""                     # the snubbers' answer (sway_summary), if any
+    snubber_force_n: float = np.nan          # the largest snubber force in the shock
 
     @property
     def name(self) -> str:
@@ -95,7 +97,7 @@ class Envelope:
                      "peak_transmissibility_hz", f"rms_{unit_suffix(p[0].index.units)}",
                      "index_passed",
                      f"shock_peak_{unit_suffix(p[0].shock_unit)}", "shock_travel_ratio",
-                     "overload_travel_ratio", "passed"])
+                     "snubber_force_n", "overload_travel_ratio", "passed"])
         modes = np.array([_padded(q.frequencies_hz) for q in p])
         flag = [np.array([np.nan if v is None else float(v) for v in values]) for values in (
             [q.index.passed for q in p], [q.overall for q in p])]
@@ -104,6 +106,7 @@ class Envelope:
                    np.array([q.peak_hz for q in p]), np.array([q.index.rms for q in p]),
                    flag[0], np.array([q.shock_peak for q in p]),
                    np.array([q.ratios["shock"] for q in p]),
+                   np.array([q.snubber_force_n for q in p]),
                    np.array([q.ratios["overload"] for q in p]), flag[1]]
         return header, columns
 
@@ -195,7 +198,10 @@ def compute_envelope(model: Model, temperatures: Sequence[float], spectrum: Rand
             float(freq.hz[k]), index, float(shock.peak[0]), shock.units[0], shock.mounts,
             static.mounts, {"index": _index_ratio(index), "shock": shock_ratio,
                             "overload": static_ratio},
-            {"shock": shock_mount, "overload": static_mount}))
+            {"shock": shock_mount, "overload": static_mount},
+            shock.sway_summary() if shock.contacts is not None and len(shock.contacts) else "",
+            float(shock.contacts.force_n.max()) if shock.contacts is not None
+            and len(shock.contacts) else np.nan))
     envelope = _worst(points, curves[0].units[0], settings)
     return envelope, _figure(points, curves, settings, response)
 
@@ -219,6 +225,8 @@ def _worst(points: list[TemperaturePoint], unit: str, settings: Any) -> Envelope
         load = (f"{settings.shock_peak_g:g} g, {settings.shock_duration_s * 1e3:g} ms shock"
                 if check == "shock" else f"{settings.overload_g:g} g overload")
         what = (f"{load}: {q.worst_mount[check]} deflects {ratio:.3g}x its travel")
+        if check == "shock" and q.shock_sway:
+            what += f" (the snubbers catch it: {q.shock_sway})"
     how = "governed by" if passed is False else "least margin at"
     others = []
     for other in CHECKS:   # every other check that fails somewhere, and where

@@ -107,7 +107,7 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
     >>> import mstmm
     >>> sections = shock_sections(mstmm.load(mstmm.example_path()), "base.y", "platform.y")
     >>> [s.csv_name for s in sections]   # doctest: +NORMALIZE_WHITESPACE
-    ['shock-history', 'shock-srs', 'shock-mounts', 'overload-mounts']
+    ['shock-history', 'shock-srs', 'shock-mounts', 'shock-contacts', 'overload-mounts']
     """
     if names_rotation(excite):
         excite = "base.y"
