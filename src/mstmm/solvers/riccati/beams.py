@@ -9,8 +9,8 @@ back-substitution are unchanged.  The impedance passed to the parent is
     S = D̃_pp − D̃_pc Π⁻¹ D̃_cp,      Π = A_c + D̃_cc,
 
 which cancels catastrophically at low frequency if formed so.  With T the rigid map
-x_c = T x_p (T = point_map(C_c − C_p), the hinge's ``transfer_t``ᵀ) and R̃ = D̃ [T; I]
-the end forces of the beam moving rigidly with p (O(Ω²), from ΔD = D − K_static alone,
+x_c = T x_p (T = point_map(C_c − C_p), the transpose of the hinge's ``transfer_t``) and
+R̃ = D̃ [T; I] the end forces of the beam moving rigidly with p (O(Ω²), from ΔD = D − K_static alone,
 `mstmm.elements.beam.BeamElement.rigid_forces`), D̃ symmetric gives exactly
 
     S = Tᵀ A_c Y_Q + R̃_p + Tᵀ R̃_c − R̃_cᵀ T + R̃_cᵀ Y_Q,     Y_Q = Π⁻¹ Q.
