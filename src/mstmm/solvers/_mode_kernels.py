@@ -39,9 +39,10 @@ import numba
 import numpy as np
 
 from ..elements import inverse_point_map, point_map
+from ._bk_scalar import bk_solve_unrolled
 from ..errors import SolverError
 
-__all__ = ["DOUBTFUL_TRANSMISSIBILITY", "SHIFTS", "sturm_kernel", "sturm_sweep"]
+__all__ = ["DOUBTFUL_TRANSMISSIBILITY", "SHIFTS", "sturm_forest", "sturm_kernel", "sturm_sweep"]
 
 #: Scaled subtree transmissibility above which a count is re-taken at a shifted frequency.
 DOUBTFUL_TRANSMISSIBILITY = 1e10
@@ -236,7 +237,6 @@ def sturm_kernel(w2, parent, constant, mass, pivot, coupling, offset, scale2, li
     p = np.empty((6, 6))
     y = np.empty((6, 6))
     ay = np.empty((6, 6))
-    work = np.empty((6, 6))
     perm = np.empty(6, np.int64)
     kind = np.empty(6, np.int64)
     limit2 = limit * limit
@@ -270,7 +270,7 @@ def sturm_kernel(w2, parent, constant, mass, pivot, coupling, offset, scale2, li
             for i in range(6):
                 for j in range(6):
                     y[i, j] = coupling[b, i, j]
-            _bk_solve(p, perm, kind, y, work)
+            bk_solve_unrolled(p, perm, kind, y)
             big = 0.0
             for i in range(6):
                 for j in range(6):
@@ -360,6 +360,14 @@ class _Forest:
 _FORESTS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
+def sturm_forest(solver) -> _Forest:
+    """The solver's frequency-independent sweep arrays (built once, kept with the solver)."""
+    forest = _FORESTS.get(solver)
+    if forest is None:
+        forest = _FORESTS[solver] = _Forest(solver)
+    return forest
+
+
 def sturm_sweep(solver, omega: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Mode count, sign and log|det D(Ω)| of the undamped, base-fixed model.
@@ -393,9 +401,7 @@ def sturm_sweep(solver, omega: np.ndarray
     True
     """
     omega = np.asarray(omega, dtype=float)
-    forest = _FORESTS.get(solver)
-    if forest is None:
-        forest = _FORESTS[solver] = _Forest(solver)
+    forest = sturm_forest(solver)
     if forest.frequency_dependent:
         return (solver.mode_count(omega), *solver.determinant(omega))
     count, sign, logdet, doubtful = forest.evaluate(omega)

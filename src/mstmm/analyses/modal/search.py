@@ -58,6 +58,7 @@ from typing import Callable
 import numpy as np
 
 from ...errors import SearchOptionError, SolverError
+from ._newton_search import newton_search
 from ._search_steps import _append, _empty, _g, _log_linear_root, _monotone, _pieces
 
 __all__ = ["find_natural_frequencies", "search_natural_frequencies"]
@@ -105,7 +106,14 @@ def find_natural_frequencies(solver, omega_max: float, rtol: float = 1e-13) -> n
         def evaluate(omega):
             return (solver.mode_count(omega, warn_doubtful=False), *solver.determinant(omega))
     else:
-        from ...solvers._mode_kernels import sturm_sweep
+        from ...solvers._mode_derivative import fitted_t, sturm_sweep_with_derivative
+        from ...solvers._mode_kernels import sturm_forest, sturm_sweep
+
+        if not sturm_forest(solver).frequency_dependent:
+            # The sweep gives d log|det| / dΩ² too: Hermite–Newton steps (`._newton_search`).
+            _check_options(omega_max, rtol)
+            return newton_search(lambda omega, slope: sturm_sweep_with_derivative(
+                solver, omega, slope), float(omega_max), rtol, fitted_t)
 
         def evaluate(omega):
             return sturm_sweep(solver, omega)
@@ -144,6 +152,11 @@ def search_natural_frequencies(evaluate: Callable, omega_max: float, rtol: float
     >>> found.round(9).tolist(), bool(abs(found[4] - found[3] - 1e-11) < 1e-12)
     ([1.0, 2.0, 2.0, 3.0, 3.0], True)
     """
+    _check_options(omega_max, rtol)
+    return _Search(evaluate, rtol).run(float(omega_max))
+
+
+def _check_options(omega_max, rtol) -> None:
     omega_max = float(omega_max)
     if not np.isfinite(omega_max) or omega_max <= 0:
         raise SearchOptionError(f"omega_max: expected a positive finite frequency in rad/s, "
@@ -151,7 +164,6 @@ def search_natural_frequencies(evaluate: Callable, omega_max: float, rtol: float
     if not 1e-15 <= rtol <= 0.1:
         raise SearchOptionError(f"rtol: expected a relative tolerance in [1e-15, 0.1], got "
                                 f"{rtol!r}; the default 1e-13 is near the count's accuracy")
-    return _Search(evaluate, rtol).run(omega_max)
 
 
 class _Search:
