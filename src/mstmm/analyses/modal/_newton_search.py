@@ -256,7 +256,12 @@ class _NewtonSearch:
         c = g[:, 0] - g[:, 1] + width * (left * np.nan_to_num(d[:, 0])
                                          + right * np.nan_to_num(d[:, 1]))
         t = self.fitted_t(c[n], left[n], right[n])
-        return np.minimum(np.maximum(a[n] + t * width[n], a[n]), b[n])
+        root = np.minimum(np.maximum(a[n] + t * width[n], a[n]), b[n])
+        # The plain Newton distance 1/|G'| from the end nearer the fitted root: near a
+        # simple root it equals the distance to it (a check on the fit, see `newton_points`).
+        near = np.where(t < 0.5, d[n, 0], d[n, 1])
+        with np.errstate(divide="ignore"):
+            return root, np.where(t < 0.5, root - a[n], b[n] - root), 1.0 / np.abs(near)
 
     def newton_points(self, s):
         """Fit every Newton bracket's model, emit settled roots, return the trials."""
@@ -269,7 +274,7 @@ class _NewtonSearch:
         for _ in range(self.refits):
             # Re-fitted with the neighbours' new estimates (no new sweep): each
             # bracket's neighbours divided out improve its model, as in Aberth's method.
-            root = self.fit(s, n, k, a, b)
+            root, distance, newton_distance = self.fit(s, n, k, a, b)
             s["root"][n] = root
             s["step"][n] = np.abs(root - previous)
         step = np.abs(root - previous)
@@ -279,7 +284,11 @@ class _NewtonSearch:
         with np.errstate(divide="ignore", invalid="ignore"):
             predicted = step**3 / old_step**2
         strictly = (root > a[n]) & (root < b[n])
-        settled = single & strictly & np.isfinite(step) & (
+        # The fit must agree with Newton from the nearer end (within 2x): a fit stuck at
+        # an end of the bracket (a neighbour just outside it not yet divided out) creeps
+        # by ever smaller steps, which look converged but are not.
+        agree = (distance <= 2 * newton_distance + tol) & (newton_distance <= 2 * distance + tol)
+        settled = single & strictly & agree & np.isfinite(step) & (
             (step < 0.25 * tol) | (contracting & (self.safety * predicted < tol)))
         self.emit(np.sqrt(root[settled]), 1)
         # Slow: the step did not halve (rounding noise of det near the root, or a poor
