@@ -67,6 +67,7 @@ def _bk_factor(m, perm, kind):
     negative = 0
     sign = 1.0
     logabs = 0.0
+    product = 1.0  # |det| as a product: one logarithm instead of six (5 % of the sweep)
     singular = False
     k = 0
     while k < n:
@@ -117,7 +118,7 @@ def _bk_factor(m, perm, kind):
             if d < 0.0:
                 negative += 1
                 sign = -sign
-            logabs += np.log(abs(d))
+            product *= abs(d)
             for i in range(k + 1, n):
                 li = m[i, k] / d
                 for j in range(k + 1, n):
@@ -137,7 +138,8 @@ def _bk_factor(m, perm, kind):
                 sign = -sign
             elif a + c < 0.0:  # det > 0 (never chosen by the pivoting, kept for safety)
                 negative += 2
-            logabs += np.log(abs(t)) + 2.0 * np.log(abs(b))
+            logabs += 2.0 * np.log(abs(b))  # b² may overflow; t is O(1) or less
+            product *= abs(t)
             for i in range(k + 2, n):
                 l0 = (c * m[i, k] - b * m[i, k + 1]) / det
                 l1 = (a * m[i, k + 1] - b * m[i, k]) / det
@@ -146,6 +148,20 @@ def _bk_factor(m, perm, kind):
                 m[i, k] = l0
                 m[i, k + 1] = l1
         k += kstep
+    if product > 1e-300 and product < 1e300:
+        logabs += np.log(product)
+    else:  # out of range (or 0 or NaN): the sum of logarithms, block by block
+        logabs = 0.0 if not singular else -np.inf
+        k = 0
+        while k < n and not singular:
+            if kind[k] == 1:
+                logabs += np.log(abs(m[k, k]))
+                k += 1
+            else:
+                b = m[k + 1, k]
+                logabs += np.log(abs((m[k, k] / b) * (m[k + 1, k + 1] / b) - 1.0))
+                logabs += 2.0 * np.log(abs(b))
+                k += 2
     return negative, sign, logabs, singular
 
 
