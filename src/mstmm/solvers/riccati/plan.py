@@ -12,7 +12,7 @@ tree's own order.
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Sequence
 
 import numpy as np
@@ -185,6 +185,11 @@ class Plan:
     #: Which level kernels sweep this plan: ``"compiled"`` (numba) or ``"numpy"``
     #: (`mstmm.solvers.riccati.kernels`).
     kernels: str = "compiled"
+    #: The level constants of all bodies in level order (each level's are views of
+    #: these), with ``positions``: what a chain run reads (`._chain_run`).
+    ordered: dict | None = field(default=None, compare=False, repr=False)
+    #: Filled on first use by `._chain_run.chain_runs`.
+    runs: dict = field(default_factory=dict, compare=False, repr=False)
 
     @classmethod
     def build(cls, tree: Tree, spec: ModelSpec, body_index: dict[str, int],
@@ -249,13 +254,14 @@ class Plan:
                 destinations=destinations, **fields))
         scale = np.r_[np.ones(3), np.full(3, length_scale)]
         return cls(tree, order, parent, tuple(levels), (scale[:, None] / scale[None, :]) ** 2,
-                   int(np.max(np.diff(bounds))), kernels=kernels)
+                   int(np.max(np.diff(bounds))), kernels=kernels,
+                   ordered={**sorted_, "positions": by_level})
 
     @classmethod
     def stack(cls, plans: Sequence["Plan"]) -> "Plan":
         """Plans of design variants with one topology, swept together."""
         return dataclasses.replace(
-            plans[0], stacked=True,
+            plans[0], stacked=True, ordered=None, runs={},
             levels=tuple(Level.stack(group) for group in zip(*(p.levels for p in plans))))
 
     @property

@@ -109,9 +109,13 @@ def _hinge_constants(level: Level, omega, real, dtype, members) -> tuple:
 
 
 def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pivots,
-               on_level):
+               on_level, run_outputs=None):
     """Tip-to-root elimination; ``on_level(level, y, pivot, measure)`` sees each non-root
-    level after its condensation.  Returns the root level's (impedance, forcing)."""
+    level after its condensation.  Returns the root level's (impedance, forcing).
+
+    With ``run_outputs`` = (gains, worst, worst_position) of `response_sweep`, a damped
+    base-motion sweep of a compiled plan of one model processes its chain runs in one
+    compiled call each (`._chain_run`), with the level path's arithmetic."""
     nf = len(omega)
     w = (omega if damped else np.zeros_like(omega))[:, None, None, None]
     w2 = (omega**2)[:, None, None, None]
@@ -127,7 +131,22 @@ def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pi
     kernels = kernel_module(plan.kernels)
     # A slice instead of a column list where it can be: basic indexing, no copy per level.
     cols = _as_slice(columns) if columns is not None else None
-    for k, level in enumerate(plan.levels):
+    runs: dict = {}
+    if (run_outputs is not None and damped and loads is None and members is None
+            and not want_pivots and plan.kernels == "compiled"):
+        from ._chain_run import chain_runs  # numba: compiled plans only
+        runs = chain_runs(plan)
+    k = -1
+    while k + 1 < len(plan.levels):
+        k += 1
+        level = plan.levels[k]
+        if k in runs:
+            k, level, added_a, added_g = _run(plan, runs[k], omega, cols, nrhs, keep,
+                                              pending_a.pop(k, None), pending_g.pop(k, None),
+                                              run_outputs)
+            sums_a, sums_g, nl = added_a[:, None], added_g[:, None], 1
+            _hand_on(plan, level, sums_a, sums_g, pending_a, pending_g, nf, nrhs, dtype)
+            continue
         nl = len(level.positions)
         # Assemble real and imaginary parts separately: fewer complex temporaries.
         a = np.empty((nf, nl, 6, 6), dtype)
@@ -173,17 +192,54 @@ def _eliminate(plan: Plan, omega, columns, loads, damped, members, keep, want_pi
         else:
             sums_a = np.add.reduceat(added_a[:, level.order], level.starts, axis=1)
             sums_g = np.add.reduceat(added_g[:, level.order], level.starts, axis=1)
-        for dest, rows, slots in level.destinations:
-            width = len(plan.levels[dest].positions)
-            if width == 1 and dest not in pending_a:  # a chain: hand the sums on as they are
-                pending_a[dest], pending_g[dest] = sums_a[:, rows], sums_g[:, rows]
-                continue
-            if dest not in pending_a:
-                pending_a[dest] = np.zeros((nf, width, 6, 6), dtype)
-                pending_g[dest] = np.zeros((nf, width, 6, nrhs), dtype)
-            pending_a[dest][:, slots] += sums_a[:, rows]
-            pending_g[dest][:, slots] += sums_g[:, rows]
+        _hand_on(plan, level, sums_a, sums_g, pending_a, pending_g, nf, nrhs, dtype)
     raise AssertionError("a plan always ends with its root level")
+
+
+def _hand_on(plan, level, sums_a, sums_g, pending_a, pending_g, nf, nrhs, dtype) -> None:
+    """Add a level's per-parent sums to what its parents' levels will receive."""
+    for dest, rows, slots in level.destinations:
+        width = len(plan.levels[dest].positions)
+        if width == 1 and dest not in pending_a:  # a chain: hand the sums on as they are
+            pending_a[dest], pending_g[dest] = sums_a[:, rows], sums_g[:, rows]
+            continue
+        if dest not in pending_a:
+            pending_a[dest] = np.zeros((nf, width, 6, 6), dtype)
+            pending_g[dest] = np.zeros((nf, width, 6, nrhs), dtype)
+        pending_a[dest][:, slots] += sums_a[:, rows]
+        pending_g[dest][:, slots] += sums_g[:, rows]
+
+
+def _run(plan, run, omega, cols, nrhs, keep, received_a, received_g, run_outputs):
+    """One chain run (`._chain_run.chain_run`); returns its last level and what it hands on."""
+    from ._chain_run import chain_run
+    end, r0, r1 = run
+    gains, worst, worst_position = run_outputs
+    data = plan.ordered
+    assert data is not None  # chain_runs finds runs only in plans that have it
+    nf = len(omega)
+    positions = data["positions"][r0:r1]
+    kept_positions = [int(p) for p in positions if int(p) in keep]
+    slot = {p: i for i, p in enumerate(kept_positions)}
+    kept = np.array([slot.get(int(p), -1) for p in positions], np.int64)
+    y = np.empty((nf, len(kept_positions), 6, 6 + nrhs), complex)
+
+    def rows(name, columns=False):
+        m = data[name][r0:r1]
+        return np.ascontiguousarray(m[..., cols] if columns else m)
+    a0 = (np.zeros((nf, 6, 6), complex) if received_a is None
+          else np.ascontiguousarray(received_a[:, 0], complex))
+    g0 = (np.zeros((nf, 6, nrhs), complex) if received_g is None
+          else np.ascontiguousarray(received_g[:, 0], complex))
+    added_a, added_g = chain_run(
+        a0, g0, np.ascontiguousarray(omega, float), np.ascontiguousarray(omega**2, float),
+        1j * omega, rows("mass"), rows("base_a"), rows("base_c"), rows("force_a", True),
+        rows("force_c", True), rows("pivot_a").astype(complex), rows("pivot_c"),
+        rows("coupling_a").astype(complex), rows("coupling_c"), rows("transfer_t"), kept,
+        plan.scale2, y, worst, worst_position, np.ascontiguousarray(positions, np.int64))
+    for p, i in slot.items():
+        gains[p] = y[:, i]
+    return end - 1, plan.levels[end - 1], added_a, added_g
 
 
 def response_sweep(plan: Plan, omega: np.ndarray, columns, loads, damped: bool,
@@ -207,7 +263,7 @@ def response_sweep(plan: Plan, omega: np.ndarray, columns, loads, damped: bool,
                 gains[int(p)] = y[:, slot]
 
     a, g = _eliminate(plan, omega, list(columns) if loads is None else None, loads, damped,
-                      members, keep, False, on_level)
+                      members, keep, False, on_level, (gains, worst, worst_position))
     root_motion, singular = _solve(a[:, 0], g[:, 0])
     motion = {plan.root_position: root_motion}
     for position in sorted(keep, reverse=True):  # parents come after children in order
