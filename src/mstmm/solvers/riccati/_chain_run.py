@@ -123,30 +123,27 @@ def chain_run(a0, g0, w, w2, iw, mass, base_a, base_c, force, force_c, pivot_a,
     lu = np.empty((6, 6), dtype)
     x = np.empty((6, 6 + ng), dtype)
     ay = np.empty((6, 6), dtype)
-    out_a = np.empty((nf, 6, 6), dtype)
-    out_g = np.empty((nf, 6, ng), dtype)
-    pa = np.empty((6, 6), dtype)
-    pg = np.empty((6, ng), dtype)
-    for f in range(nf):
-        for i in range(6):
-            for j in range(6):
-                pa[i, j] = a0[f, i, j]
-            for j in range(ng):
-                pg[i, j] = g0[f, i, j]
-        s_iw = iw[f]
-        nw2 = -w2[f]
-        for e in range(m):
+    # What each frequency's current level has received: updated in place, level after
+    # level.  Levels outside, frequencies inside: a level's constants are read once for
+    # all frequencies (at 20,000 bodies they are 80 MB, the frequencies' state 0.2 MB).
+    pa = a0.copy()
+    pg = g0.copy()
+    for e in range(m):
+        slot = kept[e]
+        for f in range(nf):
+            s_iw = iw[f]
+            nw2 = -w2[f]
             # The level path: a.real = (−Ω²)·M + Re base_a, a.imag = Ω·C + Im base_a, then
             # a += received; g likewise from the forcing columns.
             for i in range(6):
                 for j in range(6):
                     a[i, j] = complex(
-                        (nw2 * mass[e, i, j] + base_a[e, i, j].real) + pa[i, j].real,
-                        (w[f] * base_c[e, i, j] + base_a[e, i, j].imag) + pa[i, j].imag)
+                        (nw2 * mass[e, i, j] + base_a[e, i, j].real) + pa[f, i, j].real,
+                        (w[f] * base_c[e, i, j] + base_a[e, i, j].imag) + pa[f, i, j].imag)
                 for j in range(ng):
-                    g[i, j] = complex(force[e, i, j].real + pg[i, j].real,
+                    g[i, j] = complex(force[e, i, j].real + pg[f, i, j].real,
                                       (w[f] * force_c[e, i, j] + force[e, i, j].imag)
-                                      + pg[i, j].imag)
+                                      + pg[f, i, j].imag)
             # `._kernels.condense`, one body, row e.
             for i in range(6):
                 for j in range(6):
@@ -154,12 +151,11 @@ def chain_run(a0, g0, w, w2, iw, mass, base_a, base_c, force, force_c, pivot_a,
                     x[i, j] = coupling_a[e, i, j] + s_iw * coupling_c[e, i, j]
                 for j in range(6, 6 + ng):
                     x[i, j] = g[i, j - 6]
-            slot = kept[e]
             if not _lu_solve(lu, x):
                 if slot >= 0:
                     gains[f, slot] = np.nan
-                pa[:] = np.nan
-                pg[:] = np.nan
+                pa[f] = np.nan
+                pg[f] = np.nan
                 if np.inf > worst[f]:
                     worst[f] = np.inf
                     worst_position[f] = positions[e]
@@ -187,12 +183,10 @@ def chain_run(a0, g0, w, w2, iw, mass, base_a, base_c, force, force_c, pivot_a,
                     t = transfer_t[e, i, 0] * ay[0, j]
                     for k in range(1, 6):
                         t += transfer_t[e, i, k] * ay[k, j]
-                    pa[i, j] = t
+                    pa[f, i, j] = t
                 for j in range(ng):
                     t = x[0, i] * g[0, j]
                     for k in range(1, 6):
                         t += x[k, i] * g[k, j]
-                    pg[i, j] = t
-        out_a[f] = pa
-        out_g[f] = pg
-    return out_a, out_g
+                    pg[f, i, j] = t
+    return pa, pg

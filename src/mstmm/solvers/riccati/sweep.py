@@ -234,8 +234,8 @@ def _run(plan, run, omega, cols, nrhs, keep, received_a, received_g, run_outputs
     added_a, added_g = chain_run(
         a0, g0, np.ascontiguousarray(omega, float), np.ascontiguousarray(omega**2, float),
         1j * omega, rows("mass"), rows("base_a"), rows("base_c"), rows("force_a", True),
-        rows("force_c", True), rows("pivot_a").astype(complex), rows("pivot_c"),
-        rows("coupling_a").astype(complex), rows("coupling_c"), rows("transfer_t"), kept,
+        rows("force_c", True), np.asarray(rows("pivot_a"), complex), rows("pivot_c"),
+        np.asarray(rows("coupling_a"), complex), rows("coupling_c"), rows("transfer_t"), kept,
         plan.scale2, y, worst, worst_position, np.ascontiguousarray(positions, np.int64))
     for p, i in slot.items():
         gains[p] = y[:, i]
