@@ -218,7 +218,8 @@ def fitted_t(c, left, right):
                 break
             slope = 1 / t + 1 / (1 - t) + ri / (1 - t) ** 2 + li / t**2
             new = t - value / slope
-            if abs(new - t) <= 1e-15 * min(t, 1 - t):
+            # Converged: to 1e-15 of the nearer end, or to the spacing of doubles near 1.
+            if abs(new - t) <= max(1e-15 * min(t, 1 - t), 2.3e-16 * t):
                 t = new
                 break
             if lo < new < hi:
@@ -226,7 +227,7 @@ def fitted_t(c, left, right):
             elif hi < 0.5:  # geometric bisection near 0 (roots at t ~ 1e-12)
                 t = np.sqrt(max(lo, 1e-300) * hi)
             elif lo > 0.5:
-                t = 1 - np.sqrt(max(1 - hi, 1e-300) * (1 - lo))
+                t = 1 - np.sqrt(max(1 - hi, 1.1e-16) * (1 - lo))
             else:
                 t = 0.5 * (lo + hi)
         out[i] = t

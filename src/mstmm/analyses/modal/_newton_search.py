@@ -134,9 +134,10 @@ def _fitted_t(c, left, right, iterations=40):
             inside = (new >= lo) & (new <= hi)
             # Bisection where Newton leaves the bracket (geometric near 0: roots at t ~ 1e-12).
             middle = np.where(hi < 0.5, np.sqrt(np.maximum(lo, 1e-300) * hi), 0.5 * (lo + hi))
-            middle = np.where(lo > 0.5, 1 - np.sqrt(np.maximum(1 - hi, 1e-300) * (1 - lo)),
+            middle = np.where(lo > 0.5, 1 - np.sqrt(np.maximum(1 - hi, 1.1e-16) * (1 - lo)),
                               middle)
-            done = np.abs(new - t) <= 1e-15 * np.minimum(t, 1 - t)
+            # Converged: to 1e-15 of the nearer end, or to the spacing of doubles near 1.
+            done = np.abs(new - t) <= np.maximum(1e-15 * np.minimum(t, 1 - t), 2.3e-16 * t)
             t = np.where(done | inside, new, middle)
             if done.all():
                 break
