@@ -2,12 +2,15 @@
 
     python benchmarks/modes.py            # LGSIMU, stiff chains of 100 and 1000 bodies
     python benchmarks/modes.py --quick    # chains of 100 and 300
+    python benchmarks/modes.py --cpu      # CPU time, one BLAS thread (a loaded machine)
+    python benchmarks/modes.py --repeats 15 --no-bisection   # more repeats, skip the slow one
 
 "time / search" > 1 means the search is faster.  Every ratio divides two times of this
 run; methods are timed interleaved (A B C A B C) because this machine is shared.
 
 Methods:
-* ``search``: `find_natural_frequencies` (count isolation, Brent on det D).
+* ``search``: `find_natural_frequencies` (count isolation, then Hermite–Newton steps on
+  log|det D| and its slope from the compiled sweep).
 * ``old bisection``: what `Model.natural_frequencies` did before: bisection on
   `RiccatiSolver.mode_count` with Illinois on `RiccatiSolver.determinant` for
   narrow single-root brackets.
@@ -29,10 +32,15 @@ target of 1e-9 relative allowing for the reference's error.
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
 from pathlib import Path
+
+if "--cpu" in sys.argv:  # before numpy loads OpenBLAS: one thread, so CPU time is fair
+    for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[_name] = "1"
 
 import numpy as np
 import scipy.linalg
@@ -47,6 +55,9 @@ from models import chain  # noqa: E402
 
 EPS = np.finfo(float).eps
 OMEGA_MAX = 2 * np.pi * 2000
+#: Wall time, or with --cpu this process's CPU time (other jobs on a shared machine do
+#: not count; with one BLAS thread every method is timed alike).
+CLOCK = time.process_time if "--cpu" in sys.argv else time.perf_counter
 
 
 def timed(funcs, repeats):
@@ -55,9 +66,9 @@ def timed(funcs, repeats):
     results = [None] * len(funcs)
     for _ in range(repeats):
         for k, func in enumerate(funcs):
-            t0 = time.perf_counter()
+            t0 = CLOCK()
             results[k] = func()
-            times[k].append(time.perf_counter() - t0)
+            times[k].append(CLOCK() - t0)
     return [(statistics.median(t), r) for t, r in zip(times, results)]
 
 
@@ -136,7 +147,7 @@ def lgsimu():
     print_row(case, "scipy eigh(K, M) dense", t_e, t_s, len(ref), note="reference")
 
 
-def chain_case(n, repeats):
+def chain_case(n, repeats, bisection=True):
     model = mstmm.Model.from_dict(chain(n, damped=False, stiffness_scale=100))
     spec, solver = model.spec, model.riccati
     ne = mstmm.solvers.NewtonEulerModel(spec)
@@ -145,10 +156,10 @@ def chain_case(n, repeats):
         [lambda: find_natural_frequencies(solver, OMEGA_MAX), lambda: eigsh(ne, count + 10),
          lambda: banded(spec, ne)], repeats)
     t_g, grown = timed([lambda: eigsh(ne, 32)], 1 if n > 300 else repeats)[0]
-    t_o, old = timed([lambda: old_bisection(solver)], 1)[0]
-    t0 = time.perf_counter()
+    t_o, old = timed([lambda: old_bisection(solver)], 1)[0] if bisection else (0.0, None)
+    t0 = CLOCK()
     sigma = square_root_reference(spec, ne)
-    t_r = time.perf_counter() - t0
+    t_r = CLOCK() - t0
     ref = sigma[sigma < OMEGA_MAX]
     # Reference errors: square-root form eps·σ_max absolute; banded eps·λ_top absolute in λ.
     top = scipy.linalg.eigvals_banded(band, lower=True, select="i",
@@ -160,7 +171,8 @@ def chain_case(n, repeats):
     def errors(x):
         return (*accuracy(x, ref, own_sqrt), *accuracy(x, by_band, own_band))
     print_row(case, "search", t_s, t_s, len(found), errors(found))
-    print_row(case, "old bisection", t_o, t_s, len(old), errors(old), "timed once")
+    if old is not None:
+        print_row(case, "old bisection", t_o, t_s, len(old), errors(old), "timed once")
     print_row(case, "scipy eigsh shift-invert", t_e, t_s, len(by_eigsh), errors(by_eigsh),
               "k = count + 10 given: its best case")
     print_row(case, "scipy eigsh shift-invert", t_g, t_s, len(grown), errors(grown),
@@ -170,13 +182,20 @@ def chain_case(n, repeats):
     print_row(case, "NE square-root svdvals", t_r, t_s, len(ref), note="reference, timed once")
     print(f"{case} | cond(K, M) = {top / ref[0] ** 2:.1e}, eps·√cond = "
           f"{EPS * np.sqrt(top) / ref[0]:.1e}, eps·cond = {EPS * top / ref[0] ** 2:.1e} | "
-          f"counts equal: {len(found) == len(old) == len(by_eigsh) == len(by_band) == len(ref)}",
+          f"counts equal: {len(found) == len(by_eigsh) == len(by_band) == len(ref)}"
+          + ("" if old is None else f", bisection's too: {len(old) == len(found)}"),
           flush=True)
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="chains of 100 and 300 only")
+    parser.add_argument("--cpu", action="store_true",
+                        help="time CPU seconds of this process, one BLAS thread")
+    parser.add_argument("--repeats", type=int, default=5,
+                        help="interleaved repeats at 100 bodies (medians)")
+    parser.add_argument("--no-bisection", action="store_true",
+                        help="skip the old bisection (69 s at 1000 bodies)")
     args = parser.parse_args()
     warm = mstmm.Model.from_dict(chain(3, damped=False))
     find_natural_frequencies(warm.riccati, OMEGA_MAX)  # compiled kernels loaded
@@ -184,9 +203,10 @@ def main() -> int:
     print("case | method | median s | time / search | modes | max rel. err vs sqrt NE | "
           "err / allowance | max rel. err vs banded | err / allowance | note")
     print("---|---|---|---|---|---|---|---|---|---")
+    print(f"clock: {'CPU time, one BLAS thread' if args.cpu else 'wall time'}")
     lgsimu()
-    chain_case(100, 5)
-    chain_case(300 if args.quick else 1000, 1 if not args.quick else 3)
+    chain_case(100, args.repeats, not args.no_bisection)
+    chain_case(300 if args.quick else 1000, 1 if not args.quick else 3, not args.no_bisection)
     return 0
 
 

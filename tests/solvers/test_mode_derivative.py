@@ -91,8 +91,8 @@ def test_compiled_fit_matches_numpy_and_the_model():
     t = np.clip(t, 1e-12, 1 - 1e-12)
     for left, right in ((0.5, 0.5), (1.0, 0.0), (0.0, 1.0), (0.0, 0.0)):
         c = np.log(t) - np.log1p(-t) + right / (1 - t) - left / t
-        l, r = np.full_like(t, left), np.full_like(t, right)
-        ours, numpy_twin = fitted_t(c, l, r), _fitted_t(c, l, r)
+        lw, rw = np.full_like(t, left), np.full_like(t, right)
+        ours, numpy_twin = fitted_t(c, lw, rw), _fitted_t(c, lw, rw)
         assert_allclose(ours, t, rtol=1e-9)
         assert_allclose(np.minimum(ours, 1 - ours), np.minimum(t, 1 - t), rtol=1e-6)
         assert_allclose(ours, numpy_twin, rtol=1e-12)

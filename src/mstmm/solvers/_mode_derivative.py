@@ -173,7 +173,7 @@ def sturm_sweep_with_derivative(solver, omega: np.ndarray, slope: bool = True):
         return None
     if not slope:  # the count and determinant alone: the cheaper kernel
         return (*sturm_sweep(solver, omega), None)
-    count, sign, logdet, slope, doubtful = _evaluate(forest, omega)
+    count, sign, logdet, slopes, doubtful = _evaluate(forest, omega)
     pending = np.flatnonzero(doubtful)
     for attempt, shift in enumerate(SHIFTS):
         if pending.size == 0:
@@ -181,10 +181,10 @@ def sturm_sweep_with_derivative(solver, omega: np.ndarray, slope: bool = True):
         c, s, ld, sl, d = _evaluate(forest, omega[pending] * (1 + shift))
         accept = ~d if attempt < len(SHIFTS) - 1 else np.ones(len(d), dtype=bool)
         index = pending[accept]
-        count[index], sign[index], logdet[index], slope[index] = (
+        count[index], sign[index], logdet[index], slopes[index] = (
             c[accept], s[accept], ld[accept], sl[accept])
         pending = pending[~accept]
-    return count, sign, logdet, slope
+    return count, sign, logdet, slopes
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
