@@ -217,18 +217,22 @@ class _NewtonSearch:
         trial, who = np.concatenate([i_points, t_points]), np.concatenate([i_owner, t_owner])
         return self.update(s, trial, who, count, logdet, slope)
 
-    def deflated(self, s, x, logdet, slope, k):
-        """G and G' at λ = x with the neighbours' root estimates divided out, per bracket."""
+    def deflated(self, s, n, x, logdet, slope, k):
+        """G and G' at λ = x (one row per bracket of ``n``) with the neighbours' root
+        estimates divided out."""
         found = np.concatenate(self.found) ** 2 if self.found else np.zeros(0)
         newton = s["newton"] > 0
         guess = np.where(newton & np.isfinite(s["root"]), s["root"], np.nan)
-        a, b = s["lo"] ** 2, s["hi"] ** 2
-        # How far each estimate may be off: its last step (or its bracket), a found root's tol.
-        spread = np.where(np.isfinite(s["step"]), 10 * np.abs(s["step"]), self.first_spread * (b - a))
+        a_all, b_all = s["lo"] ** 2, s["hi"] ** 2
+        # How far each estimate may be off: its last step (or a part of its bracket, never
+        # yet checked by a trial), a found root's tolerance.
+        spread = np.where(np.isfinite(s["step"]), 10 * np.abs(s["step"]),
+                          self.first_spread * (b_all - a_all))
         estimates = np.concatenate([guess[np.isfinite(guess)], found])
         spread = np.concatenate([spread[np.isfinite(guess)], 2 * self.rtol * found])
         order = np.argsort(estimates)
         estimates, spread = estimates[order], spread[order]
+        a, b = a_all[n], b_all[n]
         g, d = logdet / k[:, None], slope / k[:, None]
         if not len(estimates):
             return g, d
@@ -246,23 +250,24 @@ class _NewtonSearch:
         return g, d
 
     def fit(self, s, n, k, a, b):
-        """The fitted root (λ) of every bracket in ``n`` (module notes)."""
+        """The fitted root (λ) of every bracket in ``n`` (module notes); ``k``, ``a`` and
+        ``b`` (roots, λ ends) are those of the brackets in ``n``."""
         x = np.stack([a, b], axis=1)
-        g, d = self.deflated(s, x, np.stack([s["l_lo"], s["l_hi"]], axis=1),
-                             np.stack([s["d_lo"], s["d_hi"]], axis=1), k)
+        g, d = self.deflated(s, n, x, np.stack([s["l_lo"][n], s["l_hi"][n]], axis=1),
+                             np.stack([s["d_lo"][n], s["d_hi"][n]], axis=1), k)
         width = b - a
         has_l, has_r = np.isfinite(d[:, 0]), np.isfinite(d[:, 1])
         left = np.where(has_l, np.where(has_r, 0.5, 1.0), 0.0)
         right = np.where(has_r, np.where(has_l, 0.5, 1.0), 0.0)
         c = g[:, 0] - g[:, 1] + width * (left * np.nan_to_num(d[:, 0])
                                          + right * np.nan_to_num(d[:, 1]))
-        t = self.fitted_t(c[n], left[n], right[n])
-        root = np.minimum(np.maximum(a[n] + t * width[n], a[n]), b[n])
+        t = self.fitted_t(c, left, right)
+        root = np.minimum(np.maximum(a + t * width, a), b)
         # The plain Newton distance 1/|G'| from the end nearer the fitted root: near a
         # simple root it equals the distance to it (a check on the fit, see `newton_points`).
-        near = np.where(t < 0.5, d[n, 0], d[n, 1])
+        near = np.where(t < 0.5, d[:, 0], d[:, 1])
         with np.errstate(divide="ignore"):
-            return root, np.where(t < 0.5, root - a[n], b[n] - root), 1.0 / np.abs(near)
+            return root, np.where(t < 0.5, root - a, b - root), 1.0 / np.abs(near)
 
     def newton_points(self, s):
         """Fit every Newton bracket's model, emit settled roots, return the trials."""
@@ -275,7 +280,7 @@ class _NewtonSearch:
         for _ in range(self.refits):
             # Re-fitted with the neighbours' new estimates (no new sweep): each
             # bracket's neighbours divided out improve its model, as in Aberth's method.
-            root, distance, newton_distance = self.fit(s, n, k, a, b)
+            root, distance, newton_distance = self.fit(s, n, k[n], a[n], b[n])
             s["root"][n] = root
             s["step"][n] = np.abs(root - previous)
         step = np.abs(root - previous)
