@@ -15,13 +15,16 @@ error floored at 1e-4 of the peak as in ``benchmarks/run.py`` (double-precision
 Newton–Euler cannot resolve a long chain's tip at high frequency).
 
 Targets (issue 13): t(20,000) / t(5000) <= 4.8 and peak RSS < 2 GiB at
-20,000 bodies (120k DOF).  This script is not a test: CI never runs it.
+20,000 bodies (120k DOF); issue 20: the same in single runs.  Each job also
+reports its CPU time (one BLAS thread), which other work on a shared machine
+does not inflate.  This script is not a test: CI never runs it.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
 import statistics
 import subprocess
@@ -56,16 +59,16 @@ def job(kind: str, n: int, check: bool) -> dict:
     caught = []
     with warnings.catch_warnings(record=True) as record:
         warnings.simplefilter("always")
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         model = mstmm.Model.from_dict(data)
         t1 = time.perf_counter()
         h = model.frf(FREQUENCIES, "base.y", f"b{n - 1}.y")
         t2 = time.perf_counter()
         counts = model.mode_count(COUNT_AT)
-        t3 = time.perf_counter()
+        t3, c3 = time.perf_counter(), time.process_time()
         caught = [str(w.message)[:90] for w in record]
     out = {"kind": kind, "n": n, "build": t1 - t0, "frf": t2 - t1, "count": t3 - t2,
-           "total": t3 - t0, "counts": [int(c) for c in counts],
+           "total": t3 - t0, "cpu": c3 - c0, "counts": [int(c) for c in counts],
            "rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
            "warnings": caught}
     if check:
@@ -96,8 +99,8 @@ def main() -> int:
           f"mode count at {len(COUNT_AT)}; one process per job\n")
     print(f"medians of {args.repeats} interleaved runs (the totals in brackets)\n")
     print("model | bodies | DOF | build s | FRF s | count s | total s | t/t(smallest) | "
-          "peak RSS MiB | error vs sparse NE | notes")
-    print("---|---|---|---|---|---|---|---|---|---|---")
+          "CPU s | CPU/CPU(smallest) | peak RSS MiB | error vs sparse NE | notes")
+    print("---|---|---|---|---|---|---|---|---|---|---|---|---")
     for kind in args.kinds:
         # Interleaved repeats, medians: single runs of one size drift by 30-40 % on a
         # shared 2-core VM (measured: 5.05 s and 6.97 s for the same 5000-body job).
@@ -107,25 +110,30 @@ def main() -> int:
                 command = [sys.executable, __file__, "--one", kind, str(n)]
                 if n == min(args.sizes) and not runs[n]:
                     command.append("--check")
-                done = subprocess.run(command, capture_output=True, text=True, check=False)
+                # One BLAS thread: the job's CPU time then counts its own work only.
+                env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
+                done = subprocess.run(command, capture_output=True, text=True, check=False,
+                                      env=env)
                 if done.returncode:
                     print(f"{kind} | {n} | {6 * n} | failed: {done.stderr.strip()[-200:]}")
                     continue
                 runs[n].append(json.loads(done.stdout.strip().splitlines()[-1]))
-        first = None
+        first = first_cpu = None
         for n in args.sizes:
             if not runs[n]:
                 continue
             med = {key: statistics.median(r[key] for r in runs[n])
-                   for key in ("build", "frf", "count", "total", "rss_mib")}
+                   for key in ("build", "frf", "count", "total", "cpu", "rss_mib")}
             r = runs[n][0]
             first = first or med["total"]
+            first_cpu = first_cpu or med["cpu"]
             error = f"{r['error_vs_sparse_ne']:.1e}" if "error_vs_sparse_ne" in r else ""
             notes = "; ".join(r["warnings"])[:120] or "-"
             spread = ", ".join(f"{x['total']:.1f}" for x in runs[n])
             print(f"{kind} | {n} | {6 * n} | {med['build']:.2f} | {med['frf']:.2f} | "
                   f"{med['count']:.2f} | {med['total']:.2f} ({spread}) | "
-                  f"{med['total'] / first:.2f} | {med['rss_mib']:.0f} | {error} | "
+                  f"{med['total'] / first:.2f} | {med['cpu']:.2f} | "
+                  f"{med['cpu'] / first_cpu:.2f} | {med['rss_mib']:.0f} | {error} | "
                   f"counts {r['counts']}; {notes}", flush=True)
     return 0
 
