@@ -1,5 +1,10 @@
 """Every natural frequency below a limit: Sturm counts to isolate, Brent to converge.
 
+`find_natural_frequencies` on a compiled solver without frequency-dependent joints
+uses `._newton_search` instead, which also has the slope of log|det D| from the sweep;
+this module's Brent search serves the numpy kernels, tabulated joints and
+`search_natural_frequencies` (any count and determinant).
+
 The Wittrick–Williams count N(Ω) of the Riccati sweep is exact: it is what
 guarantees that no mode is missed and that multiplicities are right.  It is
 used here only to cut [0, Ω_max] into brackets that hold known numbers of
