@@ -9,9 +9,10 @@ import scipy.linalg
 from numpy.testing import assert_allclose
 
 import mstmm
-from mstmm.analyses.modal._newton_search import _fitted_t
+from mstmm.analyses.modal._newton_search import _fit_brackets, _fitted_t
 from mstmm.solvers._bk_scalar import bk_solve_unrolled
-from mstmm.solvers._mode_derivative import fitted_t, sturm_sweep_with_derivative
+from mstmm.solvers._mode_derivative import (fit_brackets, fitted_t,
+                                           sturm_sweep_with_derivative)
 from mstmm.solvers._mode_kernels import _bk_factor, sturm_sweep
 from random_models import random_tree
 
@@ -96,3 +97,24 @@ def test_compiled_fit_matches_numpy_and_the_model():
         assert_allclose(ours, t, rtol=1e-9)
         assert_allclose(np.minimum(ours, 1 - ours), np.minimum(t, 1 - t), rtol=1e-6)
         assert_allclose(ours, numpy_twin, rtol=1e-12)
+
+
+def test_compiled_bracket_fit_matches_numpy():
+    """Brackets with and without slopes at their ends and neighbours on both sides, some
+    close enough to divide out and some not: the compiled and vectorised fits agree."""
+    rng = np.random.default_rng(1)
+    nb = 300
+    a = np.sort(rng.uniform(1.0, 100.0, nb))
+    b = a + rng.uniform(1e-6, 0.5, nb)
+    root = a + rng.uniform(0.01, 0.99, nb) * (b - a)
+    beta = rng.normal(0, 0.3, nb)
+    logdet = np.stack([np.log(root - a) + beta * a, np.log(b - root) + beta * b], axis=1)
+    slope = np.stack([1 / (a - root) + beta, 1 / (b - root) + beta], axis=1)
+    slope[rng.random((nb, 2)) < 0.2] = np.nan
+    k = rng.integers(1, 3, nb).astype(float)
+    estimates = np.sort(rng.uniform(0.5, 101.0, 80))
+    spread = 10 ** rng.uniform(-6, 0, 80)
+    ours = fit_brackets(estimates, spread, a, b, logdet, slope, k)
+    theirs = _fit_brackets(estimates, spread, a, b, logdet, slope, k)
+    for x, y in zip(ours, theirs):
+        assert_allclose(x, y, rtol=1e-12, atol=1e-12 * np.abs(y[np.isfinite(y)]).max())

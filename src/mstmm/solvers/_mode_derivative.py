@@ -33,7 +33,7 @@ import numpy as np
 from ._bk_scalar import bk_solve_unrolled
 from ._mode_kernels import DOUBTFUL_TRANSMISSIBILITY, SHIFTS, _bk_factor, sturm_forest, sturm_sweep
 
-__all__ = ["sturm_derivative_kernel", "sturm_sweep_with_derivative"]
+__all__ = ["fit_brackets", "fitted_t", "sturm_derivative_kernel", "sturm_sweep_with_derivative"]
 
 
 @numba.njit(cache=True, nogil=True)
@@ -188,47 +188,92 @@ def sturm_sweep_with_derivative(solver, omega: np.ndarray, slope: bool = True):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _fitted_t_one(ci, li, ri):
+    """t in (0, 1) with log(t/(1−t)) + ri/(1−t) − li/t = ci (see `fitted_t`)."""
+    if not np.isfinite(ci):
+        return 1.0 if ci > 0 else 0.0
+    t = 1.0 / (1.0 + np.exp(-min(max(ci, -700.0), 700.0)))
+    if li > 0 and ci < -1:  # the pole term dominates near an end
+        t = max(t, li / -ci)
+    if ri > 0 and ci > 1:
+        t = min(t, 1 - ri / ci)
+    t = min(max(t, 1e-300), 1 - 1e-16)
+    lo, hi = 0.0, 1.0
+    for _ in range(60):
+        value = np.log(t) - np.log1p(-t) + ri / (1 - t) - li / t - ci
+        if value < 0:
+            lo = t
+        elif value > 0:
+            hi = t
+        else:
+            break
+        slope = 1 / t + 1 / (1 - t) + ri / (1 - t) ** 2 + li / t**2
+        new = t - value / slope
+        # Converged: to 1e-15 of the nearer end, or to the spacing of doubles near 1.
+        if abs(new - t) <= max(1e-15 * min(t, 1 - t), 2.3e-16 * t):
+            t = new
+            break
+        if lo < new < hi:
+            t = new
+        elif hi < 0.5:  # geometric bisection near 0 (roots at t ~ 1e-12)
+            t = np.sqrt(max(lo, 1e-300) * hi)
+        elif lo > 0.5:
+            t = 1 - np.sqrt(max(1 - hi, 1.1e-16) * (1 - lo))
+        else:
+            t = 0.5 * (lo + hi)
+    return t
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def fitted_t(c, left, right):
     """Compiled twin of `mstmm.analyses.modal._newton_search._fitted_t` (same arguments).
 
     t in (0, 1) with log(t/(1−t)) + right/(1−t) − left/t = c, by Newton safeguarded
-    with bisection; element by element, so a search step costs microseconds, not the
-    few hundred numpy calls of the vectorised iteration.
+    with bisection, element by element.
     """
     out = np.empty_like(c)
     for i in range(c.shape[0]):
-        ci, li, ri = c[i], left[i], right[i]
-        if not np.isfinite(ci):
-            out[i] = 1.0 if ci > 0 else 0.0
-            continue
-        t = 1.0 / (1.0 + np.exp(-min(max(ci, -700.0), 700.0)))
-        if li > 0 and ci < -1:  # the pole term dominates near an end
-            t = max(t, li / -ci)
-        if ri > 0 and ci > 1:
-            t = min(t, 1 - ri / ci)
-        t = min(max(t, 1e-300), 1 - 1e-16)
-        lo, hi = 0.0, 1.0
-        for _ in range(60):
-            value = np.log(t) - np.log1p(-t) + ri / (1 - t) - li / t - ci
-            if value < 0:
-                lo = t
-            elif value > 0:
-                hi = t
-            else:
-                break
-            slope = 1 / t + 1 / (1 - t) + ri / (1 - t) ** 2 + li / t**2
-            new = t - value / slope
-            # Converged: to 1e-15 of the nearer end, or to the spacing of doubles near 1.
-            if abs(new - t) <= max(1e-15 * min(t, 1 - t), 2.3e-16 * t):
-                t = new
-                break
-            if lo < new < hi:
-                t = new
-            elif hi < 0.5:  # geometric bisection near 0 (roots at t ~ 1e-12)
-                t = np.sqrt(max(lo, 1e-300) * hi)
-            elif lo > 0.5:
-                t = 1 - np.sqrt(max(1 - hi, 1.1e-16) * (1 - lo))
-            else:
-                t = 0.5 * (lo + hi)
-        out[i] = t
+        out[i] = _fitted_t_one(c[i], left[i], right[i])
     return out
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def fit_brackets(estimates, spread, a, b, logdet, slope, k):
+    """Compiled twin of `mstmm.analyses.modal._newton_search._fit_brackets` (same
+    arguments and results): the neighbours divided out, then the fitted root, per bracket,
+    in microseconds instead of a few hundred numpy calls per search step."""
+    nb = a.shape[0]
+    ne = estimates.shape[0]
+    root = np.empty(nb)
+    distance = np.empty(nb)
+    newton_distance = np.empty(nb)
+    for i in range(nb):
+        ki = k[i]
+        g0, g1 = logdet[i, 0] / ki, logdet[i, 1] / ki
+        d0, d1 = slope[i, 0] / ki, slope[i, 1] / ki
+        ai, bi = a[i], b[i]
+        if ne:
+            left = np.searchsorted(estimates, ai, side="left")
+            right = np.searchsorted(estimates, bi, side="right")
+            for index in (left - 1, left - 2, right, right + 1):
+                if index < 0 or index >= ne:
+                    continue
+                mu = estimates[index]
+                far = max(ai - mu, mu - bi)
+                if not (spread[index] < 0.1 * far and far > 0):
+                    continue
+                g0 = g0 - np.log(abs(mu - ai)) / ki
+                g1 = g1 - np.log(abs(mu - bi)) / ki
+                d0 = d0 - 1.0 / (ai - mu) / ki
+                d1 = d1 - 1.0 / (bi - mu) / ki
+        width = bi - ai
+        has_l, has_r = np.isfinite(d0), np.isfinite(d1)
+        wl = (0.5 if has_r else 1.0) if has_l else 0.0
+        wr = (0.5 if has_l else 1.0) if has_r else 0.0
+        c = g0 - g1 + width * (wl * (d0 if has_l else 0.0) + wr * (d1 if has_r else 0.0))
+        t = _fitted_t_one(c, wl, wr)
+        r = min(max(ai + t * width, ai), bi)
+        root[i] = r
+        distance[i] = r - ai if t < 0.5 else bi - r
+        newton_distance[i] = 1.0 / abs(d0 if t < 0.5 else d1)
+    return root, distance, newton_distance

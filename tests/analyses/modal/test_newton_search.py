@@ -14,7 +14,7 @@ from numpy.testing import assert_allclose
 import mstmm
 from mstmm.analyses.modal._newton_search import newton_search
 from mstmm.analyses.modal.search import find_natural_frequencies
-from mstmm.solvers._mode_derivative import fitted_t, sturm_sweep_with_derivative
+from mstmm.solvers._mode_derivative import fit_brackets, sturm_sweep_with_derivative
 from random_models import random_tree
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "benchmarks"))
@@ -75,6 +75,9 @@ def test_sweeps_per_mode_on_the_stiff_benchmark_chain():
         trials.append(len(omega))
         return sturm_sweep_with_derivative(model.riccati, omega, slope)
     omega_max = 2 * np.pi * 2000
-    found = newton_search(evaluate, omega_max, 1e-13, fitted_t)
+    found = newton_search(evaluate, omega_max, 1e-13, fit_brackets)
     assert len(found) == int(model.riccati.mode_count(np.array([omega_max]))[0]) == 92
     assert sum(trials) / len(found) < 5.5
+    # The vectorised fit (numpy) takes the same steps: the same roots.
+    vectorised = newton_search(evaluate, omega_max, 1e-13)
+    assert_allclose(vectorised, found, rtol=1e-13, atol=0)

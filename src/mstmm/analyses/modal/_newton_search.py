@@ -76,8 +76,8 @@ def newton_search(evaluate: Callable, omega_max: float, rtol: float,
     omega_max, rtol : float
         Upper limit (rad/s, validated by the caller) and relative tolerance.
     fit : callable, optional
-        ``fit(c, left, right) -> t``, the model's root in each bracket (default:
-        the vectorised `_fitted_t`; the compiled search passes its numba twin).
+        `_fit_brackets` or its compiled twin (the default is the vectorised one; the
+        compiled search passes `mstmm.solvers._mode_derivative.fit_brackets`).
 
     Examples
     --------
@@ -92,7 +92,7 @@ def newton_search(evaluate: Callable, omega_max: float, rtol: float,
     >>> found.round(9).tolist(), bool(abs(found[4] - found[3] - 1e-11) < 1e-12)
     ([1.0, 2.0, 2.0, 3.0, 3.0], True)
     """
-    return _NewtonSearch(evaluate, rtol, fit or _fitted_t).run(float(omega_max))
+    return _NewtonSearch(evaluate, rtol, fit or _fit_brackets).run(float(omega_max))
 
 
 def _new(**values) -> dict:
@@ -144,10 +144,42 @@ def _fitted_t(c, left, right, iterations=40):
     return np.where(np.isfinite(c), t, np.where(c > 0, 1.0, 0.0))
 
 
+def _fit_brackets(estimates, spread, a, b, logdet, slope, k):
+    """Per bracket (ends a < b in λ, log|det| and slope at both, k roots): G and G' with
+    the neighbours' estimates divided out (the two nearest on each side, sorted
+    ``estimates``, each if good to 10 % of its distance by ``spread``), then the model's
+    root (module notes).  Returns the root, its distance from the nearer end and the
+    plain Newton distance 1/|G'| from that end (near a simple root the two are equal)."""
+    x = np.stack([a, b], axis=1)
+    g, d = logdet / k[:, None], slope / k[:, None]
+    if len(estimates):
+        left = np.searchsorted(estimates, a, side="left")
+        right = np.searchsorted(estimates, b, side="right")
+        for index in (left - 1, left - 2, right, right + 1):
+            valid = (index >= 0) & (index < len(estimates))
+            safe = np.clip(index, 0, len(estimates) - 1)
+            mu = estimates[safe]
+            far = np.maximum(a - mu, mu - b)
+            valid &= (spread[safe] < 0.1 * far) & (far > 0)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                g = g - np.where(valid[:, None], np.log(np.abs(mu[:, None] - x)), 0.0) / k[:, None]
+                d = d - np.where(valid[:, None], 1.0 / (x - mu[:, None]), 0.0) / k[:, None]
+    width = b - a
+    has_l, has_r = np.isfinite(d[:, 0]), np.isfinite(d[:, 1])
+    wl = np.where(has_l, np.where(has_r, 0.5, 1.0), 0.0)
+    wr = np.where(has_r, np.where(has_l, 0.5, 1.0), 0.0)
+    c = g[:, 0] - g[:, 1] + width * (wl * np.nan_to_num(d[:, 0]) + wr * np.nan_to_num(d[:, 1]))
+    t = _fitted_t(c, wl, wr)
+    root = np.minimum(np.maximum(a + t * width, a), b)
+    near = np.where(t < 0.5, d[:, 0], d[:, 1])
+    with np.errstate(divide="ignore"):
+        return root, np.where(t < 0.5, root - a, b - root), 1.0 / np.abs(near)
+
+
 class _NewtonSearch:
     def __init__(self, evaluate, rtol, fit=None) -> None:
         self.evaluate = evaluate
-        self.fitted_t = fit or _fitted_t
+        self.fit_brackets = fit or _fit_brackets
         self.rtol = rtol
         self.found: list[np.ndarray] = []
         self.refits = 2
@@ -217,57 +249,23 @@ class _NewtonSearch:
         trial, who = np.concatenate([i_points, t_points]), np.concatenate([i_owner, t_owner])
         return self.update(s, trial, who, count, logdet, slope)
 
-    def deflated(self, s, n, x, logdet, slope, k):
-        """G and G' at λ = x (one row per bracket of ``n``) with the neighbours' root
-        estimates divided out."""
+    def fit(self, s, n, k, a, b):
+        """Fitted root (λ), its distance from the nearer end and the plain Newton distance
+        1/|G'| from that end, for every bracket in ``n``; ``k``, ``a``, ``b`` are theirs."""
         found = np.concatenate(self.found) ** 2 if self.found else np.zeros(0)
-        newton = s["newton"] > 0
-        guess = np.where(newton & np.isfinite(s["root"]), s["root"], np.nan)
-        a_all, b_all = s["lo"] ** 2, s["hi"] ** 2
+        guess = np.where((s["newton"] > 0) & np.isfinite(s["root"]), s["root"], np.nan)
         # How far each estimate may be off: its last step (or a part of its bracket, never
         # yet checked by a trial), a found root's tolerance.
         spread = np.where(np.isfinite(s["step"]), 10 * np.abs(s["step"]),
-                          self.first_spread * (b_all - a_all))
-        estimates = np.concatenate([guess[np.isfinite(guess)], found])
-        spread = np.concatenate([spread[np.isfinite(guess)], 2 * self.rtol * found])
+                          self.first_spread * (s["hi"] ** 2 - s["lo"] ** 2))
+        has = np.isfinite(guess)
+        estimates = np.concatenate([guess[has], found])
+        spread = np.concatenate([spread[has], 2 * self.rtol * found])
         order = np.argsort(estimates)
-        estimates, spread = estimates[order], spread[order]
-        a, b = a_all[n], b_all[n]
-        g, d = logdet / k[:, None], slope / k[:, None]
-        if not len(estimates):
-            return g, d
-        left = np.searchsorted(estimates, a, side="left")
-        right = np.searchsorted(estimates, b, side="right")
-        for index in (left - 1, left - 2, right, right + 1):
-            valid = (index >= 0) & (index < len(estimates))
-            safe = np.clip(index, 0, len(estimates) - 1)
-            mu = estimates[safe]
-            distance = np.maximum(a - mu, mu - b)
-            valid &= (spread[safe] < 0.1 * distance) & (distance > 0)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                g = g - np.where(valid[:, None], np.log(np.abs(mu[:, None] - x)), 0.0) / k[:, None]
-                d = d - np.where(valid[:, None], 1.0 / (x - mu[:, None]), 0.0) / k[:, None]
-        return g, d
-
-    def fit(self, s, n, k, a, b):
-        """The fitted root (λ) of every bracket in ``n`` (module notes); ``k``, ``a`` and
-        ``b`` (roots, λ ends) are those of the brackets in ``n``."""
-        x = np.stack([a, b], axis=1)
-        g, d = self.deflated(s, n, x, np.stack([s["l_lo"][n], s["l_hi"][n]], axis=1),
-                             np.stack([s["d_lo"][n], s["d_hi"][n]], axis=1), k)
-        width = b - a
-        has_l, has_r = np.isfinite(d[:, 0]), np.isfinite(d[:, 1])
-        left = np.where(has_l, np.where(has_r, 0.5, 1.0), 0.0)
-        right = np.where(has_r, np.where(has_l, 0.5, 1.0), 0.0)
-        c = g[:, 0] - g[:, 1] + width * (left * np.nan_to_num(d[:, 0])
-                                         + right * np.nan_to_num(d[:, 1]))
-        t = self.fitted_t(c, left, right)
-        root = np.minimum(np.maximum(a + t * width, a), b)
-        # The plain Newton distance 1/|G'| from the end nearer the fitted root: near a
-        # simple root it equals the distance to it (a check on the fit, see `newton_points`).
-        near = np.where(t < 0.5, d[:, 0], d[:, 1])
-        with np.errstate(divide="ignore"):
-            return root, np.where(t < 0.5, root - a, b - root), 1.0 / np.abs(near)
+        return self.fit_brackets(
+            np.ascontiguousarray(estimates[order]), np.ascontiguousarray(spread[order]),
+            a, b, np.stack([s["l_lo"][n], s["l_hi"][n]], axis=1),
+            np.stack([s["d_lo"][n], s["d_hi"][n]], axis=1), k)
 
     def newton_points(self, s):
         """Fit every Newton bracket's model, emit settled roots, return the trials."""

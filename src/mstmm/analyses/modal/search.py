@@ -111,14 +111,14 @@ def find_natural_frequencies(solver, omega_max: float, rtol: float = 1e-13) -> n
         def evaluate(omega):
             return (solver.mode_count(omega, warn_doubtful=False), *solver.determinant(omega))
     else:
-        from ...solvers._mode_derivative import fitted_t, sturm_sweep_with_derivative
+        from ...solvers._mode_derivative import fit_brackets, sturm_sweep_with_derivative
         from ...solvers._mode_kernels import sturm_forest, sturm_sweep
 
         if not sturm_forest(solver).frequency_dependent:
             # The sweep gives d log|det| / dΩ² too: Hermite–Newton steps (`._newton_search`).
             _check_options(omega_max, rtol)
             return newton_search(lambda omega, slope: sturm_sweep_with_derivative(
-                solver, omega, slope), float(omega_max), rtol, fitted_t)
+                solver, omega, slope), float(omega_max), rtol, fit_brackets)
 
         def evaluate(omega):
             return sturm_sweep(solver, omega)
