@@ -177,15 +177,22 @@ def _fit_brackets(estimates, spread, a, b, logdet, slope, k):
 
 
 class _NewtonSearch:
+    #: Fits per sweep: the second uses the neighbours' new estimates (measured on the
+    #: 100-body chain: 4.7 sweeps per mode with 2, 5.1 with 1, no gain with 3).
+    refits = 2
+    #: Isolation trials without the slope (the count-only sweep, 0.75x the cost): their
+    #: brackets' first fits are then worse; measured no faster overall.
+    cheap_isolation = False
+    #: An estimate never checked by a trial is taken as good to this part of its bracket.
+    first_spread = 0.3
+    #: The predicted error of a settled root is below tol / safety.
+    safety = 10.0
+
     def __init__(self, evaluate, rtol, fit=None) -> None:
         self.evaluate = evaluate
         self.fit_brackets = fit or _fit_brackets
         self.rtol = rtol
         self.found: list[np.ndarray] = []
-        self.refits = 2
-        self.cheap_isolation = False
-        self.first_spread = 0.3
-        self.safety = 10.0
 
     def run(self, omega_max: float) -> np.ndarray:
         count, _, logdet, slope = self.call(np.array([0.0, omega_max]))
