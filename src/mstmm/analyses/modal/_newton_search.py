@@ -70,9 +70,10 @@ def newton_search(evaluate: Callable, omega_max: float, rtol: float,
     Parameters
     ----------
     evaluate : callable
-        ``evaluate(omega) -> (count, sign, logdet, slope)`` for an array of
+        ``evaluate(omega, slope) -> (count, sign, logdet, slope)`` for an array of
         trial frequencies: roots below each, det D as ``sign * exp(logdet)``
-        and d logdet / dΩ² (NaN where unknown).
+        and d logdet / dΩ² (NaN where unknown; None, or anything, if the bool
+        ``slope`` was False).
     omega_max, rtol : float
         Upper limit (rad/s, validated by the caller) and relative tolerance.
     fit : callable, optional
@@ -82,7 +83,7 @@ def newton_search(evaluate: Callable, omega_max: float, rtol: float,
     Examples
     --------
     >>> roots = np.array([1.0, 2.0, 2.0, 3.0 + 1e-11, 3.0, 5.0])
-    >>> def evaluate(w):  # det D = prod(ω_i² − ω²)
+    >>> def evaluate(w, slope=True):  # det D = prod(ω_i² − ω²)
     ...     d = np.subtract.outer(roots**2, np.asarray(w) ** 2)
     ...     with np.errstate(divide="ignore"):
     ...         logdet, slope = np.log(np.abs(d)).sum(axis=0), (-1 / d).sum(axis=0)
