@@ -261,10 +261,9 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
         With ``method="mstmm"`` every root is found with its multiplicity:
         a Sturm / Wittrick–Williams count of the modes below a trial
         frequency isolates each root in its own bracket (so none is missed),
-        then safeguarded Hermite–Newton steps on det D(Ω²) and its slope (or Brent's
-        method where the slope is not compiled) converge it to 1e-13 relative;
-        clusters and exact multiplicities are closed by counts
-        (`mstmm.analyses.modal.search`).
+        then safeguarded Newton steps on det D(Ω²) and its slope (Brent's method
+        where the slope is not compiled) converge it to 1e-13 relative; clusters
+        are closed by counts (`mstmm.analyses.modal.search`).
 
         Examples
         --------
