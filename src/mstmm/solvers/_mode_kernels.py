@@ -39,9 +39,10 @@ import numba
 import numpy as np
 
 from ..elements import inverse_point_map, point_map
+from ._bk_scalar import bk_solve_unrolled
 from ..errors import SolverError
 
-__all__ = ["DOUBTFUL_TRANSMISSIBILITY", "SHIFTS", "sturm_kernel", "sturm_sweep"]
+__all__ = ["DOUBTFUL_TRANSMISSIBILITY", "SHIFTS", "sturm_forest", "sturm_kernel", "sturm_sweep"]
 
 #: Scaled subtree transmissibility above which a count is re-taken at a shifted frequency.
 DOUBTFUL_TRANSMISSIBILITY = 1e10
@@ -66,6 +67,7 @@ def _bk_factor(m, perm, kind):
     negative = 0
     sign = 1.0
     logabs = 0.0
+    product = 1.0  # |det| as a product: one logarithm instead of six (5 % of the sweep)
     singular = False
     k = 0
     while k < n:
@@ -116,7 +118,7 @@ def _bk_factor(m, perm, kind):
             if d < 0.0:
                 negative += 1
                 sign = -sign
-            logabs += np.log(abs(d))
+            product *= abs(d)
             for i in range(k + 1, n):
                 li = m[i, k] / d
                 for j in range(k + 1, n):
@@ -136,7 +138,8 @@ def _bk_factor(m, perm, kind):
                 sign = -sign
             elif a + c < 0.0:  # det > 0 (never chosen by the pivoting, kept for safety)
                 negative += 2
-            logabs += np.log(abs(t)) + 2.0 * np.log(abs(b))
+            logabs += 2.0 * np.log(abs(b))  # b² may overflow; t is O(1) or less
+            product *= abs(t)
             for i in range(k + 2, n):
                 l0 = (c * m[i, k] - b * m[i, k + 1]) / det
                 l1 = (a * m[i, k + 1] - b * m[i, k]) / det
@@ -145,6 +148,20 @@ def _bk_factor(m, perm, kind):
                 m[i, k] = l0
                 m[i, k + 1] = l1
         k += kstep
+    if product > 1e-300 and product < 1e300:
+        logabs += np.log(product)
+    else:  # out of range (or 0 or NaN): the sum of logarithms, block by block
+        logabs = 0.0 if not singular else -np.inf
+        k = 0
+        while k < n and not singular:
+            if kind[k] == 1:
+                logabs += np.log(abs(m[k, k]))
+                k += 1
+            else:
+                b = m[k + 1, k]
+                logabs += np.log(abs((m[k, k] / b) * (m[k + 1, k + 1] / b) - 1.0))
+                logabs += 2.0 * np.log(abs(b))
+                k += 2
     return negative, sign, logabs, singular
 
 
@@ -236,7 +253,6 @@ def sturm_kernel(w2, parent, constant, mass, pivot, coupling, offset, scale2, li
     p = np.empty((6, 6))
     y = np.empty((6, 6))
     ay = np.empty((6, 6))
-    work = np.empty((6, 6))
     perm = np.empty(6, np.int64)
     kind = np.empty(6, np.int64)
     limit2 = limit * limit
@@ -270,7 +286,7 @@ def sturm_kernel(w2, parent, constant, mass, pivot, coupling, offset, scale2, li
             for i in range(6):
                 for j in range(6):
                     y[i, j] = coupling[b, i, j]
-            _bk_solve(p, perm, kind, y, work)
+            bk_solve_unrolled(p, perm, kind, y)
             big = 0.0
             for i in range(6):
                 for j in range(6):
@@ -360,6 +376,14 @@ class _Forest:
 _FORESTS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
+def sturm_forest(solver) -> _Forest:
+    """The solver's frequency-independent sweep arrays (built once, kept with the solver)."""
+    forest = _FORESTS.get(solver)
+    if forest is None:
+        forest = _FORESTS[solver] = _Forest(solver)
+    return forest
+
+
 def sturm_sweep(solver, omega: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Mode count, sign and log|det D(Ω)| of the undamped, base-fixed model.
@@ -393,9 +417,7 @@ def sturm_sweep(solver, omega: np.ndarray
     True
     """
     omega = np.asarray(omega, dtype=float)
-    forest = _FORESTS.get(solver)
-    if forest is None:
-        forest = _FORESTS[solver] = _Forest(solver)
+    forest = sturm_forest(solver)
     if forest.frequency_dependent:
         return (solver.mode_count(omega), *solver.determinant(omega))
     count, sign, logdet, doubtful = forest.evaluate(omega)
