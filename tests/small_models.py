@@ -13,3 +13,16 @@ TWO_BODIES = {
         "hinge": {"connects": ["plate", "gyro"], "at": [0.02, 0, 0.04],
                   "stiffness": [4e6, 4e6, 4e6, 900, 900, 900],
                   "damping": [80, 80, 80, 0.02, 0.02, 0.02]}}}
+
+
+def example_without_snubbers():
+    """The bundled example with its snubbers removed: the linear model the exact linear
+    references (state space, closed forms, pyyeti) describe."""
+    import tomllib
+
+    import mstmm
+    data = tomllib.loads(mstmm.example_path().read_text())
+    for joint in data["joints"].values():
+        for mount in joint.get("mounts", [joint]):
+            mount.pop("snubber", None)
+    return mstmm.Model.from_dict(data)
