@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import mstmm
+from small_models import example_without_snubbers
 from mstmm.analyses.time.transient import transient_response
 from mstmm.analyses.time.sample_peaks import refine_peak
 from mstmm.elements import point_map
@@ -142,7 +143,7 @@ def test_random_tree_record_against_exact_state_space(seed, tolerance):
 
 
 def test_fft_and_step_routes_agree():
-    spec = mstmm.load(mstmm.example_path()).spec
+    spec = example_without_snubbers().spec      # the FFT route is linear
     time = Time(5e-5, 401)
     t = time.seconds
     a = 30 * G * np.where(t < 0.005, np.sin(np.pi * t / 0.005), 0.0)

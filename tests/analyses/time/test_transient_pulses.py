@@ -9,6 +9,7 @@ import pytest
 import scipy.linalg
 
 import mstmm
+from small_models import example_without_snubbers
 from mstmm.analyses.selection import parse_response
 from mstmm.analyses.time.transient import TransientError, transient_response
 from mstmm.analyses.time.transient_plan import modal_rates
@@ -82,7 +83,7 @@ def test_every_pulse_on_an_sdof_within_its_estimate(name, tolerance):
 def test_every_pulse_on_the_lgsimu_within_its_estimate(name, tolerance):
     """A tree: every peak within the tolerance and within its estimate, the histories within
     the tolerance of the peak (before: the jump pulses were 8.5e-4 off in the history)."""
-    model = mstmm.load(mstmm.example_path())
+    model = example_without_snubbers()   # linear: the exact reference
     responses = ["platform.y", "gyro_x.rx", "platform.accelerometer_x.x"]
     pulse = pulse_from_name(name, 30, 0.006)
     result = model.transient(None, {"base.y": pulse}, responses, tolerance=tolerance,
@@ -107,7 +108,7 @@ def test_compensated_pulses_within_their_estimate(name, compensation):
     """Pre- and post-pulses whose durations are irrational multiples of T: the axis is
     aligned on the jumps and starts before 0, the kinks left between samples are integrated
     across, and the estimate (which then also bounds the spread of the finest runs) holds."""
-    model = mstmm.load(mstmm.example_path())
+    model = example_without_snubbers()   # linear: the exact reference
     pulse = pulse_from_name(name, 20, 0.006, compensation=compensation)
     t1 = pulse.main_start
     t2 = pulse.end - t1 - 0.006
