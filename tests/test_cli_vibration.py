@@ -109,10 +109,10 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
     result = runner.invoke(app, ["report", "-o", str(output)], catch_exceptions=False)
     assert result.exit_code == 0, result.output
     page = output.read_text()
-    # Interactive by default: Figs 7-8, 9, 10, 11, 12, the shock and overload sections and
-    # the temperature envelope as plotly figures, plus the 3D model and
-    # the mode animation; plotly.js embedded once; no PNG.
-    assert page.count('class="plotly-graph-div"') == 12
+    # Interactive by default: Figs 7-8, 9, 10, 11, 12, the shock (with the snubbers'
+    # contacts) and overload sections and the temperature envelope as plotly figures, plus
+    # the 3D model and the mode animation; plotly.js embedded once; no PNG.
+    assert page.count('class="plotly-graph-div"') == 13
     from plotly.offline import get_plotlyjs
     bundle = get_plotlyjs()
     assert page.count(bundle) == 1
@@ -122,14 +122,17 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
                    "cf. the paper's Fig. 10", "cf. the paper's Fig. 11",
                    "cf. the paper's Fig. 12", "Natural frequencies"):
         assert figure in page
-    for n in range(1, 11):  # numbered by the report itself
+    for n in range(1, 12):  # numbered by the report itself
         assert f"Fig. {n}:" in page
     # Issue 19 §3, §5: the bundled example is judged at its operating temperatures, and the
     # summary verdict is the worst of them, naming the temperature that governs
     assert "Temperature envelope: the verdicts at the operating temperatures" in page
     assert ("verdict (worst over the operating temperatures)</th><td><b>FAIL over 3 operating "
             "temperatures (-40 .. 70 degC); governed by 70 degC (hot), shock travel") in page
-    assert "Fig. 10: temperature envelope: transmissibility of platform.y" in page
+    assert "Fig. 11: temperature envelope: transmissibility of platform.y" in page
+    # Issue 19 §4, §5: the shock answered with the snubbers
+    assert "Fig. 9: snubber contacts under a 30 g, 11 ms half-sine along base.y" in page
+    assert "bottoms out at 4 mm" in page and "the snubbers catch it" in page
     assert "judged response</th><td>platform.y" in page
     # Issue 19 §2: every isolator group's stiffness about its carried centre of mass
     groups = mstmm.load(mstmm.example_path()).isolator_stiffness()
@@ -149,7 +152,8 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
                     "report-fig07-08-frf.csv", "report-fig09-attitude-sine.csv",
                     "report-fig10-input-psd.csv", "report-fig11-output-psd.csv",
                     "report-fig12-error-vs-damping.csv", "report-modes.csv",
-                    "report-overload-mounts.csv", "report-shock-history.csv",
+                    "report-overload-mounts.csv", "report-shock-contacts.csv",
+                    "report-shock-history.csv",
                     "report-shock-mounts.csv", "report-shock-srs.csv"]
     difference = float(re.search(r"Newton–Euler: <b>([0-9.e+-]+)</b>", page).group(1))
     assert difference < 1e-9
@@ -161,13 +165,14 @@ def test_report_static_keeps_the_matplotlib_pngs(tmp_path):
                            catch_exceptions=False)
     assert result.exit_code == 0, result.output
     page = output.read_text()
-    # Figs 7-8, 9, 10, 11, 12, shock, overload and the temperature envelope
-    assert page.count("data:image/png;base64,") == 10
+    # Figs 7-8, 9, 10, 11, 12, shock (with the snubbers' contacts), overload and the
+    # temperature envelope
+    assert page.count("data:image/png;base64,") == 11
     assert "Plotly.newPlot" not in page and "plotly.js" not in page
     for n in range(1, 6):
         assert f"Fig. {n}:" in page
     assert not re.search(r"""(src|href)=["'](?!data:)""", page)
-    assert len(list(tmp_path.glob("static-*.csv"))) == 12   # with the envelope's two
+    assert len(list(tmp_path.glob("static-*.csv"))) == 13   # with the envelope's two
 
 
 def test_report_judges_the_response_along_the_excitation(tmp_path):

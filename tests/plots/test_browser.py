@@ -151,8 +151,8 @@ def test_mode_animation_renders_and_plays(tmp_path, example):
 
 def test_interactive_report_of_the_example_renders_every_figure(tmp_path):
     """Issue 14, item 7: the bundled example's report opens offline, every figure renders
-    (10 curve figures as SVG: the paper's five, the shock and overload sections and the
-    temperature envelope; the 3D
+    (11 curve figures as SVG: the paper's five, the shock (with the snubbers' contacts) and
+    overload sections and the temperature envelope; the 3D
     model and the mode animation as WebGL), no JavaScript error is logged."""
     from typer.testing import CliRunner
 
@@ -164,7 +164,7 @@ def test_interactive_report_of_the_example_renders_every_figure(tmp_path):
     dom, log = chromium(tmp_path, hooked(page), "--dump-dom", budget_ms=30000)
     assert_no_javascript_error(dom, log)
     figures = dom.count('class="plotly-graph-div')
-    assert figures == 12
+    assert figures == 13
     # Every figure has drawn: plotly adds its SVG layers to each div, and a GL container to
     # each 3D scene; the curve figures each draw their traces as SVG paths.
     assert dom.count('class="main-svg"') >= 2 * figures

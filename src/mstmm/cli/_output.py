@@ -71,16 +71,27 @@ errors = _Console(stderr=True, highlight=False, markup=False)
 FIGURE_FORMATS = ("png", "svg", "pdf", "eps", "ps", "jpg", "jpeg", "tif", "tiff", "webp")
 
 
+def note_after(text: str) -> None:
+    """A note for stderr once the command has succeeded (a refusal stays one line)."""
+    _PENDING_NOTES.append(text)
+
+
+_PENDING_NOTES: list[str] = []
+
+
 @contextlib.contextmanager
 def user_errors() -> Iterator[None]:
     """Turn every error a user can cause into one clear line and exit status 1.
 
     Errors mstmm raises on purpose, file-system errors and input that nests
     too deeply or does not fit in memory are the user's; anything else is a
-    bug and keeps its traceback.
+    bug and keeps its traceback.  Notes left by :func:`note_after` are printed
+    when the block succeeds.
     """
     try:
         yield
+        for text in _PENDING_NOTES:
+            errors.print(f"note: {text}", soft_wrap=True)
     except MstmmError as exc:
         print_error(str(exc))
     except UnicodeDecodeError as exc:
@@ -94,6 +105,8 @@ def user_errors() -> Iterator[None]:
     except MemoryError:
         print_error("the request does not fit in memory; ask for fewer frequencies, samples "
                     "or modes")
+    finally:
+        _PENDING_NOTES.clear()
 
 
 def print_error(message: str) -> None:

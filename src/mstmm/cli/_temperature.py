@@ -7,7 +7,7 @@ from typing import Any, Optional
 
 import typer
 
-from ._output import errors
+from ._output import errors, note_after
 
 __all__ = ["TemperatureOpt", "load_model"]
 
@@ -36,7 +36,6 @@ def load_model(path: Path, temperature: Optional[str], linear: bool = False,
                      "temperature tables (temperature_c)", soft_wrap=True)
     if linear and model.spec.has_snubbers:
         count = sum(m.snubber is not None for j in model.spec.joints for m in j.mounts)
-        errors.print(f"note: frequency-domain analyses use the linear model: the snubbers of "
-                     f"{count} mount(s) stay open (they act in shock and overload)",
-                     soft_wrap=True)
+        note_after(f"frequency-domain analyses use the linear model: the snubbers of {count} "
+                   "mount(s) stay open (they act in shock and overload)")
     return model

@@ -137,11 +137,11 @@ def tune(study: Study) -> TuneResult:
     ...     "parameters": [{"name": "k", "mode": "scale", "bounds": [0.5, 2.0],
     ...                     "path": "joints.foundation_isolators.mounts[*].stiffness"}],
     ...     "metrics": [{"kind": "natural_frequencies", "first": 1}],
-    ...     "tune": {"keep": "damping_ratio", "targets": [{
-    ...         "variable": "natural_frequency_hz", "select": {"mode": 1}, "equals": 15.0}]}})
+    ...     "tune": {"targets": [{
+    ...         "variable": "natural_frequency_hz", "select": {"mode": 1}, "equals": 16.0}]}})
     >>> result = tune(study)
     >>> result.success, round(float(result.achieved[0]), 4)
-    (True, 15.0)
+    (True, 16.0)
     """
     try:
         return _tune(study)
