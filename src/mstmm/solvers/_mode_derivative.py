@@ -162,7 +162,7 @@ def sturm_sweep_with_derivative(solver, omega: np.ndarray, slope: bool = True):
     --------
     >>> import numpy as np, mstmm
     >>> model = mstmm.load(mstmm.example_path())
-    >>> w = 2 * np.pi * np.array([100.0, 100.0 * (1 + 1e-7)])
+    >>> w = 2 * np.pi * np.array([200.0, 200.0 * (1 + 1e-7)])   # far from a mode
     >>> count, sign, logdet, slope = sturm_sweep_with_derivative(model.riccati, w)
     >>> bool(abs((logdet[1] - logdet[0]) / (w[1]**2 - w[0]**2) / slope[0] - 1) < 1e-5)
     True
