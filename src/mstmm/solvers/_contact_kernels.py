@@ -181,12 +181,15 @@ def contact_chunk(n0, h, parent, pinv, gain, force_map, rigid_map, c_diag, c_cou
             for k in range(6):
                 an[b, k] *= s0             # the linear prediction of a₊
                 xlin[b, k] = z[b, k] + hh * an[b, k]
-                vlin[b, k] = u[b, k] + 0.5 * h * an[b, k]
         for j in range(nc):
             ulin[j] = _coordinate(j, cbody, csel, xlin)
-            udlin[j] = _coordinate(j, cbody, csel, vlin)
         if na > 0:
+            # velocities only of the engaged axes (the others need none unless an event)
+            for b in range(nb):
+                for k in range(6):
+                    vlin[b, k] = u[b, k] + 0.5 * h * an[b, k]
             for k in range(na):
+                udlin[active[k]] = _coordinate(active[k], cbody, csel, vlin)
                 f[k] = 0.0
             if not _contact_forces(h, active, side, ulin, udlin, fcols, gpos, gneg, ks, kh,
                                    cs, f):
@@ -198,7 +201,6 @@ def contact_chunk(n0, h, parent, pinv, gain, force_map, rigid_map, c_diag, c_cou
             for j in range(nc):
                 for k in range(na):
                     ulin[j] -= fcols[j, k] * f[k]
-                    udlin[j] -= 2.0 / h * fcols[j, k] * f[k]
         if not accept:
             event = False
             for j in range(nc):
@@ -209,11 +211,14 @@ def contact_chunk(n0, h, parent, pinv, gain, force_map, rigid_map, c_diag, c_cou
                 else:
                     event = event or ulin[j] > -gneg[j]
             if event:
+                for b in range(nb):
+                    for k in range(6):
+                        vlin[b, k] = u[b, k] + 0.5 * h * an[b, k]   # v₊ with the contact
                 for j in range(nc):
                     u_ends[0, j] = _coordinate(j, cbody, csel, x)
                     u_ends[1, j] = _coordinate(j, cbody, csel, v)
                     u_ends[2, j] = ulin[j]
-                    u_ends[3, j] = udlin[j]
+                    u_ends[3, j] = _coordinate(j, cbody, csel, vlin)
                 return i
         for k in range(na):
             f_end[k] = f[k]
