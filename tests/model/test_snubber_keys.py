@@ -68,3 +68,17 @@ def test_the_writer_round_trips_snubbers_and_two_sided_travel():
     np.testing.assert_array_equal(a.travel_negative, b.travel_negative)
     for key in ("stiffness", "damping", "hardening"):
         np.testing.assert_array_equal(getattr(a.snubber, key), getattr(b.snubber, key))
+
+
+def test_an_axis_given_zero_stiffness_has_no_stop_whatever_the_hardening():
+    from mstmm.model.mounts import parse_mount
+    mount = parse_mount({"at": [0, 0, 0], "axis": [1, 1, 0],
+                         "stiffness": {"axial": 5e4, "radial": 2e4}, "travel": "1 mm",
+                         "snubber": {"stiffness": {"axial": 5e5, "radial": 0},
+                                     "hardening": 1e12, "damping": 20}}, "m")
+    assert mount.snubber.axes.tolist() == [False, False, True]
+    np.testing.assert_array_equal(mount.snubber.hardening, [0, 0, 1e12])
+    np.testing.assert_array_equal(mount.snubber.damping, [0, 0, 20])
+    cubic = parse_mount({"at": [0, 0, 0], "stiffness": [5e4] * 3, "travel": "1 mm",
+                         "snubber": {"hardening": 1e12}}, "m")
+    assert cubic.snubber.axes.all()

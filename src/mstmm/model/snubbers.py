@@ -7,8 +7,9 @@ Keys (see :mod:`mstmm.model.mounts`)::
     snubber = {stiffness = "2e6 N/m", damping = "50 N*s/m", hardening = "1e12 N/m^3"}
 
 Each value is one number for the three local axes, three values ``[x, y, z]`` or,
-with ``axis``, ``{axial = ..., radial = ...}``.  An axis whose snubber stiffness and
-hardening are both 0 has no stop.  A snubber needs the mount's ``travel``: the stop
+with ``axis``, ``{axial = ..., radial = ...}``.  An axis given a zero ``stiffness`` has no
+stop (its hardening and damping are ignored); a pure cubic stop gives ``hardening`` and
+no ``stiffness``.  A snubber needs the mount's ``travel``: the stop
 acts beyond it.
 """
 
@@ -61,6 +62,12 @@ def parse_snubber(value: Any, path: str, has_axis: bool, has_travel: bool) -> Sn
     values = {key: _per_axis(axisymmetric_form(value[key], f"{path}.{key}", has_axis),
                              f"{path}.{key}", dim) if key in value else np.zeros(3)
               for key, dim in SNUBBER_KEYS.items()}
+    if "stiffness" in value:
+        # An axis given zero stiffness has no stop, whatever one hardening value says
+        # ({axial = ..., radial = 0} stops only the axial motion).
+        open_axes = values["stiffness"] == 0
+        values["hardening"] = np.where(open_axes, 0.0, values["hardening"])
+        values["damping"] = np.where(open_axes, 0.0, values["damping"])
     snubber = Snubber(**values)
     if not np.any(snubber.axes):
         raise ModelError("every axis has zero snubber stiffness and hardening, so there is "
