@@ -147,6 +147,12 @@ def test_block_with_a_stop_is_an_exact_sdof(ks, kh, cs, gn):
     np.testing.assert_allclose([t for *_, t in intervals], [t for _, t in got], rtol=0,
                                atol=1e-8)
     assert "bottoms out at" in result.sway_summary()
+    # the largest penetration (refined between the steps) against the reference's, within
+    # its own estimate: the deepest excursion past either travel
+    deepest = max(np.max(y) - gp, -np.min(y) - gn)
+    k = int(np.argmax(table.penetration_m))
+    assert abs(table.penetration_m[k] - deepest) <= table.error_estimate_m[k] + 1e-9 * gp, (
+        table.penetration_m[k], deepest, table.error_estimate_m[k])
 
 
 def _tree() -> dict:

@@ -23,7 +23,7 @@ import numpy as np
 
 from ._transient_kernels import _jump_peak, _solve_tree, observe
 
-__all__ = ["contact_chunk", "coordinates", "flexibility"]
+__all__ = ["contact_chunk", "coordinates", "flexibility", "refined_peak"]
 
 #: Newton iterations on the contact forces before giving up (quadratic convergence
 #: takes 3-6 even with a strong cubic term).
@@ -108,12 +108,33 @@ def _contact_forces(h, active, side, ulin, udlin, fcols, gpos, gneg, ks, kh, cs,
 
 
 @numba.njit(cache=True)
+def _track(q, j, value, t, peak, peak_t, last, last_t, win, win_t, pending):
+    """Keep the largest sample of quantity q (0 penetration, 1 |force|) of axis j with the
+    samples before and after it."""
+    if value > peak[q, j]:
+        peak[q, j] = value
+        peak_t[q, j] = t
+        win[q, j, 0] = last[q, j]
+        win_t[q, j, 0] = last_t[q, j]
+        win[q, j, 1] = value
+        win_t[q, j, 1] = t
+        win[q, j, 2] = np.nan
+        pending[q, j] = 1
+    elif pending[q, j] == 1:
+        win[q, j, 2] = value
+        win_t[q, j, 2] = t
+        pending[q, j] = 0
+    last[q, j] = value
+    last_t[q, j] = t
+
+
+@numba.njit(cache=True)
 def contact_chunk(n0, h, parent, pinv, gain, force_map, rigid_map, c_diag, c_coupling,
                   k_diag, k_coupling, accel, jumps, state, base,
                   sig_body, sig_sel, sig_qty, sig_base, record, every, out0, hist,
                   best, best_index, window, ring, pending, jump_best, jump_value, jump_index,
                   cbody, csel, gpos, gneg, ks, kh, cs, side, active, wcols, fcols,
-                  observing, accept, t0, pen_max, pen_time, force_max, force_time,
+                  observing, accept, t0, peak, peak_t, last, last_t, win, win_t, due,
                   u_ends, f_end):
     """Newmark steps from global step n0 with contact; returns the steps committed.
 
@@ -127,7 +148,10 @@ def contact_chunk(n0, h, parent, pinv, gain, force_map, rigid_map, c_diag, c_cou
     would change state is not committed: the return value is then less than
     ``len(accel)``, and ``u_ends`` (4, nc) holds u, u̇ at that step's start and its
     tentative end.  ``pen_max``/``force_max`` (nc,) keep each axis' largest
-    penetration and |force| (and when, ``t0`` + steps × h).  ``f_end`` (na,) is the
+    penetration and |force| (and when, ``t0`` + steps × h): rows 0 and 1 of ``peak`` and
+    ``peak_t`` (2, nc), with the samples around each (``win``, ``win_t`` (2, nc, 3), the
+    last sample ``last``/``last_t``, ``due`` 1 while the sample after the peak is due)
+    for a parabola between the steps (:func:`refined_peak`).  ``f_end`` (na,) is the
     last step's force.  Returns -1 if the contact forces did not converge.
     """
     nb = parent.shape[0]
@@ -232,12 +256,8 @@ def contact_chunk(n0, h, parent, pinv, gain, force_map, rigid_map, c_diag, c_cou
         for k in range(na):
             j = active[k]
             p = ulin[j] - gpos[j] if side[j] > 0 else -(ulin[j] + gneg[j])
-            if p > pen_max[j]:
-                pen_max[j] = p
-                pen_time[j] = t_now
-            if abs(f[k]) > force_max[j]:
-                force_max[j] = abs(f[k])
-                force_time[j] = t_now
+            _track(0, j, p, t_now, peak, peak_t, last, last_t, win, win_t, due)
+            _track(1, j, abs(f[k]), t_now, peak, peak_t, last, last_t, win, win_t, due)
         for j in range(ncol):
             w[j] += h * wd[j] + h * h * (wdd[j] / 3.0 + left[j] / 6.0)
             wd[j] += 0.5 * h * (wdd[j] + left[j])
@@ -261,3 +281,21 @@ def contact_chunk(n0, h, parent, pinv, gain, force_map, rigid_map, c_diag, c_cou
             observe(n, state, base, sig_body, sig_sel, sig_qty, sig_base, record, every,
                     out0, hist, best, best_index, window, ring, pending)
     return accel.shape[0]
+
+
+def refined_peak(values, times) -> tuple[float, float]:
+    """The vertex of the parabola through three samples (t₀ < t₁ < t₂, the middle one the
+    largest), or the middle sample where the three do not bracket a maximum."""
+    (y0, y1, y2), (t0, t1, t2) = values, times
+    if not (np.isfinite(y0) and np.isfinite(y2) and t0 < t1 < t2):
+        return float(y1), float(t1)
+    # divided differences of the interpolating parabola
+    d01, d12 = (y1 - y0) / (t1 - t0), (y2 - y1) / (t2 - t1)
+    curvature = (d12 - d01) / (t2 - t0)
+    if not curvature < 0:
+        return float(y1), float(t1)
+    vertex = 0.5 * (t0 + t1) - d01 / (2 * curvature)
+    if not t0 <= vertex <= t2:
+        return float(y1), float(t1)
+    value = y1 + d01 * (vertex - t1) + curvature * (vertex - t0) * (vertex - t1)
+    return float(max(value, y1)), float(vertex)

@@ -142,8 +142,12 @@ class ContactStepper(TreeStepper):
                        np.full(ns, -1, dtype=np.int64)]
         self._sig = (signals.body, signals.selector, signals.quantity,
                      np.ascontiguousarray(signals.base[:, cols]), record, every, 0)
-        self._stats = [np.zeros(len(c)), np.full(len(c), np.nan), np.zeros(len(c)),
-                       np.full(len(c), np.nan)]
+        # per axis, rows penetration and |force|: largest sample and when, last sample and
+        # when, the samples around the largest and when, whether the one after is due
+        nc = len(c)
+        self._stats = [np.zeros((2, nc)), np.full((2, nc), np.nan), np.zeros((2, nc)),
+                       np.zeros((2, nc)), np.full((2, nc, 3), np.nan),
+                       np.full((2, nc, 3), np.nan), np.zeros((2, nc), dtype=np.int64)]
         self._ends = np.zeros((4, len(c)))
         accel0, _ = forcing(0, 1)
         motion = np.zeros((3, ncol))
@@ -321,13 +325,16 @@ class ContactStepper(TreeStepper):
                 if b >= 0 and jump:
                     state[2, b] -= mass_inv[b] @ (c.selector[j, t] * jump)
             if old:
-                self._close(run.open.pop(int(j)), time)
+                self._close(run.open.pop(int(j)), time, abs(force_old))
             else:
                 event = ContactEvent(int(j), new, time)
                 run.open[int(j)] = event
                 run.events.append(event)
-                self._stats[0][j], self._stats[1][j] = 0.0, time
-                self._stats[2][j], self._stats[3][j] = abs(force_new), time
+                peak, peak_t, last, last_t, win, win_t, pending = self._stats
+                # the engagement starts at its stop: no penetration, the force's right limit
+                peak[:, j] = last[:, j] = (0.0, abs(force_new))
+                peak_t[:, j] = last_t[:, j] = time
+                win[:, j], win_t[:, j], pending[:, j] = np.nan, np.nan, 0
 
     def _law(self, j: int, side: int, u: float, ud: float) -> float:
         c = self.contacts
@@ -336,10 +343,22 @@ class ContactStepper(TreeStepper):
         p = u - c.gap_positive[j] if side > 0 else u + c.gap_negative[j]
         return float(c.stiffness[j] * p + c.hardening[j] * p**3 + c.damping[j] * ud)
 
-    def _close(self, event: ContactEvent, time: float | None) -> None:
+    def _close(self, event: ContactEvent, time: float | None, force: float = np.nan) -> None:
+        """End an engagement at ``time`` (None: still engaged at the end of the run), where
+        the force before opening was ``force``: its largest penetration and force, refined
+        between the steps by the parabola through the samples around them."""
         j = event.axis
         event.time_out_s = time
-        event.penetration_m, event.penetration_time_s = float(self._stats[0][j]), float(
-            self._stats[1][j])
-        event.force_n, event.force_time_s = float(self._stats[2][j]), float(self._stats[3][j])
+        peak, peak_t, _, _, win, win_t, pending = self._stats
+        out = []
+        for q, at_release in ((0, 0.0), (1, force)):
+            values, times = win[q, j].copy(), win_t[q, j].copy()
+            if pending[q, j] and time is not None:     # the peak was the last step: the
+                values[2], times[2] = at_release, time  # opening is the sample after it
+            if np.isnan(values[1]):
+                out.append((float(peak[q, j]), float(peak_t[q, j])))
+            else:
+                out.append(ckernels.refined_peak(values, times))
+        (event.penetration_m, event.penetration_time_s), (event.force_n,
+                                                          event.force_time_s) = out
 
