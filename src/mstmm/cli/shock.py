@@ -56,7 +56,9 @@ def _print_mounts(table, what: str = "peak deflection") -> None:
             say(text + " (no travel declared)")
             continue
         verdict = "PASS" if table.passed(k) else "FAIL"
-        say(f"{text}, margin {_mm(margin * 1e3)} mm: {verdict}",
+        # two-sided: each side against its own travel, the tighter one shown
+        which = " (tighter side)" if table.peak_positive is not None else ""
+        say(f"{text}, margin{which} {_mm(margin * 1e3)} mm: {verdict}",
             style="green" if table.passed(k) else "red")
     first = table.first_to_bottom_out
     if first is not None:
