@@ -66,3 +66,19 @@ def test_the_shock_and_overload_are_the_ones_asked_for():
     short = shock_sections(model, "base.y", "platform.y", peak_g=30.0, duration_s=0.006)
     shock = model.transient(None, {"base.y": HalfSine.from_g(30, 0.006)}, ["platform.y"])
     assert_allclose(short[0].columns[2], shock.history[:, 0], rtol=1e-12)
+
+
+def test_the_interactive_contacts_figure_is_a_timeline_per_mount_axis():
+    from mstmm.report.interactive import section_figure
+    model = mstmm.load(mstmm.example_path())
+    section = shock_sections(model, "base.y", "platform.y")[3]
+    assert section.csv_name == "shock-contacts" and len(section.labels) == len(
+        section.columns[0])
+    fig = section_figure(section)
+    bars = [trace for trace in fig.data if trace.type == "bar"]
+    assert {trace.name for trace in bars} == {"positive side", "negative side"}
+    assert all(trace.orientation == "h" for trace in bars)
+    starts = np.concatenate([np.asarray(trace.base, float) for trace in bars])
+    assert_allclose(np.sort(starts), np.sort(section.columns[2]), rtol=1e-12)
+    rows = {y for trace in bars for y in trace.y}
+    assert rows == {name.replace("joints.", "") for name in section.labels}

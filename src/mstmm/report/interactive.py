@@ -114,6 +114,8 @@ def section_figure(section: Section, number: int | None = None, title: bool = Tr
     """
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
+    if section.csv_name == "shock-contacts":
+        return _contact_timeline(section, number, title)
     header, arrays = _columns(section)
     xi = 1 if header[0].endswith("_scale") and len(header) > 2 else 0
     x = arrays[xi]
@@ -182,6 +184,39 @@ def section_figure(section: Section, number: int | None = None, title: bool = Tr
                       height=560 if phases else 430, hovermode="x unified",
                       legend={"orientation": "h", "yanchor": "top", "y": -0.18 if not phases
                               else -0.12, "x": 0},
+                      margin={"l": 70, "r": 20, "t": 60 if title else 20, "b": 40})
+    return fig
+
+
+def _contact_timeline(section: Section, number: int | None, title: bool):
+    """The snubber contacts as a timeline: a bar per engagement on its mount axis's row,
+    from closing to opening (ms), red beyond the positive travel and blue the negative,
+    its peak force in the hover and as its label."""
+    import plotly.graph_objects as go
+    side, start, stop, depth, force = (np.asarray(c, float) for c in section.columns[1:6])
+    names = [name.replace("joints.", "") for name in section.labels]
+    end = float(np.nanmax(np.r_[stop, start, 0.0]))
+    stop = np.where(np.isfinite(stop), stop, end)
+    fig = go.Figure()
+    for value, colour, word in ((1, "#d62728", "positive side"), (-1, "#1f77b4",
+                                                                   "negative side")):
+        rows = np.flatnonzero(side == value)
+        fig.add_trace(go.Bar(
+            y=[names[k] for k in rows], x=(stop - start)[rows], base=start[rows],
+            orientation="h", name=word, marker_color=colour,
+            text=[f"{force[k]:.3g} N" for k in rows], textposition="outside",
+            customdata=np.stack([depth[rows], force[rows]], axis=1) if len(rows) else None,
+            hovertemplate="%{y}<br>from %{base:.4g} ms, %{x:.3g} ms long<br>%{customdata[0]:.3g} mm "
+                          "past the travel<br>peak force %{customdata[1]:.4g} N"
+                          "<extra></extra>"))
+    heading = ""
+    if title:
+        heading = section.title if number is None else re.sub(r"^Fig\. \d+", f"Fig. {number}",
+                                                               section.title)
+    fig.update_layout(title={"text": heading, "font": {"size": 14}}, template="plotly_white",
+                      barmode="overlay", height=160 + 28 * max(len(set(names)), 1),
+                      xaxis={"title": {"text": "time [ms]"}, "rangemode": "tozero"},
+                      legend={"orientation": "h", "yanchor": "top", "y": -0.25, "x": 0},
                       margin={"l": 70, "r": 20, "t": 60 if title else 20, "b": 40})
     return fig
 

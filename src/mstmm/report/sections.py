@@ -29,6 +29,7 @@ class Section:
     header: Sequence[str]
     columns: Sequence[np.ndarray]
     caption: str = ""                  # plain text; **...** is shown in bold
+    labels: Sequence[str] = ()         # a name per CSV row where rows are named things
 
 
 def emphasis(text: str) -> str:

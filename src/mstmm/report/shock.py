@@ -58,7 +58,7 @@ def _contact_section(shock, number: int, load: str) -> Section:
         caption = (f"No snubber is reached: the {table.snubbers} stop axes stay open, and the "
                    "response is the linear one.")
     return Section(f"Fig. {number}: snubber contacts under {load}",
-                   table.plot(), "shock-contacts", header, columns, caption)
+                   table.plot(), "shock-contacts", header, columns, caption, table.axes)
 
 
 def _mount_caption(table) -> str:
