@@ -57,6 +57,23 @@ def test_nu_instead_of_g_and_the_shape_helpers():
         assert parse_model(_model(**shape)).beams[0].J == pytest.approx(exact, rel=5e-3)
 
 
+def test_timoshenko_shear_coefficient_given_or_cowpers():
+    beam, = parse_model(_model(theory="timoshenko", shear_coefficient=0.8)).beams
+    assert (beam.theory, beam.shear_coefficient) == ("timoshenko", 0.8)
+    assert parse_model(_model()).beams[0].shear_coefficient is None
+    # Cowper (1966), written out with ν = E/(2G) − 1 = 0.346
+    nu = 70 / 52 - 1
+    for section, expected in (
+            ({"shape": "rectangle", "width": "12 mm", "height": "4 mm"},
+             10 * (1 + nu) / (12 + 11 * nu)),
+            ({"shape": "circle", "diameter": "6 mm"}, 6 * (1 + nu) / (7 + 6 * nu)),
+            ({"shape": "tube", "outer_diameter": "10 mm", "inner_diameter": "8 mm"},
+             6 * (1 + nu) * 1.64**2 / ((7 + 6 * nu) * 1.64**2 + (20 + 12 * nu) * 0.64))):
+        beam, = parse_model(_model(theory="timoshenko", area=None, Iy=None, Iz=None, J=None,
+                                   section=section)).beams
+        assert beam.shear_coefficient == pytest.approx(expected, rel=1e-14)
+
+
 def test_y_axis_is_projected_and_free_ends_are_massless_nodes():
     spec = parse_model(_model(to=[0.1, 0.1, 0], y_axis=[0, 0, 1], connects=["imu", "free"]))
     beam, = spec.beams
@@ -84,7 +101,10 @@ def test_y_axis_is_projected_and_free_ends_are_massless_nodes():
     (dict(to=[0, 0, 0]), "beams.bracket.to", "positive length"),
     (dict(y_axis=[2, 0, 0]), "beams.bracket.y_axis", "parallel"),
     (dict(theory="bernoulli"), "beams.bracket.theory", "euler-bernoulli"),
-    (dict(theory="timoshenko"), "beams.bracket.theory", "not available"),
+    (dict(theory="timoshenko"), "beams.bracket", "needs the section's shear_coefficient"),
+    (dict(theory="timoshenko", shear_coefficient=2.0), "beams.bracket.shear_coefficient",
+     "(0, 1.5]"),
+    (dict(shear_coefficient=0.85), "beams.bracket.shear_coefficient", "timoshenko\" only"),
     (dict(colour="red"), "beams.bracket.colour", "unknown key"),
     (dict(Iy="64 mm^3"), "beams.bracket.Iy", "second moment"),
 ])

@@ -9,7 +9,10 @@ families, each exact (distributed mass, no discretisation):
 * bending in the xy plane (v, θz = v'): EIz, ρA, β⁴ = ρAΩ²L⁴/(EIz);
 * bending in the xz plane (w, θy = −w'): EIy, ρA, β⁴ = ρAΩ²L⁴/(EIy)
 
-(Euler–Bernoulli: no shear deformation, no rotary inertia).  A loss factor η makes the
+(Euler–Bernoulli: no shear deformation, no rotary inertia).  With ``theory =
+"timoshenko"`` each bending plane is the exact Timoshenko member (shear rigidity κGA,
+rotary inertia ρIz or ρIy; ψ the section rotation in place of v′, −w′), solved by
+`.timoshenko.TimoshenkoPlane`.  A loss factor η makes the
 moduli E(1 + iη), G(1 + iη) in damped solves (hysteretic damping, as for the mounts).  The entries are the
 classical frequency-dependent stiffnesses (e.g. axial (EA/L) β cot β); they are
 evaluated by `.beam_functions`, stably at every β.  D(Ω) = K_static + ΔD(Ω): the static
@@ -30,6 +33,7 @@ import numpy as np
 from ..model.beams import BeamSpec
 from . import beam_functions as bf
 from .kinematics import point_map
+from .timoshenko import TimoshenkoPlane
 
 __all__ = ["BeamElement"]
 
@@ -74,6 +78,13 @@ class BeamElement:
         self._torsion = (s.G * s.J / L, L * np.sqrt(rho_ip / (s.G * s.J)))
         self._bend_z = (s.E * s.Iz / L, L * (s.density * s.area / (s.E * s.Iz)) ** 0.25)
         self._bend_y = (s.E * s.Iy / L, L * (s.density * s.area / (s.E * s.Iy)) ** 0.25)
+        # Timoshenko: the bending planes (xy: EIz, ρIz; xz: EIy, ρIy) solved exactly
+        self._planes: tuple[TimoshenkoPlane, TimoshenkoPlane] | None = None
+        if s.theory == "timoshenko":
+            shear = float(s.shear_coefficient or 0.0) * s.G * s.area
+            self._planes = (
+                TimoshenkoPlane(s.E * s.Iz, shear, s.density * s.area, s.density * s.Iz, L),
+                TimoshenkoPlane(s.E * s.Iy, shear, s.density * s.area, s.density * s.Iy, L))
 
     @property
     def mass(self) -> float:
@@ -96,6 +107,12 @@ class BeamElement:
             i, j = dofs
             out[:, i, i] = out[:, j, j] = d11
             out[:, i, j] = out[:, j, i] = d12
+        if self._planes is not None:
+            for timoshenko, (plane, sign) in zip(self._planes, (_PLANE_XY, _PLANE_XZ)):
+                block = timoshenko.matrix(omega**2 / modulus, dynamic_part) * modulus
+                idx = np.array(plane)
+                out[:, idx[:, None], idx[None, :]] = block * np.outer(sign, sign)
+            return out
         L = self.length
         scale = np.array([1 / L, 1.0, 1 / L, 1.0])
         for (stiff, per), (plane, sign) in ((self._bend_z, _PLANE_XY), (self._bend_y, _PLANE_XZ)):
@@ -183,8 +200,12 @@ class BeamElement:
         """J₀: natural frequencies of the beam clamped at both ends below each Ω."""
         total = np.zeros(len(np.atleast_1d(omega)), dtype=int)
         for family, beta in self._betas(omega):
+            if family is bf.BENDING and self._planes is not None:
+                continue
             total += (bf.bending_clamped_count(beta) if family is bf.BENDING
                       else bf.axial_clamped_count(beta))
+        for plane in self._planes or ():
+            total += plane.clamped_count(np.atleast_1d(omega).astype(float) ** 2)
         return total
 
     def pole_factor(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -193,6 +214,11 @@ class BeamElement:
         sign = np.ones(len(np.atleast_1d(omega)))
         log = np.zeros(len(sign))
         for family, beta in self._betas(omega):
+            if family is bf.BENDING and self._planes is not None:
+                continue
             s, g = bf.pole_factor(family, beta)
+            sign, log = sign * s, log + g
+        for plane in self._planes or ():
+            s, g = plane.pole_factor(np.atleast_1d(omega).astype(float) ** 2)
             sign, log = sign * s, log + g
         return sign, log

@@ -17,7 +17,8 @@
     #     height = "5 mm"}, {shape = "circle", diameter = ...},
     #     {shape = "tube", outer_diameter = ..., inner_diameter = ...}
     y_axis = [0, 1, 0]              # the section's local y (projected normal to the axis)
-    theory = "euler-bernoulli"      # the default
+    theory = "euler-bernoulli"      # the default; or "timoshenko" (shear, rotary inertia)
+    shear_coefficient = 0.85        # Timoshenko's κ (a shape helper gives Cowper's)
     loss_factor = 0.002             # optional: E(1 + iη), G(1 + iη) in damped solves
 
 Each end is welded (all 6 DOFs) to its body, to the base, or ``"free"``: a free end is a
@@ -42,7 +43,8 @@ from ..units import to_si
 from ._checks import check_keys, check_name, describe, expect_table, suggest, vector
 from .spec import BASE, Body, _frozen
 
-__all__ = ["BEAM_KEYS", "FREE", "BeamSpec", "free_node_name", "parse_beams", "refuse_beams"]
+__all__ = ["BEAM_KEYS", "FREE", "BeamSpec", "cowper_shear_coefficient", "free_node_name",
+           "parse_beams", "refuse_beams"]
 
 #: The end of a beam that is not welded to anything.
 FREE = "free"
@@ -165,19 +167,58 @@ def _parse_beam(name: str, data: Any, bodies: Mapping[str, Any]) -> BeamSpec:
     if theory not in _THEORIES:
         raise ModelError(f"unknown theory {theory!r}{suggest(str(theory), _THEORIES)}; "
                          f"choose {' or '.join(map(repr, _THEORIES))}", f"{path}.theory")
-    if theory == "timoshenko":
-        raise ModelError("theory = \"timoshenko\" is not available yet in this version; "
-                         "use \"euler-bernoulli\" (slender beams, L/h > 10)", f"{path}.theory")
-    if "shear_coefficient" in data:
-        raise ModelError("shear_coefficient applies to theory = \"timoshenko\" only; "
-                         "remove it", f"{path}.shear_coefficient")
+    shear = _shear_coefficient(data, path, theory, G / E)
     axes = _axes(start, end, data.get("y_axis"), f"{path}.y_axis")
     eta = to_si(data.get("loss_factor", 0.0), "dimensionless", f"{path}.loss_factor")
     if not 0 <= eta < 1:
         raise ModelError(f"loss_factor must lie in [0, 1), got {eta:g} (metals: 1e-4 to 1e-3)",
                          f"{path}.loss_factor")
     return BeamSpec(name, connects, start, end, E, G, density, *section, axes=axes,
-                    theory=theory, free=free, loss_factor=eta)
+                    theory=theory, shear_coefficient=shear, free=free, loss_factor=eta)
+
+
+def cowper_shear_coefficient(section: Mapping[str, float], shape: str, nu: float) -> float:
+    """Cowper's (1966) shear coefficient κ of a shape helper's section.
+
+    Rectangle 10(1 + ν)/(12 + 11ν); circle 6(1 + ν)/(7 + 6ν); tube, m = inner/outer
+    diameter, 6(1 + ν)(1 + m²)² / ((7 + 6ν)(1 + m²)² + (20 + 12ν) m²).
+
+    Examples
+    --------
+    >>> round(cowper_shear_coefficient({}, "rectangle", 0.3), 6)
+    0.849673
+    """
+    if shape == "rectangle":
+        return 10 * (1 + nu) / (12 + 11 * nu)
+    if shape == "circle":
+        return 6 * (1 + nu) / (7 + 6 * nu)
+    m2 = (section["inner_diameter"] / section["outer_diameter"]) ** 2
+    return 6 * (1 + nu) * (1 + m2) ** 2 / ((7 + 6 * nu) * (1 + m2) ** 2 + (20 + 12 * nu) * m2)
+
+
+def _shear_coefficient(data: Mapping[str, Any], path: str, theory: str,
+                       g_over_e: float) -> float | None:
+    """κ of a Timoshenko beam: given, or Cowper's for a shape helper; None otherwise."""
+    key = f"{path}.shear_coefficient"
+    if theory != "timoshenko":
+        if "shear_coefficient" in data:
+            raise ModelError('shear_coefficient applies to theory = "timoshenko" only; '
+                             "remove it (or set the theory)", key)
+        return None
+    if "shear_coefficient" in data:
+        value = to_si(data["shear_coefficient"], "dimensionless", key)
+        if not 0 < value <= 1.5:
+            raise ModelError(f"shear_coefficient must lie in (0, 1.5], got {value:g} "
+                             "(5/6 for a rectangle, 0.9 for a circle)", key)
+        return value
+    section = data.get("section")
+    if isinstance(section, Mapping) and section.get("shape") in _SHAPES:
+        sizes = {k: to_si(section[k], "length", f"{path}.section.{k}")
+                 for k in _SHAPES[section["shape"]]}
+        return cowper_shear_coefficient(sizes, section["shape"], 1 / (2 * g_over_e) - 1)
+    raise ModelError('theory = "timoshenko" needs the section\'s shear_coefficient κ '
+                     "(e.g. shear_coefficient = 0.85 for a rectangle), or a shape helper "
+                     "section = {shape = ...}, whose Cowper value is used", path)
 
 
 def _beam_connects(value: Any, path: str, name: str, bodies: Mapping[str, Any]
