@@ -301,12 +301,16 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
         """Number of natural frequencies below each frequency (Wittrick–Williams)."""
         return self.riccati.mode_count(_frequency(freq_hz).omega)
 
-    def mode_shapes(self, max_hz: float, method: str = "mstmm") -> ModeShapes:
+    def mode_shapes(self, max_hz: float, method: str = "mstmm",
+                    beam_points: int | Sequence[float] = 5) -> ModeShapes:
         """Natural frequencies below ``max_hz`` and mass-normalised body motions.
 
         ``mstmm`` finds the shapes by inverse iteration with MSTMM solves;
         ``newton-euler`` from an SVD of the square-root factor of K (see
-        `NewtonEulerModel.natural_frequencies`).
+        `NewtonEulerModel.natural_frequencies`).  With beams, ``beam_points`` says where
+        along each beam the shape is given (``ModeShapes.beam_shapes``): a number of
+        equally spaced points from end to end (default 5: ξ = 0, 0.25, 0.5, 0.75, 1), or
+        the fractions ξ of the length themselves.
         """
         method = _check_method(method)
         bodies = tuple(self.spec.bodies)
@@ -317,11 +321,17 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
             return ModeShapes(hz[keep], _normalise_sign(shapes[keep]), bodies, mass)
         if method == "mstmm-plain":
             raise SelectionError("mode shapes need method 'mstmm' or 'newton-euler'")
+        xi = _beam_points(beam_points) if self.spec.beams else None
         omega = 2 * np.pi * self.natural_frequencies(max_hz, method="mstmm")
         from ..analyses.modal.modes import mode_shapes_by_inverse_iteration
         shapes = mode_shapes_by_inverse_iteration(self.riccati, omega, mass)
+        if xi is None:
+            return ModeShapes(omega / (2 * np.pi), shapes, bodies, mass)
+        from ..analyses.modal.beam_modes import beam_deflections
         # (with beams the shapes are normalised with their exact mass: no body mass to carry)
-        return ModeShapes(omega / (2 * np.pi), shapes, bodies, None if self.spec.beams else mass)
+        return ModeShapes(omega / (2 * np.pi), shapes, bodies, None,
+                          beams=tuple(f"beams.{b.name}" for b in self.spec.beams),
+                          beam_xi=xi, beam_shapes=beam_deflections(self.spec, omega, shapes, xi))
 
     # -- shock and overload ----------------------------------------------------------------
 
@@ -398,3 +408,20 @@ def _check_method(method: str) -> str:
     if method not in METHODS:
         raise SelectionError(f"unknown method {method!r}; use one of {', '.join(METHODS)}")
     return method
+
+
+def _beam_points(points: Any) -> np.ndarray:
+    """The fractions ξ of ``Model.mode_shapes(beam_points=...)``: a count or the values."""
+    if isinstance(points, (int, np.integer)) and not isinstance(points, bool):
+        if points < 2:
+            raise SelectionError(f"beam_points: give at least 2 points (both ends), got "
+                                 f"{points}")
+        return np.linspace(0.0, 1.0, int(points))
+    try:
+        xi = np.asarray(points, dtype=float).ravel()
+    except (TypeError, ValueError):
+        xi = np.array([np.nan])
+    if not xi.size or not np.all((xi >= 0) & (xi <= 1)):
+        raise SelectionError(f"beam_points: expected a number of points or fractions of the "
+                             f"length from 0 (the 'from' end) to 1, got {points!r}")
+    return xi

@@ -19,7 +19,8 @@ class DesignAnalyses:
     def natural_frequencies(self, max_hz: float, method: str = "mstmm") -> Any:
         raise NotImplementedError
 
-    def mode_shapes(self, max_hz: float, method: str = "mstmm") -> "ModeShapes":
+    def mode_shapes(self, max_hz: float, method: str = "mstmm",
+                    beam_points: "int | Sequence[float]" = 5) -> "ModeShapes":
         raise NotImplementedError
 
     def modal_damping(self, max_hz: float, method: str = "mstmm") -> dict:
@@ -30,12 +31,6 @@ class DesignAnalyses:
         quotient (``method`` says which; :func:`mstmm.analyses.modal.damping.modal_damping`).
         """
         from ..analyses.modal.damping import dense_pencil_applies, modal_damping
-        if self.spec.beams:  # both routes need the Newton–Euler or shape model of the bodies
-            import numpy as np
-            hz = self.natural_frequencies(max_hz, method)
-            return {"frequencies_hz": hz, "damping_ratio": np.full(len(hz), np.nan),
-                    "damped_frequencies_hz": np.full(len(hz), np.nan),
-                    "method": "undamped beams (not computed)"}
         if dense_pencil_applies(self.spec):
             hz, shapes = self.natural_frequencies(max_hz, method), None
         else:

@@ -16,7 +16,10 @@ from ..io import write_csv
 from ..model.spec import DOFS
 from ._base import Result, plot_with
 
-__all__ = ["ModalTables"]
+#: The local families of a beam's energy shares (as `mstmm.analyses.modal.beam_energy`).
+BEAM_FAMILIES = ("axial", "torsion", "bending_xy", "bending_xz")
+
+__all__ = ["BEAM_FAMILIES", "ModalTables"]
 
 _ROTATION = np.array([False, False, False, True, True, True])
 
@@ -58,6 +61,15 @@ class ModalTables(Result):
         (:func:`mstmm.analyses.modal.damping.modal_damping`); None when not computed.
     damping_method : str
         How they were found: ``damped pencil`` (exact) or ``rayleigh quotient``.
+    beams : tuple of str
+        ``beams.NAME`` of every flexible beam, in model order (empty without beams).
+    beam_kinetic_energy, beam_strain_energy : ndarray, shape (nmodes, nbeams, 4), optional
+        Each beam's share of the mode's kinetic and strain energy, per local family
+        (:data:`BEAM_FAMILIES`: axial, torsion, bending in the local xy and xz planes),
+        from its exact field (`mstmm.analyses.modal.beam_energy`).  With beams, the bodies'
+        and the beams' kinetic shares together sum to 1, and so do the mounts' and the
+        beams' strain shares; ``kinetic_energy_by_direction`` holds the bodies' part only
+        (a beam's energy splits exactly by local family, not by global direction).
     """
 
     frequencies_hz: np.ndarray
@@ -71,6 +83,33 @@ class ModalTables(Result):
     damping_ratio: np.ndarray | None = None
     damped_frequencies_hz: np.ndarray | None = None
     damping_method: str = ""
+    beams: tuple[str, ...] = ()
+    beam_kinetic_energy: np.ndarray | None = None
+    beam_strain_energy: np.ndarray | None = None
+
+    def _beam_shares(self, which: str) -> np.ndarray:
+        values = getattr(self, f"beam_{which}_energy")
+        return (np.zeros((len(self.frequencies_hz), 0, len(BEAM_FAMILIES)))
+                if values is None else values)
+
+    @property
+    def kinetic_energy_by_beam(self) -> np.ndarray:
+        """(nmodes, nbeams) kinetic-energy share of each beam (its families summed)."""
+        return self._beam_shares("kinetic").sum(axis=2)
+
+    @property
+    def strain_energy_by_beam(self) -> np.ndarray:
+        """(nmodes, nbeams) strain-energy share of each beam (its families summed)."""
+        return self._beam_shares("strain").sum(axis=2)
+
+    def _kinetic_labels(self) -> list[str]:
+        return [f"{b}.{d}" for b in self.bodies for d in DOFS] + [
+            f"{b}.{f}" for b in self.beams for f in BEAM_FAMILIES]
+
+    def _kinetic_flat(self) -> np.ndarray:
+        n = len(self.frequencies_hz)
+        return np.hstack([self.kinetic_energy.reshape(n, -1),
+                          self._beam_shares("kinetic").reshape(n, -1)])
 
     @property
     def kinetic_energy_by_body(self) -> np.ndarray:
@@ -95,7 +134,8 @@ class ModalTables(Result):
     @property
     def strain_energy_by_joint(self) -> np.ndarray:
         """(nmodes, njoints) strain-energy share of each joint, its mounts summed."""
-        owner = np.array([self.joints.index(e.split(".mounts[")[0]) for e in self.elements])
+        owner = np.array([self.joints.index(e.split(".mounts[")[0]) for e in self.elements],
+                         dtype=int)
         out = np.zeros((len(self.frequencies_hz), len(self.joints)))
         np.add.at(out.T, owner, self.strain_energy_by_element.T)
         return out
@@ -117,14 +157,15 @@ class ModalTables(Result):
 
     @property
     def dominant(self) -> tuple[str, ...]:
-        """``BODY.DOF`` holding the largest kinetic-energy share of each mode."""
-        flat = self.kinetic_energy.reshape(len(self.frequencies_hz), -1).argmax(axis=1)
-        return tuple(f"{self.bodies[i // 6]}.{DOFS[i % 6]}" for i in flat)
+        """``BODY.DOF`` holding the largest kinetic-energy share of each mode (with beams,
+        possibly ``beams.NAME.FAMILY``)."""
+        labels = self._kinetic_labels()
+        return tuple(labels[i] for i in self._kinetic_flat().argmax(axis=1))
 
     @property
     def decoupling(self) -> np.ndarray:
         """(nmodes,) share of the kinetic energy in the dominant DOF (1 = fully decoupled)."""
-        return self.kinetic_energy.reshape(len(self.frequencies_hz), -1).max(axis=1)
+        return self._kinetic_flat().max(axis=1)
 
     @property
     def dominant_direction(self) -> tuple[str, ...]:
@@ -162,6 +203,14 @@ class ModalTables(Result):
                 "strain_energy_share": dict(zip(self.elements, strain[k].tolist())),
                 "strain_energy_share_by_joint": dict(zip(self.joints, by_joint[k].tolist())),
             })
+            if self.beams:
+                kin, strn = self._beam_shares("kinetic")[k], self._beam_shares("strain")[k]
+                modes[-1]["kinetic_energy_share"].update(zip(self.beams, kin.sum(1).tolist()))
+                modes[-1]["strain_energy_share"].update(zip(self.beams, strn.sum(1).tolist()))
+                modes[-1]["beam_kinetic_energy_share"] = {
+                    b: dict(zip(BEAM_FAMILIES, kin[i].tolist())) for i, b in enumerate(self.beams)}
+                modes[-1]["beam_strain_energy_share"] = {
+                    b: dict(zip(BEAM_FAMILIES, strn[i].tolist())) for i, b in enumerate(self.beams)}
             if self.damping_ratio is not None and self.damped_frequencies_hz is not None:
                 modes[-1]["damping_ratio"] = float(self.damping_ratio[k])
                 damped = float(self.damped_frequencies_hz[k])
@@ -171,6 +220,8 @@ class ModalTables(Result):
                 "rigid_mass": {"mass_kg": float(self.rigid_mass[0, 0]),
                                "inertia_about_origin_kg_m2": self.rigid_mass[3:, 3:].tolist()},
                 "damping_method": self.damping_method or None,
+                **({"beams": list(self.beams),
+                    "beam_families": list(BEAM_FAMILIES)} if self.beams else {}),
                 "modes": modes}
 
     def to_csv(self, path: str | Path) -> None:
@@ -192,6 +243,10 @@ class ModalTables(Result):
         header += [f"strain_energy_share.{e} [1]" for e in self.elements]
         header += [f"strain_energy_share.{j} [1]" for j in self.joints
                    if f"{j}" not in self.elements]
+        for kind in ("kinetic", "strain"):   # with beams only: per beam, then per family
+            header += [f"{kind}_energy_share.{b} [1]" for b in self.beams]
+            header += [f"{kind}_energy_share.{b}.{f} [1]" for b in self.beams
+                       for f in BEAM_FAMILIES]
         n = len(self.frequencies_hz)
         columns = [np.arange(1, n + 1), self.frequencies_hz, self.decoupling,
                    self.direction_decoupling,
@@ -200,6 +255,9 @@ class ModalTables(Result):
                    self.kinetic_energy_by_direction, self.kinetic_energy.reshape(n, -1),
                    self.strain_energy_by_element,
                    self.strain_energy_by_joint[:, [j not in self.elements for j in self.joints]]]
+        for kind in ("kinetic", "strain"):
+            columns += [self._beam_shares(kind).sum(axis=2),
+                        self._beam_shares(kind).reshape(n, -1)]
         if self.damping_ratio is not None and self.damped_frequencies_hz is not None:
             header[2:2] = ["damping_ratio [1]", "damped_frequency [Hz]"]
             columns[2:2] = [self.damping_ratio, self.damped_frequencies_hz]
@@ -237,8 +295,12 @@ class ModalTables(Result):
             rows = [lead[k] + [self.dominant[k], f"{100 * self.decoupling[k]:.1f}",
                                f"{self.dominant_direction[k]} "
                                f"{100 * self.direction_decoupling[k]:.1f}",
-                               best(self.kinetic_energy_by_body[k], self.bodies),
-                               best(self.strain_energy_by_element[k], self.elements)]
+                               best(np.r_[self.kinetic_energy_by_body[k],
+                                          self.kinetic_energy_by_beam[k]],
+                                    (*self.bodies, *self.beams)),
+                               best(np.r_[self.strain_energy_by_element[k],
+                                          self.strain_energy_by_beam[k]],
+                                    (*self.elements, *self.beams))]
                     for k in range(n)]
             return head + ["dominant", "decoupling [%]", "direction [%]", "kinetic energy",
                            "strain energy"], rows
@@ -250,14 +312,17 @@ class ModalTables(Result):
             return head + [f"{d} [%] (cum.)" for d in DOFS], rows
         if kind == "kinetic_energy":
             values = percent(np.hstack([self.kinetic_energy_by_body,
+                                        self.kinetic_energy_by_beam,
                                         self.kinetic_energy_by_direction]))
-            return head + [f"{name} [%]" for name in (*self.bodies, *DOFS)], \
+            return head + [f"{name} [%]" for name in (*self.bodies, *self.beams, *DOFS)], \
                 [lead[k] + list(values[k]) for k in range(n)]
         if kind == "strain_energy":
             groups = [j not in self.elements for j in self.joints]
             values = percent(np.hstack([self.strain_energy_by_element,
-                                        self.strain_energy_by_joint[:, groups]]))
-            names = [*self.elements, *(j for j, g in zip(self.joints, groups) if g)]
+                                        self.strain_energy_by_joint[:, groups],
+                                        self.strain_energy_by_beam]))
+            names = [*self.elements, *(j for j, g in zip(self.joints, groups) if g),
+                     *self.beams]
             return head + [f"{e} [%]" for e in names], \
                 [lead[k] + list(values[k]) for k in range(n)]
         raise SelectionError(f"to_table: unknown kind {kind!r}; use one of summary, "

@@ -9,8 +9,9 @@ G mapping the body centroids' motions to the beam's end motions.  For a beam thi
 kinetic-energy form of its exact field (it tends to the consistent mass matrix as Ω → 0),
 so a shape normalised by it has unit generalised mass, beams included; xᵀ M_eff x is what
 the FE model's mass-normalised eigenvector gives as it converges.  The derivative is taken
-by central differences of ΔD = D − K_static in Ω², extrapolated (steps h, h/2), which is
-exact to about 1e-11 relative away from a member's clamped–clamped pole.
+by central differences of ΔD = D − K_static in Ω², extrapolated (steps h, h/2, h/4), the
+step shrinking next to a member's clamped–clamped pole until two extrapolations agree to
+1e-10 (`beam_mass`).
 
 Shapes are found by inverse iteration with the Riccati load solver at Ω(1 + 1e-8); modes
 closer than ``cluster_rtol`` are taken together (block iteration, Rayleigh–Ritz with
@@ -25,21 +26,42 @@ from ...elements import point_map
 from ...elements.beam import BeamElement
 from ...model.spec import BASE, ModelSpec
 
-__all__ = ["beam_mode_shapes", "effective_mass"]
+__all__ = ["beam_deflections", "beam_end_motions", "beam_mass", "beam_mode_shapes",
+           "effective_mass"]
 
 _STEP = 1e-3
 
 
-def _beam_mass(beam: BeamElement, omega: float) -> np.ndarray:
-    """−∂D/∂(Ω²) (12x12, global) at ``omega`` > 0, by extrapolated central differences."""
-    lam = omega**2
+def beam_mass(beam: BeamElement, omega: np.ndarray) -> np.ndarray:
+    """(n, 12, 12) −∂D/∂(Ω²) (global) at each ``omega`` > 0.
 
-    def slope(h):
-        w = np.sqrt(lam * np.array([1 + h, 1 - h]))
-        d = beam.dynamic_part(w)
-        return (d[0] - d[1]) / (2 * h * lam)
-    coarse, fine = slope(_STEP), slope(_STEP / 2)
-    return -(fine + (fine - coarse) / 3)
+    Central differences of ΔD in λ = Ω² at relative steps h, h/2, h/4, each pair
+    extrapolated (error O(h⁴)); where the two extrapolations differ by more than 1e-10
+    (a pole of D, a clamped–clamped frequency of the member, lies within about 100 h λ)
+    the step shrinks sixteenfold, down to 1e-7.
+    """
+    lam = np.asarray(omega, dtype=float) ** 2
+    out = np.zeros((len(lam), 12, 12))
+    step = np.full(len(lam), _STEP)
+    todo = np.arange(len(lam))
+    while todo.size:
+        steps = step[todo][:, None] / np.array([1.0, 2.0, 4.0])           # (m, 3)
+        points = lam[todo][:, None, None] * (1 + np.array([1.0, -1.0])[:, None] * steps[:, None])
+        d = beam.dynamic_part(np.sqrt(points.ravel())).reshape(len(todo), 2, 3, 12, 12)
+        slopes = (d[:, 0] - d[:, 1]) / (2 * steps * lam[todo][:, None])[..., None, None]
+        coarse = slopes[:, 1] + (slopes[:, 1] - slopes[:, 0]) / 3
+        fine = slopes[:, 2] + (slopes[:, 2] - slopes[:, 1]) / 3
+        size = np.abs(fine).max(axis=(1, 2))
+        good = (np.abs(fine - coarse).max(axis=(1, 2)) <= 1e-10 * size) | (step[todo] < 1e-7)
+        out[todo[good]] = -(fine[good] + (fine[good] - coarse[good]) / 15)
+        step[todo[~good]] /= 16
+        todo = todo[~good]
+    return 0.5 * (out + np.swapaxes(out, 1, 2))
+
+
+def _beam_mass(beam: BeamElement, omega: float) -> np.ndarray:
+    """−∂D/∂(Ω²) (12x12, global) at one ``omega`` > 0."""
+    return beam_mass(beam, np.array([omega]))[0]
 
 
 def effective_mass(spec: ModelSpec, omega: float) -> np.ndarray:
@@ -61,6 +83,39 @@ def effective_mass(spec: ModelSpec, omega: float) -> np.ndarray:
                 point - spec.bodies[side].centroid)
         out += g.T @ m @ g
     return 0.5 * (out + out.T)
+
+
+def beam_end_motions(spec: ModelSpec, beam: BeamElement, shapes: np.ndarray) -> np.ndarray:
+    """(nmodes, 12) global end motions (``from`` then ``to``) of ``beam`` from the centroid
+    ``shapes`` (nmodes, nbodies, 6) of every body of ``spec``; a base end does not move."""
+    names = list(spec.bodies)
+    out = np.zeros((len(shapes), 12), dtype=shapes.dtype)
+    for end, (side, point) in enumerate(zip(beam.spec.connects, beam.end_points())):
+        if side == BASE:
+            continue
+        lever = point_map(point - spec.bodies[side].centroid)
+        out[:, 6 * end:6 * end + 6] = shapes[:, names.index(side)] @ lever.T
+    return out
+
+
+def beam_deflections(spec: ModelSpec, omega: np.ndarray, shapes: np.ndarray,
+                     xi: np.ndarray) -> np.ndarray:
+    """(nmodes, nbeams, npoints, 6) motion along every beam at the fractions ``xi`` of its
+    length (global x, y, z, rx, ry, rz of the beam's axis there), the beam's exact field
+    at each mode's frequency driven by its end motions (`BeamElement.interior_map`).
+
+    ``omega`` (nmodes,) in rad/s, ``shapes`` (nmodes, nbodies, 6) the centroid motions.
+    """
+    omega = np.asarray(omega, dtype=float)
+    xi = np.asarray(xi, dtype=float)
+    out = np.zeros((len(omega), len(spec.beams), len(xi), 6))
+    for b, beam_spec in enumerate(spec.beams):
+        beam = BeamElement(beam_spec)
+        ends = beam_end_motions(spec, beam, shapes)
+        for j, x in enumerate(xi):
+            field = beam.interior_map(float(x), omega, damped=False).real   # (nmodes, 6, 12)
+            out[:, b, j] = np.einsum("nij,nj->ni", field, ends)
+    return out
 
 
 def beam_mode_shapes(solver, omega: np.ndarray, cluster_rtol: float = 1e-5,

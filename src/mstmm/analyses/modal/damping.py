@@ -17,6 +17,8 @@ error estimate is computed from the integrand itself.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from ...model.spec import ModelSpec
@@ -55,9 +57,15 @@ def half_power_bandwidths(spec: ModelSpec, omega: np.ndarray, shapes: np.ndarray
     omega = np.asarray(omega, dtype=float)
     if omega.size == 0:
         return np.zeros(0)
-    ne = NewtonEulerModel(spec)
-    relative = ne.incidence @ shapes.reshape(len(omega), -1).T        # (6 nmounts, nmodes)
-    dissipation = np.einsum("mj,jm->m", ne.mount_coefficients(omega).imag, relative**2)
+    dissipation = np.zeros(len(omega))
+    if spec.joints:   # the mounts (beams excluded: their terms follow)
+        ne = NewtonEulerModel(dataclasses.replace(spec, beams=()) if spec.beams else spec)
+        relative = ne.incidence @ shapes.reshape(len(omega), -1).T    # (6 nmounts, nmodes)
+        dissipation += np.einsum("mj,jm->m", ne.mount_coefficients(omega).imag, relative**2)
+    if spec.beams:    # Im D ≈ η (D + Ω² M_eff): η times each beam's 2V (`.beam_energy`)
+        from .beam_energy import beam_modal_terms
+        strain = beam_modal_terms(spec, omega, shapes).strain.sum(axis=2)   # (nmodes, nbeams)
+        dissipation += strain @ np.array([b.loss_factor for b in spec.beams])
     return np.maximum(dissipation, 0.0) / (2 * np.pi * omega)
 
 
@@ -66,7 +74,10 @@ DENSE_DOF = 600
 
 
 def dense_pencil_applies(spec: ModelSpec) -> bool:
-    """Whether `modal_damping` solves the damped pencil (viscous, at most `DENSE_DOF`)."""
+    """Whether `modal_damping` solves the damped pencil (viscous, at most `DENSE_DOF`,
+    no beams)."""
+    if spec.beams:
+        return False
     ne = NewtonEulerModel(spec)
     return ne.mass.shape[0] <= DENSE_DOF and not ne.frequency_dependent
 
@@ -95,8 +106,17 @@ def modal_damping(spec: ModelSpec, frequencies_hz: np.ndarray, shapes: np.ndarra
         ζ = −Re λ / |λ|, the modes taken in order of |λ|.  Otherwise (larger models,
         loss factors or frequency tables) the Rayleigh quotient of
         `half_power_bandwidths`: ζ = Δf / 2f, f_d = f √(1 − ζ²), first order in ζ.
+        Models with beams always take the Rayleigh quotient, each beam dissipating
+        η · 2V of its exact field.
     """
     hz = np.asarray(frequencies_hz, dtype=float)
+    if spec.beams:   # no finite pencil: the Rayleigh quotient, beams' loss factors included
+        if not hz.size:
+            return np.zeros(0), np.zeros(0), "rayleigh quotient"
+        if shapes is None:
+            raise ValueError("modal_damping: the Rayleigh quotient needs the mode shapes")
+        zeta = half_power_bandwidths(spec, 2 * np.pi * hz, shapes) / (2 * hz)
+        return zeta, hz * np.sqrt(np.clip(1 - zeta**2, 0, None)), "rayleigh quotient"
     ne = NewtonEulerModel(spec)
     n = ne.mass.shape[0]
     if n <= DENSE_DOF and not ne.frequency_dependent and hz.size:

@@ -9,13 +9,16 @@ direction (Nastran's MEFFMASS), and a decoupling measure.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
+from ...elements import point_map
 from ...errors import SelectionError, SolverError
-from ...model.beams import refuse_beams
 from ...model.spec import ModelSpec
 from ...results.modal import ModalTables
 from ...solvers import NewtonEulerModel
+from .beam_energy import beam_modal_terms
 from .modes import ModeShapes
 
 __all__ = ["element_labels", "modal_tables"]
@@ -81,6 +84,15 @@ def modal_tables(spec: ModelSpec, modes: ModeShapes) -> ModalTables:
     modes solve K(ω)φ = ω²Mφ with a different K for each mode, are not
     M-orthogonal, and the sums are close to, not exactly, 1.
 
+    Beams (`.beam_energy`): the shapes are normalised with M_eff = −∂D/∂Ω², so
+    φᵀ M_eff φ = 1 holds the beams' kinetic terms uᵀ M_eff u (2T/Ω² of their exact
+    fields) besides the bodies'; the strain sum holds uᵀ(D + Ω² M_eff)u (2V) of each
+    beam besides the mounts'; Γ adds −(D u_r)ᵀ u / Ω² per beam (∫ρ r·w of its field) and
+    Rᵀ M R the beams' rigid mass (ρAL and its inertia about the origin).  The modes are
+    the limits of FE modes, which are orthogonal in the FE mass: the effective masses
+    sum to Rᵀ M R over the (infinitely many) modes, the tail falling like 1/N for a
+    bending beam.
+
     Examples
     --------
     >>> import mstmm
@@ -98,33 +110,43 @@ def modal_tables(spec: ModelSpec, modes: ModeShapes) -> ModalTables:
         raise SelectionError(f"modes.bodies {list(modes.bodies)} differ from the model's bodies "
                              f"{list(spec.bodies)}: compute the shapes with this model's "
                              "mode_shapes()")
-    refuse_beams(spec, "the modal tables (energy shares, effective masses)",
-                 "mode_shapes gives the shapes, normalised with the beams' exact mass")
     phi = np.asarray(modes.shapes, dtype=float)
     nmodes = len(phi)
     omega = 2 * np.pi * np.asarray(modes.frequencies_hz, dtype=float)
     mass = np.array([b.mass_matrix for b in spec.bodies.values()])
     inertial = np.einsum("bij,kbj->kbi", mass, phi)
     kinetic = phi * inertial
+    # The mounts' part: Newton–Euler's incidence of the model without its beams (the free
+    # ends' massless nodes stay bodies); the beams' terms from their exact fields.
+    mounts_only = dataclasses.replace(spec, beams=()) if spec.beams else spec
+    newton_euler = NewtonEulerModel(mounts_only) if spec.joints else None
+    if newton_euler is not None:
+        flat = phi.reshape(nmodes, -1)
+        delta = (newton_euler.incidence @ flat.T).T
+        stiffness = np.concatenate([m.dynamic_stiffness(omega).real
+                                    for m in newton_euler.mounts], axis=1)
+        strain = (stiffness * delta**2).reshape(nmodes, -1, 6)
+    else:
+        strain = np.zeros((nmodes, 0, 6))
+    beams = beam_modal_terms(spec, omega, phi) if spec.beams else None
     generalised_mass = kinetic.sum(axis=(1, 2))
-
-    newton_euler = NewtonEulerModel(spec)
-    flat = phi.reshape(nmodes, -1)
-    delta = (newton_euler.incidence @ flat.T).T
-    stiffness = np.concatenate([m.dynamic_stiffness(omega).real for m in newton_euler.mounts],
-                               axis=1)
-    strain = (stiffness * delta**2).reshape(nmodes, -1, 6)
     generalised_stiffness = strain.sum(axis=(1, 2))
+    if beams is not None:
+        generalised_mass = generalised_mass + beams.kinetic.sum(axis=(1, 2))
+        generalised_stiffness = generalised_stiffness + beams.strain.sum(axis=(1, 2))
     rigid_free = np.flatnonzero(generalised_stiffness <= 0)
     if rigid_free.size:
         raise SolverError(f"mode {rigid_free[0] + 1} ({modes.frequencies_hz[rigid_free[0]]:.3g} "
                           "Hz) strains no mount: the model moves freely in some direction; "
                           "add a joint that restrains it")
 
-    rigid = newton_euler.rigid_motion.reshape(len(mass), 6, 6)
+    rigid = np.array([point_map(b.centroid) for b in spec.bodies.values()])
     mass_rigid = np.einsum("bij,bjd->bid", mass, rigid)
     participation = np.einsum("kbi,bid->kd", phi, mass_rigid)
     rigid_mass = np.einsum("bie,bid->ed", rigid, mass_rigid)
+    if beams is not None:
+        participation = participation + beams.participation
+        rigid_mass = rigid_mass + beams.rigid_mass
     with np.errstate(divide="ignore", invalid="ignore"):
         rayleigh = generalised_stiffness / (omega**2 * generalised_mass)
     from .damping import modal_damping
@@ -135,4 +157,9 @@ def modal_tables(spec: ModelSpec, modes: ModeShapes) -> ModalTables:
         kinetic_energy=kinetic / generalised_mass[:, None, None],
         strain_energy=strain / generalised_stiffness[:, None, None],
         participation=participation, rigid_mass=rigid_mass, rayleigh_ratio=rayleigh,
-        damping_ratio=zeta, damped_frequencies_hz=damped, damping_method=how)
+        damping_ratio=zeta, damped_frequencies_hz=damped, damping_method=how,
+        beams=tuple(f"beams.{b.name}" for b in spec.beams),
+        beam_kinetic_energy=None if beams is None
+        else beams.kinetic / generalised_mass[:, None, None],
+        beam_strain_energy=None if beams is None
+        else beams.strain / generalised_stiffness[:, None, None])
