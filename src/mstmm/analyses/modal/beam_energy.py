@@ -136,8 +136,8 @@ def beam_modal_terms(spec: ModelSpec, omega: np.ndarray, shapes: np.ndarray
         kinetic[:, b] = _family_forms(beam, mass, u)
         # static part on the motion relative to end 1's rigid motion (K u_rigid = 0)
         start, end = beam.end_points()
-        relative = u.copy()
-        relative[:, 6:] -= u[:, :6] @ point_map(end - start).T
+        relative = np.zeros_like(u)
+        relative[:, 6:] = u[:, 6:] - u[:, :6] @ point_map(end - start).T
         static = beam.dynamic_stiffness(np.zeros(1))
         strain[:, b] = (_family_forms(beam, np.broadcast_to(static, (n, 12, 12)), relative)
                         + _family_forms(beam, beam.dynamic_part(omega)

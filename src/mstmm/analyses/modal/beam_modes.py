@@ -139,6 +139,9 @@ def beam_mode_shapes(solver, omega: np.ndarray, cluster_rtol: float = 1e-5,
         for _ in range(iterations + 1):
             basis = _orthonormal(basis, mass)
             basis = _inverse(solver, sigma, mass, basis)
+        # normalised with M_eff at the mode itself, not at the shift: next to a member's
+        # clamped–clamped pole M_eff changes by 1e-6 between them (a cantilever's 2nd mode)
+        mass = effective_mass(spec, float(omega[start:stop].mean()))
         basis = _orthonormal(basis, mass)
         if k > 1:
             image = _inverse(solver, sigma, mass, basis)
