@@ -50,7 +50,7 @@ def test_modes_and_frf_take_beams(model_file):
     assert result.exit_code == 0, result.output
     out = json.loads(result.stdout)
     assert out["count"] == len(out["frequencies_hz"]) > 0
-    assert out["damping_method"] == "undamped beams (not computed)"
+    assert out["damping_method"] == "rayleigh quotient"   # the beams' loss factors
     result = runner.invoke(app, ["frf", model_file, "--excite", "base.z", "--response",
                                  "imu.z", "--response", "beams.bracket[0.5].z", "--response",
                                  "whip:to.x", "--freq", "10:1000:40", "--json"])
@@ -59,7 +59,6 @@ def test_modes_and_frf_take_beams(model_file):
 
 @pytest.mark.parametrize("args", [
     ["modes", "{m}", "--max-hz", "500", "--method", "newton-euler"],
-    ["modes", "{m}", "--max-hz", "500", "--shapes"],
     ["shock", "{m}", "--pulse", "half-sine", "--peak", "30 g", "--duration-ms", "11",
      "--response", "imu.z"],
     ["overload", "{m}", "--accel", "5 g"],
@@ -77,3 +76,19 @@ def test_a_response_inside_a_beam_is_checked(model_file):
                        ("beams.bracket[0.5].q", "unknown DOF")):
         result = runner.invoke(app, ["frf", model_file, "--response", bad, "--freq", "100"])
         assert result.exit_code == 1 and words in result.output, result.output
+
+
+def test_modes_with_shapes_and_tables_take_beams(model_file, tmp_path):
+    csv = tmp_path / "modes.csv"
+    result = runner.invoke(app, ["modes", model_file, "--max-hz", "500", "--shapes",
+                                 "--csv", str(csv), "--json"])
+    assert result.exit_code == 0, result.output
+    out = json.loads(result.stdout)
+    mode = out["modes"][0]
+    shares = mode["kinetic_energy_share"]
+    assert set(shares) == {"imu", "whip:to", "beams.bracket", "beams.whip"}
+    assert abs(sum(shares.values()) - 1) < 1e-12
+    assert abs(sum(mode["strain_energy_share"].values()) - 1) < 1e-12
+    assert set(mode["beam_strain_energy_share"]["beams.bracket"]) == {
+        "axial", "torsion", "bending_xy", "bending_xz"}
+    assert "strain_energy_share.beams.whip.bending_xz [1]" in csv.read_text().splitlines()[0]

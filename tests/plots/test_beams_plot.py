@@ -19,6 +19,29 @@ def test_beams_are_drawn_between_their_end_points():
     figure = model_figure(model.spec)
     beams = next(t for t in figure.data if t.name == "beams")
     points = np.array([beams.x, beams.y, beams.z], dtype=float).T
+    # in the scene's display unit, mm (the boxes' and mounts' unit)
     expected = [[0, 0, 0], [0.1, 0, 0], [np.nan] * 3, [0.1, 0, 0], [0.1, 0, 0.2], [np.nan] * 3]
-    np.testing.assert_allclose(points, expected)
+    np.testing.assert_allclose(points, 1e3 * np.array(expected))
     assert "2 beams" in figure.layout.title.text
+
+
+def test_mode_view_draws_each_beam_through_its_exact_deflected_shape():
+    # a bare cantilever: the drawn beam at the extreme of mode 1 is the undeformed axis plus
+    # the scale times the exact field (ModeShapes.beam_shapes at the same points)
+    from mstmm.plots.modes3d import BEAM_POINTS, modes_figure
+    model = mstmm.Model.from_dict({"bodies": {}, "beams": {"arm": {
+        "connects": ["base", "free"], "from": [0, 0, 0], "to": [0.3, 0, 0],
+        "E": 7e10, "nu": 0.33, "density": 2700, "y_axis": [0, 1, 0],
+        "section": {"shape": "rectangle", "width": "12 mm", "height": "4 mm"}}}})
+    xi = np.linspace(0, 1, BEAM_POINTS)
+    modes = model.mode_shapes(200, beam_points=xi)
+    figure = modes_figure(model.spec, modes)
+    frame = next(f for f in figure.frames if f.name == "m0p0")
+    beam = next(t for t in frame.data if t.name == "beams")
+    drawn = np.array([beam.x, beam.y, beam.z], dtype=float).T[:-1] / 1e3
+    scale = figure.layout.meta["scales"][0]
+    expected = xi[:, None] * np.array([0.3, 0, 0]) + scale * modes.beam_shapes[0, 0, :, :3]
+    np.testing.assert_allclose(drawn, expected, rtol=0, atol=1e-6)   # (rounded to 1e-4 mm)
+    # the largest displacement, at the free end, is 10% of the model size
+    np.testing.assert_allclose(np.abs(drawn[-1] - [0.3, 0, 0]).max(), 0.03, rtol=1e-9)
+    assert "arm" in next(t for t in figure.data if t.name == "beams").hovertext[0]

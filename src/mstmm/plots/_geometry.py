@@ -150,7 +150,8 @@ def model_geometry(spec: ModelSpec) -> Geometry:
     points = tuple((name, point, np.asarray(at, float))
                    for name, body in spec.bodies.items() for point, at in body.points.items())
     cloud = np.vstack([corners.reshape(-1, 3), np.reshape([m.at for m in mounts], (-1, 3)),
-                       np.reshape([p for _, _, p in points], (-1, 3))])
+                       np.reshape([p for _, _, p in points], (-1, 3)),
+                       np.reshape([[b.start, b.end] for b in spec.beams], (-1, 3))])
     size = float(np.linalg.norm(cloud.max(axis=0) - cloud.min(axis=0)))
     base_points = np.array([m.at for m in mounts if BASE in m.connects])
     plate, normal = _base_plate(base_points, cloud, size)

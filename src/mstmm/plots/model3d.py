@@ -178,8 +178,9 @@ def model_figure(spec: ModelSpec):
     title = (spec.title or "model") + f": {len(spec.bodies)} bodies, {len(spec.joints)} joints"
     traces = list(scene_traces(geometry))
     if spec.beams:  # each beam as a thick line between its end points
+        _, factor = display_unit(geometry)
         ends = np.array([[b.start, b.end] for b in spec.beams])
-        lines = _lines(ends)
+        lines = _lines(ends) * factor
         traces.append(go.Scatter3d(x=lines[:, 0], y=lines[:, 1], z=lines[:, 2], mode="lines",
                                    name="beams", line={"color": "#1f6fb4", "width": 8},
                                    hovertext=[b.name for b in spec.beams for _ in range(3)],
@@ -243,8 +244,9 @@ def model_axes(geometry: Geometry, ax, corners: np.ndarray | None = None,
                                          facecolors=np.repeat(colours, 6), alpha=0.3,
                                          edgecolors="#333333", linewidths=0.5, zorder=1))
     segments = np.stack([springs[:, :-1], springs[:, 1:]], axis=2).reshape(-1, 2, 3)
-    ax.add_collection3d(Line3DCollection(segments, colors="#555555", linewidths=0.8,
-                                         linestyles="dotted", zorder=2))
+    if len(segments):   # (a model of beams alone has no mount)
+        ax.add_collection3d(Line3DCollection(segments, colors="#555555", linewidths=0.8,
+                                             linestyles="dotted", zorder=2))
     markers = 0.5 * (springs[:, 1] + springs[:, 2])
     ax.scatter(*markers.T, marker="D", s=14, color="#000000", depthshade=False,
                label="joints and mounts", zorder=3)
