@@ -205,8 +205,12 @@ class ModalTables(Result):
             })
             if self.beams:
                 kin, strn = self._beam_shares("kinetic")[k], self._beam_shares("strain")[k]
-                modes[-1]["kinetic_energy_share"].update(zip(self.beams, kin.sum(1).tolist()))
-                modes[-1]["strain_energy_share"].update(zip(self.beams, strn.sum(1).tolist()))
+                modes[-1]["kinetic_energy_share"] = {
+                    **dict(zip(self.bodies, by_body[k].tolist())),
+                    **dict(zip(self.beams, kin.sum(1).tolist()))}
+                modes[-1]["strain_energy_share"] = {
+                    **dict(zip(self.elements, strain[k].tolist())),
+                    **dict(zip(self.beams, strn.sum(1).tolist()))}
                 modes[-1]["beam_kinetic_energy_share"] = {
                     b: dict(zip(BEAM_FAMILIES, kin[i].tolist())) for i, b in enumerate(self.beams)}
                 modes[-1]["beam_strain_energy_share"] = {

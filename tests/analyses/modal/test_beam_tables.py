@@ -316,7 +316,7 @@ def test_shape_along_a_cantilever_is_the_closed_form():
     # quadratic form with the mode cancels to O(1), so its finite-difference rounding
     # leaves the normalisation 1.4e-5 off (measured); the shape itself (its ratios) is exact.
     for k, beta, tol in zip(z_modes, roots, (1e-9, 1e-9, 3e-5)):
-        norm = np.sqrt(RHO * area * length * quad(lambda x: _cantilever_mode(beta, x) ** 2,
+        norm = np.sqrt(RHO * area * length * quad(lambda x, b=beta: _cantilever_mode(b, x) ** 2,
                                                   0, 1, epsabs=0, epsrel=1e-13)[0])
         expected = _cantilever_mode(beta, xi) / norm
         shape = modes.beam_shapes[k, 0, :, 2]
