@@ -315,25 +315,19 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
         method = _check_method(method)
         bodies = tuple(self.spec.bodies)
         mass = np.array([b.mass_matrix for b in self.spec.bodies.values()])
+        from ..analyses.modal import beam_modes, modes
         if method == "newton-euler":
             hz, shapes = self.newton_euler.natural_frequencies()
             keep = hz < max_hz
-            return ModeShapes(hz[keep], _normalise_sign(shapes[keep]), bodies, mass)
+            return ModeShapes(hz[keep], modes.normalise_sign(shapes[keep]), bodies, mass)
         if method == "mstmm-plain":
             raise SelectionError("mode shapes need method 'mstmm' or 'newton-euler'")
-        xi = _beam_points(beam_points) if self.spec.beams else None
+        xi = beam_modes.beam_points(beam_points)
         omega = 2 * np.pi * self.natural_frequencies(max_hz, method="mstmm")
-        from ..analyses.modal.modes import mode_shapes_by_inverse_iteration
-        shapes = mode_shapes_by_inverse_iteration(self.riccati, omega, mass)
-        if xi is None:
+        shapes = modes.mode_shapes_by_inverse_iteration(self.riccati, omega, mass)
+        if not self.spec.beams:
             return ModeShapes(omega / (2 * np.pi), shapes, bodies, mass)
-        from ..analyses.modal.beam_modes import beam_deflections
-        # (with beams the shapes are normalised with their exact mass: no body mass to carry)
-        return ModeShapes(omega / (2 * np.pi), shapes, bodies, None,
-                          beams=tuple(f"beams.{b.name}" for b in self.spec.beams),
-                          beam_xi=xi, beam_shapes=beam_deflections(self.spec, omega, shapes, xi))
-
-    # -- shock and overload ----------------------------------------------------------------
+        return beam_modes.beam_mode_result(self.spec, omega, shapes, xi)
 
     # -- description -------------------------------------------------------------------
 
@@ -394,12 +388,6 @@ def _same_joint(joint, hinge, body) -> bool:
             and all(a is b for a, b in zip(joint.mounts, hinge.mounts)))
 
 
-def _normalise_sign(shapes: np.ndarray) -> np.ndarray:
-    flat = shapes.reshape(len(shapes), -1)
-    signs = np.sign(flat[np.arange(len(flat)), np.argmax(np.abs(flat), axis=1)])
-    return shapes * signs[:, None, None]
-
-
 def _frequency(freq_hz: Any) -> Frequency:
     return freq_hz if isinstance(freq_hz, Frequency) else Frequency(freq_hz)
 
@@ -408,20 +396,3 @@ def _check_method(method: str) -> str:
     if method not in METHODS:
         raise SelectionError(f"unknown method {method!r}; use one of {', '.join(METHODS)}")
     return method
-
-
-def _beam_points(points: Any) -> np.ndarray:
-    """The fractions ξ of ``Model.mode_shapes(beam_points=...)``: a count or the values."""
-    if isinstance(points, (int, np.integer)) and not isinstance(points, bool):
-        if points < 2:
-            raise SelectionError(f"beam_points: give at least 2 points (both ends), got "
-                                 f"{points}")
-        return np.linspace(0.0, 1.0, int(points))
-    try:
-        xi = np.asarray(points, dtype=float).ravel()
-    except (TypeError, ValueError):
-        xi = np.array([np.nan])
-    if not xi.size or not np.all((xi >= 0) & (xi <= 1)):
-        raise SelectionError(f"beam_points: expected a number of points or fractions of the "
-                             f"length from 0 (the 'from' end) to 1, got {points!r}")
-    return xi

@@ -25,19 +25,19 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analyses.modal.beam_modes import beam_deflections
 from ..analyses.modal.tables import modal_tables
 from ..analyses.modal.modes import ModeShapes
 from ..errors import SelectionError
 from ..io import atomic_write_bytes, atomic_write_text
 from ..model.spec import DOFS, ModelSpec
-from ..results.modal import BEAM_FAMILIES, ModalTables
-from ._geometry import (BOX_EDGES, MODE_SCALE_FRACTION, Geometry, display_unit, mode_scale,
-                        model_geometry, mount_ends, stiffness_text)
+from ..results.modal import ModalTables
+from ._beam_lines import BEAM_POINTS, beam_curves, beam_texts, beam_trace, mode_scales
+from ._geometry import (BOX_EDGES, Geometry, display_unit, model_geometry,
+                        mount_ends, stiffness_text)
 from .model3d import (MOVING_TRACES, _lines, model_axes, scene_arrays, scene_layout,
                       scene_traces)
 
-__all__ = ["mode_shape_figure", "mode_shape_pngs", "modes_figure", "modes_html",
+__all__ = ["BEAM_POINTS", "mode_shape_figure", "mode_shape_pngs", "modes_figure", "modes_html",
            "write_modes_html"]
 
 #: Animation frames per cycle (the cycle is symmetric, so half of them are stored).
@@ -73,37 +73,6 @@ _PLAY_SCRIPT = """
   if (%(autoplay)s) { play(); }
 })();
 """
-
-
-#: Points drawn along each beam (the exact deflected shape through them).
-BEAM_POINTS = 21
-
-
-def _beam_curves(spec: ModelSpec, modes: ModeShapes) -> tuple[np.ndarray, np.ndarray]:
-    """Undeformed beam axes (nbeams, npoints, 3) and their mode displacements
-    (nmodes, nbeams, npoints, 3): the exact field of each beam at each mode."""
-    xi = np.linspace(0.0, 1.0, BEAM_POINTS)
-    axes = np.array([b.start + xi[:, None] * (b.end - b.start) for b in spec.beams]
-                    ).reshape(len(spec.beams), BEAM_POINTS, 3)
-    if not spec.beams:
-        return axes, np.zeros((len(modes.shapes), 0, BEAM_POINTS, 3))
-    moved = beam_deflections(spec, 2 * np.pi * np.asarray(modes.frequencies_hz),
-                             modes.shapes, xi)
-    return axes, moved[..., :3]
-
-
-def _scales(geometry: Geometry, modes: ModeShapes, beams: np.ndarray) -> np.ndarray:
-    """Per mode: the largest displacement of a box corner, mount point or beam point
-    :data:`MODE_SCALE_FRACTION` of the model size."""
-    scales = np.array([mode_scale(geometry, shape) for shape in modes.shapes])
-    if beams.size:
-        largest = np.linalg.norm(beams, axis=-1).reshape(len(scales), -1).max(axis=1)
-        bodies = np.where(scales > 0, MODE_SCALE_FRACTION * geometry.size
-                          / np.where(scales > 0, scales, 1.0), 0.0)
-        largest = np.maximum(largest, bodies)
-        scales = np.where(largest > 0, MODE_SCALE_FRACTION * geometry.size
-                          / np.where(largest > 0, largest, 1.0), 0.0)
-    return scales
 
 
 def _motions(geometry: Geometry, modes: ModeShapes, phases: int, scales: np.ndarray
@@ -154,20 +123,6 @@ def _texts(geometry: Geometry, tables: ModalTables, k: int) -> tuple[list, list,
     return body, mounts, title
 
 
-def _beam_texts(tables: ModalTables, k: int) -> list[str]:
-    """Hover text of each beam: its kinetic and strain energy shares, by family."""
-    out = []
-    for b, name in enumerate(tables.beams):
-        kinetic, strain = tables._beam_shares("kinetic")[k, b], \
-            tables._beam_shares("strain")[k, b]
-        split = ", ".join(f"{f} {100 * v:.0f}%" for f, v in zip(BEAM_FAMILIES, strain)
-                          if abs(v) >= 0.005)
-        out.append(f"<b>{name}</b><br>mode {k + 1}: {tables.frequencies_hz[k]:.4g} Hz<br>"
-                   f"kinetic energy {100 * kinetic.sum():.1f}%<br>strain energy "
-                   f"{100 * strain.sum():.1f}% ({split or 'none'})")
-    return out
-
-
 def _check(spec: ModelSpec, modes: ModeShapes, tables: ModalTables | None) -> ModalTables:
     if not len(modes.frequencies_hz):
         raise SelectionError("modes: no mode to draw; raise max_hz in mode_shapes(max_hz)")
@@ -214,8 +169,8 @@ def modes_figure(spec: ModelSpec, modes: ModeShapes, tables: ModalTables | None 
         raise SelectionError(f"phases: expected an even number >= 2, got {phases}")
     geometry = model_geometry(spec)
     _, factor = display_unit(geometry)
-    beam_axes, beam_moves = _beam_curves(spec, modes)
-    scales = _scales(geometry, modes, beam_moves)
+    beam_axes, beam_moves = beam_curves(spec, modes)
+    scales = mode_scales(geometry, modes, beam_moves)
     motion = _motions(geometry, modes, phases, scales)
     corners, springs, points = _positions(geometry, motion)
     unique = motion.shape[1]
@@ -223,7 +178,7 @@ def modes_figure(spec: ModelSpec, modes: ModeShapes, tables: ModalTables | None 
     phase = np.cos(2 * np.pi * np.arange(unique) / phases)
     beam_lines = beam_axes + (scales[:, None, None, None, None] * phase[None, :, None, None, None]
                               * beam_moves[:, None])
-    beam_trace = 7 if spec.beams else None   # after the scene's six and "undeformed"
+    beam_index = 7 if spec.beams else None   # after the scene's six and "undeformed"
     cycle = list(range(unique)) + list(range(unique - 2, 0, -1))
     frames, mode_frames, steps = [], [], []
     for k in range(len(modes.frequencies_hz)):
@@ -231,15 +186,15 @@ def modes_figure(spec: ModelSpec, modes: ModeShapes, tables: ModalTables | None 
         for j in range(unique):
             data = _frame_traces(geometry, corners[k, j], springs[k, j], points[k, j])
             layout = None
-            if beam_trace is not None:
-                data.append(_beam_trace(beam_lines[k, j], factor,
-                                        _beam_texts(tables, k) if j == 0 else None))
+            if beam_index is not None:
+                data.append(beam_trace(beam_lines[k, j], factor,
+                                        beam_texts(tables, k) if j == 0 else None))
             if j == 0:
                 data[0].hovertext = np.repeat(body_text, 8).tolist()
                 data[2].hovertext = np.repeat(mount_text, 5).tolist()
                 data[3].hovertext = mount_text
                 layout = go.Layout(title={"text": title})
-            moving = list(MOVING_TRACES) + ([beam_trace] if beam_trace is not None else [])
+            moving = list(MOVING_TRACES) + ([beam_index] if beam_index is not None else [])
             frames.append(go.Frame(name=f"m{k}p{j}", data=data, traces=moving,
                                    layout=layout))
         mode_frames.append([f"m{k}p{j}" for j in cycle])
@@ -257,8 +212,8 @@ def modes_figure(spec: ModelSpec, modes: ModeShapes, tables: ModalTables | None 
     traces.append(go.Scatter3d(x=edges[:, 0], y=edges[:, 1], z=edges[:, 2], mode="lines",
                                line={"color": "#aaaaaa", "width": 1.5}, hoverinfo="skip",
                                name="undeformed"))
-    if beam_trace is not None:
-        traces.append(_beam_trace(beam_lines[0, 0], factor, _beam_texts(tables, 0)))
+    if beam_index is not None:
+        traces.append(beam_trace(beam_lines[0, 0], factor, beam_texts(tables, 0)))
     layout = scene_layout(geometry, title)
     layout["title"]["y"] = 0.97
     layout["scene"]["domain"] = {"y": [0.12, 1.0]}
@@ -276,18 +231,6 @@ def modes_figure(spec: ModelSpec, modes: ModeShapes, tables: ModalTables | None 
                         "bgcolor": "rgba(255,255,255,0.7)"}
     layout["margin"] = {"l": 0, "r": 0, "t": 80, "b": 0}
     return go.Figure(traces, layout=layout, frames=frames)
-
-
-def _beam_trace(lines: np.ndarray, factor: float, hover: list[str] | None):
-    """The beams as one polyline trace (display units), hover text per beam."""
-    import plotly.graph_objects as go
-    flat = np.round(_lines(lines) * factor, 4)
-    trace = go.Scatter3d(x=flat[:, 0], y=flat[:, 1], z=flat[:, 2], mode="lines",
-                         name="beams", line={"color": "#1f6fb4", "width": 8})
-    if hover is not None:
-        trace.hovertext = np.repeat(hover, lines.shape[1] + 1).tolist()
-        trace.hoverinfo = "text"
-    return trace
 
 
 def _frame_traces(geometry, corners, springs, points):
@@ -352,8 +295,8 @@ def mode_shape_figure(spec: ModelSpec, modes: ModeShapes, index: int,
         raise SelectionError(f"index: mode {index} does not exist; use 0 to "
                              f"{len(modes.frequencies_hz) - 1}")
     geometry = model_geometry(spec)
-    beam_axes, beam_moves = _beam_curves(spec, modes)
-    scale = float(_scales(geometry, modes, beam_moves)[index])
+    beam_axes, beam_moves = beam_curves(spec, modes)
+    scale = float(mode_scales(geometry, modes, beam_moves)[index])
     corners, springs, points = _positions(geometry, scale * modes.shapes[index])
     fig = Figure(figsize=(8, 7.5), layout="constrained")
     grid = fig.add_gridspec(2, 1, height_ratios=[12, 1])

@@ -30,7 +30,7 @@ class ModalTables(Result):
 
     Shapes are the centroid motions of the bodies in global axes, mass
     normalised (φᵀ M φ = 1) with the largest entry positive (the sign rule
-    of ``mstmm.api._normalise_sign`` and of the MSTMM inverse iteration); every quantity
+    of ``mstmm.analyses.modal.modes.normalise_sign`` and of the MSTMM inverse iteration); every quantity
     below is quadratic in φ, so neither the normalisation nor the sign
     changes it (except the sign of ``participation``).
 

@@ -20,13 +20,18 @@ M_eff at their mean).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ...elements import point_map
 from ...elements.beam import BeamElement
+from ...errors import SelectionError
 from ...model.spec import BASE, ModelSpec
+from ...results.modes import ModeShapes
 
-__all__ = ["beam_deflections", "beam_end_motions", "beam_mass", "beam_mode_shapes",
+__all__ = ["beam_deflections", "beam_end_motions", "beam_mass", "beam_mode_result",
+           "beam_mode_shapes", "beam_points",
            "effective_mass"]
 
 _STEP = 1e-3
@@ -118,6 +123,15 @@ def beam_deflections(spec: ModelSpec, omega: np.ndarray, shapes: np.ndarray,
     return out
 
 
+def beam_mode_result(spec: ModelSpec, omega: np.ndarray, shapes: np.ndarray,
+                     xi: np.ndarray) -> ModeShapes:
+    """The `ModeShapes` of a model with beams: no body mass to carry (the shapes are
+    normalised with M_eff), the shape along every beam at ``xi``."""
+    return ModeShapes(omega / (2 * np.pi), shapes, tuple(spec.bodies), None,
+                      beams=tuple(f"beams.{b.name}" for b in spec.beams), beam_xi=xi,
+                      beam_shapes=beam_deflections(spec, omega, shapes, xi))
+
+
 def beam_mode_shapes(solver, omega: np.ndarray, cluster_rtol: float = 1e-5,
                      iterations: int = 3) -> np.ndarray:
     """(nmodes, nbodies, 6) shapes at the natural frequencies ``omega`` (rad/s, sorted),
@@ -167,3 +181,20 @@ def _inverse(solver, sigma: float, mass: np.ndarray, basis: np.ndarray) -> np.nd
     loads = (mass @ basis).reshape(1, nbodies, 6, -1)
     out = solver.load_response(np.array([sigma]), loads, damped=False, reroot=False)[0].real
     return out.reshape(6 * nbodies, -1)
+
+
+def beam_points(points: Any) -> np.ndarray:
+    """The fractions ξ of ``Model.mode_shapes(beam_points=...)``: a count or the values."""
+    if isinstance(points, (int, np.integer)) and not isinstance(points, bool):
+        if points < 2:
+            raise SelectionError(f"beam_points: give at least 2 points (both ends), got "
+                                 f"{points}")
+        return np.linspace(0.0, 1.0, int(points))
+    try:
+        xi = np.asarray(points, dtype=float).ravel()
+    except (TypeError, ValueError):
+        xi = np.array([np.nan])
+    if not xi.size or not np.all((xi >= 0) & (xi <= 1)):
+        raise SelectionError(f"beam_points: expected a number of points or fractions of the "
+                             f"length from 0 (the 'from' end) to 1, got {points!r}")
+    return xi

@@ -22,7 +22,7 @@ from ...solvers import PlainSolver, RiccatiSolver
 from .search import search_natural_frequencies
 
 __all__ = ["ModeShapes", "bisect_design_natural_frequencies", "bisect_natural_frequencies",
-           "mode_shapes_by_inverse_iteration", "scan_natural_frequencies"]
+           "mode_shapes_by_inverse_iteration", "normalise_sign", "scan_natural_frequencies"]
 
 
 def bisect_natural_frequencies(count: Callable[[np.ndarray], np.ndarray], omega_max: float,
@@ -266,6 +266,13 @@ def _m_orthonormal(basis, mass):
     factor = np.linalg.cholesky(0.5 * (gram + gram.T))
     flat = basis.reshape(-1, basis.shape[-1])
     return np.linalg.solve(factor, flat.T).T.reshape(basis.shape)
+
+
+def normalise_sign(shapes: np.ndarray) -> np.ndarray:
+    """(nmodes, ...) shapes with the largest entry of each positive (the sign rule)."""
+    flat = shapes.reshape(len(shapes), -1)
+    signs = np.sign(flat[np.arange(len(flat)), np.argmax(np.abs(flat), axis=1)])
+    return shapes * signs.reshape((-1,) + (1,) * (shapes.ndim - 1))
 
 
 def scan_natural_frequencies(solver: PlainSolver, omega_max: float, npoints: int = 4000,
