@@ -301,29 +301,33 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
         """Number of natural frequencies below each frequency (Wittrick–Williams)."""
         return self.riccati.mode_count(_frequency(freq_hz).omega)
 
-    def mode_shapes(self, max_hz: float, method: str = "mstmm") -> ModeShapes:
+    def mode_shapes(self, max_hz: float, method: str = "mstmm",
+                    beam_points: int | Sequence[float] = 5) -> ModeShapes:
         """Natural frequencies below ``max_hz`` and mass-normalised body motions.
 
         ``mstmm`` finds the shapes by inverse iteration with MSTMM solves;
         ``newton-euler`` from an SVD of the square-root factor of K (see
-        `NewtonEulerModel.natural_frequencies`).
+        `NewtonEulerModel.natural_frequencies`).  With beams, ``beam_points`` says where
+        along each beam the shape is given (``ModeShapes.beam_shapes``): a number of
+        equally spaced points from end to end (default 5: ξ = 0, 0.25, 0.5, 0.75, 1), or
+        the fractions ξ of the length themselves.
         """
         method = _check_method(method)
         bodies = tuple(self.spec.bodies)
         mass = np.array([b.mass_matrix for b in self.spec.bodies.values()])
+        from ..analyses.modal import beam_modes, modes
         if method == "newton-euler":
             hz, shapes = self.newton_euler.natural_frequencies()
             keep = hz < max_hz
-            return ModeShapes(hz[keep], _normalise_sign(shapes[keep]), bodies, mass)
+            return ModeShapes(hz[keep], modes.normalise_sign(shapes[keep]), bodies, mass)
         if method == "mstmm-plain":
             raise SelectionError("mode shapes need method 'mstmm' or 'newton-euler'")
+        xi = beam_modes.beam_points(beam_points)
         omega = 2 * np.pi * self.natural_frequencies(max_hz, method="mstmm")
-        from ..analyses.modal.modes import mode_shapes_by_inverse_iteration
-        shapes = mode_shapes_by_inverse_iteration(self.riccati, omega, mass)
-        # (with beams the shapes are normalised with their exact mass: no body mass to carry)
-        return ModeShapes(omega / (2 * np.pi), shapes, bodies, None if self.spec.beams else mass)
-
-    # -- shock and overload ----------------------------------------------------------------
+        shapes = modes.mode_shapes_by_inverse_iteration(self.riccati, omega, mass)
+        if not self.spec.beams:
+            return ModeShapes(omega / (2 * np.pi), shapes, bodies, mass)
+        return beam_modes.beam_mode_result(self.spec, omega, shapes, xi)
 
     # -- description -------------------------------------------------------------------
 
@@ -382,12 +386,6 @@ def _same_joint(joint, hinge, body) -> bool:
     return (joint.to_base and joint.other(BASE) == body
             and len(joint.mounts) == len(hinge.mounts)
             and all(a is b for a, b in zip(joint.mounts, hinge.mounts)))
-
-
-def _normalise_sign(shapes: np.ndarray) -> np.ndarray:
-    flat = shapes.reshape(len(shapes), -1)
-    signs = np.sign(flat[np.arange(len(flat)), np.argmax(np.abs(flat), axis=1)])
-    return shapes * signs[:, None, None]
 
 
 def _frequency(freq_hz: Any) -> Frequency:
