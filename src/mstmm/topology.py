@@ -5,10 +5,11 @@ boundary ends and never close a loop.  Each connected component needs at
 least one joint to the base.  Components that meet only at the base are
 independent systems and are solved separately.
 
-A body-body joint that closes a loop is *cut* (theory §10): the joints are
-taken in file order, parallel joints between the same two bodies merged, and
-each joint whose bodies the earlier ones already connect becomes a `Cut` of
-its tree instead of a hinge.  The tree without its cuts is what the sweeps
+A body-body joint that closes a loop is *cut* (theory §10): the beams, then
+the joints are taken in file order, parallel ones between the same two bodies
+merged, and each joint whose bodies the earlier ones already connect becomes a
+`Cut` of its tree instead of a hinge (a beam that closes a loop of beams alone,
+a `BeamCut`).  The tree without its cuts is what the sweeps
 eliminate; the cut joints' wrenches are solved for in
 `mstmm.solvers.riccati.loops`.
 """
@@ -26,9 +27,10 @@ from .elements.beam import BeamElement
 from .elements.beam_hinge import BeamHinge
 from .errors import ModelError
 from .model.spec import BASE, Joint, ModelSpec
-from .topology_cuts import Cut, cuts_of, refuse_cuts, restrain_loop_paths, spanning_pairs
+from .topology_cuts import (BeamCut, Cut, beam_cuts_of, cuts_of, refuse_cuts,
+                           restrain_loop_paths, spanning_pairs)
 
-__all__ = ["Cut", "Tree", "build_forest", "hinge_element", "refuse_cuts", "reroot",
+__all__ = ["BeamCut", "Cut", "Tree", "build_forest", "hinge_element", "refuse_cuts", "reroot",
            "transfer_equation_order", "with_joints_of"]
 
 
@@ -54,6 +56,8 @@ class Tree:
         (a beam to the base is a `BeamHinge`).
     cuts : tuple of Cut
         Loop-closing joints of this component, cut (empty for a tree).
+    beam_cuts : tuple of BeamCut
+        Beams that close a loop of beams alone, cut (joints are cut in preference).
     """
 
     root: str
@@ -63,6 +67,7 @@ class Tree:
     hinge: Mapping[str, IsolatorGroup | BeamHinge]
     base_hinges: Mapping[str, tuple[IsolatorGroup | BeamHinge, ...]]
     cuts: tuple[Cut, ...] = ()
+    beam_cuts: tuple[BeamCut, ...] = ()
 
     @property
     def depth(self) -> int:
@@ -100,11 +105,9 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
     """
     pair_joints, base_joints = _joints_by_connection(spec)
     neighbours: dict[str, set[str]] = {name: set() for name in spec.bodies}
-    tree_pairs, cut_pairs = spanning_pairs(spec, pair_joints)
     beam_pairs, beam_base = _beam_edges(spec)
-    if beam_pairs or beam_base:
-        _refuse_loops_with_beams(spec, cut_pairs, tree_pairs, beam_pairs)
-    for pair in {*tree_pairs, *beam_pairs}:
+    tree_pairs, cut_pairs, beam_cut_pairs = spanning_pairs(spec, pair_joints, beam_pairs)
+    for pair in tree_pairs:
         a, b = sorted(pair)
         neighbours[a].add(b)
         neighbours[b].add(a)
@@ -121,7 +124,10 @@ def build_forest(spec: ModelSpec, root: str | None = None) -> tuple[Tree, ...]:
             chosen = _centre(component, neighbours)
         tree = _orient(chosen, neighbours, pair_joints, base_joints, spec)
         cuts = cuts_of([p for p in cut_pairs if next(iter(p)) in tree.children], pair_joints)
-        trees.append(restrain_loop_paths(dataclasses.replace(tree, cuts=cuts), spec))
+        beam_cuts = beam_cuts_of([p for p in beam_cut_pairs if next(iter(p)) in tree.children],
+                                 beam_pairs)
+        trees.append(restrain_loop_paths(
+            dataclasses.replace(tree, cuts=cuts, beam_cuts=beam_cuts), spec))
     if root is not None and root not in spec.bodies:
         raise ModelError(f"unknown root body {root!r}; choose one of {', '.join(spec.bodies)}")
     return tuple(trees)
@@ -133,31 +139,11 @@ def with_joints_of(tree: Tree, spec: ModelSpec) -> Tree:
     pair_joints, base_joints = _joints_by_connection(spec)
     hinge, base = _hinges(tree.parent, tree.order, pair_joints, base_joints, spec)
     cuts = cuts_of([frozenset(c.bodies) for c in tree.cuts if c.joints], pair_joints)
+    beam_cuts = beam_cuts_of(list(dict.fromkeys(frozenset(c.bodies) for c in tree.beam_cuts)),
+                             _beam_edges(spec)[0])
     return restrain_loop_paths(
-        Tree(tree.root, tree.order, tree.parent, tree.children, hinge, base, cuts), spec)
-
-
-def _refuse_loops_with_beams(spec: ModelSpec, cut_pairs, tree_pairs, beam_pairs) -> None:
-    """Beams and closed loops do not combine yet (the loop correction of the mode count
-    does not carry the beams' clamped-clamped terms): refuse in one line."""
-    if cut_pairs:
-        names = sorted(j.name for j in spec.joints if frozenset(j.connects) in set(cut_pairs))
-        raise ModelError(f"the joints {', '.join(names)} close a loop in a model with beams, "
-                         "which mstmm does not solve yet; remove the loop (or the beams)",
-                         "joints")
-    leader = {name: name for name in spec.bodies}
-
-    def find(body: str) -> str:
-        while leader[body] != body:
-            body = leader[body]
-        return body
-    for pair in [*tree_pairs, *(p for p in beam_pairs if p not in set(tree_pairs))]:
-        a, b = (find(body) for body in pair)
-        if a == b:
-            raise ModelError(f"a beam between {' and '.join(sorted(pair))} closes a loop, which "
-                             "mstmm does not solve with beams yet; remove one connection of the "
-                             "loop", "beams")
-        leader[a] = b
+        Tree(tree.root, tree.order, tree.parent, tree.children, hinge, base, cuts, beam_cuts),
+        spec)
 
 
 def _joints_by_connection(spec: ModelSpec):
@@ -304,7 +290,7 @@ def reroot(tree: Tree, root: str) -> Tree:
              for child, up in parent.items()}
     return Tree(root=root, order=tuple(reversed(preorder)), parent=MappingProxyType(parent),
                 children=MappingProxyType(children), hinge=MappingProxyType(hinge),
-                base_hinges=tree.base_hinges, cuts=tree.cuts)
+                base_hinges=tree.base_hinges, cuts=tree.cuts, beam_cuts=tree.beam_cuts)
 
 
 def transfer_equation_order(tree: Tree) -> int:

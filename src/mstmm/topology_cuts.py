@@ -15,10 +15,12 @@ from types import MappingProxyType
 import numpy as np
 
 from .elements import IsolatorGroup, static_stiffness_is_singular
+from .elements.beam import BeamElement
 from .errors import ModelError
 from .model.spec import ModelSpec, Mount
 
-__all__ = ["Cut", "cuts_of", "refuse_cuts", "restrain_loop_paths", "spanning_pairs"]
+__all__ = ["BeamCut", "Cut", "beam_cuts_of", "cuts_of", "refuse_cuts", "restrain_loop_paths",
+           "spanning_pairs"]
 
 
 @dataclass(frozen=True)
@@ -44,6 +46,25 @@ class Cut:
     scale: float = 1.0
 
 
+@dataclass(frozen=True)
+class BeamCut:
+    """A beam that closes a loop of beams only, cut: entered with its exact 12x12 D(Ω).
+
+    Attributes
+    ----------
+    bodies : tuple of str
+        The bodies welded at ``from`` and at ``to`` (the beam's ``connects``).
+    beam : BeamElement
+    """
+
+    bodies: tuple[str, str]
+    beam: BeamElement
+
+    @property
+    def name(self) -> str:
+        return self.beam.name
+
+
 def refuse_cuts(forest, method: str, instead: str) -> None:
     """ModelError if ``forest`` has closed loops, for a method that solves trees only."""
     names = [name for tree in forest for cut in tree.cuts for name in cut.joints]
@@ -53,13 +74,18 @@ def refuse_cuts(forest, method: str, instead: str) -> None:
             f"solve (it takes trees only); {instead}", "joints")
 
 
-def spanning_pairs(spec: ModelSpec, pair_joints) -> tuple[list, list]:
-    """Body pairs of the spanning trees and the loop-closing (cut) pairs.
+def spanning_pairs(spec: ModelSpec, pair_joints, pair_beams=None
+                   ) -> tuple[list, list, list]:
+    """Body pairs of the spanning trees, the loop-closing (cut) joint pairs and the cut
+    beam pairs.
 
-    Kruskal's rule in file order: a joint whose bodies are not yet connected
-    by the joints before it is a hinge; one whose bodies are is cut.  Parallel
-    joints follow their pair's first joint.  Deterministic, and the user picks
-    the cut by the order of the joints in the file.
+    Kruskal's rule in file order, beams first: a beam or joint whose bodies are not yet
+    connected by the ones before it is a hinge; one whose bodies are is cut.  Parallel
+    beams and joints follow their pair's first connection (merged into its hinge, or cut
+    with it).  Beams come first because a cut joint enters the loop solve with a 6x6
+    impedance without poles, a cut beam with its exact D(Ω), whose clamped–clamped poles
+    cost precision next to them: a beam is cut only in a loop of beams alone.
+    Deterministic, and the user picks the cut by the order in the file.
     """
     leader = {name: name for name in spec.bodies}
     size = dict.fromkeys(spec.bodies, 1)
@@ -72,22 +98,29 @@ def spanning_pairs(spec: ModelSpec, pair_joints) -> tuple[list, list]:
 
     tree_pairs: list[frozenset[str]] = []
     cut_pairs: list[frozenset[str]] = []
+    beam_cut_pairs: list[frozenset[str]] = []
     seen: set[frozenset[str]] = set()
-    for joint in spec.joints:
-        pair = frozenset(joint.connects)
-        if joint.to_base or pair in seen or pair not in pair_joints:
-            continue
-        seen.add(pair)
-        a, b = (find(body) for body in pair)
-        if a == b:
-            cut_pairs.append(pair)
-        else:  # union by size: the finds stay short whatever the joint order
-            if size[a] > size[b]:
-                a, b = b, a
-            leader[a] = b
-            size[b] += size[a]
-            tree_pairs.append(pair)
-    return tree_pairs, cut_pairs
+    beams = [frozenset(b.connects) for b in spec.beams if frozenset(b.connects) in
+             (pair_beams or {})]
+    joints = [frozenset(j.connects) for j in spec.joints
+              if not j.to_base and frozenset(j.connects) in pair_joints]
+    for pairs, cut in ((beams, beam_cut_pairs), (joints, cut_pairs)):
+        for pair in pairs:
+            if pair in seen:
+                if pair in beam_cut_pairs and cut is cut_pairs and pair not in cut_pairs:
+                    cut_pairs.append(pair)   # joints beside a cut beam are cut too
+                continue
+            seen.add(pair)
+            a, b = (find(body) for body in pair)
+            if a == b:
+                cut.append(pair)
+            else:  # union by size: the finds stay short whatever the order
+                if size[a] > size[b]:
+                    a, b = b, a
+                leader[a] = b
+                size[b] += size[a]
+                tree_pairs.append(pair)
+    return tree_pairs, cut_pairs, beam_cut_pairs
 
 
 def cuts_of(pairs, pair_joints) -> tuple[Cut, ...]:
@@ -102,6 +135,12 @@ def cuts_of(pairs, pair_joints) -> tuple[Cut, ...]:
     return tuple(out)
 
 
+def beam_cuts_of(pairs, pair_beams) -> tuple[BeamCut, ...]:
+    """One `BeamCut` per beam of each cut pair (beams in parallel are cut each)."""
+    return tuple(BeamCut((beam.spec.connects[0], beam.spec.connects[1]), beam)
+                 for pair in pairs for beam in pair_beams[pair])
+
+
 def restrain_loop_paths(tree, spec: ModelSpec):
     """Make every hinge on a cut's tree path statically regular, with a spring taken back.
 
@@ -114,10 +153,10 @@ def restrain_loop_paths(tree, spec: ModelSpec):
     motion of the tree would move each cut's ends rigidly together, deforming no cut, so
     it would be a free motion of the model too.
     """
-    if not tree.cuts:
+    if not tree.cuts and not tree.beam_cuts:
         return tree
     on_paths: set[str] = set()
-    for cut in tree.cuts:
+    for cut in (*tree.cuts, *tree.beam_cuts):
         up = [cut.bodies[0]]
         while up[-1] in tree.parent:
             up.append(tree.parent[up[-1]])
@@ -130,7 +169,9 @@ def restrain_loop_paths(tree, spec: ModelSpec):
     hinge, extra = dict(tree.hinge), []
     for child in sorted(on_paths):
         element = hinge[child]
-        if not static_stiffness_is_singular(element.stiffness):
+        # A welded beam is statically regular on its own (all six relative motions).
+        if getattr(element, "beams", ()) or not static_stiffness_is_singular(
+                element.stiffness):
             continue
         diagonal = np.diag(element.stiffness)
         translation = float(diagonal[:3].max())

@@ -344,6 +344,7 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
                 "newton_euler_dof": 6 * len(tree.order),
                 # loop-closing joints, cut: their wrenches are solved for per frequency
                 "cut_joints": [name for cut in tree.cuts for name in cut.joints],
+                "cut_beams": [cut.name for cut in tree.beam_cuts],  # loops of beams alone
             })
         return {
             "title": self.spec.title,

@@ -69,6 +69,9 @@ def check(model: Path = ModelArg,
         if tree["cut_joints"]:
             say(f"  loops closed by {', '.join(tree['cut_joints'])} (cut; solved with the "
                 "cut joints' forces as unknowns)")
+        if tree.get("cut_beams"):
+            say(f"  loops of beams closed by {', '.join(tree['cut_beams'])} (cut; solved with "
+                "the beams' end forces as unknowns)")
     _print_stiffness(summary["isolator_stiffness"], summary["joints"])
     wrote([plot])
 

@@ -108,8 +108,8 @@ def find_natural_frequencies(solver, omega_max: float, rtol: float = 1e-13) -> n
     """
     if getattr(solver, "has_cuts", False):
         # Closed loops: the cut tree's count with the cut correction, in one elimination
-        # per tree (`mstmm.solvers.riccati.loops`).
-        evaluate = solver.plans.count_and_determinant
+        # per tree (`mstmm.solvers.riccati.loops`); the beams' J₀ and pole factors added.
+        evaluate = solver.count_and_determinant
     elif getattr(solver, "kernels", "compiled") == "numpy" or getattr(solver, "beams", ()):
         # (beams: their J₀ and pole factors are added by the solver's own count)
         # The general sweep (numpy kernels): no numba for a small model in a short process.

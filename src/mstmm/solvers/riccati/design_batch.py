@@ -52,7 +52,7 @@ class DesignBatch:
                     or [(p.names, p.parent.tolist()) for p in other.forest]
                     != [(p.names, p.parent.tolist()) for p in first.forest]):
                 raise DesignBatchError("design variants must share one topology")
-        if any(plan.tree.cuts for s in solvers for plan in s.forest):
+        if any(plan.tree.cuts or plan.tree.beam_cuts for s in solvers for plan in s.forest):
             raise DesignBatchError("design variants with closed loops are solved one by one")
         if any(plan.has_tabulated for s in solvers for plan in s.forest):
             raise DesignBatchError("design variants with tabulated joints are solved one by one")

@@ -59,42 +59,76 @@ _CHUNK_BYTES = 32 * 2**20
 
 
 class _Cuts:
-    """The cuts of a set of trees: ends, lever maps, unit loads and impedances."""
+    """The cuts of a set of trees: ends, lever maps, unit loads and impedances.
 
-    def __init__(self, cuts, spec: ModelSpec, body_names: list[str]) -> None:
-        self.cuts = tuple(cuts)
+    A cut joint is 6 wide (u = L_b x_b − L_a x_a, Z its 6x6 impedance); a cut beam is 12
+    wide (u = its two end motions, L_from x_from and L_to x_to, Z its exact 12x12 D(Ω)).
+    ``gmap`` holds G, (size, ends, 6): u = Σ_e G[:, e] x_e.
+    """
+
+    def __init__(self, cuts, spec: ModelSpec, body_names: list[str], beam_cuts=()) -> None:
+        self.cuts, self.beam_cuts = tuple(cuts), tuple(beam_cuts)
         index = {name: i for i, name in enumerate(body_names)}
-        self.ends = list(dict.fromkeys(b for cut in self.cuts for b in cut.bodies))
-        nc = len(self.cuts)
-        self.size = 6 * nc
-        self.lever_a = np.array([point_map(c.element.reference
-                                           - spec.bodies[c.bodies[0]].centroid)
-                                 for c in self.cuts])
-        self.lever_b = np.array([point_map(c.element.reference
-                                           - spec.bodies[c.bodies[1]].centroid)
-                                 for c in self.cuts])
-        # Gᵀ: unit cut wrench k pushes b by L_bᵀ e_k and a by −L_aᵀ e_k (centroid wrenches).
-        self.unit_loads = np.zeros((len(body_names), 6, self.size))
+        self.ends = list(dict.fromkeys(b for cut in (*self.cuts, *self.beam_cuts)
+                                       for b in cut.bodies))
+        end = {name: e for e, name in enumerate(self.ends)}
+        self.size = 6 * len(self.cuts) + 12 * len(self.beam_cuts)
+        #: (offset, width) of every cut's block: the joints', then the beams'.
+        self.blocks = ([(6 * k, 6) for k in range(len(self.cuts))]
+                       + [(6 * len(self.cuts) + 12 * k, 12) for k in range(len(self.beam_cuts))])
+        self.gmap = np.zeros((self.size, len(self.ends), 6))
         for k, cut in enumerate(self.cuts):
-            a, b = (index[name] for name in cut.bodies)
-            self.unit_loads[b, :, 6 * k:6 * k + 6] += self.lever_b[k].T
-            self.unit_loads[a, :, 6 * k:6 * k + 6] -= self.lever_a[k].T
+            a, b = cut.bodies
+            rows = slice(6 * k, 6 * k + 6)
+            self.gmap[rows, end[b]] += point_map(cut.element.reference - spec.bodies[b].centroid)
+            self.gmap[rows, end[a]] -= point_map(cut.element.reference - spec.bodies[a].centroid)
+        for (offset, _), cut in zip(self.blocks[len(self.cuts):], self.beam_cuts):
+            for side, (body, point) in enumerate(zip(cut.bodies, cut.beam.end_points())):
+                rows = slice(offset + 6 * side, offset + 6 * side + 6)
+                self.gmap[rows, end[body]] += point_map(point - spec.bodies[body].centroid)
+        # Gᵀ: unit cut wrench k pushes each end body by its lever's transpose (centroid
+        # wrenches): a joint's b by L_bᵀ e_k and a by −L_aᵀ e_k.
+        self.unit_loads = np.zeros((len(body_names), 6, self.size))
+        for name, e in end.items():
+            self.unit_loads[index[name]] += self.gmap[:, e].T
+        self._flat_g = self.gmap.reshape(self.size, 6 * len(self.ends))
 
     def relative(self, motion: np.ndarray, rows: list[int]) -> np.ndarray:
-        """G x: (nf, 6 ncuts, nrhs) from centroid motions (nf, nw, 6, nrhs), where
+        """G x: (nf, size, nrhs) from centroid motions (nf, nw, 6, nrhs), where
         ``rows[i]`` is the row of ``self.ends[i]`` in ``motion``."""
-        where = dict(zip(self.ends, rows))
-        ia = [where[c.bodies[0]] for c in self.cuts]
-        ib = [where[c.bodies[1]] for c in self.cuts]
-        u = self.lever_b @ motion[:, ib] - self.lever_a @ motion[:, ia]
-        return u.reshape(len(motion), self.size, motion.shape[-1])
+        ends = motion[:, rows].reshape(len(motion), 6 * len(rows), motion.shape[-1])
+        return self._flat_g @ ends
+
+    def equilibrated(self, system: np.ndarray, rhs: np.ndarray, z: np.ndarray,
+                     flex: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The rows of (I + Z F) μ = Z u⁰ of each cut beam, scaled to order one.
+
+        Next to a clamped–clamped frequency of a cut beam, Z ≈ c φφᵀ/(Ω − Ω_p): every row
+        of its block holds the large rank-one part, and elimination would leave the rest
+        with an error of about ε Ω_p/|Ω − Ω_p|.  Multiplying the block's rows by
+        diag(1/(1 + |d| ‖F‖)) Vᵀ, (d, V) the eigenpairs of Re Z's block, puts the large
+        part in one row of order one (the rows of Z⁻¹ + F there): a nonsingular
+        transformation of the rows, so the solution is unchanged.
+        """
+        for offset, width in self.blocks[len(self.cuts):]:
+            block = slice(offset, offset + width)
+            d, v = np.linalg.eigh(z[:, block, block].real)
+            size = np.abs(flex[:, block, block]).max(axis=(1, 2))
+            scale = np.swapaxes(v, 1, 2) / (1 + np.abs(d) * size[:, None])[:, :, None]
+            system[:, block] = scale @ system[:, block]
+            rhs[:, block] = scale @ rhs[:, block]
+        return system, rhs
 
     def impedance(self, omega: np.ndarray, damped: bool) -> np.ndarray:
-        """Block-diagonal Z(Ω), (nf, 6 ncuts, 6 ncuts); undamped: the real stiffness only."""
+        """Block-diagonal Z(Ω), (nf, size, size); undamped: the real stiffness only (a beam
+        without its loss factor)."""
         z = np.zeros((len(omega), self.size, self.size), complex if damped else float)
         for k, cut in enumerate(self.cuts):
             block = cut.scale * cut.element.impedance(omega)   # −1: a restraint taken back
             z[:, 6 * k:6 * k + 6, 6 * k:6 * k + 6] = block if damped else block.real
+        for (offset, width), cut in zip(self.blocks[len(self.cuts):], self.beam_cuts):
+            z[:, offset:offset + width, offset:offset + width] = (
+                cut.beam.dynamic_stiffness(omega, damped))
         return z
 
 
@@ -110,10 +144,12 @@ class LoopPlanSet:
         self.spec = spec
         self.body_names = inner.body_names
         self.forest = inner.forest
-        self._all = _Cuts([c for p in self.forest for c in p.tree.cuts], spec, self.body_names)
-        self._per_tree = [(p, _Cuts(p.tree.cuts, spec, self.body_names))
-                          for p in self.forest if p.tree.cuts]
-        self._trees = PlanSet(self.body_names, [p for p in self.forest if not p.tree.cuts],
+        self._all = _Cuts([c for p in self.forest for c in p.tree.cuts], spec, self.body_names,
+                          [c for p in self.forest for c in p.tree.beam_cuts])
+        self._per_tree = [(p, _Cuts(p.tree.cuts, spec, self.body_names, p.tree.beam_cuts))
+                          for p in self.forest if p.tree.cuts or p.tree.beam_cuts]
+        self._trees = PlanSet(self.body_names,
+                              [p for p in self.forest if not (p.tree.cuts or p.tree.beam_cuts)],
                               inner.rooted_at)
 
     def rooted_at(self, body: str):
@@ -147,8 +183,9 @@ class LoopPlanSet:
                 x0, xg = both[..., :nrhs], both[..., nrhs:]
             flex = cuts.relative(xg, end_rows)                   # F = G X
             z = cuts.impedance(w, damped)
-            system = np.eye(cuts.size) + z @ flex
-            mu, _ = _solve(system, z @ cuts.relative(x0, end_rows))
+            system, rhs = cuts.equilibrated(np.eye(cuts.size) + z @ flex,
+                                            z @ cuts.relative(x0, end_rows), z, flex)
+            mu, _ = _solve(system, rhs)
             keep = slice(0, len(names))
             out[s] = x0[:, keep] - np.einsum("fwic,fcr->fwir", xg[:, keep], mu)
         return out
@@ -266,15 +303,27 @@ def _count_and_flex(plan, omega, cuts: _Cuts):
 
 def _correction(cuts: _Cuts, omega, flex):
     """(sign, log|det|) of I + Z F, the count correction n₊(S) − n₊(Δ), a doubtful flag
-    (F not finite: the cut tree exactly singular) and S, undamped."""
+    (F not finite: the cut tree exactly singular) and S, undamped.
+
+    Z is diagonalised block by block (V block-diagonal), so that a cut's exact zeros (a
+    3-value spring's rotations, a beam's rigid motions at Ω = 0) are told by its own
+    largest eigenvalue, not another cut's.
+    """
     z = cuts.impedance(omega, False)
     z = 0.5 * (z + np.swapaxes(z, 1, 2))
-    finite: np.ndarray = np.asarray(np.isfinite(flex).all(axis=(1, 2)))
+    finite: np.ndarray = np.asarray(np.isfinite(flex).all(axis=(1, 2))
+                                    & np.isfinite(z).all(axis=(1, 2)))
     flex = np.where(finite[:, None, None], 0.5 * (flex + np.swapaxes(flex, 1, 2)), 0.0)
+    z = np.where(finite[:, None, None], z, 0.0)
     sign, logdet = np.linalg.slogdet(np.eye(cuts.size) + z @ flex)
-    d, v = np.linalg.eigh(z)
-    scale = np.abs(d).max(axis=1, keepdims=True)
-    kept = np.abs(d) > _ZERO_STIFFNESS * np.where(scale > 0, scale, 1.0)
+    d = np.zeros((len(omega), cuts.size))
+    v = np.zeros((len(omega), cuts.size, cuts.size))
+    kept = np.zeros((len(omega), cuts.size), dtype=bool)
+    for offset, width in cuts.blocks:
+        block = slice(offset, offset + width)
+        d[:, block], v[:, block, block] = np.linalg.eigh(z[:, block, block])
+        scale = np.abs(d[:, block]).max(axis=1, keepdims=True)
+        kept[:, block] = np.abs(d[:, block]) > _ZERO_STIFFNESS * np.where(scale > 0, scale, 1.0)
     # S = Δ⁻¹ + V_kᵀ F V_k on the kept directions; a dropped one becomes a decoupled −1,
     # which adds nothing to n₊(S).
     s_matrix = np.swapaxes(v, 1, 2) @ flex @ v

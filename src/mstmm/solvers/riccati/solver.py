@@ -118,13 +118,14 @@ class RiccatiSolver:
         if self.has_cuts:  # closed loops: the cut joints added back per frequency (loops.py)
             self.plans = LoopPlanSet(self.plans, spec)
             if self.plans.statically_singular():
-                body = next(c.bodies[0] for p in self.forest for c in p.tree.cuts)
+                body = next(c.bodies[0] for p in self.forest
+                            for c in (*p.tree.cuts, *p.tree.beam_cuts))
                 raise ModelError(*describe_mechanism(spec, body))
 
     @property
     def has_cuts(self) -> bool:
-        """Whether loop-closing joints were cut (`mstmm.solvers.riccati.loops`)."""
-        return any(plan.tree.cuts for plan in self.plans.forest)
+        """Whether loop-closing joints (or beams) were cut (`mstmm.solvers.riccati.loops`)."""
+        return any(plan.tree.cuts or plan.tree.beam_cuts for plan in self.plans.forest)
 
     @property
     def forest(self) -> tuple[Plan, ...]:
@@ -233,6 +234,22 @@ class RiccatiSolver:
         count = self.plans.mode_count(omega, None, warn_doubtful)
         # Wittrick–Williams: the pivots' count plus each beam's clamped–clamped count J₀.
         return count + clamped_count(self.beams, omega) if self.beams else count
+
+    def count_and_determinant(self, omega: np.ndarray, warn_doubtful: bool = False
+                              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """`mode_count`, then `determinant`'s sign and log|det|, from one elimination per
+        tree with cuts (the loop-aware search's evaluation; the beams' J₀ and pole factors
+        added as in those two)."""
+        omega = np.asarray(omega, dtype=float)
+        if not isinstance(self.plans, LoopPlanSet):
+            return (self.mode_count(omega, warn_doubtful=warn_doubtful),
+                    *self.determinant(omega))
+        count, sign, logdet = self.plans.count_and_determinant(omega, warn_doubtful)
+        if self.beams:
+            beam_sign, beam_log = pole_factor(self.beams, omega)
+            count = count + clamped_count(self.beams, omega)
+            sign, logdet = sign * beam_sign, logdet + beam_log
+        return count, sign, logdet
 
     def worst_transmissibility(self, omega: np.ndarray) -> np.ndarray:
         """Largest scaled subtree transmissibility |Y_Q| of the default-root sweep (nf,).
