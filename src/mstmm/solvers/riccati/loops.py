@@ -99,26 +99,6 @@ class _Cuts:
         ends = motion[:, rows].reshape(len(motion), 6 * len(rows), motion.shape[-1])
         return self._flat_g @ ends
 
-    def equilibrated(self, system: np.ndarray, rhs: np.ndarray, z: np.ndarray,
-                     flex: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The rows of (I + Z F) μ = Z u⁰ of each cut beam, scaled to order one.
-
-        Next to a clamped–clamped frequency of a cut beam, Z ≈ c φφᵀ/(Ω − Ω_p): every row
-        of its block holds the large rank-one part, and elimination would leave the rest
-        with an error of about ε Ω_p/|Ω − Ω_p|.  Multiplying the block's rows by
-        diag(1/(1 + |d| ‖F‖)) Vᵀ, (d, V) the eigenpairs of Re Z's block, puts the large
-        part in one row of order one (the rows of Z⁻¹ + F there): a nonsingular
-        transformation of the rows, so the solution is unchanged.
-        """
-        for offset, width in self.blocks[len(self.cuts):]:
-            block = slice(offset, offset + width)
-            d, v = np.linalg.eigh(z[:, block, block].real)
-            size = np.abs(flex[:, block, block]).max(axis=(1, 2))
-            scale = np.swapaxes(v, 1, 2) / (1 + np.abs(d) * size[:, None])[:, :, None]
-            system[:, block] = scale @ system[:, block]
-            rhs[:, block] = scale @ rhs[:, block]
-        return system, rhs
-
     def impedance(self, omega: np.ndarray, damped: bool) -> np.ndarray:
         """Block-diagonal Z(Ω), (nf, size, size); undamped: the real stiffness only (a beam
         without its loss factor)."""
@@ -183,9 +163,8 @@ class LoopPlanSet:
                 x0, xg = both[..., :nrhs], both[..., nrhs:]
             flex = cuts.relative(xg, end_rows)                   # F = G X
             z = cuts.impedance(w, damped)
-            system, rhs = cuts.equilibrated(np.eye(cuts.size) + z @ flex,
-                                            z @ cuts.relative(x0, end_rows), z, flex)
-            mu, _ = _solve(system, rhs)
+            system = np.eye(cuts.size) + z @ flex
+            mu, _ = _solve(system, z @ cuts.relative(x0, end_rows))
             keep = slice(0, len(names))
             out[s] = x0[:, keep] - np.einsum("fwic,fcr->fwir", xg[:, keep], mu)
         return out
