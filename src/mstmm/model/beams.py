@@ -42,14 +42,15 @@ from ..units import to_si
 from ._checks import check_keys, check_name, describe, expect_table, suggest, vector
 from .spec import BASE, Body, _frozen
 
-__all__ = ["BEAM_KEYS", "FREE", "BeamSpec", "free_node_name", "parse_beams", "refuse_beams"]
+__all__ = ["BEAM_KEYS", "FREE", "SHAPES", "BeamSpec", "beam_axes", "free_node_name",
+           "parse_beams", "refuse_beams", "section_properties"]
 
 #: The end of a beam that is not welded to anything.
 FREE = "free"
 BEAM_KEYS = {"connects", "from", "to", "E", "G", "nu", "density", "area", "Iy", "Iz", "J",
              "section", "y_axis", "theory", "shear_coefficient", "loss_factor"}
 _THEORIES = ("euler-bernoulli", "timoshenko")
-_SHAPES = {"rectangle": ("width", "height"), "circle": ("diameter",),
+SHAPES = _SHAPES = {"rectangle": ("width", "height"), "circle": ("diameter",),
            "tube": ("outer_diameter", "inner_diameter")}
 
 
@@ -59,6 +60,9 @@ class BeamSpec:
 
     ``connects`` holds body names (a free end's massless node already substituted) or
     ``base``; ``axes`` has the local x, y, z as rows; ``free`` says which ends are free.
+    ``nu``: Poisson's ratio where the file gave it (G follows E then); ``section``: the
+    shape helper, ``(shape, ((size, SI value), ...), explicit)`` with ``explicit`` the
+    properties the file gave beside it (empty without a helper).
     """
 
     name: str
@@ -77,6 +81,8 @@ class BeamSpec:
     shear_coefficient: float | None = None
     free: tuple[bool, bool] = (False, False)
     loss_factor: float = 0.0
+    nu: float | None = None
+    section: tuple = ()
 
     def __post_init__(self) -> None:
         for name in ("start", "end", "axes"):
@@ -151,6 +157,7 @@ def _parse_beam(name: str, data: Any, bodies: Mapping[str, Any]) -> BeamSpec:
     if ("G" in data) == ("nu" in data):
         raise ModelError("give the shear modulus G or Poisson's ratio nu (one of them)",
                          path)
+    nu = None
     if "G" in data:
         G = _positive(data, "G", path, "pressure")
     else:
@@ -160,7 +167,7 @@ def _parse_beam(name: str, data: Any, bodies: Mapping[str, Any]) -> BeamSpec:
                              f"{path}.nu")
         G = E / (2 * (1 + nu))
     density = _positive(data, "density", path, "density")
-    section = _section(data, path)
+    section, helper = _section(data, path)
     theory = data.get("theory", "euler-bernoulli")
     if theory not in _THEORIES:
         raise ModelError(f"unknown theory {theory!r}{suggest(str(theory), _THEORIES)}; "
@@ -177,7 +184,7 @@ def _parse_beam(name: str, data: Any, bodies: Mapping[str, Any]) -> BeamSpec:
         raise ModelError(f"loss_factor must lie in [0, 1), got {eta:g} (metals: 1e-4 to 1e-3)",
                          f"{path}.loss_factor")
     return BeamSpec(name, connects, start, end, E, G, density, *section, axes=axes,
-                    theory=theory, free=free, loss_factor=eta)
+                    theory=theory, free=free, loss_factor=eta, nu=nu, section=helper)
 
 
 def _beam_connects(value: Any, path: str, name: str, bodies: Mapping[str, Any]
@@ -203,23 +210,27 @@ def _beam_connects(value: Any, path: str, name: str, bodies: Mapping[str, Any]
     return (ends[0], ends[1]), free
 
 
-def _section(data: Mapping[str, Any], path: str) -> tuple[float, float, float, float]:
+def _section(data: Mapping[str, Any], path: str
+             ) -> tuple[tuple[float, float, float, float], tuple]:
     values: dict[str, float] = {}
+    helper: tuple = ()
     if "section" in data:
-        values = _shape(data["section"], f"{path}.section")
+        values, helper = _shape(data["section"], f"{path}.section")
     for key, dim in (("area", "area"), ("Iy", "second_moment"), ("Iz", "second_moment"),
                      ("J", "second_moment")):
         if key in data:  # an explicit value replaces the shape helper's
             values[key] = _positive(data, key, path, dim)
+    if helper:
+        helper = (*helper, tuple(k for k in ("area", "Iy", "Iz", "J") if k in data))
     missing = [k for k in ("area", "Iy", "Iz", "J") if k not in values]
     if missing:
         raise ModelError(f"missing section propert{'y' if len(missing) == 1 else 'ies'} "
                          f"{', '.join(missing)}; give area, Iy, Iz and J, or a shape helper "
                          'section = {shape = "rectangle", width = ..., height = ...}', path)
-    return values["area"], values["Iy"], values["Iz"], values["J"]
+    return (values["area"], values["Iy"], values["Iz"], values["J"]), helper
 
 
-def _shape(value: Any, path: str) -> dict[str, float]:
+def _shape(value: Any, path: str) -> tuple[dict[str, float], tuple]:
     expect_table(value, path, 'a table such as {shape = "circle", diameter = "6 mm"}')
     shape = value.get("shape")
     if shape not in _SHAPES:
@@ -227,6 +238,14 @@ def _shape(value: Any, path: str) -> dict[str, float]:
                          f"{path}.shape")
     check_keys(value, path, {"shape", *_SHAPES[shape]}, required=_SHAPES[shape])
     size = {k: _positive(value, k, path, "length") for k in _SHAPES[shape]}
+    if shape == "tube" and not size["inner_diameter"] < size["outer_diameter"]:
+        raise ModelError("inner_diameter must be smaller than outer_diameter",
+                         f"{path}.inner_diameter")
+    return section_properties(shape, size), (shape, tuple(size.items()))
+
+
+def section_properties(shape: str, size: Mapping[str, float]) -> dict[str, float]:
+    """area, Iy, Iz and J of a shape helper's section from its sizes (SI)."""
     if shape == "rectangle":
         b, h = size["width"], size["height"]   # along local y and local z
         a, c = max(b, h), min(b, h)
@@ -238,11 +257,14 @@ def _shape(value: Any, path: str) -> dict[str, float]:
         i = np.pi * d**4 / 64
         return {"area": np.pi * d**2 / 4, "Iy": i, "Iz": i, "J": 2 * i}
     outer, inner = size["outer_diameter"], size["inner_diameter"]
-    if not inner < outer:
-        raise ModelError("inner_diameter must be smaller than outer_diameter",
-                         f"{path}.inner_diameter")
     i = np.pi * (outer**4 - inner**4) / 64
     return {"area": np.pi * (outer**2 - inner**2) / 4, "Iy": i, "Iz": i, "J": 2 * i}
+
+
+def beam_axes(start: np.ndarray, end: np.ndarray, y_axis: Any, path: str) -> np.ndarray:
+    """Local x, y, z (rows) of a beam from ``start`` to ``end``, y = ``y_axis`` made normal
+    to x (None: the default); ModelError naming ``path`` if y is along the beam."""
+    return _axes(start, end, y_axis, path)
 
 
 def _axes(start: np.ndarray, end: np.ndarray, y_axis: Any, path: str) -> np.ndarray:

@@ -65,7 +65,8 @@ def ratio_damping(spec: ModelSpec, values: Mapping[tuple, np.ndarray]
     flat = {(spec.joints[i].name, k): f for f, (i, k) in enumerate(plan.mounts)}
     group = plan.group_of()
     touched: set[int] = set()
-    values = {k: v for k, v in values.items() if k[0] != "temperature"}  # re-derived after T
+    # temperature: re-derived after T; a beam's values do not enter the conversion
+    values = {k: v for k, v in values.items() if k[0] not in ("temperature", "beam")}
     for key in values:
         if key[0] == "body":
             touched.update(plan.groups_carrying(names[key[1]]))

@@ -11,6 +11,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.schema import inertia_problems
+from .beam_parameters import check_beam_domain
 
 __all__ = ["check_bounds", "check_domain"]
 
@@ -39,7 +40,10 @@ def check_domain(spec, values, parameters, where) -> None:
         return next(where[k] for k, p in enumerate(parameters)
                     if any(leaf.key == key for leaf in p.leaves))
 
+    check_beam_domain(spec, values, owner, path)
     for key, column in values.items():
+        if key[0] == "beam":
+            continue  # checked above
         if key[0] == "temperature":
             _check_temperatures(spec, column, owner(key))
             continue

@@ -11,6 +11,8 @@ A path names model values the way the TOML file does::
     joints.foundation_isolators.mounts[2].at[0]
     joints.cable.damping_ratio[2]                  (a mount declared with damping_ratio)
     joints.platform_isolators.mounts[*].tilt[0]    (an angle: turn each mount about its x)
+    beams.bracket.E                                (a beam: `.beam_parameters`)
+    beams.bracket.section.height
 
 ``tilt[i]`` (an angle, ``"5 deg"``) turns a mount with its coefficients and travel
 about its own axis i from the file's orientation (``value`` and ``offset`` alike;
@@ -50,6 +52,8 @@ from ..model import ModelSpec
 from ..model.damping import damping_from_ratio
 from ..model.orientation import rotate_axes
 from ..model.temperature import spec_at_temperature
+from .beam_parameters import (apply_beam_values, beam_base_value, beam_dimension,
+                              beam_leaf_keys, beam_path, select)
 from .derived import check_damping_kind
 from .parameter_checks import check_bounds as _check_bounds
 from .parameter_checks import check_domain as _check_domain
@@ -67,15 +71,15 @@ _SEGMENT = re.compile(r"^([A-Za-z0-9_\-]+)((?:\[[^\]]*\])*)$")
 
 @dataclass(frozen=True)
 class Leaf:
-    """One scalar of a model: ``("body", name, field, i, j)`` or
-    ``("mount", joint, mount, field, i)``."""
+    """One scalar of a model: ``("body", name, field, i, j)``,
+    ``("mount", joint, mount, field, i)`` or ``("beam", name, field, ...)``."""
 
     key: tuple
 
     @property
     def dimension(self) -> str:
-        if self.key[0] == "temperature":
-            return "temperature"
+        if self.key[0] in ("temperature", "beam"):
+            return "temperature" if self.key[0] == "temperature" else beam_dimension(self.key)
         if self.key[0] == "body":  # mass, inertia or centroid
             return "length" if self.key[2] == "centroid" else self.key[2]
         field, index = self.key[3], self.key[4]
@@ -91,8 +95,8 @@ class Leaf:
 
     def path(self) -> str:
         k = self.key
-        if k[0] == "temperature":
-            return "temperature"
+        if k[0] in ("temperature", "beam"):
+            return "temperature" if k[0] == "temperature" else beam_path(k)
         if k[0] == "body":
             index = "".join(f"[{i}]" for i in k[3:])
             return f"bodies.{k[1]}.{k[2]}{index}"
@@ -102,6 +106,8 @@ class Leaf:
         k = self.key
         if k[0] == "temperature":  # degC; NaN when the model was read at none
             return float("nan") if spec.temperature_c is None else spec.temperature_c
+        if k[0] == "beam":
+            return beam_base_value(spec, k)
         if k[0] == "body":
             value = getattr(spec.bodies[k[1]], k[2])
             return float(value if k[2] == "mass" else value[k[3:]])
@@ -242,6 +248,8 @@ def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int
     body_changes: dict[str, dict] = {}
     mount_changes: dict[tuple[str, int], dict] = {}
     for key, column in values.items():
+        if key[0] == "beam":
+            continue  # below: apply_beam_values
         if key[0] == "body":
             body_changes.setdefault(key[1], {}).setdefault(key[2], []).append(
                 (key[3:], column[point]))
@@ -290,7 +298,8 @@ def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int
         joints[j] = dataclasses.replace(joints[j], mounts=tuple(mounts), reference=reference)
     if temperature is not None:  # ratio damping from the stiffness at this temperature
         joints = list(damping_from_ratio(bodies, tuple(joints)))
-    return dataclasses.replace(spec, bodies=bodies, joints=tuple(joints))
+    beams = apply_beam_values(spec, values, point) if spec.beams else spec.beams
+    return dataclasses.replace(spec, bodies=bodies, joints=tuple(joints), beams=beams)
 
 
 
@@ -306,12 +315,16 @@ def _leaves(spec: ModelSpec, path: str, where: str) -> Iterable[Leaf]:
     parts = path.split(".") if isinstance(path, str) else []
     matched = [_SEGMENT.match(p) for p in parts]
     parsed = [m for m in matched if m is not None]
-    if len(parts) < 3 or len(parsed) < len(parts) or parts[0] not in ("bodies", "joints"):
+    if (len(parts) < 3 or len(parsed) < len(parts)
+            or parts[0] not in ("bodies", "joints", "beams")):
         raise ModelError(f"cannot read the path {path!r}; write it like "
-                         "'bodies.platform.mass' or "
-                         "'joints.platform_isolators.mounts[*].damping[1]'", where)
+                         "'bodies.platform.mass', "
+                         "'joints.platform_isolators.mounts[*].damping[1]' or "
+                         "'beams.bracket.E'", where)
     names = [m.group(1) for m in parsed]
     indices = [re.findall(r"\[([^\]]*)\]", m.group(2)) for m in parsed]
+    if parts[0] == "beams":
+        return [Leaf(key) for key in beam_leaf_keys(spec, names, indices, path, where)]
     if parts[0] == "bodies":
         return _body_leaves(spec, names, indices, path, where)
     return _joint_leaves(spec, names, indices, path, where)
@@ -373,17 +386,7 @@ def _joint_leaves(spec, names, indices, path, where):
             for i in _select(idx[0] if idx else "*", size, path, where) if given(m, i)]
 
 
-def _select(text: str, size: int, path: str, where: str) -> list[int]:
-    if text.strip() == "*":
-        return list(range(size))
-    try:
-        out = [int(t) for t in text.split(",")]
-    except ValueError:
-        out = []
-    if not out or any(not 0 <= i < size for i in out):
-        raise ModelError(f"{path!r}: index [{text}] is not *, or a list of integers in "
-                         f"0..{size - 1}", where)
-    return out
+_select = select
 
 
 def _joint(spec: ModelSpec, name: str):

@@ -66,7 +66,8 @@ MAX_BATCH = 1024
 #: SI unit label of each parameter dimension, stored with the results.
 SI_UNITS = {"mass": "kg", "length": "m", "inertia": "kg*m^2", "stiffness": "N/m",
             "rotational_stiffness": "N*m/rad", "damping": "N*s/m",
-            "rotational_damping": "N*m*s/rad", "dimensionless": "1", "temperature": "degC"}
+            "rotational_damping": "N*m*s/rad", "dimensionless": "1", "temperature": "degC",
+            "pressure": "Pa", "density": "kg/m^3", "area": "m^2", "second_moment": "m^4"}
 
 _STUDY_KEYS = {"title", "model", "sampling", "parameters", "metrics", "batch_size", "tune",
                "temperature"}
