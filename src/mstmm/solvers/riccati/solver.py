@@ -118,8 +118,8 @@ class RiccatiSolver:
         if self.has_cuts:  # closed loops: the cut joints added back per frequency (loops.py)
             self.plans = LoopPlanSet(self.plans, spec)
             if self.plans.statically_singular():
-                body = next(c.bodies[0] for p in self.forest
-                            for c in (*p.tree.cuts, *p.tree.beam_cuts))
+                body = next(b for p in self.forest for b in (
+                    *(c.bodies[0] for c in p.tree.cuts), *(c.bodies[0] for c in p.tree.beam_cuts)))
                 raise ModelError(*describe_mechanism(spec, body))
 
     @property
