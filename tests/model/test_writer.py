@@ -122,3 +122,23 @@ def test_the_written_model_still_varies_with_temperature():
 def test_the_bundled_example_round_trips():
     spec = mstmm.load(mstmm.example_path()).spec
     _same(spec, parse_model(model_to_dict(spec)), "spec")
+
+
+def test_beams_round_trip_and_their_free_ends_stay_free():
+    beam = {"from": [0, 0, 0], "to": ["80 mm", 0, "10 mm"], "E": "70 GPa", "nu": 0.33,
+            "density": "2700 kg/m^3", "y_axis": [0, 0.3, 1], "loss_factor": 0.002,
+            "section": {"shape": "rectangle", "width": "12 mm", "height": "5 mm"}}
+    data = {"bodies": {"imu": {"mass": 0.2, "centroid": [0.1, 0, 0.01],
+                               "inertia": [1e-4, 1e-4, 1e-4]}},
+            "beams": {"arm": {**beam, "connects": ["base", "free"], "theory": "timoshenko"},
+                      "link": {**beam, "from": ["80 mm", 0, "10 mm"], "to": [0.1, 0, 0.01],
+                               "connects": ["arm:to", "imu"]}}}
+    spec = parse_model(data)
+    again = parse_model(model_to_dict(spec))
+    assert list(again.bodies) == list(spec.bodies)        # the free node comes back as one
+    for a, b in zip(spec.beams, again.beams):
+        for field in ("connects", "free", "E", "G", "density", "area", "Iy", "Iz", "J",
+                      "theory", "shear_coefficient", "loss_factor"):
+            assert getattr(a, field) == getattr(b, field), field
+        np.testing.assert_allclose(b.axes, a.axes, rtol=0, atol=1e-15)
+        np.testing.assert_allclose([b.start, b.end], [a.start, a.end], rtol=0, atol=0)

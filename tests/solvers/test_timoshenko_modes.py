@@ -1,7 +1,7 @@
 """Timoshenko beams in a model: natural frequencies and mode counts against references.
 
 A cantilever bracket (aluminium, 12 x 5 mm, 80 mm: length over depth 16, where shear and
-rotary inertia lower the second bending mode by 2.6 %), inclined in space, with and
+rotary inertia lower the first three bending modes by 0.3 %, 2.1 % and 4.8 %), inclined in space, with and
 without a tip mass.  Its bending frequencies come from the cantilever's frequency equation
 solved in mpmath at 60 digits (`tests/timoshenko_reference.py`), and from a converged
 finite-element model; axial and torsion from their closed forms.  The search in mstmm
@@ -107,11 +107,11 @@ def test_against_a_converged_finite_element_model():
 
 
 def test_shear_lowers_the_frequencies_against_euler_bernoulli():
-    # the same bracket in both theories: Timoshenko lower in every bending mode, by the
-    # classical first-order amount for the first (Δf/f ≈ −(r² + s²) β² / 2 ... checked
-    # only for its sign and size here: 0.2 % to 6 %)
+    # the same bracket in both theories (the flexible plane's modes, 0.3 %, 2.1 % and 4.8 %
+    # lower: the docs quote these): Timoshenko is lower in every bending mode, by a share
+    # that grows with the mode's wavenumber
     timo = find_natural_frequencies(RiccatiSolver(_model(), kernels="numpy"), OMEGA_MAX)
     eb = find_natural_frequencies(RiccatiSolver(_model(theory="euler-bernoulli"),
                                                 kernels="numpy"), OMEGA_MAX)
-    bending = eb[:3]
-    assert np.all(timo[:3] < bending) and np.all(timo[:3] > 0.9 * bending)
+    flexible_eb, flexible_t = eb[[0, 2, 5]], timo[[0, 2, 5]]
+    assert_allclose(1 - flexible_t / flexible_eb, [0.0031, 0.0212, 0.0481], atol=5e-4)

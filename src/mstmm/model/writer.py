@@ -35,8 +35,12 @@ def model_to_dict(spec: ModelSpec) -> dict[str, Any]:
     >>> bool((again.joints[3].mounts[1].stiffness == spec.joints[3].mounts[1].stiffness).all())
     True
     """
+    free_nodes = {end for beam in spec.beams for end, free in zip(beam.connects, beam.free)
+                  if free}
     bodies = {}
     for name, body in spec.bodies.items():
+        if name in free_nodes:      # written as the beam's "free" end
+            continue
         bodies[name] = {"mass": body.mass, "centroid": body.centroid.tolist(),
                         "inertia": body.inertia.tolist()}
         if body.points:
@@ -49,7 +53,24 @@ def model_to_dict(spec: ModelSpec) -> dict[str, Any]:
     if spec.operating_temperatures_c:
         out["operating_temperatures"] = [f"{t!r} degC" for t in spec.operating_temperatures_c]
     out.update(bodies=bodies, joints=joints)
+    if spec.beams:
+        out["beams"] = {beam.name: _beam(beam) for beam in spec.beams}
     return out
+
+
+def _beam(beam: Any) -> dict[str, Any]:
+    """A beam's table: its SI values (the section as area, Iy, Iz and J)."""
+    table: dict[str, Any] = {
+        "connects": ["free" if free else end for end, free in zip(beam.connects, beam.free)],
+        "from": np.asarray(beam.start).tolist(), "to": np.asarray(beam.end).tolist(),
+        "E": beam.E, "G": beam.G, "density": beam.density, "area": beam.area,
+        "Iy": beam.Iy, "Iz": beam.Iz, "J": beam.J,
+        "y_axis": np.asarray(beam.axes[1]).tolist(), "theory": beam.theory}
+    if beam.theory == "timoshenko":
+        table["shear_coefficient"] = beam.shear_coefficient
+    if beam.loss_factor:
+        table["loss_factor"] = beam.loss_factor
+    return table
 
 
 def model_to_toml(spec: ModelSpec, header: str = "") -> str:
