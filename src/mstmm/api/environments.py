@@ -135,7 +135,8 @@ class EnvironmentAnalyses:
         names = [responses] if isinstance(responses, str) else list(responses)
         return transient_response(self.spec, time_s, si, names, quantity, tolerance, **options)
 
-    def static_overload(self, accel_g: float, axis: str = "y") -> OverloadResult:
+    def static_overload(self, accel_g: float, axis: str = "y",
+                        responses: str | Sequence[str] = ()) -> OverloadResult:
         """Static displacement of every body and deflection of every mount under n g.
 
         Parameters
@@ -144,6 +145,10 @@ class EnvironmentAnalyses:
             Sustained base acceleration along +axis, g (rad/s² for a rotation axis).
         axis : str
             ``x`` ... ``rz`` (or ``base.y``).
+        responses : str or sequence of str
+            More points: ``BODY[.POINT].DOF``, or ``beams.NAME[xi].DOF`` inside a beam
+            (its exact static deflection under its own inertia); in
+            ``OverloadResult.response_values``.
 
         Raises
         ------
@@ -167,7 +172,8 @@ class EnvironmentAnalyses:
                 or not np.isfinite(accel_g):
             raise TransientError(f"accel: expected a finite number of g, got {accel_g!r}")
         scale = 1.0 if names_rotation(f"base.{axis.split('.')[-1]}") else STANDARD_GRAVITY
-        return static_overload(self.spec, float(accel_g) * scale, axis)
+        names = [responses] if isinstance(responses, str) else list(responses)
+        return static_overload(self.spec, float(accel_g) * scale, axis, names)
 
     #: The same methods under the short names of mstmm 0.1's examples.
     transient = transient_response

@@ -334,6 +334,9 @@ def overload(model: Path = ModelArg,
                                        "number of g (15) or a quantity ('15 g'); rad/s^2 for a "
                                        "rotation axis."),
              axis: str = typer.Option("y", "--axis", help="Base axis: x, y, z (or rx, ry, rz)."),
+             response: list[str] = typer.Option([], "--response", help="More points: "
+                                                "BODY[.POINT].DOF or beams.NAME[xi].DOF "
+                                                "(inside a beam); repeatable."),
              plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
     """Static displacement of every body and every mount's sag under sustained acceleration."""
     with user_errors():
@@ -344,7 +347,7 @@ def overload(model: Path = ModelArg,
         if not np.isfinite(value) or value == 0:
             raise InputError(f"must be a finite non-zero number of g, got {value!r}", "--accel")
         m = load_model(model, temperature)
-        result = m.overload(value, axis)
+        result = m.overload(value, axis, response)
         if plot:
             from ..plots.mounts import plot_mount_deflections
             unit = "rad/s^2" if result.axis.startswith("r") else "g"
@@ -363,6 +366,10 @@ def overload(model: Path = ModelArg,
                                      ("x mm", "y mm", "z mm", "rx mrad", "ry mrad", "rz mrad")))
     for i, name in enumerate(result.bodies):
         say(f"{name:{width}}  " + " ".join(f"{v:9.4g}" for v in shown[i]))
+    for name, value in zip(result.responses, () if result.response_values is None
+                           else result.response_values):
+        unit = "mrad" if names_rotation(name) else "mm"
+        say(f"{name}: {value * 1e3:.6g} {unit}")
     _print_mounts(result.mounts, "static deflection")
     if result.contacts is not None:
         table = result.contacts

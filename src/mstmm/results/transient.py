@@ -342,6 +342,10 @@ class OverloadResult(Result):
     contacts : ContactTable, optional
         The snubbers engaged at equilibrium (times NaN: a static load), with their
         penetration and force; None when the model has no snubbers.
+    responses : tuple of str
+        Points asked for (``BODY[.POINT].DOF``, ``beams.NAME[xi].DOF``).
+    response_values : ndarray, shape (nresponses,), optional
+        Their static displacement relative to the base, SI (m, rad).
     """
 
     acceleration: float
@@ -350,6 +354,8 @@ class OverloadResult(Result):
     displacement: np.ndarray
     mounts: MountTable
     contacts: ContactTable | None = None
+    responses: tuple[str, ...] = ()
+    response_values: np.ndarray | None = None
 
     def to_dict(self) -> dict:
         return {"acceleration_m_s2": self.acceleration, "axis": self.axis,
@@ -357,7 +363,10 @@ class OverloadResult(Result):
                            for i, name in enumerate(self.bodies)},
                 "mounts": self.mounts.to_dict(),
                 "first_to_bottom_out": self.mounts.first_to_bottom_out,
-                "contacts": None if self.contacts is None else self.contacts.to_dict()}
+                "contacts": None if self.contacts is None else self.contacts.to_dict(),
+                "responses": {name: float(value) for name, value in zip(
+                    self.responses, () if self.response_values is None
+                    else self.response_values)}}
 
     def to_csv(self, path: str | Path) -> None:
         """One row per body: centroid displacement relative to the base (mm, mrad)."""

@@ -73,9 +73,10 @@ class TreeData:
     def from_spec(cls, spec: ModelSpec, static: bool = False) -> "TreeData":
         """Build the data; ``static`` accepts frequency-dependent joints (their
         reference stiffness is used, for static solves only)."""
-        refuse_beams(spec, "the time domain (shock, transient, overload)",
-                     "the frequency-domain analyses (frf, sine, random) and the natural "
-                     "frequencies include them")
+        if not static:
+            refuse_beams(spec, "time stepping (method='step')",
+                         "use method='fft' (or 'auto'), which solves them exactly from "
+                         "their dynamic stiffness")
         names: list[str] = []
         parent: list[int] = []
         # Any root gives the same solution; rooting at a body on the base skips the centre
@@ -105,6 +106,7 @@ class TreeData:
                 lever = point_map(hinge.reference - body.centroid)
                 k_base[k] += lever.T @ hinge.stiffness @ lever
                 c_base[k] += lever.T @ hinge.damping @ lever
+                k_base[k] += _beam_pivot(hinge, name, body.centroid)
             if parent[k] < 0:
                 continue
             hinge = tree.hinge[name]
@@ -116,6 +118,11 @@ class TreeData:
             k_piv[k], c_piv[k] = lc.T @ hinge.stiffness @ lc, lc.T @ hinge.damping @ lc
             k_cpl[k], c_cpl[k] = lc.T @ hinge.stiffness @ lp, lc.T @ hinge.damping @ lp
             transfer[k] = inverse_point_map(hinge.reference - body.centroid) @ lp
+            # A beam's static stiffness has the rigid motions in its null space, so it
+            # couples like a hinge of pivot Z = K̃_cc: coupling Z T (static solves only).
+            z = _beam_pivot(hinge, name, body.centroid)
+            k_piv[k] += z
+            k_cpl[k] += z @ transfer[k]
         # Diagonal blocks of the global C and K: a hinge adds L_pᵀ X L_p = Tᵀ (L_cᵀ X L_c) T
         # to its parent (T = L_c⁻¹ L_p); its off-diagonal block is −(L_cᵀ X L_p).
         c_diag, k_diag = c_base + c_piv, k_base + k_piv
@@ -136,6 +143,19 @@ class TreeData:
         if bad >= 0:
             raise _mechanism(self, int(bad), pivots[bad])
         return pinv, gain
+
+
+def _beam_pivot(hinge, body: str, centroid: np.ndarray) -> np.ndarray:
+    """Σ L_cᵀ K_cc L_c over the beams of ``hinge`` (a `BeamHinge`; zero for a joint):
+    their static stiffness at the centroid of ``body``, the end welded to it."""
+    out = np.zeros((6, 6))
+    for beam in getattr(hinge, "beams", ()):
+        end = beam.spec.connects.index(body)
+        own = slice(6 * end, 6 * end + 6)
+        lever = point_map(beam.end_points()[end] - centroid)
+        k = beam.dynamic_stiffness(np.zeros(1))[0].real
+        out += lever.T @ k[own, own] @ lever
+    return out
 
 
 def _constant_coefficients(hinge, where: str) -> None:

@@ -11,25 +11,38 @@ Joints with a loss factor or a stiffness table enter with their static
 (reference) stiffness.  Snubbers act beyond their travel with their static law
 k_s p + k_h p³ (:func:`mstmm.solvers.contact_static.static_with_contacts`: Newton on the
 stop axes through their flexibility, an active-set iteration on which are engaged).
+
+Flexible beams enter with their exact static stiffness (in the tree elimination) and
+their distributed inertia as consistent end loads, the static limit of
+:func:`mstmm.analyses.beam_loads.beam_inertial_loads` (a uniform beam under a uniform
+acceleration: ρAL a/2 per end, ±ρAL² a/12 end moments in bending): exact at the ends for
+Euler–Bernoulli beams.  A point inside a beam (``beams.NAME[xi].DOF`` in ``responses``) adds
+to the cubic between the end motions the particular solution of the distributed load
+(:func:`~mstmm.analyses.beam_loads.interior_particular`), so its deflection is exact too.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ...errors import SelectionError, TransientError
+from typing import Sequence
+
+from ...errors import ModelError, SelectionError, TransientError
 from ...model.spec import DOFS, ModelSpec
 from ...results.transient import MountTable, OverloadResult
 from ...results.contact import ContactTable
 from ...solvers.contact import ContactSet, refuse_with_cuts
 from ...solvers.contact_static import static_with_contacts
 from ...solvers.transient import TreeStepper
-from .transient import mount_signals
+from ..beam_loads import beam_inertial_loads
+from .overload_points import point_deflections
+from .transient_signals import mount_signals
 
 __all__ = ["static_overload"]
 
 
-def static_overload(spec: ModelSpec, acceleration_si: float, axis: str) -> OverloadResult:
+def static_overload(spec: ModelSpec, acceleration_si: float, axis: str,
+                    responses: Sequence[str] = ()) -> OverloadResult:
     """Static displacement of every body and every mount's deflection under n g.
 
     Parameters
@@ -40,6 +53,9 @@ def static_overload(spec: ModelSpec, acceleration_si: float, axis: str) -> Overl
         CLI convert from g.
     axis : str
         ``x`` ... ``rz`` or ``base.x`` ... ``base.rz``.
+    responses : sequence of str
+        Static displacements wanted besides the centroids': ``BODY[.POINT].DOF`` or, inside
+        a beam, ``beams.NAME[xi].DOF`` (relative to the base; m, rad).
 
     Returns
     -------
@@ -72,7 +88,13 @@ def static_overload(spec: ModelSpec, acceleration_si: float, axis: str) -> Overl
     d = stepper.data
     loads = np.empty((len(d.names), 6))
     loads[d.index] = -np.einsum("bij,bjk,k->bi", d.mass, d.rigid_map, a)
+    if spec.beams:   # their distributed inertia, as its consistent end loads
+        loads += beam_inertial_loads(spec, np.zeros(1), range(6), damped=False)[0] @ a
     if spec.has_snubbers:
+        if spec.beams:
+            names = ", ".join(b.name for b in spec.beams)
+            raise ModelError(f"the overload with snubbers does not take flexible beams "
+                             f"({names}) yet; remove the snubbers (or the beams)", "snubbers")
         refuse_with_cuts(stepper)
     contacts = ContactSet.from_spec(spec, stepper) if spec.has_snubbers else None
     if contacts is None:
@@ -103,4 +125,6 @@ def static_overload(spec: ModelSpec, acceleration_si: float, axis: str) -> Overl
         engaged = ContactTable(tuple(contacts.names[j] for j in rows), side[rows], gaps, nan,
                                nan, depth, nan, np.abs(force[rows]), nan, len(contacts), nan,
                                nan)
-    return OverloadResult(float(acceleration_si), name, tuple(spec.bodies), x, table, engaged)
+    values = point_deflections(spec, responses, x, a)
+    return OverloadResult(float(acceleration_si), name, tuple(spec.bodies), x, table, engaged,
+                          tuple(responses), values)

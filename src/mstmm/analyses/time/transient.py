@@ -93,8 +93,8 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray | None,
         Target relative error of the peaks (1e-4 default; down to 1e-7).
     method : {"auto", "step", "fft"}
         ``step``: Newmark on the tree (constant-coefficient joints);
-        ``fft``: frequency-domain route (any joints); ``auto`` picks ``step``
-        when it can.
+        ``fft``: frequency-domain route (any joints, flexible beams); ``auto``
+        picks ``step`` when it can (not with beams or frequency-dependent joints).
     step_s : float, optional
         Fix the first solver step (a divisor of the output step is used).
     end_s : float or "auto", optional
@@ -136,7 +136,13 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray | None,
             "or a stiffness table, which time stepping cannot model; give method='fft' "
             "(--method fft) to run the linear model with the snubbers open, or give those "
             "mounts viscous damping")
-    if method == "fft" or (method == "auto" and frequency_dependent):
+    if spec.beams and spec.has_snubbers and method != "fft":
+        names = ", ".join(b.name for b in spec.beams)
+        raise TransientError(
+            f"the model has snubbers, which need time stepping, and flexible beams ({names}), "
+            "which only the FFT route solves, and it is linear; give method='fft' to run the "
+            "linear model with the snubbers open, or remove the snubbers")
+    if method == "fft" or (method == "auto" and (frequency_dependent or spec.beams)):
         if spec.has_snubbers:
             note = "; ".join(filter(None, [note, "the FFT route is linear: the snubbers stay "
                                                  "open"]))

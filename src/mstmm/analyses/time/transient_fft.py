@@ -32,12 +32,16 @@ import numpy as np
 
 from ...environments import RecordChannel
 from ...errors import SolverError, TransientError
-from ...model.spec import ModelSpec
+from ...model.spec import BASE, ModelSpec
 from ...results.transient import MountTable, TransientResponse
 from ...solvers import RiccatiSolver
 from ...solvers.transient import TreeStepper
 from ...time_axis import Time
 from ...units import STANDARD_GRAVITY
+from ..beam_loads import beam_inertial_loads, interior_particular
+from ..beam_points import BeamPoint
+from ..selection import parse_response
+from .beam_decay import beam_model_decay
 from .sample_peaks import refine_peak
 from .transient_input import Acceleration, BaseInput
 from .transient_plan import MEMORY_LIMIT, modal_rates
@@ -51,13 +55,15 @@ ALIASES = 2
 MAX_WINDOW = 2**22
 
 
-def _signal_frf(solver, stepper, signals, rigid, columns, freq_hz, orders):
+def _signal_frf(solver, stepper, signals, rigid, columns, freq_hz, orders, inside):
     """(nf, nsignals, ncol) transforms of the signals per unit base acceleration.
 
     ``orders[s]`` is 0 (relative displacement), 1 (relative velocity) or 2
-    (absolute acceleration, adding ``rigid[s]`` times the base acceleration).
+    (absolute acceleration, adding ``rigid[s]`` times the base acceleration);
+    ``inside`` maps the rows that are points inside beams to their `BeamPoint`.
     """
     d = stepper.data
+    spec = stepper.spec
     nb = len(d.names)
     loads = np.zeros((nb, 6, len(columns)))
     loads[d.index] = -np.einsum("bij,bjk->bik", d.mass, d.rigid_map[:, :, columns])
@@ -66,21 +72,42 @@ def _signal_frf(solver, stepper, signals, rigid, columns, freq_hz, orders):
     for start in range(0, len(freq_hz), chunk):
         f = freq_hz[start:start + chunk]
         omega = 2 * np.pi * np.abs(f)
-        x = solver.load_response(omega, np.broadcast_to(loads, (len(f),) + loads.shape))
-        x = np.where((f < 0)[:, None, None, None], np.conj(x), x)[:, d.index]  # processing order
+        load = np.broadcast_to(loads, (len(f),) + loads.shape)
+        if spec.beams:   # the beams' distributed inertia (`beam_loads`)
+            load = load + beam_inertial_loads(spec, omega, columns)
+        positive = solver.load_response(omega, load)             # file order, at |f|
+        x = positive[:, d.index]                                 # processing order
         iw = 2j * np.pi * f
         for s in range(len(signals)):
             h = np.zeros((len(f), len(columns)), complex)
+            if s in inside:
+                h += _beam_point(spec, inside[s], positive, omega, columns)
             for t in range(2):
                 b = signals.body[s, t]
                 if b >= 0:
                     h += np.einsum("i,fik->fk", signals.selector[s, t], x[:, b])
+            h = np.where((f < 0)[:, None], np.conj(h), h)      # real signals: H(−f) = H(f)*
             if orders[s] == 1:
                 h = h * iw[:, None]
             elif orders[s] == 2:
                 h = h * (iw**2)[:, None] + rigid[s, columns][None, :]
             out[start:start + chunk, s] = h
     return out
+
+
+def _beam_point(spec: ModelSpec, point: BeamPoint, motion: np.ndarray, omega: np.ndarray,
+                columns) -> np.ndarray:
+    """(nf, ncol) relative motion at a point inside a beam per unit base acceleration, from
+    the bodies' relative ``motion`` (nf, nbodies, 6, ncol), file order: the beam's field
+    between its ends plus its own inertia's particular solution (`beam_loads`)."""
+    index = {name: i for i, name in enumerate(spec.bodies)}
+    ends = np.zeros((len(omega), 12, len(columns)), complex)
+    for i, side in enumerate(point.sides):
+        if side != BASE:
+            ends[:, 6 * i:6 * i + 6] = point.levers[i] @ motion[:, index[side]]
+    field = point.element.interior_map(point.xi, omega)[:, point.dof]         # (nf, 12)
+    local = interior_particular(point.element, point.xi, omega)[:, point.dof][:, columns]
+    return np.einsum("fj,fjk->fk", field, ends) + local
 
 
 def fft_transient_response(spec: ModelSpec, time: Time,
@@ -98,13 +125,16 @@ def fft_transient_response(spec: ModelSpec, time: Time,
     """
     source = BaseInput(time, base_acceleration)
     stepper = TreeStepper(spec, static=True)
-    wanted, units = response_signals(spec, stepper, responses, quantity)
+    wanted, units = response_signals(spec, stepper, responses, quantity, beam_points=True)
+    inside = {i: p for i, p in enumerate(parse_response(n, spec) for n in responses)
+              if isinstance(p, BeamPoint)}
     deflections, mount_list = mount_signals(spec, stepper, mounts)
     signals = join_signals(wanted, deflections)
     nr = len(responses)
     order = int(wanted.quantity[0]) if nr else 0
     absolute = not quantity.startswith("relative_")
-    rigid = response_signals(spec, stepper, responses, quantity.removeprefix("relative_"))[0].base
+    rigid = response_signals(spec, stepper, responses, quantity.removeprefix("relative_"),
+                             beam_points=True)[0].base
     rigid = np.concatenate([rigid, np.zeros((len(signals) - nr, 6))])
     orders = np.r_[np.full(nr, order), np.zeros(len(signals) - nr, int)]
     solver = RiccatiSolver(spec)
@@ -113,6 +143,7 @@ def fft_transient_response(spec: ModelSpec, time: Time,
     decay = _decay_rate(spec, np.pi / h)
     window = source.end + (np.log(1 / tolerance) / decay if decay > 0 else 3 * source.end)
     asked = 2 * (end_s / h + 1) if end_s is not None else 0   # the end asked for, wrap-free
+    previous = np.inf
     n = first = 1 << int(np.ceil(np.log2(max(window / h, 2 * nin, 2 * time.n, asked, 64))))
     while True:
         need = 8 * n * len(signals) * (3 * len(source.columns) + 1)
@@ -127,7 +158,8 @@ def fft_transient_response(spec: ModelSpec, time: Time,
         outer = np.zeros(len(signals))
         for alias in range(-ALIASES, ALIASES + 1):
             f = fk + alias / h
-            term = _signal_frf(solver, stepper, signals, rigid, source.columns, f, orders) * (
+            term = _signal_frf(solver, stepper, signals, rigid, source.columns, f, orders,
+                               inside) * (
                 np.sinc(f * h) ** 2)[:, None, None]
             total += term
             if abs(alias) == ALIASES:
@@ -137,10 +169,13 @@ def fft_transient_response(spec: ModelSpec, time: Time,
         peak = np.abs(y[peak_index, np.arange(len(signals))])
         tail = np.abs(y[-max(n // 50, 1):]).max(axis=0)
         ratio = np.max(tail / np.maximum(peak, 1e-300))
-        if ratio <= tolerance or n >= 16 * first:
-            # Met, or 16x the decay window did not meet it (a hysteretic loss factor is
-            # non-causal: its response decays like 1/t); the estimate says what is left.
+        if ratio <= tolerance or n >= 16 * first or ratio > 0.9 * previous:
+            # Met, or 16x the decay window did not meet it, or doubling the window did not
+            # shrink it (a hysteretic loss factor is non-causal: its precursor before t = 0,
+            # about η/π of the peak, wraps onto the window's end whatever its length); the
+            # estimate says what is left.
             break
+        previous = ratio
         n *= 2
     # Add or remove the base's own motion in time (exact for piecewise-linear ẅ).
     if nr and (absolute ^ (order == 2)):
@@ -196,6 +231,8 @@ def _decay_rate(spec: ModelSpec, band: float) -> float:
                                                    loss_factor=np.zeros(6))
                                            for m in j.mounts)) for j in spec.joints)
     try:
+        if spec.beams:
+            return beam_model_decay(replace(spec, joints=joints), band)
         return modal_rates(replace(spec, joints=joints), band).slowest_decay
     except (SolverError, TransientError):
         return 0.0

@@ -15,6 +15,7 @@ from ...elements import point_map
 from ...errors import TransientError
 from ...model.spec import BASE, DOFS, ModelSpec
 from ...solvers.transient import SignalSet, TreeStepper
+from ..beam_points import BeamPoint
 from ..selection import parse_response
 
 __all__ = ["QUANTITIES", "join_signals", "mount_signals", "response_signals", "signed_peaks"]
@@ -26,21 +27,32 @@ QUANTITIES = {"displacement": (0, True), "velocity": (1, True), "acceleration": 
 
 
 def response_signals(spec: ModelSpec, stepper: TreeStepper, names: Sequence[str],
-                     quantity: str) -> tuple[SignalSet, tuple[str, ...]]:
-    """Signals of ``BODY[.POINT].DOF`` responses and their units (acceleration in g)."""
+                     quantity: str, beam_points: bool = False
+                     ) -> tuple[SignalSet, tuple[str, ...]]:
+    """Signals of ``BODY[.POINT].DOF`` responses and their units (acceleration in g).
+
+    ``beam_points``: accept ``beams.NAME[xi].DOF`` (the FFT route), as a row with no body
+    term (the caller adds the beam's field) and the point's rigid motion as base term.
+    """
     if quantity not in QUANTITIES:
         raise TransientError(f"quantity: unknown {quantity!r}; use one of "
                              f"{', '.join(QUANTITIES)}")
     order, absolute = QUANTITIES[quantity]
     points = [parse_response(n, spec) for n in names]
-    body = np.array([[stepper.position(p.body), -1] for p in points], dtype=np.int64)
+    inside = [beam_points and isinstance(p, BeamPoint) for p in points]
+    body = np.array([[-1 if b else stepper.position(p.body), -1]
+                     for p, b in zip(points, inside)], dtype=np.int64)
     selector = np.zeros((len(points), 2, 6))
     base = np.zeros((len(points), 6))
     units = []
     for i, p in enumerate(points):
-        selector[i, 0] = p.selector
-        if absolute:
-            base[i] = p.selector @ point_map(spec.bodies[p.body].centroid)
+        if inside[i]:
+            if absolute:
+                base[i] = point_map(p.element.point(p.xi))[p.dof]
+        else:
+            selector[i, 0] = p.selector
+            if absolute:
+                base[i] = p.selector @ point_map(spec.bodies[p.body].centroid)
         unit = "rad" if p.is_rotation else "m"
         units.append({0: unit, 1: unit + "/s", 2: "rad/s^2" if p.is_rotation else "g"}[order])
     signals = SignalSet(tuple(names), body.reshape(-1, 2), selector,
