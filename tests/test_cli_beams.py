@@ -60,9 +60,6 @@ def test_modes_and_frf_take_beams(model_file):
 @pytest.mark.parametrize("args", [
     ["modes", "{m}", "--max-hz", "500", "--method", "newton-euler"],
     ["modes", "{m}", "--max-hz", "500", "--shapes"],
-    ["shock", "{m}", "--pulse", "half-sine", "--peak", "30 g", "--duration-ms", "11",
-     "--response", "imu.z"],
-    ["overload", "{m}", "--accel", "5 g"],
 ])
 def test_what_does_not_take_beams_says_so_in_one_line(model_file, args):
     result = runner.invoke(app, [a.format(m=model_file) for a in args])
@@ -77,3 +74,29 @@ def test_a_response_inside_a_beam_is_checked(model_file):
                        ("beams.bracket[0.5].q", "unknown DOF")):
         result = runner.invoke(app, ["frf", model_file, "--response", bad, "--freq", "100"])
         assert result.exit_code == 1 and words in result.output, result.output
+
+
+def test_shock_and_overload_take_beams(tmp_path):
+    path = tmp_path / "damped.toml"   # the whip damped too: its modes decay in the window
+    path.write_text(MODEL.replace('section = {shape = "circle", diameter = "2 mm"}',
+                                  'section = {shape = "circle", diameter = "2 mm"}\n'
+                                  'loss_factor = 0.01'))
+    result = runner.invoke(app, ["shock", str(path), "--pulse", "half-sine", "--peak", "30 g",
+                                 "--duration-ms", "11", "--excite", "base.z", "--response",
+                                 "imu.z", "--response", "beams.bracket[0.5].z", "--response",
+                                 "whip:to.x", "--end", "60 ms", "--srs", "--json"])
+    assert result.exit_code == 0, result.output
+    out = json.loads(result.stdout)
+    assert out["method"] == "fft"
+    result = runner.invoke(app, ["overload", str(path), "--accel", "5 g", "--axis", "z",
+                                 "--response", "beams.bracket[0.5].z", "--json"])
+    assert result.exit_code == 0, result.output
+    values = json.loads(result.stdout)["responses"]
+    assert values["beams.bracket[0.5].z"] < 0       # the bracket sags against +z
+
+
+def test_an_undamped_beam_in_a_shock_says_what_to_do(model_file):
+    result = runner.invoke(app, ["shock", model_file, "--pulse", "half-sine", "--peak", "30 g",
+                                 "--duration-ms", "11", "--response", "imu.z", "--end",
+                                 "60 ms"])
+    assert result.exit_code == 1 and "loss_factor" in result.output, result.output

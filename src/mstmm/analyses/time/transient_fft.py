@@ -148,9 +148,12 @@ def fft_transient_response(spec: ModelSpec, time: Time,
     while True:
         need = 8 * n * len(signals) * (3 * len(source.columns) + 1)
         if need > 4 * MEMORY_LIMIT or n > MAX_WINDOW:
+            advice = ("give the beams a loss_factor (metals: 1e-4 to 1e-3), or a coarser "
+                      "time step" if spec.beams else "give a coarser time step, or use "
+                      "method='step'")
             raise TransientError(f"the FFT window would need {n} samples (about "
-                                 f"{need / 2**20:.0f} MiB) for the response to decay; give a "
-                                 "coarser time step, or use method='step'")
+                                 f"{need / 2**20:.0f} MiB) for the response to decay; "
+                                 + advice)
         u = source.forcing(h, 1)(0, n)[0]
         spectrum = np.fft.rfft(u, axis=0)                     # (nk, ncol)
         fk = np.fft.rfftfreq(n, h)
