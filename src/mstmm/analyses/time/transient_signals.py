@@ -46,7 +46,7 @@ def response_signals(spec: ModelSpec, stepper: TreeStepper, names: Sequence[str]
     base = np.zeros((len(points), 6))
     units = []
     for i, p in enumerate(points):
-        if inside[i]:
+        if isinstance(p, BeamPoint) and inside[i]:
             if absolute:
                 base[i] = point_map(p.element.point(p.xi))[p.dof]
         else:
