@@ -46,7 +46,7 @@ class BeamPoint:
 
     def _not_a_body(self) -> NoReturn:
         raise SelectionError(f"{self.name} is a point of a beam; it is a response of frf, "
-                             "sine and random only (use BODY.DOF here)")
+                             "sine, random, shock and overload only (use BODY.DOF here)")
 
     @property
     def body(self) -> str:
