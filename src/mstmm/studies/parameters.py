@@ -302,7 +302,6 @@ def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int
     return dataclasses.replace(spec, bodies=bodies, joints=tuple(joints), beams=beams)
 
 
-
 # -- paths --------------------------------------------------------------------------------
 
 def _leaves(spec: ModelSpec, path: str, where: str) -> Iterable[Leaf]:

@@ -34,14 +34,14 @@ CJ = np.array([3.0, 3.0, 3.0, 2e-3, 2e-3, 2e-3])
 G = 9.80665
 
 
-def _beam(connects):
+def _beam(connects, theory="euler-bernoulli"):
     return {"connects": connects, "from": [0, 0, 0], "to": [L, 0, 0], "E": E, "nu": NU,
-            "density": RHO, "section": {"shape": "circle", "diameter": D}}
+            "density": RHO, "section": {"shape": "circle", "diameter": D}, "theory": theory}
 
 
-def _cantilever(tip_mass: bool, joint: bool = False) -> mstmm.Model:
+def _cantilever(tip_mass: bool, joint: bool = False, theory="euler-bernoulli") -> mstmm.Model:
     data: dict = {"bodies": {}, "beams": {"arm": _beam(["base", "tip" if tip_mass else
-                                                        "free"])}}
+                                                        "free"], theory)}}
     if tip_mass:
         data["bodies"]["tip"] = {"mass": TIP_M, "centroid": TIP_C.tolist(),
                                  "inertia": TIP_I.tolist()}
@@ -51,9 +51,10 @@ def _cantilever(tip_mass: bool, joint: bool = False) -> mstmm.Model:
     return mstmm.Model.from_dict(data)
 
 
+@pytest.mark.parametrize("theory", ["euler-bernoulli", "timoshenko"])
 @pytest.mark.parametrize("tip_mass", [False, True])
-def test_overload_of_a_cantilever_under_its_own_weight_is_exact(tip_mass):
-    model = _cantilever(tip_mass)
+def test_overload_of_a_cantilever_under_its_own_weight_is_exact(tip_mass, theory):
+    model = _cantilever(tip_mass, theory=theory)
     xi = np.array([0.1, 0.25, 0.5, 0.8, 1.0])
     names = [f"beams.arm[{v}].z" for v in xi] + [f"beams.arm[{v}].ry" for v in xi]
     result = model.static_overload(3.0, "z", names)
@@ -61,11 +62,16 @@ def test_overload_of_a_cantilever_under_its_own_weight_is_exact(tip_mass):
     p = TIP_M * 3 * G if tip_mass else 0.0
     # base accelerating along +z: the beam lags, deflects along -z (θy = -w')
     w = -(q * x**2 * (6 * L**2 - 4 * L * x + x**2) / (24 * ei) + p * x**2 * (3 * L - x) / (6 * ei))
+    # (the section's rotation ψ = ∫M/EI in both theories; Timoshenko adds the shear
+    # deflection ∫Q/κGA, κ Cowper's for a circle)
     slope = -(q * x * (3 * L**2 - 3 * L * x + x**2) / (6 * ei) + p * x * (2 * L - x) / (2 * ei))
+    kga = 6 * (1 + NU) / (7 + 6 * NU) * E / (2 * (1 + NU)) * AREA
+    shear = -(q * (L * x - x**2 / 2) + p * x) / kga if theory == "timoshenko" else 0.0
+    w = w + shear
     assert_allclose(result.response_values[:5], w, rtol=1e-12)
     assert_allclose(result.response_values[5:], -slope, rtol=1e-12)
     tip = result.displacement[result.bodies.index("tip" if tip_mass else "arm:to")]
-    assert_allclose(tip[2], -(q * L**4 / (8 * ei) + p * L**3 / (3 * ei)), rtol=1e-12)
+    assert_allclose(tip[2], w[-1], rtol=1e-12)
     assert result.to_dict()["responses"][names[2]] == pytest.approx(w[2], rel=1e-12)
 
 
