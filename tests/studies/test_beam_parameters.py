@@ -193,3 +193,30 @@ def parse_model_text(text, edit):
         else:
             beam[key] = value
     return parse_model(data)
+
+
+def test_a_timoshenko_tube_keeps_cowpers_shear_coefficient_for_its_new_sizes(model_file):
+    # Cowper's κ of a tube depends on the diameter ratio and ν: a study point that moves
+    # the inner diameter or ν equals the edited file; a given κ is a parameter of its own
+    tube = {"shape": "tube", "outer_diameter": "10 mm", "inner_diameter": "6 mm"}
+    text = model_file.read_text().replace(
+        'section = {shape = "rectangle", width = "12 mm", height = "2 mm"}',
+        'theory = "timoshenko"\n'
+        'section = {shape = "tube", outer_diameter = "10 mm", inner_diameter = "6 mm"}')
+    spec = parse_model_text(text, {})
+    for path, value, edit in (
+            ("beams.bracket.section.inner_diameter", 0.008,
+             {"section": {**tube, "inner_diameter": "8 mm"}}),
+            ("beams.bracket.nu", 0.25, {"nu": 0.25})):
+        parameter = Parameter("p", path).resolve(spec, "parameters[0]")
+        moved = apply_values(spec, resolve_leaves(spec, [parameter], np.array([[value]])), 0)
+        edited = parse_model_text(text, edit)
+        assert moved.beams[0].shear_coefficient == pytest.approx(
+            edited.beams[0].shear_coefficient, rel=1e-15)
+        assert moved.beams[0].shear_coefficient != spec.beams[0].shear_coefficient
+    parameter = Parameter("p", "beams.bracket.shear_coefficient").resolve(spec, "p")
+    moved = apply_values(spec, resolve_leaves(spec, [parameter], np.array([[0.7]])), 0)
+    assert moved.beams[0].shear_coefficient == 0.7
+    with pytest.raises(ModelError, match="Euler–Bernoulli, which has no shear coefficient"):
+        Parameter("p", "beams.bracket.shear_coefficient").resolve(
+            parse_model_file(model_file), "p")
