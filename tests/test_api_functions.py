@@ -66,7 +66,7 @@ def _plain(value):
 
 def _assert_same(a, b):
     if isinstance(a, dict):
-        assert a.keys() == b.keys() and a
+        assert a.keys() == b.keys()      # (an empty field, such as no extra responses, too)
         for key in a:
             _assert_same(a[key], b[key])
     elif isinstance(a, np.ndarray):
@@ -81,6 +81,7 @@ def test_the_free_function_equals_the_method(name, model):
     free = getattr(mstmm, name)(model, *args, **kwargs)
     method = getattr(model, name)(*args, **kwargs)
     assert type(free) is type(method)
+    assert not isinstance(_plain(free), dict) or _plain(free)   # not vacuous
     _assert_same(_plain(free), _plain(method))
 
 

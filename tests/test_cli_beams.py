@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -115,3 +116,35 @@ def test_an_undamped_beam_in_a_shock_says_what_to_do(model_file):
                                  "--duration-ms", "11", "--response", "imu.z", "--end",
                                  "60 ms"])
     assert result.exit_code == 1 and "loss_factor" in result.output, result.output
+
+
+def test_check_shows_the_beams_also_without_joints(model_file):
+    # (a new-user trial: check crashed on a model of beams without [joints])
+    result = runner.invoke(app, ["check", model_file, "--json"])
+    assert result.exit_code == 0, result.output
+    beams = json.loads(result.stdout)["beams"]
+    bracket = beams["bracket"]
+    assert bracket["connects"] == ["base", "imu"] and beams["whip"]["connects"][1] == "free"
+    # first clamped–clamped frequency: bending across the 4 mm height, cos β cosh β = 1
+    E, rho, h, L = 70e9, 2700.0, 0.004, 0.1
+    expected = 4.730040744862704**2 / L**2 * np.sqrt(E * h**2 / (12 * rho)) / (2 * np.pi)
+    assert bracket["first_clamped_hz"] == pytest.approx(expected, rel=1e-8)
+    assert bracket["mass_kg"] == pytest.approx(rho * 0.012 * h * L, rel=1e-14)
+    result = runner.invoke(app, ["check", model_file])
+    assert result.exit_code == 0, result.output
+    assert "first clamped [Hz]" in result.output and "whip" in result.output
+
+
+def test_shock_takes_the_method_and_random_names_an_undamped_beam(model_file, tmp_path):
+    result = runner.invoke(app, ["shock", model_file, "--pulse", "half-sine", "--peak", "30 g",
+                                 "--duration-ms", "11", "--response", "imu.z",
+                                 "--method", "step"])
+    assert result.exit_code == 1 and "method='fft'" in result.output, result.output
+    # (the whip's undamped modes are not seen in imu.z below 2 kHz: that RMS is finite)
+    undamped = tmp_path / "undamped.toml"
+    undamped.write_text(MODEL.replace("loss_factor = 0.01\n", ""))
+    result = runner.invoke(app, ["random", str(undamped), "--psd", "navmat-p9492",
+                                 "--excite", "base.z", "--response", "imu.z"])
+    lines = [line for line in result.output.splitlines() if line.strip()]
+    assert result.exit_code == 1 and len(lines) == 1, result.output
+    assert "undamped.toml: beams.bracket.loss_factor" in lines[0], result.output

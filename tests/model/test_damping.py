@@ -155,3 +155,40 @@ def test_scaling_a_joint_keeps_its_recorded_ratio_consistent():
     assert_allclose(mount.damping / (2 * np.sqrt(mount.stiffness)),
                     mount.damping_ratio * before.damping / (2 * 0.04 * np.sqrt(before.stiffness)),
                     rtol=1e-14)
+
+
+def _platform_with_imu(bracket):
+    """An isolated platform carrying an IMU, by a beam or by a rigid stand-in (from the
+    trial: the isolators' damping_ratio left out what hangs on them through a beam)."""
+    mounts = [{"at": [x, y, -0.02], "stiffness": [1e5, 1e5, 2e5], "damping_ratio": 0.05}
+              for x in (-0.06, 0.06) for y in (-0.06, 0.06)]
+    data = {"bodies": {"platform": {"mass": 1.2, "centroid": [0, 0, 0],
+                                    "inertia": [2e-3, 2e-3, 3.5e-3]},
+                       "imu": {"mass": 0.25, "centroid": [0, 0, 0.09],
+                               "inertia": [6.67e-5] * 3}},
+            "joints": {"isolators": {"connects": ["platform", "base"], "mounts": mounts}}}
+    beam = {"connects": ["platform", "imu"], "from": [0, 0, 0.01], "to": [0, 0, 0.09],
+            "E": 7e10, "nu": 0.33, "density": 2700.0, "y_axis": [1, 0, 0],
+            "section": {"shape": "rectangle", "width": 0.02, "height": 0.02}}
+    if bracket == "beam":
+        data["beams"] = {"bracket": beam}
+    else:
+        # the beam's mass as a rigid rod (ρAL at its midpoint, ρAL³/12 + ρIL across, ρIp L
+        # along), welded by stiff joints: the load the isolators carry is the same
+        m, L, a = 2700.0 * 4e-4 * 0.08, 0.08, 0.02
+        i_section = a**4 / 12
+        across = m * L**2 / 12 + 2700.0 * i_section * L
+        data["bodies"]["rod"] = {"mass": m, "centroid": [0, 0, 0.05],
+                                 "inertia": [across, across, 2700.0 * 2 * i_section * L]}
+        stiff = {"stiffness": [1e9] * 6}
+        data["joints"]["a"] = {"connects": ["rod", "platform"], "at": [0, 0, 0.01], **stiff}
+        data["joints"]["b"] = {"connects": ["imu", "rod"], "at": [0, 0, 0.09], **stiff}
+    return mstmm.Model.from_dict(data)
+
+
+def test_a_joint_carries_the_bodies_and_beams_hanging_on_it():
+    with_beam, rigid = _platform_with_imu("beam"), _platform_with_imu("rigid")
+    for a, b in zip(with_beam.spec.joints[0].mounts, rigid.spec.joints[0].mounts):
+        assert_allclose(a.damping, b.damping, rtol=1e-13)
+    carried = with_beam.isolator_stiffness()["isolators"].carried_mass_kg
+    assert carried == pytest.approx(1.2 + 0.25 + 2700.0 * 4e-4 * 0.08, rel=1e-14)

@@ -17,6 +17,7 @@ from mstmm.cli import app
 from mstmm.errors import ModelError
 from mstmm.model.schema import parse_model
 from mstmm.studies import Study
+from mstmm.studies.derived import ratio_damping
 from mstmm.studies.parameters import Parameter, apply_values, resolve_leaves
 
 LENGTH, WIDTH, HEIGHT, RHO = 0.08, 0.012, 0.002, 2700.0
@@ -220,3 +221,49 @@ def test_a_timoshenko_tube_keeps_cowpers_shear_coefficient_for_its_new_sizes(mod
     with pytest.raises(ModelError, match="Euler–Bernoulli, which has no shear coefficient"):
         Parameter("p", "beams.bracket.shear_coefficient").resolve(
             parse_model_file(model_file), "p")
+
+
+def test_ratio_damping_follows_a_moved_beams_mass():
+    # isolators with damping_ratio carry the platform, the bracket and the IMU on it: a
+    # study point that makes the bracket heavier or longer derives their damping as the
+    # edited file does
+    import tomllib
+    text = """
+[bodies.platform]
+mass = 1.2
+centroid = [0, 0, 0]
+inertia = [2e-3, 2e-3, 3.5e-3]
+[bodies.imu]
+mass = 0.25
+centroid = [0, 0, 0.09]
+inertia = [6.67e-5, 6.67e-5, 6.67e-5]
+[joints.isolators]
+connects = ["platform", "base"]
+mounts = [{at = [0.06, 0.06, -0.02], stiffness = [1e5, 1e5, 2e5], damping_ratio = 0.05},
+          {at = [-0.06, 0.06, -0.02], stiffness = [1e5, 1e5, 2e5], damping_ratio = 0.05},
+          {at = [0.06, -0.06, -0.02], stiffness = [1e5, 1e5, 2e5], damping_ratio = 0.05}]
+[beams.bracket]
+connects = ["platform", "imu"]
+from = [0, 0, 0.01]
+to = [0, 0, 0.09]
+E = 7e10
+nu = 0.33
+density = 2700.0
+y_axis = [1, 0, 0]
+section = {shape = "rectangle", width = 0.02, height = 0.02}
+"""
+    spec = parse_model(tomllib.loads(text))
+    for path, value, edit in (("beams.bracket.density", 7800.0, {"density": 7800.0}),
+                              ("beams.bracket.section.width", 0.03, {"section": {
+                                  "shape": "rectangle", "width": 0.03, "height": 0.02}}),
+                              ("beams.bracket.from[0]", 0.02, {"from": [0.02, 0, 0.01]})):
+        parameter = Parameter("p", path).resolve(spec, "parameters[0]")
+        leaves = resolve_leaves(spec, [parameter], np.array([[value]]))
+        moved = apply_values(spec, leaves, 0, ratio_damping(spec, leaves))
+        data = tomllib.loads(text)
+        data["beams"]["bracket"].update(edit)
+        edited = parse_model(data)
+        for a, b in zip(moved.joints[0].mounts, edited.joints[0].mounts):
+            np.testing.assert_allclose(a.damping, b.damping, rtol=1e-13, err_msg=path)
+        assert not np.allclose(moved.joints[0].mounts[0].damping,
+                               spec.joints[0].mounts[0].damping, rtol=1e-6)

@@ -14,6 +14,7 @@ from ..results import FrequencyResponse, ModeShapes
 from .design import DesignAnalyses
 from .environments import EnvironmentAnalyses
 from .temperature import AtTemperature
+from ..analyses.beam_summary import beam_summary
 from ..analyses.conventions import default_per, squeeze_responses
 
 if TYPE_CHECKING:  # the solvers (numba kernels) load on first use, not with the facade
@@ -346,7 +347,6 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
                 "depth": tree.depth,
                 "transfer_equation_order": _order(tree),
                 "newton_euler_dof": 6 * len(tree.order),
-                # loop-closing joints, cut: their wrenches are solved for per frequency
                 "cut_joints": [name for cut in tree.cuts for name in cut.joints],
                 "cut_beams": [cut.name for cut in tree.beam_cuts],  # loops of beams alone
             })
@@ -362,6 +362,7 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
             # degC the mounts are evaluated at (None: no temperature given or declared)
             "temperature_c": self.spec.temperature_c,
             "temperature_dependent": self.spec.temperature_dependent,
+            "beams": beam_summary(self.spec),
         }
 
 

@@ -55,10 +55,14 @@ def check(model: Path = ModelArg,
                       str(np.round(body["centroid_m"], 4).tolist()),
                       Text(", ".join(body["points"])))
     console.print(table)
-    table = Table("joint", "connects", "mounts")
-    for name, joint in summary["joints"].items():
-        table.add_row(Text(name), Text(" - ".join(joint["connects"])), str(joint["mounts"]))
-    console.print(table)
+    if summary["joints"]:
+        table = Table("joint", "connects", "mounts")
+        for name, joint in summary["joints"].items():
+            table.add_row(Text(name), Text(" - ".join(joint["connects"])),
+                          str(joint["mounts"]))
+        console.print(table)
+    if summary["beams"]:
+        _print_beams(summary["beams"])
     for i, tree in enumerate(summary["trees"], 1):
         say(f"tree {i}: root {tree['root']}, bodies {', '.join(tree['bodies'])}")
         for body, kids in tree["branches"].items():
@@ -80,8 +84,28 @@ def _vector(values) -> str:
     return "-" if values is None else str(np.round(values, 4).tolist())
 
 
+def _print_beams(beams: dict) -> None:
+    table = Table("beam", "connects", "theory", "length [mm]", "mass [g]",
+                  "A [mm^2]", "Iy, Iz, J [mm^4]", "kappa", "loss factor", "L / r",
+                  "first clamped [Hz]")
+    for name, b in beams.items():
+        kappa = b["shear_coefficient"]
+        table.add_row(Text(name), Text(" - ".join(b["connects"])), b["theory"],
+                      f"{b['length_m'] * 1e3:.4g}", f"{b['mass_kg'] * 1e3:.4g}",
+                      f"{b['area_m2'] * 1e6:.4g}",
+                      ", ".join(f"{b[k] * 1e12:.4g}" for k in ("Iy_m4", "Iz_m4", "J_m4")),
+                      "-" if kappa is None else f"{kappa:.4g}", f"{b['loss_factor']:.3g}",
+                      f"{b['slenderness']:.4g}", f"{b['first_clamped_hz']:.6g}")
+    console.print(table)
+    console.print(Text("L / r: length over the least radius of gyration (Euler–Bernoulli: "
+                       "above about 35); first clamped: the member's lowest frequency with "
+                       "both ends clamped, where its own dynamics begin"))
+
+
 def _print_stiffness(groups: dict, joints: dict) -> None:
     """The stiffness about each carried centre of mass (6x6 for groups of mounts)."""
+    if not groups:
+        return
     table = Table("joint", "carried [kg]", "centre of mass [m]", "elastic centre [m]",
                   "offset [m]", "coupling at CoM", "decoupled")
     for name, g in groups.items():

@@ -208,7 +208,9 @@ def shock(model: Path = ModelArg,
           excite: list[str] = typer.Option([], "--excite", help="Base DOF of the pulse "
                                            "(default base.y); with --history, the columns used."),
           response: list[str] = typer.Option(..., "--response",
-                                             help="BODY[.POINT].DOF; repeatable."),
+                                             help="BODY\\[.POINT].DOF, a point inside a "
+                                             "beam beams.NAME\\[xi].DOF or a free beam end "
+                                             "NAME:to.DOF; repeatable."),
           quantity: str = typer.Option("acceleration", "--quantity",
                                        help="acceleration (absolute, g), velocity or "
                                             "displacement."),
@@ -228,6 +230,9 @@ def shock(model: Path = ModelArg,
                                             "decayed below the tolerance)."),
           tolerance: float = typer.Option(1e-4, "--tolerance",
                                           help="Relative accuracy of the peaks (1e-4 to 1e-7)."),
+          method: str = typer.Option("auto", "--method", help="auto, step (time stepping: "
+                                     "snubbers) or fft (the frequency-domain route: loss "
+                                     "factors, tables, beams; linear)."),
           compensation: Optional[float] = typer.Option(
               None, "--compensation", help="Pre- and post-pulses (MIL-STD-810H 516) of this "
               "fraction of the peak, so that the base ends at rest."),
@@ -255,7 +260,7 @@ def shock(model: Path = ModelArg,
         requirement = _requirement(required_srs) if with_srs else None
         result = load_model(model, temperature).transient(
             time_s, inputs, response, quantity, tolerance, step_s=times["--step"],
-            end_s=times["--end"] or "auto")
+            end_s=times["--end"] or "auto", method=method)
         if result.note and not as_json:
             say(f"note: {result.note}", style="yellow")
         spectrum = (result.srs(result.srs_frequencies(octave), q=q, requirement=requirement)
@@ -335,7 +340,7 @@ def overload(model: Path = ModelArg,
                                        "rotation axis."),
              axis: str = typer.Option("y", "--axis", help="Base axis: x, y, z (or rx, ry, rz)."),
              response: list[str] = typer.Option([], "--response", help="More points: "
-                                                "BODY[.POINT].DOF or beams.NAME[xi].DOF "
+                                                "BODY[.POINT].DOF or beams.NAME\\[xi].DOF "
                                                 "(inside a beam); repeatable."),
              plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
     """Static displacement of every body and every mount's sag under sustained acceleration."""

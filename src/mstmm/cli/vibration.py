@@ -53,8 +53,9 @@ def frf(model: Path = ModelArg,
         temperature: Optional[str] = TemperatureOpt,
         excite: str = typer.Option("base.y", "--excite", help="Base DOF, e.g. base.y."),
         response: list[str] = typer.Option(
-            ..., "--response", help="BODY.DOF, BODY.POINT.DOF, or a mount deflection "
-            "joints.J.mounts\\[i].DOF (joints.J.DOF for a single spring-damper); repeatable."),
+            ..., "--response", help="BODY.DOF, BODY.POINT.DOF, a mount deflection "
+            "joints.J.mounts\\[i].DOF (joints.J.DOF for a single spring-damper), a point inside "
+            "a beam beams.NAME\\[xi].DOF or a free beam end NAME:to.DOF; repeatable."),
         freq: str = typer.Option("1:1000:1000", "--freq", help=FreqHelp),
         log: bool = typer.Option(False, "--log", help="Log-spaced frequencies."),
         linear: bool = typer.Option(False, "--linear", help="Linearly spaced frequencies."),
@@ -133,8 +134,9 @@ def sine(model: Path = ModelArg,
         temperature: Optional[str] = TemperatureOpt,
          excite: list[str] = typer.Option(["base.y"], "--excite", help="Base DOF (one)."),
          response: list[str] = typer.Option(
-            ..., "--response", help="BODY.DOF, BODY.POINT.DOF, or a mount deflection "
-            "joints.J.mounts\\[i].DOF (joints.J.DOF for a single spring-damper); repeatable."),
+            ..., "--response", help="BODY.DOF, BODY.POINT.DOF, a mount deflection "
+            "joints.J.mounts\\[i].DOF (joints.J.DOF for a single spring-damper), a point inside "
+            "a beam beams.NAME\\[xi].DOF or a free beam end NAME:to.DOF; repeatable."),
          freq: str = typer.Option(..., "--freq", help=FreqHelp),
          log: bool = typer.Option(False, "--log", help="Log-spaced sweep."),
          linear: bool = typer.Option(False, "--linear", help="Linearly spaced sweep."),
@@ -203,8 +205,9 @@ def random_(model: Path = ModelArg,
                                              help="Base DOF driven by each --psd (several "
                                                   "inputs are taken as uncorrelated)."),
             response: list[str] = typer.Option(
-            ..., "--response", help="BODY.DOF, BODY.POINT.DOF, or a mount deflection "
-            "joints.J.mounts\\[i].DOF (joints.J.DOF for a single spring-damper); repeatable."),
+            ..., "--response", help="BODY.DOF, BODY.POINT.DOF, a mount deflection "
+            "joints.J.mounts\\[i].DOF (joints.J.DOF for a single spring-damper), a point inside "
+            "a beam beams.NAME\\[xi].DOF or a free beam end NAME:to.DOF; repeatable."),
             quantity: str = typer.Option(
                 "acceleration", "--quantity", help="displacement, velocity, acceleration, or "
                 "force (mount responses only: dynamic stiffness times deflection, N or N*m)."),

@@ -33,7 +33,7 @@ import numpy as np
 from ..model.beams import BeamSpec
 from . import beam_functions as bf
 from .kinematics import point_map
-from .timoshenko import TimoshenkoPlane
+from .timoshenko import TimoshenkoPlane, timoshenko_plane
 
 __all__ = ["BeamElement"]
 
@@ -83,8 +83,8 @@ class BeamElement:
         if s.theory == "timoshenko":
             shear = float(s.shear_coefficient or 0.0) * s.G * s.area
             self._planes = (
-                TimoshenkoPlane(s.E * s.Iz, shear, s.density * s.area, s.density * s.Iz, L),
-                TimoshenkoPlane(s.E * s.Iy, shear, s.density * s.area, s.density * s.Iy, L))
+                timoshenko_plane(s.E * s.Iz, shear, s.density * s.area, s.density * s.Iz, L),
+                timoshenko_plane(s.E * s.Iy, shear, s.density * s.area, s.density * s.Iy, L))
 
     @property
     def mass(self) -> float:

@@ -44,11 +44,11 @@ log|Δ| is formed without overflow.
 
 from __future__ import annotations
 
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
-__all__ = ["TimoshenkoPlane"]
+__all__ = ["TimoshenkoPlane", "timoshenko_plane"]
 
 _POINTS = 64
 #: (M, Q) → (Q, M): the load order (force, moment) at each end.
@@ -321,6 +321,14 @@ def _sinhc(mu: np.ndarray, x: float) -> np.ndarray:
     safe = np.where(small, 1.0, y)
     series = 1 + y * y / 6 + y**4 / 120
     return x * np.where(small, series, np.sinh(safe) / safe)
+
+
+@lru_cache(maxsize=512)
+def timoshenko_plane(EI: float, kGA: float, rhoA: float, rhoI: float, length: float
+                     ) -> TimoshenkoPlane:
+    """The plane of these constants, shared: its series is computed once (the segments of
+    `BeamElement.interior_map` recur for every response at the same ξ)."""
+    return TimoshenkoPlane(EI, kGA, rhoA, rhoI, length)
 
 
 def _divided_differences(p1: np.ndarray, p2: np.ndarray, length: float

@@ -53,7 +53,7 @@ import numpy as np
 from ..errors import ModelError
 from .spec import BASE, Body, Joint
 
-__all__ = ["RatioPlan", "damping_from_ratio", "load_tensor"]
+__all__ = ["RatioPlan", "beam_masses", "damping_from_ratio", "load_tensor"]
 
 
 @dataclass(frozen=True)
@@ -92,11 +92,13 @@ class RatioPlan:
 
     @classmethod
     def of(cls, bodies: Mapping[str, Body], joints: tuple[Joint, ...],
-           every: bool = False) -> "RatioPlan | None":
+           every: bool = False, links: tuple[frozenset, ...] = ()) -> "RatioPlan | None":
         """The plan of a model, or None when no mount gives a damping ratio.
 
         With ``every`` the plan holds every pair of joined bodies (for the loads the
-        joints carry, `carried_moments`), damping ratios or not.
+        joints carry, `carried_moments`), damping ratios or not.  ``links`` are pairs
+        joined without mounts (a beam's mass to its ends, `beam_masses`): they carry load
+        through, but are no group of their own.
 
         Raises
         ------
@@ -106,8 +108,10 @@ class RatioPlan:
         pairs: dict[frozenset[str], list[int]] = defaultdict(list)
         for i, joint in enumerate(joints):
             pairs[frozenset(joint.connects)].append(i)
-        wanted = [pair for pair, idx in pairs.items()
-                  if every or any(m.damping_ratio is not None for i in idx for m in joints[i].mounts)]
+        for link in links:
+            pairs.setdefault(link, [])
+        wanted = [pair for pair, idx in pairs.items() if idx and (every or any(
+            m.damping_ratio is not None for i in idx for m in joints[i].mounts))]
         if not wanted:
             return None
         names = tuple(bodies)
@@ -196,8 +200,26 @@ class RatioPlan:
         return carried
 
 
-def damping_from_ratio(bodies: Mapping[str, Body],
-                       joints: tuple[Joint, ...]) -> tuple[Joint, ...]:
+def beam_masses(beams: tuple) -> tuple[dict[str, Body], tuple[frozenset, ...]]:
+    """Each beam as a rigid rod for the loads the joints carry: a body ``beams.NAME`` (mass
+    ρAL at the midpoint; inertia ρ(Iy + Iz)L about the axis, ρAL³/12 + ρI L across it)
+    linked to both of its ends.  A joint that carries a beam carries its whole mass."""
+    bodies, links = {}, []
+    for beam in beams:
+        name = f"beams.{beam.name}"
+        axes = np.asarray(beam.axes, dtype=float)
+        rho, length, area = beam.density, beam.length, beam.area
+        local = np.diag([rho * (beam.Iy + beam.Iz) * length,
+                         rho * area * length**3 / 12 + rho * beam.Iy * length,
+                         rho * area * length**3 / 12 + rho * beam.Iz * length])
+        bodies[name] = Body(name, beam.mass, (np.asarray(beam.start) + beam.end) / 2,
+                            axes.T @ local @ axes)
+        links += [frozenset((name, end)) for end in beam.connects]
+    return bodies, tuple(links)
+
+
+def damping_from_ratio(bodies: Mapping[str, Body], joints: tuple[Joint, ...],
+                       beams: tuple = ()) -> tuple[Joint, ...]:
     """Joints with every ``damping_ratio`` converted to viscous ``damping`` (module rule).
 
     Parameters
@@ -226,7 +248,9 @@ def damping_from_ratio(bodies: Mapping[str, Body],
     >>> float(spec.joints[0].mounts[0].damping[0])  # 2 * 0.05 * sqrt(1e4 * 4)
     20.0
     """
-    plan = RatioPlan.of(bodies, joints)
+    rods, links = beam_masses(beams)
+    bodies = {**bodies, **rods}
+    plan = RatioPlan.of(bodies, joints, links=links)
     if plan is None:
         return joints
     mounts = [joints[i].mounts[k] for i, k in plan.mounts]
@@ -338,7 +362,7 @@ def _carried_by_search(pair, neighbours, index, joints) -> np.ndarray:
     free = [s for s in sides if BASE not in s]
     names = sorted(j.name for j in joints if frozenset(j.connects) == pair)
     if len(free) != 1:
-        what = ("also reach the base through other joints" if not free else
+        what = ("also reach the base through other joints or beams" if not free else
                 "do not reach the base at all")
         raise ModelError(f"damping_ratio needs the load this joint carries, but the bodies on "
                          f"both of its sides {what}, so no single mass share exists; give "

@@ -223,9 +223,9 @@ def _parse(data: Mapping[str, Any], source: str, temperature: Any = None) -> Mod
     if "operating_temperatures" in data:  # where the report judges (model.operating)
         operating = parse_operating_temperatures(data["operating_temperatures"])
         check_operating_range(operating, joints)
-    joints = damping_from_ratio(bodies, joints)
-    check_conditioning(bodies, joints)
     beams, nodes = parse_beams(data["beams"], bodies) if "beams" in data else ((), {})
+    joints = damping_from_ratio({**bodies, **nodes}, joints, beams)
+    check_conditioning(bodies, joints)
     return ModelSpec(bodies={**bodies, **nodes}, joints=joints, title=title, source=source,
                      temperature_c=t_c, reference_temperature_c=reference, beams=beams,
                      operating_temperatures_c=operating)

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .damping import RatioPlan, _carried_by_search, load_tensor
+from .damping import RatioPlan, _carried_by_search, beam_masses, load_tensor
 from .spec import BASE, ModelSpec
 from ..errors import ModelError
 
@@ -206,19 +206,23 @@ def isolator_stiffness(spec: ModelSpec, joints: list[str] | None = None
 
 def _carried(spec: ModelSpec) -> dict[frozenset, np.ndarray | None]:
     """Carried moments (22,) of every joined pair; None where the side is not unique."""
-    bodies = list(spec.bodies.values())
+    if not spec.joints:
+        return {}
+    rods, links = beam_masses(spec.beams)
+    every_body = {**spec.bodies, **rods}
+    bodies = list(every_body.values())
     arrays = (np.array([[b.mass for b in bodies]]), np.array([[b.centroid for b in bodies]]),
               np.array([[b.inertia for b in bodies]]))
     try:
-        plan = RatioPlan.of(spec.bodies, spec.joints, every=True)
+        plan = RatioPlan.of(every_body, spec.joints, every=True, links=links)
         assert plan is not None
         pairs = [frozenset(spec.joints[plan.mounts[s][0]].connects) for s in plan.starts]
         return dict(zip(pairs, plan.carried_moments(*arrays)[0]))
     except ModelError:  # some pair has no unique side: search each pair on its own
-        index = {name: k for k, name in enumerate(spec.bodies)}
+        index = {name: k for k, name in enumerate(every_body)}
         neighbours: dict[str, list[str]] = {n: [] for n in (BASE, *index)}
-        for joint in spec.joints:
-            a, b = sorted(joint.connects)
+        for pair in [*(frozenset(j.connects) for j in spec.joints), *links]:
+            a, b = sorted(pair)
             neighbours[a].append(b)
             neighbours[b].append(a)
         per_body = RatioPlan((), (), np.zeros(0, int), np.zeros(0, bool), sets=tuple(

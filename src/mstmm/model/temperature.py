@@ -168,7 +168,7 @@ def spec_at_temperature(spec: ModelSpec, t_c: float) -> ModelSpec:
     if not spec.temperature_dependent:
         return dataclasses.replace(spec, temperature_c=float(t_c))
     joints = joints_at_temperature(spec.joints, float(t_c))
-    joints = damping_from_ratio(spec.bodies, joints)
+    joints = damping_from_ratio(spec.bodies, joints, spec.beams)
     check_conditioning(spec.bodies, joints)
     return dataclasses.replace(spec, joints=joints, temperature_c=float(t_c))
 

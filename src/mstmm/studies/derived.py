@@ -4,7 +4,7 @@ A mount declared with ``damping_ratio`` gets its viscous damping from its
 stiffness and the load it carries (:mod:`mstmm.model.damping`) when the
 model file is read.  A study that moves anything that conversion reads (a
 stiffness or position of any mount between the same two bodies, the mass,
-centroid or inertia of a carried body, or the ratio itself) converts again
+centroid or inertia of a carried body or beam, or the ratio itself) converts again
 at every point, for the whole batch at once, so that a study point equals
 the direct analysis of the file with the varied value written in.
 """
@@ -17,8 +17,9 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model import ModelSpec
-from ..model.damping import RatioPlan
+from ..model.damping import RatioPlan, beam_masses
 from ..model.orientation import rotate_axes
+from .beam_parameters import apply_beam_values
 
 __all__ = ["check_damping_kind", "ratio_damping"]
 
@@ -57,7 +58,9 @@ def ratio_damping(spec: ModelSpec, values: Mapping[tuple, np.ndarray]
     """
     if not values:
         return {}
-    plan = RatioPlan.of(spec.bodies, spec.joints)
+    rods, links = beam_masses(spec.beams)          # the beams' mass as rigid rods
+    every_body = {**spec.bodies, **rods}
+    plan = RatioPlan.of(every_body, spec.joints, links=links)
     if plan is None:
         return {}
     npoints = len(next(iter(values.values())))
@@ -65,7 +68,11 @@ def ratio_damping(spec: ModelSpec, values: Mapping[tuple, np.ndarray]
     flat = {(spec.joints[i].name, k): f for f, (i, k) in enumerate(plan.mounts)}
     group = plan.group_of()
     touched: set[int] = set()
-    # temperature: re-derived after T; a beam's values do not enter the conversion
+    moved_beams = sorted({k[1] for k in values if k[0] == "beam"})
+    for name in moved_beams:
+        touched.update(plan.groups_carrying(names[f"beams.{name}"]))
+    every_value = values
+    # temperature: re-derived after T; the beams' rods are rebuilt below
     values = {k: v for k, v in values.items() if k[0] not in ("temperature", "beam")}
     for key in values:
         if key[0] == "body":
@@ -74,7 +81,7 @@ def ratio_damping(spec: ModelSpec, values: Mapping[tuple, np.ndarray]
             touched.add(int(group[flat[key[1], key[2]]]))
     if not touched:
         return {}
-    bodies = [spec.bodies[n] for n in plan.bodies]
+    bodies = [every_body[n] for n in plan.bodies]
     mounts = [spec.joints[i].mounts[k] for i, k in plan.mounts]
 
     def repeat(rows) -> np.ndarray:
@@ -102,6 +109,12 @@ def ratio_damping(spec: ModelSpec, values: Mapping[tuple, np.ndarray]
                 inertia[:, b, key[3], key[4]] = inertia[:, b, key[4], key[3]] = column
         elif key[3] in _MOUNT_INPUTS and (key[1], key[2]) in flat:
             arrays[key[3]][:, flat[key[1], key[2]], key[4]] = column
+    if moved_beams and touched:   # a moved beam's rod at every point (mass, centre, inertia)
+        for point in range(npoints):
+            for name, rod in beam_masses(apply_beam_values(spec, every_value, point))[0].items():
+                b = names[name]
+                mass[point, b], centroid[point, b], inertia[point, b] = (
+                    rod.mass, rod.centroid, rod.inertia)
     axes = None
     if any(m.oriented for m in mounts) or angles.any():
         axes = np.stack([rotate_axes(m.axes, angles[:, f]) for f, m in enumerate(mounts)],

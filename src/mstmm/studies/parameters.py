@@ -296,9 +296,9 @@ def apply_values(spec: ModelSpec, values: Mapping[tuple, np.ndarray], point: int
         mounts[m] = dataclasses.replace(mounts[m], **update)
         reference = np.mean([mount.at for mount in mounts], axis=0)
         joints[j] = dataclasses.replace(joints[j], mounts=tuple(mounts), reference=reference)
-    if temperature is not None:  # ratio damping from the stiffness at this temperature
-        joints = list(damping_from_ratio(bodies, tuple(joints)))
     beams = apply_beam_values(spec, values, point) if spec.beams else spec.beams
+    if temperature is not None:  # ratio damping from the stiffness at this temperature
+        joints = list(damping_from_ratio(bodies, tuple(joints), beams))
     return dataclasses.replace(spec, bodies=bodies, joints=tuple(joints), beams=beams)
 
 

@@ -141,7 +141,7 @@ def transient_response(spec: ModelSpec, time_s: Time | np.ndarray | None,
         raise TransientError(
             f"the model has snubbers, which need time stepping, and flexible beams ({names}), "
             "which only the FFT route solves, and it is linear; give method='fft' to run the "
-            "linear model with the snubbers open, or remove the snubbers")
+            "linear model with the snubbers open (--method fft), or remove the snubbers")
     if method == "fft" or (method == "auto" and (frequency_dependent or spec.beams)):
         if spec.has_snubbers:
             note = "; ".join(filter(None, [note, "the FFT route is linear: the snubbers stay "

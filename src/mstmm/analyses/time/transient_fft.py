@@ -31,7 +31,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ...environments import RecordChannel
-from ...errors import SolverError, TransientError
+from ...errors import ModelError, SolverError, TransientError
 from ...model.spec import BASE, ModelSpec
 from ...results.transient import MountTable, TransientResponse
 from ...solvers import RiccatiSolver
@@ -141,6 +141,7 @@ def fft_transient_response(spec: ModelSpec, time: Time,
     h = time.step
     nin = int(np.ceil(round(source.end / h, 9))) + 1
     decay = _decay_rate(spec, np.pi / h)
+    _refuse_undamped_beams(spec, decay)
     window = source.end + (np.log(1 / tolerance) / decay if decay > 0 else 3 * source.end)
     asked = 2 * (end_s / h + 1) if end_s is not None else 0   # the end asked for, wrap-free
     previous = np.inf
@@ -223,6 +224,20 @@ def _refined_peaks(y: np.ndarray, knots: np.ndarray) -> tuple[np.ndarray, np.nda
         values.append(sign * v)
         times.append(at)
     return np.array(values), np.array(times)
+
+
+def _refuse_undamped_beams(spec: ModelSpec, decay: float) -> None:
+    """A mode without damping in the band, from a beam without a loss factor: it rings for
+    ever, so no window holds the response and no peak is final (one line, the key path)."""
+    undamped = [b.name for b in spec.beams if not b.loss_factor]
+    lossy = any(np.any(m.loss_factor) or m.frequency_dependent
+                for j in spec.joints for m in j.mounts)   # (left out of the decay rates)
+    if undamped and decay <= 0 and not lossy:
+        raise ModelError(
+            "missing: a mode of the model has no damping at all (an undamped beam rings "
+            "for ever), so the shock response neither decays nor has a final peak; give "
+            "loss_factor (metals: 1e-4 to 1e-3, bolted joints more)",
+            f"beams.{undamped[0]}.loss_factor", spec.source)
 
 
 def _decay_rate(spec: ModelSpec, band: float) -> float:
