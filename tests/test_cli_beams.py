@@ -71,7 +71,8 @@ def test_what_does_not_take_beams_says_so_in_one_line(model_file, args):
 def test_a_response_inside_a_beam_is_checked(model_file):
     for bad, words in (("beams.bracket[1.5].z", "from 0"), ("beams.brace[0.5].z",
                                                               "unknown beam"),
-                       ("beams.bracket[0.5].q", "unknown DOF")):
+                       ("beams.bracket[0.5].q", "unknown DOF"),
+                       ("bracket[0.5].z", "write a point inside it as beams.bracket[0.5].z")):
         result = runner.invoke(app, ["frf", model_file, "--response", bad, "--freq", "100"])
         assert result.exit_code == 1 and words in result.output, result.output
 
@@ -148,3 +149,18 @@ def test_shock_takes_the_method_and_random_names_an_undamped_beam(model_file, tm
     lines = [line for line in result.output.splitlines() if line.strip()]
     assert result.exit_code == 1 and len(lines) == 1, result.output
     assert "undamped.toml: beams.bracket.loss_factor" in lines[0], result.output
+
+
+def test_modes_json_gives_the_shapes_along_each_beam(model_file):
+    result = runner.invoke(app, ["modes", model_file, "--max-hz", "500", "--shapes", "--json",
+                                 "--beam-points", "3"])
+    assert result.exit_code == 0, result.output
+    out = json.loads(result.stdout)
+    assert out["beam_xi"] == [0.0, 0.5, 1.0]
+    first = out["beam_shapes"][0]
+    assert set(first) == {"beams.bracket", "beams.whip"}
+    assert np.shape(first["beams.bracket"]) == (3, 6)
+    assert np.allclose(first["beams.bracket"][0], 0.0)        # welded to the base
+    result = runner.invoke(app, ["modes", model_file, "--max-hz", "500", "--shapes",
+                                 "--beam-points", "1"])
+    assert result.exit_code == 1 and "--beam-points 1" in result.output

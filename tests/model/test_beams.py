@@ -121,5 +121,7 @@ def test_a_model_of_beams_needs_no_joints_and_no_bodies():
         "nu": 0.3, "density": 2700, "section": {"shape": "circle", "diameter": "6 mm"}}}}
     spec = parse_model(data)
     assert list(spec.bodies) == ["arm:to"] and spec.joints == ()
+    del data["bodies"]                      # (nor the [bodies] table: a new-user trial)
+    assert list(parse_model(data).bodies) == ["arm:to"]
     with pytest.raises(ModelError, match="missing key 'joints'"):
         parse_model({"bodies": {"imu": BODY}})

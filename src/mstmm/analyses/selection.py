@@ -151,6 +151,10 @@ def parse_response(name: str, spec: ModelSpec) -> "ResponsePoint | MountPoint | 
         raise SelectionError(f"cannot read response {name!r}; write BODY.DOF or "
                              f"BODY.POINT.DOF with DOF one of {', '.join(DOFS)}")
     body_name, dof = parts[0], parts[-1]
+    beam = body_name.partition("[")[0]
+    if body_name not in spec.bodies and beam in {b.name for b in spec.beams}:
+        raise SelectionError(f"{beam!r} in response {name!r} is a beam; write a point inside "
+                             f"it as beams.{name}")
     if body_name not in spec.bodies:
         raise SelectionError(f"unknown body {body_name!r} in response {name!r}; bodies: "
                              f"{', '.join(spec.bodies)}")

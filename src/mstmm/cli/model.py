@@ -143,6 +143,10 @@ def modes(model: Path = ModelArg,
               None, "--html", help="Write the animated mode shapes (standalone HTML, offline)."),
           png_dir: Optional[Path] = typer.Option(
               None, "--png-dir", help="Write a static PNG of every mode shape into DIR."),
+          beam_points: int = typer.Option(
+              5, "--beam-points", help="With beams and --shapes --json: the shapes at this "
+              "many equally spaced points along each beam, ends included (beam_xi, "
+              "beam_shapes)."),
           as_json: bool = JsonOpt) -> None:
     """Undamped natural frequencies with the base fixed, with multiplicity.
 
@@ -167,7 +171,10 @@ def modes(model: Path = ModelArg,
         check_outputs(inputs=[model], csv=csv, html=html)
         m = load_model(model, temperature, linear=True, kernels="auto")
         wants_shapes = shapes or csv or html or png_dir
-        result = m.mode_shapes(max_hz, method=method) if wants_shapes else None
+        if beam_points < 2:
+            raise SelectionError(f"--beam-points {beam_points}: give at least 2 (the ends)")
+        result = (m.mode_shapes(max_hz, method=method, beam_points=beam_points)
+                  if wants_shapes else None)
         frequencies = (result.frequencies_hz if result is not None
                        else m.natural_frequencies(max_hz, method=method))
         tables = modal_tables(m.spec, result) if result is not None and len(frequencies) else None
@@ -195,8 +202,12 @@ def modes(model: Path = ModelArg,
                                          for v in damping["damped_frequencies_hz"]],
                "damping_method": damping["method"]}
         if shapes and result is not None:
-            out["shapes"] = result.to_dict()["shapes"]
-            out["shape_reference"] = result.to_dict()["reference"]
+            shapes_dict = result.to_dict()
+            out["shapes"] = shapes_dict["shapes"]
+            out["shape_reference"] = shapes_dict["reference"]
+            if "beam_shapes" in shapes_dict:   # along each beam: (mode, beam, point, DOF)
+                out["beam_xi"], out["beam_shapes"] = (shapes_dict["beam_xi"],
+                                                      shapes_dict["beam_shapes"])
             described = tables.to_dict() if tables is not None else {"modes": []}
             out["modes"] = described["modes"]
             out["shapes_refer_to"] = described.get("shapes_refer_to", "")

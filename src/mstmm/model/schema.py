@@ -198,13 +198,12 @@ def parse_model(data: Mapping[str, Any], source: str = "",
 
 def _parse(data: Mapping[str, Any], source: str, temperature: Any = None) -> ModelSpec:
     _expect_table(data, "", "the model")
-    # a model of beams may have no joints ([beams.NAME]: mstmm.model.beams)
-    _check_keys(data, "", _TOP_KEYS, required=("bodies",) if "beams" in data else ("bodies",
-                                                                                 "joints"))
+    # a model of beams may have no joints and no bodies ([beams.NAME]: mstmm.model.beams)
+    _check_keys(data, "", _TOP_KEYS, required=() if "beams" in data else ("bodies", "joints"))
     title = data.get("title", "")
     if not isinstance(title, str):
         raise ModelError(f"expected a string, got {type(title).__name__}", "title")
-    bodies_data = data["bodies"]
+    bodies_data = data.get("bodies", {})
     _expect_table(bodies_data, "bodies", "a table of bodies, [bodies.NAME]")
     if not bodies_data and "beams" not in data:
         raise ModelError("no bodies are defined; add at least one [bodies.NAME] table", "bodies")
