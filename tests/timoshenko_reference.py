@@ -22,28 +22,8 @@ def _transfer(EI, kGA, rhoA, rhoI, L, z):
     return mp.expm(A * L)
 
 
-def dynamic_stiffness(EI, kGA, rhoA, rhoI, L, z, dps=60, minus_static=False):
-    """D (4x4, DOFs w₁, ψ₁, w₂, ψ₂; loads applied to the beam) at z = Ω² (real or complex;
-    complex moduli: pass complex EI and kGA)."""
-    with mp.workdps(dps):
-        phi = _transfer(EI, kGA, rhoA, rhoI, L, mp.mpmathify(z))
-        dd, df, fd, ff = phi[0:2, 0:2], phi[0:2, 2:4], phi[2:4, 0:2], phi[2:4, 2:4]
-        inv = df ** -1
-        swap = mp.matrix([[0, 1], [1, 0]])
-        d = mp.matrix(4, 4)
-        for block, r, c in ((swap * inv * dd, 0, 0), (-swap * inv, 0, 2),
-                            (swap * (fd - ff * inv * dd), 2, 0), (swap * ff * inv, 2, 2)):
-            for i in range(2):
-                for j in range(2):
-                    d[r + i, c + j] = block[i, j]
-        if minus_static:
-            d = d - dynamic_stiffness_static(EI, kGA, L)
-        return np.array(d.tolist(), dtype=complex)
-
-
-def dynamic_stiffness_static(EI, kGA, L):
-    """K(0) from the transfer matrix at z = 0 (a polynomial)."""
-    phi = _transfer(EI, kGA, 0, 0, L, 0)
+def _condensed(phi):
+    """D from the transfer matrix, d = (w, ψ), f = (M, Q); loads (force, moment) per end."""
     dd, df, fd, ff = phi[0:2, 0:2], phi[0:2, 2:4], phi[2:4, 0:2], phi[2:4, 2:4]
     inv = df ** -1
     swap = mp.matrix([[0, 1], [1, 0]])
@@ -54,6 +34,21 @@ def dynamic_stiffness_static(EI, kGA, L):
             for j in range(2):
                 d[r + i, c + j] = block[i, j]
     return d
+
+
+def dynamic_stiffness(EI, kGA, rhoA, rhoI, L, z, dps=60, minus_static=False):
+    """D (4x4, DOFs w₁, ψ₁, w₂, ψ₂; loads applied to the beam) at z = Ω² (real or complex;
+    complex moduli: pass complex EI and kGA)."""
+    with mp.workdps(dps):
+        d = _condensed(_transfer(EI, kGA, rhoA, rhoI, L, mp.mpmathify(z)))
+        if minus_static:
+            d = d - dynamic_stiffness_static(EI, kGA, L)
+        return np.array(d.tolist(), dtype=complex)
+
+
+def dynamic_stiffness_static(EI, kGA, L):
+    """K(0) from the transfer matrix at z = 0 (a polynomial)."""
+    return _condensed(_transfer(EI, kGA, 0, 0, L, 0))
 
 
 def clamped_determinant(EI, kGA, rhoA, rhoI, L, z, dps=60):
