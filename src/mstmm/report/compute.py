@@ -23,7 +23,6 @@ from ..environments import RandomSpectrum, SineInput
 from ..errors import SelectionError
 from ..frequency import Frequency
 from ..model import BASE
-from ..model.beams import refuse_beams
 from ..model.spec import DOFS
 from ..plots import (plot_attitude_sine, plot_frequency_response, plot_input_spectrum,
                      plot_metric_vs_parameter, plot_random_response)
@@ -32,8 +31,9 @@ from ..studies.metrics import AttitudeRandom
 from ..topology import build_forest
 from ..units import DEG_PER_H, unit_suffix
 from ..model.operating import EXAMPLE, check_operating_range
+from .beam_checks import CountCheck, count_check, modes_note, no_reference
 from .envelope import Envelope, compute_envelope
-from .sections import Section, emphasis
+from .sections import Section, emphasis, missing_section
 from .shock import shock_sections
 
 __all__ = ["ReportData", "ReportSettings", "Section", "compute_report",
@@ -88,48 +88,61 @@ class ReportData:
     sections: list[Section]
     envelope: Envelope | None = None        # the verdicts at the operating temperatures
     temperature_note: str = ""              # why there is no envelope, when that matters
+    #: with beams: why there is no Newton–Euler column, and the check in its place
+    modes_note: str = ""
+    count_check: CountCheck | None = None   # the Wittrick–Williams count (a model with beams)
 
 
 def default_isolator_joint(model: Model, body: str) -> str:
     """The isolator group nearest ``body`` on its path to the base: the first joint of that
-    path with more than one mount, else the first joint (a body on one spring)."""
+    path with more than one mount, else the first joint (a body on one spring); "" when the
+    path is made of flexible beams alone (no joint to study)."""
     path = _joints_to_base(model, body)
+    if not path:
+        return ""
     return next((name for name, mounts in path if mounts > 1), path[0][0])
 
 
 def _joints_to_base(model: Model, body: str) -> list[tuple[str, int]]:
-    """(joint, number of mounts) from ``body`` down to the base, in order."""
+    """(joint, number of mounts) from ``body`` down to the base, in order; a step made by
+    flexible beams alone (a bracket) has no joint and is passed over."""
     tree = next(t for t in build_forest(model.spec, root=body) if body in t.order)
     # Rooted at the body, the branch that contains a base joint leads to the base.
     reaches: dict[str, bool] = {}
     for b in tree.order:  # children first
         reaches[b] = bool(tree.base_hinges[b]) or any(reaches[c] for c in tree.children[b])
 
-    def joining(pair: set[str]) -> tuple[str, int]:
-        joint = next(j for j in model.spec.joints if set(j.connects) == pair)
-        return joint.name, len(joint.mounts)
+    def joining(pair: set[str]) -> list[tuple[str, int]]:
+        return [(j.name, len(j.mounts)) for j in model.spec.joints if set(j.connects) == pair][:1]
 
-    path, current = [], body
+    path: list[tuple[str, int]] = []
+    current = body
     while True:
         step = next((c for c in tree.children[current] if reaches[c]), None)
         if step is None:
-            path.append(joining({current, BASE}))
-            return path
-        path.append(joining({current, step}))
+            return path + joining({current, BASE})
+        path += joining({current, step})
         current = step
 
 
 def compute_report(model: Model, spectrum: RandomSpectrum, settings: ReportSettings,
                    progress: Callable[[str], None] = lambda step: None) -> ReportData:
-    """Run the paper's analysis of ``model`` (Figs. 7–12) and return its sections."""
-    refuse_beams(model.spec, "the report (MSTMM against Newton–Euler, modal tables, shock)",
-                 "run mstmm frf, sine, random and modes on it")
+    """Run the paper's analysis of ``model`` (Figs. 7–12) and return its sections.
+
+    A model with flexible beams has no Newton–Euler column or curve (Newton–Euler takes no
+    beams): its natural frequencies are checked by the Wittrick–Williams count instead
+    (`report.beam_checks`), and a section that cannot run on it (the shock with an undamped
+    beam, the damping study with no joint between the gyros and the base) says why in
+    its caption, its verdict not judged.
+    """
     body, response, joint = _judged(model, settings)
     limit = parse_limit(settings.rms_limit, "acceleration", names_rotation(response), response)
     progress("natural frequencies and mode shapes")
     modes = model.mode_shapes(settings.modes_max_hz)
     table, ours, theirs = _modes_table(model, modes, settings.modes_max_hz)
-    progress("Fig. 1 (the paper's Figs. 7-8): frequency response, MSTMM and Newton–Euler")
+    check = count_check(model, ours, settings.modes_max_hz) if model.spec.beams else None
+    progress("Fig. 1 (the paper's Figs. 7-8): frequency response, MSTMM"
+             + ("" if model.spec.beams else " and Newton–Euler"))
     sections = [_frf_section(model, settings, response)]
     progress("Fig. 2 (the paper's Fig. 9): attitude error rate under sine vibration")
     sections.append(_attitude_sine_section(model, settings, body, modes.frequencies_hz))
@@ -137,7 +150,13 @@ def compute_report(model: Model, spectrum: RandomSpectrum, settings: ReportSetti
     random_sections, verdict = _random_sections(model, settings, spectrum, response, limit)
     sections += random_sections
     progress("Fig. 5 (the paper's Fig. 12): mean attitude error rate vs isolator damping")
-    sections.append(_damping_section(model, settings, spectrum, body, joint))
+    sections.append(_damping_section(model, settings, spectrum, body, joint) if joint else
+                    missing_section(f"Fig. 5: mean attitude error rate of {body} vs isolator "
+                                    "damping (cf. the paper's Fig. 12)",
+                                    "fig12-error-vs-damping",
+                                    f"Not computed: no joint lies between {body} and the base "
+                                    "(flexible beams only), so there is no isolator damping "
+                                    "to study; give --isolators JOINT to study another joint."))
     progress(f"Shock and overload: {settings.shock_peak_g:g} g half-sine, SRS, mount travel, "
              f"{settings.overload_g:g} g")
     sections += shock_sections(model, settings.excite, response, len(sections) + 1,
@@ -165,7 +184,7 @@ def compute_report(model: Model, spectrum: RandomSpectrum, settings: ReportSetti
     return ReportData(model, settings, response, joint, table,
                       ["mode", "frequency_hz", "newton_euler_hz"],
                       [np.arange(1, len(ours) + 1), ours, theirs], str(verdict), sections,
-                      envelope, note)
+                      envelope, note, modes_note(model, check) if check else "", check)
 
 
 def _judged(model: Model, settings: ReportSettings) -> tuple[str, str, str]:
@@ -175,28 +194,45 @@ def _judged(model: Model, settings: ReportSettings) -> tuple[str, str, str]:
         raise SelectionError(f"no body {body!r} carries the gyros in this model; pass --body "
                              f"with one of {', '.join(model.spec.bodies)}")
     joint = settings.isolator_joint or default_isolator_joint(model, body)
-    if joint not in {j.name for j in model.spec.joints}:
+    if joint and joint not in {j.name for j in model.spec.joints}:
         raise SelectionError(f"--isolators {joint!r}: no such joint; joints: "
                              f"{', '.join(j.name for j in model.spec.joints)}")
     return body, settings.response_for(model.spec), joint
 
 
 def _modes_table(model: Model, modes, max_hz: float):
-    """MSTMM beside Newton–Euler natural frequencies; a missing mode shows as a gap."""
-    reference_hz = model.natural_frequencies(max_hz, method="newton-euler")
+    """MSTMM beside Newton–Euler natural frequencies; a missing mode shows as a gap.
+
+    With beams Newton–Euler has nothing to say (its column is NaN) and the dominant motion
+    may be a beam's (``beams.NAME.FAMILY``), from the modal tables' kinetic energy."""
+    reference_hz = (np.zeros(0) if model.spec.beams else
+                    model.natural_frequencies(max_hz, method="newton-euler"))
     n = max(len(modes.frequencies_hz), len(reference_hz))
     ours, theirs = np.full(n, np.nan), np.full(n, np.nan)
     ours[:len(modes.frequencies_hz)] = modes.frequencies_hz
     theirs[:len(reference_hz)] = reference_hz
+    dominant = [modes.dominant(i) for i in range(len(modes.frequencies_hz))] if not \
+        model.spec.beams else _dominant_with_beams(model, modes)
     table = [(i + 1, float(ours[i]), float(theirs[i]),
-              modes.dominant(i) if i < len(modes.frequencies_hz) else "")
-             for i in range(n)]
+              dominant[i] if i < len(dominant) else "") for i in range(n)]
     return table, ours, theirs
+
+
+def _dominant_with_beams(model: Model, modes) -> list[str]:
+    """``BODY.DOF`` or ``beams.NAME.FAMILY (NN% of kinetic energy)`` of every mode."""
+    if not len(modes.frequencies_hz):
+        return []
+    from ..analyses.modal.tables import modal_tables
+    tables = modal_tables(model.spec, modes)
+    return [f"{label} ({100 * share:.0f}% of kinetic energy)"
+            for label, share in zip(tables.dominant, tables.decoupling)]
 
 
 def _frf_section(model: Model, settings: ReportSettings, response: str) -> Section:
     freq = Frequency.from_range(*settings.frf_range_hz, log=True)
     frf = model.frequency_response(freq, settings.excite, response)
+    if model.spec.beams:
+        return _frf_with_beams(model, settings, response, freq, frf)
     reference = model.frequency_response(freq, settings.excite, response, method="newton-euler")
     difference = max_relative_difference(frf.values, reference.values)
     fig = plot_frequency_response([frf, reference], labels=["MSTMM", "Newton–Euler"])
@@ -209,6 +245,20 @@ def _frf_section(model: Model, settings: ReportSettings, response: str) -> Secti
          f"newton_euler_abs_{_suffix(frf.units[0])}", "newton_euler_phase_deg"],
         [freq.hz, np.abs(h), np.degrees(np.angle(h)), np.abs(r), np.degrees(np.angle(r))],
         f"Maximum relative difference MSTMM vs Newton–Euler: {emphasis(f'{difference:.2e}')}.")
+
+
+def _frf_with_beams(model: Model, settings: ReportSettings, response: str, freq: Frequency,
+                    frf) -> Section:
+    """The FRF alone (Newton–Euler takes no beams); same CSV, without its columns."""
+    fig = plot_frequency_response([frf], labels=["MSTMM"])
+    h = frf.values[:, 0]
+    return Section(
+        f"Fig. 1: FRF of {response} per unit {settings.excite}, MSTMM (cf. the paper's "
+        "Figs. 7–8)", fig, "fig07-08-frf",
+        ["frequency_hz", f"mstmm_abs_{_suffix(frf.units[0])}", "mstmm_phase_deg"],
+        [freq.hz, np.abs(h), np.degrees(np.angle(h))],
+        f"{no_reference(model)}, so there is no Newton–Euler curve to compare with; the "
+        "natural frequencies are checked by the Wittrick–Williams count instead (above).")
 
 
 def _attitude_sine_section(model: Model, settings: ReportSettings, body: str,

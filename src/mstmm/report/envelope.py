@@ -30,6 +30,7 @@ from ..plots import plot_frequency_response
 from ..results import IndexVerdict
 from ..units import unit_suffix
 from .sections import Section
+from .shock import beam_shock
 
 __all__ = ["Envelope", "TemperaturePoint", "compute_envelope", "temperature_labels"]
 
@@ -51,12 +52,13 @@ class TemperaturePoint:
     index: IndexVerdict
     shock_peak: float
     shock_unit: str
-    shock_mounts: Any                        # MountTable of the shock
+    shock_mounts: Any                        # MountTable of the shock (None: not computed)
     overload_mounts: Any                     # MountTable of the overload
     ratios: dict = field(default_factory=dict)   # check -> demand / capacity (NaN: not judged)
     worst_mount: dict = field(default_factory=dict)  # check -> mount name
     shock_sway: str = ""                     # the snubbers' answer (sway_summary), if any
     snubber_force_n: float = np.nan          # the largest snubber force in the shock
+    shock_missing: str = ""                  # why the shock was not computed (beams)
 
     @property
     def name(self) -> str:
@@ -67,6 +69,8 @@ class TemperaturePoint:
         if check == "index":
             return self.index.passed
         mounts = self.shock_mounts if check == "shock" else self.overload_mounts
+        if mounts is None:
+            return None
         judged = [v for v in (mounts.passed(k) for k in range(len(mounts.names)))
                   if v is not None]
         return all(judged) if judged else None
@@ -189,19 +193,23 @@ def compute_envelope(model: Model, temperatures: Sequence[float], spectrum: Rand
         k = int(np.argmax(magnitude))
         index = random_response(at, {excite: spectrum}, response).check(
             limit, settings.band_start_hz, settings.min_drop_db_per_octave)
-        shock = at.transient(None, {shock_excite: pulse}, [response], "acceleration")
+        shock, missing = beam_shock(at, {shock_excite: pulse}, response)
         static = at.overload(settings.overload_g, shock_excite.split(".")[-1])
-        shock_ratio, shock_mount = _travel_ratio(shock.mounts)
+        shock_ratio, shock_mount = (np.nan, "") if shock is None else _travel_ratio(
+            shock.mounts)
         static_ratio, static_mount = _travel_ratio(static.mounts)
+        contacts = None if shock is None else shock.contacts
         points.append(TemperaturePoint(
             float(t), label, np.asarray(hz, dtype=float), float(magnitude[k]),
-            float(freq.hz[k]), index, float(shock.peak[0]), shock.units[0], shock.mounts,
+            float(freq.hz[k]), index, np.nan if shock is None else float(shock.peak[0]),
+            index.units if shock is None else shock.units[0],
+            None if shock is None else shock.mounts,
             static.mounts, {"index": _index_ratio(index), "shock": shock_ratio,
                             "overload": static_ratio},
             {"shock": shock_mount, "overload": static_mount},
-            shock.sway_summary() if shock.contacts is not None and len(shock.contacts) else "",
-            float(shock.contacts.force_n.max()) if shock.contacts is not None
-            and len(shock.contacts) else np.nan))
+            shock.sway_summary() if contacts is not None and len(contacts) else "",
+            float(contacts.force_n.max()) if contacts is not None and len(contacts)
+            else np.nan, missing))
     envelope = _worst(points, curves[0].units[0], settings)
     return envelope, _figure(points, curves, settings, response)
 
@@ -234,9 +242,12 @@ def _worst(points: list[TemperaturePoint], unit: str, settings: Any) -> Envelope
                  and (other != check or p is not q)]
         if where:
             others.append(f"{CHECKS[other]} at {', '.join(f'{t:g}' for t in where)} degC")
+    missing = next((p.shock_missing for p in points if p.shock_missing), "")
     summary = (f"{word} over {len(points)} operating temperatures ({span}); {how} "
                f"{q.name}, {CHECKS[check]}: {what}"
-               + (f". Also failing: {'; '.join(others)}" if others else ""))
+               + (f". Also failing: {'; '.join(others)}" if others else "")
+               + (". Shock travel not judged (the shock was not computed: see its section)"
+                  if missing else ""))
     return Envelope(points, i, check, passed, summary, unit)
 
 

@@ -17,6 +17,10 @@ def _ratio(value: float) -> str:
     return "–" if value != value else f"{value:.3g}"
 
 
+def _peak(value: float, unit: str) -> str:
+    return "not computed" if value != value else f"{value:.3g} {html.escape(unit)}"
+
+
 def envelope_html(envelope: Envelope, csv_name: str) -> str:
     """The envelope table, its summary and the CSV it is in."""
     rows = []
@@ -28,7 +32,7 @@ def envelope_html(envelope: Envelope, csv_name: str) -> str:
             f"<td>{q.peak_transmissibility:.3g} at {q.peak_hz:.3g} Hz</td>"
             f"<td>{q.index.rms:.3g} {html.escape(q.index.units)}</td>"
             f"<td>{_word(q.passed('index'))}</td>"
-            f"<td>{q.shock_peak:.3g} {html.escape(q.shock_unit)}</td>"
+            f"<td>{_peak(q.shock_peak, q.shock_unit)}</td>"
             f"<td>{_word(q.passed('shock'))} ({_ratio(q.ratios['shock'])})</td>"
             f"<td>{_word(q.passed('overload'))} ({_ratio(q.ratios['overload'])})</td>"
             f"<td>{_word(q.overall)}</td></tr>")

@@ -222,8 +222,9 @@ def _contact_timeline(section: Section, number: int | None, title: bool):
 
 
 def report_figures(data: ReportData) -> list:
-    """One plotly figure per section of ``data``, in order."""
-    return [section_figure(s) for s in data.sections]
+    """One plotly figure per section of ``data``, in order (none for a section that could
+    not run)."""
+    return [section_figure(s) for s in data.sections if not s.missing]
 
 
 def model_divs(data: ReportData) -> tuple[str, str]:

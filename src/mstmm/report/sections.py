@@ -14,7 +14,7 @@ from typing import Sequence
 
 import numpy as np
 
-__all__ = ["Section", "caption_html", "emphasis"]
+__all__ = ["Section", "caption_html", "emphasis", "missing_section"]
 
 _BOLD = re.compile(r"\*\*(.+?)\*\*")
 
@@ -30,6 +30,20 @@ class Section:
     columns: Sequence[np.ndarray]
     caption: str = ""                  # plain text; **...** is shown in bold
     labels: Sequence[str] = ()         # a name per CSV row where rows are named things
+
+    @property
+    def missing(self) -> bool:
+        """A section that could not be computed: its title and why, no figure and no CSV."""
+        return self.figure is None and not self.header
+
+
+def missing_section(title: str, csv_name: str, reason: str) -> Section:
+    """A section that could not run: the caption says why and how to fix it, in one line.
+
+    >>> missing_section("Fig. 6: shock", "shock-history", "Not computed: no loss factor.").missing
+    True
+    """
+    return Section(title, None, csv_name, (), (), reason)
 
 
 def emphasis(text: str) -> str:

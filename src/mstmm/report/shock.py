@@ -16,10 +16,12 @@ import numpy as np
 from ..analyses.selection import names_rotation
 from ..api import Model
 from ..environments import HalfSine
+from ..errors import TransientError
 from ..plots.mounts import plot_mount_deflections
 from ..plots.shock import plot_shock_history
 from ..units import STANDARD_GRAVITY
-from .sections import Section, emphasis
+from .beam_checks import undamped_beams
+from .sections import Section, emphasis, missing_section
 
 __all__ = ["OVERLOAD_G", "SHOCK_DURATION_S", "SHOCK_PEAK_G", "shock_sections"]
 
@@ -113,9 +115,13 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
         excite = "base.y"
     axis = excite.split(".")[-1]
     pulse = HalfSine.from_g(peak_g, duration_s)
-    shock = model.transient(None, {excite: pulse}, [response], "acceleration")
-    name = response
     load = f"a {peak_g:g} g, {duration_s * 1e3:g} ms half-sine along {excite}"
+    shock, why = beam_shock(model, {excite: pulse}, response)
+    if shock is None:
+        return [missing_section(f"Fig. {first_number}: shock and overload: {response} under "
+                                f"{load}", "shock-history", why),
+                _overload_section(model, axis, overload_g, first_number + 1)]
+    name = response
     sections = []
     unit = shock.units[0]
     fig = plot_shock_history(shock)
@@ -126,8 +132,8 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
         [shock.time.seconds, np.asarray(shock.input_history)[:, 0] / STANDARD_GRAVITY,
          shock.history[:, 0]],
         f"Peak {emphasis(f'{shock.peak[0]:.4g} {unit}')} at {shock.peak_time_s[0] * 1e3:.4g} ms "
-        f"(estimated error {shock.error_estimate[0]:.2g} {unit}; Newmark on the tree, "
-        f"Richardson-extrapolated, finest step {shock.step_s:.2g} s). Dashed: the pulse."
+        f"(estimated error {shock.error_estimate[0]:.2g} {unit}; {_route(shock)}). Dashed: "
+        "the pulse."
         + (f" With the snubbers: {shock.contacts.summary()}." if shock.contacts is not None
            and len(shock.contacts) else "")))
     spectrum = shock.srs(shock.srs_frequencies(12))
@@ -150,11 +156,50 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
     if shock.contacts is not None:
         sections.append(_contact_section(shock, number, load))
         number += 1
+    sections.append(_overload_section(model, axis, overload_g, number))
+    return sections
+
+
+def _route(shock) -> str:
+    """How the shock was computed, as the caption says it."""
+    if shock.method == "fft":   # a model with beams: exact FRFs, the stops kept open
+        return (f"by the FFT route on the exact frequency responses, sample step "
+                f"{shock.step_s:.2g} s")
+    return f"Newmark on the tree, Richardson-extrapolated, finest step {shock.step_s:.2g} s"
+
+
+def beam_shock(model: Model, pulse: dict, response: str):
+    """(the shock, "") or, for a model with beams whose shock cannot run, (None, why).
+
+    The shock of a model with beams goes by the FFT route, which needs the response to
+    decay within its window.  A beam without a loss factor has modes that only the
+    joints' coupling damps, if anything: the route either refuses or, when a weak
+    coupling leaves a slow decay, needs a window of minutes of samples; so the report
+    does not try, and says which beams to damp.  A damped model the route still refuses
+    (a window too long) says so too.  A model without beams raises as before.
+    """
+    undamped = undamped_beams(model)
+    fix = (f"give the beam{'s' if len(undamped) > 1 else ''} {', '.join(undamped)} a "
+           "loss_factor (metals: 1e-4 to 1e-3) in the model file")
+    if undamped:
+        return None, (f"Not computed: the shock of a model with beams goes by the FFT route, "
+                      f"which needs every beam damped; {fix}. Mount travel under the shock: "
+                      "not judged.")
+    try:
+        return model.transient(None, pulse, [response], "acceleration"), ""
+    except TransientError as error:
+        if not model.spec.beams:
+            raise
+        return None, (f"Not computed: the FFT route refused the shock ({error}); give the "
+                      "beams a larger loss_factor. Mount travel under the shock: not judged.")
+
+
+def _overload_section(model: Model, axis: str, overload_g: float, number: int) -> Section:
     static = model.overload(overload_g, axis)
     header, columns = _mount_columns(static.mounts)
     moved = np.linalg.norm(static.displacement[:, :3], axis=1)
     worst = int(np.argmax(moved))
-    sections.append(Section(
+    return Section(
         f"Fig. {number}: static mount deflections under a sustained {overload_g:g} g "
         f"along +{axis}", plot_mount_deflections(static.mounts,
                                                  title=f"{overload_g:g} g along +{axis}"),
@@ -163,5 +208,4 @@ def shock_sections(model: Model, excite: str, response: str, first_number: int =
         f"{static.bodies[worst]}, {moved[worst] * 1e3:.3g} mm. "
         + _mount_caption(static.mounts)
         + (f" Snubbers at equilibrium: {static.contacts.summary()}." if static.contacts
-           is not None and len(static.contacts) else "")))
-    return sections
+           is not None and len(static.contacts) else ""))
