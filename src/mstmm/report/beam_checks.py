@@ -18,8 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..api import Model
+from ..model.beams import free_node_name
 
-__all__ = ["CountCheck", "count_check", "modes_note", "no_reference", "undamped_beams"]
+__all__ = ["CountCheck", "body_label", "count_check", "free_ends", "modes_note", "no_reference",
+           "undamped_beams"]
 
 #: Relative gap below which two natural frequencies are one repeated root (no point
 #: between them is tested).
@@ -81,3 +83,15 @@ def modes_note(model: Model, check: CountCheck) -> str:
 def undamped_beams(model: Model) -> list[str]:
     """Names of the beams without a loss factor (the FFT shock route needs every one)."""
     return [b.name for b in model.spec.beams if not b.loss_factor]
+
+
+def free_ends(model: Model) -> dict[str, str]:
+    """The massless nodes of the beams' free ends (``whip:to``), each with its beam."""
+    return {free_node_name(b.name, end): b.name for b in model.spec.beams
+            for end in (0, 1) if b.free[end]}
+
+
+def body_label(model: Model, name: str) -> str:
+    """A body's name, or a free end's with what it is (``whip:to, the free end of whip``)."""
+    beam = free_ends(model).get(name)
+    return name if beam is None else f"{name} (the free end of beam {beam})"

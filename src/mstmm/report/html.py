@@ -22,6 +22,7 @@ import numpy as np
 from ..api import Model
 from ..environments import RandomSpectrum
 from ..io import atomic_write_text, write_csv
+from .beam_checks import free_ends
 from .compute import ReportData, ReportSettings, compute_report
 from .envelope_html import envelope_html
 from .sections import caption_html
@@ -74,13 +75,16 @@ def render_html(data: ReportData, csv_names: list[str], static: bool = False,
     if model_view:
         shown.append("<h2>The model in 3D</h2><p class='caption'>Every body is the box with "
                      "its mass and principal moments of inertia, at its centroid; markers are "
-                     "joints and mounts (stiffness in the hover), lines the springs.</p>"
+                     "joints and mounts (stiffness in the hover), lines the springs"
+                     + (", thick lines the flexible beams" if model.spec.beams else "")
+                     + ".</p>"
                      f"<div class='view'>{model_view}</div>")
     if modes_view:
         shown.append("<h2>Mode shapes (animated)</h2><p class='caption'>Pick a mode with the "
                      "slider, press play; the hover gives the frequency, the dominant DOF and "
-                     "the energy shares. Shapes: body centroid motions in global axes, "
-                     f"scaled to be visible.</p><div class='view'>{modes_view}</div>")
+                     "the energy shares. Shapes: body centroid motions in global axes"
+                     + (" and the beams' deflected axes" if model.spec.beams else "")
+                     + f", scaled to be visible.</p><div class='view'>{modes_view}</div>")
     views_html = "".join(shown)
     plotly_js = ""
     if interactive:
@@ -115,9 +119,8 @@ font-size:90%}} .assumptions{{background:#fff6dd;border:1px solid #e0c060;paddin
 .plotly-graph-div{{margin:0.5em 0}} tr.governs td{{background:#fde8e8}} .missing{{
 background:#fff6dd;border:1px solid #e0c060;padding:0.5em 1em}}</style>{plotly_js}</head>
 <body><h1>mstmm report: {title}</h1>
-<p>Model file <code>{html.escape(str(model.spec.source))}</code>; {len(model.spec.bodies)}
-bodies, {len(model.spec.joints)} joints{_beams_count(model)}. Error convention: computed minus
-true drift, body = global axes.</p>
+<p>Model file <code>{html.escape(str(model.spec.source))}</code>; {_counts(model)}. Error
+convention: computed minus true drift, body = global axes.</p>
 {judged}
 {assumptions}
 {mode_table}
@@ -130,9 +133,14 @@ true drift, body = global axes.</p>
 """
 
 
-def _beams_count(model) -> str:
-    n = len(model.spec.beams)
-    return f", {n} flexible beam{'s' if n > 1 else ''} (exact dynamic stiffness)" if n else ""
+def _counts(model) -> str:
+    """"2 bodies, 1 joint, 2 flexible beams": a beam's free end is no body."""
+    bodies = len(model.spec.bodies) - len(free_ends(model))
+    joints, beams = len(model.spec.joints), len(model.spec.beams)
+    return (f"{bodies} {'body' if bodies == 1 else 'bodies'}, {joints} "
+            f"joint{'' if joints == 1 else 's'}"
+            + (f", {beams} flexible beam{'' if beams == 1 else 's'} (exact dynamic stiffness)"
+               if beams else ""))
 
 
 def _reference_line(data: ReportData) -> str:

@@ -159,7 +159,9 @@ def section_figure(section: Section, number: int | None = None, title: bool = Tr
     _style_axis(fig, [arrays[i] for i in levels], "y", density, row=1, col=1)
     units = {column_label(header[i])[1] for i in levels}
     unit = next(iter(units)) if len(units) == 1 else ""
-    if len(levels) == 1:
+    if len(levels) == 1 and "_abs_" in header[levels[0]]:   # an FRF alone (beams: no NE)
+        ylabel = _axis("|H|", unit)
+    elif len(levels) == 1:
         ylabel = _axis(*column_label(header[levels[0]]))
     elif all("_abs_" in header[i] for i in levels):
         ylabel = _axis("|H|", unit)

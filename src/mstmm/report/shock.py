@@ -20,7 +20,7 @@ from ..errors import TransientError
 from ..plots.mounts import plot_mount_deflections
 from ..plots.shock import plot_shock_history
 from ..units import STANDARD_GRAVITY
-from .beam_checks import undamped_beams
+from .beam_checks import body_label, undamped_beams
 from .sections import Section, emphasis, missing_section
 
 __all__ = ["OVERLOAD_G", "SHOCK_DURATION_S", "SHOCK_PEAK_G", "shock_sections"]
@@ -205,7 +205,7 @@ def _overload_section(model: Model, axis: str, overload_g: float, number: int) -
                                                  title=f"{overload_g:g} g along +{axis}"),
         "overload-mounts", header, columns,
         f"The bodies lag behind the base (displacement along −{axis}); the largest is "
-        f"{static.bodies[worst]}, {moved[worst] * 1e3:.3g} mm. "
+        f"{body_label(model, static.bodies[worst])}, {moved[worst] * 1e3:.3g} mm. "
         + _mount_caption(static.mounts)
         + (f" Snubbers at equilibrium: {static.contacts.summary()}." if static.contacts
            is not None and len(static.contacts) else ""))
