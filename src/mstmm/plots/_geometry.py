@@ -6,7 +6,7 @@ its mode shapes.  Everything is in metres, global axes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -114,7 +114,9 @@ class Geometry:
     normal : ndarray, shape (3,)
         Unit normal of the plate, pointing to the model ("up" in the views).
     size : float
-        Diagonal of the bounding box of boxes, mounts and points, m.
+        Diagonal of the bounding box of boxes, mounts, points and beams, m.
+    beams : ndarray, shape (nbeams, 2, 3)
+        Start and end of each flexible beam's axis (empty without beams).
     """
 
     bodies: tuple[str, ...]
@@ -125,6 +127,7 @@ class Geometry:
     plate: np.ndarray
     normal: np.ndarray
     size: float
+    beams: np.ndarray = field(default_factory=lambda: np.zeros((0, 2, 3)))
 
     def centroids(self) -> np.ndarray:
         return np.array([box.centroid for box in self.boxes])
@@ -155,7 +158,8 @@ def model_geometry(spec: ModelSpec) -> Geometry:
     size = float(np.linalg.norm(cloud.max(axis=0) - cloud.min(axis=0)))
     base_points = np.array([m.at for m in mounts if BASE in m.connects])
     plate, normal = _base_plate(base_points, cloud, size)
-    return Geometry(names, boxes, corners, mounts, points, plate, normal, size)
+    beams = np.array([[b.start, b.end] for b in spec.beams], float).reshape(-1, 2, 3)
+    return Geometry(names, boxes, corners, mounts, points, plate, normal, size, beams)
 
 
 def _base_plate(base_points: np.ndarray, cloud: np.ndarray, size: float):
@@ -181,8 +185,12 @@ def _base_plate(base_points: np.ndarray, cloud: np.ndarray, size: float):
     v = np.cross(normal, u)
     cu, cv = cloud @ u, cloud @ v
     margin = 0.15 * max(cu.max() - cu.min(), cv.max() - cv.min(), 1e-3 * size)
-    lo_u, hi_u, lo_v, hi_v = cu.min() - margin, cu.max() + margin, cv.min() - margin, \
-        cv.max() + margin
+    # At least half the model's size across: a model standing on its plate (a cantilever
+    # beam from a wall) has no footprint, and the plate would leave the view flat.
+    half = 0.25 * size
+    mid_u, mid_v = 0.5 * (cu.max() + cu.min()), 0.5 * (cv.max() + cv.min())
+    lo_u, hi_u = min(cu.min() - margin, mid_u - half), max(cu.max() + margin, mid_u + half)
+    lo_v, hi_v = min(cv.min() - margin, mid_v - half), max(cv.max() + margin, mid_v + half)
     plate = np.array([height * normal + a * u + b * v
                       for a, b in ((lo_u, lo_v), (hi_u, lo_v), (hi_u, hi_v), (lo_u, hi_v))])
     return plate, normal

@@ -222,9 +222,12 @@ def write_model_html(spec: ModelSpec, path: str | Path) -> Path:
 
 def model_axes(geometry: Geometry, ax, corners: np.ndarray | None = None,
                springs: np.ndarray | None = None, points: np.ndarray | None = None,
-               ghost: bool = False) -> None:
+               ghost: bool = False, extent: np.ndarray | None = None) -> None:
     """Draw the scene on a matplotlib 3D axis (``ghost``: grey wireframe, for the
-    undeformed model under a mode shape)."""
+    undeformed model under a mode shape).
+
+    The axis limits hold the boxes, the plate, the beams and ``extent`` (more points, m,
+    (..., 3): a mode's deflected beams), with equal scales along x, y and z."""
     from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
     unit, factor = display_unit(geometry)
     corners = (geometry.corners if corners is None else corners) * factor
@@ -261,10 +264,16 @@ def model_axes(geometry: Geometry, ax, corners: np.ndarray | None = None,
         ax.scatter(*named.T, s=6, color="#000000", depthshade=False, zorder=4)
         for (_body, point, _), at in zip(geometry.points, named):
             ax.text(*at, f" {point}", fontsize=6, zorder=4)
-    cloud = np.vstack([corners.reshape(-1, 3), geometry.plate * factor])
+    cloud = np.vstack([corners.reshape(-1, 3), geometry.plate * factor,
+                       geometry.beams.reshape(-1, 3) * factor,
+                       np.zeros((0, 3)) if extent is None else
+                       np.reshape(extent, (-1, 3)) * factor])
     lo, hi = cloud.min(axis=0), cloud.max(axis=0)
+    # No axis flatter than a tenth of the longest: a beam alone (no box) spans one axis.
+    pad = np.maximum(0.1 * (hi - lo).max() - (hi - lo), 0.0) / 2
+    lo, hi = lo - pad, hi + pad
     ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), zlim=(lo[2], hi[2]))
-    ax.set_box_aspect(np.maximum(hi - lo, 1e-3 * (hi - lo).max()))
+    ax.set_box_aspect(hi - lo)
     ax.set_xlabel(f"x [{unit}]", fontsize=8)
     ax.set_ylabel(f"y [{unit}]", fontsize=8)
     ax.set_zlabel(f"z [{unit}]", fontsize=8)
@@ -287,6 +296,9 @@ def model_static_figure(spec: ModelSpec):
     fig = Figure(figsize=(8, 6.5), layout="constrained")
     ax = fig.add_subplot(projection="3d")
     model_axes(geometry, ax)
+    _, factor = display_unit(geometry)
+    for b, line in enumerate(geometry.beams * factor):
+        ax.plot(*line.T, color="#1f6fb4", linewidth=3, label="beams" if b == 0 else None)
     fig.legend(*ax.get_legend_handles_labels(), loc="outside right upper", fontsize=7,
                frameon=False)
     fig.suptitle((spec.title or "model") + " (bodies as inertia-equivalent boxes)",

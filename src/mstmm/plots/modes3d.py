@@ -303,14 +303,15 @@ def mode_shape_figure(spec: ModelSpec, modes: ModeShapes, index: int,
     ax = fig.add_subplot(grid[0], projection="3d")
     note = fig.add_subplot(grid[1])
     note.axis("off")
+    deflected = beam_axes + scale * beam_moves[index]   # (nbeams, npoints, 3), m
     model_axes(geometry, ax, ghost=True)
-    model_axes(geometry, ax, corners, springs, points)
+    model_axes(geometry, ax, corners, springs, points, extent=deflected)
     if spec.beams:   # straight (undeformed, dashed) and through the exact deflected shape
         _, factor = display_unit(geometry)
         for b in range(len(spec.beams)):
             ghost = beam_axes[b, [0, -1]] * factor
             ax.plot(*ghost.T, color="#aaaaaa", linestyle="--", linewidth=1)
-            line = (beam_axes[b] + scale * beam_moves[index, b]) * factor
+            line = deflected[b] * factor
             ax.plot(*line.T, color="#1f6fb4", linewidth=3,
                     label="beams" if b == 0 else None)
     fig.legend(*ax.get_legend_handles_labels(), loc="outside right upper", fontsize=7,
@@ -318,10 +319,13 @@ def mode_shape_figure(spec: ModelSpec, modes: ModeShapes, index: int,
     _, _, title = _texts(geometry, tables, index)
     head, sub = title.replace("</sub>", "").split("<br><sub>")
     fig.suptitle(head, fontsize=9)
-    body = tables.kinetic_energy_by_body[index]
+    # Bodies and beams together: a beam's own motion holds kinetic energy too.
+    names = list(geometry.bodies) + list(tables.beams)
+    body = np.r_[tables.kinetic_energy_by_body[index],
+                 tables.kinetic_energy_by_beam[index] if tables.beams else []]
     order = np.argsort(-body)[:3]
     note.text(0.0, 1.0, f"{sub}\nkinetic energy: "
-             + ", ".join(f"{geometry.bodies[b]} {100 * body[b]:.0f}%" for b in order)
+             + ", ".join(f"{names[b]} {100 * body[b]:.0f}%" for b in order)
              + "\ndisplacements scaled so the largest is 10% of the model size "
              "(dashed: undeformed)", fontsize=7, va="top", transform=note.transAxes)
     return fig
