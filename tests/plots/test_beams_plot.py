@@ -45,3 +45,39 @@ def test_mode_view_draws_each_beam_through_its_exact_deflected_shape():
     # the largest displacement, at the free end, is 10% of the model size
     np.testing.assert_allclose(np.abs(drawn[-1] - [0.3, 0, 0]).max(), 0.03, rtol=1e-9)
     assert "arm" in next(t for t in figure.data if t.name == "beams").hovertext[0]
+
+
+def _cantilever():
+    return mstmm.Model.from_dict({"bodies": {}, "beams": {"arm": {
+        "connects": ["base", "free"], "from": [0, 0, 0], "to": [0.5, 0, 0],
+        "E": "200 GPa", "nu": 0.3, "density": "7850 kg/m^3",
+        "section": {"shape": "rectangle", "width": "20 mm", "height": "10 mm"}}}})
+
+
+def _limits(ax):
+    return np.array([ax.get_xlim(), ax.get_ylim(), ax.get_zlim()])
+
+
+def test_the_matplotlib_views_of_a_beam_alone_span_the_beam_and_are_not_flat():
+    # A cantilever with a free end has no body but its free end's massless node: the limits
+    # come from the beam (0 .. 500 mm along x), and no axis is flatter than a tenth of it.
+    from mstmm.plots.model3d import model_static_figure
+    from mstmm.plots.modes3d import BEAM_POINTS, mode_shape_figure
+    model = _cantilever()
+    modes = model.mode_shapes(200, beam_points=np.linspace(0, 1, BEAM_POINTS))
+    for fig in (model_static_figure(model.spec), mode_shape_figure(model.spec, modes, 0)):
+        ax = fig.axes[0]
+        limits = _limits(ax)
+        span = limits[:, 1] - limits[:, 0]
+        assert limits[0, 0] <= 0.0 and limits[0, 1] >= 500.0          # mm, the whole beam
+        assert np.all(span >= 0.1 * span.max()), limits
+        np.testing.assert_allclose(ax.get_box_aspect() / ax.get_box_aspect().max(),
+                                   span / span.max(), rtol=1e-12)    # equal scales
+        drawn = [line for line in ax.get_lines() if line.get_linewidth() == 3]
+        assert len(drawn) == 1
+        x, y, z = drawn[0].get_data_3d()
+        for values, (lo, hi) in zip((x, y, z), limits):              # the beam is inside
+            assert lo <= np.min(values) and np.max(values) <= hi
+    # the mode view draws the deflected beam: the tip moves by 10% of the model size
+    x, y, z = drawn[0].get_data_3d()
+    assert abs(z[-1]) > 10.0 or abs(y[-1]) > 10.0
