@@ -244,10 +244,12 @@ def plot_attitude_sine(result, ax=None, natural_frequencies_hz=None):
     """Attitude error rate magnitude vs sine frequency, natural frequencies marked."""
     ax = _axes(ax)
     f = result.frequency.hz
-    ax.loglog(f, np.linalg.norm(result.error_rate, axis=1) * DEG_PER_H,
-              label=f"|error rate|, {result.algorithm}, h = {result.interval * 1e3:g} ms")
-    ax.loglog(f, np.linalg.norm(result.coning_rate, axis=1) * DEG_PER_H, ":",
-              label="|true coning rate|")
+    error = np.linalg.norm(result.error_rate, axis=1) * DEG_PER_H
+    coning = np.linalg.norm(result.coning_rate, axis=1) * DEG_PER_H
+    # A model with no coning (symmetric about the input) has a zero error: linear axis.
+    plot = ax.loglog if np.any(error > 0) or np.any(coning > 0) else ax.semilogx
+    plot(f, error, label=f"|error rate|, {result.algorithm}, h = {result.interval * 1e3:g} ms")
+    plot(f, coning, ":", label="|true coning rate|")
     marked = False
     for fn in natural_frequencies_hz if natural_frequencies_hz is not None else []:
         ax.axvline(fn, color="grey", lw=0.6, alpha=0.6,

@@ -199,6 +199,8 @@ def _stiffness_html(model) -> str:
     """Isolator groups: stiffness about the carried centre of mass, elastic centre, offset."""
     def vector(v) -> str:
         return "–" if v is None else ", ".join(f"{1e3 * x:.1f}" for x in v)
+    if not model.spec.joints:   # (beams alone: no isolator group)
+        return ""
     rows = []
     for name, g in model.isolator_stiffness().items():
         if len(next(j for j in model.spec.joints if j.name == name).mounts) < 2:
