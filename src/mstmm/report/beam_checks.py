@@ -64,7 +64,7 @@ def count_check(model: Model, frequencies_hz: np.ndarray, max_hz: float) -> Coun
               else np.zeros(0, int))
     counted = int(np.asarray(model.mode_count(np.array([float(max_hz)])))[0])
     return CountCheck(float(max_hz), len(f), counted, points,
-                      np.searchsorted(f, points), counts)
+                      np.asarray(np.searchsorted(f, points)), counts)
 
 
 def no_reference(model: Model) -> str:
