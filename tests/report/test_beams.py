@@ -176,7 +176,14 @@ section = {shape = "rectangle", width = "12 mm", height = "4 mm"}
     study = _section(data, "fig12-error-vs-damping")
     assert study.missing and "no joint lies between imu and the base" in study.caption
     assert not _section(data, "shock-history").missing
+    assert "no mounts" in _section(data, "shock-mounts").caption
     assert "0 joints" in render_html(data, [""] * (len(data.sections) + 1), static=True)
+    # the interactive page too: 3D model, mode animation, the missing study as one line
+    from mstmm.report.interactive import model_divs, report_figures
+    assert len(report_figures(data)) == len(data.sections) - 1
+    page = render_html(data, ["m.csv"] * (len(data.sections) + 1), views=model_divs(data))
+    assert "class='missing'>Not computed: no joint lies between imu and the base" in page
+    assert "thick lines the flexible beams" in page
 
 
 def test_cli_report_on_the_bracket(model_file, tmp_path):

@@ -61,7 +61,9 @@ def _columns(section: Section) -> tuple[list[str], list[np.ndarray]]:
     arrays = []
     for column in section.columns:
         column = np.asarray(column, dtype=float)
-        arrays += [column] if column.ndim == 1 else list(column.reshape(len(column), -1).T)
+        # (explicit widths: a table with no rows, a model without mounts, has shape (0, 3))
+        arrays += [column] if column.ndim == 1 else list(
+            column.reshape(column.shape[0], int(np.prod(column.shape[1:]))).T)
     header = list(section.header)
     if len(header) != len(arrays):
         raise ValueError(f"section {section.csv_name!r}: {len(header)} names for "

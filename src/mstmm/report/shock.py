@@ -64,6 +64,8 @@ def _contact_section(shock, number: int, load: str) -> Section:
 
 
 def _mount_caption(table) -> str:
+    if not len(table.names):
+        return "The model has no mounts (flexible beams alone): no travel to judge."
     names = ", ".join(f"{k + 1}: {n}" for k, n in enumerate(table.names))
     first = table.first_to_bottom_out
     if first is None:
