@@ -22,6 +22,7 @@ import numpy as np
 from ..api import Model
 from ..environments import RandomSpectrum
 from ..io import atomic_write_text, write_csv
+from .beam_checks import free_ends
 from .compute import ReportData, ReportSettings, compute_report
 from .envelope_html import envelope_html
 from .sections import caption_html
@@ -48,7 +49,8 @@ def _figure_html(section, interactive: bool) -> str:
 
 def render_html(data: ReportData, csv_names: list[str], static: bool = False,
                 views: tuple[str, str] = ("", "")) -> str:
-    """The report page; ``csv_names`` are the file names of the sections' CSVs.
+    """The report page; ``csv_names`` are the file names of the sections' CSVs ("" for a
+    section that could not run, which has none).
 
     ``static``: matplotlib PNGs instead of plotly figures.  ``views``: the HTML
     ``<div>`` elements of the 3D model and of the mode animation (interactive page only,
@@ -60,6 +62,10 @@ def render_html(data: ReportData, csv_names: list[str], static: bool = False,
     for section, name in zip(data.sections, csv_names[1:]):
         if data.envelope is not None and section.csv_name == "envelope-transmissibility":
             sections.append(envelope_html(data.envelope, csv_names[-1]))
+        if section.missing:   # could not run: its title and the one line saying why
+            sections.append(f"<h2>{html.escape(section.title, quote=False)}</h2><p "
+                            f"class='missing'>{caption_html(section.caption)}</p>")
+            continue
         sections.append(f"<h2>{html.escape(section.title, quote=False)}</h2>"
                         f"{_figure_html(section, interactive)}<p "
                         f"class='caption'>{caption_html(section.caption)} Data: <code>{html.escape(name)}"
@@ -69,26 +75,22 @@ def render_html(data: ReportData, csv_names: list[str], static: bool = False,
     if model_view:
         shown.append("<h2>The model in 3D</h2><p class='caption'>Every body is the box with "
                      "its mass and principal moments of inertia, at its centroid; markers are "
-                     "joints and mounts (stiffness in the hover), lines the springs.</p>"
+                     "joints and mounts (stiffness in the hover), lines the springs"
+                     + (", thick lines the flexible beams" if model.spec.beams else "")
+                     + ".</p>"
                      f"<div class='view'>{model_view}</div>")
     if modes_view:
         shown.append("<h2>Mode shapes (animated)</h2><p class='caption'>Pick a mode with the "
                      "slider, press play; the hover gives the frequency, the dominant DOF and "
-                     "the energy shares. Shapes: body centroid motions in global axes, "
-                     f"scaled to be visible.</p><div class='view'>{modes_view}</div>")
+                     "the energy shares. Shapes: body centroid motions in global axes"
+                     + (" and the beams' deflected axes" if model.spec.beams else "")
+                     + f", scaled to be visible.</p><div class='view'>{modes_view}</div>")
     views_html = "".join(shown)
     plotly_js = ""
     if interactive:
         from plotly.offline import get_plotlyjs
         plotly_js = f'<script type="text/javascript">{get_plotlyjs()}</script>'
-    rows = "".join(
-        f"<tr><td>{i}</td><td>{_hz(f)}</td><td>{_hz(r)}</td><td>{_rel(f, r)}</td>"
-        f"<td>{html.escape(d)}</td></tr>" for i, f, r, d in data.modes_table)
-    mode_table = (f"<h2>Natural frequencies below {settings.modes_max_hz:g} Hz (base fixed, "
-                  "undamped)</h2><table><tr><th>mode</th><th>MSTMM [Hz]</th><th>Newton–Euler "
-                  "[Hz]</th><th>relative difference</th><th>dominant motion</th></tr>"
-                  f"{rows}</table><p class='caption'>Data: <code>{html.escape(csv_names[0])}"
-                  "</code></p>")
+    mode_table = _modes_html(data, csv_names[0])
     notes = "".join(f"<li>{html.escape(n)}</li>" for n in settings.notes)
     assumptions = (f'<div class="assumptions"><h3>Assumptions and illustrative parameters</h3>'
                    f"<ul>{notes}</ul></div>") if notes else ""
@@ -114,11 +116,11 @@ def render_html(data: ReportData, csv_names: list[str], static: bool = False,
 img{{max-width:100%}} table{{border-collapse:collapse}} td,th{{border:1px solid #ccc;
 padding:2px 8px;text-align:right}} .settings th{{text-align:left}} .caption{{color:#555;
 font-size:90%}} .assumptions{{background:#fff6dd;border:1px solid #e0c060;padding:0.5em 1em}}
-.plotly-graph-div{{margin:0.5em 0}} tr.governs td{{background:#fde8e8}}</style>{plotly_js}</head>
+.plotly-graph-div{{margin:0.5em 0}} tr.governs td{{background:#fde8e8}} .missing{{
+background:#fff6dd;border:1px solid #e0c060;padding:0.5em 1em}}</style>{plotly_js}</head>
 <body><h1>mstmm report: {title}</h1>
-<p>Model file <code>{html.escape(str(model.spec.source))}</code>; {len(model.spec.bodies)}
-bodies, {len(model.spec.joints)} joints. Error convention: computed minus true drift, body =
-global axes.</p>
+<p>Model file <code>{html.escape(str(model.spec.source))}</code>; {_counts(model)}. Error
+convention: computed minus true drift, body = global axes.</p>
 {judged}
 {assumptions}
 {mode_table}
@@ -127,8 +129,44 @@ global axes.</p>
 {views_html}
 {''.join(sections)}
 <p class="caption">Generated by mstmm. MSTMM results use the Riccati (impedance) form;
-Newton–Euler is the independent reference.</p></body></html>
+{_reference_line(data)}</p></body></html>
 """
+
+
+def _counts(model) -> str:
+    """"2 bodies, 1 joint, 2 flexible beams": a beam's free end is no body."""
+    bodies = len(model.spec.bodies) - len(free_ends(model))
+    joints, beams = len(model.spec.joints), len(model.spec.beams)
+    return (f"{bodies} {'body' if bodies == 1 else 'bodies'}, {joints} "
+            f"joint{'' if joints == 1 else 's'}"
+            + (f", {beams} flexible beam{'' if beams == 1 else 's'} (exact dynamic stiffness)"
+               if beams else ""))
+
+
+def _reference_line(data: ReportData) -> str:
+    if not data.modes_note:
+        return "Newton–Euler is the independent reference."
+    return ("Newton–Euler, the independent reference, takes no flexible beams: the "
+            "Wittrick–Williams count checks the natural frequencies instead.")
+
+
+def _modes_html(data: ReportData, csv_name: str) -> str:
+    """The natural frequencies: beside Newton–Euler's, or (beams) with the count's check."""
+    heading = (f"<h2>Natural frequencies below {data.settings.modes_max_hz:g} Hz (base fixed, "
+               "undamped)</h2>")
+    data_line = f"Data: <code>{html.escape(csv_name)}</code>"
+    if data.modes_note:
+        rows = "".join(f"<tr><td>{i}</td><td>{_hz(f)}</td><td>{html.escape(d)}</td></tr>"
+                       for i, f, _, d in data.modes_table)
+        return (f"{heading}<table><tr><th>mode</th><th>MSTMM [Hz]</th><th>dominant motion"
+                f"</th></tr>{rows}</table><p class='caption'>"
+                f"{html.escape(data.modes_note)} {data_line}</p>")
+    rows = "".join(
+        f"<tr><td>{i}</td><td>{_hz(f)}</td><td>{_hz(r)}</td><td>{_rel(f, r)}</td>"
+        f"<td>{html.escape(d)}</td></tr>" for i, f, r, d in data.modes_table)
+    return (f"{heading}<table><tr><th>mode</th><th>MSTMM [Hz]</th><th>Newton–Euler "
+            "[Hz]</th><th>relative difference</th><th>dominant motion</th></tr>"
+            f"{rows}</table><p class='caption'>{data_line}</p>")
 
 
 def _temperature_rows(data: ReportData) -> str:
@@ -161,6 +199,8 @@ def _stiffness_html(model) -> str:
     """Isolator groups: stiffness about the carried centre of mass, elastic centre, offset."""
     def vector(v) -> str:
         return "–" if v is None else ", ".join(f"{1e3 * x:.1f}" for x in v)
+    if not model.spec.joints:   # (beams alone: no isolator group)
+        return ""
     rows = []
     for name, g in model.isolator_stiffness().items():
         if len(next(j for j in model.spec.joints if j.name == name).mounts) < 2:
@@ -228,11 +268,15 @@ def write_report(model: Model, spectrum: RandomSpectrum, output: str | Path,
         (s.csv_name, s.header, s.columns) for s in data.sections]
     if data.envelope is not None:   # last: render_html names it csv_names[-1]
         tables.append(("envelope", *data.envelope.table()))
-    paths = [Path(f"{stem}-{name}.csv") for name, _, _ in tables]
-    page = render_html(data, [p.name for p in paths], static=static, views=views)
+    # A section that could not run has no CSV (its name is "" for render_html).
+    paths = [None if not header else Path(f"{stem}-{name}.csv")
+             for name, header, _ in tables]
+    page = render_html(data, [p.name if p else "" for p in paths], static=static, views=views)
     written: list[Path] = []
     try:
         for path, (_, header, columns) in zip(paths, tables):
+            if path is None:
+                continue
             write_csv(path, list(header), list(columns))
             written.append(path)
         atomic_write_text(output, page)

@@ -61,7 +61,9 @@ def _columns(section: Section) -> tuple[list[str], list[np.ndarray]]:
     arrays = []
     for column in section.columns:
         column = np.asarray(column, dtype=float)
-        arrays += [column] if column.ndim == 1 else list(column.reshape(len(column), -1).T)
+        # (explicit widths: a table with no rows, a model without mounts, has shape (0, 3))
+        arrays += [column] if column.ndim == 1 else list(
+            column.reshape(column.shape[0], int(np.prod(column.shape[1:]))).T)
     header = list(section.header)
     if len(header) != len(arrays):
         raise ValueError(f"section {section.csv_name!r}: {len(header)} names for "
@@ -159,7 +161,9 @@ def section_figure(section: Section, number: int | None = None, title: bool = Tr
     _style_axis(fig, [arrays[i] for i in levels], "y", density, row=1, col=1)
     units = {column_label(header[i])[1] for i in levels}
     unit = next(iter(units)) if len(units) == 1 else ""
-    if len(levels) == 1:
+    if len(levels) == 1 and "_abs_" in header[levels[0]]:   # an FRF alone (beams: no NE)
+        ylabel = _axis("|H|", unit)
+    elif len(levels) == 1:
         ylabel = _axis(*column_label(header[levels[0]]))
     elif all("_abs_" in header[i] for i in levels):
         ylabel = _axis("|H|", unit)
@@ -222,8 +226,9 @@ def _contact_timeline(section: Section, number: int | None, title: bool):
 
 
 def report_figures(data: ReportData) -> list:
-    """One plotly figure per section of ``data``, in order."""
-    return [section_figure(s) for s in data.sections]
+    """One plotly figure per section of ``data``, in order (none for a section that could
+    not run)."""
+    return [section_figure(s) for s in data.sections if not s.missing]
 
 
 def model_divs(data: ReportData) -> tuple[str, str]:
