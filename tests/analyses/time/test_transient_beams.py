@@ -167,3 +167,17 @@ def test_snubbers_with_beams_are_refused():
         model.transient(Time(1e-4, 11), {"base.z": np.ones(11)}, ["tip.z"])
     with pytest.raises(ModelError, match="snubbers does not take flexible beams"):
         model.static_overload(5, "z")
+
+
+def test_a_nearly_undamped_beam_is_refused_before_minutes_of_solving():
+    # (found by a helper: an undamped whip on a damped body rang for > 10 minutes of FFT)
+    model = _cantilever(True, joint=True)
+    data = model.spec
+    import dataclasses
+    faint = dataclasses.replace(data, beams=tuple(dataclasses.replace(b, loss_factor=1e-7)
+                                                  for b in data.beams))
+    joints = tuple(dataclasses.replace(j, mounts=tuple(dataclasses.replace(
+        m, damping=m.damping * 1e-6) for m in j.mounts)) for j in faint.joints)
+    faint = mstmm.Model(dataclasses.replace(faint, joints=joints))
+    with pytest.raises(TransientError, match="decays at .* give the beams a larger loss_factor"):
+        faint.transient(Time(1e-4, 11), {"base.z": np.ones(11)}, ["tip.z"])

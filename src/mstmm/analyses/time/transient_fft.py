@@ -53,6 +53,9 @@ __all__ = ["fft_transient_response"]
 ALIASES = 2
 #: Largest window, samples.
 MAX_WINDOW = 2**22
+#: Largest window of a model with beams (their exact D at every frequency and alias:
+#: measured 0.3 ms a sample for two bodies and a beam, so about 40 s here).
+MAX_BEAM_WINDOW = 2**17
 
 
 def _signal_frf(solver, stepper, signals, rigid, columns, freq_hz, orders, inside):
@@ -148,6 +151,12 @@ def fft_transient_response(spec: ModelSpec, time: Time,
     n = first = 1 << int(np.ceil(np.log2(max(window / h, 2 * nin, 2 * time.n, asked, 64))))
     while True:
         need = 8 * n * len(signals) * (3 * len(source.columns) + 1)
+        if spec.beams and n > MAX_BEAM_WINDOW:   # each sample's frequencies: exact beams
+            raise TransientError(
+                f"the slowest mode decays at {decay:.3g}/s, so the FFT window would need {n} "
+                f"samples ({n * h:.3g} s) for the response to die out (more than "
+                f"{MAX_BEAM_WINDOW} with beams: minutes of solving); give the beams a larger "
+                "loss_factor (metals: 1e-4 to 1e-3, bolted joints more), or a coarser time step")
         if need > 4 * MEMORY_LIMIT or n > MAX_WINDOW:
             advice = ("give the beams a loss_factor (metals: 1e-4 to 1e-3), or a coarser "
                       "time step" if spec.beams else "give a coarser time step, or use "
