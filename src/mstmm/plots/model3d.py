@@ -175,7 +175,11 @@ def model_figure(spec: ModelSpec):
     """
     import plotly.graph_objects as go
     geometry = model_geometry(spec)
-    title = (spec.title or "model") + f": {len(spec.bodies)} bodies, {len(spec.joints)} joints"
+    nodes = {end for b in spec.beams for end, free in zip(b.connects, b.free) if free}
+    counts = [(len(spec.bodies) - len(nodes), "body", "bodies"),
+              (len(spec.joints), "joint", "joints"), (len(spec.beams), "beam", "beams")]
+    title = (spec.title or "model") + ": " + ", ".join(
+        f"{n} {one if n == 1 else many}" for n, one, many in counts if n or many != "beams")
     traces = list(scene_traces(geometry))
     if spec.beams:  # each beam as a thick line between its end points
         _, factor = display_unit(geometry)
@@ -185,7 +189,6 @@ def model_figure(spec: ModelSpec):
                                    name="beams", line={"color": "#1f6fb4", "width": 8},
                                    hovertext=[b.name for b in spec.beams for _ in range(3)],
                                    hoverinfo="text"))
-        title += f", {len(spec.beams)} beams"
     return go.Figure(traces, layout=scene_layout(geometry, title))
 
 
