@@ -149,3 +149,12 @@ def test_the_cli_and_facade_load_no_heavy_dependency_until_used():
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           check=True)
     assert done.stdout.strip() == ""
+
+
+def test_test_files_have_unique_names():
+    # pytest imports test modules by basename (rootdir mode, no packages): two
+    # tests/**/test_x.py stop the whole run at collection, as on a clean clone once
+    names: dict[str, list[str]] = {}
+    for path in sorted(Path(__file__).resolve().parent.rglob("test_*.py")):
+        names.setdefault(path.name, []).append(str(path))
+    assert not {name: paths for name, paths in names.items() if len(paths) > 1}
