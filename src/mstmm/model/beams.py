@@ -44,7 +44,8 @@ from ._checks import check_keys, check_name, describe, expect_table, suggest, ve
 from .spec import BASE, Body, _frozen
 
 __all__ = ["BEAM_KEYS", "FREE", "SHAPES", "BeamSpec", "beam_axes", "cowper_shear_coefficient",
-           "free_node_name", "parse_beams", "refuse_beams", "section_properties"]
+           "free_node_name", "parse_beams", "refuse_beams", "section_properties",
+           "undamped_beam_error"]
 
 #: The end of a beam that is not welded to anything.
 FREE = "free"
@@ -105,6 +106,17 @@ def refuse_beams(spec: Any, what: str,
     if getattr(spec, "beams", ()):
         names = ", ".join(b.name for b in spec.beams)
         raise ModelError(f"{what} does not take flexible beams ({names}); {advice}", "beams")
+
+
+def undamped_beam_error(spec: Any, consequence: str) -> ModelError | None:
+    """The one-line error of an analysis that an undamped beam defeats (None if every beam
+    has a loss factor): it names ``beams.NAME.loss_factor`` and says ``consequence``."""
+    undamped = [b.name for b in getattr(spec, "beams", ()) if not b.loss_factor]
+    if not undamped:
+        return None
+    return ModelError(f"missing: {consequence}; give loss_factor (metals: 1e-4 to 1e-3, "
+                      "bolted joints more)", f"beams.{undamped[0]}.loss_factor",
+                      getattr(spec, "source", ""))
 
 
 def free_node_name(beam: str, end: int) -> str:

@@ -30,7 +30,8 @@ import numpy as np
 import scipy.linalg
 
 from ...environments import RandomSpectrum
-from ...errors import ModelError, SelectionError
+from ...errors import SelectionError
+from ...model.beams import undamped_beam_error
 from ...model.spec import ModelSpec
 from ...solvers import NewtonEulerModel
 from ..frequency.frf import FRF_QUANTITIES
@@ -279,16 +280,10 @@ def random_rms(model, inputs: Mapping[str, RandomSpectrum], responses: str | Seq
         q = integrate_adaptive(evaluate, band, pole_hz, width_hz, breakpoints, rtol=rtol,
                                max_evaluations=max_evaluations)
     except QuadratureError as exc:
-        undamped = [b.name for b in model.spec.beams if not b.loss_factor]
-        if undamped and "max_evaluations" not in str(exc):
-            # an undamped beam's resonance in the band: the integral diverges there
-            raise ModelError(
-                "missing: the RMS integral does not converge at a resonance (an undamped "
-                "beam's are unbounded under random input); give loss_factor (metals: 1e-4 "
-                "to 1e-3)", f"beams.{undamped[0]}.loss_factor", model.spec.source
-            ) from None
         if "max_evaluations" not in str(exc):  # (the budget is the one case the caller can fix)
-            raise
+            beam = undamped_beam_error(model.spec, "the RMS integral does not converge at a "
+                                       "resonance (an undamped beam's are unbounded)")
+            raise beam or exc from None
         grid = int(min(1_000_000, max(4000, 4 * breakpoints.size)))
         raise QuadratureError(
             f"the adaptive RMS integral needs more than {max_evaluations:,} evaluations of "

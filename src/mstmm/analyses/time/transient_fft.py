@@ -31,7 +31,8 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ...environments import RecordChannel
-from ...errors import ModelError, SolverError, TransientError
+from ...errors import SolverError, TransientError
+from ...model.beams import undamped_beam_error
 from ...model.spec import BASE, ModelSpec
 from ...results.transient import MountTable, TransientResponse
 from ...solvers import RiccatiSolver
@@ -238,15 +239,13 @@ def _refined_peaks(y: np.ndarray, knots: np.ndarray) -> tuple[np.ndarray, np.nda
 def _refuse_undamped_beams(spec: ModelSpec, decay: float) -> None:
     """A mode without damping in the band, from a beam without a loss factor: it rings for
     ever, so no window holds the response and no peak is final (one line, the key path)."""
-    undamped = [b.name for b in spec.beams if not b.loss_factor]
     lossy = any(np.any(m.loss_factor) or m.frequency_dependent
                 for j in spec.joints for m in j.mounts)   # (left out of the decay rates)
-    if undamped and decay <= 0 and not lossy:
-        raise ModelError(
-            "missing: a mode of the model has no damping at all (an undamped beam rings "
-            "for ever), so the shock response neither decays nor has a final peak; give "
-            "loss_factor (metals: 1e-4 to 1e-3, bolted joints more)",
-            f"beams.{undamped[0]}.loss_factor", spec.source)
+    error = undamped_beam_error(spec, "a mode of the model has no damping at all (an "
+                                "undamped beam rings for ever), so the shock response "
+                                "neither decays nor has a final peak")
+    if error is not None and decay <= 0 and not lossy:
+        raise error
 
 
 def _decay_rate(spec: ModelSpec, band: float) -> float:
