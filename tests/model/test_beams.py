@@ -93,6 +93,8 @@ def test_y_axis_is_projected_and_free_ends_are_massless_nodes():
     (dict(G=None, nu=0.7), "beams.bracket.nu", "(-1, 0.5)"),
     (dict(J=None), "beams.bracket", "missing section property J"),
     (dict(section={"shape": "hexagon"}), "beams.bracket.section.shape", "rectangle"),
+    (dict(section={"shape": "rectangle", "width": "12 mm"}), "beams.bracket.section.height",
+     'section = {shape = "rectangle", width = "12 mm", height = "5 mm"}'),
     (dict(section={"shape": "tube", "outer_diameter": 1, "inner_diameter": 2}),
      "beams.bracket.section.inner_diameter", "smaller"),
     (dict(connects=["base", "imuu"]), "beams.bracket.connects[1]", "did you mean 'imu'"),
@@ -125,3 +127,12 @@ def test_a_model_of_beams_needs_no_joints_and_no_bodies():
     assert list(parse_model(data).bodies) == ["arm:to"]
     with pytest.raises(ModelError, match="missing key 'joints'"):
         parse_model({"bodies": {"imu": BODY}})
+
+
+def test_a_timoshenko_beam_built_in_python_needs_its_shear_coefficient():
+    import dataclasses
+
+    from mstmm.elements.beam import BeamElement
+    beam, = parse_model(_model()).beams
+    with pytest.raises(ModelError, match="beams.bracket.shear_coefficient: a Timoshenko"):
+        BeamElement(dataclasses.replace(beam, theory="timoshenko"))

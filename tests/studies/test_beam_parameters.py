@@ -123,7 +123,7 @@ def test_bad_beam_paths_are_one_line_errors_naming_the_key(model_file, path, mes
 
 @pytest.mark.parametrize("path, value, message", [
     ("beams.bracket.E", -1.0, "beams.bracket.E non-positive"),
-    ("beams.bracket.nu", 0.6, "beams.bracket.nu outside (-1, 0.5)"),
+    ("beams.bracket.nu", 0.6, "beams.bracket.nu outside (-1, 0.5) at 1 of 1 points (point 0: 0.6);"),
     ("beams.bracket.loss_factor", 1.5, "outside [0, 1)"),
     ("beams.bracket.from[0]", LENGTH, "from and to the same point"),
 ])

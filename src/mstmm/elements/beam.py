@@ -30,6 +30,7 @@ import dataclasses
 
 import numpy as np
 
+from ..errors import ModelError
 from ..model.beams import BeamSpec
 from . import beam_functions as bf
 from .kinematics import point_map
@@ -81,7 +82,11 @@ class BeamElement:
         # Timoshenko: the bending planes (xy: EIz, ρIz; xz: EIy, ρIy) solved exactly
         self._planes: tuple[TimoshenkoPlane, TimoshenkoPlane] | None = None
         if s.theory == "timoshenko":
-            shear = float(s.shear_coefficient or 0.0) * s.G * s.area
+            if not s.shear_coefficient or s.shear_coefficient <= 0:
+                raise ModelError("a Timoshenko beam needs a positive shear_coefficient "
+                                 "(0.85 for a rectangle, about 0.9 for a circle)",
+                                 f"beams.{s.name}.shear_coefficient")
+            shear = float(s.shear_coefficient) * s.G * s.area
             self._planes = (
                 timoshenko_plane(s.E * s.Iz, shear, s.density * s.area, s.density * s.Iz, L),
                 timoshenko_plane(s.E * s.Iy, shear, s.density * s.area, s.density * s.Iy, L))

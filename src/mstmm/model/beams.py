@@ -52,6 +52,7 @@ FREE = "free"
 BEAM_KEYS = {"connects", "from", "to", "E", "G", "nu", "density", "area", "Iy", "Iz", "J",
              "section", "y_axis", "theory", "shear_coefficient", "loss_factor"}
 _THEORIES = ("euler-bernoulli", "timoshenko")
+_EXAMPLE = {"rectangle": ("12 mm", "5 mm"), "circle": ("6 mm",), "tube": ("10 mm", "8 mm")}
 SHAPES = _SHAPES = {"rectangle": ("width", "height"), "circle": ("diameter",),
            "tube": ("outer_diameter", "inner_diameter")}
 
@@ -291,6 +292,11 @@ def _shape(value: Any, path: str) -> tuple[dict[str, float], tuple]:
     if shape not in _SHAPES:
         raise ModelError(f"shape must be one of {', '.join(_SHAPES)}, got {shape!r}",
                          f"{path}.shape")
+    missing = [k for k in _SHAPES[shape] if k not in value]
+    if missing:   # (a new-user trial: the generic "required here" gave no example)
+        example = ", ".join(f'{k} = "{v}"' for k, v in zip(_SHAPES[shape], _EXAMPLE[shape]))
+        raise ModelError(f"a {shape} needs {' and '.join(_SHAPES[shape])}: section = "
+                         f'{{shape = "{shape}", {example}}}', f"{path}.{missing[0]}")
     check_keys(value, path, {"shape", *_SHAPES[shape]}, required=_SHAPES[shape])
     size = {k: _positive(value, k, path, "length") for k in _SHAPES[shape]}
     if shape == "tube" and not size["inner_diameter"] < size["outer_diameter"]:

@@ -186,8 +186,9 @@ def check_beam_domain(spec, values: Mapping[tuple, np.ndarray], owner, path) -> 
             bad, rule = ~(column > 0), "non-positive"
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
+            unit = "" if beam_dimension(key) == "dimensionless" else " SI"
             raise ModelError(f"makes {path(key)} {rule} at {bad.sum()} of {len(column)} "
-                             f"points (point {i}: {column[i]:g} SI); narrow the "
+                             f"points (point {i}: {column[i]:g}{unit}); narrow the "
                              "distribution or set bounds", owner(key))
     for name in {key[1] for key in values if key[0] == "beam"}:
         keys = [key for key in values if key[:2] == ("beam", name)]
