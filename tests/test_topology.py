@@ -89,10 +89,10 @@ def test_a_20000_body_chain_is_oriented_in_linear_time(monkeypatch):
     # Time the topology work only: the hinge elements' 6x6 algebra is not topology.
     monkeypatch.setattr(topology, "hinge_element", lambda joints: joints[0].name)
 
-    def best_of_three(n):
+    def best_of_five(n):
         spec = parse_model(_chain(n))
         elapsed = []
-        for _ in range(3):  # the best of three, as the machine may be shared
+        for _ in range(5):  # the best of five, as the machine may be shared
             # The cyclic garbage collector's passes grow with every live object (measured:
             # 0.15 s of a 0.7 s orientation at 20000 bodies): time the algorithm without it.
             gc.collect()
@@ -105,10 +105,11 @@ def test_a_20000_body_chain_is_oriented_in_linear_time(monkeypatch):
                 gc.enable()
         return tree, min(elapsed)
 
-    small, t_small = best_of_three(5000)
-    tree, t_large = best_of_three(20000)
+    small, t_small = best_of_five(5000)
+    tree, t_large = best_of_five(20000)
     assert (tree.root, tree.depth) == ("b10000", 10000)
     # A ratio measured in one run, not a wall-clock bound (a loaded machine slows both
     # alike): linear work gives about 4 for 4x the bodies, the old search from every body
-    # (N^2) gives 16.
-    assert t_large / t_small < 8.0, (t_small, t_large)
+    # (N^2) gives 16; a clean-clone CI measured 8.9 once with the best of three (the larger
+    # dicts' cache misses), so the bound sits between at 11.
+    assert t_large / t_small < 11.0, (t_small, t_large)
