@@ -1,4 +1,4 @@
-import gc
+import sys
 import numpy as np
 
 import mstmm
@@ -30,7 +30,6 @@ def test_parallel_joints_act_as_one_hinge():
 
 # -- issue 10 item 16 / issue 13 item 5: no recursion, an O(N) centre ------------------------
 
-import time  # noqa: E402
 
 import pytest  # noqa: E402
 
@@ -85,31 +84,33 @@ def test_depth_of_a_3000_body_chain_needs_no_recursion():
     assert tree.root == "b1499"
 
 
-def test_a_20000_body_chain_is_oriented_in_linear_time(monkeypatch):
-    # Time the topology work only: the hinge elements' 6x6 algebra is not topology.
+def _lines_executed(function, *args) -> int:
+    """Python lines executed by ``function(*args)``: a work count that a loaded machine
+    does not change (unlike a wall-clock time)."""
+    count = 0
+
+    def trace(frame, event, arg):
+        nonlocal count
+        if event == "line":
+            count += 1
+        return trace
+
+    sys.settrace(trace)
+    try:
+        function(*args)
+    finally:
+        sys.settrace(None)
+    return count
+
+
+def test_orienting_a_chain_does_work_linear_in_its_bodies(monkeypatch):
+    # Count the topology work only: the hinge elements' 6x6 algebra is not topology.
     monkeypatch.setattr(topology, "hinge_element", lambda joints: joints[0].name)
-
-    def best_of_five(n):
-        spec = parse_model(_chain(n))
-        elapsed = []
-        for _ in range(5):  # the best of five, as the machine may be shared
-            # The cyclic garbage collector's passes grow with every live object (measured:
-            # 0.15 s of a 0.7 s orientation at 20000 bodies): time the algorithm without it.
-            gc.collect()
-            gc.disable()
-            try:
-                start = time.perf_counter()
-                (tree,) = build_forest(spec)
-                elapsed.append(time.perf_counter() - start)
-            finally:
-                gc.enable()
-        return tree, min(elapsed)
-
-    small, t_small = best_of_five(5000)
-    tree, t_large = best_of_five(20000)
-    assert (tree.root, tree.depth) == ("b10000", 10000)
-    # A ratio measured in one run, not a wall-clock bound (a loaded machine slows both
-    # alike): linear work gives about 4 for 4x the bodies, the old search from every body
-    # (N^2) gives 16; a clean-clone CI measured 8.9 once with the best of three (the larger
-    # dicts' cache misses), so the bound sits between at 11.
-    assert t_large / t_small < 11.0, (t_small, t_large)
+    small, large = parse_model(_chain(2000)), parse_model(_chain(8000))
+    (tree,) = build_forest(large)
+    assert (tree.root, tree.depth) == ("b3999", 4000)
+    ratio = _lines_executed(build_forest, large) / _lines_executed(build_forest, small)
+    # Linear work gives 4 for 4x the bodies (measured 4.00); the old search from every
+    # body (N^2) gives 16. Wall-clock scaling of the whole job, the build included, is
+    # measured in benchmarks/scaling.py, not in a timed test.
+    assert ratio < 4.05, ratio
