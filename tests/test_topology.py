@@ -95,11 +95,12 @@ def _lines_executed(function, *args) -> int:
             count += 1
         return trace
 
+    previous = sys.gettrace()  # a debugger's or coverage's tracer is put back
     sys.settrace(trace)
     try:
         function(*args)
     finally:
-        sys.settrace(None)
+        sys.settrace(previous)
     return count
 
 
