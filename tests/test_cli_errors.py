@@ -14,6 +14,7 @@ from typer.testing import CliRunner
 import mstmm
 from mstmm.cli import app
 from mstmm.solvers import NewtonEulerModel
+EXAMPLE = str(mstmm.example_path())
 
 VALID = """
 title = "two bodies"
@@ -197,3 +198,25 @@ def test_option_values_get_one_consistent_message(tmp_path, args, expected):
     assert "Traceback" not in result.output and "plain number (SI)" not in result.output
     for fragment in expected:
         assert fragment in " ".join(result.output.split()), (fragment, result.output)
+
+
+@pytest.mark.parametrize("args, line", [
+    (["modes", EXAMPLE, "--fmax", "3"],
+     "error: mstmm modes: no such option: --fmax (Possible options: --max-hz); "
+     "see 'mstmm modes --help'"),
+    (["modes", EXAMPLE, "--max-hz", "abc"],
+     "error: mstmm modes: invalid value for '--max-hz': "),
+    (["modes"], "error: mstmm modes: missing argument 'model'; see 'mstmm modes --help'"),
+    (["frobnicate"], "error: mstmm: no such command 'frobnicate'; see 'mstmm --help'"),
+])
+def test_a_usage_error_is_one_line_with_status_2(args, line):
+    """click's usage errors read like mstmm's own: one line, no usage block or box."""
+    result = runner.invoke(app, [str(a) for a in args], prog_name="mstmm")
+    assert result.exit_code == 2
+    assert result.output.startswith(line), result.output
+    assert result.output.count("\n") == 1 and "╭" not in result.output, result.output
+
+
+def test_mstmm_alone_shows_the_help():
+    result = runner.invoke(app, [], prog_name="mstmm")
+    assert result.exit_code == 2 and "Usage: mstmm [OPTIONS] COMMAND" in result.output, result

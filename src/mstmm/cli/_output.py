@@ -22,7 +22,7 @@ from ..errors import MstmmError, SelectionError
 from ..results._base import finite_or_none
 
 __all__ = ["FIGURE_FORMATS", "check_outputs", "console", "emit_json", "errors", "needs_plots",
-           "print_error", "printable", "save_figure", "say", "user_errors", "warn_coarse_grid",
+           "print_error", "printable", "usage_error_line", "save_figure", "say", "user_errors", "warn_coarse_grid",
            "write_outputs", "wrote", "xyz_text"]
 
 
@@ -112,6 +112,19 @@ def user_errors() -> Iterator[None]:
 def print_error(message: str) -> None:
     errors.print(Text("error: ", style="bold red") + Text(printable(message)), soft_wrap=True)
     raise typer.Exit(1)
+
+
+def usage_error_line(exc: Exception) -> str:
+    """One line for a usage error click found: the command, what is wrong, where to look.
+
+    >>> usage_error_line(typer.BadParameter("not a number"))
+    "error: mstmm: invalid value: not a number; see 'mstmm --help'"
+    """
+    context = getattr(exc, "ctx", None)
+    command = context.command_path if context is not None else "mstmm"
+    message = " ".join(exc.format_message().split())  # type: ignore[attr-defined]      # click wraps some messages
+    message = message[:1].lower() + message[1:].rstrip(".")
+    return printable(f"error: {command}: {message}; see '{command} --help'")
 
 
 def say(text: str, style: str | None = None) -> None:
