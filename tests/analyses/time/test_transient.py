@@ -192,6 +192,42 @@ def test_loss_factor_reports_its_non_causal_tail():
     assert 0 < result.error_estimate[0] < 0.05 * abs(result.peak[0])
 
 
+def test_a_doubled_fft_window_reuses_its_even_bins_exactly(monkeypatch):
+    """On doubling the window only the odd bins are new: the even ones are the last
+    window's frequencies to the bit, and the interleaved alias sum equals the one computed
+    at every bin of the final window."""
+    from mstmm.analyses.time import transient_fft
+    for n in (64, 4096, 2**17):
+        np.testing.assert_array_equal(np.fft.rfftfreq(2 * n, 1e-4)[0::2],
+                                      np.fft.rfftfreq(n, 1e-4))
+    calls = []
+    real = transient_fft._alias_terms
+
+    def recorded(*args):
+        out = real(*args)
+        calls.append((args, out))
+        return out
+    monkeypatch.setattr(transient_fft, "_alias_terms", recorded)
+    data = {"bodies": {"m": {"mass": 1.0, "centroid": [0, 0, 0], "inertia": [1, 1, 1]}},
+            "joints": {"k": {"connects": ["base", "m"], "at": [0, 0, 0],
+                             "stiffness": [4e4] * 6, "loss_factor": [0.2] * 6}}}
+    time = Time(1e-4, 201)
+    a = G * np.where(time.seconds < 0.01, np.sin(np.pi * time.seconds / 0.01), 0.0)
+    transient_response(mstmm.Model.from_dict(data).spec, time, {"base.y": a}, ["m.y"])
+    assert len(calls) >= 2           # the non-causal tail makes the window double
+    sizes = [len(args[5]) for args, _ in calls]
+    first, final = 2 * (sizes[0] - 1), 2 * (sizes[0] - 1) * 2 ** (len(calls) - 1)
+    assert sizes[1:] == [first * 2 ** k // 2 for k in range(len(calls) - 1)]  # odd bins only
+    args = list(calls[-1][0])
+    args[5] = np.fft.rfftfreq(final, 1e-4)
+    total, edges = real(*args)
+    kept = calls[0][1][0]
+    for _, (fresh, _) in calls[1:]:
+        kept = transient_fft._interleave(kept, fresh)
+    np.testing.assert_array_equal(kept, total)
+    assert edges.shape[:2] == (2, len(total))
+
+
 def test_result_serialisation(tmp_path):
     spec = _sdof()
     time = Time(1e-4, 201)

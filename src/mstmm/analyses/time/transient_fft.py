@@ -99,6 +99,29 @@ def _signal_frf(solver, stepper, signals, rigid, columns, freq_hz, orders, insid
     return out
 
 
+def _alias_terms(solver, stepper, signals, rigid, columns, fk, h, orders, inside):
+    """The ramp-invariant alias sum Σ_l H(f + l/h) sinc²(f h + l) at the bins ``fk``, and
+    its two outermost terms (l = ±`ALIASES`, the truncation estimate)."""
+    total = np.zeros((len(fk), len(signals), len(columns)), complex)
+    edges = []
+    for alias in range(-ALIASES, ALIASES + 1):
+        f = fk + alias / h
+        term = _signal_frf(solver, stepper, signals, rigid, columns, f, orders, inside) * (
+            np.sinc(f * h) ** 2)[:, None, None]
+        total += term
+        if abs(alias) == ALIASES:
+            edges.append(term)
+    return total, np.stack(edges)
+
+
+def _interleave(even: np.ndarray, odd: np.ndarray, axis: int = 0) -> np.ndarray:
+    """The bins of a doubled window from the last window's (even) and the new (odd) ones."""
+    even, odd = np.moveaxis(even, axis, 0), np.moveaxis(odd, axis, 0)
+    out = np.empty((len(even) + len(odd),) + even.shape[1:], even.dtype)
+    out[0::2], out[1::2] = even, odd
+    return np.moveaxis(out, 0, axis)
+
+
 def _beam_point(spec: ModelSpec, point: BeamPoint, motion: np.ndarray, omega: np.ndarray,
                 columns) -> np.ndarray:
     """(nf, ncol) relative motion at a point inside a beam per unit base acceleration, from
@@ -149,9 +172,12 @@ def fft_transient_response(spec: ModelSpec, time: Time,
     window = source.end + (np.log(1 / tolerance) / decay if decay > 0 else 3 * source.end)
     asked = 2 * (end_s / h + 1) if end_s is not None else 0   # the end asked for, wrap-free
     previous = np.inf
+    levels = None    # the alias-summed transforms of the last window (reused on doubling)
     n = first = 1 << int(np.ceil(np.log2(max(window / h, 2 * nin, 2 * time.n, asked, 64))))
     while True:
-        need = 8 * n * len(signals) * (3 * len(source.columns) + 1)
+        # bytes: the alias sum and its two outer terms, kept for the next window (n/2 bins
+        # each, complex), the doubling's copies, and the histories
+        need = 8 * n * len(signals) * (6 * len(source.columns) + 1)
         if spec.beams and n > MAX_BEAM_WINDOW:   # each sample's frequencies: exact beams
             raise TransientError(
                 f"the slowest mode decays at {decay:.3g}/s, so the FFT window would need {n} "
@@ -168,16 +194,17 @@ def fft_transient_response(spec: ModelSpec, time: Time,
         u = source.forcing(h, 1)(0, n)[0]
         spectrum = np.fft.rfft(u, axis=0)                     # (nk, ncol)
         fk = np.fft.rfftfreq(n, h)
-        total = np.zeros((len(fk), len(signals), len(source.columns)), complex)
-        outer = np.zeros(len(signals))
-        for alias in range(-ALIASES, ALIASES + 1):
-            f = fk + alias / h
-            term = _signal_frf(solver, stepper, signals, rigid, source.columns, f, orders,
-                               inside) * (
-                np.sinc(f * h) ** 2)[:, None, None]
-            total += term
-            if abs(alias) == ALIASES:
-                outer += np.abs(np.einsum("ksc,kc->s", term, spectrum)) * 2 / n
+
+        def terms(bins):
+            return _alias_terms(solver, stepper, signals, rigid, source.columns, bins, h,
+                                orders, inside)
+        if levels is None:
+            levels = terms(fk)
+        else:   # the doubled window's even bins are the last window's: only the odd are new
+            fresh = terms(fk[1::2])
+            levels = (_interleave(levels[0], fresh[0]), _interleave(levels[1], fresh[1], 1))
+        total, edges = levels
+        outer = sum(np.abs(np.einsum("ksc,kc->s", edge, spectrum)) for edge in edges) * 2 / n
         y = np.fft.irfft(np.einsum("ksc,kc->ks", total, spectrum), n, axis=0)   # (n, ns)
         peak_index = np.argmax(np.abs(y), axis=0)
         peak = np.abs(y[peak_index, np.arange(len(signals))])
