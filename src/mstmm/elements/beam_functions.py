@@ -116,7 +116,7 @@ AXIAL = _Family("s", _AXIAL_STATIC, _AXIAL_TERMS)
 
 @lru_cache(maxsize=None)
 def _series(family_key: str, entry: tuple[int, int], dynamic_part: bool
-            ) -> tuple[int, np.ndarray, int, np.ndarray]:
+            ) -> tuple[int, "_Polynomial", int, "_Polynomial"]:
     """(order, coefficients) of the numerator and of the denominator, leading zeros cut."""
     family = BENDING if family_key == "F" else AXIAL
     numerator = [Fraction(0)] * (_DEGREE + 1)
@@ -129,12 +129,29 @@ def _series(family_key: str, entry: tuple[int, int], dynamic_part: bool
         static = family.static[entry]
         numerator = [n - static * d for n, d in zip(numerator, denominator)]
 
-    def trimmed(series):
-        order = next((i for i, x in enumerate(series) if x != 0), len(series))
-        return order, np.array([float(x) for x in series[order:]][::-1])
-    n_order, n_coeff = trimmed(numerator)
-    d_order, d_coeff = trimmed(denominator)
+    n_order, n_coeff = _trimmed(numerator)
+    d_order, d_coeff = _trimmed(denominator)
     return n_order, n_coeff, d_order, d_coeff
+
+
+class _Polynomial:
+    """Σ c_j (β^s)^j: a series whose nonzero terms are s apart (bending entries are
+    functions of β⁴, axial ones of β²), so Horner's rule runs over the nonzero terms only."""
+
+    def __init__(self, coefficients: list[Fraction]) -> None:
+        powers = [i for i, x in enumerate(coefficients) if x != 0] or [0]
+        self.stride = int(np.gcd.reduce(powers)) or 1
+        kept = coefficients[:powers[-1] + 1:self.stride]
+        self.coefficients = np.array([float(x) for x in kept][::-1])
+
+    def __call__(self, b: np.ndarray) -> np.ndarray:
+        return np.polyval(self.coefficients, b ** self.stride if self.stride > 1 else b)
+
+
+def _trimmed(series: list[Fraction]) -> tuple[int, _Polynomial]:
+    """The order of the first nonzero term, and the series divided by that power."""
+    order = next((i for i, x in enumerate(series) if x != 0), len(series))
+    return order, _Polynomial(series[order:])
 
 
 def evaluate(family: _Family, entry: tuple[int, int], beta: np.ndarray,
@@ -151,7 +168,7 @@ def evaluate(family: _Family, entry: tuple[int, int], beta: np.ndarray,
     if small.any():
         b = beta[small]
         n_order, n_coeff, d_order, d_coeff = _series(family.denominator, entry, dynamic_part)
-        out[small] = b ** (n_order - d_order) * np.polyval(n_coeff, b) / np.polyval(d_coeff, b)
+        out[small] = b ** (n_order - d_order) * n_coeff(b) / d_coeff(b)
     large = ~small
     if large.any():
         b = beta[large]
@@ -174,7 +191,7 @@ def pole_factor(family: _Family, beta: np.ndarray) -> tuple[np.ndarray, np.ndarr
     if small.any():
         b = beta[small]
         _, _, d_order, d_coeff = _series(family.denominator, (0, 0), False)
-        value = np.polyval(d_coeff, b) * b ** (d_order - order)
+        value = d_coeff(b) * b ** (d_order - order)
         sign[small], log[small] = np.sign(value), np.log(np.abs(value))
     large = ~small
     if large.any():
