@@ -400,3 +400,15 @@ def test_frequency_domain_commands_say_the_snubbers_stay_open(snubbed):
     result = runner.invoke(app, ["frf", snubbed, "--excite", "base.y", "--response", "box.y"])
     assert result.exit_code == 0
     assert "snubbers of 1 mount(s) stay open" in result.output
+
+
+def test_check_shows_each_joints_travel_and_snubbers(model, snubbed):
+    """`check` says how much sway space each joint has and which mounts a stop catches."""
+    line = next(r for r in run(["check", model]).output.splitlines() if "base - box" in r)
+    assert "│ 3, 3, 3 " in line and line.rstrip("│ ").endswith("-"), line
+    line = next(r for r in run(["check", snubbed]).output.splitlines() if "base - box" in r)
+    assert "│ +1/-0.5, +1/-0.5, +1/-0.5 " in line and line.rstrip("│ ").endswith("1"), line
+    joint = run_json(["check", snubbed])["joints"]["mount"]
+    assert joint["mounts"] == 1 and joint["snubbers"] == 1
+    assert_allclose(joint["travel_m"], [[1e-3] * 3], rtol=1e-15)
+    assert_allclose(joint["travel_negative_m"], [[0.5e-3] * 3], rtol=1e-15)

@@ -10,6 +10,7 @@ import numpy as np
 from ..errors import ModelError, SelectionError
 from ..frequency import MAX_HZ, Frequency
 from ..model import BASE, ModelSpec, parse_model, read_model_file
+from ..model.joint_summary import joint_summary
 from ..results import FrequencyResponse, ModeShapes
 from .design import DesignAnalyses
 from .environments import EnvironmentAnalyses
@@ -355,8 +356,7 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
             "source": self.spec.source,
             "bodies": {name: {"mass_kg": b.mass, "centroid_m": b.centroid.tolist(),
                               "points": list(b.points)} for name, b in self.spec.bodies.items()},
-            "joints": {j.name: {"connects": list(j.connects), "mounts": len(j.mounts)}
-                       for j in self.spec.joints},
+            "joints": {j.name: joint_summary(j) for j in self.spec.joints},
             "trees": trees,
             "newton_euler_dof": 6 * len(self.spec.bodies),
             # degC the mounts are evaluated at (None: no temperature given or declared)

@@ -12,6 +12,7 @@ from rich.text import Text
 
 from ..errors import SelectionError
 from ..frequency import MAX_HZ
+from ..model.joint_summary import travel_text
 from ._options import JsonOpt, MethodOpt, ModelArg
 from ._temperature import TemperatureOpt, load_model
 from ._output import check_outputs, console, emit_json, needs_plots, say, user_errors, wrote
@@ -56,10 +57,11 @@ def check(model: Path = ModelArg,
                       Text(", ".join(body["points"])))
     console.print(table)
     if summary["joints"]:
-        table = Table("joint", "connects", "mounts")
+        table = Table("joint", "connects", "mounts", "travel [mm] (mount x, y, z)", "snubbers")
         for name, joint in summary["joints"].items():
             table.add_row(Text(name), Text(" - ".join(joint["connects"])),
-                          str(joint["mounts"]))
+                          str(joint["mounts"]), travel_text(joint),
+                          str(joint["snubbers"]) if joint["snubbers"] else "-")
         console.print(table)
     if summary["beams"]:
         _print_beams(summary["beams"])
