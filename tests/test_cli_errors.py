@@ -43,6 +43,10 @@ mounts = [
 """
 
 CASES = {
+    "negative-stiffness": (('stiffness = ["1e6 N/m", 2e6, 1e6, 500, 800, 500]',
+                            'stiffness = ["1e6 N/m", 2e6, 1e6, -500, 800, 500]'),
+                           ["stiffness[3]: must be non-negative, got -500 N*m/rad",
+                            "takes 0"]),
     "toml-syntax": (("[bodies.platform]", "[bodies.platform"), ["TOML syntax error", "line"]),
     "unknown-body": (('connects = ["gyro", "platform"]', 'connects = ["gyro", "platfrom"]'),
                      ["joints.hinge.connects[1]", "unknown body 'platfrom'",

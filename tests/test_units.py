@@ -241,3 +241,12 @@ def test_the_default_unit_cache_is_keyed_by_pint_its_definitions_and_the_code(mo
                    / "default_en.txt").read_bytes())
     digest.update(Path(pint_cache.__file__).read_bytes())
     assert key == digest.hexdigest()[:16]
+
+
+def test_every_dimension_names_its_si_unit():
+    """Messages print SI values with SI_UNITS: one of each is 1 in SI (pint's reading)."""
+    from mstmm.units.constants import DIMENSIONS, SI_UNITS
+    assert set(SI_UNITS) == set(DIMENSIONS)
+    for dimension, unit in SI_UNITS.items():
+        if unit:
+            assert to_si(f"1 {unit}", dimension) == pytest.approx(1.0, rel=1e-15), dimension

@@ -35,6 +35,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..units import to_si
+from ..units.constants import SI_UNITS
 from ._checks import check_keys, describe, vector
 from .orientation import (axisymmetric_form, check_axisymmetric, parse_axes, parse_axis)
 from .snubbers import parse_snubber, parse_travel
@@ -183,7 +184,10 @@ def _coefficients(value: Any, path: str, dimensions: tuple[str, str]) -> np.ndar
     for i, v in enumerate(value):
         out[i] = to_si(v, dimensions[i // 3], f"{path}[{i}]")
         if not out[i] >= 0:
-            raise ModelError(f"must be non-negative, got {out[i]:g}", f"{path}[{i}]")
+            unit = SI_UNITS[dimensions[i // 3]]
+            raise ModelError(f"must be non-negative, got {out[i]:g} {unit}; a mount without "
+                             f"{dimensions[i // 3].replace('_', ' ')} on this axis takes 0",
+                             f"{path}[{i}]")
     return out
 
 

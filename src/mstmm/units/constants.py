@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["DEG_PER_H", "DIMENSIONS", "G_RULE", "MAX_MAGNITUDE", "STANDARD_GRAVITY"]
+__all__ = ["DEG_PER_H", "DIMENSIONS", "G_RULE", "MAX_MAGNITUDE", "SI_UNITS", "STANDARD_GRAVITY"]
 
 #: Standard gravity, m/s² (the "g" of accelerations; CGPM 1901).
 STANDARD_GRAVITY = 9.80665
@@ -49,4 +49,14 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "density": ("[mass] / [length] ** 3", "7850 kg/m^3"),
     "area": ("[length] ** 2", "12 mm^2"),
     "second_moment": ("[length] ** 4", "40 mm^4"),
+}
+
+#: The SI unit a value of each dimension is held in (how messages print an SI value).
+SI_UNITS: dict[str, str] = {
+    "mass": "kg", "length": "m", "inertia": "kg*m^2", "stiffness": "N/m",
+    "rotational_stiffness": "N*m/rad", "damping": "N*s/m", "cubic_stiffness": "N/m^3",
+    "rotational_damping": "N*m*s/rad", "frequency": "Hz", "time": "s",
+    "acceleration": "m/s^2", "velocity": "m/s", "angular_velocity": "rad/s", "angle": "rad",
+    "angular_acceleration": "rad/s^2", "dimensionless": "", "pressure": "Pa",
+    "density": "kg/m^3", "area": "m^2", "second_moment": "m^4",
 }
