@@ -31,6 +31,16 @@ def test_check_summarises_the_deduced_tree():
     assert summary["newton_euler_dof"] == 30
 
 
+def test_check_prints_both_couplings_and_says_decoupled_is_at_the_elastic_centre():
+    result = runner.invoke(app, ["check", EXAMPLE])
+    summary = run_json(["check", EXAMPLE])["isolator_stiffness"]["foundation_isolators"]
+    row = [r for r in result.output.splitlines() if r.startswith("│ foundation_isolators")][-1]
+    cells = [c.strip() for c in row.strip("│").split("│")]
+    assert cells[-3:] == [f"{summary['coupling_at_centre_of_mass']:.3g}",
+                          f"{summary['coupling_at_elastic_centre']:.3g}", "yes"]
+    assert "decoupled at e.c." in result.output
+
+
 def test_modes_shows_the_example_targets():
     out = run_json(["modes", EXAMPLE, "--max-hz", "200"])
     f = np.array(out["frequencies_hz"])

@@ -109,16 +109,18 @@ def _print_stiffness(groups: dict, joints: dict) -> None:
     if not groups:
         return
     table = Table("joint", "carried [kg]", "centre of mass [m]", "elastic centre [m]",
-                  "offset [m]", "coupling at CoM", "decoupled")
+                  "offset [m]", "coupling at CoM", "coupling at e.c.", "decoupled at e.c.")
     for name, g in groups.items():
         mass = "-" if g["carried_mass_kg"] is None else f"{g['carried_mass_kg']:.4g}"
-        coupling = g["coupling_at_centre_of_mass"]
+        couplings = (g["coupling_at_centre_of_mass"], g["coupling_at_elastic_centre"])
         table.add_row(Text(name), mass, _vector(g["centre_of_mass_m"]),
                       _vector(g["elastic_centre_m"]), _vector(g["elastic_centre_offset_m"]),
-                      "-" if coupling is None else f"{coupling:.3g}",
+                      *("-" if c is None else f"{c:.3g}" for c in couplings),
                       "yes" if g["decoupled"] else "no")
     console.print(Text("static stiffness about the carried centre of mass (coupling "
-                       "||K_tr|| / sqrt(||K_tt|| ||K_rr||); elastic centre: K_tr symmetric)"))
+                       "||K_tr|| / sqrt(||K_tt|| ||K_rr||)); elastic centre (e.c.): where K_tr "
+                       "is symmetric; decoupled: K_tr = 0 there, so translations and rotations "
+                       "about it do not couple (about the CoM they do unless the two coincide)"))
     console.print(table)
     for name, g in groups.items():
         if joints[name]["mounts"] < 2:
