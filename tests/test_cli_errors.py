@@ -224,3 +224,13 @@ def test_a_usage_error_is_one_line_with_status_2(args, line):
 def test_mstmm_alone_shows_the_help():
     result = runner.invoke(app, [], prog_name="mstmm")
     assert result.exit_code == 2 and "Usage: mstmm [OPTIONS] COMMAND" in result.output, result
+
+
+def test_random_strict_exits_3_on_a_failed_index_and_needs_a_limit():
+    psd = str(mstmm.example_path("lgsimu-psd.csv"))
+    base = ["random", EXAMPLE, "--psd", psd, "--response", "platform.y"]
+    assert run([*base, "--limit", "1 g", "--strict"]).exit_code == 3     # 1.55 Grms
+    assert run([*base, "--limit", "3 g", "--strict", "--json"]).exit_code == 0
+    assert run([*base, "--limit", "1 g"]).exit_code == 0
+    refused = run([*base, "--strict"])
+    assert refused.exit_code == 1 and "--strict needs a verdict" in refused.output

@@ -412,3 +412,27 @@ def test_check_shows_each_joints_travel_and_snubbers(model, snubbed):
     assert joint["mounts"] == 1 and joint["snubbers"] == 1
     assert_allclose(joint["travel_m"], [[1e-3] * 3], rtol=1e-15)
     assert_allclose(joint["travel_negative_m"], [[0.5e-3] * 3], rtol=1e-15)
+
+
+@pytest.mark.parametrize("args, status", [
+    # 2 kg on 2e5 N/m: 1 g sags 0.098 mm, 40 g 3.9 mm, past the 3 mm travel
+    (["overload", "--accel", "1"], 0),
+    (["overload", "--accel", "40"], 3),
+    (["overload", "--accel", "40", "--json"], 3),
+    (["shock", "--pulse", "half-sine", "--peak", "1", "--duration-ms", "11",
+      "--response", "box.y"], 0),
+    (["shock", "--pulse", "half-sine", "--peak", "100", "--duration-ms", "11",
+      "--response", "box.y", "--json"], 3),
+])
+def test_strict_exits_3_on_a_failed_travel_verdict(model, args, status):
+    result = run([args[0], model, *args[1:], "--strict"], code=status)
+    verdict = "FAIL" if status else "PASS"
+    assert verdict in result.output or result.output.lstrip().startswith("{")
+    run([args[0], model, *args[1:]], code=0)       # without --strict the status stays 0
+
+
+def test_strict_says_when_nothing_was_judged(tmp_path):
+    path = tmp_path / "free.toml"
+    path.write_text(MODEL.replace(', travel = "3 mm"', ""))
+    result = run(["overload", str(path), "--accel", "40", "--strict"])
+    assert "note: --strict: nothing was judged (no mount declares travel)" in result.output

@@ -11,7 +11,8 @@ from ..errors import ModelError, SelectionError
 from ..analyses.limits import parse_limit
 from ..units import MAX_MAGNITUDE, to_si
 
-__all__ = ["CsvOpt", "JsonOpt", "MethodOpt", "ModelArg", "MountsOpt", "PlotOpt", "distinct",
+__all__ = ["CsvOpt", "JsonOpt", "MethodOpt", "ModelArg", "MountsOpt", "PlotOpt", "StrictOpt",
+           "FAILED_VERDICT_STATUS", "distinct", "exit_if_failed",
            "number_in", "one_excitation", "parse_count", "parse_interval", "parse_limit"]
 
 ModelArg = typer.Argument(..., help="Model file (TOML).", show_default=False)
@@ -23,6 +24,26 @@ PlotOpt = typer.Option(None, "--plot", help="Write a figure (.png, .svg, .pdf, o
 MountsOpt = typer.Option(False, "--mounts", help="Add a table of every mount: deflection "
                          "(first body of connects relative to the second, at the mount, global "
                          "axes) and force; JSON key 'mounts'.")
+
+#: Exit status of ``--strict`` when a verdict is FAIL (1: bad input, 2: a command line that
+#: cannot be parsed, or `tune` not meeting its targets).
+FAILED_VERDICT_STATUS = 3
+StrictOpt = typer.Option(False, "--strict", help="Exit with status 3 when a verdict is FAIL "
+                         "(for scripts and CI gates); every output is written first.")
+
+
+def exit_if_failed(strict: bool, verdicts, nothing_judged: str = "") -> None:
+    """End with `FAILED_VERDICT_STATUS` when ``strict`` and any verdict is False (None:
+    not judged, which does not fail); say so on stderr when nothing was judged."""
+    if not strict:
+        return
+    verdicts = list(verdicts)
+    if any(v is False for v in verdicts):
+        raise typer.Exit(FAILED_VERDICT_STATUS)
+    if all(v is None for v in verdicts):
+        from ._output import errors
+        errors.print(f"note: --strict: nothing was judged{nothing_judged}", soft_wrap=True)
+
 
 def parse_interval(text: str) -> float:
     """The attitude update interval, s (finite, > 0)."""

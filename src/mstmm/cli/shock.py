@@ -16,7 +16,8 @@ import typer
 
 from ..analyses.selection import names_rotation
 from ..errors import InputError, SelectionError
-from ._options import CsvOpt, JsonOpt, ModelArg, PlotOpt, number_in, one_excitation
+from ._options import (CsvOpt, JsonOpt, ModelArg, PlotOpt, StrictOpt, exit_if_failed, number_in,
+                       one_excitation)
 from ._temperature import TemperatureOpt, load_model
 from ._output import check_outputs, emit_json, save_figure, say, user_errors, wrote
 
@@ -70,6 +71,11 @@ def _print_mounts(table, what: str = "peak deflection") -> None:
             f"({sum(judged)}/{len(judged)} mounts pass)", style="green" if passed else "red")
 
 
+def _travel_verdicts(table) -> list:
+    """Each mount's travel verdict (None: no travel declared)."""
+    return [] if table is None else [table.passed(k) for k in range(len(table.names))]
+
+
 def _print_contacts(result) -> None:
     """Each snubber engagement, then the sway-space answer in one line."""
     table = result.contacts
@@ -100,6 +106,13 @@ def _srs_json(spectrum) -> dict:
     if spectrum.requirement is not None:
         out["requirement"] = spectrum.to_dict()["requirement"]
     return out
+
+
+def _requirement_verdicts(spectrum) -> list:
+    """The required-SRS verdict of the first column, if a requirement was given."""
+    if spectrum is None or spectrum.requirement is None:
+        return []
+    return [bool(spectrum.check(0).all_passed)]
 
 
 def _print_requirement(spectrum) -> None:
@@ -243,7 +256,7 @@ def shock(model: Path = ModelArg,
           srs_csv: Optional[Path] = typer.Option(None, "--srs-csv", help="Write the SRS as CSV."),
           srs_plot: Optional[Path] = typer.Option(None, "--srs-plot",
                                                   help="Write the SRS figure (log-log)."),
-          as_json: bool = JsonOpt) -> None:
+          as_json: bool = JsonOpt, strict: bool = StrictOpt) -> None:
     """Response histories to a classical shock pulse or a measured record, with mount travel."""
     with user_errors():
         check_outputs(csv=csv, plot=plot, srs_csv=srs_csv, srs_plot=srs_plot)
@@ -283,9 +296,11 @@ def shock(model: Path = ModelArg,
         if spectrum is not None:
             out["srs"] = _srs_json(spectrum)
         emit_json(out)
-        return
-    _print_shock(result, spectrum, quantity, q)
-    wrote([csv, plot, srs_csv, srs_plot])
+    else:
+        _print_shock(result, spectrum, quantity, q)
+        wrote([csv, plot, srs_csv, srs_plot])
+    exit_if_failed(strict, _travel_verdicts(result.mounts) + _requirement_verdicts(spectrum),
+                   " (no mount declares travel, no --required-srs)")
 
 
 def srs(record_file: Path = typer.Argument(..., help="Record CSV: time_s and base.DOF "
@@ -300,7 +315,7 @@ def srs(record_file: Path = typer.Argument(..., help="Record CSV: time_s and bas
         required_srs: Optional[Path] = typer.Option(
             None, "--required-srs", help="Required SRS checked against the first column."),
         csv: Optional[Path] = CsvOpt, plot: Optional[Path] = PlotOpt,
-        as_json: bool = JsonOpt) -> None:
+        as_json: bool = JsonOpt, strict: bool = StrictOpt) -> None:
     """Shock response spectrum (maximax absolute acceleration) of a measured record, exact
     for the record linear between its samples."""
     from ..environments import read_record
@@ -321,6 +336,7 @@ def srs(record_file: Path = typer.Argument(..., help="Record CSV: time_s and bas
         out = spectrum.to_dict()
         out["note"] = record.note
         emit_json(out)
+        exit_if_failed(strict, _requirement_verdicts(spectrum), " (give --required-srs)")
         return
     if record.note:
         say(f"note: {record.note}", style="yellow")
@@ -331,6 +347,7 @@ def srs(record_file: Path = typer.Argument(..., help="Record CSV: time_s and bas
             f"frequencies {spectrum.frequency.hz[0]:.4g}-{spectrum.frequency.hz[-1]:.4g} Hz)")
     _print_requirement(spectrum)
     wrote([csv, plot])
+    exit_if_failed(strict, _requirement_verdicts(spectrum), " (give --required-srs)")
 
 
 def overload(model: Path = ModelArg,
@@ -342,7 +359,8 @@ def overload(model: Path = ModelArg,
              response: list[str] = typer.Option([], "--response", help="More points: "
                                                 "BODY[.POINT].DOF or beams.NAME\\[xi].DOF "
                                                 "(inside a beam); repeatable."),
-             plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt) -> None:
+             plot: Optional[Path] = PlotOpt, as_json: bool = JsonOpt,
+             strict: bool = StrictOpt) -> None:
     """Static displacement of every body and every mount's sag under sustained acceleration."""
     with user_errors():
         check_outputs(plot=plot)
@@ -360,6 +378,7 @@ def overload(model: Path = ModelArg,
                 result.mounts, title=f"{value:g} {unit} along +{result.axis}"), plot)
     if as_json:
         emit_json(result.to_dict())
+        exit_if_failed(strict, _travel_verdicts(result.mounts), " (no mount declares travel)")
         return
     say(f"base accelerating at {value:g} {'rad/s^2' if result.axis.startswith('r') else 'g'} "
         f"along +{result.axis}: displacement relative to the base (mm, mrad)")
@@ -385,3 +404,4 @@ def overload(model: Path = ModelArg,
         if not len(table):
             say(f"snubbers: none closed ({table.snubbers} stop(s) stay open)", style="green")
     wrote([plot])
+    exit_if_failed(strict, _travel_verdicts(result.mounts), " (no mount declares travel)")

@@ -13,7 +13,8 @@ from ..analyses.selection import names_rotation
 from ..errors import SelectionError
 from ..frequency import Frequency
 from ..units import DEG_PER_H
-from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, MountsOpt, PlotOpt, distinct,
+from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, MountsOpt, PlotOpt, StrictOpt,
+                       distinct, exit_if_failed,
                        one_excitation, parse_count, parse_interval)
 from ._mounts import frf_mounts, print_mounts, random_mounts, sine_mounts
 from ._attitude_time import MAX_REALISATIONS
@@ -231,7 +232,7 @@ def random_(model: Path = ModelArg,
             method: str = MethodOpt, csv: Optional[Path] = CsvOpt,
             plot: Optional[Path] = PlotOpt,
             mounts: bool = MountsOpt,
-            as_json: bool = JsonOpt) -> None:
+            as_json: bool = JsonOpt, strict: bool = StrictOpt) -> None:
     """Output PSD, RMS and 3-sigma under random base vibration; the index verdict with --limit."""
     from ..analyses.random.response import MAX_POINTS, MIN_POINTS, random_response
     with user_errors():
@@ -240,6 +241,9 @@ def random_(model: Path = ModelArg,
                            "100 points to integrate between breakpoints, and memory grows with "
                            "the points")
         judged = check_index_options(limit, band_start, min_drop, quantity)
+        if strict and not judged:
+            raise SelectionError("--strict needs a verdict to judge: give --limit (e.g. "
+                                 "--limit '2 g')")
         names = distinct(response, "--response")
         inputs = input_spectra(psd, excite)
         m = load_model(model, temperature, linear=True, kernels="auto")
@@ -257,6 +261,7 @@ def random_(model: Path = ModelArg,
         if table is not None:
             out["mounts"] = table
         emit_json(out)
+        exit_if_failed(strict, [v.passed for v in verdicts.values()])
         return
     for name, unit, r in zip(result.inputs, result.input_units, result.input_rms):
         say(f"input {name}: {r:.4g} {'Grms' if unit == 'g' else unit + ' rms'}")
@@ -269,6 +274,7 @@ def random_(model: Path = ModelArg,
     if table is not None:
         print_mounts(table, "RMS")
     wrote([csv, plot])
+    exit_if_failed(strict, [v.passed for v in verdicts.values()])
 
 
 def attitude(model: Path = ModelArg,
