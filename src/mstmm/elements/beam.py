@@ -90,6 +90,8 @@ class BeamElement:
             self._planes = (
                 timoshenko_plane(s.E * s.Iz, shear, s.density * s.area, s.density * s.Iz, L),
                 timoshenko_plane(s.E * s.Iy, shear, s.density * s.area, s.density * s.Iy, L))
+        self._static = self._evaluate(np.zeros(1), False, dynamic_part=False)[0]  # K_static
+        self._last: tuple[tuple, np.ndarray] | None = None   # (key, ΔD) of the last call
 
     @property
     def mass(self) -> float:
@@ -100,8 +102,27 @@ class BeamElement:
     def _local(self, omega: np.ndarray, dynamic_part: bool, damped: bool = False
                ) -> np.ndarray:
         """(nf, 12, 12) local D (or ΔD = D − K_static with ``dynamic_part``); ``damped``:
-        with the complex moduli E(1 + iη), G(1 + iη) (complex β, principal roots)."""
+        with the complex moduli E(1 + iη), G(1 + iη) (complex β, principal roots).
+
+        D is formed as K_static (1 + iη) + ΔD from the one evaluation of ΔD, which is
+        kept for the next call at the same frequencies: a sweep asks for D and for the
+        rigid-body forces (ΔD) of each beam at every frequency.
+        """
         omega = np.abs(np.asarray(omega, dtype=float))
+        key = (omega.tobytes(), bool(damped and self.spec.loss_factor))
+        if self._last is None or self._last[0] != key:
+            delta = self._evaluate(omega, damped)
+            delta.flags.writeable = False                 # shared by the callers
+            self._last = (key, delta)
+        delta = self._last[1]
+        if dynamic_part:
+            return delta
+        eta = self.spec.loss_factor if damped else 0.0
+        return delta + self._static * (1 + 1j * eta if eta else 1.0)
+
+    def _evaluate(self, omega: np.ndarray, damped: bool, dynamic_part: bool = True
+                  ) -> np.ndarray:
+        """(nf, 12, 12) local ΔD (or D) evaluated (``omega`` ≥ 0)."""
         eta = self.spec.loss_factor if damped else 0.0
         modulus: complex | float = 1 + 1j * eta if eta else 1.0
         out = np.zeros((len(omega), 12, 12), complex if eta else float)
