@@ -21,12 +21,11 @@ import numpy as np
 
 from ...elements import point_map
 from ...elements.beam import BeamElement
-from ...errors import SolverError
 from ...model.spec import BASE, ModelSpec
 from ...solvers import RiccatiSolver
 from ...solvers.transient import TreeData
 from ..modal.beam_modes import beam_mode_shapes
-from ..modal.search import find_natural_frequencies
+from .transient_plan import modes_in_band
 
 __all__ = ["beam_model_decay"]
 
@@ -34,14 +33,7 @@ __all__ = ["beam_model_decay"]
 def beam_model_decay(spec: ModelSpec, band: float) -> float:
     """Slowest decay rate (1/s) of the modes below ``band`` (rad/s; at least the lowest)."""
     solver = RiccatiSolver(spec)
-    top = float(band)
-    omega = find_natural_frequencies(solver, top)
-    while omega.size == 0:                 # every mode above the input: keep the lowest
-        top *= 4.0
-        if not np.isfinite(top) or top > 1e12:
-            raise SolverError("the model has no natural frequency below 1e12 rad/s; check "
-                              "its masses and stiffnesses")
-        omega = find_natural_frequencies(solver, top)[:1]
+    omega = modes_in_band(solver, band)
     shapes = beam_mode_shapes(solver, omega)                      # (nm, nbodies, 6)
     data = TreeData.from_spec(spec, static=True)
     phi = shapes[:, data.index]                                   # processing order

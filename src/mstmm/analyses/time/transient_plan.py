@@ -39,7 +39,7 @@ from ..modal.search import find_natural_frequencies
 
 __all__ = ["BANDWIDTH_CYCLES", "MEMORY_LIMIT", "ModalRates", "OMEGA_STEP", "STEPS_PER_PART",
            "StepPlan", "WORK_LIMIT", "check_cost", "input_bandwidth", "modal_rates",
-           "plan_step"]
+           "modes_in_band", "plan_step"]
 
 #: Cycles per shortest pulse part that the input's bandwidth holds.
 BANDWIDTH_CYCLES = 10.0
@@ -93,6 +93,20 @@ def input_bandwidth(sample_step: float | None, shortest_part: float | None,
     return max(bands) if bands else np.pi / output_step
 
 
+def modes_in_band(solver, band: float) -> np.ndarray:
+    """Natural frequencies below ``band`` (rad/s), or the lowest one if none is: the modes
+    whose decay sets a transient's length."""
+    top = float(band)
+    omega = find_natural_frequencies(solver, top)
+    while omega.size == 0:                 # every mode above the input: keep the lowest
+        top *= 4.0
+        if not np.isfinite(top) or top > 1e12:
+            raise SolverError("the model has no natural frequency below 1e12 rad/s; check "
+                              "its masses and stiffnesses")
+        omega = find_natural_frequencies(solver, top)[:1]
+    return omega
+
+
 def modal_rates(spec: ModelSpec, band: float, solver=None) -> ModalRates:
     """Natural frequencies below ``band`` (rad/s; at least the lowest) and their decay rates.
 
@@ -115,14 +129,7 @@ def modal_rates(spec: ModelSpec, band: float, solver=None) -> ModalRates:
     if solver is None:
         from ...solvers import RiccatiSolver
         solver = RiccatiSolver(spec)
-    top = float(band)
-    omega = find_natural_frequencies(solver, top)
-    while omega.size == 0:                 # every mode above the input: keep the lowest
-        top *= 4.0
-        if not np.isfinite(top) or top > 1e12:
-            raise SolverError("the model has no natural frequency below 1e12 rad/s; check "
-                              "its masses and stiffnesses")
-        omega = find_natural_frequencies(solver, top)[:1]
+    omega = modes_in_band(solver, band)
     mass = np.array([b.mass_matrix for b in spec.bodies.values()])
     shapes = mode_shapes_by_inverse_iteration(solver, omega, mass)
     return ModalRates(float(band), omega, np.pi * half_power_bandwidths(spec, omega, shapes))
