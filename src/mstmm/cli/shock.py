@@ -20,6 +20,8 @@ from ._options import (CsvOpt, JsonOpt, ModelArg, PlotOpt, StrictOpt, exit_if_fa
                        one_excitation)
 from ._temperature import TemperatureOpt, load_model
 from ._output import check_outputs, emit_json, save_figure, say, user_errors, wrote
+from ._shock_output import (print_mounts, print_requirement, print_shock, requirement_verdicts,
+                            srs_json, travel_verdicts)
 
 __all__ = ["overload", "shock", "srs"]
 
@@ -29,99 +31,6 @@ def _requirement(path: Optional[Path]):
         return None
     from ..environments import RequiredSRS
     return RequiredSRS.read(path)
-
-
-def _mm(values) -> str:
-    return "[" + ", ".join(f"{v:.4g}" for v in values) + "]"
-
-
-def _print_mounts(table, what: str = "peak deflection") -> None:
-    """Each mount's deflection (peak, or static), margin and verdict, then the mount with
-    the least margin: the first to bottom out when one does."""
-    if not table.names:
-        return
-    # Rounding noise (1e-18 m on an axis the load does not drive) prints as 0.
-    noise = 1e-12 * max(float(np.max(table.peak_deflection)), 1e-300)
-    for k, name in enumerate(table.names):
-        peak = np.where(table.peak_deflection[k] > noise, table.peak_deflection[k], 0.0) * 1e3
-        axes = "local x, y, z" if table.oriented and table.oriented[k] else "x, y, z"
-        text = f"{name}: {what} {axes} = {_mm(peak)} mm"
-        if table.peak_positive is not None and table.peak_negative is not None:
-            # both sides, each judged against its own travel
-            sides = [f"+{p:.4g}/-{n:.4g}" for p, n in zip(
-                np.where(table.peak_positive[k] > noise, table.peak_positive[k], 0) * 1e3,
-                np.where(table.peak_negative[k] > noise, table.peak_negative[k], 0) * 1e3)]
-            text = f"{name}: {what} {axes} = [{', '.join(sides)}] mm"
-        margin = table.margin(k)
-        if margin is None:
-            say(text + " (no travel declared)")
-            continue
-        verdict = "PASS" if table.passed(k) else "FAIL"
-        # two-sided: each side against its own travel, the tighter one shown
-        which = " (tighter side)" if table.peak_positive is not None else ""
-        say(f"{text}, margin{which} {_mm(margin * 1e3)} mm: {verdict}",
-            style="green" if table.passed(k) else "red")
-    first = table.first_to_bottom_out
-    if first is not None:
-        verdicts = [table.passed(k) for k in range(len(table.names))]
-        judged = [v for v in verdicts if v is not None]
-        passed = all(judged)
-        label = "least margin" if passed else "first to bottom out"
-        say(f"{label}: {first}; travel {'PASS' if passed else 'FAIL'} "
-            f"({sum(judged)}/{len(judged)} mounts pass)", style="green" if passed else "red")
-
-
-def _travel_verdicts(table) -> list:
-    """Each mount's travel verdict (None: no travel declared)."""
-    return [] if table is None else [table.passed(k) for k in range(len(table.names))]
-
-
-def _print_contacts(result) -> None:
-    """Each snubber engagement, then the sway-space answer in one line."""
-    table = result.contacts
-    if table is None:
-        return
-    if not len(table):
-        say(f"snubbers: no contact ({table.snubbers} stop(s) stay open)", style="green")
-        return
-    shown = 10
-    for k, name in enumerate(table.axes[:shown]):
-        out = (f"{table.time_out_s[k] * 1e3:.4g} ms" if np.isfinite(table.time_out_s[k])
-               else "the end (still closed)")
-        say(f"{name}: snubber closed on the {'positive' if table.side[k] > 0 else 'negative'} "
-            f"side from {table.time_in_s[k] * 1e3:.4g} to {out}; "
-            f"{table.penetration_m[k] * 1e3:.3g} mm past the travel, peak force "
-            f"{table.force_n[k]:.4g} N at {table.force_time_s[k] * 1e3:.4g} ms")
-    if len(table) > shown:
-        say(f"... and {len(table) - shown} later engagement(s) (all in --json)")
-    say(f"sway: {result.sway_summary()}", style="yellow")
-
-
-def _srs_json(spectrum) -> dict:
-    """The contract's ``srs`` object: frequencies, Q, the maximax per signal, units."""
-    out = {"frequency_hz": spectrum.frequency.hz.tolist(), "q": spectrum.q}
-    for i, name in enumerate(spectrum.names):
-        out[name] = spectrum.maximax[:, i].tolist()
-    out["units"] = dict(zip(spectrum.names, spectrum.units))
-    if spectrum.requirement is not None:
-        out["requirement"] = spectrum.to_dict()["requirement"]
-    return out
-
-
-def _requirement_verdicts(spectrum) -> list:
-    """The required-SRS verdict of the first column, if a requirement was given."""
-    if spectrum is None or spectrum.requirement is None:
-        return []
-    return [bool(spectrum.check(0).all_passed)]
-
-
-def _print_requirement(spectrum) -> None:
-    if spectrum.requirement is None:
-        return
-    check = spectrum.check(0)
-    say(f"{spectrum.names[0]} against the required SRS: "
-        f"{'PASS' if check.all_passed else 'FAIL'}, worst margin {check.worst_margin_db:.2f} dB "
-        f"at {check.worst_frequency_hz:.4g} Hz", style="green" if check.all_passed else "red")
 
 
 def _time_option(text: Optional[str], option: str) -> Optional[float]:
@@ -185,24 +94,6 @@ def _shock_inputs(pulse, peak, duration_ms, compensation, history, excite, dt):
                              "step")
     record = read_record(history)
     return record.time, {e: record[e] for e in (excite or record.excites)}, record.note
-
-
-def _print_shock(result, spectrum, quantity: str, q: float) -> None:
-    say(f"{result.method} solution to {result.time.duration:.6g} s, finest step "
-        f"{result.step_s:.3g} s, output step {result.time.step:.3g} s")
-    for i, (name, unit) in enumerate(zip(result.responses, result.units)):
-        estimate = result.error_estimate[i]
-        said = f"{estimate:.2g} {unit}" if np.isfinite(estimate) else "none (one level)"
-        say(f"{name}: peak {quantity} {result.peak[i]:.6g} {unit} at "
-            f"{result.peak_time_s[i]:.6g} s (error estimate {said})")
-    _print_mounts(result.mounts)
-    _print_contacts(result)
-    if spectrum is not None:
-        for i, name in enumerate(spectrum.names):
-            k = int(np.argmax(spectrum.maximax[:, i]))
-            say(f"SRS {name} (Q = {q:g}): largest {spectrum.maximax[k, i]:.4g} "
-                f"{spectrum.units[i]} at {spectrum.frequency.hz[k]:.4g} Hz")
-        _print_requirement(spectrum)
 
 
 def shock(model: Path = ModelArg,
@@ -294,12 +185,12 @@ def shock(model: Path = ModelArg,
         out = result.to_dict()
         out["note"] = "; ".join(n for n in (note, result.note) if n)
         if spectrum is not None:
-            out["srs"] = _srs_json(spectrum)
+            out["srs"] = srs_json(spectrum)
         emit_json(out)
     else:
-        _print_shock(result, spectrum, quantity, q)
+        print_shock(result, spectrum, quantity, q)
         wrote([csv, plot, srs_csv, srs_plot])
-    exit_if_failed(strict, _travel_verdicts(result.mounts) + _requirement_verdicts(spectrum),
+    exit_if_failed(strict, travel_verdicts(result.mounts) + requirement_verdicts(spectrum),
                    " (no mount declares travel, no --required-srs)")
 
 
@@ -336,7 +227,7 @@ def srs(record_file: Path = typer.Argument(..., help="Record CSV: time_s and bas
         out = spectrum.to_dict()
         out["note"] = record.note
         emit_json(out)
-        exit_if_failed(strict, _requirement_verdicts(spectrum), " (give --required-srs)")
+        exit_if_failed(strict, requirement_verdicts(spectrum), " (give --required-srs)")
         return
     if record.note:
         say(f"note: {record.note}", style="yellow")
@@ -345,9 +236,9 @@ def srs(record_file: Path = typer.Argument(..., help="Record CSV: time_s and bas
         say(f"{name}: largest maximax SRS {spectrum.maximax[k, i]:.4g} {spectrum.units[i]} at "
             f"{spectrum.frequency.hz[k]:.4g} Hz (Q = {q:g}, {len(spectrum.frequency.hz)} "
             f"frequencies {spectrum.frequency.hz[0]:.4g}-{spectrum.frequency.hz[-1]:.4g} Hz)")
-    _print_requirement(spectrum)
+    print_requirement(spectrum)
     wrote([csv, plot])
-    exit_if_failed(strict, _requirement_verdicts(spectrum), " (give --required-srs)")
+    exit_if_failed(strict, requirement_verdicts(spectrum), " (give --required-srs)")
 
 
 def overload(model: Path = ModelArg,
@@ -378,7 +269,7 @@ def overload(model: Path = ModelArg,
                 result.mounts, title=f"{value:g} {unit} along +{result.axis}"), plot)
     if as_json:
         emit_json(result.to_dict())
-        exit_if_failed(strict, _travel_verdicts(result.mounts), " (no mount declares travel)")
+        exit_if_failed(strict, travel_verdicts(result.mounts), " (no mount declares travel)")
         return
     say(f"base accelerating at {value:g} {'rad/s^2' if result.axis.startswith('r') else 'g'} "
         f"along +{result.axis}: displacement relative to the base (mm, mrad)")
@@ -394,7 +285,7 @@ def overload(model: Path = ModelArg,
                            else result.response_values):
         unit = "mrad" if names_rotation(name) else "mm"
         say(f"{name}: {value * 1e3:.6g} {unit}")
-    _print_mounts(result.mounts, "static deflection")
+    print_mounts(result.mounts, "static deflection")
     if result.contacts is not None:
         table = result.contacts
         for k, name in enumerate(table.axes):
@@ -404,4 +295,4 @@ def overload(model: Path = ModelArg,
         if not len(table):
             say(f"snubbers: none closed ({table.snubbers} stop(s) stay open)", style="green")
     wrote([plot])
-    exit_if_failed(strict, _travel_verdicts(result.mounts), " (no mount declares travel)")
+    exit_if_failed(strict, travel_verdicts(result.mounts), " (no mount declares travel)")
