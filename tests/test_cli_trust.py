@@ -167,3 +167,63 @@ def test_item18_json_is_strict():
     assert result.exit_code == 0
     assert "NaN" not in result.stdout and "Infinity" not in result.stdout
     json.loads(result.stdout)
+
+
+SDOF = """
+[bodies.m]
+mass = 1.0
+centroid = [0, 0, 0]
+inertia = [1e-3, 1e-3, 1e-3]
+[joints.k]
+connects = ["base", "m"]
+mounts = [{at = [0, 0, 0], stiffness = [4e5, 4e5, 4e5, 100, 100, 100], damping = [20, 20, 20, 0.01, 0.01, 0.01]}]
+"""
+K, C = 4e5, 20.0
+
+
+def _transmissibility(f_hz):
+    """|T| of the block on its spring (m = 1 kg), absolute over base acceleration."""
+    w = 2 * np.pi * np.asarray(f_hz)
+    return np.abs((K + 1j * w * C) / (K - w**2 + 1j * w * C))
+
+
+@pytest.fixture
+def sdof(tmp_path):
+    path = tmp_path / "sdof.toml"
+    path.write_text(SDOF)
+    return str(path)
+
+
+@pytest.mark.parametrize("freq, end", [("10:80:100", 80.0), ("110:300:300", 110.0)])
+def test_a_maximum_on_the_end_of_the_range_is_not_called_a_peak(sdof, freq, end):
+    """The resonance (100.7 Hz) is outside: the largest value is the range's end, so said."""
+    args = ["frf", sdof, "--response", "m.y", "--freq", freq, "--quantity", "acceleration"]
+    text = run(args).output
+    assert text.startswith(f"m.y: no peak inside the range: |H| is largest at its end, "
+                           f"{_transmissibility(end):.6g} at {end:g} Hz"), text
+    assert "peak |H| =" not in text
+    (peak,) = run_json(args)["peaks"]["m.y"]
+    assert peak["at_range_end"] is True
+    assert peak["frequency_hz"] == pytest.approx(end, rel=1e-5)
+
+
+def test_an_interior_peak_says_when_the_range_end_is_higher(sdof):
+    # 60..1000 Hz: the resonance peak inside, and |T| at 60 Hz below it; 101..1000: none
+    text = run(["frf", sdof, "--response", "m.y", "--freq", "60:1000:400",
+                "--quantity", "acceleration"]).output
+    f0 = np.sqrt(K) / (2 * np.pi)
+    fine = np.linspace(0.99 * f0, 1.01 * f0, 200001)
+    exact = _transmissibility(fine).max()
+    assert text.startswith(f"m.y: peak |H| = {exact:.6g} at "), text
+    assert "larger at the end" not in text
+
+
+def test_one_frequency_prints_its_value(sdof):
+    text = run(["frf", sdof, "--response", "m.y", "--freq", "50",
+                "--quantity", "acceleration"]).output
+    assert text.startswith(f"m.y: |H| = {_transmissibility(50.0):.6g} at 50 Hz (one "
+                           "frequency: no peak is sought)"), text
+    text = run(["sine", sdof, "--response", "m.y", "--freq", "50", "--amplitude",
+                "1 g"]).output
+    assert text.startswith(f"m.y: acceleration amplitude = {_transmissibility(50.0):.6g} g "
+                           "at 50 Hz"), text

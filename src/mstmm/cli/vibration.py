@@ -50,6 +50,30 @@ def _no_peak(name: str, values, excite: str) -> None:
         say(f"{name}: no peak in the range")
 
 
+def _say_peak(name: str, peaks, sampled, excite: str, label: str, text, grid_hz) -> None:
+    """The response's largest interior peak (``label``, e.g. "|H|"; ``text(value)`` its
+    value with the unit), never a range end or a grid point passed off as a peak."""
+    if len(grid_hz) == 1:
+        say(f"{name}: {label} = {text(abs(sampled[0]))} at {grid_hz[0]:.6g} Hz (one "
+            "frequency: no peak is sought)")
+        return
+    interior = [p for p in peaks if not p.at_range_end]
+    ends = [p for p in peaks if p.at_range_end]
+    if interior:
+        line = f"{name}: peak {label} = {text(interior[0].magnitude)} at " \
+               f"{interior[0].frequency_hz:.6g} Hz"
+        if ends and ends[0].magnitude > interior[0].magnitude:
+            line += (f"; larger at the end of the range ({text(ends[0].magnitude)} at "
+                     f"{ends[0].frequency_hz:.6g} Hz): widen --freq to see what lies beyond")
+        say(line)
+    elif ends:
+        say(f"{name}: no peak inside the range: {label} is largest at its end, "
+            f"{text(ends[0].magnitude)} at {ends[0].frequency_hz:.6g} Hz (it grows beyond "
+            "the range); widen --freq to find the resonance")
+    else:
+        _no_peak(name, sampled, excite)
+
+
 def frf(model: Path = ModelArg,
         temperature: Optional[str] = TemperatureOpt,
         excite: str = typer.Option("base.y", "--excite", help="Base DOF, e.g. base.y."),
@@ -106,7 +130,8 @@ def frf(model: Path = ModelArg,
     if as_json:
         out = result.to_dict()
         out["peaks"] = {name: [{"frequency_hz": p.frequency_hz, "magnitude": p.magnitude,
-                                "half_power_bandwidth_hz": p.half_power_bandwidth_hz}
+                                "half_power_bandwidth_hz": p.half_power_bandwidth_hz,
+                                "at_range_end": p.at_range_end}
                                for p in ps] for name, ps in zip(result.responses, peaks)}
         # The key stays (null unless --compare): the dense reference is opt-in.
         out["max_relative_difference_vs_newton_euler"] = difference
@@ -116,14 +141,12 @@ def frf(model: Path = ModelArg,
         return
     for i, (name, unit, ps) in enumerate(zip(result.responses, result.units, peaks)):
         warn_coarse_grid(name, ps)
-        if not ps:
-            _no_peak(name, result.values[:, i], excite)
-            continue
-        top = ps[0]
         shown = "" if unit == "1" else f" {unit}"   # a transmissibility has no unit
-        value = (f"{20 * np.log10(top.magnitude):.4g} dB" + (f" re 1{shown}" if shown else "")
-                 if db else f"{top.magnitude:.6g}{shown}")
-        say(f"{name}: peak |H| = {value} at {top.frequency_hz:.6g} Hz")
+
+        def value(magnitude: float, shown: str = shown) -> str:
+            return (f"{20 * np.log10(magnitude):.4g} dB" + (f" re 1{shown}" if shown else "")
+                    if db else f"{magnitude:.6g}{shown}")
+        _say_peak(name, ps, result.values[:, i], excite, "|H|", value, frequency.hz)
     if compare:
         say(f"max relative difference {method} vs newton-euler: {difference:.3g}")
     if table is not None:
@@ -166,7 +189,8 @@ def sine(model: Path = ModelArg,
         table = sine_mounts(m, sine_input, method) if mounts else None
     if as_json:
         out = result.to_dict()
-        out["peaks"] = {name: [{"frequency_hz": p.frequency_hz, "amplitude": p.magnitude}
+        out["peaks"] = {name: [{"frequency_hz": p.frequency_hz, "amplitude": p.magnitude,
+                                "at_range_end": p.at_range_end}
                                for p in ps] for name, ps in zip(result.responses, peaks)}
         if table is not None:
             out["mounts"] = table
@@ -174,11 +198,8 @@ def sine(model: Path = ModelArg,
         return
     for i, (name, unit, ps) in enumerate(zip(result.responses, result.units, peaks)):
         warn_coarse_grid(name, ps)
-        if not ps:
-            _no_peak(name, result.amplitude[:, i], axis)
-        else:
-            say(f"{name}: peak {quantity} amplitude {ps[0].magnitude:.6g} {unit} at "
-                f"{ps[0].frequency_hz:.6g} Hz")
+        _say_peak(name, ps, result.amplitude[:, i], axis, f"{quantity} amplitude",
+                  lambda v, unit=unit: f"{v:.6g} {unit}", result.frequency.hz)
     if table is not None:
         print_mounts(table, "amplitude (grid maximum)")
     wrote([csv, plot])

@@ -14,12 +14,17 @@ __all__ = ["Peak", "RefinablePeaks"]
 
 @dataclass(frozen=True)
 class Peak:
-    """A local maximum of |H|: where, how high, and how wide (half-power band)."""
+    """A local maximum of |H|: where, how high, and how wide (half-power band).
+
+    ``at_range_end``: the maximum sits on an end of the frequency range (|H| still rises
+    beyond it), so it is the largest value asked for, not a resonance peak.
+    """
 
     frequency_hz: float
     magnitude: float
     half_power_bandwidth_hz: float   # NaN when the half-power points are not within ±50 %
     grid_spacing_hz: float           # spacing of the user's grid around the peak
+    at_range_end: bool = False
 
     @property
     def grid_too_coarse(self) -> bool:
@@ -31,7 +36,7 @@ class Peak:
         bandwidth = self.half_power_bandwidth_hz
         return {"frequency_hz": self.frequency_hz, "magnitude": self.magnitude,
                 "half_power_bandwidth_hz": bandwidth if np.isfinite(bandwidth) else None,
-                "grid_spacing_hz": self.grid_spacing_hz}
+                "grid_spacing_hz": self.grid_spacing_hz, "at_range_end": self.at_range_end}
 
 
 class RefinablePeaks:

@@ -131,7 +131,7 @@ def refine_frf_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.
     keep = hi > lo
     if not keep.any():  # one grid point: its value is all there is
         k = int(np.argmax(values))
-        return [Peak(float(grid[k]), float(values[k]), np.nan, np.nan)]
+        return [Peak(float(grid[k]), float(values[k]), np.nan, np.nan, True)]
     lo, hi = lo[keep], hi[keep]
     f_peak, h_peak = _golden_max(magnitude, lo, hi, rtol)
     # A maximum on an end of its bracket inside the grid is no peak: the bracket of a
@@ -171,8 +171,15 @@ def refine_frf_peaks(magnitude: Callable[[np.ndarray], np.ndarray], grid_hz: np.
         bandwidth[ok] = f2 - f1
     k = np.clip(np.searchsorted(grid, f_peak), 1, len(grid) - 1)
     spacing = grid[k] - grid[k - 1]
-    peaks = [Peak(float(f), float(h), float(w), float(s))
-             for f, h, w, s in zip(f_peak, h_peak, bandwidth, spacing)]
+    # On the range's own ends the maximum is where the range stops, not a resonance: the
+    # value there is the end's own, not that of the search's last point (within rtol).
+    low_end, high_end = np.abs(np.log(f_peak / bottom)) < near, np.abs(np.log(top / f_peak)) < near
+    at_end = low_end | high_end
+    if at_end.any():
+        f_peak = np.where(low_end, bottom, np.where(high_end, top, f_peak))
+        h_peak = np.where(at_end, magnitude(f_peak), h_peak)
+    peaks = [Peak(float(f), float(h), float(w), float(s), bool(e))
+             for f, h, w, s, e in zip(f_peak, h_peak, bandwidth, spacing, at_end)]
     return sorted(peaks, key=lambda p: -p.magnitude)
 
 
