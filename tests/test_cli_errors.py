@@ -155,8 +155,9 @@ def test_missing_file(tmp_path):
     (["--response", "platform.nowhere.y"], "its points: sensor"),
     (["--response", "platform.y", "--excite", "base.q"], "unknown excitation 'base.q'"),
     (["--response", "platform.y", "--excite", "gyro.y"], "the input is a base DOF"),
-    (["--response", "platform.y", "--method", "fem"], "unknown method 'fem'"),
-    (["--response", "platform.y", "--freq", "1:x:3"], "START:STOP:N"),
+    (["--response", "platform.y", "--method", "fem"], "--method 'fem': unknown; use one of"),
+    (["--response", "platform.y", "--freq", "1:x:3"], "--freq: cannot read frequencies"),
+    (["--response", "platform.y", "--quantity", "accel"], "--quantity: unknown quantity"),
 ])
 def test_unknown_response_or_excitation(tmp_path, args, fragment):
     result = run(["frf", str(write(tmp_path, VALID)), *args])
@@ -234,3 +235,12 @@ def test_random_strict_exits_3_on_a_failed_index_and_needs_a_limit():
     assert run([*base, "--limit", "1 g"]).exit_code == 0
     refused = run([*base, "--strict"])
     assert refused.exit_code == 1 and "--strict needs a verdict" in refused.output
+
+
+def test_a_bad_axis_or_shock_quantity_names_its_option(tmp_path):
+    path = str(write(tmp_path, VALID))
+    result = run(["overload", path, "--accel", "3", "--axis", "w"])
+    assert result.exit_code == 1 and "--axis 'w': give one of x, y, z, rx, ry, rz" in result.output
+    result = run(["shock", path, "--pulse", "half-sine", "--peak", "3", "--duration-ms", "11",
+                  "--response", "platform.y", "--quantity", "jerk"])
+    assert result.exit_code == 1 and "--quantity: unknown quantity 'jerk'" in result.output

@@ -148,8 +148,9 @@ def parse_response(name: str, spec: ModelSpec) -> "ResponsePoint | MountPoint | 
         return parse_beam_response(name, spec)
     parts = name.split(".")
     if len(parts) not in (2, 3):
-        raise SelectionError(f"cannot read response {name!r}; write BODY.DOF or "
-                             f"BODY.POINT.DOF with DOF one of {', '.join(DOFS)}")
+        raise SelectionError(f"cannot read response {name!r}; write BODY.DOF, "
+                             "BODY.POINT.DOF, joints.J.mounts[i].DOF or beams.NAME[xi].DOF "
+                             f"with DOF one of {', '.join(DOFS)}")
     body_name, dof = parts[0], parts[-1]
     beam = body_name.partition("[")[0]
     if body_name not in spec.bodies and beam in {b.name for b in spec.beams}:

@@ -12,7 +12,8 @@ from ..analyses.limits import parse_limit
 from ..units import MAX_MAGNITUDE, to_si
 
 __all__ = ["CsvOpt", "JsonOpt", "MethodOpt", "ModelArg", "MountsOpt", "PlotOpt", "StrictOpt",
-           "FAILED_VERDICT_STATUS", "distinct", "exit_if_failed",
+           "FAILED_VERDICT_STATUS", "check_axis", "check_method", "check_quantity", "distinct",
+           "exit_if_failed",
            "number_in", "one_excitation", "parse_count", "parse_interval", "parse_limit"]
 
 ModelArg = typer.Argument(..., help="Model file (TOML).", show_default=False)
@@ -43,6 +44,30 @@ def exit_if_failed(strict: bool, verdicts, nothing_judged: str = "") -> None:
     if all(v is None for v in verdicts):
         from ._output import errors
         errors.print(f"note: --strict: nothing was judged{nothing_judged}", soft_wrap=True)
+
+
+def check_method(method: str) -> str:
+    """``--method`` checked before any work, the option named in the refusal."""
+    if method not in METHODS:
+        raise SelectionError(f"--method {method!r}: unknown; use one of {', '.join(METHODS)}")
+    return method
+
+
+def check_quantity(quantity: str, relative: bool = False) -> str:
+    """``--quantity`` checked before any work (``relative``: ``relative_...`` allowed too)."""
+    from ..units.labels import quantity_unit
+    try:
+        quantity_unit(False, quantity.removeprefix("relative_") if relative else quantity)
+    except SelectionError as exc:
+        raise SelectionError(f"--quantity: {exc}") from None
+    return quantity
+
+
+def check_axis(axis: str) -> str:
+    """A base axis option (``--axis``): x, y, z, rx, ry or rz."""
+    if axis not in ("x", "y", "z", "rx", "ry", "rz"):
+        raise SelectionError(f"--axis {axis!r}: give one of x, y, z, rx, ry, rz")
+    return axis
 
 
 def parse_interval(text: str) -> float:

@@ -13,7 +13,7 @@ from rich.text import Text
 from ..errors import SelectionError
 from ..frequency import MAX_HZ
 from ..model.joint_summary import travel_text
-from ._options import JsonOpt, MethodOpt, ModelArg
+from ._options import JsonOpt, MethodOpt, ModelArg, check_method
 from ._temperature import TemperatureOpt, load_model
 from ._output import check_outputs, console, emit_json, needs_plots, say, user_errors, wrote
 
@@ -159,6 +159,7 @@ def modes(model: Path = ModelArg,
     """
     from ..analyses.modal.tables import modal_tables
     with user_errors():
+        check_method(method)
         if not (np.isfinite(max_hz) and max_hz > 0):
             raise SelectionError(f"--max-hz {max_hz!r}: give a finite upper limit > 0 Hz")
         if max_hz > MAX_HZ:

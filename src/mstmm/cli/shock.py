@@ -16,8 +16,8 @@ import typer
 
 from ..analyses.selection import names_rotation
 from ..errors import InputError, SelectionError
-from ._options import (CsvOpt, JsonOpt, ModelArg, PlotOpt, StrictOpt, exit_if_failed, number_in,
-                       one_excitation)
+from ._options import (CsvOpt, JsonOpt, ModelArg, PlotOpt, StrictOpt, check_axis, check_quantity,
+                       exit_if_failed, number_in, one_excitation)
 from ._temperature import TemperatureOpt, load_model
 from ._output import check_outputs, emit_json, save_figure, say, user_errors, wrote
 from ._shock_output import (print_mounts, print_requirement, print_shock, requirement_verdicts,
@@ -151,6 +151,7 @@ def shock(model: Path = ModelArg,
     """Response histories to a classical shock pulse or a measured record, with mount travel."""
     with user_errors():
         check_outputs(csv=csv, plot=plot, srs_csv=srs_csv, srs_plot=srs_plot)
+        check_quantity(quantity, relative=True)
         if (srs_csv or srs_plot or required_srs) and not with_srs:
             raise SelectionError("--srs-csv, --srs-plot and --required-srs need --srs")
         if with_srs:
@@ -255,6 +256,7 @@ def overload(model: Path = ModelArg,
     """Static displacement of every body and every mount's sag under sustained acceleration."""
     with user_errors():
         check_outputs(plot=plot)
+        check_axis(axis)
         value = (number_in(accel, "rad/s^2", "angular_acceleration", "--accel")
                  if axis in ("rx", "ry", "rz")
                  else number_in(accel, "g", "acceleration", "--accel"))

@@ -10,11 +10,11 @@ import typer
 
 from ..analyses.frequency.compare import max_relative_difference
 from ..analyses.selection import names_rotation
-from ..errors import SelectionError
+from ..errors import FrequencyError, SelectionError
 from ..frequency import Frequency
 from ..units import DEG_PER_H
 from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, MountsOpt, PlotOpt, StrictOpt,
-                       distinct, exit_if_failed,
+                       check_method, check_quantity, distinct, exit_if_failed,
                        one_excitation, parse_count, parse_interval)
 from ._mounts import frf_mounts, print_mounts, random_mounts, sine_mounts
 from ._attitude_time import MAX_REALISATIONS
@@ -33,7 +33,10 @@ FreqHelp = ("START:STOP:N in Hz (log-spaced when it spans more than a decade, un
 def _frequency(freq: str, log: bool, linear: bool) -> Frequency:
     if log and linear:
         raise SelectionError("give at most one of --log and --linear")
-    return Frequency.parse(freq, log=True if log else (False if linear else None))
+    try:
+        return Frequency.parse(freq, log=True if log else (False if linear else None))
+    except FrequencyError as exc:
+        raise FrequencyError(f"--freq: {exc}") from None
 
 
 def _no_peak(name: str, values, excite: str) -> None:
@@ -105,6 +108,7 @@ def frf(model: Path = ModelArg,
     """Frequency response per unit base motion (or transmissibility), with its true peaks."""
     with user_errors():
         check_outputs(inputs=[model], csv=csv, plot=plot)
+        check_method(method), check_quantity(quantity)
         response = distinct(response, "--response")
         m = load_model(model, temperature, linear=True, kernels="auto")
         frequency = _frequency(freq, log, linear)
@@ -179,6 +183,7 @@ def sine(model: Path = ModelArg,
     from ..environments import SineInput
     with user_errors():
         check_outputs(inputs=[model], csv=csv, plot=plot)
+        check_method(method), check_quantity(quantity)
         response = distinct(response, "--response")
         axis = one_excitation(excite, "sine")
         m = load_model(model, temperature, linear=True, kernels="auto")
@@ -258,6 +263,7 @@ def random_(model: Path = ModelArg,
     from ..analyses.random.response import MAX_POINTS, MIN_POINTS, random_response
     with user_errors():
         check_outputs(inputs=[model, *psd, *cross_psd_paths(cross_psd)], csv=csv, plot=plot)
+        check_method(method), check_quantity(quantity)
         grid = parse_count(points, "--points", MIN_POINTS, MAX_POINTS, "a fixed grid needs "
                            "100 points to integrate between breakpoints, and memory grows with "
                            "the points")
@@ -333,6 +339,7 @@ def attitude(model: Path = ModelArg,
     result: AttitudeSineResult | AttitudeRandomResult
     with user_errors():
         check_outputs(inputs=[model, *psd], csv=csv, plot=plot)
+        check_method(method)
         if (sine_freq is None) == (not psd):
             raise SelectionError("give exactly one of --sine START:STOP:N or --psd PRESET|FILE")
         h = parse_interval(interval)
