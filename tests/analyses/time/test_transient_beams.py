@@ -179,5 +179,7 @@ def test_a_nearly_undamped_beam_is_refused_before_minutes_of_solving():
     joints = tuple(dataclasses.replace(j, mounts=tuple(dataclasses.replace(
         m, damping=m.damping * 1e-6) for m in j.mounts)) for j in faint.joints)
     faint = mstmm.Model(dataclasses.replace(faint, joints=joints))
-    with pytest.raises(TransientError, match="decays at .* give the beams a larger loss_factor"):
+    with pytest.raises(TransientError, match=r"decays at .* not by the end time: give a "
+                       r"coarser output step \(dt, now 0.0001 s; --dt\) or more damping "
+                       r"\(now beams.arm.loss_factor = 1e-07;"):
         faint.transient(Time(1e-4, 11), {"base.z": np.ones(11)}, ["tip.z"])

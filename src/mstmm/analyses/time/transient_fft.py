@@ -179,11 +179,15 @@ def fft_transient_response(spec: ModelSpec, time: Time,
         # each, complex), the doubling's copies, and the histories
         need = 8 * n * len(signals) * (6 * len(source.columns) + 1)
         if spec.beams and n > MAX_BEAM_WINDOW:   # each sample's frequencies: exact beams
+            losses = ", ".join(f"beams.{b.name}.loss_factor = {b.loss_factor:g}"
+                               for b in spec.beams)
             raise TransientError(
                 f"the slowest mode decays at {decay:.3g}/s, so the FFT window would need {n} "
                 f"samples ({n * h:.3g} s) for the response to die out (more than "
-                f"{MAX_BEAM_WINDOW} with beams: minutes of solving); give the beams a larger "
-                "loss_factor (metals: 1e-4 to 1e-3, bolted joints more), or a coarser time step")
+                f"{MAX_BEAM_WINDOW} with beams: minutes of solving); the window is set by "
+                f"that decay, not by the end time: give a coarser output step (dt, now "
+                f"{h:.3g} s; --dt) or more damping (now {losses}; the joints' damping "
+                "counts too)")
         if need > 4 * MEMORY_LIMIT or n > MAX_WINDOW:
             advice = ("give the beams a loss_factor (metals: 1e-4 to 1e-3), or a coarser "
                       "time step" if spec.beams else "give a coarser time step, or use "
