@@ -164,3 +164,25 @@ def test_modes_json_gives_the_shapes_along_each_beam(model_file):
     result = runner.invoke(app, ["modes", model_file, "--max-hz", "500", "--shapes",
                                  "--beam-points", "1"])
     assert result.exit_code == 1 and "--beam-points 1" in result.output
+
+
+def test_check_names_a_beam_to_the_base_as_a_base_end(tmp_path):
+    path = tmp_path / "post.toml"
+    path.write_text("""
+[bodies.imu]
+mass = 0.8
+centroid = [0.0, 0.0, 0.1]
+inertia = [1e-3, 1e-3, 1e-3]
+[beams.post]
+connects = ["base", "imu"]
+from = [0, 0, 0]
+to = [0, 0, 0.1]
+E = "200 GPa"
+nu = 0.3
+density = "7850 kg/m^3"
+section = {shape = "circle", diameter = "8 mm"}
+y_axis = [1, 0, 0]
+""")
+    (tree,) = json.loads(runner.invoke(app, ["check", str(path), "--json"]).stdout)["trees"]
+    assert tree["base_ends"] == ["beams.post"]
+    assert "base ['beams.post']" in runner.invoke(app, ["check", str(path)]).output

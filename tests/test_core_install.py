@@ -56,7 +56,7 @@ def test_check_modes_and_frf_run_from_the_core(core):
     model = mstmm.load(EXAMPLE)
     check = _run(core, "check", EXAMPLE)
     assert check.returncode == 0, check.stderr
-    assert "overall transfer equation order 30 vs 30 Newton–Euler DOF" in check.stdout
+    assert "overall transfer equation order 30 (the unknowns MSTMM solves for; Newton–Euler: 30 DOF of the bodies)" in check.stdout
     modes = _run(core, "modes", EXAMPLE, "--max-hz", "100", "--json")
     assert modes.returncode == 0, modes.stderr
     assert_allclose(json.loads(modes.stdout)["frequencies_hz"], model.natural_frequencies(100),

@@ -30,7 +30,8 @@ from .model.spec import BASE, Joint, ModelSpec
 from .topology_cuts import (BeamCut, Cut, beam_cuts_of, cuts_of, refuse_cuts,
                            restrain_loop_paths, spanning_pairs)
 
-__all__ = ["BeamCut", "Cut", "Tree", "build_forest", "hinge_element", "refuse_cuts", "reroot",
+__all__ = ["BeamCut", "Cut", "Tree", "base_end_names", "build_forest", "hinge_element",
+           "refuse_cuts", "reroot",
            "transfer_equation_order", "with_joints_of"]
 
 
@@ -293,13 +294,27 @@ def reroot(tree: Tree, root: str) -> Tree:
                 base_hinges=tree.base_hinges, cuts=tree.cuts, beam_cuts=tree.beam_cuts)
 
 
+def base_end_names(tree: Tree, spec: ModelSpec) -> list[str]:
+    """The joints (by name) and beams (``beams.NAME``) that tie the tree to the base."""
+    names = []
+    for body in tree.order:
+        for hinge in tree.base_hinges[body]:
+            names += [f"beams.{beam.name}" for beam in getattr(hinge, "beams", ())]
+            mounts = getattr(hinge, "group", hinge)
+            mounts = () if mounts is None else mounts.mounts
+            names += [j.name for j in spec.joints
+                      if j.to_base and j.other(BASE) == body and len(j.mounts) == len(mounts)
+                      and all(a is b for a, b in zip(j.mounts, mounts))]
+    return names
+
+
 def transfer_equation_order(tree: Tree) -> int:
     """Order of the overall transfer equation U_sub of one tree (automatic deduction).
 
     The root's free end gives 12 state variables; every body with k > 1
     inputs (children and base ends) adds 6 (k - 1) unknowns at its extra
-    input ends.  It equals 6 x (bodies) when every body has one output, a
-    check of the deduction against the Newton–Euler DOF count.
+    input ends.  For the paper's LGSIMU (30) it equals the Newton–Euler DOF count; in
+    general it does not: a chain's is 12 whatever its length, the method's economy.
     """
     return 12 + 6 * sum(max(len(tree.children[b]) + len(tree.base_hinges[b]) - 1, 0)
                         for b in tree.order)

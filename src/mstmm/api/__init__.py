@@ -9,8 +9,9 @@ import numpy as np
 
 from ..errors import ModelError, SelectionError
 from ..frequency import MAX_HZ, Frequency
-from ..model import BASE, ModelSpec, parse_model, read_model_file
+from ..model import ModelSpec, parse_model, read_model_file
 from ..model.joint_summary import joint_summary
+from ..topology import base_end_names
 from ..results import FrequencyResponse, ModeShapes
 from .design import DesignAnalyses
 from .environments import EnvironmentAnalyses
@@ -343,8 +344,7 @@ class Model(EnvironmentAnalyses, DesignAnalyses, AtTemperature):
                 "bodies": list(reversed(tree.order)),
                 "branches": {b: list(tree.children[b]) for b in tree.order if tree.children[b]},
                 "free_ends": sorted(b for b in tips if not tree.base_hinges[b]),
-                "base_ends": [j.name for b in tree.order for h in tree.base_hinges[b]
-                              for j in self.spec.joints if _same_joint(j, h, b)],
+                "base_ends": base_end_names(tree, self.spec),
                 "depth": tree.depth,
                 "transfer_equation_order": _order(tree),
                 "newton_euler_dof": 6 * len(tree.order),
@@ -382,12 +382,6 @@ class _AllBodies:
         motion = self.solver.base_response(omega, damped=damped)
         rows = [self.names.index(b) for b in (bodies or self.names)]
         return motion[:, rows][..., list(columns)]
-
-
-def _same_joint(joint, hinge, body) -> bool:
-    return (joint.to_base and joint.other(BASE) == body
-            and len(joint.mounts) == len(hinge.mounts)
-            and all(a is b for a, b in zip(joint.mounts, hinge.mounts)))
 
 
 def _frequency(freq_hz: Any) -> Frequency:

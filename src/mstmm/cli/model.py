@@ -70,8 +70,9 @@ def check(model: Path = ModelArg,
         for body, kids in tree["branches"].items():
             say(f"  {body} <- {', '.join(kids)}")
         say(f"  boundary ends: free {tree['free_ends'] or '-'}, base {tree['base_ends']}")
-        say(f"  overall transfer equation order {tree['transfer_equation_order']} vs "
-            f"{tree['newton_euler_dof']} Newton–Euler DOF")
+        say(f"  overall transfer equation order {tree['transfer_equation_order']} (the "
+            f"unknowns MSTMM solves for; Newton–Euler: {tree['newton_euler_dof']} DOF of the "
+            "bodies)")
         if tree["cut_joints"]:
             say(f"  loops closed by {', '.join(tree['cut_joints'])} (cut; solved with the "
                 "cut joints' forces as unknowns)")
