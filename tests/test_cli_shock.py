@@ -131,6 +131,11 @@ def test_shock_of_a_record_and_a_required_srs(model, tmp_path):
     assert_allclose(out["responses"]["box.y"]["peak"], api.peak[0], rtol=1e-12)
     check = out["srs"]["requirement"]["check"]
     assert set(check) >= {"passed", "worst_margin_db"}
+    text = run(["shock", model, "--history", str(record), "--response", "box.y", "--end", "0.2",
+                "--srs", "--required-srs", str(required)]).output
+    verdict = "PASS" if check["passed"] else "FAIL"
+    assert (f"input against the required SRS (tolerance band -3/+3 dB): {verdict}, "
+            f"worst margin to the band's nearer edge {check['worst_margin_db']:.2f} dB") in text
 
 
 def test_srs_command_against_exact_oscillators(tmp_path):

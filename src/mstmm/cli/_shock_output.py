@@ -100,9 +100,11 @@ def print_requirement(spectrum) -> None:
     if spectrum.requirement is None:
         return
     check = spectrum.check(0)
-    say(f"{spectrum.names[0]} against the required SRS: "
-        f"{'PASS' if check.all_passed else 'FAIL'}, worst margin {check.worst_margin_db:.2f} dB "
-        f"at {check.worst_frequency_hz:.4g} Hz", style="green" if check.all_passed else "red")
+    below, above = spectrum.requirement.tolerance_db
+    say(f"{spectrum.names[0]} against the required SRS (tolerance band -{below:g}/+{above:g} "
+        f"dB): {'PASS' if check.all_passed else 'FAIL'}, worst margin to the band's nearer "
+        f"edge {check.worst_margin_db:.2f} dB at {check.worst_frequency_hz:.4g} Hz",
+        style="green" if check.all_passed else "red")
 
 
 def print_shock(result, spectrum, quantity: str, q: float) -> None:

@@ -141,8 +141,9 @@ def shock(model: Path = ModelArg,
               None, "--compensation", help="Pre- and post-pulses (MIL-STD-810H 516) of this "
               "fraction of the peak, so that the base ends at rest."),
           required_srs: Optional[Path] = typer.Option(
-              None, "--required-srs", help="Required SRS (CSV frequency_hz,g or TOML) the "
-              "input is checked against."),
+              None, "--required-srs", help="Required SRS the input is checked against: CSV "
+              "frequency_hz,g (tolerance band ±3 dB) or TOML breakpoints = [[f, g], ...] with "
+              "tolerance_db = 3 or [below, above]."),
           csv: Optional[Path] = CsvOpt, plot: Optional[Path] = PlotOpt,
           srs_csv: Optional[Path] = typer.Option(None, "--srs-csv", help="Write the SRS as CSV."),
           srs_plot: Optional[Path] = typer.Option(None, "--srs-plot",
@@ -205,7 +206,9 @@ def srs(record_file: Path = typer.Argument(..., help="Record CSV: time_s and bas
             None, "--max-hz", help="Highest natural frequency, Hz (default: a tenth of the "
             "record's sample rate, the band it holds, at most 10 kHz)."),
         required_srs: Optional[Path] = typer.Option(
-            None, "--required-srs", help="Required SRS checked against the first column."),
+            None, "--required-srs", help="Required SRS checked against the first column: "
+            "CSV frequency_hz,g (tolerance band ±3 dB) or TOML breakpoints = [[f, g], ...] with "
+            "tolerance_db = 3 or [below, above]."),
         csv: Optional[Path] = CsvOpt, plot: Optional[Path] = PlotOpt,
         as_json: bool = JsonOpt, strict: bool = StrictOpt) -> None:
     """Shock response spectrum (maximax absolute acceleration) of a measured record, exact
