@@ -101,3 +101,10 @@ def test_human_output():
 def test_frf_compares_with_newton_euler_only_when_asked():
     out = run_json(["frf", EXAMPLE, "--response", "platform.y", "--freq", "10:100:5"])
     assert out["max_relative_difference_vs_newton_euler"] is None
+
+
+def test_modes_with_none_in_range_says_so():
+    result = runner.invoke(app, ["modes", EXAMPLE, "--max-hz", "1"])
+    assert result.exit_code == 0
+    assert "no natural frequency below 1 Hz; raise --max-hz" in result.stdout
+    assert "┏" not in result.stdout                     # no empty table

@@ -88,8 +88,8 @@ def test_y_axis_is_projected_and_free_ends_are_massless_nodes():
 @pytest.mark.parametrize("change, path, words", [
     (dict(E="70 N"), "beams.bracket.E", "pressure"),
     (dict(E=-1.0), "beams.bracket.E", "positive"),
-    (dict(nu=0.3), "beams.bracket", "G or Poisson"),
-    (dict(G=None), "beams.bracket", "G or Poisson"),
+    (dict(nu=0.3), "beams.bracket", "G or Poisson's ratio nu, not both"),
+    (dict(G=None), "beams.bracket", "nu (one of them)"),
     (dict(G=None, nu=0.7), "beams.bracket.nu", "(-1, 0.5)"),
     (dict(J=None), "beams.bracket", "missing section property J"),
     (dict(section={"shape": "hexagon"}), "beams.bracket.section.shape", "rectangle"),

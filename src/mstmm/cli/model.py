@@ -220,6 +220,9 @@ def modes(model: Path = ModelArg,
             out["rigid_mass"] = described.get("rigid_mass")
         emit_json(out)
         return
+    if not len(frequencies):
+        say(f"no natural frequency below {max_hz:g} Hz; raise --max-hz")
+        return
     if shapes and tables is not None:
         for kind, title in MODAL_TABLES:
             header, rows = tables.to_table(kind)

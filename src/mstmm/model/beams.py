@@ -170,7 +170,8 @@ def _parse_beam(name: str, data: Any, bodies: Mapping[str, Any]) -> BeamSpec:
                          f"{path}.to")
     E = _positive(data, "E", path, "pressure")
     if ("G" in data) == ("nu" in data):
-        raise ModelError("give the shear modulus G or Poisson's ratio nu (one of them)",
+        raise ModelError("give the shear modulus G or Poisson's ratio nu, not both" if "G" in data
+                         else "give the shear modulus G or Poisson's ratio nu (one of them)",
                          path)
     nu = None
     if "G" in data:
