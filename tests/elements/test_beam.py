@@ -167,3 +167,21 @@ def test_loss_factor_is_a_complex_modulus(hz):
     r = element.rigid_forces(np.array([omega]), 0, damped=True)[0]
     assert_allclose(r, d @ rigid, rtol=0, atol=1e-9 * np.abs(d @ rigid).max() + 1e-9 * (
         0 if hz > 1 else np.abs(d).max()))
+
+
+def test_the_kept_evaluation_gives_d_as_evaluated_and_is_not_pickled():
+    """D from the kept ΔD (K_static (1 + iη) + ΔD) equals D evaluated directly, and a
+    pickled element (a study worker's copy) does not carry the kept arrays."""
+    import pickle
+
+    omega = np.geomspace(1.0, 1e5, 200)
+    for loss in (0.0, 0.02):
+        beam = BeamElement(BeamSpec("b", ("p", "q"), START, END, axes=_axes(),
+                                    loss_factor=loss, **PROPS))
+        kept = beam._local(omega, True, damped=True)
+        direct = beam._evaluate(omega, True, dynamic_part=False)
+        d = beam._local(omega, False, damped=True)
+        scale = np.abs(direct).max(axis=(1, 2), keepdims=True)
+        assert np.max(np.abs(d - direct) / scale) < 1e-14      # measured 1e-15: rounding
+        assert beam._local(omega, True, damped=True) is kept     # one evaluation kept
+        assert pickle.loads(pickle.dumps(beam))._last is None

@@ -93,6 +93,11 @@ class BeamElement:
         self._static = self._evaluate(np.zeros(1), False, dynamic_part=False)[0]  # K_static
         self._last: tuple[tuple, np.ndarray] | None = None   # (key, ΔD) of the last call
 
+    def __getstate__(self) -> dict:
+        # the last evaluation (megabytes at a few thousand frequencies) is not sent to
+        # study workers
+        return {**self.__dict__, "_last": None}
+
     @property
     def mass(self) -> float:
         return self.spec.density * self.spec.area * self.length
