@@ -101,7 +101,10 @@ def test_shock_and_overload_take_beams(tmp_path):
     result = runner.invoke(app, ["shock", str(path), "--pulse", "half-sine", "--peak", "30 g",
                                  "--duration-ms", "11", "--excite", "base.z", "--response",
                                  "imu.z", "--response", "beams.bracket[0.5].z", "--response",
-                                 "whip:to.x", "--end", "60 ms", "--srs", "--json"])
+                                 "whip:to.x", "--end", "60 ms", "--srs", "--json",
+                                 # (the CLI's plumbing: a coarse output step keeps the FFT
+                                 # window small; the values are checked against FE elsewhere)
+                                 "--dt", "0.55 ms"])
     assert result.exit_code == 0, result.output
     out = json.loads(result.stdout)
     assert out["method"] == "fft"

@@ -17,6 +17,7 @@ from ._options import (CsvOpt, JsonOpt, MethodOpt, ModelArg, MountsOpt, PlotOpt,
                        check_method, check_quantity, distinct, exit_if_failed,
                        one_excitation, parse_count, parse_interval)
 from ._mounts import frf_mounts, print_mounts, random_mounts, sine_mounts
+from ._peaks import say_peak
 from ._attitude_time import MAX_REALISATIONS
 from ._random import (check_index_options, cross_psd_paths, cross_spectra, index_verdicts,
                       input_spectra, print_verdicts, verdicts_json)
@@ -37,44 +38,6 @@ def _frequency(freq: str, log: bool, linear: bool) -> Frequency:
         return Frequency.parse(freq, log=True if log else (False if linear else None))
     except FrequencyError as exc:
         raise FrequencyError(f"--freq: {exc}") from None
-
-
-def _no_peak(name: str, values, excite: str) -> None:
-    """Say why a response has no peak: no response at all, or a curve flat to rounding."""
-    from ..analyses.frequency.peaks import flat_to_rounding
-    magnitude = np.abs(values)
-    if not magnitude.any():
-        say(f"{name}: no response to {excite} (|H| = 0 at every frequency: this input "
-            "does not drive this DOF)")
-    elif flat_to_rounding(magnitude):
-        say(f"{name}: no peak: |H| is flat to rounding over the range (it varies by "
-            f"{np.ptp(magnitude) / magnitude.max():.1e} of its value)")
-    else:
-        say(f"{name}: no peak in the range")
-
-
-def _say_peak(name: str, peaks, sampled, excite: str, label: str, text, grid_hz) -> None:
-    """The response's largest interior peak (``label``, e.g. "|H|"; ``text(value)`` its
-    value with the unit), never a range end or a grid point passed off as a peak."""
-    if len(grid_hz) == 1:
-        say(f"{name}: {label} = {text(abs(sampled[0]))} at {grid_hz[0]:.6g} Hz (one "
-            "frequency: no peak is sought)")
-        return
-    interior = [p for p in peaks if not p.at_range_end]
-    ends = [p for p in peaks if p.at_range_end]
-    if interior:
-        line = f"{name}: peak {label} = {text(interior[0].magnitude)} at " \
-               f"{interior[0].frequency_hz:.6g} Hz"
-        if ends and ends[0].magnitude > interior[0].magnitude:
-            line += (f"; larger at the end of the range ({text(ends[0].magnitude)} at "
-                     f"{ends[0].frequency_hz:.6g} Hz): widen --freq to see what lies beyond")
-        say(line)
-    elif ends:
-        say(f"{name}: no peak inside the range: {label} is largest at its end, "
-            f"{text(ends[0].magnitude)} at {ends[0].frequency_hz:.6g} Hz (it grows beyond "
-            "the range); widen --freq to find the resonance")
-    else:
-        _no_peak(name, sampled, excite)
 
 
 def frf(model: Path = ModelArg,
@@ -150,7 +113,7 @@ def frf(model: Path = ModelArg,
         def value(magnitude: float, shown: str = shown) -> str:
             return (f"{20 * np.log10(magnitude):.4g} dB" + (f" re 1{shown}" if shown else "")
                     if db else f"{magnitude:.6g}{shown}")
-        _say_peak(name, ps, result.values[:, i], excite, "|H|", value, frequency.hz)
+        say_peak(name, ps, result.values[:, i], excite, "|H|", value, frequency.hz)
     if compare:
         say(f"max relative difference {method} vs newton-euler: {difference:.3g}")
     if table is not None:
@@ -203,7 +166,7 @@ def sine(model: Path = ModelArg,
         return
     for i, (name, unit, ps) in enumerate(zip(result.responses, result.units, peaks)):
         warn_coarse_grid(name, ps)
-        _say_peak(name, ps, result.amplitude[:, i], axis, f"{quantity} amplitude",
+        say_peak(name, ps, result.amplitude[:, i], axis, f"{quantity} amplitude",
                   lambda v, unit=unit: f"{v:.6g} {unit}", result.frequency.hz)
     if table is not None:
         print_mounts(table, "amplitude (grid maximum)")
