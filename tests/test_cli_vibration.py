@@ -159,6 +159,7 @@ def test_report_writes_a_standalone_page_and_csvs(tmp_path):
     assert difference < 1e-9
 
 
+@pytest.mark.thorough   # 15 s: a whole report; the interactive one stays in the default run
 def test_report_static_keeps_the_matplotlib_pngs(tmp_path):
     output = tmp_path / "static.html"
     result = runner.invoke(app, ["report", "-o", str(output), "--static"],

@@ -18,6 +18,9 @@ from numpy.testing import assert_allclose
 
 import mstmm
 
+# 90 s (a fresh virtual environment installed for real): `python -m pytest -m thorough`
+pytestmark = pytest.mark.thorough
+
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "lgsimu.toml"
 #: What the extras bring; none may be importable in the core environment.

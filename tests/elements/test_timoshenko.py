@@ -109,8 +109,10 @@ def test_simply_supported_frequencies_are_the_closed_form(args):
             assert abs(root / z - 1) < 1e-12
 
 
-@pytest.mark.parametrize("args, top", [(SLENDER, 0.05), (DEEP, 1.6), (THIN, 2e-6)],
-                         ids=["L/h=16", "L/h=2.5", "L/h=300"])
+@pytest.mark.parametrize("args, top", [
+    (SLENDER, 0.05),
+    pytest.param(DEEP, 1.6, marks=pytest.mark.thorough),     # 12 s each
+    pytest.param(THIN, 2e-6, marks=pytest.mark.thorough)], ids=["L/h=16", "L/h=2.5", "L/h=300"])
 def test_clamped_count_steps_at_the_reference_roots(args, top):
     # J₀ against the sign changes of the reference Δ(z) = det Φ_df(L) on a grid fine enough
     # to hold at most one root per step (J₀ steps by 0 or 1), across the shear cutoff for

@@ -126,6 +126,7 @@ def test_model_view_renders_without_javascript_errors(tmp_path, example):
     assert_screenshot(tmp_path, page, "model.png")
 
 
+@pytest.mark.thorough   # 45 s: Chromium plays the animation; the model view test stays in the default run
 def test_mode_animation_renders_and_plays(tmp_path, example):
     modes = example.mode_shapes(200)
     page = write_modes_html(example.spec, modes, tmp_path / "modes.html")
@@ -149,6 +150,7 @@ def test_mode_animation_renders_and_plays(tmp_path, example):
     assert frame is not None and frame.group(1) == "2", frame and frame.group(0)
 
 
+@pytest.mark.thorough   # 35 s: the whole report in Chromium
 def test_interactive_report_of_the_example_renders_every_figure(tmp_path):
     """Issue 14, item 7: the bundled example's report opens offline, every figure renders
     (11 curve figures as SVG: the paper's five, the shock (with the snubbers' contacts) and

@@ -125,6 +125,7 @@ def test_shock_overload_and_damping_study_are_the_api_s(report, spectrum):
                     rtol=1e-9)
 
 
+@pytest.mark.thorough   # 11 s: a whole report
 def test_an_undamped_beam_leaves_the_shock_out_in_one_line(tmp_path_factory, spectrum,
                                                            tmp_path):
     model = mstmm.load(_load(tmp_path_factory, WITH_UNDAMPED_WHIP, "whip"))
@@ -149,6 +150,7 @@ def test_an_undamped_beam_leaves_the_shock_out_in_one_line(tmp_path_factory, spe
     assert "class='missing'>Not computed" in page and "2 bodies, 1 joint, 2 flexible" in page
 
 
+@pytest.mark.thorough   # 20 s: a whole report
 def test_a_body_on_beams_alone_has_no_isolators_to_study(tmp_path_factory, spectrum):
     # The IMU on a damped bracket from the base: no joint between the gyros and the base,
     # so the damping study says why it is missing (the rest runs).
@@ -186,6 +188,7 @@ section = {shape = "rectangle", width = "12 mm", height = "4 mm"}
     assert "thick lines the flexible beams" in page
 
 
+@pytest.mark.thorough   # 14 s: a whole report by the CLI
 def test_cli_report_on_the_bracket(model_file, tmp_path):
     output = tmp_path / "bracket.html"
     result = CliRunner().invoke(app, ["report", str(model_file), "--body", "imu", "-o",

@@ -216,7 +216,8 @@ def test_methods_that_take_trees_only_say_so():
         PlainSolver(model.spec)
 
 
-@pytest.mark.parametrize("seed, method", [(2, "step"), (9, "step"), (2, "fft")])
+@pytest.mark.parametrize("seed, method", [(2, "step"), (9, "step"), pytest.param(
+    2, "fft", marks=pytest.mark.thorough)])   # (the FFT route on a loop: 21 s)
 def test_shock_of_a_loop_model_against_the_exact_state_space(seed, method):
     """Time domain with loops, Newmark stepping (the cut joints' Schur complement of the
     effective stiffness) and the FFT route, against the exact Newton–Euler state space

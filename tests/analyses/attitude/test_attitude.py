@@ -85,6 +85,7 @@ def test_two_sample_fourth_power_law():
     assert ratio == pytest.approx(16, rel=0.03)
 
 
+@pytest.mark.thorough   # 32 s of synthesised records
 def test_random_vibration_by_random_phase_synthesis():
     """Mean error rate under a flat 20-200 Hz base PSD on the bundled model: the
     formula's integral against the drift of a random-phase time history."""

@@ -24,7 +24,9 @@ def damped_pair():
                       "damping": [150, 200, 180, 0.3, 0.4, 0.35]}}})
 
 
-@pytest.mark.parametrize("kind, amplitude", [("displacement", "0.3 mm"), ("acceleration", "2 g")])
+@pytest.mark.parametrize("kind, amplitude", [pytest.param("displacement", "0.3 mm",
+                                                          marks=pytest.mark.thorough),  # 21 s
+                                             ("acceleration", "2 g")])
 def test_steady_state_amplitude_and_phase(kind, amplitude):
     model = damped_pair()
     assert model.natural_frequencies(1000).max() < 300

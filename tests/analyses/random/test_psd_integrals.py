@@ -123,6 +123,7 @@ def test_points_reproduces_the_fixed_grid_of_random_response(nominal):
     assert grid.units == old.units == ("g", "rad/s^2")
 
 
+@pytest.mark.thorough   # 19 s
 def test_correlated_inputs_and_other_quantities_match_random_response(nominal):
     inputs = {"base.x": PSD, "base.y": PSD.scaled_to(3.0)}
     cross = {("base.x", "base.y"): lambda f: 0.5 * np.sqrt(PSD(f) * PSD.scaled_to(3.0)(f))}
