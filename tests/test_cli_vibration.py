@@ -176,6 +176,7 @@ def test_report_static_keeps_the_matplotlib_pngs(tmp_path):
     assert len(list(tmp_path.glob("static-*.csv"))) == 13   # with the envelope's two
 
 
+@pytest.mark.thorough   # 13 s: a whole report
 def test_report_judges_the_response_along_the_excitation(tmp_path):
     """Issue 10, item 1: --excite base.z judges platform.z, not platform.y, and says so."""
     output = tmp_path / "z.html"

@@ -355,6 +355,7 @@ def test_overload_on_a_tree_of_stops_matches_newton_euler():
     assert len(result.contacts) >= 2
 
 
+@pytest.mark.thorough   # 12 s
 def test_snubbers_with_a_closed_loop_are_refused_in_one_line():
     def body(x):
         return {"mass": 1.0, "centroid": [x, 0, 0], "inertia": [1e-3, 1e-3, 1e-3]}

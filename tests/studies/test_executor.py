@@ -75,6 +75,7 @@ def test_explicit_workers_one_skips_the_measurement():
     assert chosen[0].where == "in process" and math.isnan(chosen[0].seconds_per_point)
 
 
+@pytest.mark.thorough   # 13 s: a real dask cluster (test_runner also runs one)
 def test_a_study_above_the_threshold_runs_on_a_real_local_cluster(monkeypatch):
     # The cost model sees a tiny start-up, so 24 points (about 1 s here) pass the
     # threshold; the cluster itself is real: 2 worker processes.

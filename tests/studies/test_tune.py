@@ -33,6 +33,7 @@ def test_demo_recovers_the_target_frequencies_from_a_detuned_start():
     assert "| natural_frequency_hz[mode=3] = 25 |" in result.report()
 
 
+@pytest.mark.thorough   # 12 s
 def test_minimum_attitude_error_subject_to_an_rms_limit():
     study = Study.from_dict({
         "model": str(EXAMPLE),

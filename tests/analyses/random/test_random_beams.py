@@ -6,6 +6,7 @@ log grid (trapezoid in ln f, 200,000 points: error below 1e-7 for peaks 1 % wide
 """
 
 import numpy as np
+import pytest
 
 import mstmm
 from mstmm.environments.presets import spectrum_from
@@ -20,6 +21,7 @@ MODEL = {
                                       "height": "4 mm"}}}}
 
 
+@pytest.mark.thorough   # 13 s
 def test_adaptive_rms_matches_a_dense_grid():
     model = mstmm.Model.from_dict(MODEL, kernels="numpy")
     psd = spectrum_from("gevs-qualification")

@@ -144,6 +144,7 @@ def test_a_relative_acceleration_jumps_with_the_pulse():
     np.testing.assert_allclose(result.history[:, 0], history, rtol=0, atol=1e-7 * abs(peak))
 
 
+@pytest.mark.thorough   # 12 s
 def test_the_output_axis_is_the_one_given():
     """The issue: 0 to 0.5 s gave 11,594 samples to 1.16 s."""
     model = mstmm.load(mstmm.example_path())
